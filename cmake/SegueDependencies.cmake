@@ -1,0 +1,27 @@
+# Every third-party dependency of Segue is found here, and only here.
+# All of them come from Debian packages; nothing is downloaded at build time.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+
+# libsndfile, PortAudio, Rubber Band and libebur128 ship pkg-config files only.
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(PORTAUDIO REQUIRED IMPORTED_TARGET portaudio-2.0)
+pkg_check_modules(RUBBERBAND REQUIRED IMPORTED_TARGET rubberband)
+pkg_check_modules(EBUR128 REQUIRED IMPORTED_TARGET libebur128)
+
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+if(SEGUE_BUILD_TESTS)
+  find_package(Catch2 2.13 REQUIRED)
+endif()
+
+# Optional: OpenAL Soft, only as a reference point in `segue bench mixer`.
+set(SEGUE_HAVE_OPENAL OFF)
+if(SEGUE_WITH_OPENAL)
+  pkg_check_modules(OPENAL QUIET IMPORTED_TARGET openal)
+  if(OPENAL_FOUND)
+    set(SEGUE_HAVE_OPENAL ON)
+  endif()
+endif()
+message(STATUS "Segue: OpenAL Soft comparison in bench mixer: ${SEGUE_HAVE_OPENAL}")

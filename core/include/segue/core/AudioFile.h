@@ -1,0 +1,141 @@
+#pragma once
+// Audio files in and out, through libsndfile (kept out of this header).
+//
+// Audio files are hostile input: every reader checks the container and codec, the channel count, the
+// sample rate and the size against AudioLimits before it decodes a frame, and reports a truncated or
+// corrupt body instead of returning garbage. Decoding runs on the loader thread or the control thread,
+// never on the audio thread.
+//
+// Threads: every function here is [control] or [loader]; none may be called on the audio thread.
+
+#include "segue/core/Error.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace segue {
+
+struct AudioLimits {
+    int minSampleRate = 8000;
+    int maxSampleRate = 192000;
+    int maxChannels = 2;                        // voices play mono and stereo sounds
+    int64_t maxFrames = int64_t{192000} * 3600; // an hour at 192 kHz
+    int64_t maxFileBytes = int64_t{2} << 30;    // 2 GiB
+};
+
+struct AudioFileInfo {
+    std::string path;
+    std::string container; // "WAV", "AIFF", "FLAC", "OGG" ...
+    std::string encoding;  // "PCM_16", "PCM_24", "FLOAT", "VORBIS", "OPUS" ...
+    int sampleRate = 0;
+    int channels = 0;
+    int64_t frames = 0;
+    double durationSeconds() const { return sampleRate > 0 ? double(frames) / sampleRate : 0.0; }
+};
+
+// [control][loader] Opens the header only and checks it against the limits.
+Result<AudioFileInfo> probeAudioFile(const std::string& path, const AudioLimits& limits = {});
+
+// Decoded audio, interleaved 32-bit float.
+struct DecodedAudio {
+    AudioFileInfo info;
+    std::vector<float> samples; // info.frames * info.channels
+};
+
+// [control][loader] Decodes a whole file. Rejects non-finite samples and bodies shorter than the header says.
+Result<DecodedAudio> decodeAudioFile(const std::string& path, const AudioLimits& limits = {});
+
+// Sequential reader for streaming from disk ([loader] only once opened).
+class AudioFileReader {
+public:
+    // [control][loader]
+    static Result<std::unique_ptr<AudioFileReader>> open(const std::string& path, const AudioLimits& limits = {});
+    virtual ~AudioFileReader() = default;
+    virtual const AudioFileInfo& info() const = 0;
+    // [loader] Reads up to `frames` interleaved frames; returns frames read (0 at the end) or an error.
+    virtual Result<int64_t> read(float* interleaved, int64_t frames) = 0;
+    // [loader] Seeks to an absolute frame.
+    virtual Result<void> seek(int64_t frame) = 0;
+};
+
+enum class FileFormat { Wav, Flac, Aiff };
+enum class SampleFormat { Int16, Int24, Float32 };
+
+// [any] "wav" | "flac" | "aiff"; "16" | "24" | "32f".
+Result<FileFormat> parseFileFormat(const std::string& text);
+Result<SampleFormat> parseSampleFormat(const std::string& text);
+const char* toString(FileFormat format) noexcept;
+const char* toString(SampleFormat format) noexcept;
+
+struct AudioWriterConfig {
+    FileFormat format = FileFormat::Wav;
+    SampleFormat sampleFormat = SampleFormat::Int16;
+    int sampleRate = 48000;
+    int channels = 2;
+    // TPDF dither (two uniform variables, +-1 LSB peak each) is applied when writing 16-bit; seeded so
+    // that renders stay bit-identical. 24-bit and float are written without dither.
+    uint64_t ditherSeed = 1;
+};
+
+// [control] Writes interleaved float frames, clipping to full scale for integer formats.
+class AudioFileWriter {
+public:
+    static Result<std::unique_ptr<AudioFileWriter>> create(const std::string& path, const AudioWriterConfig& config);
+    virtual ~AudioFileWriter() = default;
+    virtual Result<void> write(const float* interleaved, int64_t frames) = 0;
+    // Flushes and closes; further writes fail. The destructor closes too, ignoring errors.
+    virtual Result<void> close() = 0;
+    virtual int64_t framesWritten() const = 0;
+};
+
+// Measurements of a block of interleaved audio.
+struct SignalStats {
+    int64_t frames = 0;
+    int channels = 0;
+    float peak = 0.0f;        // largest |sample|, linear
+    double peakDbfs = -300.0; // -300 for digital silence
+    double rmsDbfs = -300.0;  // over all channels
+    double integratedLufs = -300.0; // EBU R128 integrated loudness; -300 when gated out (silence)
+    int64_t nonFiniteSamples = 0;
+};
+
+// [control][loader]
+SignalStats measureSignal(const float* interleaved, int64_t frames, int channels, int sampleRate);
+
+// EBU R128 integrated loudness, accumulated block by block (offline renders measure as they go).
+class LoudnessMeter {
+public:
+    LoudnessMeter(int channels, int sampleRate);
+    ~LoudnessMeter();
+    LoudnessMeter(const LoudnessMeter&) = delete;
+    LoudnessMeter& operator=(const LoudnessMeter&) = delete;
+    void add(const float* interleaved, int64_t frames);
+    double integratedLufs() const; // -300 when nothing passes the gate
+    double truePeakDbtp() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
+// Golden-audio comparison of two renders.
+struct CompareResult {
+    int64_t framesA = 0, framesB = 0;
+    int channelsA = 0, channelsB = 0;
+    int sampleRateA = 0, sampleRateB = 0;
+    double maxAbsDiff = 0.0;
+    int64_t maxAbsFrame = -1;
+    double snrDb = 0.0;        // 10 log10(sum a^2 / sum (a-b)^2) over the common length; +inf when identical
+    double diffRmsDbfs = -300.0;
+    int64_t firstDiffFrame = -1; // -1 when identical over the common length
+    int firstDiffChannel = -1;
+    bool lengthMismatch() const { return framesA != framesB; }
+    bool formatMismatch() const { return channelsA != channelsB || sampleRateA != sampleRateB; }
+};
+
+// [control]
+CompareResult compareAudio(const DecodedAudio& a, const DecodedAudio& b);
+
+} // namespace segue

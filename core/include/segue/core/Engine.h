@@ -1,0 +1,184 @@
+#pragma once
+// Engine: the mixer graph of Segue.
+//
+// Aims:
+//   - Voices play sounds (decoded in memory, or streamed from disk) through an interpolator into buses;
+//     buses form a tree into the master, with sends and insert chains of Nodes.
+//   - The control thread edits; the audio thread renders. They meet only in lock-free SPSC queues
+//     (commands in, events out) and in one atomic pointer to the current immutable RenderPlan.
+//   - Every command may carry a target engine frame. The audio thread splits its block at that frame, so a
+//     command log renders identically offline and in real time, at any block size.
+//
+// Threads:
+//   [control]  everything that is not marked otherwise: create, load, play, stop, set*, update, stats.
+//              One control thread at a time.
+//   [audio]    render().
+//   [loader]   internal: decodes sounds, fills stream rings.
+//
+// Ownership: the Engine owns sounds, buses, nodes and plans. Plans are built and freed on the control
+// thread; the audio thread only swaps pointers. Sounds and nodes live as long as some plan or voice uses
+// them (freed on the control thread in update()).
+
+#include "segue/core/EngineConfig.h"
+#include "segue/core/Error.h"
+#include "segue/core/Node.h"
+#include "segue/core/Types.h"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace segue {
+
+struct LoadOptions {
+    StreamMode stream = StreamMode::Auto;
+};
+
+struct SoundInfo {
+    std::string path;
+    int sampleRate = 0;
+    int channels = 0;
+    int64_t frames = 0;
+    bool streamed = false;
+};
+
+struct BusDesc {
+    std::string name;
+    BusHandle parent{}; // empty = master
+    double gainDb = 0.0;
+    bool muted = false;
+};
+
+enum class SendTap : uint8_t { PostFader, PreFader };
+
+struct PlayParams {
+    BusHandle bus{}; // empty = master
+    double gainDb = 0.0;
+    double pan = 0.0;            // -1 (left) .. +1 (right), equal power
+    double pitchSemitones = 0.0; // combined with pitchRatio
+    double pitchRatio = 1.0;
+    LoopMode loop = LoopMode::Once;
+    int64_t loopStartFrame = 0; // source frames
+    int64_t loopEndFrame = -1;  // source frames, exclusive; -1 = end of sound
+    int64_t offsetFrames = 0;   // source frame to start reading at
+    int64_t startFrame = -1;    // engine frame to start at; -1 = at the next block
+    Fade fadeIn{};
+    int priority = 0; // larger survives stealing longer
+    std::optional<InterpolationTier> interpolation; // default: EngineConfig::interpolation
+};
+
+enum class EngineEventType : uint8_t {
+    VoiceStarted,
+    VoiceEnded,    // played to its end or stopped
+    VoiceStolen,   // taken for another voice
+    VoiceRejected, // no slot (StealPolicy::Reject), or its sound was not ready
+    QueueOverflow, // `count` commands were dropped because the command queue was full
+    StreamStarved, // `count` frames of a stream played as silence
+};
+
+struct EngineEvent {
+    EngineEventType type;
+    VoiceHandle voice{};
+    int64_t frame = 0; // engine frame it happened at
+    int64_t count = 0;
+};
+
+struct BusMeter {
+    float peak = 0.0f; // linear, largest |sample| of the last metered window (about 50 ms)
+    float rms = 0.0f;  // linear, over the same window, all channels
+};
+
+struct EngineStats {
+    int64_t renderedFrames = 0;
+    int activeVoices = 0;
+    int peakVoices = 0;         // most voices playing at once
+    int64_t voicesStarted = 0;
+    int64_t voicesStolen = 0;
+    int64_t voicesRejected = 0;
+    int64_t commandsDropped = 0; // command queue full (never blocks)
+    int64_t eventsDropped = 0;   // event queue full
+    int64_t streamStarvedFrames = 0;
+    int64_t planSwaps = 0;
+};
+
+class Engine {
+public:
+    // [control]
+    static Result<std::unique_ptr<Engine>> create(const EngineConfig& config);
+    ~Engine();
+    Engine(const Engine&) = delete;
+    Engine& operator=(const Engine&) = delete;
+
+    // [any] Immutable after create.
+    const EngineConfig& config() const noexcept;
+
+    // ---- sounds [control] -------------------------------------------------------------------------
+    // Decodes (or opens for streaming) on the loader thread and waits for it.
+    Result<SoundHandle> loadSound(const std::string& path, const LoadOptions& options = {});
+    // Starts loading and returns at once; play() of a sound that is not ready yet is rejected.
+    SoundHandle loadSoundAsync(const std::string& path, const LoadOptions& options = {});
+    // Waits for one asynchronous load; returns its error if it failed.
+    Result<void> waitForSound(SoundHandle sound);
+    Result<SoundInfo> soundInfo(SoundHandle sound) const;
+    // Frees the sound once no voice plays it.
+    void unloadSound(SoundHandle sound);
+
+    // ---- buses [control] --------------------------------------------------------------------------
+    BusHandle masterBus() const noexcept;
+    Result<BusHandle> createBus(const BusDesc& desc);
+    Result<BusHandle> findBus(const std::string& name) const;
+    // Rejects a parent or send that would close a routing cycle.
+    Result<void> setBusParent(BusHandle bus, BusHandle parent);
+    Result<void> setSend(BusHandle from, BusHandle to, double gainDb, SendTap tap = SendTap::PostFader);
+    Result<void> removeSend(BusHandle from, BusHandle to);
+    // Replaces the insert chain; each node is prepared here (allocation happens now, not on the audio thread).
+    Result<void> setInserts(BusHandle bus, std::vector<std::shared_ptr<Node>> inserts);
+    // Smoothed over gainSmoothingSeconds, or applied exactly at atFrame (>= 0) with a ramp of rampFrames.
+    void setBusGain(BusHandle bus, double gainDb, int64_t atFrame = -1, int64_t rampFrames = -1);
+    void setBusMute(BusHandle bus, bool muted, int64_t atFrame = -1);
+    void setBusSolo(BusHandle bus, bool soloed, int64_t atFrame = -1);
+    // Sets a parameter of insert `insertIndex` of `bus`, at a frame or at the next block.
+    void setInsertParameter(BusHandle bus, int insertIndex, uint32_t parameterId, double value,
+                            int64_t atFrame = -1);
+    // Sends a MIDI message to insert `insertIndex` of `bus`.
+    void sendMidi(BusHandle bus, int insertIndex, const uint8_t (&message)[3], int64_t atFrame = -1);
+    BusMeter busMeter(BusHandle bus) const; // [any]
+
+    // ---- voices [control] -------------------------------------------------------------------------
+    // Returns an empty handle when the command queue is full or the sound is unknown (both counted).
+    VoiceHandle play(SoundHandle sound, const PlayParams& params = {});
+    void stop(VoiceHandle voice, const Fade& fadeOut = {}, int64_t atFrame = -1);
+    void setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame = -1, int64_t rampFrames = -1);
+    void setVoicePan(VoiceHandle voice, double pan, int64_t atFrame = -1, int64_t rampFrames = -1);
+    void setVoicePitch(VoiceHandle voice, double semitones, int64_t atFrame = -1, int64_t rampFrames = -1);
+    void stopAll(const Fade& fadeOut = {}, int64_t atFrame = -1);
+
+    // ---- housekeeping [control] -------------------------------------------------------------------
+    // Drains audio-thread events, frees retired plans, finished streams and unloaded sounds. Call it
+    // regularly (every game frame); the other control calls call it too.
+    void update();
+    // Events since the last call (voice started/ended/stolen, overflows).
+    std::vector<EngineEvent> takeEvents();
+    EngineStats stats() const;
+    // True when no voice plays and no command waits: a render "until silence" may stop after tails.
+    bool idle() const;
+    // Frames rendered so far ([any]).
+    int64_t renderedFrames() const noexcept;
+    // Offline mode: blocks until every stream holds enough decoded audio for the next `frames` output
+    // frames (or its end). The offline driver calls it before each block, so renders never starve.
+    void waitForStreams(int frames);
+
+    // ---- rendering [audio] ------------------------------------------------------------------------
+    // Renders `frames` (any count; split internally into blocks of at most blockFrames) interleaved
+    // frames of outputChannels into `out`. Never allocates, locks or blocks.
+    void render(float* out, int frames) noexcept;
+
+    struct Impl;
+
+private:
+    explicit Engine(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> m_impl;
+};
+
+} // namespace segue

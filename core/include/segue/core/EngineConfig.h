@@ -1,0 +1,33 @@
+#pragma once
+
+#include "segue/core/AudioFile.h"
+#include "segue/core/Interpolation.h"
+#include "segue/core/Types.h"
+
+#include <cstdint>
+
+namespace segue {
+
+struct EngineConfig {
+    int sampleRate = 48000;       // 8000 .. 192000
+    int blockFrames = 512;        // largest block render() processes at once: 1 .. 8192, any value
+    int outputChannels = 2;       // 1 or 2 (buses carry N channels; more is a matter of panners)
+    int voiceCapacity = 256;      // voice slots, preallocated
+    int busCapacity = 64;         // including master
+    int streamCapacity = 16;      // concurrent disk streams, each with its own ring buffer
+    int streamRingFrames = 65536; // ring size per stream
+    int64_t streamThresholdFrames = 48000 * 20; // StreamMode::Auto streams sounds longer than this
+    int commandQueueCapacity = 8192;
+    int eventQueueCapacity = 8192;
+    StealPolicy stealPolicy = StealPolicy::Oldest;
+    int64_t stealFadeFrames = 96; // a stolen voice fades out over this many frames (2 ms at 48 kHz)
+    InterpolationTier interpolation = InterpolationTier::Cubic;
+    double gainSmoothingSeconds = 0.005; // unframed parameter changes ramp over this time
+    RenderMode renderMode = RenderMode::RealTime;
+    AudioLimits limits{};
+};
+
+// [any] Checks ranges; the message names the field.
+Result<void> validate(const EngineConfig& config);
+
+} // namespace segue

@@ -1,0 +1,117 @@
+#pragma once
+// Scene files: a JSON description of sounds, buses, routing, effects and a timeline of events, for
+// offline rendering and for `segue play`. The format is documented in docs/scene-format.md and carries
+// a version number ("segue_scene": 1).
+//
+// Loading is all or nothing: parseScene either returns a complete SceneDesc or an Error whose message
+// names the file, the JSON pointer (/events/3/gain_db), what was expected and what was found.
+// applyScene then builds it in an Engine; if any part fails, what it created is removed again.
+//
+// Threads: [control].
+
+#include "segue/core/Engine.h"
+#include "segue/core/Error.h"
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace segue {
+
+constexpr int kSceneFormatVersion = 1;
+
+struct SceneSound {
+    std::string id;
+    std::string path; // resolved against the scene file's folder
+    StreamMode stream = StreamMode::Auto;
+};
+
+struct SceneSend {
+    std::string to;
+    double gainDb = 0.0;
+    SendTap tap = SendTap::PostFader;
+};
+
+struct SceneInsert {
+    std::string type;                     // a built-in node type ("filter", "delay", ...)
+    std::map<std::string, double> params; // parameter name -> plain value
+};
+
+struct SceneBus {
+    std::string id;
+    std::string parent = "master";
+    double gainDb = 0.0;
+    bool muted = false;
+    bool soloed = false;
+    std::vector<SceneSend> sends;
+    std::vector<SceneInsert> inserts;
+};
+
+enum class SceneAction : uint8_t { Play, Stop, SetGain, SetPan, SetPitch, SetBusGain, SetBusMute, SetParam };
+
+struct SceneEvent {
+    int64_t frame = 0;    // engine frame, from "time_s" (rounded to the nearest frame) or "frame"
+    SceneAction action = SceneAction::Play;
+    std::string pointer;  // JSON pointer of the event, for messages
+    std::string sound;    // Play
+    std::string voice;    // a name the later events refer to (Play defines it)
+    std::string bus;      // Play target, SetBusGain/SetBusMute/SetParam target
+    PlayParams play;      // Play (bus resolved by applyScene)
+    double value = 0.0;   // SetGain dB, SetPan, SetPitch semitones, SetBusGain dB, SetBusMute 0/1, SetParam
+    int insert = 0;       // SetParam
+    std::string param;    // SetParam parameter name
+    int64_t rampFrames = -1;
+    Fade fade{};          // Stop
+};
+
+struct SceneDesc {
+    std::string path;     // the scene file
+    int version = kSceneFormatVersion;
+    int sampleRate = 48000;
+    int outputChannels = 2;
+    double durationSeconds = 0.0; // 0 = until silence
+    uint64_t seed = 0;
+    InterpolationTier interpolation = InterpolationTier::Cubic;
+    std::vector<SceneSound> sounds;
+    std::vector<SceneBus> buses; // in file order; parents may come later in the file
+    std::vector<SceneEvent> events; // sorted by frame, stable
+};
+
+// [control] Reads and validates a scene file. `sampleRate` > 0 overrides the scene's rate (times in
+// seconds are converted with the rate actually used).
+Result<SceneDesc> loadSceneFile(const std::string& path, int sampleRateOverride = 0);
+// [control] Same, from text; `path` names the file in messages and is the base for relative paths.
+Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path, int sampleRateOverride = 0);
+
+// What applyScene built, by scene id.
+struct SceneInstance {
+    std::map<std::string, SoundHandle> sounds;
+    std::map<std::string, BusHandle> buses;
+};
+
+// [control] Loads the sounds and builds the buses of `scene` in `engine`.
+Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene);
+
+// Plays a scene's timeline into an engine: call before rendering each block, with the engine frame the
+// block ends at; every event whose frame is before it is sent, carrying its frame.
+class SceneTimeline {
+public:
+    SceneTimeline(const SceneDesc& scene, const SceneInstance& instance);
+    // [control] Sends the events with frame < untilFrame. Returns the number sent.
+    int dispatch(Engine& engine, int64_t untilFrame);
+    bool finished() const { return m_next >= m_events->size(); }
+    int64_t lastEventFrame() const;
+
+private:
+    const std::vector<SceneEvent>* m_events;
+    const SceneInstance* m_instance;
+    size_t m_next = 0;
+    std::map<std::string, VoiceHandle> m_voices;
+};
+
+// [control] Creates a built-in node by type name with parameters by name; the message names the
+// insert's JSON pointer when the type or a parameter is unknown.
+Result<std::shared_ptr<Node>> createBuiltinNode(const SceneInsert& insert, const std::string& where);
+
+} // namespace segue

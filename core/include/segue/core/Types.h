@@ -1,0 +1,61 @@
+#pragma once
+// Small value types shared by the engine's API: handles, fades, units.
+
+#include <cmath>
+#include <cstdint>
+
+namespace segue {
+
+// Handles are generation-free ids, unique for the lifetime of an Engine (0 is never issued). A stale or
+// unknown handle is a harmless no-op everywhere.
+struct SoundHandle {
+    uint32_t id = 0;
+    bool valid() const { return id != 0; }
+    friend bool operator==(SoundHandle, SoundHandle) = default;
+};
+struct VoiceHandle {
+    uint32_t id = 0;
+    bool valid() const { return id != 0; }
+    friend bool operator==(VoiceHandle, VoiceHandle) = default;
+};
+struct BusHandle {
+    uint32_t id = 0; // the master bus is id 1
+    bool valid() const { return id != 0; }
+    friend bool operator==(BusHandle, BusHandle) = default;
+};
+
+enum class FadeCurve : uint8_t {
+    Linear,      // gain moves linearly
+    EqualPower,  // quarter sine: a fade-out summed with its mirrored fade-in keeps constant power
+    SCurve,      // raised cosine: slow at both ends
+    Exponential, // linear in dB, from -80 dB to full scale
+};
+
+struct Fade {
+    int64_t frames = 0; // 0 = no fade
+    FadeCurve curve = FadeCurve::Linear;
+};
+
+// [any] The gain of a fade-in of `curve` at progress x in [0, 1] (a fade-out uses 1 - x).
+double fadeGain(FadeCurve curve, double x) noexcept;
+
+// [any] Unit conversions.
+inline double dbToLinear(double gainDb) { return gainDb <= -300.0 ? 0.0 : std::pow(10.0, gainDb / 20.0); }
+inline double linearToDb(double gainLinear) { return gainLinear <= 1e-15 ? -300.0 : 20.0 * std::log10(gainLinear); }
+inline double semitonesToRatio(double semitones) { return std::exp2(semitones / 12.0); }
+
+enum class LoopMode : uint8_t { Once, Loop };
+enum class StreamMode : uint8_t {
+    Auto,   // stream when longer than EngineConfig::streamThresholdFrames
+    Memory, // decode whole
+    Stream, // stream from disk through the loader thread
+};
+
+// Whom to take a slot from when every voice slot plays.
+enum class StealPolicy : uint8_t { Oldest, Quietest, LowestPriority, Reject };
+
+// Whether render() runs against a real-time deadline (streams that starve play silence) or offline
+// (the driver waits for streams before each block, so renders are deterministic).
+enum class RenderMode : uint8_t { RealTime, Offline };
+
+} // namespace segue

@@ -1,0 +1,12 @@
+# The `segue` command line.
+file(GLOB_RECURSE SEGUE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/segue/*.cpp)
+add_executable(segue ${SEGUE_CLI_SOURCES})
+target_include_directories(segue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/segue)
+target_link_libraries(segue PRIVATE segue::core CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(SEGUE_HAVE_OPENAL)
+  target_link_libraries(segue PRIVATE PkgConfig::OPENAL)
+  target_compile_definitions(segue PRIVATE SEGUE_HAVE_OPENAL=1)
+endif()
+# Builds the demo content's assets from code (content/make-assets is the committed generator).
+add_executable(segue-make-assets ${CMAKE_CURRENT_SOURCE_DIR}/make-assets/main.cpp)
+target_link_libraries(segue-make-assets PRIVATE segue::core)
