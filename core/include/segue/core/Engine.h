@@ -162,7 +162,7 @@ public:
     std::vector<EngineEvent> takeEvents();
     EngineStats stats() const;
     // True when no voice plays and no command waits: a render "until silence" may stop after tails.
-    bool idle() const;
+    bool idle();
     // Frames rendered so far ([any]).
     int64_t renderedFrames() const noexcept;
     // Offline mode: blocks until every stream holds enough decoded audio for the next `frames` output

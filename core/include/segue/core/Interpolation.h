@@ -60,4 +60,10 @@ constexpr int kMaxKernelExtent = 160;
 void resample(InterpolationTier tier, const float* src, int channels, SourcePosition& pos, uint64_t step,
               float* outLeft, float* outRight, int frames) noexcept;
 
+// [any] The Sinc tier's polyphase tables (defined in core/src/dsp/SincTable.h). The first call builds them
+// (thread-safe, allocates about 1 MB); call it on [control] before rendering, as Engine construction does,
+// so that the audio thread never builds them.
+struct SincTable;
+const SincTable& sincTable() noexcept;
+
 } // namespace segue

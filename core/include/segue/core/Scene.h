@@ -5,7 +5,8 @@
 //
 // Loading is all or nothing: parseScene either returns a complete SceneDesc or an Error whose message
 // names the file, the JSON pointer (/events/3/gain_db), what was expected and what was found.
-// applyScene then builds it in an Engine; if any part fails, what it created is removed again.
+// applyScene then builds it in an Engine; it checks and loads everything that can fail (sounds, nodes,
+// names, capacity) before it creates the first bus, and unloads what it loaded if a check fails.
 //
 // Threads: [control].
 
@@ -61,6 +62,7 @@ struct SceneEvent {
     double value = 0.0;   // SetGain dB, SetPan, SetPitch semitones, SetBusGain dB, SetBusMute 0/1, SetParam
     int insert = 0;       // SetParam
     std::string param;    // SetParam parameter name
+    uint32_t parameterId = 0; // SetParam: the parameter's id, resolved from `param` at parse time
     int64_t rampFrames = -1;
     Fade fade{};          // Stop
 };
@@ -74,7 +76,8 @@ struct SceneDesc {
     uint64_t seed = 0;
     InterpolationTier interpolation = InterpolationTier::Cubic;
     std::vector<SceneSound> sounds;
-    std::vector<SceneBus> buses; // in file order; parents may come later in the file
+    std::vector<SceneBus> buses; // in file order; parents may come later in the file. When the file has
+                                 // "master", an entry with id "master" (parent "") is appended last.
     std::vector<SceneEvent> events; // sorted by frame, stable
 };
 
@@ -90,18 +93,21 @@ struct SceneInstance {
     std::map<std::string, BusHandle> buses;
 };
 
-// [control] Loads the sounds and builds the buses of `scene` in `engine`.
+// [control] Loads the sounds and builds the buses of `scene` in `engine`. The engine must run at
+// scene.sampleRate (InvalidArgument otherwise: parse with that rate as the override). The returned
+// buses map also holds "master".
 Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene);
 
 // Plays a scene's timeline into an engine: call before rendering each block, with the engine frame the
 // block ends at; every event whose frame is before it is sent, carrying its frame.
+// The timeline keeps pointers to `scene` and `instance`: both must outlive it.
 class SceneTimeline {
 public:
     SceneTimeline(const SceneDesc& scene, const SceneInstance& instance);
     // [control] Sends the events with frame < untilFrame. Returns the number sent.
     int dispatch(Engine& engine, int64_t untilFrame);
     bool finished() const { return m_next >= m_events->size(); }
-    int64_t lastEventFrame() const;
+    int64_t lastEventFrame() const; // -1 when the scene has no events
 
 private:
     const std::vector<SceneEvent>* m_events;

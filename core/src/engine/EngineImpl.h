@@ -1,0 +1,220 @@
+#pragma once
+// The Engine's private state, grouped by owner. Engine.cpp holds the control-thread operations,
+// EngineRender.cpp the audio thread's block loop, VoiceRender.cpp one voice's inner loop.
+
+#include "Command.h"
+#include "Loader.h"
+#include "Ramp.h"
+#include "RenderPlan.h"
+#include "SoundData.h"
+#include "SpscQueue.h"
+#include "StreamSlot.h"
+#include "VoiceTable.h"
+
+#include "segue/core/Engine.h"
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+namespace segue::detail {
+
+enum class VoiceState : uint8_t { Free, Playing, Stopping };
+
+// One voice slot, audio thread only.
+struct VoiceSlot {
+    uint32_t id = 0;
+    VoiceState state = VoiceState::Free;
+    const SoundData* sound = nullptr;
+    int32_t streamSlot = -1;
+    uint32_t streamGeneration = 0;
+    uint32_t busIndex = 0;
+    InterpolationTier tier = InterpolationTier::Cubic;
+    LoopMode loop = LoopMode::Once;
+    int64_t loopStart = 0, loopEnd = 0; // in-memory: source frames; streams: unrolled by the loader
+    SourcePosition position{};
+    bool wrapped = false; // has passed the loop end at least once
+    uint64_t step = kFixedOne;
+    double baseRatio = 1.0; // pitchRatio * sourceRate / outputRate
+    Ramp gainLinear = Ramp::settled(1.0);
+    Ramp pan = Ramp::settled(0.0);
+    Ramp pitchSemitones = Ramp::settled(0.0);
+    int64_t fadeInFrames = 0, fadeInPosition = 0;
+    FadeCurve fadeInCurve = FadeCurve::Linear;
+    int64_t fadeOutFrames = 0, fadeOutPosition = 0;
+    FadeCurve fadeOutCurve = FadeCurve::Linear;
+    int32_t priority = 0;
+    int64_t startedFrame = 0;
+    float audibility = 1.0f; // last envelope gain, for StealPolicy::Quietest
+};
+
+// One bus slot's runtime state, audio thread only (buffers allocated at creation).
+struct BusRuntime {
+    std::vector<float> buffer; // channels * blockFrames, planar
+    bool touched = false;      // written this block (else its buffer is stale and reads as silence)
+    Ramp gainLinear = Ramp::settled(1.0);
+    Ramp muteGain = Ramp::settled(1.0); // 0 when muted or silenced by another bus's solo
+    bool muted = false;
+    bool soloed = false;
+    uint64_t planGeneration = 0; // plan that last saw this slot: resets state of reused slots
+    std::vector<uint8_t> insertAwake; // per insert: 0 after it returned Sleep with silent input
+    // metering window
+    double meterSumSquares = 0.0;
+    float meterPeak = 0.0f;
+    int64_t meterFrames = 0;
+};
+
+// One bus as the control thread describes it.
+struct BusRecord {
+    std::string name;
+    uint32_t parent = kNoBus;
+    double gainDb = 0.0;
+    bool muted = false;
+    struct Send {
+        uint32_t target;
+        double gainDb;
+        SendTap tap;
+    };
+    std::vector<Send> sends;
+    std::vector<std::shared_ptr<Node>> inserts;
+};
+
+struct BusMeterAtomics {
+    std::atomic<float> peak{0.0f};
+    std::atomic<float> rms{0.0f};
+};
+
+struct SoundRecord {
+    std::shared_ptr<SoundData> data; // empty while loading
+    bool loading = false;
+    bool unloadRequested = false;
+    int activeVoices = 0;
+    std::optional<Error> loadError;
+};
+
+struct VoiceRecord {
+    uint32_t soundId = 0;
+    int32_t streamSlot = -1;
+};
+
+// A command waiting on the audio thread for its frame (binary heap ordered by frame, then sequence).
+struct PendingHeap {
+    std::vector<Command> items;
+    size_t size = 0;
+    static bool before(const Command& a, const Command& b) noexcept {
+        return a.frame != b.frame ? a.frame < b.frame : a.sequence < b.sequence;
+    }
+    bool full() const noexcept { return size == items.size(); }
+    void push(const Command& c) noexcept;
+    void pop() noexcept;
+    const Command& top() const noexcept { return items[0]; }
+};
+
+struct BlockBusEvent {
+    int32_t offset;
+    uint32_t busIndex;
+    CommandType type; // BusGain, BusMute, BusSolo
+    double value;
+    int64_t rampFrames;
+};
+
+struct BlockNodeEvent {
+    uint32_t busIndex;
+    int32_t insertIndex;
+    NodeEvent event;
+};
+
+} // namespace segue::detail
+
+namespace segue {
+
+struct Engine::Impl {
+    explicit Impl(const EngineConfig& config);
+    ~Impl();
+
+    // ---- immutable after create ----
+    const EngineConfig config;
+    const int channels;
+    const int64_t smoothingFrames;
+    const int physicalVoices; // voiceCapacity + a reserve for voices fading out after being stolen
+
+    // ---- shared between threads ----
+    detail::SpscQueue<detail::Command> commands;      // control -> audio
+    detail::SpscQueue<EngineEvent> events;            // audio -> control
+    detail::SpscQueue<detail::RenderPlan*> retired;   // audio -> control
+    std::atomic<detail::RenderPlan*> pendingPlan{nullptr};
+    std::vector<detail::StreamSlot> streamSlots;
+    std::unique_ptr<detail::BusMeterAtomics[]> meters;
+    std::atomic<int64_t> renderedFrames{0};
+    std::atomic<int> activeVoices{0};
+    std::atomic<int> peakVoices{0};
+    std::atomic<int64_t> voicesStarted{0}, voicesStolen{0}, voicesRejected{0};
+    std::atomic<int64_t> eventsDropped{0}, streamStarvedFrames{0}, planSwaps{0};
+    std::atomic<int64_t> commandsDropped{0}; // control only writes; atomic so stats() is [any]
+
+    // ---- control thread only ----
+    std::map<uint32_t, detail::SoundRecord> sounds;
+    std::vector<detail::BusRecord> buses; // by slot; slot 0 is master
+    std::unordered_map<uint32_t, detail::VoiceRecord> liveVoices;
+    std::vector<int> freeStreamSlots;
+    std::vector<int> closingStreamSlots;
+    std::vector<uint32_t> streamGenerations;
+    std::vector<detail::RenderPlan*> unpublished;
+    std::vector<EngineEvent> eventBacklog;
+    uint32_t nextSoundId = 1;
+    uint32_t nextVoiceId = 1;
+    uint64_t nextSequence = 1;
+    uint64_t nextPlanGeneration = 1;
+    int pendingCommandsEstimate = 0;
+
+    // ---- audio thread only ----
+    detail::RenderPlan* plan = nullptr;
+    std::vector<detail::VoiceSlot> voices;
+    std::vector<int> freeVoiceSlots; // stack
+    std::vector<int> activeList;     // slots that play, in start order (deterministic mixing order)
+    std::vector<int> activeIndex;    // slot -> position in activeList, -1 when free
+    int64_t frameCursor = 0;         // first frame of the next block
+    int currentBlockFrames = 0;
+    detail::VoiceIdMap voiceIds;
+    int liveVoiceCount = 0;  // Playing voices (Stopping ones fade out on reserve slots)
+    int usedSlotCount = 0;
+    std::vector<detail::BusRuntime> busState;
+    detail::PendingHeap pending;
+    std::vector<detail::BlockBusEvent> blockBusEvents;
+    std::vector<detail::BlockNodeEvent> blockNodeEvents;
+    std::vector<NodeEvent> nodeEventScratch;
+    std::vector<float> scratchLeft, scratchRight, envelope, window;
+    int64_t windowFrames = 0;
+    std::vector<uint8_t> soloPath, underSolo, soloBelow;
+    std::vector<uint32_t> planParent; // by bus slot, from the current plan
+    bool anySolo = false;
+    bool soloDirty = false;
+    int64_t meterWindowFrames = 0;
+    std::unique_ptr<detail::Loader> loader; // last: its thread starts when everything else exists
+
+    // control helpers (Engine.cpp)
+    bool send(detail::Command command);
+    void publishPlan();
+    void collectRetired();
+    void handleEvent(const EngineEvent& event);
+    bool wouldCycle(uint32_t bus, uint32_t newParent, const std::vector<detail::BusRecord::Send>& sends) const;
+
+    // audio helpers (EngineRender.cpp / VoiceRender.cpp)
+    void renderBlock(float* out, int frames) noexcept;
+    void applyCommand(const detail::Command& command, int64_t blockStart) noexcept;
+    void startVoice(const detail::Command& command, int64_t frame) noexcept;
+    void endVoice(int slot, EngineEventType why, int64_t frame) noexcept;
+    int stealVoice() noexcept;
+    void renderVoices(int64_t segmentStart, int offset, int frames) noexcept;
+    // Renders one voice; returns false when the voice ended inside the segment.
+    bool renderVoice(detail::VoiceSlot& voice, int slot, int64_t segmentStart, int offset, int frames) noexcept;
+    void processBuses(float* out, int frames, int64_t blockStart) noexcept;
+    void recomputeSolo() noexcept;
+    float* touchBus(uint32_t index, int frames) noexcept;
+    void emit(const EngineEvent& event) noexcept;
+    void swapPlan() noexcept;
+};
+
+} // namespace segue

@@ -1,0 +1,232 @@
+// Engine: one voice's inner loop, [audio]. A segment of output frames is cut into chunks at the points
+// where something changes (the end of the sound, a loop wrap, the end of a fade, a pitch-ramp grid
+// point), each chunk is resampled (straight from the sound's memory when the kernel stays inside it,
+// else from a gathered window), then enveloped, panned and added to the voice's bus.
+#include "EngineImpl.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+namespace segue {
+
+using namespace detail;
+
+namespace {
+
+__extension__ using Wide = unsigned __int128;
+
+// Pitch ramps update the step on this grid of absolute engine frames, so the result does not depend
+// on how frames are split into blocks.
+constexpr int64_t kPitchGridFrames = 16;
+// Streamed voices are limited to this step: their rings hold four blocks at this step (EngineConfig check).
+constexpr uint64_t kMaxStreamStep = uint64_t{4} << kFixedShift;
+
+uint64_t computeStep(const VoiceSlot& v) noexcept {
+    const double ratio = v.baseRatio * std::exp2(v.pitchSemitones.value() / 12.0);
+    uint64_t step = stepFromRatio(ratio);
+    const uint64_t maxStep = v.streamSlot >= 0 ? kMaxStreamStep : kMaxStep;
+    return std::clamp<uint64_t>(step, 1, maxStep);
+}
+
+// Output frames, starting at `pos`, whose position is below `end` (at least 0).
+int64_t framesBefore(SourcePosition pos, uint64_t step, int64_t end) noexcept {
+    if (pos.frame >= end) return 0;
+    const Wide distance =
+        (static_cast<Wide>(uint64_t(end - pos.frame)) << kFixedShift) - pos.frac;
+    const Wide n = (distance + step - 1) / step;
+    return n > (Wide)INT32_MAX ? INT32_MAX : int64_t(n);
+}
+
+SourcePosition advanced(SourcePosition pos, uint64_t step, int64_t frames) noexcept {
+    const Wide total = static_cast<Wide>(step) * uint64_t(frames) + pos.frac;
+    pos.frame += int64_t(total >> kFixedShift);
+    pos.frac = uint32_t(total & 0xFFFFFFFFu);
+    return pos;
+}
+
+void panGains(double pan, bool stereoSource, float& left, float& right) noexcept {
+    const double theta = (std::clamp(pan, -1.0, 1.0) + 1.0) * std::numbers::pi / 4.0;
+    double l = std::cos(theta), r = std::sin(theta);
+    if (stereoSource) { // balance: unity at the centre
+        l = std::min(1.0, l * std::numbers::sqrt2);
+        r = std::min(1.0, r * std::numbers::sqrt2);
+    }
+    left = float(l);
+    right = float(r);
+}
+
+} // namespace
+
+bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int offset, int frames) noexcept {
+    const SoundData& sound = *v.sound;
+    const int srcChannels = sound.channels;
+    const bool stream = v.streamSlot >= 0;
+    StreamSlot* ring = stream ? &streamSlots[size_t(v.streamSlot)] : nullptr;
+    const size_t stride = size_t(config.blockFrames);
+    float* bus = touchBus(v.busIndex, currentBlockFrames);
+    float* busRight = channels > 1 ? bus + stride + offset : nullptr;
+
+    int done = 0;
+    if (!v.pitchSemitones.moving() || v.step == 0) v.step = computeStep(v);
+    while (done < frames) {
+        const int64_t now = segmentStart + done;
+        int64_t n = frames - done;
+        if (v.pitchSemitones.moving()) {
+            v.step = computeStep(v);
+            n = std::min<int64_t>(n, kPitchGridFrames - (now % kPitchGridFrames));
+        }
+        const uint64_t step = v.step;
+
+        // Where does the sound end (or wrap) for this voice?
+        int64_t end = 0;
+        if (stream) {
+            end = ring->endFrame.load(std::memory_order_acquire);
+        } else {
+            end = v.loop == LoopMode::Loop ? v.loopEnd : sound.frames;
+        }
+        const int64_t untilEnd = framesBefore(v.position, step, end);
+        if (untilEnd == 0) {
+            if (v.loop == LoopMode::Loop && !stream) {
+                const int64_t length = v.loopEnd - v.loopStart;
+                v.position.frame = v.loopStart + (v.position.frame - v.loopStart) % length;
+                v.wrapped = true;
+                continue;
+            }
+            endVoice(slot, EngineEventType::VoiceEnded, now);
+            return false;
+        }
+        n = std::min(n, untilEnd);
+        if (v.state == VoiceState::Stopping) n = std::min(n, v.fadeOutFrames - v.fadeOutPosition);
+        if (v.fadeInPosition < v.fadeInFrames) n = std::min(n, v.fadeInFrames - v.fadeInPosition);
+
+        // Source window for the chunk.
+        const KernelExtent extent = kernelExtent(v.tier, step);
+        const int64_t maxChunk = int64_t((Wide)(windowFrames - extent.before - extent.after - 4)
+                                         * kFixedOne / step);
+        n = std::max<int64_t>(1, std::min(n, maxChunk));
+        const SourcePosition last = advanced(v.position, step, n - 1);
+        const int64_t first = v.position.frame - extent.before;
+        const int64_t lastNeeded = last.frame + extent.after;
+
+        const float* src = nullptr;
+        SourcePosition local = v.position;
+        bool direct = !stream;
+        // Inside a loop the kernel must not read past the loop end, nor (once wrapped) before its start.
+        if (direct && v.loop == LoopMode::Loop)
+            direct = lastNeeded < v.loopEnd && (!v.wrapped || first >= v.loopStart);
+        if (direct) {
+            src = sound.frameZero();
+        } else {
+            // Gather [first, lastNeeded] into the window, mapping loop wraps and stream rings.
+            const int64_t count = lastNeeded - first + 1;
+            float* w = window.data();
+            if (stream) {
+                const bool ready = ring->generation.load(std::memory_order_acquire) == v.streamGeneration;
+                const int64_t available = ready ? ring->writeFrame.load(std::memory_order_acquire) : 0;
+                const int64_t streamEnd = ring->endFrame.load(std::memory_order_acquire);
+                bool starved = !ready;
+                for (int64_t i = 0; i < count; ++i) {
+                    const int64_t t = first + i;
+                    float* dst = w + i * srcChannels;
+                    if (t < 0 || t >= streamEnd || t >= available) {
+                        if (t >= 0 && t < streamEnd && t >= available) starved = true;
+                        for (int ch = 0; ch < srcChannels; ++ch) dst[ch] = 0.0f;
+                        continue;
+                    }
+                    const float* frame = ring->frameAt(t);
+                    for (int ch = 0; ch < srcChannels; ++ch) dst[ch] = frame[ch];
+                }
+                if (starved) streamStarvedFrames.fetch_add(n, std::memory_order_relaxed);
+            } else {
+                const int64_t length = v.loopEnd - v.loopStart;
+                const float* base = sound.frameZero();
+                for (int64_t i = 0; i < count; ++i) {
+                    int64_t f = first + i;
+                    if (f >= v.loopEnd || (v.wrapped && f < v.loopStart)) {
+                        const int64_t r = (f - v.loopStart) % length;
+                        f = v.loopStart + (r < 0 ? r + length : r);
+                    }
+                    const float* frame = base + f * srcChannels; // guard zeros cover -kGuardFrames..-1
+                    for (int ch = 0; ch < srcChannels; ++ch) w[i * srcChannels + ch] = frame[ch];
+                }
+            }
+            src = w;
+            local.frame = v.position.frame - first;
+        }
+        const int64_t base = src == window.data() ? first : 0;
+        resample(v.tier, src, srcChannels, local, step, scratchLeft.data(), scratchRight.data(), int(n));
+        v.position = SourcePosition{local.frame + base, local.frac};
+        if (stream)
+            ring->readFrame.store(std::max<int64_t>(0, v.position.frame - kStreamHistoryFrames),
+                                  std::memory_order_release);
+
+        // Envelope: gain ramp * fade in * fade out.
+        const bool fading = v.fadeInPosition < v.fadeInFrames || v.state == VoiceState::Stopping;
+        const bool constantGain = !v.gainLinear.moving() && !fading;
+        float* env = envelope.data();
+        float g = float(v.gainLinear.value());
+        if (!constantGain) {
+            for (int64_t i = 0; i < n; ++i) {
+                double e = v.gainLinear.valueAt(i);
+                if (v.fadeInPosition < v.fadeInFrames)
+                    e *= fadeGain(v.fadeInCurve, double(v.fadeInPosition + i) / double(v.fadeInFrames));
+                if (v.state == VoiceState::Stopping)
+                    e *= fadeGain(v.fadeOutCurve, 1.0 - double(v.fadeOutPosition + i + 1) / double(v.fadeOutFrames));
+                env[i] = float(e);
+            }
+            g = env[n - 1];
+        }
+        v.audibility = g;
+        const bool stereoSource = srcChannels > 1;
+        float panLeft = 1.0f, panRight = 1.0f;
+        if (!v.pan.moving()) panGains(v.pan.value(), stereoSource, panLeft, panRight);
+
+        float* dl = bus + offset + done;
+        float* dr = busRight ? busRight + done : nullptr;
+        const float* sl = scratchLeft.data();
+        const float* sr = stereoSource ? scratchRight.data() : scratchLeft.data();
+        if (channels == 1) {
+            const float scale = stereoSource ? 0.5f : 1.0f;
+            for (int64_t i = 0; i < n; ++i) {
+                const float x = stereoSource ? (sl[i] + sr[i]) * scale : sl[i];
+                dl[i] += x * (constantGain ? g : env[i]);
+            }
+        } else if (constantGain && !v.pan.moving()) {
+            const float gl = g * panLeft, gr = g * panRight;
+            for (int64_t i = 0; i < n; ++i) {
+                dl[i] += sl[i] * gl;
+                dr[i] += sr[i] * gr;
+            }
+        } else {
+            for (int64_t i = 0; i < n; ++i) {
+                if (v.pan.moving()) panGains(v.pan.valueAt(i), stereoSource, panLeft, panRight);
+                const float e = constantGain ? g : env[i];
+                dl[i] += sl[i] * (e * panLeft);
+                dr[i] += sr[i] * (e * panRight);
+            }
+        }
+
+        v.gainLinear.advance(n);
+        v.pan.advance(n);
+        v.pitchSemitones.advance(n);
+        if (v.fadeInPosition < v.fadeInFrames) v.fadeInPosition += n;
+        done += int(n);
+        if (v.loop == LoopMode::Loop && !stream && v.position.frame >= v.loopEnd) {
+            const int64_t length = v.loopEnd - v.loopStart;
+            v.position.frame = v.loopStart + (v.position.frame - v.loopStart) % length;
+            v.wrapped = true;
+        }
+        if (v.state == VoiceState::Stopping) {
+            v.fadeOutPosition += n;
+            if (v.fadeOutPosition >= v.fadeOutFrames) {
+                endVoice(slot, EngineEventType::VoiceEnded, segmentStart + done);
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+} // namespace segue

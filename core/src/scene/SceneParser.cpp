@@ -1,0 +1,680 @@
+// parseScene / loadSceneFile: JSON text -> a validated SceneDesc (format: docs/scene-format.md).
+//
+// The walk is strict: every object lists its keys, every value is type- and range-checked, every
+// reference (sound, bus, parent, send target, voice, insert, parameter) is resolved before the scene is
+// returned. The first problem found ends the walk with "<file>: <pointer>: expected ..., found ...".
+//
+// Threads: [control].
+
+#include "nodes/BuiltinNodes.h"
+#include "scene/SceneJson.h"
+#include "segue/core/Scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace segue {
+
+namespace {
+
+using scene::describeJson;
+using scene::Json;
+using scene::joinNames;
+using scene::ObjectView;
+using scene::SceneContext;
+using scene::SceneFailure;
+
+constexpr int kMinSampleRate = 8000;
+constexpr int kMaxSampleRate = 192000;
+constexpr double kMinGainDb = -144.0;
+constexpr double kMaxGainDb = 24.0;
+constexpr double kMaxPitchSemitones = 48.0;
+constexpr double kMinPitchRatio = 1.0 / 16.0;
+constexpr double kMaxPitchRatio = 16.0;
+constexpr int64_t kMaxFrame = int64_t{1} << 53; // beyond this a frame count stops being exact in a double
+constexpr int64_t kMaxSceneFileBytes = int64_t{64} << 20;
+
+const std::vector<std::string> kInterpolationNames{"linear", "cubic", "sinc"};
+const std::vector<std::string> kStreamNames{"auto", "memory", "stream"};
+const std::vector<std::string> kCurveNames{"linear", "equal_power", "s_curve", "exponential"};
+const std::vector<std::string> kTapNames{"post", "pre"};
+const std::vector<std::string> kSetNames{"gain_db", "pan", "pitch_semitones", "bus_gain_db", "bus_mute", "param"};
+
+std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+}
+
+const std::vector<std::string> kTimeKeys{"time_s", "frame"};
+const std::vector<std::string> kPlayKeys = concat(kTimeKeys, {"play", "bus", "voice", "gain_db", "pan",
+                                                              "pitch_semitones", "pitch_ratio", "loop", "loop_start",
+                                                              "loop_end", "offset", "fade_in", "priority",
+                                                              "interpolation"});
+const std::vector<std::string> kStopKeys = concat(kTimeKeys, {"stop", "fade_out"});
+const std::vector<std::string> kSetVoiceKeys = concat(kTimeKeys, {"set", "voice", "value", "ramp_s", "ramp_frames"});
+const std::vector<std::string> kSetBusGainKeys = concat(kTimeKeys, {"set", "bus", "value", "ramp_s", "ramp_frames"});
+const std::vector<std::string> kSetBusMuteKeys = concat(kTimeKeys, {"set", "bus", "value"});
+const std::vector<std::string> kSetParamKeys = concat(kTimeKeys, {"set", "bus", "insert", "param", "value"});
+
+std::vector<std::string> allEventKeys() {
+    std::vector<std::string> all;
+    for (const auto* list : {&kPlayKeys, &kStopKeys, &kSetVoiceKeys, &kSetBusGainKeys, &kSetParamKeys})
+        for (const std::string& k : *list)
+            if (std::find(all.begin(), all.end(), k) == all.end()) all.push_back(k);
+    return all;
+}
+
+std::string jsonQuoted(const std::string& text) { return Json(text).dump(); }
+
+std::string didYouMean(const std::string& name, const std::vector<std::string>& candidates) {
+    const std::string s = scene::closestName(name, candidates);
+    return s.empty() ? "" : " (did you mean '" + s + "'?)";
+}
+
+// ---- duplicate keys -------------------------------------------------------------------------------------
+// nlohmann keeps the last of two equal keys; a scene file with `"gain_db"` twice is almost always a
+// mistake, so the parser callback tracks the pointer of every value and notes the first duplicate.
+class DuplicateKeyFinder {
+public:
+    bool onEvent(nlohmann::detail::parse_event_t event, const Json& parsed) {
+        using Event = nlohmann::detail::parse_event_t;
+        switch (event) {
+        case Event::object_start: m_stack.push_back({false, -1, newValuePointer(), {}, {}}); break;
+        case Event::array_start: m_stack.push_back({true, -1, newValuePointer(), {}, {}}); break;
+        case Event::object_end:
+        case Event::array_end:
+            if (!m_stack.empty()) m_stack.pop_back();
+            break;
+        case Event::key:
+            if (!m_stack.empty() && parsed.is_string()) {
+                Frame& top = m_stack.back();
+                top.currentKey = parsed.get<std::string>();
+                if (!top.keys.insert(top.currentKey).second && m_duplicatePointer.empty()) {
+                    m_duplicatePointer = top.pointer + "/" + nodes::escapePointerToken(top.currentKey);
+                    m_duplicateKey = top.currentKey;
+                }
+            }
+            break;
+        case Event::value: newValuePointer(); break;
+        }
+        return true;
+    }
+    const std::string& duplicatePointer() const { return m_duplicatePointer; }
+    const std::string& duplicateKey() const { return m_duplicateKey; }
+
+private:
+    struct Frame {
+        bool isArray;
+        int64_t index;
+        std::string pointer;
+        std::set<std::string> keys;
+        std::string currentKey;
+    };
+    std::string newValuePointer() {
+        if (m_stack.empty()) return "";
+        Frame& top = m_stack.back();
+        if (top.isArray) return top.pointer + "/" + std::to_string(++top.index);
+        return top.pointer + "/" + nodes::escapePointerToken(top.currentKey);
+    }
+    std::vector<Frame> m_stack;
+    std::string m_duplicatePointer;
+    std::string m_duplicateKey;
+};
+
+Json parseJson(const std::string& text, const std::string& file) {
+    DuplicateKeyFinder duplicates;
+    Json root;
+    try {
+        root = Json::parse(
+            text, [&](int, nlohmann::detail::parse_event_t event, Json& parsed) { return duplicates.onEvent(event, parsed); });
+    } catch (const Json::parse_error& e) {
+        // e.byte is 1-based: the position of the last character read.
+        const size_t offset = std::min(e.byte == 0 ? size_t{0} : e.byte - 1, text.size());
+        size_t line = 1;
+        size_t lineStart = 0;
+        for (size_t i = 0; i < offset; ++i)
+            if (text[i] == '\n') ++line, lineStart = i + 1;
+        const size_t column = offset - lineStart + 1;
+        std::string detail = e.what();
+        const size_t at = detail.find("column ");
+        const size_t colon = at == std::string::npos ? std::string::npos : detail.find(": ", at);
+        if (colon != std::string::npos) detail = detail.substr(colon + 2);
+        throw SceneFailure{makeError(ErrorCode::SceneSyntax, file + ":" + std::to_string(line) + ":" +
+                                                                 std::to_string(column) + ": malformed JSON: " + detail)};
+    }
+    if (!duplicates.duplicatePointer().empty())
+        throw SceneFailure{makeError(ErrorCode::SceneSchema, file + ": " + duplicates.duplicatePointer() +
+                                                                 ": expected each key once, found key '" +
+                                                                 duplicates.duplicateKey() + "' again")};
+    return root;
+}
+
+// ---- values ---------------------------------------------------------------------------------------------
+
+int64_t secondsToFrames(const SceneContext& context, const Json& value, const std::string& pointer, int rate) {
+    const std::string what = "number >= 0 (seconds)";
+    if (!value.is_number()) context.expected(pointer, what, describeJson(value));
+    const double seconds = value.get<double>();
+    if (!(seconds >= 0.0)) context.expected(pointer, what, describeJson(value));
+    const double frames = std::round(seconds * double(rate));
+    if (!(frames <= double(kMaxFrame)))
+        context.expected(pointer, "number of seconds below " + nodes::formatNumber(double(kMaxFrame) / rate),
+                         describeJson(value));
+    return int64_t(frames);
+}
+
+// Exactly one of `secondsKey` (converted at `rate`) and `framesKey`; `required` false returns -1 when neither.
+int64_t framesOf(const ObjectView& object, const std::string& secondsKey, const std::string& framesKey, int rate,
+                 bool required, const std::string& what) {
+    const Json* seconds = object.find(secondsKey);
+    const Json* frames = object.find(framesKey);
+    if (seconds && frames)
+        object.context().fail(object.child(framesKey), "expected only one of '" + secondsKey + "' and '" + framesKey +
+                                                           "', found both");
+    if (seconds) return secondsToFrames(object.context(), *seconds, object.child(secondsKey), rate);
+    if (frames) return scene::integerValue(object.context(), *frames, object.child(framesKey), 0, kMaxFrame);
+    if (required)
+        object.context().expected(object.child(secondsKey),
+                                  what + " (key '" + secondsKey + "' in seconds or '" + framesKey + "')", "neither");
+    return -1;
+}
+
+Fade parseFade(const SceneContext& context, const Json& value, const std::string& pointer, int rate) {
+    const ObjectView fade(context, value, pointer, {"seconds", "frames", "curve"}, "a fade");
+    Fade out;
+    out.frames = framesOf(fade, "seconds", "frames", rate, true, "a fade length");
+    out.curve = FadeCurve(fade.choice("curve", 0, kCurveNames));
+    return out;
+}
+
+// ---- sounds ---------------------------------------------------------------------------------------------
+
+std::string resolveSoundPath(const ObjectView& sound, const std::string& file, const std::string& scenePath) {
+    namespace fs = std::filesystem;
+    const std::string pointer = sound.child("file");
+    const std::string what = "a path to an audio file, relative to the scene's folder";
+    if (file.find("://") != std::string::npos)
+        sound.context().expected(pointer, what, describeJson(Json(file)) + " (a URL)");
+    if (file.find('\0') != std::string::npos)
+        sound.context().expected(pointer, what, "a string with a NUL character");
+    const fs::path relative(file);
+    const std::string name = relative.filename().string();
+    if (file.back() == '/' || file.back() == '\\' || name.empty() || name == "." || name == "..")
+        sound.context().expected(pointer, what, describeJson(Json(file)) + " (a folder)");
+    if (relative.is_absolute()) return relative.lexically_normal().string();
+    const fs::path base = fs::path(scenePath).parent_path();
+    return (base.empty() ? relative : (base / relative)).lexically_normal().string();
+}
+
+// ---- buses ----------------------------------------------------------------------------------------------
+
+struct BusPointers {
+    std::string bus;
+    std::string parent;
+    std::vector<std::string> sendTargets;
+};
+
+std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
+    std::vector<SceneInsert> inserts;
+    const Json* list = owner.array("inserts", "a list of inserts");
+    if (!list) return inserts;
+    const SceneContext& context = owner.context();
+    for (size_t i = 0; i < list->size(); ++i) {
+        const std::string pointer = owner.child("inserts") + "/" + std::to_string(i);
+        const ObjectView item(context, (*list)[i], pointer, {"type", "params"}, "an insert");
+        SceneInsert insert;
+        insert.type = item.requiredString("type", "a node type");
+        const std::vector<std::string>& types = nodes::builtinNodeTypes();
+        if (std::find(types.begin(), types.end(), insert.type) == types.end())
+            context.fail(item.child("type"), "unknown node type '" + insert.type + "'; expected one of " +
+                                                 joinNames(types) + didYouMean(insert.type, types));
+        if (const Json* params = item.find("params")) {
+            std::vector<std::string> names;
+            for (const nodes::BuiltinParameter& p : nodes::builtinParameters(insert.type)) names.push_back(p.info.name);
+            const ObjectView paramView(context, *params, item.child("params"), names,
+                                       "parameters of '" + insert.type + "'");
+            for (const auto& entry : params->items()) {
+                const std::string paramPointer = paramView.child(entry.key());
+                if (!entry.value().is_number())
+                    context.expected(paramPointer, "number", describeJson(entry.value()));
+                const double value = entry.value().get<double>();
+                Result<uint32_t> checked = nodes::checkBuiltinParameter(insert.type, entry.key(), value, pointer);
+                if (!checked)
+                    throw SceneFailure{makeError(ErrorCode::SceneSchema, context.file() + ": " + checked.error().message)};
+                insert.params[entry.key()] = value;
+            }
+        }
+        inserts.push_back(std::move(insert));
+    }
+    return inserts;
+}
+
+SceneBus parseBus(const ObjectView& bus, BusPointers& pointers) {
+    SceneBus out;
+    out.id = bus.requiredString("id", "a bus id");
+    if (out.id == "master")
+        bus.context().expected(bus.child("id"), "a bus id other than the reserved \"master\" (set it in /master)",
+                               "string \"master\"");
+    out.parent = bus.string("parent", "master", "a parent bus id");
+    out.gainDb = bus.number("gain_db", 0.0, kMinGainDb, kMaxGainDb, "dB");
+    out.muted = bus.boolean("muted", false);
+    out.soloed = bus.boolean("solo", false);
+    pointers.bus = bus.pointer();
+    pointers.parent = bus.child("parent");
+    if (const Json* sends = bus.array("sends", "a list of sends")) {
+        for (size_t i = 0; i < sends->size(); ++i) {
+            const std::string pointer = bus.child("sends") + "/" + std::to_string(i);
+            const ObjectView send(bus.context(), (*sends)[i], pointer, {"to", "gain_db", "tap"}, "a send");
+            SceneSend s;
+            s.to = send.requiredString("to", "the id of the bus to send to");
+            s.gainDb = send.number("gain_db", 0.0, kMinGainDb, kMaxGainDb, "dB");
+            s.tap = send.choice("tap", 0, kTapNames) == 0 ? SendTap::PostFader : SendTap::PreFader;
+            for (size_t j = 0; j < out.sends.size(); ++j)
+                if (out.sends[j].to == s.to)
+                    bus.context().expected(send.child("to"), "one send per target bus",
+                                           jsonQuoted(s.to) + " again (first at " + pointers.sendTargets[j] + ")");
+            out.sends.push_back(std::move(s));
+            pointers.sendTargets.push_back(send.child("to"));
+        }
+    }
+    out.inserts = parseInserts(bus);
+    return out;
+}
+
+// Checks parents and send targets and that routing (parents and sends together) has no cycle.
+void checkRouting(const SceneContext& context, const std::vector<SceneBus>& buses,
+                  const std::vector<BusPointers>& pointers) {
+    std::vector<std::string> ids{"master"};
+    for (size_t i = 0; i < pointers.size(); ++i) ids.push_back(buses[i].id);
+    const auto indexOf = [&](const std::string& id) -> int {
+        for (size_t i = 0; i < pointers.size(); ++i)
+            if (buses[i].id == id) return int(i);
+        return -1; // master (or unknown)
+    };
+    const auto known = [&](const std::string& id) { return id == "master" || indexOf(id) >= 0; };
+
+    for (size_t i = 0; i < pointers.size(); ++i) {
+        const SceneBus& bus = buses[i];
+        if (!known(bus.parent))
+            context.expected(pointers[i].parent, "the id of a bus in /buses or \"master\"",
+                             jsonQuoted(bus.parent) + didYouMean(bus.parent, ids));
+        for (size_t j = 0; j < bus.sends.size(); ++j) {
+            const std::string& to = bus.sends[j].to;
+            if (!known(to))
+                context.expected(pointers[i].sendTargets[j], "the id of a bus in /buses or \"master\"",
+                                 jsonQuoted(to) + didYouMean(to, ids));
+            if (to == bus.id)
+                context.expected(pointers[i].sendTargets[j], "another bus than the sender",
+                                 jsonQuoted(to) + " (a bus cannot send to itself)");
+        }
+    }
+    // Parent cycles: walk up from each bus; the first bus in file order that lies on a cycle is named.
+    for (size_t i = 0; i < pointers.size(); ++i) {
+        std::string path = buses[i].id;
+        int at = int(i);
+        for (size_t steps = 0; steps <= pointers.size(); ++steps) {
+            const int parent = indexOf(buses[size_t(at)].parent);
+            if (parent < 0) break;
+            path += " -> " + buses[size_t(parent)].id;
+            if (parent == int(i))
+                context.expected(pointers[i].parent, "a parent that does not lead back to '" + buses[i].id + "'",
+                                 "the cycle " + path);
+            at = parent;
+        }
+    }
+    // Routing cycles through sends: depth-first search over parent and send edges in file order.
+    enum class Mark { None, Active, Done };
+    std::vector<Mark> marks(pointers.size(), Mark::None);
+    std::vector<int> stack;
+    const auto visit = [&](auto& self, int bus) -> void {
+        marks[size_t(bus)] = Mark::Active;
+        stack.push_back(bus);
+        std::vector<std::pair<std::string, const std::string*>> edges;
+        edges.push_back({buses[size_t(bus)].parent, &pointers[size_t(bus)].parent});
+        for (size_t j = 0; j < buses[size_t(bus)].sends.size(); ++j)
+            edges.push_back({buses[size_t(bus)].sends[j].to, &pointers[size_t(bus)].sendTargets[j]});
+        for (const auto& [target, pointer] : edges) {
+            const int next = indexOf(target);
+            if (next < 0) continue;
+            if (marks[size_t(next)] == Mark::Active) {
+                std::string path;
+                const auto from = std::find(stack.begin(), stack.end(), next);
+                for (auto it = from; it != stack.end(); ++it) path += buses[size_t(*it)].id + " -> ";
+                context.expected(*pointer, "routing without a cycle", "the cycle " + path + buses[size_t(next)].id);
+            }
+            if (marks[size_t(next)] == Mark::None) self(self, next);
+        }
+        stack.pop_back();
+        marks[size_t(bus)] = Mark::Done;
+    };
+    for (size_t i = 0; i < pointers.size(); ++i)
+        if (marks[i] == Mark::None) visit(visit, int(i));
+}
+
+// ---- events ---------------------------------------------------------------------------------------------
+
+struct EventSource {
+    std::string voicePointer; // where the voice name was written (stop / set events)
+};
+
+class EventParser {
+public:
+    EventParser(const SceneContext& context, const SceneDesc& desc, int rate)
+        : m_context(context), m_desc(desc), m_rate(rate) {
+        m_busIds.push_back("master");
+        for (const SceneBus& b : desc.buses)
+            if (b.id != "master") m_busIds.push_back(b.id);
+        for (const SceneSound& s : desc.sounds) m_soundIds.push_back(s.id);
+    }
+
+    SceneEvent parse(const Json& value, const std::string& pointer, std::string& voicePointer) {
+        if (!value.is_object()) m_context.expected(pointer, "an event (object)", describeJson(value));
+        const char* kinds[] = {"play", "stop", "set"};
+        std::vector<std::string> present;
+        for (const char* k : kinds)
+            if (value.contains(k)) present.push_back(k);
+        if (present.empty()) {
+            const ObjectView any(m_context, value, pointer, allEventKeys(), "an event");
+            m_context.expected(pointer, "an event with one of the keys 'play', 'stop', 'set'", "none of them");
+        }
+        if (present.size() > 1)
+            m_context.expected(pointer, "exactly one of the keys 'play', 'stop', 'set'",
+                               "both '" + present[0] + "' and '" + present[1] + "'");
+        SceneEvent event;
+        event.pointer = pointer;
+        if (present[0] == "play") {
+            const ObjectView view(m_context, value, pointer, kPlayKeys, "a play event");
+            event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
+            parsePlay(view, event);
+        } else if (present[0] == "stop") {
+            const ObjectView view(m_context, value, pointer, kStopKeys, "a stop event");
+            event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
+            event.action = SceneAction::Stop;
+            event.voice = view.requiredString("stop", "the name of the voice to stop");
+            voicePointer = view.child("stop");
+            if (const Json* fade = view.find("fade_out")) event.fade = parseFade(m_context, *fade, view.child("fade_out"), m_rate);
+        } else {
+            const Json& set = value["set"];
+            const std::string setPointer = pointer + "/set";
+            if (!set.is_string() || std::find(kSetNames.begin(), kSetNames.end(), set.get<std::string>()) == kSetNames.end())
+                m_context.expected(setPointer, "one of " + joinNames(kSetNames), describeJson(set));
+            parseSet(value, pointer, set.get<std::string>(), event, voicePointer);
+        }
+        return event;
+    }
+
+private:
+    std::string busReference(const ObjectView& view, const std::string& key, bool required) const {
+        const std::string id = required ? view.requiredString(key, "a bus id") : view.string(key, "master", "a bus id");
+        if (std::find(m_busIds.begin(), m_busIds.end(), id) == m_busIds.end())
+            m_context.expected(view.child(key), "the id of a bus in /buses or \"master\"", jsonQuoted(id) + didYouMean(id, m_busIds));
+        return id;
+    }
+
+    void parsePlay(const ObjectView& view, SceneEvent& event) const {
+        event.action = SceneAction::Play;
+        event.sound = view.requiredString("play", "the id of a sound in /sounds");
+        if (std::find(m_soundIds.begin(), m_soundIds.end(), event.sound) == m_soundIds.end())
+            m_context.expected(view.child("play"), "the id of a sound in /sounds",
+                               jsonQuoted(event.sound) + didYouMean(event.sound, m_soundIds));
+        event.bus = busReference(view, "bus", false);
+        event.voice = view.string("voice", "", "a voice name");
+        PlayParams& p = event.play;
+        p.gainDb = view.number("gain_db", 0.0, kMinGainDb, kMaxGainDb, "dB");
+        p.pan = view.number("pan", 0.0, -1.0, 1.0, "");
+        p.pitchSemitones = view.number("pitch_semitones", 0.0, -kMaxPitchSemitones, kMaxPitchSemitones, "semitones");
+        p.pitchRatio = view.number("pitch_ratio", 1.0, kMinPitchRatio, kMaxPitchRatio, "");
+        p.loop = view.boolean("loop", false) ? LoopMode::Loop : LoopMode::Once;
+        p.loopStartFrame = view.integer("loop_start", 0, 0, kMaxFrame);
+        p.loopEndFrame = view.integer("loop_end", -1, 1, kMaxFrame);
+        if (p.loopEndFrame >= 0 && p.loopEndFrame <= p.loopStartFrame)
+            m_context.expected(view.child("loop_end"),
+                               "a source frame after loop_start (" + std::to_string(p.loopStartFrame) + ")",
+                               "integer " + std::to_string(p.loopEndFrame));
+        p.offsetFrames = view.integer("offset", 0, 0, kMaxFrame);
+        if (const Json* fade = view.find("fade_in")) p.fadeIn = parseFade(m_context, *fade, view.child("fade_in"), m_rate);
+        p.priority = int(view.integer("priority", 0, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+        if (view.has("interpolation")) p.interpolation = InterpolationTier(view.choice("interpolation", 0, kInterpolationNames));
+        p.startFrame = event.frame;
+    }
+
+    const Json& requiredValue(const ObjectView& view, const std::string& what) const {
+        const Json* v = view.find("value");
+        if (!v) m_context.expected(view.child("value"), what + " (required key 'value')", "nothing");
+        return *v;
+    }
+
+    void parseSet(const Json& value, const std::string& pointer, const std::string& kind, SceneEvent& event,
+                  std::string& voicePointer) const {
+        const bool voiceSet = kind == "gain_db" || kind == "pan" || kind == "pitch_semitones";
+        const std::vector<std::string>& keys = voiceSet               ? kSetVoiceKeys
+                                               : kind == "bus_gain_db" ? kSetBusGainKeys
+                                               : kind == "bus_mute"    ? kSetBusMuteKeys
+                                                                       : kSetParamKeys;
+        const ObjectView view(m_context, value, pointer, keys, "a set event");
+        event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
+        if (voiceSet) {
+            event.voice = view.requiredString("voice", "the name of a voice");
+            voicePointer = view.child("voice");
+        } else {
+            event.bus = busReference(view, "bus", true);
+        }
+        if (kind == "gain_db" || kind == "bus_gain_db") {
+            event.action = kind == "gain_db" ? SceneAction::SetGain : SceneAction::SetBusGain;
+            event.value = scene::numberValue(m_context, requiredValue(view, "a gain"), view.child("value"), kMinGainDb,
+                                             kMaxGainDb, "dB");
+        } else if (kind == "pan") {
+            event.action = SceneAction::SetPan;
+            event.value = scene::numberValue(m_context, requiredValue(view, "a pan"), view.child("value"), -1.0, 1.0, "");
+        } else if (kind == "pitch_semitones") {
+            event.action = SceneAction::SetPitch;
+            event.value = scene::numberValue(m_context, requiredValue(view, "a pitch"), view.child("value"),
+                                             -kMaxPitchSemitones, kMaxPitchSemitones, "semitones");
+        } else if (kind == "bus_mute") {
+            event.action = SceneAction::SetBusMute;
+            const Json& v = requiredValue(view, "boolean");
+            if (!v.is_boolean()) m_context.expected(view.child("value"), "boolean", describeJson(v));
+            event.value = v.get<bool>() ? 1.0 : 0.0;
+        } else {
+            event.action = SceneAction::SetParam;
+            parseSetParam(view, event);
+        }
+        if (kind != "bus_mute" && kind != "param") event.rampFrames = framesOf(view, "ramp_s", "ramp_frames", m_rate, false, "");
+    }
+
+    void parseSetParam(const ObjectView& view, SceneEvent& event) const {
+        const SceneBus* bus = nullptr;
+        for (const SceneBus& b : m_desc.buses)
+            if (b.id == event.bus) bus = &b;
+        const size_t insertCount = bus ? bus->inserts.size() : 0;
+        const Json* insert = view.find("insert");
+        if (!insert) m_context.expected(view.child("insert"), "an insert index (required key 'insert')", "nothing");
+        if (insertCount == 0)
+            m_context.expected(view.child("insert"), "the index of an insert of bus '" + event.bus + "'",
+                               describeJson(*insert) + " (the bus has no inserts)");
+        event.insert = int(scene::integerValue(m_context, *insert, view.child("insert"), 0, int64_t(insertCount) - 1));
+        const SceneInsert& target = bus->inserts[size_t(event.insert)];
+        event.param = view.requiredString("param", "a parameter name");
+        const std::vector<nodes::BuiltinParameter> params = nodes::builtinParameters(target.type);
+        std::vector<std::string> names;
+        for (const nodes::BuiltinParameter& p : params) names.push_back(p.info.name);
+        const auto found = std::find(names.begin(), names.end(), event.param);
+        if (found == names.end())
+            m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" + target.type +
+                                                    "'; expected one of " + joinNames(names) +
+                                                    didYouMean(event.param, names));
+        const nodes::BuiltinParameter& p = params[size_t(found - names.begin())];
+        const Json& v = requiredValue(view, "a parameter value");
+        event.value = scene::numberValue(m_context, v, view.child("value"), p.info.minValue, p.info.maxValue, p.info.unit);
+        if (p.integer && event.value != std::floor(event.value))
+            m_context.expected(view.child("value"), "a whole number for '" + p.info.name + "'", describeJson(v));
+        event.parameterId = p.info.id;
+    }
+
+    const SceneContext& m_context;
+    const SceneDesc& m_desc;
+    int m_rate;
+    std::vector<std::string> m_busIds;
+    std::vector<std::string> m_soundIds;
+};
+
+// ---- the whole scene ------------------------------------------------------------------------------------
+
+SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, int sampleRateOverride) {
+    const SceneContext context(path);
+    if (sampleRateOverride != 0 && (sampleRateOverride < kMinSampleRate || sampleRateOverride > kMaxSampleRate))
+        throw SceneFailure{makeError(ErrorCode::InvalidArgument,
+                                     path + ": sample rate override: expected 8000 to 192000 Hz, found " +
+                                         std::to_string(sampleRateOverride))};
+    const Json root = parseJson(text, path);
+    if (!root.is_object()) context.expected("", "a scene (object)", describeJson(root));
+
+    // The version first: a file of another version may use keys this one does not know.
+    const auto version = root.find("segue_scene");
+    if (version == root.end())
+        context.expected("/segue_scene", "the scene format version (required key 'segue_scene', integer 1)", "nothing");
+    if (!version->is_number_integer()) context.expected("/segue_scene", "integer version 1", describeJson(*version));
+    if (!version->is_number_unsigned() || version->get<uint64_t>() != uint64_t(kSceneFormatVersion))
+        context.expected("/segue_scene", "scene format version 1 (the only one this Segue reads)",
+                         "version " + version->dump());
+
+    const ObjectView top(context, root, "",
+                         {"segue_scene", "sample_rate", "channels", "duration_s", "seed", "interpolation", "sounds",
+                          "buses", "master", "events"},
+                         "a scene");
+    SceneDesc desc;
+    desc.path = path;
+    desc.version = kSceneFormatVersion;
+    desc.sampleRate = int(top.integer("sample_rate", 48000, kMinSampleRate, kMaxSampleRate));
+    if (sampleRateOverride > 0) desc.sampleRate = sampleRateOverride;
+    const int rate = desc.sampleRate;
+    desc.outputChannels = int(top.integer("channels", 2, 1, 2));
+    if (const Json* duration = top.find("duration_s")) {
+        if (!duration->is_number() || !(duration->get<double>() > 0.0) || !std::isfinite(duration->get<double>()))
+            context.expected("/duration_s", "number > 0 (seconds)", describeJson(*duration));
+        desc.durationSeconds = duration->get<double>();
+    }
+    if (const Json* seed = top.find("seed")) {
+        if (!seed->is_number_unsigned()) context.expected("/seed", "unsigned integer", describeJson(*seed));
+        desc.seed = seed->get<uint64_t>();
+    }
+    desc.interpolation = InterpolationTier(top.choice("interpolation", 1, kInterpolationNames));
+
+    if (const Json* sounds = top.array("sounds", "a list of sounds")) {
+        for (size_t i = 0; i < sounds->size(); ++i) {
+            const std::string pointer = "/sounds/" + std::to_string(i);
+            const ObjectView sound(context, (*sounds)[i], pointer, {"id", "file", "stream"}, "a sound");
+            SceneSound s;
+            s.id = sound.requiredString("id", "a sound id");
+            for (size_t j = 0; j < desc.sounds.size(); ++j)
+                if (desc.sounds[j].id == s.id)
+                    context.expected(sound.child("id"), "a unique sound id",
+                                     jsonQuoted(s.id) + " again (first at /sounds/" + std::to_string(j) + "/id)");
+            s.path = resolveSoundPath(sound, sound.requiredString("file", "a path to an audio file"), path);
+            s.stream = StreamMode(sound.choice("stream", 0, kStreamNames));
+            desc.sounds.push_back(std::move(s));
+        }
+    }
+
+    std::vector<BusPointers> busPointers;
+    if (const Json* buses = top.array("buses", "a list of buses")) {
+        for (size_t i = 0; i < buses->size(); ++i) {
+            const std::string pointer = "/buses/" + std::to_string(i);
+            const ObjectView bus(context, (*buses)[i], pointer,
+                                 {"id", "parent", "gain_db", "muted", "solo", "sends", "inserts"}, "a bus");
+            BusPointers pointers;
+            SceneBus b = parseBus(bus, pointers);
+            for (size_t j = 0; j < desc.buses.size(); ++j)
+                if (desc.buses[j].id == b.id)
+                    context.expected(bus.child("id"), "a unique bus id",
+                                     jsonQuoted(b.id) + " again (first at /buses/" + std::to_string(j) + "/id)");
+            desc.buses.push_back(std::move(b));
+            busPointers.push_back(std::move(pointers));
+        }
+    }
+    checkRouting(context, desc.buses, busPointers);
+    if (const Json* master = top.find("master")) {
+        const ObjectView view(context, *master, "/master", {"gain_db", "muted", "inserts"}, "master bus settings");
+        SceneBus m;
+        m.id = "master";
+        m.parent.clear();
+        m.gainDb = view.number("gain_db", 0.0, kMinGainDb, kMaxGainDb, "dB");
+        m.muted = view.boolean("muted", false);
+        m.inserts = parseInserts(view);
+        desc.buses.push_back(std::move(m));
+    }
+
+    if (const Json* events = top.array("events", "a list of events")) {
+        EventParser parser(context, desc, rate);
+        std::vector<std::string> voicePointers;
+        for (size_t i = 0; i < events->size(); ++i) {
+            std::string voicePointer;
+            desc.events.push_back(parser.parse((*events)[i], "/events/" + std::to_string(i), voicePointer));
+            voicePointers.push_back(voicePointer);
+        }
+        std::vector<size_t> order(desc.events.size());
+        for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::stable_sort(order.begin(), order.end(),
+                         [&](size_t a, size_t b) { return desc.events[a].frame < desc.events[b].frame; });
+        // Voice names: a stop or set must come after (in frame order) a play that names the voice.
+        std::set<std::string> defined;
+        for (size_t index : order) {
+            const SceneEvent& e = desc.events[index];
+            if (e.action == SceneAction::Play) {
+                if (!e.voice.empty()) defined.insert(e.voice);
+                continue;
+            }
+            if (e.voice.empty() || defined.count(e.voice)) continue;
+            std::string later;
+            for (const SceneEvent& other : desc.events)
+                if (other.action == SceneAction::Play && other.voice == e.voice)
+                    later = " (its play at " + other.pointer + " comes later, at frame " + std::to_string(other.frame) + ")";
+            context.expected(voicePointers[index],
+                             "the name of a voice started by an earlier play (frame <= " + std::to_string(e.frame) + ")",
+                             jsonQuoted(e.voice) + (later.empty() ? " (no play names this voice)" : later));
+        }
+        std::vector<SceneEvent> sorted;
+        sorted.reserve(order.size());
+        for (size_t index : order) sorted.push_back(std::move(desc.events[index]));
+        desc.events = std::move(sorted);
+    }
+    return desc;
+}
+
+} // namespace
+
+Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path, int sampleRateOverride) {
+    try {
+        return parseSceneOrThrow(jsonText, path, sampleRateOverride);
+    } catch (SceneFailure& failure) {
+        return std::move(failure.error);
+    } catch (const std::exception& e) { // nlohmann type errors would be a bug of this parser
+        return makeError(ErrorCode::Internal, path + ": scene parser: " + e.what());
+    }
+}
+
+Result<SceneDesc> loadSceneFile(const std::string& path, int sampleRateOverride) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (!fs::exists(status)) return makeError(ErrorCode::FileNotFound, path + ": scene file not found");
+    if (fs::is_directory(status))
+        return makeError(ErrorCode::FileUnreadable, path + ": expected a scene file, found a folder");
+    const auto size = fs::file_size(path, ec);
+    if (!ec && int64_t(size) > kMaxSceneFileBytes)
+        return makeError(ErrorCode::LimitExceeded, path + ": expected a scene file of at most 64 MiB, found " +
+                                                       std::to_string(size) + " bytes");
+    std::ifstream file(path, std::ios::binary);
+    if (!file) return makeError(ErrorCode::FileUnreadable, path + ": cannot open the scene file");
+    std::ostringstream text;
+    text << file.rdbuf();
+    if (file.bad()) return makeError(ErrorCode::FileUnreadable, path + ": cannot read the scene file");
+    return parseScene(text.str(), path, sampleRateOverride);
+}
+
+} // namespace segue

@@ -1,0 +1,183 @@
+// segue compare A B [--max-abs X] [--min-snr-db Y] [--json]: golden-audio comparison of two files.
+//
+// Prints where and by how much B differs from A: the largest absolute difference and its frame, the
+// first differing frame and channel, the SNR of A against the difference, the RMS of the difference, and
+// any length or format (channels, sample rate) mismatch.
+//
+// Pass/fail: a length or format mismatch always fails. With neither tolerance given, B must be
+// bit-identical to A (--max-abs 0). With tolerances, each one given must hold. Exit 0 within tolerance,
+// 1 outside it, 2 when a file cannot be decoded.
+//
+// Threads: [control] (the CLI's main thread).
+
+#include "Commands.h"
+
+#include "segue/core/AudioFile.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace segue::cli {
+
+namespace {
+
+struct CompareArgs {
+    std::string pathA;
+    std::string pathB;
+    double maxAbs = 0.0;
+    double minSnrDb = 0.0;
+    bool json = false;
+    // Set after parsing: which tolerances the user gave.
+    bool maxAbsGiven = false;
+    bool minSnrGiven = false;
+};
+
+std::string format(const char* pattern, double value) {
+    char text[64];
+    std::snprintf(text, sizeof text, pattern, value);
+    return text;
+}
+
+std::string describeFile(const AudioFileInfo& info) {
+    return info.path + ": " + info.container + " " + info.encoding + ", " + std::to_string(info.sampleRate) +
+           " Hz, " + std::to_string(info.channels) + " ch, " + std::to_string(info.frames) + " frames";
+}
+
+nlohmann::json fileJson(const AudioFileInfo& info) {
+    return {{"path", info.path},         {"container", info.container},
+            {"encoding", info.encoding}, {"sampleRate", info.sampleRate},
+            {"channels", info.channels}, {"frames", info.frames}};
+}
+
+// A finite double, or null (JSON has no infinity).
+nlohmann::json finiteOrNull(double value) {
+    return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+}
+
+int runCompare(const CompareArgs& args) {
+    auto a = decodeAudioFile(args.pathA);
+    if (!a) {
+        std::fprintf(stderr, "segue compare: %s\n", a.error().describe().c_str());
+        return 2;
+    }
+    auto b = decodeAudioFile(args.pathB);
+    if (!b) {
+        std::fprintf(stderr, "segue compare: %s\n", b.error().describe().c_str());
+        return 2;
+    }
+    const CompareResult result = compareAudio(*a, *b);
+
+    // Tolerances: bit-identical unless the user chose some.
+    const bool anyTolerance = args.maxAbsGiven || args.minSnrGiven;
+    const double maxAbs =
+        args.maxAbsGiven ? args.maxAbs : (anyTolerance ? std::numeric_limits<double>::infinity() : 0.0);
+
+    std::vector<std::string> failures;
+    if (result.lengthMismatch())
+        failures.push_back("length mismatch: A has " + std::to_string(result.framesA) + " frames, B has " +
+                           std::to_string(result.framesB));
+    if (result.formatMismatch())
+        failures.push_back("format mismatch: A is " + std::to_string(result.channelsA) + " ch at " +
+                           std::to_string(result.sampleRateA) + " Hz, B is " +
+                           std::to_string(result.channelsB) + " ch at " + std::to_string(result.sampleRateB) +
+                           " Hz");
+    if (result.maxAbsDiff > maxAbs)
+        failures.push_back(
+            "max abs diff " + format("%.9g", result.maxAbsDiff) + " at frame " +
+            std::to_string(result.maxAbsFrame) + " exceeds " +
+            (maxAbs == 0.0 ? std::string("0 (bit-identical required)") : format("%.9g", maxAbs)));
+    if (args.minSnrGiven && !(result.snrDb >= args.minSnrDb))
+        failures.push_back("SNR " + format("%.2f", result.snrDb) + " dB is below " +
+                           format("%.2f", args.minSnrDb) + " dB");
+    const bool pass = failures.empty();
+    const bool identical = result.firstDiffFrame < 0;
+
+    if (args.json) {
+        nlohmann::json tolerance = {{"maxAbs", finiteOrNull(maxAbs)}};
+        tolerance["minSnrDb"] = args.minSnrGiven ? nlohmann::json(args.minSnrDb) : nlohmann::json();
+        const nlohmann::json out = {
+            {"a", fileJson(a->info)},
+            {"b", fileJson(b->info)},
+            {"identical", identical && !result.lengthMismatch() && !result.formatMismatch()},
+            {"maxAbsDiff", result.maxAbsDiff},
+            {"maxAbsFrame", result.maxAbsFrame},
+            {"firstDiffFrame", result.firstDiffFrame},
+            {"firstDiffChannel", result.firstDiffChannel},
+            {"snrDb", finiteOrNull(result.snrDb)}, // null: no difference at all (+infinity)
+            {"diffRmsDbfs", result.diffRmsDbfs},
+            {"lengthMismatch", result.lengthMismatch()},
+            {"formatMismatch", result.formatMismatch()},
+            {"tolerance", tolerance},
+            {"pass", pass},
+            {"failures", failures},
+        };
+        std::printf("%s\n", out.dump(2).c_str());
+        return pass ? 0 : 1;
+    }
+
+    std::printf("%-13s %s\n", "A", describeFile(a->info).c_str());
+    std::printf("%-13s %s\n", "B", describeFile(b->info).c_str());
+    if (a->info.encoding != b->info.encoding || a->info.container != b->info.container)
+        std::printf("%-13s containers/encodings differ (%s %s vs %s %s); samples are compared as float\n",
+                    "note", a->info.container.c_str(), a->info.encoding.c_str(), b->info.container.c_str(),
+                    b->info.encoding.c_str());
+    if (identical) {
+        std::printf("%-13s 0 (identical over %lld common frames)\n", "max abs diff",
+                    static_cast<long long>(std::min(result.framesA, result.framesB)));
+        std::printf("%-13s none\n", "first diff");
+        std::printf("%-13s inf dB\n", "snr");
+        std::printf("%-13s -inf dBFS\n", "diff rms");
+    } else {
+        std::printf("%-13s %.9g (%.2f dBFS) at frame %lld\n", "max abs diff", result.maxAbsDiff,
+                    20.0 * std::log10(result.maxAbsDiff), static_cast<long long>(result.maxAbsFrame));
+        std::printf("%-13s frame %lld, channel %d\n", "first diff",
+                    static_cast<long long>(result.firstDiffFrame), result.firstDiffChannel);
+        std::printf("%-13s %.2f dB\n", "snr", result.snrDb);
+        std::printf("%-13s %.2f dBFS\n", "diff rms", result.diffRmsDbfs);
+    }
+    if (result.lengthMismatch())
+        std::printf("%-13s A %lld frames, B %lld frames (MISMATCH)\n", "length",
+                    static_cast<long long>(result.framesA), static_cast<long long>(result.framesB));
+    if (result.formatMismatch())
+        std::printf("%-13s A %d ch %d Hz, B %d ch %d Hz (MISMATCH)\n", "format", result.channelsA,
+                    result.sampleRateA, result.channelsB, result.sampleRateB);
+    if (pass) {
+        std::printf("%-13s PASS\n", "result");
+    } else {
+        std::printf("%-13s FAIL\n", "result");
+        for (const std::string& failure : failures)
+            std::printf("  %s\n", failure.c_str());
+    }
+    return pass ? 0 : 1;
+}
+
+} // namespace
+
+void addCompareCommand(CLI::App& app, int& exitCode) {
+    auto args = std::make_shared<CompareArgs>();
+    CLI::App* cmd = app.add_subcommand("compare", "Compare two audio files (golden-audio check)");
+    cmd->add_option("a", args->pathA, "Reference file")->required();
+    cmd->add_option("b", args->pathB, "File to check against the reference")->required();
+    CLI::Option* maxAbs =
+        cmd->add_option("--max-abs", args->maxAbs,
+                        "Largest allowed |A - B| per sample, linear (default: 0, bit-identical, "
+                        "unless --min-snr-db is given)")
+            ->check(CLI::NonNegativeNumber);
+    CLI::Option* minSnr =
+        cmd->add_option("--min-snr-db", args->minSnrDb, "Smallest allowed SNR of A against A - B, dB");
+    cmd->add_flag("--json", args->json, "Print one JSON object instead of a report");
+    cmd->callback([args, maxAbs, minSnr, &exitCode] {
+        args->maxAbsGiven = maxAbs->count() > 0;
+        args->minSnrGiven = minSnr->count() > 0;
+        exitCode = runCompare(*args);
+    });
+}
+
+} // namespace segue::cli

@@ -1,0 +1,115 @@
+// segue play SCENE.json: real-time playback through PortAudio (or the null driver); segue devices.
+#include "Commands.h"
+#include "SceneSetup.h"
+
+#include "segue/core/Drivers.h"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+namespace segue::cli {
+
+namespace {
+
+struct PlayArgs {
+    std::string scene;
+    std::string device;
+    double seconds = 0.0;
+    double latencySeconds = 0.0;
+    int blockFrames = 512;
+    int framesPerBuffer = 0;
+    bool null = false;
+};
+
+int runPlay(const PlayArgs& args) {
+    SceneOverrides overrides{.blockFrames = args.blockFrames, .mode = RenderMode::RealTime};
+    auto scene = loadScene(args.scene, overrides);
+    if (!scene) return 2;
+    Engine& engine = *scene->engine;
+    const int rate = engine.config().sampleRate;
+    // Events are sent ahead of the play position with their frames, so they land sample-exactly.
+    const int64_t lookaheadFrames = rate / 5;
+    const double seconds = args.seconds > 0.0 ? args.seconds : scene->desc.durationSeconds;
+    const int64_t endFrame = seconds > 0.0 ? int64_t(std::llround(seconds * rate)) : -1;
+    scene->timeline->dispatch(engine, lookaheadFrames);
+
+    std::unique_ptr<PortAudioOutput> output;
+    std::unique_ptr<NullOutput> nullOutput;
+    if (args.null) {
+        auto started = NullOutput::start(engine);
+        if (!started) return std::fprintf(stderr, "segue play: %s\n", started.error().describe().c_str()), 2;
+        nullOutput = std::move(*started);
+        std::printf("playing %s on the null output\n", args.scene.c_str());
+    } else {
+        PortAudioOptions options{.deviceName = args.device,
+                                 .latencySeconds = args.latencySeconds,
+                                 .framesPerBuffer = args.framesPerBuffer};
+        auto started = PortAudioOutput::start(engine, options);
+        if (!started) return std::fprintf(stderr, "segue play: %s\n", started.error().describe().c_str()), 2;
+        output = std::move(*started);
+        std::printf("playing %s on '%s' (latency %.1f ms)\n", args.scene.c_str(),
+                    output->deviceName().c_str(), output->outputLatencySeconds() * 1000.0);
+    }
+    std::fflush(stdout);
+    int64_t quietSince = -1;
+    for (;;) {
+        const int64_t now = engine.renderedFrames();
+        if (endFrame >= 0 && now >= endFrame) break;
+        scene->timeline->dispatch(engine, now + lookaheadFrames);
+        if (endFrame < 0 && scene->timeline->finished() && engine.idle()) {
+            if (quietSince < 0) quietSince = now;
+            if (now - quietSince > rate / 4) break;
+        }
+        engine.update();
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    const EngineStats stats = engine.stats();
+    const int64_t underruns = output ? output->underruns() : 0;
+    output.reset();
+    nullOutput.reset();
+    std::printf("played %.3f s, %lld voices, %lld underruns, %lld starved stream frames\n",
+                double(stats.renderedFrames) / rate, (long long)stats.voicesStarted, (long long)underruns,
+                (long long)stats.streamStarvedFrames);
+    return 0;
+}
+
+int runDevices() {
+    auto devices = listOutputDevices();
+    if (!devices) {
+        std::fprintf(stderr, "segue devices: %s\n", devices.error().describe().c_str());
+        return 2;
+    }
+    if (devices->empty()) std::printf("no output devices\n");
+    for (const OutputDevice& d : *devices)
+        std::printf("%c %3d  %-40s %-10s %2d ch  %6.0f Hz  %.1f ms\n", d.isDefault ? '*' : ' ', d.index,
+                    d.name.c_str(), d.hostApi.c_str(), d.maxOutputChannels, d.defaultSampleRate,
+                    d.defaultLowLatencySeconds * 1000.0);
+    return 0;
+}
+
+} // namespace
+
+void addPlayCommand(CLI::App& app, int& exitCode) {
+    auto args = std::make_shared<PlayArgs>();
+    CLI::App* cmd = app.add_subcommand("play", "Play a scene in real time");
+    cmd->add_option("scene", args->scene, "Scene file (JSON)")->required();
+    cmd->add_option("--device", args->device, "Output device (a part of its name; see `segue devices`)");
+    cmd->add_option("--seconds", args->seconds, "Stop after this long (default: the scene's duration)");
+    cmd->add_option("--latency", args->latencySeconds, "Suggested output latency in seconds");
+    cmd->add_option("--block-size", args->blockFrames, "Engine block size (1..8192)");
+    cmd->add_option("--buffer-frames", args->framesPerBuffer,
+                    "PortAudio frames per buffer (0: driver's choice)");
+    cmd->add_flag("--null", args->null, "Render in real time to no device");
+    cmd->callback([args, &exitCode] { exitCode = runPlay(*args); });
+}
+
+void addDevicesCommand(CLI::App& app, int& exitCode) {
+    CLI::App* cmd = app.add_subcommand("devices", "List audio output devices");
+    cmd->callback([&exitCode] { exitCode = runDevices(); });
+}
+
+} // namespace segue::cli

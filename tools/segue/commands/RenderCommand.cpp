@@ -1,0 +1,154 @@
+// segue render SCENE.json -o OUT.wav: offline render with a summary.
+#include "Commands.h"
+#include "SceneSetup.h"
+
+#include "segue/core/Drivers.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <unistd.h>
+
+namespace segue::cli {
+
+namespace {
+
+struct RenderArgs {
+    std::string scene;
+    std::string output;
+    double seconds = 0.0;
+    int sampleRate = 0;
+    int blockFrames = 512;
+    std::string format;
+    std::string bits = "16";
+    uint64_t seed = 0;
+    bool seedGiven = false;
+    std::string interpolation;
+    std::string summaryJson;
+    bool quiet = false;
+};
+
+std::string extensionFormat(const std::string& path) {
+    const auto dot = path.rfind('.');
+    if (dot == std::string::npos) return "wav";
+    std::string ext = path.substr(dot + 1);
+    for (auto& ch : ext)
+        ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    if (ext == "aif" || ext == "aiff") return "aiff";
+    if (ext == "flac") return "flac";
+    return "wav";
+}
+
+int runRender(const RenderArgs& args) {
+    auto format = parseFileFormat(args.format.empty() ? extensionFormat(args.output) : args.format);
+    if (!format) {
+        std::fprintf(stderr, "segue render: --format: %s\n", format.error().message.c_str());
+        return 2;
+    }
+    auto sampleFormat = parseSampleFormat(args.bits);
+    if (!sampleFormat) {
+        std::fprintf(stderr, "segue render: --bits: %s\n", sampleFormat.error().message.c_str());
+        return 2;
+    }
+    if (args.blockFrames < 1 || args.blockFrames > 8192) {
+        std::fprintf(stderr, "segue render: --block-size: expected 1..8192, found %d\n", args.blockFrames);
+        return 2;
+    }
+    SceneOverrides overrides{.sampleRate = args.sampleRate,
+                             .blockFrames = args.blockFrames,
+                             .interpolation = args.interpolation,
+                             .mode = RenderMode::Offline};
+    auto scene = loadScene(args.scene, overrides);
+    if (!scene) return 2;
+
+    OfflineRenderOptions options;
+    options.outputPath = args.output;
+    options.writer.format = *format;
+    options.writer.sampleFormat = *sampleFormat;
+    options.writer.ditherSeed = args.seedGiven ? args.seed : scene->desc.seed + 1;
+    options.seconds = args.seconds > 0.0 ? args.seconds : scene->desc.durationSeconds;
+    const bool terminal = !args.quiet && ::isatty(STDERR_FILENO);
+    int lastPercent = -1;
+    const int rate = scene->desc.sampleRate;
+    if (terminal) {
+        options.progress = [&](int64_t done, int64_t total) {
+            if (total > 0) {
+                const int percent = int(done * 100 / total);
+                if (percent == lastPercent) return;
+                lastPercent = percent;
+                const int bar = percent / 4;
+                std::fprintf(stderr, "\r[%-25.*s] %3d%%  %.1f s", bar, "#########################", percent,
+                             double(done) / rate);
+            } else if (done % (rate / 2) < 512) {
+                std::fprintf(stderr, "\rrendering... %.1f s", double(done) / rate);
+            }
+        };
+    }
+    auto summary = renderOffline(*scene->engine, scene->timeline.get(), options);
+    if (terminal) std::fprintf(stderr, "\r%60s\r", "");
+    if (!summary) {
+        std::fprintf(stderr, "segue render: %s\n", summary.error().describe().c_str());
+        return 2;
+    }
+    const RenderSummary& s = *summary;
+    std::printf("rendered   %s\n", args.output.c_str());
+    std::printf("scene      %s\n", args.scene.c_str());
+    std::printf("format     %s %s, %d Hz, %d ch\n", toString(*format), toString(*sampleFormat), s.sampleRate,
+                s.channels);
+    std::printf("duration   %.3f s (%lld frames)\n", s.durationSeconds, (long long)s.frames);
+    std::printf("peak       %.2f dBFS (true peak %.2f dBTP)\n", s.peakDbfs, s.truePeakDbtp);
+    std::printf("loudness   %.2f LUFS integrated\n", s.integratedLufs);
+    std::printf("voices     %lld started, %d at most at once, %lld stolen\n", (long long)s.voicesStarted,
+                s.peakVoices, (long long)s.voicesStolen);
+    std::printf("speed      %.1fx real time (%.3f s)\n", s.realTimeFactor, s.wallSeconds);
+    if (s.streamStarvedFrames > 0 || s.commandsDropped > 0)
+        std::printf("warnings   %lld starved stream frames, %lld dropped commands\n",
+                    (long long)s.streamStarvedFrames, (long long)s.commandsDropped);
+    if (!args.summaryJson.empty()) {
+        nlohmann::json j = {{"output", args.output},
+                            {"scene", args.scene},
+                            {"sample_rate", s.sampleRate},
+                            {"channels", s.channels},
+                            {"frames", s.frames},
+                            {"duration_s", s.durationSeconds},
+                            {"peak_dbfs", s.peakDbfs},
+                            {"true_peak_dbtp", s.truePeakDbtp},
+                            {"integrated_lufs", s.integratedLufs},
+                            {"voices_started", s.voicesStarted},
+                            {"peak_voices", s.peakVoices},
+                            {"voices_stolen", s.voicesStolen},
+                            {"stream_starved_frames", s.streamStarvedFrames},
+                            {"real_time_factor", s.realTimeFactor},
+                            {"wall_s", s.wallSeconds},
+                            {"peak_resident_bytes", s.peakResidentBytes}};
+        std::ofstream(args.summaryJson) << j.dump(2) << "\n";
+    }
+    return 0;
+}
+
+} // namespace
+
+void addRenderCommand(CLI::App& app, int& exitCode) {
+    auto args = std::make_shared<RenderArgs>();
+    CLI::App* cmd = app.add_subcommand("render", "Render a scene to an audio file, faster than real time");
+    cmd->add_option("scene", args->scene, "Scene file (JSON)")->required();
+    cmd->add_option("-o,--output", args->output, "Output file (.wav, .flac, .aiff)")->required();
+    cmd->add_option("--seconds", args->seconds,
+                    "Length; default: the scene's duration_s, else until silence");
+    cmd->add_option("--sample-rate", args->sampleRate, "Override the scene's sample rate (8000..192000)");
+    cmd->add_option("--block-size", args->blockFrames, "Frames per render block (1..8192)");
+    cmd->add_option("--format", args->format, "wav | flac | aiff (default: from the extension)");
+    cmd->add_option("--bits", args->bits, "16 | 24 | 32f (16-bit is TPDF-dithered)");
+    cmd->add_option("--interpolation", args->interpolation, "linear | cubic | sinc (default: the scene's)");
+    cmd->add_option("--json", args->summaryJson, "Also write the summary as JSON");
+    cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
+    auto* seed = cmd->add_option("--seed", args->seed, "Seed (dither); default: the scene's seed");
+    cmd->callback([args, seed, &exitCode] {
+        args->seedGiven = seed->count() > 0;
+        exitCode = runRender(*args);
+    });
+}
+
+} // namespace segue::cli

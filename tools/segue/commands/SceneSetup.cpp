@@ -1,0 +1,44 @@
+#include "SceneSetup.h"
+
+#include <cstdio>
+
+namespace segue::cli {
+
+std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverrides& overrides) {
+    auto scene = std::make_unique<LoadedScene>();
+    auto desc = loadSceneFile(path, overrides.sampleRate);
+    if (!desc) {
+        std::fprintf(stderr, "segue: %s\n", desc.error().describe().c_str());
+        return nullptr;
+    }
+    scene->desc = std::move(*desc);
+    EngineConfig config;
+    config.sampleRate = scene->desc.sampleRate;
+    config.outputChannels = scene->desc.outputChannels;
+    config.blockFrames = overrides.blockFrames;
+    config.interpolation = scene->desc.interpolation;
+    config.renderMode = overrides.mode;
+    config.voiceCapacity = 256;
+    if (!overrides.interpolation.empty() &&
+        !parseInterpolationTier(overrides.interpolation.c_str(), config.interpolation)) {
+        std::fprintf(stderr, "segue: --interpolation: expected linear, cubic or sinc, found '%s'\n",
+                     overrides.interpolation.c_str());
+        return nullptr;
+    }
+    auto engine = Engine::create(config);
+    if (!engine) {
+        std::fprintf(stderr, "segue: %s\n", engine.error().describe().c_str());
+        return nullptr;
+    }
+    scene->engine = std::move(*engine);
+    auto instance = applyScene(*scene->engine, scene->desc);
+    if (!instance) {
+        std::fprintf(stderr, "segue: %s\n", instance.error().describe().c_str());
+        return nullptr;
+    }
+    scene->instance = std::move(*instance);
+    scene->timeline = std::make_unique<SceneTimeline>(scene->desc, scene->instance);
+    return scene;
+}
+
+} // namespace segue::cli

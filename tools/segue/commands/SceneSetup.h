@@ -1,0 +1,29 @@
+#pragma once
+// Shared by `segue render` and `segue play`: load a scene file, build an engine for it and apply it.
+
+#include "segue/core/Engine.h"
+#include "segue/core/Scene.h"
+
+#include <memory>
+#include <string>
+
+namespace segue::cli {
+
+struct SceneOverrides {
+    int sampleRate = 0;  // 0: the scene's
+    int blockFrames = 512;
+    std::string interpolation; // empty: the scene's
+    RenderMode mode = RenderMode::Offline;
+};
+
+struct LoadedScene {
+    SceneDesc desc;
+    std::unique_ptr<Engine> engine;
+    SceneInstance instance;
+    std::unique_ptr<SceneTimeline> timeline;
+};
+
+// [control] Prints the error (naming the file and place) to stderr and returns nullptr on failure.
+std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverrides& overrides);
+
+} // namespace segue::cli
