@@ -8,3 +8,17 @@ target_link_libraries(segue_core_tests PRIVATE segue::core Catch2::Catch2WithMai
 target_compile_definitions(segue_core_tests PRIVATE
   SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 catch_discover_tests(segue_core_tests PROPERTIES LABELS "unit")
+
+# Real-time safety: this binary interposes malloc, free, pthread locks and read/write, so it is kept apart.
+add_executable(segue_rt_tests ${CMAKE_CURRENT_SOURCE_DIR}/rt/RealtimeSafetyTests.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/rt/Interpose.cpp ${CMAKE_CURRENT_SOURCE_DIR}/rt/PortAudioTests.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
+target_include_directories(segue_rt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(segue_rt_tests PRIVATE segue::core Catch2::Catch2WithMain ${CMAKE_DL_LIBS})
+target_compile_definitions(segue_rt_tests PRIVATE
+  SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+# PortAudio's default device is ALSA's file plugin over the null device, configured in a HOME of its own.
+set(SEGUE_ALSA_HOME ${CMAKE_CURRENT_BINARY_DIR}/alsa-home)
+file(MAKE_DIRECTORY ${SEGUE_ALSA_HOME})
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/rt/asoundrc.in ${SEGUE_ALSA_HOME}/.asoundrc @ONLY)
+catch_discover_tests(segue_rt_tests PROPERTIES LABELS "rt" ENVIRONMENT "HOME=${SEGUE_ALSA_HOME}")

@@ -40,12 +40,14 @@ void PendingHeap::pop() noexcept {
 
 void Engine::render(float* out, int frames) noexcept {
     Impl& m = *m_impl;
+    detail::t_insideRender = true;
     int done = 0;
     while (done < frames) {
         const int n = std::min(frames - done, m.config.blockFrames);
         m.renderBlock(out + size_t(done) * size_t(m.channels), n);
         done += n;
     }
+    detail::t_insideRender = false;
 }
 
 void Engine::Impl::emit(const EngineEvent& event) noexcept {

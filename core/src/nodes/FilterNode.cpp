@@ -59,10 +59,12 @@ void FilterNode::updateCoefficients() noexcept {
 }
 
 void FilterNode::updateTail() noexcept {
-    // A 2-pole section with q >= 0.5 decays with time constant 2q / (2 pi fc); -90 dB is ln(10^4.5) of them.
+    // A 2-pole section with q >= 0.5 decays with time constant 2q / (2 pi fc). The envelope starts above
+    // the response's peak (and near q 0.5 carries a factor t), so count 120 dB of envelope decay for 90 dB
+    // below the peak: ln(10^6) time constants.
     const double cutoffHz = std::exp2(m_log2CutoffHz.target);
     const double q = 1.0 / m_k.target;
-    const double seconds = std::log(std::pow(10.0, 4.5)) * 2.0 * q / (2.0 * std::numbers::pi * cutoffHz);
+    const double seconds = std::log(1e6) * 2.0 * q / (2.0 * std::numbers::pi * cutoffHz);
     m_tailFrames.store(int64_t(std::ceil(seconds * m_sampleRate)) + 1, std::memory_order_relaxed);
 }
 

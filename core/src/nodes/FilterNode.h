@@ -64,7 +64,7 @@ public:
     Result<void> prepare(const NodePrepare& prepare) override;
     void reset() noexcept override;
     const char* typeName() const noexcept override { return "filter"; }
-    // Frames for the resonance to decay by 90 dB at the current cutoff and q.
+    // Frames for the impulse response to fall 90 dB below its peak at the current cutoff and q.
     int64_t tailFrames() const noexcept override { return m_tailFrames.load(std::memory_order_relaxed); }
 
 private:

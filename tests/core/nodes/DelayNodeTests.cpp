@@ -73,8 +73,8 @@ TEST_CASE("delay: tailFrames covers the decay to -90 dB", "[nodes]") {
     auto node = makeDelay(0.1, 0.5, 1.0);
     CHECK(node->tailFrames() == 4800 * 16);
     CHECK(DelayNode::tailFramesFor(4800, 0.0) == 4800);
-    // feedback 0.95: ceil(4.5 / -log10(0.95)) = 202 repeats.
-    CHECK(DelayNode::tailFramesFor(100, 0.95) == 100 * 203);
+    // feedback 0.95: ceil(4.5 / -log10(0.95)) = ceil(202.01) = 203 repeats.
+    CHECK(DelayNode::tailFramesFor(100, 0.95) == 100 * 204);
     // Past tailFrames the output is at least 90 dB below the first echo.
     const auto out = renderNode(*node, {impulse(4800 * 20)}, {}, {512});
     float late = 0.0f;

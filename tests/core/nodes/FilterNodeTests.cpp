@@ -155,7 +155,7 @@ TEST_CASE("filter: sleeps once silent input has drained the state, and reports i
     CHECK(out.statuses.back() == ProcessStatus::Sleep);
     const double q = 0.7;
     const int64_t expectedTail =
-        int64_t(std::ceil(std::log(std::pow(10.0, 4.5)) * 2.0 * q / (2.0 * std::numbers::pi * 1000.0) * kRate)) + 1;
+        int64_t(std::ceil(std::log(1e6) * 2.0 * q / (2.0 * std::numbers::pi * 1000.0) * kRate)) + 1;
     CHECK(node->tailFrames() == expectedTail);
     // The impulse response really is 90 dB below its peak after tailFrames.
     float peak = 0.0f, late = 0.0f;
@@ -163,6 +163,7 @@ TEST_CASE("filter: sleeps once silent input has drained the state, and reports i
         if (int64_t(i) < expectedTail) peak = std::max(peak, std::abs(out.channels[0][i]));
         else late = std::max(late, std::abs(out.channels[0][i]));
     }
+    INFO("peak " << peak << " late " << late);
     CHECK(late < peak * std::pow(10.0f, -90.0f / 20.0f));
 }
 

@@ -63,7 +63,7 @@ TEST_CASE("gain: output does not depend on the block split", "[nodes]") {
 TEST_CASE("gain: sleeps on silent input once its ramp is done", "[nodes]") {
     auto node = makeGain(0.0);
     const auto out = renderNode(*node, {std::vector<float>(512, 0.0f)}, {{0, GainNode::kGainDb, -6.0}}, {128});
-    CHECK(out.statuses[0] == ProcessStatus::Continue); // ramping (240 frames)
-    CHECK(out.statuses[1] == ProcessStatus::Continue);
-    CHECK(out.statuses[2] == ProcessStatus::Sleep);
+    CHECK(out.statuses[0] == ProcessStatus::Continue); // ramping: frames 0..239
+    CHECK(out.statuses[1] == ProcessStatus::Sleep);    // the ramp ended inside frames 128..255
+    CHECK(out.statuses[3] == ProcessStatus::Sleep);
 }

@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <string>
@@ -165,11 +166,20 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     CLI::App* cmd = app.add_subcommand("compare", "Compare two audio files (golden-audio check)");
     cmd->add_option("a", args->pathA, "Reference file")->required();
     cmd->add_option("b", args->pathB, "File to check against the reference")->required();
+    const CLI::Validator nonNegative(
+        [](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double value = std::strtod(text.c_str(), &end);
+            if (end == text.c_str() || *end != '\0' || !(value >= 0.0))
+                return "expected a linear amplitude >= 0 (for example 1e-4), got '" + text + "'";
+            return {};
+        },
+        "LINEAR>=0");
     CLI::Option* maxAbs =
         cmd->add_option("--max-abs", args->maxAbs,
                         "Largest allowed |A - B| per sample, linear (default: 0, bit-identical, "
                         "unless --min-snr-db is given)")
-            ->check(CLI::NonNegativeNumber);
+            ->check(nonNegative);
     CLI::Option* minSnr =
         cmd->add_option("--min-snr-db", args->minSnrDb, "Smallest allowed SNR of A against A - B, dB");
     cmd->add_flag("--json", args->json, "Print one JSON object instead of a report");

@@ -35,6 +35,14 @@ private:
     ThreadRole m_previous;
 };
 
+namespace detail {
+inline thread_local bool t_insideRender = false;
+} // namespace detail
+
+// [any] True while the calling thread is inside Engine::render(): the code that must never wait. Tests
+// that interpose malloc and pthread_mutex_lock use it to count what the render itself calls.
+inline bool insideRender() noexcept { return detail::t_insideRender; }
+
 } // namespace segue
 
 // Unknown threads pass (tests and tools that never registered), a thread registered with another role fails.
