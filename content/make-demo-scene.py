@@ -198,7 +198,7 @@ scene = {
         {"id": "ambience", "parent": "master", "gain_db": -4.0,
          "inserts": [{"type": "filter", "params": {"mode": 1, "cutoff_hz": 40.0, "q": 0.7}}]},
     ],
-    "master": {"gain_db": -3.0, "inserts": []},
+    "master": {"gain_db": -1.0, "inserts": []},
     "events": sorted(events, key=lambda e: e["time_s"]),  # stable: same-time events keep their order
 }
 

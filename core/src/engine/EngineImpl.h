@@ -13,7 +13,9 @@
 
 #include "segue/core/Engine.h"
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <unordered_map>
@@ -37,6 +39,7 @@ struct VoiceSlot {
     SourcePosition position{};
     bool wrapped = false; // has passed the loop end at least once
     uint64_t step = kFixedOne;
+    bool stepStale = false; // a pitch ramp moves: recompute the step on the pitch grid
     double baseRatio = 1.0; // pitchRatio * sourceRate / outputRate
     Ramp gainLinear = Ramp::settled(1.0);
     Ramp pan = Ramp::settled(0.0);
@@ -50,6 +53,16 @@ struct VoiceSlot {
     float audibility = 1.0f; // last envelope gain, for StealPolicy::Quietest
 };
 
+// Streamed voices are limited to this step: their rings hold four blocks at this step (EngineConfig check).
+constexpr uint64_t kMaxStreamStep = uint64_t{4} << kFixedShift;
+
+// [audio] The voice's step from its base ratio and its current pitch.
+inline uint64_t voiceStep(const VoiceSlot& v) noexcept {
+    const double ratio = v.baseRatio * std::exp2(v.pitchSemitones.value() / 12.0);
+    const uint64_t maxStep = v.streamSlot >= 0 ? kMaxStreamStep : kMaxStep;
+    return std::clamp<uint64_t>(stepFromRatio(ratio), 1, maxStep);
+}
+
 // One bus slot's runtime state, audio thread only (buffers allocated at creation).
 struct BusRuntime {
     std::vector<float> buffer; // channels * blockFrames, planar
@@ -58,6 +71,7 @@ struct BusRuntime {
     Ramp muteGain = Ramp::settled(1.0); // 0 when muted or silenced by another bus's solo
     bool muted = false;
     bool soloed = false;
+    double muteTarget = 1.0; // where muteGain is heading once this block's events are applied
     uint64_t planGeneration = 0; // plan that last saw this slot: resets state of reused slots
     std::vector<uint8_t> insertAwake; // per insert: 0 after it returned Sleep with silent input
     // metering window

@@ -164,7 +164,10 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
         if (VoiceSlot* v = voiceSlot()) v->pan.retarget(c.param.value, ramp(c.param.rampFrames));
         break;
     case CommandType::VoicePitch:
-        if (VoiceSlot* v = voiceSlot()) v->pitchSemitones.retarget(c.param.value, ramp(c.param.rampFrames));
+        if (VoiceSlot* v = voiceSlot()) {
+            v->pitchSemitones.retarget(c.param.value, ramp(c.param.rampFrames));
+            v->stepStale = true;
+        }
         break;
     case CommandType::BusGain:
     case CommandType::BusMute:
@@ -187,8 +190,10 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
             BusRuntime& b = busState[pb.index];
             const bool silent = b.muted || (anySolo && !soloPath[pb.index]);
             const double target = silent ? 0.0 : 1.0;
-            if (b.muteGain.to != target && blockBusEvents.size() < blockBusEvents.capacity())
+            if (b.muteTarget != target && blockBusEvents.size() < blockBusEvents.capacity()) {
                 blockBusEvents.push_back({offset, pb.index, CommandType::BusMute, target, smoothingFrames});
+                b.muteTarget = target;
+            }
         }
         break;
     }
@@ -300,6 +305,7 @@ void Engine::Impl::startVoice(const Command& c, int64_t frame) noexcept {
     v.fadeInCurve = a.fadeInCurve;
     v.priority = a.priority;
     v.startedFrame = frame;
+    v.step = voiceStep(v);
     if (a.streamSlot >= 0) {
         // Streams are unrolled by the loader: the voice reads its own timeline from 0.
         v.position = SourcePosition{0, 0};

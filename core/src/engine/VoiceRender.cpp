@@ -20,16 +20,6 @@ __extension__ using Wide = unsigned __int128;
 // Pitch ramps update the step on this grid of absolute engine frames, so the result does not depend
 // on how frames are split into blocks.
 constexpr int64_t kPitchGridFrames = 16;
-// Streamed voices are limited to this step: their rings hold four blocks at this step (EngineConfig check).
-constexpr uint64_t kMaxStreamStep = uint64_t{4} << kFixedShift;
-
-uint64_t computeStep(const VoiceSlot& v) noexcept {
-    const double ratio = v.baseRatio * std::exp2(v.pitchSemitones.value() / 12.0);
-    uint64_t step = stepFromRatio(ratio);
-    const uint64_t maxStep = v.streamSlot >= 0 ? kMaxStreamStep : kMaxStep;
-    return std::clamp<uint64_t>(step, 1, maxStep);
-}
-
 // Output frames, starting at `pos`, whose position is below `end` (at least 0).
 int64_t framesBefore(SourcePosition pos, uint64_t step, int64_t end) noexcept {
     if (pos.frame >= end) return 0;
@@ -69,12 +59,16 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
     float* busRight = channels > 1 ? bus + stride + offset : nullptr;
 
     int done = 0;
-    if (!v.pitchSemitones.moving() || v.step == 0) v.step = computeStep(v);
     while (done < frames) {
         const int64_t now = segmentStart + done;
         int64_t n = frames - done;
-        if (v.pitchSemitones.moving()) {
-            v.step = computeStep(v);
+        if (v.stepStale) {
+            // The step follows a pitch ramp on a grid of absolute frames, so where blocks begin and end
+            // never changes it. It stays stale until the first grid frame after the ramp has settled.
+            if (now % kPitchGridFrames == 0) {
+                v.step = voiceStep(v);
+                if (!v.pitchSemitones.moving()) v.stepStale = false;
+            }
             n = std::min<int64_t>(n, kPitchGridFrames - (now % kPitchGridFrames));
         }
         const uint64_t step = v.step;

@@ -38,6 +38,7 @@ constexpr double kMinPitchRatio = 1.0 / 16.0;
 constexpr double kMaxPitchRatio = 16.0;
 constexpr int64_t kMaxFrame = int64_t{1} << 53; // beyond this a frame count stops being exact in a double
 constexpr int64_t kMaxSceneFileBytes = int64_t{64} << 20;
+constexpr int kMaxInsertsPerBus = 16; // the Engine's limit (Engine::setInserts)
 
 const std::vector<std::string> kInterpolationNames{"linear", "cubic", "sinc"};
 const std::vector<std::string> kStreamNames{"auto", "memory", "stream"};
@@ -69,7 +70,8 @@ std::vector<std::string> allEventKeys() {
     return all;
 }
 
-std::string jsonQuoted(const std::string& text) { return Json(text).dump(); }
+// A string value as messages show it after "found": string "kick".
+std::string jsonQuoted(const std::string& text) { return "string " + Json(text).dump(); }
 
 std::string didYouMean(const std::string& name, const std::vector<std::string>& candidates) {
     const std::string s = scene::closestName(name, candidates);
@@ -224,6 +226,8 @@ std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
     const Json* list = owner.array("inserts", "a list of inserts");
     if (!list) return inserts;
     const SceneContext& context = owner.context();
+    if (list->size() > size_t(kMaxInsertsPerBus))
+        context.expected(owner.child("inserts"), "at most 16 inserts per bus", describeJson(*list));
     for (size_t i = 0; i < list->size(); ++i) {
         const std::string pointer = owner.child("inserts") + "/" + std::to_string(i);
         const ObjectView item(context, (*list)[i], pointer, {"type", "params"}, "an insert");
@@ -635,7 +639,7 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
                 if (other.action == SceneAction::Play && other.voice == e.voice)
                     later = " (its play at " + other.pointer + " comes later, at frame " + std::to_string(other.frame) + ")";
             context.expected(voicePointers[index],
-                             "the name of a voice started by an earlier play (frame <= " + std::to_string(e.frame) + ")",
+                             "the name of a voice started by a play at or before frame " + std::to_string(e.frame),
                              jsonQuoted(e.voice) + (later.empty() ? " (no play names this voice)" : later));
         }
         std::vector<SceneEvent> sorted;

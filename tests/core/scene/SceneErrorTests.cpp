@@ -153,7 +153,7 @@ TEST_CASE("scene errors: negative times and frames", "[scene]") {
 
 TEST_CASE("scene errors: references to unknown sounds, buses and voices", "[scene]") {
     CHECK(expectError(withEvents(R"([{"time_s": 0, "play": "kik"}])"), ErrorCode::SceneSchema, "/events/0/play") ==
-          kFile + ": /events/0/play: expected the id of a sound in /sounds, found \"kik\" (did you mean 'kick'?)");
+          kFile + ": /events/0/play: expected the id of a sound in /sounds, found string \"kik\" (did you mean 'kick'?)");
     expectError(withEvents(R"([{"time_s": 0, "play": "kick", "bus": "fxx"}])"), ErrorCode::SceneSchema,
                 "/events/0/bus");
     expectError(R"({"segue_scene": 1, "buses": [{"id": "a", "parent": "nowhere"}]})", ErrorCode::SceneSchema,
@@ -197,7 +197,7 @@ TEST_CASE("scene errors: references to unknown sounds, buses and voices", "[scen
 TEST_CASE("scene errors: duplicate ids and the reserved master id", "[scene]") {
     CHECK(expectError(R"({"segue_scene": 1, "sounds": [{"id": "a", "file": "a.wav"}, {"id": "a", "file": "b.wav"}]})",
                       ErrorCode::SceneSchema, "/sounds/1/id") ==
-          kFile + ": /sounds/1/id: expected a unique sound id, found \"a\" again (first at /sounds/0/id)");
+          kFile + ": /sounds/1/id: expected a unique sound id, found string \"a\" again (first at /sounds/0/id)");
     expectError(R"({"segue_scene": 1, "buses": [{"id": "a"}, {"id": "b"}, {"id": "a"}]})", ErrorCode::SceneSchema,
                 "/buses/2/id");
     expectError(R"({"segue_scene": 1, "buses": [{"id": "master"}]})", ErrorCode::SceneSchema, "/buses/0/id");
