@@ -22,3 +22,20 @@ set(SEGUE_ALSA_HOME ${CMAKE_CURRENT_BINARY_DIR}/alsa-home)
 file(MAKE_DIRECTORY ${SEGUE_ALSA_HOME})
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/rt/asoundrc.in ${SEGUE_ALSA_HOME}/.asoundrc @ONLY)
 catch_discover_tests(segue_rt_tests PROPERTIES LABELS "rt" ENVIRONMENT "HOME=${SEGUE_ALSA_HOME}")
+
+# Golden-audio tests: the bundled scenes against committed renders (tests/golden/expected/).
+include(SegueGolden)
+file(GLOB SEGUE_GOLDEN_SCENES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/golden/scenes/*.json)
+foreach(scene ${SEGUE_GOLDEN_SCENES})
+  get_filename_component(name ${scene} NAME_WE)
+  segue_add_golden_test(NAME ${name} SCENE ${scene}
+    GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/${name}.flac)
+endforeach()
+# The demo's first 4 seconds at 24 kHz (the whole demo is rendered by tools/bootstrap.sh).
+segue_add_golden_test(NAME demo SCENE ${PROJECT_SOURCE_DIR}/content/demo.json
+  GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/demo.flac ARGS --seconds 4 --sample-rate 24000)
+
+# The command line: exit statuses and messages for good and bad input.
+add_test(NAME cli.bad-input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:segue>
+  ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.bad-input PROPERTIES LABELS "cli")

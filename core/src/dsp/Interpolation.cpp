@@ -11,13 +11,20 @@
 
 #include "segue/core/Interpolation.h"
 
+#include "dsp/SimdPath.h"
 #include "dsp/SincTable.h"
+
+#include <atomic>
 
 #include <cmath>
 #include <cstring>
 
 #ifdef __SSE2__
 #include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define SEGUE_HAVE_AVX_SINC 1
 #endif
 
 namespace segue {
@@ -121,7 +128,8 @@ void resampleLinear(const float* p, Walker& w, float* outL, float* outR, int fra
     int n = 0;
 #ifdef __SSE2__
     const __m128 scale = _mm_set1_ps(kFracToFloat);
-    for (; n + 4 <= frames; n += 4) {
+    const int simdFrames = dsp::activeSimdPath() == dsp::SimdPath::Scalar ? 0 : frames;
+    for (; n + 4 <= simdFrames; n += 4) {
         const uint64_t a0 = w.acc, a1 = a0 + w.step, a2 = a1 + w.step, a3 = a2 + w.step;
         w.acc = a3 + w.step;
         const __m128i fr =
@@ -174,7 +182,8 @@ void resampleCubic(const float* p, Walker& w, float* outL, float* outR, int fram
     const __m128 kP6 = _mm_set1_ps(1.0f / 6.0f);
     const __m128 kP2 = _mm_set1_ps(0.5f);
     const __m128 kM2 = _mm_set1_ps(-0.5f);
-    for (; n + 4 <= frames; n += 4) {
+    const int simdFrames = dsp::activeSimdPath() == dsp::SimdPath::Scalar ? 0 : frames;
+    for (; n + 4 <= simdFrames; n += 4) {
         const uint64_t a0 = w.acc, a1 = a0 + w.step, a2 = a1 + w.step, a3 = a2 + w.step;
         w.acc = a3 + w.step;
         const __m128i fr =
@@ -233,62 +242,63 @@ void resampleCubic(const float* p, Walker& w, float* outL, float* outR, int fram
     }
 }
 
+// ---- path selection -------------------------------------------------------------------------------------
+
+std::atomic<uint8_t> g_simdLimit{uint8_t(dsp::SimdPath::Avx)};
+
+dsp::SimdPath widestSimdPath() noexcept {
+#ifdef SEGUE_HAVE_AVX_SINC
+    static const bool hasAvx = __builtin_cpu_supports("avx");
+    if (hasAvx) return dsp::SimdPath::Avx;
+#endif
+#ifdef __SSE2__
+    return dsp::SimdPath::Sse2;
+#else
+    return dsp::SimdPath::Scalar;
+#endif
+}
+
+using SincPath = dsp::SimdPath;
+inline SincPath sincPath() noexcept {
+    return dsp::activeSimdPath();
+}
+
 // ---- sinc -----------------------------------------------------------------------------------------------
 //
 // Per output frame: coefficient row = row[p] + f * (row[p + 1] - row[p]), then a dot product with the
-// source window. Mono accumulates taps in 8 lanes (tap i in lane i mod 8), reduced as
-// ((l0 + l4) + (l2 + l6)) + ((l1 + l5) + (l3 + l7)). Stereo accumulates 4 lanes per channel.
+// source window. Taps come in groups of 8 (taps is a multiple of 8). One summation order for every path:
+//   mono    lane j (0..7) accumulates taps 8g + j over the groups g; the frame is
+//           ((l0 + l4) + (l2 + l6)) + ((l1 + l5) + (l3 + l7)).
+//   stereo  four accumulators of L R L R lanes: ae and be take taps 8g + 0..1 and 8g + 2..3, ao and bo take
+//           8g + 4..5 and 8g + 6..7; v = (ae + be) + (ao + bo), then L = v0 + v2 and R = v1 + v3.
+// The scalar, SSE2 and AVX paths are bit-identical, so AVX is chosen at run time without changing a render.
+
+struct SincFrame {
+    const float* r0; // row p
+    const float* r1; // row p + 1
+    float f;         // position between the rows
+    const float* s;  // first source frame read
+};
 
 template <int C>
-void resampleSinc(const float* p, Walker& w, const SincTable::Scale& scale, float* outL, float* outR,
-                  int frames) noexcept {
+inline SincFrame sincFrame(const float* p, const Walker& w, const SincTable::Scale& scale) noexcept {
+    const uint64_t ph = uint64_t(w.frac()) * scale.phases;
+    const float* r0 = scale.rows + size_t(ph >> 32) * size_t(scale.taps);
+    return {r0, r0 + scale.taps, fracToFloat(uint32_t(ph)), p + (w.index() - (scale.half - 1)) * C};
+}
+
+template <int C>
+[[maybe_unused]] void resampleSincScalar(const float* p, Walker& w, const SincTable::Scale& scale,
+                                         float* outL, float* outR, int frames) noexcept {
     const int taps = scale.taps;
-    const int64_t before = scale.half - 1;
-    const uint64_t phases = scale.phases;
     for (int n = 0; n < frames; ++n, w.next()) {
-        const uint64_t ph = uint64_t(w.frac()) * phases;
-        const float* r0 = scale.rows + size_t(ph >> 32) * size_t(taps);
-        const float* r1 = r0 + taps;
-        const float f = fracToFloat(uint32_t(ph));
-        const float* s = p + (w.index() - before) * C;
-#ifdef __SSE2__
-        const __m128 vf = _mm_set1_ps(f);
-        if constexpr (C == 1) {
-            __m128 acc0 = _mm_setzero_ps();
-            __m128 acc1 = _mm_setzero_ps();
-            for (int k = 0; k < taps; k += 8) {
-                const __m128 a0 = _mm_load_ps(r0 + k), b0 = _mm_load_ps(r1 + k);
-                const __m128 a1 = _mm_load_ps(r0 + k + 4), b1 = _mm_load_ps(r1 + k + 4);
-                const __m128 c0 = _mm_add_ps(a0, _mm_mul_ps(vf, _mm_sub_ps(b0, a0)));
-                const __m128 c1 = _mm_add_ps(a1, _mm_mul_ps(vf, _mm_sub_ps(b1, a1)));
-                acc0 = _mm_add_ps(acc0, _mm_mul_ps(c0, _mm_loadu_ps(s + k)));
-                acc1 = _mm_add_ps(acc1, _mm_mul_ps(c1, _mm_loadu_ps(s + k + 4)));
-            }
-            __m128 v = _mm_add_ps(acc0, acc1);             // v_j = l_j + l_(j+4)
-            v = _mm_add_ps(v, _mm_movehl_ps(v, v));        // v0 + v2, v1 + v3
-            v = _mm_add_ss(v, _mm_shuffle_ps(v, v, 0x55)); // (v0 + v2) + (v1 + v3)
-            outL[n] = _mm_cvtss_f32(v);
-        } else {
-            __m128 accA = _mm_setzero_ps(); // L(tap 4g) R(tap 4g) L(4g+1) R(4g+1)
-            __m128 accB = _mm_setzero_ps(); // L(4g+2) R(4g+2) L(4g+3) R(4g+3)
-            for (int k = 0; k < taps; k += 4) {
-                const __m128 a = _mm_load_ps(r0 + k), b = _mm_load_ps(r1 + k);
-                const __m128 c = _mm_add_ps(a, _mm_mul_ps(vf, _mm_sub_ps(b, a)));
-                accA = _mm_add_ps(accA, _mm_mul_ps(_mm_unpacklo_ps(c, c), _mm_loadu_ps(s + 2 * k)));
-                accB = _mm_add_ps(accB, _mm_mul_ps(_mm_unpackhi_ps(c, c), _mm_loadu_ps(s + 2 * k + 4)));
-            }
-            __m128 v = _mm_add_ps(accA, accB);      // L_even R_even L_odd R_odd
-            v = _mm_add_ps(v, _mm_movehl_ps(v, v)); // L R
-            outL[n] = _mm_cvtss_f32(v);
-            outR[n] = _mm_cvtss_f32(_mm_shuffle_ps(v, v, 0x55));
-        }
-#else
+        const SincFrame k = sincFrame<C>(p, w, scale);
         if constexpr (C == 1) {
             float l[8] = {};
-            for (int k = 0; k < taps; k += 8) {
+            for (int g = 0; g < taps; g += 8) {
                 for (int j = 0; j < 8; ++j) {
-                    const float c = r0[k + j] + f * (r1[k + j] - r0[k + j]);
-                    l[j] = l[j] + c * s[k + j];
+                    const float c = k.r0[g + j] + k.f * (k.r1[g + j] - k.r0[g + j]);
+                    l[j] = l[j] + c * k.s[g + j];
                 }
             }
             float v[4];
@@ -296,29 +306,123 @@ void resampleSinc(const float* p, Walker& w, const SincTable::Scale& scale, floa
                 v[j] = l[j] + l[j + 4];
             outL[n] = (v[0] + v[2]) + (v[1] + v[3]);
         } else {
-            float a[4] = {}, b[4] = {};
-            for (int k = 0; k < taps; k += 4) {
-                float c[4];
-                for (int j = 0; j < 4; ++j)
-                    c[j] = r0[k + j] + f * (r1[k + j] - r0[k + j]);
-                const float* x = s + 2 * k;
-                a[0] = a[0] + c[0] * x[0];
-                a[1] = a[1] + c[0] * x[1];
-                a[2] = a[2] + c[1] * x[2];
-                a[3] = a[3] + c[1] * x[3];
-                b[0] = b[0] + c[2] * x[4];
-                b[1] = b[1] + c[2] * x[5];
-                b[2] = b[2] + c[3] * x[6];
-                b[3] = b[3] + c[3] * x[7];
+            float ae[4] = {}, be[4] = {}, ao[4] = {}, bo[4] = {};
+            for (int g = 0; g < taps; g += 8) {
+                float c[8];
+                for (int j = 0; j < 8; ++j)
+                    c[j] = k.r0[g + j] + k.f * (k.r1[g + j] - k.r0[g + j]);
+                const float* x = k.s + 2 * g;
+                for (int j = 0; j < 4; ++j) {
+                    ae[j] = ae[j] + c[j / 2] * x[j];
+                    be[j] = be[j] + c[2 + j / 2] * x[4 + j];
+                    ao[j] = ao[j] + c[4 + j / 2] * x[8 + j];
+                    bo[j] = bo[j] + c[6 + j / 2] * x[12 + j];
+                }
             }
             float v[4];
             for (int j = 0; j < 4; ++j)
-                v[j] = a[j] + b[j];
+                v[j] = (ae[j] + be[j]) + (ao[j] + bo[j]);
             outL[n] = v[0] + v[2];
             outR[n] = v[1] + v[3];
         }
-#endif
     }
+}
+
+#ifdef __SSE2__
+template <int C>
+void resampleSincSse(const float* p, Walker& w, const SincTable::Scale& scale, float* outL, float* outR,
+                     int frames) noexcept {
+    const int taps = scale.taps;
+    for (int n = 0; n < frames; ++n, w.next()) {
+        const SincFrame k = sincFrame<C>(p, w, scale);
+        const __m128 vf = _mm_set1_ps(k.f);
+        auto coefficients = [&](int i) {
+            const __m128 a = _mm_load_ps(k.r0 + i), b = _mm_load_ps(k.r1 + i);
+            return _mm_add_ps(a, _mm_mul_ps(vf, _mm_sub_ps(b, a)));
+        };
+        if constexpr (C == 1) {
+            __m128 acc0 = _mm_setzero_ps();
+            __m128 acc1 = _mm_setzero_ps();
+            for (int g = 0; g < taps; g += 8) {
+                acc0 = _mm_add_ps(acc0, _mm_mul_ps(coefficients(g), _mm_loadu_ps(k.s + g)));
+                acc1 = _mm_add_ps(acc1, _mm_mul_ps(coefficients(g + 4), _mm_loadu_ps(k.s + g + 4)));
+            }
+            __m128 v = _mm_add_ps(acc0, acc1);             // v_j = l_j + l_(j+4)
+            v = _mm_add_ps(v, _mm_movehl_ps(v, v));        // v0 + v2, v1 + v3
+            v = _mm_add_ss(v, _mm_shuffle_ps(v, v, 0x55)); // (v0 + v2) + (v1 + v3)
+            outL[n] = _mm_cvtss_f32(v);
+        } else {
+            __m128 ae = _mm_setzero_ps(), be = _mm_setzero_ps(), ao = _mm_setzero_ps(), bo = _mm_setzero_ps();
+            for (int g = 0; g < taps; g += 8) {
+                const float* x = k.s + 2 * g;
+                const __m128 c0 = coefficients(g), c1 = coefficients(g + 4);
+                ae = _mm_add_ps(ae, _mm_mul_ps(_mm_unpacklo_ps(c0, c0), _mm_loadu_ps(x)));
+                be = _mm_add_ps(be, _mm_mul_ps(_mm_unpackhi_ps(c0, c0), _mm_loadu_ps(x + 4)));
+                ao = _mm_add_ps(ao, _mm_mul_ps(_mm_unpacklo_ps(c1, c1), _mm_loadu_ps(x + 8)));
+                bo = _mm_add_ps(bo, _mm_mul_ps(_mm_unpackhi_ps(c1, c1), _mm_loadu_ps(x + 12)));
+            }
+            __m128 v = _mm_add_ps(_mm_add_ps(ae, be), _mm_add_ps(ao, bo)); // L R L R
+            v = _mm_add_ps(v, _mm_movehl_ps(v, v));                        // L R
+            outL[n] = _mm_cvtss_f32(v);
+            outR[n] = _mm_cvtss_f32(_mm_shuffle_ps(v, v, 0x55));
+        }
+    }
+}
+#endif
+
+#ifdef SEGUE_HAVE_AVX_SINC
+// AVX without FMA: the same products and sums as the SSE2 path, 8 lanes at a time.
+template <int C>
+__attribute__((target("avx"))) void resampleSincAvx(const float* p, Walker& w, const SincTable::Scale& scale,
+                                                    float* outL, float* outR, int frames) noexcept {
+    const int taps = scale.taps;
+    for (int n = 0; n < frames; ++n, w.next()) {
+        const SincFrame k = sincFrame<C>(p, w, scale);
+        const __m256 vf = _mm256_set1_ps(k.f);
+        __m256 acc0 = _mm256_setzero_ps(); // mono: lanes 0..7; stereo: ae | ao
+        __m256 acc1 = _mm256_setzero_ps(); // stereo: be | bo
+        for (int g = 0; g < taps; g += 8) {
+            const __m256 a = _mm256_load_ps(k.r0 + g), b = _mm256_load_ps(k.r1 + g);
+            const __m256 c = _mm256_add_ps(a, _mm256_mul_ps(vf, _mm256_sub_ps(b, a)));
+            if constexpr (C == 1) {
+                acc0 = _mm256_add_ps(acc0, _mm256_mul_ps(c, _mm256_loadu_ps(k.s + g)));
+            } else {
+                const float* x = k.s + 2 * g;
+                const __m256 xa =
+                    _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(x)), _mm_loadu_ps(x + 8), 1);
+                const __m256 xb = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(x + 4)),
+                                                       _mm_loadu_ps(x + 12), 1);
+                acc0 = _mm256_add_ps(acc0, _mm256_mul_ps(_mm256_unpacklo_ps(c, c), xa));
+                acc1 = _mm256_add_ps(acc1, _mm256_mul_ps(_mm256_unpackhi_ps(c, c), xb));
+            }
+        }
+        if constexpr (C == 1) {
+            __m128 v = _mm_add_ps(_mm256_castps256_ps128(acc0), _mm256_extractf128_ps(acc0, 1));
+            v = _mm_add_ps(v, _mm_movehl_ps(v, v));
+            v = _mm_add_ss(v, _mm_shuffle_ps(v, v, 0x55));
+            outL[n] = _mm_cvtss_f32(v);
+        } else {
+            const __m256 ab = _mm256_add_ps(acc0, acc1); // (ae + be) | (ao + bo)
+            __m128 v = _mm_add_ps(_mm256_castps256_ps128(ab), _mm256_extractf128_ps(ab, 1));
+            v = _mm_add_ps(v, _mm_movehl_ps(v, v));
+            outL[n] = _mm_cvtss_f32(v);
+            outR[n] = _mm_cvtss_f32(_mm_shuffle_ps(v, v, 0x55));
+        }
+    }
+}
+
+#endif
+
+template <int C>
+void resampleSinc(const float* p, Walker& w, const SincTable::Scale& scale, float* outL, float* outR,
+                  int frames) noexcept {
+#ifdef SEGUE_HAVE_AVX_SINC
+    if (sincPath() == SincPath::Avx) return resampleSincAvx<C>(p, w, scale, outL, outR, frames);
+#endif
+#ifdef __SSE2__
+    if (sincPath() != SincPath::Scalar) return resampleSincSse<C>(p, w, scale, outL, outR, frames);
+#endif
+    resampleSincScalar<C>(p, w, scale, outL, outR, frames);
 }
 
 template <int C> void passThrough(const float* p, float* outL, float* outR, int frames) noexcept {
@@ -358,6 +462,32 @@ void resampleChannels(InterpolationTier tier, const float* src, SourcePosition& 
 }
 
 } // namespace
+
+namespace dsp {
+
+void setSimdPathLimit(SimdPath limit) noexcept {
+    g_simdLimit.store(uint8_t(limit), std::memory_order_relaxed);
+}
+
+SimdPath activeSimdPath() noexcept {
+    const uint8_t limit = g_simdLimit.load(std::memory_order_relaxed);
+    const uint8_t widest = uint8_t(widestSimdPath());
+    return SimdPath(limit < widest ? limit : widest);
+}
+
+const char* toString(SimdPath path) noexcept {
+    switch (path) {
+    case SimdPath::Scalar:
+        return "scalar";
+    case SimdPath::Sse2:
+        return "sse2";
+    case SimdPath::Avx:
+        return "avx";
+    }
+    return "unknown";
+}
+
+} // namespace dsp
 
 void resample(InterpolationTier tier, const float* src, int channels, SourcePosition& pos, uint64_t step,
               float* outLeft, float* outRight, int frames) noexcept {

@@ -8,7 +8,8 @@ namespace segue::nodes {
 BuiltinNode::BuiltinNode(const BuiltinParameter* parameters, int count) noexcept
     : m_parameters(parameters), m_parameterCount(count) {
     m_initialValues.reserve(size_t(count));
-    for (int i = 0; i < count; ++i) m_initialValues.push_back(parameters[i].info.defaultValue);
+    for (int i = 0; i < count; ++i)
+        m_initialValues.push_back(parameters[i].info.defaultValue);
 }
 
 bool BuiltinNode::setInitialParameter(uint32_t id, double value) {
@@ -53,7 +54,8 @@ ProcessStatus BuiltinNode::process(const ProcessContext& context) noexcept {
                 applyParameter(event.parameterId, clampParameter(event.parameterId, event.value));
         }
         int end = frames;
-        if (eventIndex < context.eventCount) end = std::clamp(context.events[eventIndex].frameOffset, position + 1, frames);
+        if (eventIndex < context.eventCount)
+            end = std::clamp(context.events[eventIndex].frameOffset, position + 1, frames);
         processRange(context, channels, position, end);
         position = end;
     }

@@ -59,7 +59,9 @@ struct LinearRamp {
 // Below this magnitude (-300 dB) recursive state is set to exactly 0: no denormal can arise, whatever the
 // thread's flush-to-zero flags say.
 constexpr double kStateFloor = 1e-15;
-inline double flushTiny(double x) noexcept { return (x < kStateFloor && x > -kStateFloor) ? 0.0 : x; }
+inline double flushTiny(double x) noexcept {
+    return (x < kStateFloor && x > -kStateFloor) ? 0.0 : x;
+}
 
 class BuiltinNode : public Node {
 public:

@@ -35,9 +35,12 @@ std::string escapePointerToken(const std::string& token) {
     std::string out;
     out.reserve(token.size());
     for (char c : token) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
     }
     return out;
 }
@@ -59,15 +62,16 @@ Result<uint32_t> checkBuiltinParameter(const std::string& type, const std::strin
         const std::string kind = p.integer ? "integer" : "number";
         if (!std::isfinite(value) || value < p.info.minValue || value > p.info.maxValue ||
             (p.integer && value != std::floor(value)))
-            return makeError(ErrorCode::SceneSchema, pointer + ": expected " + kind + " from " + range + unit +
-                                                         " for '" + name + "' of '" + type + "', found number " +
-                                                         formatNumber(value));
+            return makeError(ErrorCode::SceneSchema, pointer + ": expected " + kind + " from " + range +
+                                                         unit + " for '" + name + "' of '" + type +
+                                                         "', found number " + formatNumber(value));
         return p.info.id;
     }
     std::string names;
-    for (const BuiltinParameter& p : table) names += (names.empty() ? "" : ", ") + p.info.name;
-    return makeError(ErrorCode::SceneSchema,
-                     pointer + ": unknown parameter '" + name + "' of '" + type + "'; expected one of " + names);
+    for (const BuiltinParameter& p : table)
+        names += (names.empty() ? "" : ", ") + p.info.name;
+    return makeError(ErrorCode::SceneSchema, pointer + ": unknown parameter '" + name + "' of '" + type +
+                                                 "'; expected one of " + names);
 }
 
 } // namespace segue::nodes
@@ -78,9 +82,10 @@ Result<std::shared_ptr<Node>> createBuiltinNode(const SceneInsert& insert, const
     std::unique_ptr<nodes::BuiltinNode> node = nodes::makeBuiltinNode(insert.type);
     if (!node) {
         std::string types;
-        for (const std::string& t : nodes::builtinNodeTypes()) types += (types.empty() ? "" : ", ") + t;
-        return makeError(ErrorCode::SceneSchema, where + "/type: unknown node type '" + insert.type +
-                                                     "'; expected one of " + types);
+        for (const std::string& t : nodes::builtinNodeTypes())
+            types += (types.empty() ? "" : ", ") + t;
+        return makeError(ErrorCode::SceneSchema,
+                         where + "/type: unknown node type '" + insert.type + "'; expected one of " + types);
     }
     for (const auto& [name, value] : insert.params) {
         Result<uint32_t> id = nodes::checkBuiltinParameter(insert.type, name, value, where);

@@ -8,13 +8,25 @@ namespace segue::nodes {
 
 namespace {
 const BuiltinParameter kDelayParameters[] = {
-    {ParameterInfo{.id = DelayNode::kTimeSeconds, .name = "time_s", .unit = "s", .minValue = 0.001,
-                   .maxValue = DelayNode::kMaxTimeSeconds, .defaultValue = 0.25},
+    {ParameterInfo{.id = DelayNode::kTimeSeconds,
+                   .name = "time_s",
+                   .unit = "s",
+                   .minValue = 0.001,
+                   .maxValue = DelayNode::kMaxTimeSeconds,
+                   .defaultValue = 0.25},
      false},
-    {ParameterInfo{.id = DelayNode::kFeedback, .name = "feedback", .unit = "", .minValue = 0.0, .maxValue = 0.95,
+    {ParameterInfo{.id = DelayNode::kFeedback,
+                   .name = "feedback",
+                   .unit = "",
+                   .minValue = 0.0,
+                   .maxValue = 0.95,
                    .defaultValue = 0.3},
      false},
-    {ParameterInfo{.id = DelayNode::kMix, .name = "mix", .unit = "", .minValue = 0.0, .maxValue = 1.0,
+    {ParameterInfo{.id = DelayNode::kMix,
+                   .name = "mix",
+                   .unit = "",
+                   .minValue = 0.0,
+                   .maxValue = 1.0,
                    .defaultValue = 0.5},
      false},
 };
@@ -22,8 +34,12 @@ const BuiltinParameter kDelayParameters[] = {
 
 DelayNode::DelayNode() noexcept : BuiltinNode(kDelayParameters, parameterTableSize()) {}
 
-const BuiltinParameter* DelayNode::parameters() noexcept { return kDelayParameters; }
-int DelayNode::parameterTableSize() noexcept { return int(std::size(kDelayParameters)); }
+const BuiltinParameter* DelayNode::parameters() noexcept {
+    return kDelayParameters;
+}
+int DelayNode::parameterTableSize() noexcept {
+    return int(std::size(kDelayParameters));
+}
 
 int64_t DelayNode::tailFramesFor(int64_t delayFrames, double feedback) noexcept {
     if (feedback <= 0.0) return delayFrames;
@@ -37,7 +53,8 @@ int64_t DelayNode::delayFramesFor(double timeSeconds) const noexcept {
 
 Result<void> DelayNode::prepare(const NodePrepare& prepare) {
     if (prepare.sampleRate <= 0 || prepare.channels <= 0)
-        return makeError(ErrorCode::InvalidArgument, "delay: prepare needs a positive sample rate and channel count");
+        return makeError(ErrorCode::InvalidArgument,
+                         "delay: prepare needs a positive sample rate and channel count");
     m_channels = prepare.channels;
     m_sampleRate = double(prepare.sampleRate);
     m_maxDelayFrames = std::max<int64_t>(1, std::llround(kMaxTimeSeconds * m_sampleRate));
@@ -58,10 +75,13 @@ Result<void> DelayNode::prepare(const NodePrepare& prepare) {
 }
 
 void DelayNode::reset() noexcept {
-    for (std::vector<float>& line : m_lines) std::fill(line.begin(), line.end(), 0.0f);
+    for (std::vector<float>& line : m_lines)
+        std::fill(line.begin(), line.end(), 0.0f);
     m_writeIndex = 0;
-    if (m_pendingTapFrames >= 0) m_tapFrames = m_pendingTapFrames;
-    else if (m_nextTapFrames >= 0) m_tapFrames = m_nextTapFrames;
+    if (m_pendingTapFrames >= 0)
+        m_tapFrames = m_pendingTapFrames;
+    else if (m_nextTapFrames >= 0)
+        m_tapFrames = m_nextTapFrames;
     m_nextTapFrames = -1;
     m_pendingTapFrames = -1;
     m_crossfadePosition = 0;
@@ -91,10 +111,17 @@ void DelayNode::startCrossfade(int64_t toFrames) noexcept {
 
 void DelayNode::applyParameter(uint32_t id, double value) noexcept {
     switch (id) {
-    case kTimeSeconds: startCrossfade(delayFramesFor(value)); break;
-    case kFeedback: m_feedback.rampTo(value, m_rampFrames); break;
-    case kMix: m_mix.rampTo(value, m_rampFrames); break;
-    default: break;
+    case kTimeSeconds:
+        startCrossfade(delayFramesFor(value));
+        break;
+    case kFeedback:
+        m_feedback.rampTo(value, m_rampFrames);
+        break;
+    case kMix:
+        m_mix.rampTo(value, m_rampFrames);
+        break;
+    default:
+        break;
     }
     updateTail();
 }

@@ -48,18 +48,18 @@ private:
     // Immutable after prepare.
     int m_channels = 0;
     double m_sampleRate = 48000.0;
-    int64_t m_lineFrames = 1;      // ring length: max delay + 1
+    int64_t m_lineFrames = 1; // ring length: max delay + 1
     int64_t m_maxDelayFrames = 1;
     int64_t m_crossfadeFrames = 1;
     int64_t m_rampFrames = 1;
     // Audio thread only (after prepare).
     std::vector<std::vector<float>> m_lines; // one ring per channel, allocated in prepare
     int64_t m_writeIndex = 0;
-    int64_t m_tapFrames = 1;       // current delay
-    int64_t m_nextTapFrames = -1;  // crossfade target, -1 = none
+    int64_t m_tapFrames = 1;         // current delay
+    int64_t m_nextTapFrames = -1;    // crossfade target, -1 = none
     int64_t m_pendingTapFrames = -1; // arrived during a crossfade
     int64_t m_crossfadePosition = 0;
-    int64_t m_silentWrites = 0;    // consecutive frames that wrote 0 to every line
+    int64_t m_silentWrites = 0; // consecutive frames that wrote 0 to every line
     LinearRamp m_feedback;
     LinearRamp m_mix;
     // Written by the audio thread (and prepare), read by any thread.

@@ -9,13 +9,25 @@ namespace segue::nodes {
 
 namespace {
 const BuiltinParameter kFilterParameters[] = {
-    {ParameterInfo{.id = FilterNode::kMode, .name = "mode", .unit = "", .minValue = 0.0, .maxValue = 2.0,
+    {ParameterInfo{.id = FilterNode::kMode,
+                   .name = "mode",
+                   .unit = "",
+                   .minValue = 0.0,
+                   .maxValue = 2.0,
                    .defaultValue = 0.0},
      true},
-    {ParameterInfo{.id = FilterNode::kCutoffHz, .name = "cutoff_hz", .unit = "Hz", .minValue = 20.0,
-                   .maxValue = 20000.0, .defaultValue = 1000.0},
+    {ParameterInfo{.id = FilterNode::kCutoffHz,
+                   .name = "cutoff_hz",
+                   .unit = "Hz",
+                   .minValue = 20.0,
+                   .maxValue = 20000.0,
+                   .defaultValue = 1000.0},
      false},
-    {ParameterInfo{.id = FilterNode::kQ, .name = "q", .unit = "", .minValue = 0.5, .maxValue = 20.0,
+    {ParameterInfo{.id = FilterNode::kQ,
+                   .name = "q",
+                   .unit = "",
+                   .minValue = 0.5,
+                   .maxValue = 20.0,
                    .defaultValue = 0.7071067811865476},
      false},
 };
@@ -23,8 +35,12 @@ const BuiltinParameter kFilterParameters[] = {
 
 FilterNode::FilterNode() noexcept : BuiltinNode(kFilterParameters, parameterTableSize()) {}
 
-const BuiltinParameter* FilterNode::parameters() noexcept { return kFilterParameters; }
-int FilterNode::parameterTableSize() noexcept { return int(std::size(kFilterParameters)); }
+const BuiltinParameter* FilterNode::parameters() noexcept {
+    return kFilterParameters;
+}
+int FilterNode::parameterTableSize() noexcept {
+    return int(std::size(kFilterParameters));
+}
 
 double FilterNode::log2Cutoff(double cutoffHz) const noexcept {
     return std::log2(std::min(cutoffHz, kMaxCutoffFraction * m_sampleRate));
@@ -32,7 +48,8 @@ double FilterNode::log2Cutoff(double cutoffHz) const noexcept {
 
 Result<void> FilterNode::prepare(const NodePrepare& prepare) {
     if (prepare.sampleRate <= 0 || prepare.channels <= 0)
-        return makeError(ErrorCode::InvalidArgument, "filter: prepare needs a positive sample rate and channel count");
+        return makeError(ErrorCode::InvalidArgument,
+                         "filter: prepare needs a positive sample rate and channel count");
     m_channels = prepare.channels;
     m_sampleRate = double(prepare.sampleRate);
     m_smoothingFrames = std::max<int64_t>(1, std::llround(kSmoothingSeconds * m_sampleRate));
@@ -46,7 +63,8 @@ Result<void> FilterNode::prepare(const NodePrepare& prepare) {
 }
 
 void FilterNode::reset() noexcept {
-    for (SvfState& s : m_state) s = SvfState{};
+    for (SvfState& s : m_state)
+        s = SvfState{};
     m_log2CutoffHz.jump(m_log2CutoffHz.target);
     m_k.jump(m_k.target);
     updateCoefficients();
@@ -70,7 +88,9 @@ void FilterNode::updateTail() noexcept {
 
 void FilterNode::applyParameter(uint32_t id, double value) noexcept {
     switch (id) {
-    case kMode: m_mode = int(value); break;
+    case kMode:
+        m_mode = int(value);
+        break;
     case kCutoffHz:
         m_log2CutoffHz.rampTo(log2Cutoff(value), m_smoothingFrames);
         updateTail();
@@ -79,7 +99,8 @@ void FilterNode::applyParameter(uint32_t id, double value) noexcept {
         m_k.rampTo(1.0 / value, m_smoothingFrames);
         updateTail();
         break;
-    default: break;
+    default:
+        break;
     }
 }
 

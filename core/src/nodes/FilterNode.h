@@ -4,9 +4,9 @@
 // Unlike a direct-form biquad, its state stays meaningful when the coefficients change every sample, so
 // it stays bounded under audio-rate cutoff modulation.
 //
-// Parameters: 0 mode (0 lowpass, 1 highpass, 2 bandpass with 0 dB at the centre), 1 cutoff_hz (20 .. 20000, clamped to
-// 0.48 x the sample rate), 2 q (0.5 .. 20). Cutoff changes ramp linearly in log-frequency over 10 ms, q
-// changes ramp over the same time (in 1/q); mode changes switch at once.
+// Parameters: 0 mode (0 lowpass, 1 highpass, 2 bandpass with 0 dB at the centre), 1 cutoff_hz (20 .. 20000,
+// clamped to 0.48 x the sample rate), 2 q (0.5 .. 20). Cutoff changes ramp linearly in log-frequency over 10
+// ms, q changes ramp over the same time (in 1/q); mode changes switch at once.
 //
 // Threads: see BuiltinNode.h.
 

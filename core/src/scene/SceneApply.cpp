@@ -34,10 +34,11 @@ Error prefixed(const SceneDesc& scene, const std::string& pointer, const Error& 
 Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
     const EngineConfig& config = engine.config();
     if (config.sampleRate != scene.sampleRate)
-        return makeError(ErrorCode::InvalidArgument,
-                         scene.path + ": /sample_rate: expected the engine's rate " + std::to_string(config.sampleRate) +
-                             " Hz (event times are converted at the scene's rate), found " +
-                             std::to_string(scene.sampleRate) + " Hz; parse the scene with that sample rate override");
+        return makeError(
+            ErrorCode::InvalidArgument,
+            scene.path + ": /sample_rate: expected the engine's rate " + std::to_string(config.sampleRate) +
+                " Hz (event times are converted at the scene's rate), found " +
+                std::to_string(scene.sampleRate) + " Hz; parse the scene with that sample rate override");
 
     // ---- 1. checks ------------------------------------------------------------------------------------
     size_t newBuses = 0;
@@ -45,17 +46,19 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
         if (scene.buses[i].id == "master") continue;
         ++newBuses;
         if (engine.findBus(scene.buses[i].id))
-            return makeError(ErrorCode::InvalidArgument, scene.path + ": " + busPointer(scene, i) +
-                                                             "/id: expected a bus name not used in the engine yet, found \"" +
-                                                             scene.buses[i].id + "\" (it already exists)");
+            return makeError(ErrorCode::InvalidArgument,
+                             scene.path + ": " + busPointer(scene, i) +
+                                 "/id: expected a bus name not used in the engine yet, found \"" +
+                                 scene.buses[i].id + "\" (it already exists)");
     }
     if (int64_t(newBuses) + 1 > int64_t(config.busCapacity))
-        return makeError(ErrorCode::CapacityExceeded, scene.path + ": /buses: expected at most " +
-                                                          std::to_string(config.busCapacity - 1) +
-                                                          " buses (EngineConfig::busCapacity includes master), found " +
-                                                          std::to_string(newBuses));
+        return makeError(ErrorCode::CapacityExceeded,
+                         scene.path + ": /buses: expected at most " + std::to_string(config.busCapacity - 1) +
+                             " buses (EngineConfig::busCapacity includes master), found " +
+                             std::to_string(newBuses));
 
-    const NodePrepare prepare{.sampleRate = config.sampleRate, .maxBlockFrames = config.blockFrames,
+    const NodePrepare prepare{.sampleRate = config.sampleRate,
+                              .maxBlockFrames = config.blockFrames,
                               .channels = config.outputChannels};
     std::vector<std::vector<std::shared_ptr<Node>>> chains(scene.buses.size());
     for (size_t i = 0; i < scene.buses.size(); ++i) {
@@ -75,7 +78,8 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
         std::error_code ec;
         const fs::file_status status = fs::status(scene.sounds[i].path, ec);
         if (!fs::exists(status))
-            return makeError(ErrorCode::FileNotFound, scene.path + ": " + pointer + ": expected an audio file, found no file at " +
+            return makeError(ErrorCode::FileNotFound, scene.path + ": " + pointer +
+                                                          ": expected an audio file, found no file at " +
                                                           scene.sounds[i].path);
         if (fs::is_directory(status))
             return makeError(ErrorCode::FileUnreadable, scene.path + ": " + pointer +
@@ -86,7 +90,8 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
     // ---- 2. sounds ------------------------------------------------------------------------------------
     SceneInstance instance;
     const auto unloadAll = [&] {
-        for (const auto& [id, handle] : instance.sounds) engine.unloadSound(handle);
+        for (const auto& [id, handle] : instance.sounds)
+            engine.unloadSound(handle);
     };
     for (size_t i = 0; i < scene.sounds.size(); ++i) {
         const SceneSound& sound = scene.sounds[i];
@@ -103,8 +108,10 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
     std::vector<std::pair<BusHandle, BusHandle>> sendsSet;
     std::vector<BusHandle> chainsSet;
     const auto fail = [&](const std::string& pointer, const Error& error) -> Error {
-        for (const auto& [from, to] : sendsSet) (void)engine.removeSend(from, to);
-        for (BusHandle bus : chainsSet) (void)engine.setInserts(bus, {});
+        for (const auto& [from, to] : sendsSet)
+            (void)engine.removeSend(from, to);
+        for (BusHandle bus : chainsSet)
+            (void)engine.setInserts(bus, {});
         unloadAll();
         return prefixed(scene, pointer, error);
     };
@@ -131,8 +138,9 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
             progressed = true;
         }
         if (!progressed)
-            return fail(busPointer(scene, *pending.begin()) + "/parent",
-                        makeError(ErrorCode::Internal, "unresolvable parent (the parser should have caught it)"));
+            return fail(
+                busPointer(scene, *pending.begin()) + "/parent",
+                makeError(ErrorCode::Internal, "unresolvable parent (the parser should have caught it)"));
     }
 
     const int64_t now = engine.renderedFrames();

@@ -12,26 +12,34 @@ using nodes::formatNumber;
 
 std::string describeJson(const Json& value) {
     switch (value.type()) {
-    case Json::value_t::null: return "null";
-    case Json::value_t::boolean: return value.get<bool>() ? "boolean true" : "boolean false";
+    case Json::value_t::null:
+        return "null";
+    case Json::value_t::boolean:
+        return value.get<bool>() ? "boolean true" : "boolean false";
     case Json::value_t::number_integer:
-    case Json::value_t::number_unsigned: return "integer " + value.dump();
-    case Json::value_t::number_float: return "number " + formatNumber(value.get<double>());
+    case Json::value_t::number_unsigned:
+        return "integer " + value.dump();
+    case Json::value_t::number_float:
+        return "number " + formatNumber(value.get<double>());
     case Json::value_t::string: {
         std::string text = value.get<std::string>();
         if (text.size() > 60) text = text.substr(0, 57) + "...";
         return "string " + Json(text).dump();
     }
-    case Json::value_t::array: return "array of " + std::to_string(value.size());
-    case Json::value_t::object: return "object";
-    default: return "a value";
+    case Json::value_t::array:
+        return "array of " + std::to_string(value.size());
+    case Json::value_t::object:
+        return "object";
+    default:
+        return "a value";
     }
 }
 
 namespace {
 size_t editDistance(const std::string& a, const std::string& b) {
     std::vector<size_t> row(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (size_t j = 0; j <= b.size(); ++j)
+        row[j] = j;
     for (size_t i = 1; i <= a.size(); ++i) {
         size_t diagonal = row[0];
         row[0] = i;
@@ -44,7 +52,9 @@ size_t editDistance(const std::string& a, const std::string& b) {
     return row[b.size()];
 }
 
-std::string withUnit(const std::string& unit) { return unit.empty() ? "" : " (" + unit + ")"; }
+std::string withUnit(const std::string& unit) {
+    return unit.empty() ? "" : " (" + unit + ")";
+}
 } // namespace
 
 std::string closestName(const std::string& name, const std::vector<std::string>& candidates) {
@@ -59,13 +69,14 @@ std::string closestName(const std::string& name, const std::vector<std::string>&
 
 std::string joinNames(const std::vector<std::string>& names) {
     std::string out;
-    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+    for (const std::string& n : names)
+        out += (out.empty() ? "" : ", ") + n;
     return out;
 }
 
 void SceneContext::fail(const std::string& pointer, const std::string& text) const {
-    throw SceneFailure{makeError(ErrorCode::SceneSchema, m_file + ": " + (pointer.empty() ? "(root)" : pointer) +
-                                                             ": " + text)};
+    throw SceneFailure{makeError(ErrorCode::SceneSchema,
+                                 m_file + ": " + (pointer.empty() ? "(root)" : pointer) + ": " + text)};
 }
 
 ObjectView::ObjectView(const SceneContext& context, const Json& value, std::string pointer,
@@ -81,7 +92,9 @@ ObjectView::ObjectView(const SceneContext& context, const Json& value, std::stri
     }
 }
 
-std::string ObjectView::child(const std::string& key) const { return m_pointer + "/" + escapePointerToken(key); }
+std::string ObjectView::child(const std::string& key) const {
+    return m_pointer + "/" + escapePointerToken(key);
+}
 
 const Json* ObjectView::find(const std::string& key) const {
     const auto it = m_value.find(key);
@@ -96,7 +109,8 @@ std::string ObjectView::requiredString(const std::string& key, const std::string
     return v->get<std::string>();
 }
 
-std::string ObjectView::string(const std::string& key, const std::string& fallback, const std::string& what) const {
+std::string ObjectView::string(const std::string& key, const std::string& fallback,
+                               const std::string& what) const {
     const Json* v = find(key);
     if (!v) return fallback;
     if (!v->is_string() || v->get_ref<const std::string&>().empty())
@@ -111,21 +125,25 @@ bool ObjectView::boolean(const std::string& key, bool fallback) const {
     return v->get<bool>();
 }
 
-double numberValue(const SceneContext& context, const Json& value, const std::string& pointer, double minValue,
-                   double maxValue, const std::string& unit) {
-    const std::string range = "number from " + formatNumber(minValue) + " to " + formatNumber(maxValue) + withUnit(unit);
+double numberValue(const SceneContext& context, const Json& value, const std::string& pointer,
+                   double minValue, double maxValue, const std::string& unit) {
+    const std::string range =
+        "number from " + formatNumber(minValue) + " to " + formatNumber(maxValue) + withUnit(unit);
     if (!value.is_number()) context.expected(pointer, range, describeJson(value));
     const double x = value.get<double>();
     if (!(x >= minValue && x <= maxValue)) context.expected(pointer, range, describeJson(value));
     return x;
 }
 
-int64_t integerValue(const SceneContext& context, const Json& value, const std::string& pointer, int64_t minValue,
-                     int64_t maxValue) {
+int64_t integerValue(const SceneContext& context, const Json& value, const std::string& pointer,
+                     int64_t minValue, int64_t maxValue) {
     std::string range;
-    if (minValue == std::numeric_limits<int64_t>::min()) range = "integer";
-    else if (maxValue == std::numeric_limits<int64_t>::max()) range = "integer >= " + std::to_string(minValue);
-    else range = "integer from " + std::to_string(minValue) + " to " + std::to_string(maxValue);
+    if (minValue == std::numeric_limits<int64_t>::min())
+        range = "integer";
+    else if (maxValue == std::numeric_limits<int64_t>::max())
+        range = "integer >= " + std::to_string(minValue);
+    else
+        range = "integer from " + std::to_string(minValue) + " to " + std::to_string(maxValue);
     if (!value.is_number_integer()) context.expected(pointer, range, describeJson(value));
     if (value.is_number_unsigned() && value.get<uint64_t>() > uint64_t(std::numeric_limits<int64_t>::max()))
         context.expected(pointer, range, describeJson(value));
@@ -140,7 +158,8 @@ double ObjectView::number(const std::string& key, double fallback, double minVal
     return v ? numberValue(m_context, *v, child(key), minValue, maxValue, unit) : fallback;
 }
 
-int64_t ObjectView::integer(const std::string& key, int64_t fallback, int64_t minValue, int64_t maxValue) const {
+int64_t ObjectView::integer(const std::string& key, int64_t fallback, int64_t minValue,
+                            int64_t maxValue) const {
     const Json* v = find(key);
     return v ? integerValue(m_context, *v, child(key), minValue, maxValue) : fallback;
 }
@@ -155,7 +174,8 @@ int ObjectView::choice(const std::string& key, int fallback, const std::vector<s
     const Json* v = find(key);
     if (!v) return fallback;
     std::string words;
-    for (const std::string& c : choices) words += (words.empty() ? "" : "|") + c;
+    for (const std::string& c : choices)
+        words += (words.empty() ? "" : "|") + c;
     if (!v->is_string()) m_context.expected(child(key), "one of " + words, describeJson(*v));
     const auto it = std::find(choices.begin(), choices.end(), v->get_ref<const std::string&>());
     if (it == choices.end()) m_context.expected(child(key), "one of " + words, describeJson(*v));

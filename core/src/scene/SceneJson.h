@@ -34,7 +34,8 @@ public:
     const std::string& file() const { return m_file; }
     // "<file>: <pointer>: <text>" as a SceneSchema error.
     [[noreturn]] void fail(const std::string& pointer, const std::string& text) const;
-    [[noreturn]] void expected(const std::string& pointer, const std::string& what, const std::string& found) const {
+    [[noreturn]] void expected(const std::string& pointer, const std::string& what,
+                               const std::string& found) const {
         fail(pointer, "expected " + what + ", found " + found);
     }
 
@@ -76,10 +77,10 @@ private:
 };
 
 // Type checks for values that are not object members (array elements).
-double numberValue(const SceneContext& context, const Json& value, const std::string& pointer, double minValue,
-                   double maxValue, const std::string& unit);
-int64_t integerValue(const SceneContext& context, const Json& value, const std::string& pointer, int64_t minValue,
-                     int64_t maxValue);
+double numberValue(const SceneContext& context, const Json& value, const std::string& pointer,
+                   double minValue, double maxValue, const std::string& unit);
+int64_t integerValue(const SceneContext& context, const Json& value, const std::string& pointer,
+                     int64_t minValue, int64_t maxValue);
 std::string joinNames(const std::vector<std::string>& names);
 
 } // namespace segue::scene

@@ -23,8 +23,8 @@ namespace segue {
 namespace {
 
 using scene::describeJson;
-using scene::Json;
 using scene::joinNames;
+using scene::Json;
 using scene::ObjectView;
 using scene::SceneContext;
 using scene::SceneFailure;
@@ -44,7 +44,8 @@ const std::vector<std::string> kInterpolationNames{"linear", "cubic", "sinc"};
 const std::vector<std::string> kStreamNames{"auto", "memory", "stream"};
 const std::vector<std::string> kCurveNames{"linear", "equal_power", "s_curve", "exponential"};
 const std::vector<std::string> kTapNames{"post", "pre"};
-const std::vector<std::string> kSetNames{"gain_db", "pan", "pitch_semitones", "bus_gain_db", "bus_mute", "param"};
+const std::vector<std::string> kSetNames{"gain_db",     "pan",      "pitch_semitones",
+                                         "bus_gain_db", "bus_mute", "param"};
 
 std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
     a.insert(a.end(), b.begin(), b.end());
@@ -52,13 +53,14 @@ std::vector<std::string> concat(std::vector<std::string> a, const std::vector<st
 }
 
 const std::vector<std::string> kTimeKeys{"time_s", "frame"};
-const std::vector<std::string> kPlayKeys = concat(kTimeKeys, {"play", "bus", "voice", "gain_db", "pan",
-                                                              "pitch_semitones", "pitch_ratio", "loop", "loop_start",
-                                                              "loop_end", "offset", "fade_in", "priority",
-                                                              "interpolation"});
+const std::vector<std::string> kPlayKeys =
+    concat(kTimeKeys, {"play", "bus", "voice", "gain_db", "pan", "pitch_semitones", "pitch_ratio", "loop",
+                       "loop_start", "loop_end", "offset", "fade_in", "priority", "interpolation"});
 const std::vector<std::string> kStopKeys = concat(kTimeKeys, {"stop", "fade_out"});
-const std::vector<std::string> kSetVoiceKeys = concat(kTimeKeys, {"set", "voice", "value", "ramp_s", "ramp_frames"});
-const std::vector<std::string> kSetBusGainKeys = concat(kTimeKeys, {"set", "bus", "value", "ramp_s", "ramp_frames"});
+const std::vector<std::string> kSetVoiceKeys =
+    concat(kTimeKeys, {"set", "voice", "value", "ramp_s", "ramp_frames"});
+const std::vector<std::string> kSetBusGainKeys =
+    concat(kTimeKeys, {"set", "bus", "value", "ramp_s", "ramp_frames"});
 const std::vector<std::string> kSetBusMuteKeys = concat(kTimeKeys, {"set", "bus", "value"});
 const std::vector<std::string> kSetParamKeys = concat(kTimeKeys, {"set", "bus", "insert", "param", "value"});
 
@@ -71,7 +73,9 @@ std::vector<std::string> allEventKeys() {
 }
 
 // A string value as messages show it after "found": string "kick".
-std::string jsonQuoted(const std::string& text) { return "string " + Json(text).dump(); }
+std::string jsonQuoted(const std::string& text) {
+    return "string " + Json(text).dump();
+}
 
 std::string didYouMean(const std::string& name, const std::vector<std::string>& candidates) {
     const std::string s = scene::closestName(name, candidates);
@@ -86,8 +90,12 @@ public:
     bool onEvent(nlohmann::detail::parse_event_t event, const Json& parsed) {
         using Event = nlohmann::detail::parse_event_t;
         switch (event) {
-        case Event::object_start: m_stack.push_back({false, -1, newValuePointer(), {}, {}}); break;
-        case Event::array_start: m_stack.push_back({true, -1, newValuePointer(), {}, {}}); break;
+        case Event::object_start:
+            m_stack.push_back({false, -1, newValuePointer(), {}, {}});
+            break;
+        case Event::array_start:
+            m_stack.push_back({true, -1, newValuePointer(), {}, {}});
+            break;
         case Event::object_end:
         case Event::array_end:
             if (!m_stack.empty()) m_stack.pop_back();
@@ -102,7 +110,9 @@ public:
                 }
             }
             break;
-        case Event::value: newValuePointer(); break;
+        case Event::value:
+            newValuePointer();
+            break;
         }
         return true;
     }
@@ -132,8 +142,9 @@ Json parseJson(const std::string& text, const std::string& file) {
     DuplicateKeyFinder duplicates;
     Json root;
     try {
-        root = Json::parse(
-            text, [&](int, nlohmann::detail::parse_event_t event, Json& parsed) { return duplicates.onEvent(event, parsed); });
+        root = Json::parse(text, [&](int, nlohmann::detail::parse_event_t event, Json& parsed) {
+            return duplicates.onEvent(event, parsed);
+        });
     } catch (const Json::parse_error& e) {
         // e.byte is 1-based: the position of the last character read.
         const size_t offset = std::min(e.byte == 0 ? size_t{0} : e.byte - 1, text.size());
@@ -147,7 +158,8 @@ Json parseJson(const std::string& text, const std::string& file) {
         const size_t colon = at == std::string::npos ? std::string::npos : detail.find(": ", at);
         if (colon != std::string::npos) detail = detail.substr(colon + 2);
         throw SceneFailure{makeError(ErrorCode::SceneSyntax, file + ":" + std::to_string(line) + ":" +
-                                                                 std::to_string(column) + ": malformed JSON: " + detail)};
+                                                                 std::to_string(column) +
+                                                                 ": malformed JSON: " + detail)};
     }
     if (!duplicates.duplicatePointer().empty())
         throw SceneFailure{makeError(ErrorCode::SceneSchema, file + ": " + duplicates.duplicatePointer() +
@@ -158,7 +170,8 @@ Json parseJson(const std::string& text, const std::string& file) {
 
 // ---- values ---------------------------------------------------------------------------------------------
 
-int64_t secondsToFrames(const SceneContext& context, const Json& value, const std::string& pointer, int rate) {
+int64_t secondsToFrames(const SceneContext& context, const Json& value, const std::string& pointer,
+                        int rate) {
     const std::string what = "number >= 0 (seconds)";
     if (!value.is_number()) context.expected(pointer, what, describeJson(value));
     const double seconds = value.get<double>();
@@ -170,19 +183,21 @@ int64_t secondsToFrames(const SceneContext& context, const Json& value, const st
     return int64_t(frames);
 }
 
-// Exactly one of `secondsKey` (converted at `rate`) and `framesKey`; `required` false returns -1 when neither.
-int64_t framesOf(const ObjectView& object, const std::string& secondsKey, const std::string& framesKey, int rate,
-                 bool required, const std::string& what) {
+// Exactly one of `secondsKey` (converted at `rate`) and `framesKey`; `required` false returns -1 when
+// neither.
+int64_t framesOf(const ObjectView& object, const std::string& secondsKey, const std::string& framesKey,
+                 int rate, bool required, const std::string& what) {
     const Json* seconds = object.find(secondsKey);
     const Json* frames = object.find(framesKey);
     if (seconds && frames)
-        object.context().fail(object.child(framesKey), "expected only one of '" + secondsKey + "' and '" + framesKey +
-                                                           "', found both");
+        object.context().fail(object.child(framesKey), "expected only one of '" + secondsKey + "' and '" +
+                                                           framesKey + "', found both");
     if (seconds) return secondsToFrames(object.context(), *seconds, object.child(secondsKey), rate);
     if (frames) return scene::integerValue(object.context(), *frames, object.child(framesKey), 0, kMaxFrame);
     if (required)
         object.context().expected(object.child(secondsKey),
-                                  what + " (key '" + secondsKey + "' in seconds or '" + framesKey + "')", "neither");
+                                  what + " (key '" + secondsKey + "' in seconds or '" + framesKey + "')",
+                                  "neither");
     return -1;
 }
 
@@ -239,7 +254,8 @@ std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
                                                  joinNames(types) + didYouMean(insert.type, types));
         if (const Json* params = item.find("params")) {
             std::vector<std::string> names;
-            for (const nodes::BuiltinParameter& p : nodes::builtinParameters(insert.type)) names.push_back(p.info.name);
+            for (const nodes::BuiltinParameter& p : nodes::builtinParameters(insert.type))
+                names.push_back(p.info.name);
             const ObjectView paramView(context, *params, item.child("params"), names,
                                        "parameters of '" + insert.type + "'");
             for (const auto& entry : params->items()) {
@@ -247,9 +263,11 @@ std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
                 if (!entry.value().is_number())
                     context.expected(paramPointer, "number", describeJson(entry.value()));
                 const double value = entry.value().get<double>();
-                Result<uint32_t> checked = nodes::checkBuiltinParameter(insert.type, entry.key(), value, pointer);
+                Result<uint32_t> checked =
+                    nodes::checkBuiltinParameter(insert.type, entry.key(), value, pointer);
                 if (!checked)
-                    throw SceneFailure{makeError(ErrorCode::SceneSchema, context.file() + ": " + checked.error().message)};
+                    throw SceneFailure{
+                        makeError(ErrorCode::SceneSchema, context.file() + ": " + checked.error().message)};
                 insert.params[entry.key()] = value;
             }
         }
@@ -262,7 +280,8 @@ SceneBus parseBus(const ObjectView& bus, BusPointers& pointers) {
     SceneBus out;
     out.id = bus.requiredString("id", "a bus id");
     if (out.id == "master")
-        bus.context().expected(bus.child("id"), "a bus id other than the reserved \"master\" (set it in /master)",
+        bus.context().expected(bus.child("id"),
+                               "a bus id other than the reserved \"master\" (set it in /master)",
                                "string \"master\"");
     out.parent = bus.string("parent", "master", "a parent bus id");
     out.gainDb = bus.number("gain_db", 0.0, kMinGainDb, kMaxGainDb, "dB");
@@ -281,7 +300,8 @@ SceneBus parseBus(const ObjectView& bus, BusPointers& pointers) {
             for (size_t j = 0; j < out.sends.size(); ++j)
                 if (out.sends[j].to == s.to)
                     bus.context().expected(send.child("to"), "one send per target bus",
-                                           jsonQuoted(s.to) + " again (first at " + pointers.sendTargets[j] + ")");
+                                           jsonQuoted(s.to) + " again (first at " + pointers.sendTargets[j] +
+                                               ")");
             out.sends.push_back(std::move(s));
             pointers.sendTargets.push_back(send.child("to"));
         }
@@ -294,7 +314,8 @@ SceneBus parseBus(const ObjectView& bus, BusPointers& pointers) {
 void checkRouting(const SceneContext& context, const std::vector<SceneBus>& buses,
                   const std::vector<BusPointers>& pointers) {
     std::vector<std::string> ids{"master"};
-    for (size_t i = 0; i < pointers.size(); ++i) ids.push_back(buses[i].id);
+    for (size_t i = 0; i < pointers.size(); ++i)
+        ids.push_back(buses[i].id);
     const auto indexOf = [&](const std::string& id) -> int {
         for (size_t i = 0; i < pointers.size(); ++i)
             if (buses[i].id == id) return int(i);
@@ -326,7 +347,8 @@ void checkRouting(const SceneContext& context, const std::vector<SceneBus>& buse
             if (parent < 0) break;
             path += " -> " + buses[size_t(parent)].id;
             if (parent == int(i))
-                context.expected(pointers[i].parent, "a parent that does not lead back to '" + buses[i].id + "'",
+                context.expected(pointers[i].parent,
+                                 "a parent that does not lead back to '" + buses[i].id + "'",
                                  "the cycle " + path);
             at = parent;
         }
@@ -348,8 +370,10 @@ void checkRouting(const SceneContext& context, const std::vector<SceneBus>& buse
             if (marks[size_t(next)] == Mark::Active) {
                 std::string path;
                 const auto from = std::find(stack.begin(), stack.end(), next);
-                for (auto it = from; it != stack.end(); ++it) path += buses[size_t(*it)].id + " -> ";
-                context.expected(*pointer, "routing without a cycle", "the cycle " + path + buses[size_t(next)].id);
+                for (auto it = from; it != stack.end(); ++it)
+                    path += buses[size_t(*it)].id + " -> ";
+                context.expected(*pointer, "routing without a cycle",
+                                 "the cycle " + path + buses[size_t(next)].id);
             }
             if (marks[size_t(next)] == Mark::None) self(self, next);
         }
@@ -373,7 +397,8 @@ public:
         m_busIds.push_back("master");
         for (const SceneBus& b : desc.buses)
             if (b.id != "master") m_busIds.push_back(b.id);
-        for (const SceneSound& s : desc.sounds) m_soundIds.push_back(s.id);
+        for (const SceneSound& s : desc.sounds)
+            m_soundIds.push_back(s.id);
     }
 
     SceneEvent parse(const Json& value, const std::string& pointer, std::string& voicePointer) {
@@ -384,7 +409,8 @@ public:
             if (value.contains(k)) present.push_back(k);
         if (present.empty()) {
             const ObjectView any(m_context, value, pointer, allEventKeys(), "an event");
-            m_context.expected(pointer, "an event with one of the keys 'play', 'stop', 'set'", "none of them");
+            m_context.expected(pointer, "an event with one of the keys 'play', 'stop', 'set'",
+                               "none of them");
         }
         if (present.size() > 1)
             m_context.expected(pointer, "exactly one of the keys 'play', 'stop', 'set'",
@@ -401,11 +427,13 @@ public:
             event.action = SceneAction::Stop;
             event.voice = view.requiredString("stop", "the name of the voice to stop");
             voicePointer = view.child("stop");
-            if (const Json* fade = view.find("fade_out")) event.fade = parseFade(m_context, *fade, view.child("fade_out"), m_rate);
+            if (const Json* fade = view.find("fade_out"))
+                event.fade = parseFade(m_context, *fade, view.child("fade_out"), m_rate);
         } else {
             const Json& set = value["set"];
             const std::string setPointer = pointer + "/set";
-            if (!set.is_string() || std::find(kSetNames.begin(), kSetNames.end(), set.get<std::string>()) == kSetNames.end())
+            if (!set.is_string() ||
+                std::find(kSetNames.begin(), kSetNames.end(), set.get<std::string>()) == kSetNames.end())
                 m_context.expected(setPointer, "one of " + joinNames(kSetNames), describeJson(set));
             parseSet(value, pointer, set.get<std::string>(), event, voicePointer);
         }
@@ -414,9 +442,11 @@ public:
 
 private:
     std::string busReference(const ObjectView& view, const std::string& key, bool required) const {
-        const std::string id = required ? view.requiredString(key, "a bus id") : view.string(key, "master", "a bus id");
+        const std::string id =
+            required ? view.requiredString(key, "a bus id") : view.string(key, "master", "a bus id");
         if (std::find(m_busIds.begin(), m_busIds.end(), id) == m_busIds.end())
-            m_context.expected(view.child(key), "the id of a bus in /buses or \"master\"", jsonQuoted(id) + didYouMean(id, m_busIds));
+            m_context.expected(view.child(key), "the id of a bus in /buses or \"master\"",
+                               jsonQuoted(id) + didYouMean(id, m_busIds));
         return id;
     }
 
@@ -431,7 +461,8 @@ private:
         PlayParams& p = event.play;
         p.gainDb = view.number("gain_db", 0.0, kMinGainDb, kMaxGainDb, "dB");
         p.pan = view.number("pan", 0.0, -1.0, 1.0, "");
-        p.pitchSemitones = view.number("pitch_semitones", 0.0, -kMaxPitchSemitones, kMaxPitchSemitones, "semitones");
+        p.pitchSemitones =
+            view.number("pitch_semitones", 0.0, -kMaxPitchSemitones, kMaxPitchSemitones, "semitones");
         p.pitchRatio = view.number("pitch_ratio", 1.0, kMinPitchRatio, kMaxPitchRatio, "");
         p.loop = view.boolean("loop", false) ? LoopMode::Loop : LoopMode::Once;
         p.loopStartFrame = view.integer("loop_start", 0, 0, kMaxFrame);
@@ -441,9 +472,12 @@ private:
                                "a source frame after loop_start (" + std::to_string(p.loopStartFrame) + ")",
                                "integer " + std::to_string(p.loopEndFrame));
         p.offsetFrames = view.integer("offset", 0, 0, kMaxFrame);
-        if (const Json* fade = view.find("fade_in")) p.fadeIn = parseFade(m_context, *fade, view.child("fade_in"), m_rate);
-        p.priority = int(view.integer("priority", 0, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
-        if (view.has("interpolation")) p.interpolation = InterpolationTier(view.choice("interpolation", 0, kInterpolationNames));
+        if (const Json* fade = view.find("fade_in"))
+            p.fadeIn = parseFade(m_context, *fade, view.child("fade_in"), m_rate);
+        p.priority = int(
+            view.integer("priority", 0, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+        if (view.has("interpolation"))
+            p.interpolation = InterpolationTier(view.choice("interpolation", 0, kInterpolationNames));
         p.startFrame = event.frame;
     }
 
@@ -456,7 +490,7 @@ private:
     void parseSet(const Json& value, const std::string& pointer, const std::string& kind, SceneEvent& event,
                   std::string& voicePointer) const {
         const bool voiceSet = kind == "gain_db" || kind == "pan" || kind == "pitch_semitones";
-        const std::vector<std::string>& keys = voiceSet               ? kSetVoiceKeys
+        const std::vector<std::string>& keys = voiceSet                ? kSetVoiceKeys
                                                : kind == "bus_gain_db" ? kSetBusGainKeys
                                                : kind == "bus_mute"    ? kSetBusMuteKeys
                                                                        : kSetParamKeys;
@@ -470,11 +504,12 @@ private:
         }
         if (kind == "gain_db" || kind == "bus_gain_db") {
             event.action = kind == "gain_db" ? SceneAction::SetGain : SceneAction::SetBusGain;
-            event.value = scene::numberValue(m_context, requiredValue(view, "a gain"), view.child("value"), kMinGainDb,
-                                             kMaxGainDb, "dB");
+            event.value = scene::numberValue(m_context, requiredValue(view, "a gain"), view.child("value"),
+                                             kMinGainDb, kMaxGainDb, "dB");
         } else if (kind == "pan") {
             event.action = SceneAction::SetPan;
-            event.value = scene::numberValue(m_context, requiredValue(view, "a pan"), view.child("value"), -1.0, 1.0, "");
+            event.value = scene::numberValue(m_context, requiredValue(view, "a pan"), view.child("value"),
+                                             -1.0, 1.0, "");
         } else if (kind == "pitch_semitones") {
             event.action = SceneAction::SetPitch;
             event.value = scene::numberValue(m_context, requiredValue(view, "a pitch"), view.child("value"),
@@ -488,7 +523,8 @@ private:
             event.action = SceneAction::SetParam;
             parseSetParam(view, event);
         }
-        if (kind != "bus_mute" && kind != "param") event.rampFrames = framesOf(view, "ramp_s", "ramp_frames", m_rate, false, "");
+        if (kind != "bus_mute" && kind != "param")
+            event.rampFrames = framesOf(view, "ramp_s", "ramp_frames", m_rate, false, "");
     }
 
     void parseSetParam(const ObjectView& view, SceneEvent& event) const {
@@ -497,16 +533,19 @@ private:
             if (b.id == event.bus) bus = &b;
         const size_t insertCount = bus ? bus->inserts.size() : 0;
         const Json* insert = view.find("insert");
-        if (!insert) m_context.expected(view.child("insert"), "an insert index (required key 'insert')", "nothing");
+        if (!insert)
+            m_context.expected(view.child("insert"), "an insert index (required key 'insert')", "nothing");
         if (insertCount == 0)
             m_context.expected(view.child("insert"), "the index of an insert of bus '" + event.bus + "'",
                                describeJson(*insert) + " (the bus has no inserts)");
-        event.insert = int(scene::integerValue(m_context, *insert, view.child("insert"), 0, int64_t(insertCount) - 1));
+        event.insert =
+            int(scene::integerValue(m_context, *insert, view.child("insert"), 0, int64_t(insertCount) - 1));
         const SceneInsert& target = bus->inserts[size_t(event.insert)];
         event.param = view.requiredString("param", "a parameter name");
         const std::vector<nodes::BuiltinParameter> params = nodes::builtinParameters(target.type);
         std::vector<std::string> names;
-        for (const nodes::BuiltinParameter& p : params) names.push_back(p.info.name);
+        for (const nodes::BuiltinParameter& p : params)
+            names.push_back(p.info.name);
         const auto found = std::find(names.begin(), names.end(), event.param);
         if (found == names.end())
             m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" + target.type +
@@ -514,9 +553,11 @@ private:
                                                     didYouMean(event.param, names));
         const nodes::BuiltinParameter& p = params[size_t(found - names.begin())];
         const Json& v = requiredValue(view, "a parameter value");
-        event.value = scene::numberValue(m_context, v, view.child("value"), p.info.minValue, p.info.maxValue, p.info.unit);
+        event.value = scene::numberValue(m_context, v, view.child("value"), p.info.minValue, p.info.maxValue,
+                                         p.info.unit);
         if (p.integer && event.value != std::floor(event.value))
-            m_context.expected(view.child("value"), "a whole number for '" + p.info.name + "'", describeJson(v));
+            m_context.expected(view.child("value"), "a whole number for '" + p.info.name + "'",
+                               describeJson(v));
         event.parameterId = p.info.id;
     }
 
@@ -531,7 +572,8 @@ private:
 
 SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, int sampleRateOverride) {
     const SceneContext context(path);
-    if (sampleRateOverride != 0 && (sampleRateOverride < kMinSampleRate || sampleRateOverride > kMaxSampleRate))
+    if (sampleRateOverride != 0 &&
+        (sampleRateOverride < kMinSampleRate || sampleRateOverride > kMaxSampleRate))
         throw SceneFailure{makeError(ErrorCode::InvalidArgument,
                                      path + ": sample rate override: expected 8000 to 192000 Hz, found " +
                                          std::to_string(sampleRateOverride))};
@@ -541,15 +583,17 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
     // The version first: a file of another version may use keys this one does not know.
     const auto version = root.find("segue_scene");
     if (version == root.end())
-        context.expected("/segue_scene", "the scene format version (required key 'segue_scene', integer 1)", "nothing");
-    if (!version->is_number_integer()) context.expected("/segue_scene", "integer version 1", describeJson(*version));
+        context.expected("/segue_scene", "the scene format version (required key 'segue_scene', integer 1)",
+                         "nothing");
+    if (!version->is_number_integer())
+        context.expected("/segue_scene", "integer version 1", describeJson(*version));
     if (!version->is_number_unsigned() || version->get<uint64_t>() != uint64_t(kSceneFormatVersion))
         context.expected("/segue_scene", "scene format version 1 (the only one this Segue reads)",
                          "version " + version->dump());
 
     const ObjectView top(context, root, "",
-                         {"segue_scene", "sample_rate", "channels", "duration_s", "seed", "interpolation", "sounds",
-                          "buses", "master", "events"},
+                         {"segue_scene", "sample_rate", "channels", "duration_s", "seed", "interpolation",
+                          "sounds", "buses", "master", "events"},
                          "a scene");
     SceneDesc desc;
     desc.path = path;
@@ -559,7 +603,8 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
     const int rate = desc.sampleRate;
     desc.outputChannels = int(top.integer("channels", 2, 1, 2));
     if (const Json* duration = top.find("duration_s")) {
-        if (!duration->is_number() || !(duration->get<double>() > 0.0) || !std::isfinite(duration->get<double>()))
+        if (!duration->is_number() || !(duration->get<double>() > 0.0) ||
+            !std::isfinite(duration->get<double>()))
             context.expected("/duration_s", "number > 0 (seconds)", describeJson(*duration));
         desc.durationSeconds = duration->get<double>();
     }
@@ -578,7 +623,8 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
             for (size_t j = 0; j < desc.sounds.size(); ++j)
                 if (desc.sounds[j].id == s.id)
                     context.expected(sound.child("id"), "a unique sound id",
-                                     jsonQuoted(s.id) + " again (first at /sounds/" + std::to_string(j) + "/id)");
+                                     jsonQuoted(s.id) + " again (first at /sounds/" + std::to_string(j) +
+                                         "/id)");
             s.path = resolveSoundPath(sound, sound.requiredString("file", "a path to an audio file"), path);
             s.stream = StreamMode(sound.choice("stream", 0, kStreamNames));
             desc.sounds.push_back(std::move(s));
@@ -596,14 +642,16 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
             for (size_t j = 0; j < desc.buses.size(); ++j)
                 if (desc.buses[j].id == b.id)
                     context.expected(bus.child("id"), "a unique bus id",
-                                     jsonQuoted(b.id) + " again (first at /buses/" + std::to_string(j) + "/id)");
+                                     jsonQuoted(b.id) + " again (first at /buses/" + std::to_string(j) +
+                                         "/id)");
             desc.buses.push_back(std::move(b));
             busPointers.push_back(std::move(pointers));
         }
     }
     checkRouting(context, desc.buses, busPointers);
     if (const Json* master = top.find("master")) {
-        const ObjectView view(context, *master, "/master", {"gain_db", "muted", "inserts"}, "master bus settings");
+        const ObjectView view(context, *master, "/master", {"gain_db", "muted", "inserts"},
+                              "master bus settings");
         SceneBus m;
         m.id = "master";
         m.parent.clear();
@@ -622,7 +670,8 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
             voicePointers.push_back(voicePointer);
         }
         std::vector<size_t> order(desc.events.size());
-        for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+        for (size_t i = 0; i < order.size(); ++i)
+            order[i] = i;
         std::stable_sort(order.begin(), order.end(),
                          [&](size_t a, size_t b) { return desc.events[a].frame < desc.events[b].frame; });
         // Voice names: a stop or set must come after (in frame order) a play that names the voice.
@@ -637,14 +686,17 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
             std::string later;
             for (const SceneEvent& other : desc.events)
                 if (other.action == SceneAction::Play && other.voice == e.voice)
-                    later = " (its play at " + other.pointer + " comes later, at frame " + std::to_string(other.frame) + ")";
+                    later = " (its play at " + other.pointer + " comes later, at frame " +
+                            std::to_string(other.frame) + ")";
             context.expected(voicePointers[index],
-                             "the name of a voice started by a play at or before frame " + std::to_string(e.frame),
+                             "the name of a voice started by a play at or before frame " +
+                                 std::to_string(e.frame),
                              jsonQuoted(e.voice) + (later.empty() ? " (no play names this voice)" : later));
         }
         std::vector<SceneEvent> sorted;
         sorted.reserve(order.size());
-        for (size_t index : order) sorted.push_back(std::move(desc.events[index]));
+        for (size_t index : order)
+            sorted.push_back(std::move(desc.events[index]));
         desc.events = std::move(sorted);
     }
     return desc;
@@ -671,7 +723,8 @@ Result<SceneDesc> loadSceneFile(const std::string& path, int sampleRateOverride)
         return makeError(ErrorCode::FileUnreadable, path + ": expected a scene file, found a folder");
     const auto size = fs::file_size(path, ec);
     if (!ec && int64_t(size) > kMaxSceneFileBytes)
-        return makeError(ErrorCode::LimitExceeded, path + ": expected a scene file of at most 64 MiB, found " +
+        return makeError(ErrorCode::LimitExceeded, path +
+                                                       ": expected a scene file of at most 64 MiB, found " +
                                                        std::to_string(size) + " bytes");
     std::ifstream file(path, std::ios::binary);
     if (!file) return makeError(ErrorCode::FileUnreadable, path + ": cannot open the scene file");

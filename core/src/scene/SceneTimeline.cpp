@@ -10,7 +10,9 @@ namespace segue {
 SceneTimeline::SceneTimeline(const SceneDesc& scene, const SceneInstance& instance)
     : m_events(&scene.events), m_instance(&instance) {}
 
-int64_t SceneTimeline::lastEventFrame() const { return m_events->empty() ? -1 : m_events->back().frame; }
+int64_t SceneTimeline::lastEventFrame() const {
+    return m_events->empty() ? -1 : m_events->back().frame;
+}
 
 int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
     const auto bus = [&](const std::string& id) {
@@ -36,7 +38,9 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
             if (!event.voice.empty()) m_voices[event.voice] = handle;
             break;
         }
-        case SceneAction::Stop: engine.stop(voice(event.voice), event.fade, event.frame); break;
+        case SceneAction::Stop:
+            engine.stop(voice(event.voice), event.fade, event.frame);
+            break;
         case SceneAction::SetGain:
             engine.setVoiceGain(voice(event.voice), event.value, event.frame, event.rampFrames);
             break;
@@ -49,9 +53,12 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
         case SceneAction::SetBusGain:
             engine.setBusGain(bus(event.bus), event.value, event.frame, event.rampFrames);
             break;
-        case SceneAction::SetBusMute: engine.setBusMute(bus(event.bus), event.value != 0.0, event.frame); break;
+        case SceneAction::SetBusMute:
+            engine.setBusMute(bus(event.bus), event.value != 0.0, event.frame);
+            break;
         case SceneAction::SetParam:
-            engine.setInsertParameter(bus(event.bus), event.insert, event.parameterId, event.value, event.frame);
+            engine.setInsertParameter(bus(event.bus), event.insert, event.parameterId, event.value,
+                                      event.frame);
             break;
         }
     }

@@ -9,6 +9,7 @@
 //   Pitch error of a resampled 1 kHz sine over 10 s: below 4e-7 cent for every tier and ratio.
 
 #include "dsp/SignalAnalysis.h"
+#include "dsp/SimdPath.h"
 #include "dsp/SincTable.h"
 #include "segue/core/Interpolation.h"
 
@@ -378,4 +379,38 @@ TEST_CASE("large steps stay finite and inside the kernel extent", "[dsp]") {
             CHECK(pos.frac == expected.frac);
         }
     }
+}
+
+TEST_CASE("scalar, SSE2 and AVX paths render bit-identically", "[dsp]") {
+    const dsp::SimdPath widest = dsp::activeSimdPath();
+    INFO("widest path on this machine: " << dsp::toString(widest));
+    for (InterpolationTier tier : kTiers) {
+        for (int channels : {1, 2}) {
+            for (double ratio : {0.41, 44100.0 / 48000.0, 1.0, 1.07, 1.8375, 3.3, 12.0}) {
+                const uint64_t step = stepFromRatio(ratio);
+                const int frames = 517;
+                const int64_t guard = kMaxKernelExtent + 2;
+                const std::vector<float> src =
+                    noise(size_t((int64_t(frames * ratio) + 2 * guard + 8) * channels), 21);
+                std::vector<float> reference[2];
+                for (dsp::SimdPath path : {dsp::SimdPath::Scalar, dsp::SimdPath::Sse2, dsp::SimdPath::Avx}) {
+                    dsp::setSimdPathLimit(path);
+                    std::vector<float> l(frames), r(frames);
+                    SourcePosition pos{guard, 0x7654321u};
+                    resample(tier, src.data(), channels, pos, step, l.data(), r.data(), frames);
+                    if (path == dsp::SimdPath::Scalar) {
+                        reference[0] = l;
+                        reference[1] = r;
+                        continue;
+                    }
+                    INFO(toString(tier) << " channels " << channels << " ratio " << ratio << " path "
+                                        << dsp::toString(dsp::activeSimdPath()));
+                    CHECK(bitEqual(l, reference[0]));
+                    if (channels == 2) CHECK(bitEqual(r, reference[1]));
+                }
+            }
+        }
+    }
+    dsp::setSimdPathLimit(dsp::SimdPath::Avx);
+    CHECK(dsp::activeSimdPath() == widest);
 }

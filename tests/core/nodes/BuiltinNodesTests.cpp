@@ -35,23 +35,27 @@ TEST_CASE("createBuiltinNode: unknown types, unknown parameters and out-of-range
               "/buses/2/inserts/1/type: unknown node type 'reverb'; expected one of gain, filter, delay");
     }
     SECTION("unknown parameter") {
-        auto node = createBuiltinNode(SceneInsert{.type = "filter", .params = {{"cutof", 800.0}}}, "/master/inserts/0");
+        auto node = createBuiltinNode(SceneInsert{.type = "filter", .params = {{"cutof", 800.0}}},
+                                      "/master/inserts/0");
+        REQUIRE_FALSE(node.ok());
+        CHECK(node.error().code == ErrorCode::SceneSchema);
+        CHECK(node.error().message == "/master/inserts/0/params/cutof: unknown parameter 'cutof' of "
+                                      "'filter'; expected one of mode, cutoff_hz, q");
+    }
+    SECTION("out of range") {
+        auto node = createBuiltinNode(SceneInsert{.type = "delay", .params = {{"feedback", 1.2}}},
+                                      "/buses/0/inserts/3");
         REQUIRE_FALSE(node.ok());
         CHECK(node.error().code == ErrorCode::SceneSchema);
         CHECK(node.error().message ==
-              "/master/inserts/0/params/cutof: unknown parameter 'cutof' of 'filter'; expected one of mode, cutoff_hz, q");
-    }
-    SECTION("out of range") {
-        auto node = createBuiltinNode(SceneInsert{.type = "delay", .params = {{"feedback", 1.2}}}, "/buses/0/inserts/3");
-        REQUIRE_FALSE(node.ok());
-        CHECK(node.error().code == ErrorCode::SceneSchema);
-        CHECK(node.error().message == "/buses/0/inserts/3/params/feedback: expected number from 0 to 0.95 for "
-                                      "'feedback' of 'delay', found number 1.2");
+              "/buses/0/inserts/3/params/feedback: expected number from 0 to 0.95 for "
+              "'feedback' of 'delay', found number 1.2");
     }
     SECTION("cutoff below 20 Hz") {
         auto node = createBuiltinNode(SceneInsert{.type = "filter", .params = {{"cutoff_hz", 5.0}}}, "/w");
         REQUIRE_FALSE(node.ok());
-        CHECK_THAT(node.error().message, StartsWith("/w/params/cutoff_hz: expected number from 20 to 20000 (Hz)"));
+        CHECK_THAT(node.error().message,
+                   StartsWith("/w/params/cutoff_hz: expected number from 20 to 20000 (Hz)"));
     }
     SECTION("a mode must be a whole number") {
         auto node = createBuiltinNode(SceneInsert{.type = "filter", .params = {{"mode", 1.5}}}, "/w");

@@ -41,7 +41,8 @@ TEST_CASE("delay: an impulse reappears at round(time_s x rate) with gain mix x f
         CHECK(y[14400] == Approx(0.0625).epsilon(1e-7));
         CHECK(y[19200] == Approx(0.03125).epsilon(1e-7));
         int nonZero = 0;
-        for (float x : y) nonZero += x != 0.0f;
+        for (float x : y)
+            nonZero += x != 0.0f;
         CHECK(nonZero == 5); // nothing anywhere else
     }
     SECTION("0.0123 s at 44.1 kHz rounds to 542 frames") {
@@ -56,7 +57,8 @@ TEST_CASE("delay: an impulse reappears at round(time_s x rate) with gain mix x f
         auto node = makeDelay(0.01, 0.8, 1.0);
         const auto out = renderNode(*node, {impulse(48000)}, {}, {333});
         for (int n = 1; n < 20; ++n) {
-            const double ratio = double(out.channels[0][size_t(480 * (n + 1))]) / double(out.channels[0][size_t(480 * n)]);
+            const double ratio =
+                double(out.channels[0][size_t(480 * (n + 1))]) / double(out.channels[0][size_t(480 * n)]);
             REQUIRE(ratio == Approx(0.8).epsilon(1e-5));
         }
     }
@@ -113,5 +115,6 @@ TEST_CASE("delay: a time change crossfades over 20 ms instead of jumping", "[nod
     auto node = makeDelay(0.001, 0.0, 1.0);
     const std::vector<float> input(4800, 0.5f);
     const auto out = renderNode(*node, {input}, {{1000, DelayNode::kTimeSeconds, 0.01}}, {256});
-    for (size_t i = 48; i < 4800; ++i) REQUIRE(out.channels[0][i] == Approx(0.5).epsilon(1e-6));
+    for (size_t i = 48; i < 4800; ++i)
+        REQUIRE(out.channels[0][i] == Approx(0.5).epsilon(1e-6));
 }

@@ -16,7 +16,8 @@ namespace {
 
 constexpr int kRate = 48000;
 
-std::unique_ptr<FilterNode> makeFilter(int mode, double cutoffHz, double q, int channels = 1, int rate = kRate) {
+std::unique_ptr<FilterNode> makeFilter(int mode, double cutoffHz, double q, int channels = 1,
+                                       int rate = kRate) {
     auto node = std::make_unique<FilterNode>();
     REQUIRE(node->setInitialParameter(FilterNode::kMode, mode));
     REQUIRE(node->setInitialParameter(FilterNode::kCutoffHz, cutoffHz));
@@ -35,7 +36,8 @@ double sineGainDb(FilterNode& node, double frequencyHz) {
 
 // The magnitude of the analog 2-pole prototype at the bilinear-warped frequency: what a TPT SVF gives.
 double bilinearLowpassDb(double frequencyHz, double cutoffHz, double q) {
-    const double w = std::tan(std::numbers::pi * frequencyHz / kRate) / std::tan(std::numbers::pi * cutoffHz / kRate);
+    const double w =
+        std::tan(std::numbers::pi * frequencyHz / kRate) / std::tan(std::numbers::pi * cutoffHz / kRate);
     return -10.0 * std::log10((1.0 - w * w) * (1.0 - w * w) + (w / q) * (w / q));
 }
 
@@ -97,14 +99,16 @@ TEST_CASE("filter: the SVF step stays bounded with random per-sample coefficient
     CHECK(peak > 1.0); // it did resonate
 }
 
-TEST_CASE("filter: node with its cutoff changed every sample (q 20) for 10 s stays finite and bounded", "[nodes]") {
+TEST_CASE("filter: node with its cutoff changed every sample (q 20) for 10 s stays finite and bounded",
+          "[nodes]") {
     auto node = makeFilter(FilterNode::kLowpass, 1000.0, 20.0);
     const int64_t frames = 10 * kRate;
     std::mt19937 random(99);
     std::uniform_real_distribution<double> log2Cutoff(std::log2(20.0), std::log2(20000.0));
     std::vector<TimedParameter> events;
     events.reserve(size_t(frames));
-    for (int64_t i = 0; i < frames; ++i) events.push_back({i, FilterNode::kCutoffHz, std::exp2(log2Cutoff(random))});
+    for (int64_t i = 0; i < frames; ++i)
+        events.push_back({i, FilterNode::kCutoffHz, std::exp2(log2Cutoff(random))});
     const auto out = renderNode(*node, {test::whiteNoise(frames, 5, 1.0f)}, events, {512});
     float peak = 0.0f;
     bool finite = true;
@@ -142,7 +146,8 @@ TEST_CASE("filter: a parameter event takes effect at its frame, not at the block
     auto changed = makeFilter(FilterNode::kLowpass, 1000.0, 0.7);
     const auto a = renderNode(*plain, {input}, {}, {512});
     const auto b = renderNode(*changed, {input}, {{100, FilterNode::kCutoffHz, 8000.0}}, {512});
-    for (int i = 0; i < 100; ++i) REQUIRE(a.channels[0][size_t(i)] == b.channels[0][size_t(i)]);
+    for (int i = 0; i < 100; ++i)
+        REQUIRE(a.channels[0][size_t(i)] == b.channels[0][size_t(i)]);
     CHECK(a.channels[0][100] != b.channels[0][100]);
 }
 
@@ -160,8 +165,10 @@ TEST_CASE("filter: sleeps once silent input has drained the state, and reports i
     // The impulse response really is 90 dB below its peak after tailFrames.
     float peak = 0.0f, late = 0.0f;
     for (size_t i = 0; i < out.channels[0].size(); ++i) {
-        if (int64_t(i) < expectedTail) peak = std::max(peak, std::abs(out.channels[0][i]));
-        else late = std::max(late, std::abs(out.channels[0][i]));
+        if (int64_t(i) < expectedTail)
+            peak = std::max(peak, std::abs(out.channels[0][i]));
+        else
+            late = std::max(late, std::abs(out.channels[0][i]));
     }
     INFO("peak " << peak << " late " << late);
     CHECK(late < peak * std::pow(10.0f, -90.0f / 20.0f));
@@ -171,5 +178,6 @@ TEST_CASE("filter: cutoff is clamped below Nyquist at low rates", "[nodes]") {
     auto node = makeFilter(FilterNode::kLowpass, 20000.0, 0.7, 1, 8000);
     const std::vector<float> input = test::whiteNoise(8000, 9);
     const auto out = renderNode(*node, {input}, {}, {64});
-    for (float x : out.channels[0]) REQUIRE(std::isfinite(x));
+    for (float x : out.channels[0])
+        REQUIRE(std::isfinite(x));
 }

@@ -4,11 +4,11 @@
 
 #include "nodes/BuiltinNode.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <random>
-#include <algorithm>
 #include <vector>
 
 namespace segue::test {
@@ -28,7 +28,8 @@ struct RenderResult {
 // block that contains their frame, with the matching frameOffset. `silentFlags` marks blocks whose input
 // is all zero (computed from the data).
 inline RenderResult renderNode(Node& node, const std::vector<std::vector<float>>& input,
-                               const std::vector<TimedParameter>& events, const std::vector<int>& blockSizes) {
+                               const std::vector<TimedParameter>& events,
+                               const std::vector<int>& blockSizes) {
     RenderResult result;
     result.channels = input; // processed in place, like the engine does
     const int channels = int(input.size());
@@ -53,7 +54,8 @@ inline RenderResult renderNode(Node& node, const std::vector<std::vector<float>>
         bool silent = true;
         for (int c = 0; c < channels; ++c) {
             pointers.push_back(result.channels[size_t(c)].data() + start);
-            for (int i = 0; i < size; ++i) silent = silent && pointers.back()[i] == 0.0f;
+            for (int i = 0; i < size; ++i)
+                silent = silent && pointers.back()[i] == 0.0f;
         }
         ProcessContext context;
         context.inputs = pointers.data();
@@ -74,20 +76,23 @@ inline std::vector<float> whiteNoise(int64_t frames, uint32_t seed, float amplit
     std::mt19937 random(seed);
     std::uniform_real_distribution<float> uniform(-amplitude, amplitude);
     std::vector<float> out(static_cast<size_t>(frames));
-    for (float& x : out) x = uniform(random);
+    for (float& x : out)
+        x = uniform(random);
     return out;
 }
 
 inline std::vector<float> sineWave(double frequencyHz, int sampleRate, int64_t frames, double amplitude) {
     std::vector<float> out(static_cast<size_t>(frames));
     for (int64_t i = 0; i < frames; ++i)
-        out[size_t(i)] = float(amplitude * std::sin(2.0 * 3.14159265358979323846 * frequencyHz * double(i) / sampleRate));
+        out[size_t(i)] =
+            float(amplitude * std::sin(2.0 * 3.14159265358979323846 * frequencyHz * double(i) / sampleRate));
     return out;
 }
 
 inline double rms(const std::vector<float>& x, size_t begin, size_t end) {
     double sum = 0.0;
-    for (size_t i = begin; i < end; ++i) sum += double(x[i]) * double(x[i]);
+    for (size_t i = begin; i < end; ++i)
+        sum += double(x[i]) * double(x[i]);
     return std::sqrt(sum / double(end - begin));
 }
 

@@ -32,7 +32,8 @@ struct SceneFixture {
 };
 
 std::unique_ptr<Engine> makeEngine(int rate = 48000) {
-    auto engine = Engine::create(EngineConfig{.sampleRate = rate, .blockFrames = 256, .renderMode = RenderMode::Offline});
+    auto engine = Engine::create(
+        EngineConfig{.sampleRate = rate, .blockFrames = 256, .renderMode = RenderMode::Offline});
     REQUIRE(engine.ok());
     return std::move(*engine);
 }
@@ -132,7 +133,8 @@ TEST_CASE("SceneTimeline: dispatches events before the block end, carrying their
 
 TEST_CASE("SceneTimeline: a play at frame 1000 sounds from frame 1000 at any block size", "[scene]") {
     SceneFixture fixture;
-    const SceneDesc desc = fixture.parse(R"({"segue_scene": 1, "sounds": [{"id": "dc", "file": "sounds/dc.wav"}],
+    const SceneDesc desc =
+        fixture.parse(R"({"segue_scene": 1, "sounds": [{"id": "dc", "file": "sounds/dc.wav"}],
       "events": [{"frame": 1000, "play": "dc", "voice": "v"}, {"frame": 3000, "stop": "v"}]})");
     std::vector<std::vector<float>> renders;
     for (int block : {256, 7, 1000}) {
@@ -151,7 +153,8 @@ TEST_CASE("SceneTimeline: a play at frame 1000 sounds from frame 1000 at any blo
         renders.push_back(out);
     }
     const std::vector<float>& out = renders[0];
-    for (int i = 0; i < 1000 * 2; ++i) REQUIRE(out[size_t(i)] == 0.0f);
+    for (int i = 0; i < 1000 * 2; ++i)
+        REQUIRE(out[size_t(i)] == 0.0f);
     CHECK(out[2000] != 0.0f); // frame 1000, left
     CHECK(out[2001] != 0.0f);
     CHECK(out[size_t(3999 * 2)] == 0.0f); // stopped at 3000 (no fade)

@@ -34,8 +34,9 @@ std::string withEvents(const std::string& events) {
 
 TEST_CASE("scene errors: malformed JSON reports line and column", "[scene]") {
     SECTION("a stray comma") {
-        auto parsed = parseScene("{\n  \"segue_scene\": 1,\n  \"sounds\": [\n    {\"id\": \"a\",, \"file\": \"a.wav\"}\n]}",
-                                 kFile);
+        auto parsed = parseScene(
+            "{\n  \"segue_scene\": 1,\n  \"sounds\": [\n    {\"id\": \"a\",, \"file\": \"a.wav\"}\n]}",
+            kFile);
         REQUIRE_FALSE(parsed.ok());
         CHECK(parsed.error().code == ErrorCode::SceneSyntax);
         CHECK_THAT(parsed.error().message, StartsWith(kFile + ":4:16: malformed JSON: "));
@@ -56,7 +57,8 @@ TEST_CASE("scene errors: malformed JSON reports line and column", "[scene]") {
 
 TEST_CASE("scene errors: version", "[scene]") {
     CHECK(expectError(R"({"segue_scene": 2, "whatever": 1})", ErrorCode::SceneSchema, "/segue_scene") ==
-          kFile + ": /segue_scene: expected scene format version 1 (the only one this Segue reads), found version 2");
+          kFile + ": /segue_scene: expected scene format version 1 (the only one this Segue reads), found "
+                  "version 2");
     expectError(R"({"segue_scene": "1"})", ErrorCode::SceneSchema, "/segue_scene");
     expectError(R"({"segue_scene": 1.0})", ErrorCode::SceneSchema, "/segue_scene");
     CHECK_THAT(expectError(R"({"sample_rate": 48000})", ErrorCode::SceneSchema, "/segue_scene"),
@@ -66,8 +68,8 @@ TEST_CASE("scene errors: version", "[scene]") {
 }
 
 TEST_CASE("scene errors: wrong types and ranges name the pointer, the expectation and the value", "[scene]") {
-    CHECK(expectError(withEvents(R"([{"time_s": 0, "play": "kick", "gain_db": "loud"}])"), ErrorCode::SceneSchema,
-                      "/events/0/gain_db") ==
+    CHECK(expectError(withEvents(R"([{"time_s": 0, "play": "kick", "gain_db": "loud"}])"),
+                      ErrorCode::SceneSchema, "/events/0/gain_db") ==
           kFile + ": /events/0/gain_db: expected number from -144 to 24 (dB), found string \"loud\"");
     CHECK(expectError(R"({"segue_scene": 1, "sample_rate": 4000})", ErrorCode::SceneSchema, "/sample_rate") ==
           kFile + ": /sample_rate: expected integer from 8000 to 192000, found integer 4000");
@@ -75,34 +77,39 @@ TEST_CASE("scene errors: wrong types and ranges name the pointer, the expectatio
     expectError(R"({"segue_scene": 1, "duration_s": 0})", ErrorCode::SceneSchema, "/duration_s");
     CHECK(expectError(R"({"segue_scene": 1, "seed": -1})", ErrorCode::SceneSchema, "/seed") ==
           kFile + ": /seed: expected unsigned integer, found integer -1");
-    CHECK(expectError(R"({"segue_scene": 1, "interpolation": "cubik"})", ErrorCode::SceneSchema, "/interpolation") ==
+    CHECK(expectError(R"({"segue_scene": 1, "interpolation": "cubik"})", ErrorCode::SceneSchema,
+                      "/interpolation") ==
           kFile + ": /interpolation: expected one of linear|cubic|sinc, found string \"cubik\"");
     expectError(R"({"segue_scene": 1, "sounds": {"id": "a"}})", ErrorCode::SceneSchema, "/sounds");
     expectError(R"({"segue_scene": 1, "buses": [{"id": "b", "muted": "yes"}]})", ErrorCode::SceneSchema,
                 "/buses/0/muted");
-    expectError(withEvents(R"([{"time_s": 0, "play": "kick", "pan": 1.5}])"), ErrorCode::SceneSchema, "/events/0/pan");
+    expectError(withEvents(R"([{"time_s": 0, "play": "kick", "pan": 1.5}])"), ErrorCode::SceneSchema,
+                "/events/0/pan");
     expectError(withEvents(R"([{"time_s": 0, "play": "kick", "loop_start": 10, "loop_end": 10}])"),
                 ErrorCode::SceneSchema, "/events/0/loop_end");
     expectError(withEvents(R"([{"time_s": 0, "play": "kick", "fade_in": {"seconds": 1, "frames": 4}}])"),
                 ErrorCode::SceneSchema, "/events/0/fade_in/frames");
     expectError(withEvents(R"([{"time_s": 0, "play": "kick", "fade_in": {"seconds": 1, "curve": "log"}}])"),
                 ErrorCode::SceneSchema, "/events/0/fade_in/curve");
-    expectError(withEvents(R"([{"time_s": 0, "set": "bus_mute", "bus": "fx", "value": 1}])"), ErrorCode::SceneSchema,
-                "/events/0/value");
-    expectError(withEvents(R"([{"time_s": 0, "set": "volume", "bus": "fx", "value": 1}])"), ErrorCode::SceneSchema,
-                "/events/0/set");
+    expectError(withEvents(R"([{"time_s": 0, "set": "bus_mute", "bus": "fx", "value": 1}])"),
+                ErrorCode::SceneSchema, "/events/0/value");
+    expectError(withEvents(R"([{"time_s": 0, "set": "volume", "bus": "fx", "value": 1}])"),
+                ErrorCode::SceneSchema, "/events/0/set");
 }
 
 TEST_CASE("scene errors: unknown keys are reported with the valid ones", "[scene]") {
-    const std::string message = expectError(withEvents(R"([{"time_s": 0, "play": "kick"}, {"time_s": 1, "play": "kick", "gian_db": -6}])"),
-                                            ErrorCode::SceneSchema, "/events/1/gian_db");
-    CHECK_THAT(message, Contains("unknown key 'gian_db'; expected one of time_s, frame, play, bus, voice, gain_db"));
+    const std::string message = expectError(
+        withEvents(R"([{"time_s": 0, "play": "kick"}, {"time_s": 1, "play": "kick", "gian_db": -6}])"),
+        ErrorCode::SceneSchema, "/events/1/gian_db");
+    CHECK_THAT(message,
+               Contains("unknown key 'gian_db'; expected one of time_s, frame, play, bus, voice, gain_db"));
     CHECK_THAT(message, Contains("(did you mean 'gain_db'?)"));
     expectError(R"({"segue_scene": 1, "sampel_rate": 44100})", ErrorCode::SceneSchema, "/sampel_rate");
     expectError(R"({"segue_scene": 1, "buses": [{"id": "b", "sends": [{"to": "master", "level": 1}]}]})",
                 ErrorCode::SceneSchema, "/buses/0/sends/0/level");
-    expectError(R"({"segue_scene": 1, "buses": [{"id": "b", "inserts": [{"type": "delay", "params": {"time": 1}}]}]})",
-                ErrorCode::SceneSchema, "/buses/0/inserts/0/params/time");
+    expectError(
+        R"({"segue_scene": 1, "buses": [{"id": "b", "inserts": [{"type": "delay", "params": {"time": 1}}]}]})",
+        ErrorCode::SceneSchema, "/buses/0/inserts/0/params/time");
     // A key with a slash is escaped in the pointer (RFC 6901).
     expectError(R"({"segue_scene": 1, "a/b~c": 1})", ErrorCode::SceneSchema, "/a~1b~0c");
     // An event with no action: the typo is reported first.
@@ -110,24 +117,28 @@ TEST_CASE("scene errors: unknown keys are reported with the valid ones", "[scene
                            "/events/0/plya"),
                Contains("did you mean 'play'?"));
     expectError(withEvents(R"([{"time_s": 0}])"), ErrorCode::SceneSchema, "/events/0");
-    expectError(withEvents(R"([{"time_s": 0, "play": "kick", "stop": "x"}])"), ErrorCode::SceneSchema, "/events/0");
+    expectError(withEvents(R"([{"time_s": 0, "play": "kick", "stop": "x"}])"), ErrorCode::SceneSchema,
+                "/events/0");
     // Keys of another event kind are unknown here.
-    expectError(withEvents(R"([{"time_s": 0, "play": "kick", "fade_out": {"frames": 1}}])"), ErrorCode::SceneSchema,
-                "/events/0/fade_out");
+    expectError(withEvents(R"([{"time_s": 0, "play": "kick", "fade_out": {"frames": 1}}])"),
+                ErrorCode::SceneSchema, "/events/0/fade_out");
 }
 
 TEST_CASE("scene errors: a key given twice", "[scene]") {
-    CHECK(expectError(R"({"segue_scene": 1, "buses": [{"id": "a"}, {"id": "b", "gain_db": -3, "gain_db": -6}]})",
-                      ErrorCode::SceneSchema, "/buses/1/gain_db") ==
+    CHECK(expectError(
+              R"({"segue_scene": 1, "buses": [{"id": "a"}, {"id": "b", "gain_db": -3, "gain_db": -6}]})",
+              ErrorCode::SceneSchema, "/buses/1/gain_db") ==
           kFile + ": /buses/1/gain_db: expected each key once, found key 'gain_db' again");
 }
 
 TEST_CASE("scene errors: missing required keys", "[scene]") {
-    CHECK(expectError(R"({"segue_scene": 1, "sounds": [{"id": "a"}]})", ErrorCode::SceneSchema, "/sounds/0/file") ==
+    CHECK(expectError(R"({"segue_scene": 1, "sounds": [{"id": "a"}]})", ErrorCode::SceneSchema,
+                      "/sounds/0/file") ==
           kFile + ": /sounds/0/file: expected a path to an audio file (required key 'file'), found nothing");
-    expectError(R"({"segue_scene": 1, "buses": [{"parent": "master"}]})", ErrorCode::SceneSchema, "/buses/0/id");
-    expectError(R"({"segue_scene": 1, "buses": [{"id": "x", "inserts": [{"params": {}}]}]})", ErrorCode::SceneSchema,
-                "/buses/0/inserts/0/type");
+    expectError(R"({"segue_scene": 1, "buses": [{"parent": "master"}]})", ErrorCode::SceneSchema,
+                "/buses/0/id");
+    expectError(R"({"segue_scene": 1, "buses": [{"id": "x", "inserts": [{"params": {}}]}]})",
+                ErrorCode::SceneSchema, "/buses/0/inserts/0/type");
     CHECK_THAT(expectError(withEvents(R"([{"play": "kick"}])"), ErrorCode::SceneSchema, "/events/0/time_s"),
                Contains("found neither"));
     expectError(withEvents(R"([{"time_s": 1, "frame": 48000, "play": "kick"}])"), ErrorCode::SceneSchema,
@@ -139,117 +150,155 @@ TEST_CASE("scene errors: missing required keys", "[scene]") {
 }
 
 TEST_CASE("scene errors: negative times and frames", "[scene]") {
-    CHECK(expectError(withEvents(R"([{"time_s": -1, "play": "kick"}])"), ErrorCode::SceneSchema, "/events/0/time_s") ==
+    CHECK(expectError(withEvents(R"([{"time_s": -1, "play": "kick"}])"), ErrorCode::SceneSchema,
+                      "/events/0/time_s") ==
           kFile + ": /events/0/time_s: expected number >= 0 (seconds), found integer -1");
     CHECK(expectError(withEvents(R"([{"time_s": -0.5, "play": "kick"}])"), ErrorCode::SceneSchema,
                       "/events/0/time_s") ==
           kFile + ": /events/0/time_s: expected number >= 0 (seconds), found number -0.5");
-    CHECK(expectError(withEvents(R"([{"frame": -3, "play": "kick"}])"), ErrorCode::SceneSchema, "/events/0/frame") ==
+    CHECK(expectError(withEvents(R"([{"frame": -3, "play": "kick"}])"), ErrorCode::SceneSchema,
+                      "/events/0/frame") ==
           kFile + ": /events/0/frame: expected integer from 0 to 9007199254740992, found integer -3");
     expectError(withEvents(R"([{"frame": 2.5, "play": "kick"}])"), ErrorCode::SceneSchema, "/events/0/frame");
-    expectError(withEvents(R"([{"time_s": 0, "play": "kick", "voice": "v"}, {"time_s": 1, "set": "gain_db", "voice": "v", "value": 0, "ramp_s": -1}])"),
-                ErrorCode::SceneSchema, "/events/1/ramp_s");
+    expectError(
+        withEvents(
+            R"([{"time_s": 0, "play": "kick", "voice": "v"}, {"time_s": 1, "set": "gain_db", "voice": "v", "value": 0, "ramp_s": -1}])"),
+        ErrorCode::SceneSchema, "/events/1/ramp_s");
 }
 
 TEST_CASE("scene errors: references to unknown sounds, buses and voices", "[scene]") {
-    CHECK(expectError(withEvents(R"([{"time_s": 0, "play": "kik"}])"), ErrorCode::SceneSchema, "/events/0/play") ==
-          kFile + ": /events/0/play: expected the id of a sound in /sounds, found string \"kik\" (did you mean 'kick'?)");
+    CHECK(expectError(withEvents(R"([{"time_s": 0, "play": "kik"}])"), ErrorCode::SceneSchema,
+                      "/events/0/play") == kFile + ": /events/0/play: expected the id of a sound in /sounds, "
+                                                   "found string \"kik\" (did you mean 'kick'?)");
     expectError(withEvents(R"([{"time_s": 0, "play": "kick", "bus": "fxx"}])"), ErrorCode::SceneSchema,
                 "/events/0/bus");
     expectError(R"({"segue_scene": 1, "buses": [{"id": "a", "parent": "nowhere"}]})", ErrorCode::SceneSchema,
                 "/buses/0/parent");
-    expectError(R"({"segue_scene": 1, "buses": [{"id": "a", "sends": [{"to": "nowhere"}]}]})", ErrorCode::SceneSchema,
-                "/buses/0/sends/0/to");
-    expectError(R"({"segue_scene": 1, "buses": [{"id": "a", "sends": [{"to": "a"}]}]})", ErrorCode::SceneSchema,
-                "/buses/0/sends/0/to");
+    expectError(R"({"segue_scene": 1, "buses": [{"id": "a", "sends": [{"to": "nowhere"}]}]})",
+                ErrorCode::SceneSchema, "/buses/0/sends/0/to");
+    expectError(R"({"segue_scene": 1, "buses": [{"id": "a", "sends": [{"to": "a"}]}]})",
+                ErrorCode::SceneSchema, "/buses/0/sends/0/to");
     SECTION("a voice used before the play that names it") {
-        const std::string message =
-            expectError(withEvents(R"([{"time_s": 1, "stop": "k"}, {"time_s": 2, "play": "kick", "voice": "k"}])"),
-                        ErrorCode::SceneSchema, "/events/0/stop");
+        const std::string message = expectError(
+            withEvents(R"([{"time_s": 1, "stop": "k"}, {"time_s": 2, "play": "kick", "voice": "k"}])"),
+            ErrorCode::SceneSchema, "/events/0/stop");
         CHECK_THAT(message, Contains("its play at /events/1 comes later, at frame 96000"));
     }
     SECTION("same frame: file order decides") {
-        expectError(withEvents(R"([{"frame": 5, "set": "pan", "voice": "k", "value": 0}, {"frame": 5, "play": "kick", "voice": "k"}])"),
-                    ErrorCode::SceneSchema, "/events/0/voice");
-        CHECK(parseScene(withEvents(R"([{"frame": 5, "play": "kick", "voice": "k"}, {"frame": 5, "set": "pan", "voice": "k", "value": 0}])"),
-                         kFile)
-                  .ok());
+        expectError(
+            withEvents(
+                R"([{"frame": 5, "set": "pan", "voice": "k", "value": 0}, {"frame": 5, "play": "kick", "voice": "k"}])"),
+            ErrorCode::SceneSchema, "/events/0/voice");
+        CHECK(
+            parseScene(
+                withEvents(
+                    R"([{"frame": 5, "play": "kick", "voice": "k"}, {"frame": 5, "set": "pan", "voice": "k", "value": 0}])"),
+                kFile)
+                .ok());
     }
     SECTION("a voice no play names") {
-        CHECK_THAT(expectError(withEvents(R"([{"time_s": 1, "set": "gain_db", "voice": "ghost", "value": 0}])"),
-                               ErrorCode::SceneSchema, "/events/0/voice"),
-                   Contains("no play names this voice"));
+        CHECK_THAT(
+            expectError(withEvents(R"([{"time_s": 1, "set": "gain_db", "voice": "ghost", "value": 0}])"),
+                        ErrorCode::SceneSchema, "/events/0/voice"),
+            Contains("no play names this voice"));
     }
     SECTION("parameters of inserts") {
-        expectError(withEvents(R"([{"time_s": 0, "set": "param", "bus": "fx", "insert": 1, "param": "q", "value": 1}])"),
-                    ErrorCode::SceneSchema, "/events/0/insert");
-        CHECK_THAT(expectError(withEvents(R"([{"time_s": 0, "set": "param", "bus": "fx", "insert": 0, "param": "cutof", "value": 1}])"),
-                               ErrorCode::SceneSchema, "/events/0/param"),
-                   Contains("expected one of mode, cutoff_hz, q"));
-        CHECK_THAT(expectError(withEvents(R"([{"time_s": 0, "set": "param", "bus": "fx", "insert": 0, "param": "q", "value": 50}])"),
-                               ErrorCode::SceneSchema, "/events/0/value"),
-                   Contains("expected number from 0.5 to 20"));
-        expectError(withEvents(R"([{"time_s": 0, "set": "param", "bus": "master", "insert": 0, "param": "q", "value": 1}])"),
-                    ErrorCode::SceneSchema, "/events/0/insert");
+        expectError(
+            withEvents(
+                R"([{"time_s": 0, "set": "param", "bus": "fx", "insert": 1, "param": "q", "value": 1}])"),
+            ErrorCode::SceneSchema, "/events/0/insert");
+        CHECK_THAT(
+            expectError(
+                withEvents(
+                    R"([{"time_s": 0, "set": "param", "bus": "fx", "insert": 0, "param": "cutof", "value": 1}])"),
+                ErrorCode::SceneSchema, "/events/0/param"),
+            Contains("expected one of mode, cutoff_hz, q"));
+        CHECK_THAT(
+            expectError(
+                withEvents(
+                    R"([{"time_s": 0, "set": "param", "bus": "fx", "insert": 0, "param": "q", "value": 50}])"),
+                ErrorCode::SceneSchema, "/events/0/value"),
+            Contains("expected number from 0.5 to 20"));
+        expectError(
+            withEvents(
+                R"([{"time_s": 0, "set": "param", "bus": "master", "insert": 0, "param": "q", "value": 1}])"),
+            ErrorCode::SceneSchema, "/events/0/insert");
     }
 }
 
 TEST_CASE("scene errors: duplicate ids and the reserved master id", "[scene]") {
-    CHECK(expectError(R"({"segue_scene": 1, "sounds": [{"id": "a", "file": "a.wav"}, {"id": "a", "file": "b.wav"}]})",
-                      ErrorCode::SceneSchema, "/sounds/1/id") ==
-          kFile + ": /sounds/1/id: expected a unique sound id, found string \"a\" again (first at /sounds/0/id)");
-    expectError(R"({"segue_scene": 1, "buses": [{"id": "a"}, {"id": "b"}, {"id": "a"}]})", ErrorCode::SceneSchema,
-                "/buses/2/id");
+    CHECK(expectError(
+              R"({"segue_scene": 1, "sounds": [{"id": "a", "file": "a.wav"}, {"id": "a", "file": "b.wav"}]})",
+              ErrorCode::SceneSchema, "/sounds/1/id") ==
+          kFile +
+              ": /sounds/1/id: expected a unique sound id, found string \"a\" again (first at /sounds/0/id)");
+    expectError(R"({"segue_scene": 1, "buses": [{"id": "a"}, {"id": "b"}, {"id": "a"}]})",
+                ErrorCode::SceneSchema, "/buses/2/id");
     expectError(R"({"segue_scene": 1, "buses": [{"id": "master"}]})", ErrorCode::SceneSchema, "/buses/0/id");
-    expectError(R"({"segue_scene": 1, "buses": [{"id": "a", "sends": [{"to": "master"}, {"to": "master"}]}]})",
-                ErrorCode::SceneSchema, "/buses/0/sends/1/to");
+    expectError(
+        R"({"segue_scene": 1, "buses": [{"id": "a", "sends": [{"to": "master"}, {"to": "master"}]}]})",
+        ErrorCode::SceneSchema, "/buses/0/sends/1/to");
 }
 
 TEST_CASE("scene errors: routing cycles", "[scene]") {
     SECTION("parents") {
-        CHECK(expectError(R"({"segue_scene": 1, "buses": [{"id": "x"}, {"id": "a", "parent": "b"}, {"id": "b", "parent": "c"}, {"id": "c", "parent": "a"}]})",
-                          ErrorCode::SceneSchema, "/buses/1/parent") ==
-              kFile + ": /buses/1/parent: expected a parent that does not lead back to 'a', found the cycle a -> b -> c -> a");
+        CHECK(
+            expectError(
+                R"({"segue_scene": 1, "buses": [{"id": "x"}, {"id": "a", "parent": "b"}, {"id": "b", "parent": "c"}, {"id": "c", "parent": "a"}]})",
+                ErrorCode::SceneSchema,
+                "/buses/1/parent") == kFile + ": /buses/1/parent: expected a parent that does not lead back "
+                                              "to 'a', found the cycle a -> b -> c -> a");
     }
     SECTION("a bus as its own parent") {
         expectError(R"({"segue_scene": 1, "buses": [{"id": "a", "parent": "a"}]})", ErrorCode::SceneSchema,
                     "/buses/0/parent");
     }
     SECTION("through a send") {
-        CHECK(expectError(R"({"segue_scene": 1, "buses": [{"id": "a", "sends": [{"to": "b"}]}, {"id": "b", "parent": "a"}]})",
-                          ErrorCode::SceneSchema, "/buses/1/parent") ==
-              kFile + ": /buses/1/parent: expected routing without a cycle, found the cycle a -> b -> a");
+        CHECK(
+            expectError(
+                R"({"segue_scene": 1, "buses": [{"id": "a", "sends": [{"to": "b"}]}, {"id": "b", "parent": "a"}]})",
+                ErrorCode::SceneSchema, "/buses/1/parent") ==
+            kFile + ": /buses/1/parent: expected routing without a cycle, found the cycle a -> b -> a");
     }
     SECTION("sends without a cycle are fine") {
-        CHECK(parseScene(R"({"segue_scene": 1, "buses": [{"id": "a", "sends": [{"to": "b"}]}, {"id": "b", "sends": [{"to": "c"}]}, {"id": "c"}]})",
-                         kFile)
-                  .ok());
+        CHECK(
+            parseScene(
+                R"({"segue_scene": 1, "buses": [{"id": "a", "sends": [{"to": "b"}]}, {"id": "b", "sends": [{"to": "c"}]}, {"id": "c"}]})",
+                kFile)
+                .ok());
     }
 }
 
 TEST_CASE("scene errors: paths that do not name a file", "[scene]") {
-    CHECK(expectError(R"({"segue_scene": 1, "sounds": [{"id": "a", "file": "sounds/"}]})", ErrorCode::SceneSchema,
-                      "/sounds/0/file") ==
-          kFile + ": /sounds/0/file: expected a path to an audio file, relative to the scene's folder, found string "
-                  "\"sounds/\" (a folder)");
+    CHECK(expectError(R"({"segue_scene": 1, "sounds": [{"id": "a", "file": "sounds/"}]})",
+                      ErrorCode::SceneSchema,
+                      "/sounds/0/file") == kFile + ": /sounds/0/file: expected a path to an audio file, "
+                                                   "relative to the scene's folder, found string "
+                                                   "\"sounds/\" (a folder)");
     expectError(R"({"segue_scene": 1, "sounds": [{"id": "a", "file": "sounds/.."}]})", ErrorCode::SceneSchema,
                 "/sounds/0/file");
     expectError(R"({"segue_scene": 1, "sounds": [{"id": "a", "file": "https://example.com/a.wav"}]})",
                 ErrorCode::SceneSchema, "/sounds/0/file");
-    expectError(R"({"segue_scene": 1, "sounds": [{"id": "a", "file": ""}]})", ErrorCode::SceneSchema, "/sounds/0/file");
-    expectError(R"({"segue_scene": 1, "sounds": [{"id": "a", "file": 3}]})", ErrorCode::SceneSchema, "/sounds/0/file");
+    expectError(R"({"segue_scene": 1, "sounds": [{"id": "a", "file": ""}]})", ErrorCode::SceneSchema,
+                "/sounds/0/file");
+    expectError(R"({"segue_scene": 1, "sounds": [{"id": "a", "file": 3}]})", ErrorCode::SceneSchema,
+                "/sounds/0/file");
 }
 
 TEST_CASE("scene errors: inserts are checked at parse time", "[scene]") {
-    CHECK_THAT(expectError(R"({"segue_scene": 1, "master": {"inserts": [{"type": "reverb"}]}})", ErrorCode::SceneSchema,
-                           "/master/inserts/0/type"),
+    CHECK_THAT(expectError(R"({"segue_scene": 1, "master": {"inserts": [{"type": "reverb"}]}})",
+                           ErrorCode::SceneSchema, "/master/inserts/0/type"),
                Contains("expected one of gain, filter, delay"));
-    CHECK(expectError(R"({"segue_scene": 1, "buses": [{"id": "a", "inserts": [{"type": "filter", "params": {"cutoff_hz": 10}}]}]})",
-                      ErrorCode::SceneSchema, "/buses/0/inserts/0/params/cutoff_hz") ==
-          kFile + ": /buses/0/inserts/0/params/cutoff_hz: expected number from 20 to 20000 (Hz) for 'cutoff_hz' of "
-                  "'filter', found number 10");
-    expectError(R"({"segue_scene": 1, "buses": [{"id": "a", "inserts": [{"type": "filter", "params": {"mode": "lowpass"}}]}]})",
-                ErrorCode::SceneSchema, "/buses/0/inserts/0/params/mode");
+    CHECK(
+        expectError(
+            R"({"segue_scene": 1, "buses": [{"id": "a", "inserts": [{"type": "filter", "params": {"cutoff_hz": 10}}]}]})",
+            ErrorCode::SceneSchema, "/buses/0/inserts/0/params/cutoff_hz") ==
+        kFile +
+            ": /buses/0/inserts/0/params/cutoff_hz: expected number from 20 to 20000 (Hz) for 'cutoff_hz' of "
+            "'filter', found number 10");
+    expectError(
+        R"({"segue_scene": 1, "buses": [{"id": "a", "inserts": [{"type": "filter", "params": {"mode": "lowpass"}}]}]})",
+        ErrorCode::SceneSchema, "/buses/0/inserts/0/params/mode");
 }
 
 TEST_CASE("scene errors: sample-rate override out of range", "[scene]") {

@@ -80,7 +80,8 @@ TEST_CASE("scene: the full example parses to exact values", "[scene]") {
     CHECK(drums.sends[0].tap == SendTap::PreFader);
     REQUIRE(drums.inserts.size() == 1);
     CHECK(drums.inserts[0].type == "filter");
-    CHECK(drums.inserts[0].params == std::map<std::string, double>{{"mode", 0.0}, {"cutoff_hz", 800.0}, {"q", 0.7}});
+    CHECK(drums.inserts[0].params ==
+          std::map<std::string, double>{{"mode", 0.0}, {"cutoff_hz", 800.0}, {"q", 0.7}});
     CHECK(s.buses[1].id == "group");
     CHECK(s.buses[1].parent == "master");
     CHECK(s.buses[1].gainDb == 0.0);
@@ -94,7 +95,8 @@ TEST_CASE("scene: the full example parses to exact values", "[scene]") {
     REQUIRE(s.buses[3].inserts.size() == 1);
 
     // Stable sort by frame: (file index) frame
-    //   (0) 0, (8) 7, (4) 96000, (5) 96000, (6) 96000, (2) 120000, (3) 120000, (7) 144000, (1) 192000, (9) 240000
+    //   (0) 0, (8) 7, (4) 96000, (5) 96000, (6) 96000, (2) 120000, (3) 120000, (7) 144000, (1) 192000, (9)
+    //   240000
     REQUIRE(s.events.size() == 10);
     const std::vector<std::string> pointers{"/events/0", "/events/8", "/events/4", "/events/5", "/events/6",
                                             "/events/2", "/events/3", "/events/7", "/events/1", "/events/9"};
@@ -213,7 +215,8 @@ TEST_CASE("scene: a voice name may be reused by a later play", "[scene]") {
 }
 
 TEST_CASE("scene: a scene without a folder resolves paths against the working directory", "[scene]") {
-    auto parsed = parseScene(R"({"segue_scene": 1, "sounds": [{"id": "a", "file": "./x/../a.wav"}]})", "s.json");
+    auto parsed =
+        parseScene(R"({"segue_scene": 1, "sounds": [{"id": "a", "file": "./x/../a.wav"}]})", "s.json");
     REQUIRE(parsed.ok());
     CHECK(parsed->sounds[0].path == "a.wav");
 }

@@ -70,13 +70,13 @@ struct Timing {
 struct Accuracy {
     double sinad1k = 0, sinad5k = 0, sinad10k = 0; // dB, 44.1 -> 48 kHz
     double aliasRejectionDb = 0;                   // 15 kHz pitched up 2x
+    double pitchErrorCents = 0;                    // Segue: largest |error| over 5 pitches; OpenAL: at 1 kHz
 };
 
 struct TierResult {
     InterpolationTier tier{};
     Accuracy accuracy;
     double kernelNsPerVoiceFrame = 0; // resample() alone, mono source, the same random steps
-    double pitchErrorCents = 0;       // largest |error| over the pitches measured
     std::vector<Timing> segue;
     std::string openalResampler; // empty: not run
     Accuracy openalAccuracy;
@@ -109,6 +109,29 @@ std::vector<float> loopSound() {
         samples[size_t(i)] = float(0.3 * v);
     }
     return samples;
+}
+
+int repeats(bool quick) {
+    return quick ? 2 : 3;
+}
+
+// Runs `block` `blocks` times, `runs` times over, and keeps the fastest run: the one least disturbed by
+// other processes on the machine.
+template <class Block>
+void timeFastest(Block&& block, int64_t blocks, int runs, double& seconds, uint64_t& cycles) {
+    seconds = 1e30;
+    for (int run = 0; run < runs; ++run) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const uint64_t c0 = __rdtsc();
+        for (int64_t b = 0; b < blocks; ++b)
+            block();
+        const uint64_t c = __rdtsc() - c0;
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (t < seconds) {
+            seconds = t;
+            cycles = c;
+        }
+    }
 }
 
 Timing finishTiming(int voices, int active, int64_t frames, double seconds, uint64_t cycles) {
@@ -210,12 +233,8 @@ Result<Timing> benchSegue(InterpolationTier tier, int voices, const std::string&
         ScopedAudioThread audio;
         for (int b = 0; b < 4; ++b)
             engine.render(out.data(), kBlockFrames); // voices start, caches warm
-        const auto t0 = std::chrono::steady_clock::now();
-        const uint64_t c0 = __rdtsc();
-        for (int64_t b = 0; b < blocks; ++b)
-            engine.render(out.data(), kBlockFrames);
-        cycles = __rdtsc() - c0;
-        seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        timeFastest([&] { engine.render(out.data(), kBlockFrames); }, blocks, repeats(quick), seconds,
+                    cycles);
     }
     engine.update();
     const int active = engine.stats().activeVoices;
@@ -340,12 +359,10 @@ Timing benchOpenAl(OpenAl& al, int resampler, int voices, uint64_t seed, bool qu
     for (int b = 0; b < 4; ++b)
         al.renderSamples(al.device, out.data(), kBlockFrames);
     const int64_t blocks = timedBlocks(voices, quick);
-    const auto t0 = std::chrono::steady_clock::now();
-    const uint64_t c0 = __rdtsc();
-    for (int64_t b = 0; b < blocks; ++b)
-        al.renderSamples(al.device, out.data(), kBlockFrames);
-    const uint64_t cycles = __rdtsc() - c0;
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double seconds = 0.0;
+    uint64_t cycles = 0;
+    timeFastest([&] { al.renderSamples(al.device, out.data(), kBlockFrames); }, blocks, repeats(quick),
+                seconds, cycles);
     return finishTiming(voices, active, blocks * kBlockFrames, seconds, cycles);
 }
 
@@ -371,22 +388,34 @@ std::vector<float> openAlTone(OpenAl& al, int resampler, double toneHz, double p
     return left;
 }
 
+// OpenAL Soft steps in coarser fixed point than Segue, so its tones come out slightly off pitch: estimate
+// each frequency first (that error is reported as its pitch error) and fit the sine there.
+double fittedFrequency(const std::vector<float>& y, double nominal) {
+    const double f = dsp::estimateFrequency(y.data(), int64_t(y.size()), nominal);
+    return std::abs(f - nominal) < 1e-3 * nominal ? f : nominal;
+}
+
 Accuracy openAlAccuracy(OpenAl& al, int resampler) {
     Accuracy a;
     const int frames = 48000;
-    auto sinad = [&](double hz, double& reference) {
+    double reference = 0.0;
+    for (double hz : {1000.0, 5000.0, 10000.0}) {
         const std::vector<float> y = openAlTone(al, resampler, hz, 1.0, frames);
-        const dsp::SineFit fit = dsp::fitSine(y.data(), int64_t(y.size()), hz / kOutputRate);
-        reference = fit.amplitude;
-        return fit.sinadDb;
-    };
-    double reference = 0.0, unused = 0.0;
-    a.sinad1k = sinad(1000.0, reference);
-    a.sinad5k = sinad(5000.0, unused);
-    a.sinad10k = sinad(10000.0, unused);
-    // 15 kHz at pitch 2: the 30 kHz image folds to 18 kHz; its level against the 1 kHz tone's output level.
+        const double nominal = hz / kOutputRate;
+        const double f = fittedFrequency(y, nominal);
+        const dsp::SineFit fit = dsp::fitSine(y.data(), int64_t(y.size()), f);
+        if (hz == 1000.0) {
+            reference = fit.amplitude;
+            a.sinad1k = fit.sinadDb;
+            a.pitchErrorCents = 1200.0 * std::log2(f / nominal);
+        }
+        if (hz == 5000.0) a.sinad5k = fit.sinadDb;
+        if (hz == 10000.0) a.sinad10k = fit.sinadDb;
+    }
+    // 15 kHz at pitch 2: the 30 kHz image folds to about 18 kHz; its level against the 1 kHz tone's level.
     const std::vector<float> y = openAlTone(al, resampler, 15000.0, 2.0, frames);
-    const dsp::SineFit image = dsp::fitSine(y.data(), int64_t(y.size()), 18000.0 / kOutputRate);
+    const double f = fittedFrequency(y, 18000.0 / kOutputRate);
+    const dsp::SineFit image = dsp::fitSine(y.data(), int64_t(y.size()), f);
     a.aliasRejectionDb = image.amplitude > 0.0 ? 20.0 * std::log10(reference / image.amplitude) : 300.0;
     return a;
 }
@@ -421,36 +450,68 @@ nlohmann::json toJson(const Accuracy& a) {
     return {{"sinad1kHzDb", a.sinad1k},
             {"sinad5kHzDb", a.sinad5k},
             {"sinad10kHzDb", a.sinad10k},
-            {"aliasRejection15kHzUp2xDb", a.aliasRejectionDb}};
+            {"aliasRejection15kHzUp2xDb", a.aliasRejectionDb},
+            {"pitchErrorCents", a.pitchErrorCents}};
 }
 
 void printTier(const TierResult& r) {
-    std::printf("\n%s: SINAD %.1f / %.1f / %.1f dB at 1 / 5 / 10 kHz, alias rejection %.1f dB, pitch error "
-                "%.1e cent; kernel alone %.2f ns/voice-frame\n",
-                toString(r.tier), r.accuracy.sinad1k, r.accuracy.sinad5k, r.accuracy.sinad10k,
-                r.accuracy.aliasRejectionDb, r.pitchErrorCents, r.kernelNsPerVoiceFrame);
-    if (!r.openalResampler.empty()) {
-        std::printf("  OpenAL Soft '%s': SINAD %.1f / %.1f / %.1f dB, alias rejection %.1f dB\n",
-                    r.openalResampler.c_str(), r.openalAccuracy.sinad1k, r.openalAccuracy.sinad5k,
-                    r.openalAccuracy.sinad10k, r.openalAccuracy.aliasRejectionDb);
+    std::printf("\n%s (kernel alone %.2f ns/voice-frame)\n", toString(r.tier), r.kernelNsPerVoiceFrame);
+    std::printf("  %6s | %9s %9s %9s |", "voices", "ns/vframe", "cyc/vfr", "x realtime");
+    if (!r.openal.empty()) {
+        std::printf(" OpenAL '%s': %9s %9s %9s | %s", r.openalResampler.c_str(), "ns/vframe", "cyc/vfr",
+                    "x realtime", "OpenAL time / Segue time");
     }
-    std::printf("  %6s | %10s %10s %10s |", "voices", "ns/vframe", "cyc/vframe", "x realtime");
-    if (!r.openal.empty())
-        std::printf(" %10s %10s %10s | %s", "AL ns", "AL cyc", "AL x rt", "OpenAL/Segue time");
     std::printf("\n");
     for (size_t i = 0; i < r.segue.size(); ++i) {
         const Timing& s = r.segue[i];
-        std::printf("  %6d | %10.2f %10.2f %10.1f |", s.voices, s.nsPerVoiceFrame, s.cyclesPerVoiceFrame,
+        std::printf("  %6d | %9.2f %9.2f %9.1f |", s.voices, s.nsPerVoiceFrame, s.cyclesPerVoiceFrame,
                     s.realTimeMultiple);
         if (i < r.openal.size()) {
             const Timing& a = r.openal[i];
-            std::printf(" %10.2f %10.2f %10.1f | %.2fx", a.nsPerVoiceFrame, a.cyclesPerVoiceFrame,
-                        a.realTimeMultiple, a.nsPerVoiceFrame / s.nsPerVoiceFrame);
+            std::printf(" %*s %9.2f %9.2f %9.1f | %.2f", int(r.openalResampler.size() + 10), "",
+                        a.nsPerVoiceFrame, a.cyclesPerVoiceFrame, a.realTimeMultiple,
+                        a.nsPerVoiceFrame / s.nsPerVoiceFrame);
             if (a.activeVoices != a.voices) std::printf(" (OpenAL played %d)", a.activeVoices);
         }
         if (s.activeVoices != s.voices) std::printf(" (Segue played %d)", s.activeVoices);
         std::printf("\n");
     }
+    std::printf(
+        "  error: SINAD %.1f / %.1f / %.1f dB at 1 / 5 / 10 kHz, alias rejection %.1f dB, pitch error %.1e "
+        "cent\n",
+        r.accuracy.sinad1k, r.accuracy.sinad5k, r.accuracy.sinad10k, r.accuracy.aliasRejectionDb,
+        r.accuracy.pitchErrorCents);
+    if (!r.openalResampler.empty()) {
+        std::printf(
+            "  OpenAL Soft '%s': SINAD %.1f / %.1f / %.1f dB, alias rejection %.1f dB, pitch error %.3f "
+            "cent\n",
+            r.openalResampler.c_str(), r.openalAccuracy.sinad1k, r.openalAccuracy.sinad5k,
+            r.openalAccuracy.sinad10k, r.openalAccuracy.aliasRejectionDb, r.openalAccuracy.pitchErrorCents);
+    }
+}
+
+// Accuracy side by side: one column per tier (and OpenAL's resampler for it), one row per measure.
+void printAccuracy(const std::vector<TierResult>& results) {
+    std::printf("\naccuracy (kernel level, 44.1 -> 48 kHz; SINAD with amplitude and phase fitted)\n");
+    std::printf("  %-28s", "");
+    for (const TierResult& r : results) {
+        std::printf(" %10s", toString(r.tier));
+        if (!r.openalResampler.empty()) std::printf(" %10s", "OpenAL");
+    }
+    std::printf("\n");
+    auto row = [&](const char* name, double Accuracy::*field, const char* format) {
+        std::printf("  %-28s", name);
+        for (const TierResult& r : results) {
+            std::printf(format, r.accuracy.*field);
+            if (!r.openalResampler.empty()) std::printf(format, r.openalAccuracy.*field);
+        }
+        std::printf("\n");
+    };
+    row("SINAD 1 kHz (dB)", &Accuracy::sinad1k, " %10.1f");
+    row("SINAD 5 kHz (dB)", &Accuracy::sinad5k, " %10.1f");
+    row("SINAD 10 kHz (dB)", &Accuracy::sinad10k, " %10.1f");
+    row("alias rejection 15k x2 (dB)", &Accuracy::aliasRejectionDb, " %10.1f");
+    row("pitch error (cent)", &Accuracy::pitchErrorCents, " %10.2g");
 }
 
 int runBenchMixer(const BenchArgs& args) {
@@ -497,7 +558,7 @@ int runBenchMixer(const BenchArgs& args) {
         TierResult r;
         r.tier = tier;
         r.accuracy = kernelAccuracy(tier);
-        r.pitchErrorCents = worstPitchErrorCents(tier);
+        r.accuracy.pitchErrorCents = worstPitchErrorCents(tier);
         r.kernelNsPerVoiceFrame = kernelNsPerVoiceFrame(tier, args.seed, args.quick);
         for (int voices : kVoiceCounts) {
             auto t = benchSegue(tier, voices, wav.string(), args.seed, args.quick);
@@ -525,6 +586,7 @@ int runBenchMixer(const BenchArgs& args) {
         std::fflush(stdout);
         results.push_back(std::move(r));
     }
+    printAccuracy(results);
     std::error_code ignored;
     fs::remove(wav, ignored);
 
@@ -546,7 +608,6 @@ int runBenchMixer(const BenchArgs& args) {
             nlohmann::json t;
             t["tier"] = toString(r.tier);
             t["accuracy"] = toJson(r.accuracy);
-            t["pitchErrorCentsMax"] = r.pitchErrorCents;
             t["kernelNsPerVoiceFrame"] = r.kernelNsPerVoiceFrame;
             t["segue"] = nlohmann::json::array();
             for (const Timing& s : r.segue)

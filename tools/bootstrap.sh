@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Sets up a fresh Debian machine for Segue: installs the Debian packages that are missing, builds the
+# release preset, and renders the bundled demo scene to build/demo.wav with a summary.
+#
+#   tools/bootstrap.sh            install (as root, or through sudo), build, render the demo
+#   SEGUE_PRESET=debug tools/bootstrap.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+preset="${SEGUE_PRESET:-release}"
+packages=(
+  build-essential cmake pkg-config
+  libsndfile1-dev portaudio19-dev librubberband-dev libebur128-dev
+  nlohmann-json3-dev libcli11-dev catch2
+  libasound2-plugins alsa-utils
+  libopenal-dev   # optional: OpenAL Soft as the reference point of `segue bench mixer`
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "bootstrap: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+cmake --preset "$preset"
+cmake --build --preset "$preset"
+
+out="build/demo.wav"
+"build/$preset/tools/segue" render content/demo.json -o "$out"
