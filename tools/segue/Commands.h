@@ -1,7 +1,13 @@
 #pragma once
-// The subcommands of `segue`. Each add*Command registers a CLI11 subcommand on `app`; its callback runs
-// the command and stores the process exit status in `exitCode` (0 success, 1 a check failed, 2 an error).
-// Messages go to stderr, results to stdout.
+// The subcommands of `segue` register themselves: each command's file holds one
+//   static const segue::cli::CommandRegistration registration{"", 10, addRenderCommand};
+// where the group is "" for a top-level command or the name of a command group ("bench", "plugin",
+// "music", "loop") whose subcommand it adds. The add function registers a CLI11 subcommand on `parent`;
+// its callback runs the command and stores the process exit status in `exitCode` (0 success, 1 a
+// check failed, 2 an error). Messages go to stderr, results to stdout.
+
+#include <string>
+#include <vector>
 
 namespace CLI {
 class App;
@@ -9,11 +15,22 @@ class App;
 
 namespace segue::cli {
 
-void addRenderCommand(CLI::App& app, int& exitCode);
-void addPlayCommand(CLI::App& app, int& exitCode);
-void addDevicesCommand(CLI::App& app, int& exitCode);
-void addInfoCommand(CLI::App& app, int& exitCode);
-void addCompareCommand(CLI::App& app, int& exitCode);
+using AddCommand = void (*)(CLI::App& parent, int& exitCode);
+
+struct CommandRegistration {
+    CommandRegistration(const char* group, int order, AddCommand add);
+};
+
+struct RegisteredCommand {
+    std::string group;
+    int order;
+    AddCommand add;
+};
+
+// [control] Every registration, in registration order.
+std::vector<RegisteredCommand>& registeredCommands();
+
+// Still called directly by main.cpp until it registers itself.
 void addBenchCommand(CLI::App& app, int& exitCode);
 
 } // namespace segue::cli

@@ -414,3 +414,28 @@ TEST_CASE("scalar, SSE2 and AVX paths render bit-identically", "[dsp]") {
     dsp::setSimdPathLimit(dsp::SimdPath::Avx);
     CHECK(dsp::activeSimdPath() == widest);
 }
+
+TEST_CASE("a source window of exactly the extent is enough (AddressSanitizer checks the reads)", "[dsp]") {
+    for (InterpolationTier tier : kTiers) {
+        for (int channels : {1, 2}) {
+            for (double ratio : {0.5, 44100.0 / 48000.0, 1.0, 1.5, 2.0, 9.7, 16.0}) {
+                const uint64_t step = std::min(stepFromRatio(ratio), kMaxStep);
+                const KernelExtent e = kernelExtent(tier, step);
+                const int frames = 203;
+                const SourcePosition start{0, 0xABCDEF01u};
+                const SourcePosition last = advanced(start, step, frames - 1);
+                // Exactly frames [start.frame - before, last.frame + after], on the heap.
+                const int64_t count = last.frame + e.after + e.before + 1;
+                std::vector<float> window = noise(size_t(count * channels), 13);
+                SourcePosition pos{start.frame + e.before, start.frac};
+                std::vector<float> l(frames), r(frames);
+                resample(tier, window.data(), channels, pos, step, l.data(), r.data(), frames);
+                bool finite = true;
+                for (int n = 0; n < frames; ++n)
+                    finite = finite && std::isfinite(l[size_t(n)]);
+                INFO(toString(tier) << " channels " << channels << " ratio " << ratio);
+                CHECK(finite);
+            }
+        }
+    }
+}

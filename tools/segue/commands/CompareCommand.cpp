@@ -190,4 +190,9 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     });
 }
 
+
+namespace {
+const CommandRegistration kCompareCommandRegistration{"", 50, addCompareCommand};
+} // namespace
+
 } // namespace segue::cli

@@ -88,4 +88,9 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
     cmd->callback([args, &exitCode] { exitCode = runInfo(*args); });
 }
 
+
+namespace {
+const CommandRegistration kInfoCommandRegistration{"", 40, addInfoCommand};
+} // namespace
+
 } // namespace segue::cli

@@ -112,4 +112,10 @@ void addDevicesCommand(CLI::App& app, int& exitCode) {
     cmd->callback([&exitCode] { exitCode = runDevices(); });
 }
 
+
+namespace {
+const CommandRegistration kPlayCommandRegistration{"", 20, addPlayCommand};
+const CommandRegistration kDevicesCommandRegistration{"", 30, addDevicesCommand};
+} // namespace
+
 } // namespace segue::cli

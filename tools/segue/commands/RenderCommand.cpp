@@ -151,4 +151,9 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     });
 }
 
+
+namespace {
+const CommandRegistration kRenderCommandRegistration{"", 10, addRenderCommand};
+} // namespace
+
 } // namespace segue::cli
