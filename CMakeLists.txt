@@ -18,7 +18,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 # Golden audio must not depend on instruction fusion or fast-math reassociation.
-add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic)
+add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
 
 if(SEGUE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

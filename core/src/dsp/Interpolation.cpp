@@ -3,9 +3,13 @@
 // Positions advance in exact 32.32 integer arithmetic: output frame n reads around
 // pos.frame + ((pos.frac + n * step) >> 32) with fraction uint32(pos.frac + n * step).
 //
-// Determinism: the SSE2 paths and the scalar paths perform the same IEEE operations in the same order, so
-// the output does not depend on the block size, on how a render is split into calls, or on whether SSE2 is
-// available. The build uses -ffp-contract=off (no fused multiply-add) and no -ffast-math.
+// Determinism: the scalar, SSE2 and AVX paths perform the same IEEE operations in the same order, so the
+// output does not depend on the block size, on how a render is split into calls, or on the instruction set
+// (AVX is picked at run time for the sinc tier; the [dsp] tests force each path and compare bits). The build
+// uses -ffp-contract=off (no fused multiply-add) and no -ffast-math, and the AVX code enables no FMA.
+//
+// Specialised per channel count (1 or 2); linear and cubic compute 4 output frames per SSE2 step (gathering
+// the 4 source windows and transposing), sinc computes one frame at a time with the taps across lanes.
 //
 // Threads: resample() is [audio]: noexcept, no allocation, no lock.
 
@@ -15,7 +19,6 @@
 #include "dsp/SincTable.h"
 
 #include <atomic>
-
 #include <cmath>
 #include <cstring>
 
@@ -258,11 +261,6 @@ dsp::SimdPath widestSimdPath() noexcept {
 #endif
 }
 
-using SincPath = dsp::SimdPath;
-inline SincPath sincPath() noexcept {
-    return dsp::activeSimdPath();
-}
-
 // ---- sinc -----------------------------------------------------------------------------------------------
 //
 // Per output frame: coefficient row = row[p] + f * (row[p + 1] - row[p]), then a dot product with the
@@ -416,11 +414,12 @@ __attribute__((target("avx"))) void resampleSincAvx(const float* p, Walker& w, c
 template <int C>
 void resampleSinc(const float* p, Walker& w, const SincTable::Scale& scale, float* outL, float* outR,
                   int frames) noexcept {
+    [[maybe_unused]] const dsp::SimdPath path = dsp::activeSimdPath();
 #ifdef SEGUE_HAVE_AVX_SINC
-    if (sincPath() == SincPath::Avx) return resampleSincAvx<C>(p, w, scale, outL, outR, frames);
+    if (path == dsp::SimdPath::Avx) return resampleSincAvx<C>(p, w, scale, outL, outR, frames);
 #endif
 #ifdef __SSE2__
-    if (sincPath() != SincPath::Scalar) return resampleSincSse<C>(p, w, scale, outL, outR, frames);
+    if (path != dsp::SimdPath::Scalar) return resampleSincSse<C>(p, w, scale, outL, outR, frames);
 #endif
     resampleSincScalar<C>(p, w, scale, outL, outR, frames);
 }
@@ -489,6 +488,7 @@ const char* toString(SimdPath path) noexcept {
 
 } // namespace dsp
 
+// [audio] Any channel count other than 2 is read as mono.
 void resample(InterpolationTier tier, const float* src, int channels, SourcePosition& pos, uint64_t step,
               float* outLeft, float* outRight, int frames) noexcept {
     if (frames <= 0) return;

@@ -124,6 +124,8 @@ void Engine::Impl::publishPlan() {
     auto* next = new RenderPlan;
     next->generation = nextPlanGeneration++;
     next->inPlan.assign(buses.size(), 1);
+    for (size_t i = 0; i < buses.size(); ++i)
+        if (buses[i].destroyed) next->inPlan[i] = 0;
     // Kahn's algorithm: a bus comes before every bus it feeds (its parent and its send targets).
     const size_t n = buses.size();
     std::vector<int> feeders(n, 0);
@@ -137,7 +139,7 @@ void Engine::Impl::publishPlan() {
         for (uint32_t t : targets(i)) ++feeders[t];
     std::set<uint32_t> ready;
     for (size_t i = 0; i < n; ++i)
-        if (feeders[i] == 0) ready.insert(uint32_t(i));
+        if (feeders[i] == 0 && !buses[i].destroyed) ready.insert(uint32_t(i));
     while (!ready.empty()) {
         const uint32_t i = *ready.begin();
         ready.erase(ready.begin());
@@ -151,7 +153,8 @@ void Engine::Impl::publishPlan() {
         for (uint32_t t : targets(i))
             if (--feeders[t] == 0) ready.insert(t);
     }
-    assert(next->order.size() == n && "cycles are rejected before publishing");
+    assert(next->order.size() == size_t(std::count(next->inPlan.begin(), next->inPlan.end(), 1)) &&
+           "cycles are rejected before publishing");
     RenderPlan* previous = pendingPlan.exchange(next, std::memory_order_acq_rel);
     delete previous; // never seen by the audio thread
     collectRetired();
@@ -280,8 +283,27 @@ Result<BusHandle> Engine::createBus(const BusDesc& desc) {
 
 Result<BusHandle> Engine::findBus(const std::string& name) const {
     for (size_t i = 0; i < m_impl->buses.size(); ++i)
-        if (m_impl->buses[i].name == name) return BusHandle{uint32_t(i + 1)};
+        if (!m_impl->buses[i].destroyed && m_impl->buses[i].name == name) return BusHandle{uint32_t(i + 1)};
     return makeError(ErrorCode::NotFound, "no bus named '" + name + "'");
+}
+
+Result<void> Engine::destroyBus(BusHandle bus) {
+    Impl& m = *m_impl;
+    const uint32_t b = bus.id - 1;
+    if (!bus.valid() || b >= m.buses.size() || m.buses[b].destroyed)
+        return makeError(ErrorCode::NotFound, "destroyBus: unknown bus");
+    if (b == 0) return makeError(ErrorCode::InvalidArgument, "the master bus cannot be destroyed");
+    BusRecord& record = m.buses[b];
+    for (BusRecord& other : m.buses) {
+        if (other.parent == b) other.parent = record.parent;
+        std::erase_if(other.sends, [&](const auto& s) { return s.target == b; });
+    }
+    record.destroyed = true;
+    record.name.clear();
+    record.sends.clear();
+    record.inserts.clear(); // the nodes die with the last plan holding them, on this thread
+    m.publishPlan();
+    return {};
 }
 
 Result<void> Engine::setBusParent(BusHandle bus, BusHandle parent) {

@@ -93,6 +93,7 @@ struct BusRecord {
     };
     std::vector<Send> sends;
     std::vector<std::shared_ptr<Node>> inserts;
+    bool destroyed = false;
 };
 
 struct BusMeterAtomics {

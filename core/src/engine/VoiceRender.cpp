@@ -55,6 +55,7 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
     const bool stream = v.streamSlot >= 0;
     StreamSlot* ring = stream ? &streamSlots[size_t(v.streamSlot)] : nullptr;
     const size_t stride = size_t(config.blockFrames);
+    if (v.busIndex >= plan->inPlan.size() || !plan->inPlan[v.busIndex]) v.busIndex = 0; // bus destroyed
     float* bus = touchBus(v.busIndex, currentBlockFrames);
     float* busRight = channels > 1 ? bus + stride + offset : nullptr;
 

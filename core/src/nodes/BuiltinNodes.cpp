@@ -79,6 +79,7 @@ Result<uint32_t> checkBuiltinParameter(const std::string& type, const std::strin
 namespace segue {
 
 Result<std::shared_ptr<Node>> createBuiltinNode(const SceneInsert& insert, const std::string& where) {
+    if (const NodeFactory* factory = findNodeFactory(insert.type)) return (*factory)(insert, where);
     std::unique_ptr<nodes::BuiltinNode> node = nodes::makeBuiltinNode(insert.type);
     if (!node) {
         std::string types;

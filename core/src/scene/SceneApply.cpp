@@ -5,9 +5,8 @@
 //      capacity, each sound file exists and is a file, each insert node is created and prepares;
 //   2. load every sound (a failure unloads the ones already loaded);
 //   3. only then create buses (parents first), sends, solo flags, insert chains and master settings.
-// Step 3 can only fail if the engine refuses an edit the checks above could not foresee; then the sends
-// and inserts set so far are removed and the sounds unloaded, but created buses stay (Engine has no
-// destroyBus yet).
+// Step 3 can only fail if the engine refuses an edit the checks above could not foresee; then the buses
+// created so far are destroyed (with their sends and inserts) and the sounds unloaded.
 //
 // Threads: [control].
 
@@ -105,13 +104,12 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
 
     // ---- 3. buses -------------------------------------------------------------------------------------
     instance.buses["master"] = engine.masterBus();
-    std::vector<std::pair<BusHandle, BusHandle>> sendsSet;
-    std::vector<BusHandle> chainsSet;
+    std::vector<BusHandle> created;
+    bool masterChainSet = false;
     const auto fail = [&](const std::string& pointer, const Error& error) -> Error {
-        for (const auto& [from, to] : sendsSet)
-            (void)engine.removeSend(from, to);
-        for (BusHandle bus : chainsSet)
-            (void)engine.setInserts(bus, {});
+        for (auto it = created.rbegin(); it != created.rend(); ++it)
+            (void)engine.destroyBus(*it);
+        if (masterChainSet) (void)engine.setInserts(engine.masterBus(), {});
         unloadAll();
         return prefixed(scene, pointer, error);
     };
@@ -134,6 +132,7 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
                 BusDesc{.name = bus.id, .parent = parent->second, .gainDb = bus.gainDb, .muted = bus.muted});
             if (!handle) return fail(busPointer(scene, *it), handle.error());
             instance.buses[bus.id] = *handle;
+            created.push_back(*handle);
             it = pending.erase(it);
             progressed = true;
         }
@@ -152,12 +151,11 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
             const BusHandle to = instance.buses[send.to];
             if (Result<void> r = engine.setSend(handle, to, send.gainDb, send.tap); !r)
                 return fail(busPointer(scene, i) + "/sends/" + std::to_string(j), r.error());
-            sendsSet.emplace_back(handle, to);
         }
         if (!chains[i].empty()) {
             if (Result<void> r = engine.setInserts(handle, chains[i]); !r)
                 return fail(busPointer(scene, i) + "/inserts", r.error());
-            chainsSet.push_back(handle);
+            masterChainSet = masterChainSet || bus.id == "master";
         }
         if (bus.id == "master") {
             engine.setBusGain(handle, bus.gainDb, now, 0);

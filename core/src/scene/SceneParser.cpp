@@ -245,10 +245,24 @@ std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
         context.expected(owner.child("inserts"), "at most 16 inserts per bus", describeJson(*list));
     for (size_t i = 0; i < list->size(); ++i) {
         const std::string pointer = owner.child("inserts") + "/" + std::to_string(i);
-        const ObjectView item(context, (*list)[i], pointer, {"type", "params"}, "an insert");
+        const Json& raw = (*list)[i];
+        if (raw.is_object()) {
+            const auto type = raw.find("type");
+            if (type != raw.end() && type->is_string() && findNodeFactory(type->get<std::string>())) {
+                // A module's node type: its factory checks the rest when the scene is applied.
+                SceneInsert insert;
+                insert.type = type->get<std::string>();
+                insert.json = raw.dump();
+                inserts.push_back(std::move(insert));
+                continue;
+            }
+        }
+        const ObjectView item(context, raw, pointer, {"type", "params"}, "an insert");
         SceneInsert insert;
         insert.type = item.requiredString("type", "a node type");
-        const std::vector<std::string>& types = nodes::builtinNodeTypes();
+        insert.json = raw.dump();
+        std::vector<std::string> types = nodes::builtinNodeTypes();
+        for (const std::string& t : registeredNodeTypes()) types.push_back(t);
         if (std::find(types.begin(), types.end(), insert.type) == types.end())
             context.fail(item.child("type"), "unknown node type '" + insert.type + "'; expected one of " +
                                                  joinNames(types) + didYouMean(insert.type, types));
@@ -591,13 +605,16 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         context.expected("/segue_scene", "scene format version 1 (the only one this Segue reads)",
                          "version " + version->dump());
 
-    const ObjectView top(context, root, "",
-                         {"segue_scene", "sample_rate", "channels", "duration_s", "seed", "interpolation",
-                          "sounds", "buses", "master", "events"},
-                         "a scene");
+    std::vector<std::string> topKeys{"segue_scene", "sample_rate", "channels", "duration_s", "seed",
+                                     "interpolation", "sounds", "buses", "master", "events"};
+    const std::vector<std::string> sectionKeys = registeredSceneSections();
+    topKeys.insert(topKeys.end(), sectionKeys.begin(), sectionKeys.end());
+    const ObjectView top(context, root, "", topKeys, "a scene");
     SceneDesc desc;
     desc.path = path;
     desc.version = kSceneFormatVersion;
+    for (const std::string& key : sectionKeys)
+        if (const auto section = root.find(key); section != root.end()) desc.sections[key] = section->dump();
     desc.sampleRate = int(top.integer("sample_rate", 48000, kMinSampleRate, kMaxSampleRate));
     if (sampleRateOverride > 0) desc.sampleRate = sampleRateOverride;
     const int rate = desc.sampleRate;

@@ -492,7 +492,9 @@ void printTier(const TierResult& r) {
 
 // Accuracy side by side: one column per tier (and OpenAL's resampler for it), one row per measure.
 void printAccuracy(const std::vector<TierResult>& results) {
-    std::printf("\naccuracy (kernel level, 44.1 -> 48 kHz; SINAD with amplitude and phase fitted)\n");
+    std::printf(
+        "\naccuracy, 44.1 -> 48 kHz (Segue: its kernels through resample(); OpenAL Soft: through its "
+        "loopback device; SINAD with amplitude and phase fitted, for OpenAL at its measured frequency)\n");
     std::printf("  %-28s", "");
     for (const TierResult& r : results) {
         std::printf(" %10s", toString(r.tier));

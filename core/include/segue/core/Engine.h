@@ -128,6 +128,9 @@ public:
     BusHandle masterBus() const noexcept;
     Result<BusHandle> createBus(const BusDesc& desc);
     Result<BusHandle> findBus(const std::string& name) const;
+    // Removes a bus (not the master): its child buses move to its parent, sends to it are removed and
+    // voices still playing on it continue on the master. Its slot is not reused.
+    Result<void> destroyBus(BusHandle bus);
     // Rejects a parent or send that would close a routing cycle.
     Result<void> setBusParent(BusHandle bus, BusHandle parent);
     Result<void> setSend(BusHandle from, BusHandle to, double gainDb, SendTap tap = SendTap::PostFader);

@@ -14,7 +14,9 @@
 #include "segue/core/Error.h"
 
 #include <cstdint>
+#include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -35,8 +37,9 @@ struct SceneSend {
 };
 
 struct SceneInsert {
-    std::string type;                     // a built-in node type ("filter", "delay", ...)
+    std::string type;                     // a built-in node type ("filter", "delay", ...) or a registered one
     std::map<std::string, double> params; // parameter name -> plain value
+    std::string json;                     // the insert object as written (for node types of modules)
 };
 
 struct SceneBus {
@@ -79,7 +82,22 @@ struct SceneDesc {
     std::vector<SceneBus> buses; // in file order; parents may come later in the file. When the file has
                                  // "master", an entry with id "master" (parent "") is appended last.
     std::vector<SceneEvent> events; // sorted by frame, stable
+    // Top-level sections claimed by modules (registerSceneSection), as JSON text; the module parses them.
+    std::map<std::string, std::string> sections;
 };
+
+// ---- extension points for modules (plug-ins, music, banks) [control], before parsing scenes -------
+// Lets a module claim a top-level key of scene files: the parser keeps its JSON text in
+// SceneDesc::sections instead of rejecting the key as unknown.
+void registerSceneSection(const std::string& key);
+// A node type of a module: inserts of this type may carry any keys; the factory checks them and its
+// messages start with `where` (the insert's JSON pointer).
+using NodeFactory = std::function<Result<std::shared_ptr<Node>>(const SceneInsert& insert, const std::string& where)>;
+void registerNodeType(const std::string& type, NodeFactory factory);
+// [control] Registered section keys and node types.
+std::vector<std::string> registeredSceneSections();
+std::vector<std::string> registeredNodeTypes();
+const NodeFactory* findNodeFactory(const std::string& type);
 
 // [control] Reads and validates a scene file. `sampleRate` > 0 overrides the scene's rate (times in
 // seconds are converted with the rate actually used).
