@@ -9,6 +9,20 @@ target_compile_definitions(segue_core_tests PRIVATE
   SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 catch_discover_tests(segue_core_tests PROPERTIES LABELS "unit")
 
+# The other modules' tests, each in a binary of its own (tests/<module>/...).
+foreach(module music plugins)
+  file(GLOB_RECURSE module_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(module_tests AND TARGET segue_${module})
+    add_executable(segue_${module}_tests ${module_tests} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
+    target_include_directories(segue_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+      ${PROJECT_SOURCE_DIR}/${module}/src ${PROJECT_SOURCE_DIR}/core/src)
+    target_link_libraries(segue_${module}_tests PRIVATE segue::${module} Catch2::Catch2WithMain)
+    target_compile_definitions(segue_${module}_tests PRIVATE
+      SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    catch_discover_tests(segue_${module}_tests PROPERTIES LABELS "unit;${module}")
+  endif()
+endforeach()
+
 # Real-time safety: this binary interposes malloc, free, pthread locks and read/write, so it is kept apart.
 add_executable(segue_rt_tests ${CMAKE_CURRENT_SOURCE_DIR}/rt/RealtimeSafetyTests.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/rt/Interpose.cpp ${CMAKE_CURRENT_SOURCE_DIR}/rt/PortAudioTests.cpp

@@ -12,6 +12,8 @@
 
 #include "segue/core/Scene.h"
 
+#include "scene/SceneRegistry.h"
+
 #include <filesystem>
 #include <set>
 
@@ -163,6 +165,21 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
         } else if (bus.soloed) {
             engine.setBusSolo(handle, true, now);
         }
+    }
+    // ---- 4. modules' extensions (music, banks ...) -----------------------------------------------------
+    for (const auto& [section, factory] : registeredSceneExtensions()) {
+        if (!scene.sections.count(section)) continue;
+        Result<std::unique_ptr<SceneExtension>> extension = factory(engine, scene, instance);
+        if (!extension) {
+            instance.extensions.clear();
+            Error error = std::move(extension).error();
+            for (auto it = created.rbegin(); it != created.rend(); ++it)
+                (void)engine.destroyBus(*it);
+            if (masterChainSet) (void)engine.setInserts(engine.masterBus(), {});
+            unloadAll();
+            return error;
+        }
+        instance.extensions.push_back(std::move(*extension));
     }
     return instance;
 }

@@ -1,5 +1,6 @@
 // The registry of scene sections and node types that modules add to the scene format.
 #include "segue/core/Scene.h"
+#include "scene/SceneRegistry.h"
 
 #include <algorithm>
 #include <mutex>
@@ -12,6 +13,7 @@ struct Registry {
     std::mutex mutex;
     std::vector<std::string> sections;
     std::map<std::string, NodeFactory> nodeTypes;
+    std::vector<std::pair<std::string, SceneExtensionFactory>> extensions;
 };
 
 Registry& registry() {
@@ -31,6 +33,24 @@ void registerNodeType(const std::string& type, NodeFactory factory) {
     Registry& r = registry();
     std::lock_guard lock(r.mutex);
     r.nodeTypes[type] = std::move(factory);
+}
+
+void registerSceneExtension(const std::string& section, SceneExtensionFactory factory) {
+    registerSceneSection(section);
+    Registry& r = registry();
+    std::lock_guard lock(r.mutex);
+    for (auto& entry : r.extensions)
+        if (entry.first == section) {
+            entry.second = std::move(factory);
+            return;
+        }
+    r.extensions.emplace_back(section, std::move(factory));
+}
+
+std::vector<std::pair<std::string, SceneExtensionFactory>> registeredSceneExtensions() {
+    Registry& r = registry();
+    std::lock_guard lock(r.mutex);
+    return r.extensions;
 }
 
 std::vector<std::string> registeredSceneSections() {

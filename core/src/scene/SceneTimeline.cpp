@@ -10,6 +10,13 @@ namespace segue {
 SceneTimeline::SceneTimeline(const SceneDesc& scene, const SceneInstance& instance)
     : m_events(&scene.events), m_instance(&instance) {}
 
+bool SceneTimeline::finished() const {
+    if (m_next < m_events->size()) return false;
+    for (const auto& extension : m_instance->extensions)
+        if (!extension->finished()) return false;
+    return true;
+}
+
 int64_t SceneTimeline::lastEventFrame() const {
     return m_events->empty() ? -1 : m_events->back().frame;
 }
@@ -24,6 +31,7 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
         return it == m_voices.end() ? VoiceHandle{} : it->second; // an empty handle is a no-op
     };
     int sent = 0;
+    for (const auto& extension : m_instance->extensions) extension->dispatch(engine, untilFrame);
     while (m_next < m_events->size() && (*m_events)[m_next].frame < untilFrame) {
         const SceneEvent& event = (*m_events)[m_next++];
         ++sent;

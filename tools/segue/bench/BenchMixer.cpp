@@ -635,17 +635,27 @@ int runBenchMixer(const BenchArgs& args) {
 
 } // namespace
 
-void addBenchCommand(CLI::App& app, int& exitCode) {
-    CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print tables (timing never fails a test)");
-    bench->require_subcommand(1);
+// [control] Adds `mixer` to the `bench` command group.
+void addBenchMixerCommand(CLI::App& bench, int& exitCode) {
     auto args = std::make_shared<BenchArgs>();
-    CLI::App* mixer = bench->add_subcommand(
+    CLI::App* mixer = bench.add_subcommand(
         "mixer",
         "Voices through the Engine per interpolation tier, next to each tier's accuracy and OpenAL Soft");
     mixer->add_option("--json", args->json, "Write every number to this JSON file");
     mixer->add_flag("--quick", args->quick, "Fewer frames per measurement");
     mixer->add_option("--seed", args->seed, "Seed of the random pitches");
     mixer->callback([args, &exitCode] { exitCode = runBenchMixer(*args); });
+}
+
+static const CommandRegistration registration{"bench", 10, addBenchMixerCommand};
+
+// Kept while main.cpp still calls it: `bench mixer` registers itself above, so this adds the group only
+// when no registration created it.
+void addBenchCommand(CLI::App& app, int& exitCode) {
+    if (app.get_subcommand_no_throw("bench") != nullptr) return;
+    CLI::App* bench = app.add_subcommand("bench", "Benchmarks: tables of run time against error, and JSON");
+    bench->require_subcommand(1);
+    addBenchMixerCommand(*bench, exitCode);
 }
 
 } // namespace segue::cli

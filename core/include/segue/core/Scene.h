@@ -105,11 +105,31 @@ Result<SceneDesc> loadSceneFile(const std::string& path, int sampleRateOverride 
 // [control] Same, from text; `path` names the file in messages and is the base for relative paths.
 Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path, int sampleRateOverride = 0);
 
+// A module's part of a running scene (the music engine, banks ...): created by applyScene after the
+// core part when the scene has the module's section, and driven with the timeline.
+class SceneExtension {
+public:
+    virtual ~SceneExtension() = default;
+    // [control] Called before each block with the engine frame the block ends at; sends what is due
+    // before it, with exact frames (like SceneTimeline::dispatch).
+    virtual void dispatch(Engine& engine, int64_t untilFrame) = 0;
+    // [control] True when the extension has nothing more to start (a render "until silence" may end).
+    virtual bool finished() const = 0;
+};
+
 // What applyScene built, by scene id.
 struct SceneInstance {
     std::map<std::string, SoundHandle> sounds;
     std::map<std::string, BusHandle> buses;
+    std::vector<std::shared_ptr<SceneExtension>> extensions; // in registration order
 };
+
+// [control] Creates a module's extension for a scene that has `section`. `instance` holds the core part
+// (sounds and buses by id). Errors name the scene file and the JSON pointer inside the section.
+using SceneExtensionFactory =
+    std::function<Result<std::unique_ptr<SceneExtension>>(Engine& engine, const SceneDesc& scene, const SceneInstance& instance)>;
+// Also registers `section` as with registerSceneSection.
+void registerSceneExtension(const std::string& section, SceneExtensionFactory factory);
 
 // [control] Loads the sounds and builds the buses of `scene` in `engine`. The engine must run at
 // scene.sampleRate (InvalidArgument otherwise: parse with that rate as the override). The returned
@@ -123,8 +143,10 @@ class SceneTimeline {
 public:
     SceneTimeline(const SceneDesc& scene, const SceneInstance& instance);
     // [control] Sends the events with frame < untilFrame. Returns the number sent.
+    // Also dispatches the instance's extensions.
     int dispatch(Engine& engine, int64_t untilFrame);
-    bool finished() const { return m_next >= m_events->size(); }
+    // The scene's own events have all been sent and every extension has finished.
+    bool finished() const;
     int64_t lastEventFrame() const; // -1 when the scene has no events
 
 private:
