@@ -1,7 +1,8 @@
 # The `segue` command line.
 file(GLOB_RECURSE SEGUE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/segue/*.cpp)
 add_executable(segue ${SEGUE_CLI_SOURCES})
-target_include_directories(segue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/segue)
+# core/src: the benchmarks reuse the signal analysis of the accuracy tests (core/src/dsp/SignalAnalysis.h).
+target_include_directories(segue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/segue ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(segue PRIVATE segue::core CLI11::CLI11 nlohmann_json::nlohmann_json)
 foreach(module music plugins)
   if(TARGET segue_${module})

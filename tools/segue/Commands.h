@@ -30,7 +30,4 @@ struct RegisteredCommand {
 // [control] Every registration, in registration order.
 std::vector<RegisteredCommand>& registeredCommands();
 
-// Still called directly by main.cpp until it registers itself.
-void addBenchCommand(CLI::App& app, int& exitCode);
-
 } // namespace segue::cli

@@ -56,7 +56,6 @@ int main(int argc, char** argv) {
         }
         command.add(*parent, exitCode);
     }
-    segue::cli::addBenchCommand(app, exitCode);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -11,7 +11,7 @@
 #include "Commands.h"
 
 // Private to core (the [dsp] tests share it); included by path, the segue target sees public headers only.
-#include "../../../core/src/dsp/SignalAnalysis.h"
+#include "dsp/SignalAnalysis.h"
 
 #include "segue/core/AudioFile.h"
 #include "segue/core/Engine.h"
@@ -648,14 +648,5 @@ void addBenchMixerCommand(CLI::App& bench, int& exitCode) {
 }
 
 static const CommandRegistration registration{"bench", 10, addBenchMixerCommand};
-
-// Kept while main.cpp still calls it: `bench mixer` registers itself above, so this adds the group only
-// when no registration created it.
-void addBenchCommand(CLI::App& app, int& exitCode) {
-    if (app.get_subcommand_no_throw("bench") != nullptr) return;
-    CLI::App* bench = app.add_subcommand("bench", "Benchmarks: tables of run time against error, and JSON");
-    bench->require_subcommand(1);
-    addBenchMixerCommand(*bench, exitCode);
-}
 
 } // namespace segue::cli
