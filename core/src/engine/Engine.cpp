@@ -584,6 +584,26 @@ EngineStats Engine::stats() const {
     return s;
 }
 
+MemoryFootprint Engine::memoryFootprint() const {
+    const Impl& m = *m_impl;
+    MemoryFootprint f;
+    f.voiceSlots = m.physicalVoices;
+    // slot state + its share of the id map (two buckets of key and value) + free list + active list + index
+    f.bytesPerVoiceSlot = int64_t(sizeof(VoiceSlot)) + 2 * int64_t(sizeof(uint32_t) + sizeof(int)) +
+                          3 * int64_t(sizeof(int));
+    f.voiceBytes = f.bytesPerVoiceSlot * f.voiceSlots;
+    for (const BusRuntime& bus : m.busState)
+        f.busBytes += int64_t(sizeof(BusRuntime) + bus.buffer.capacity() * sizeof(float) + bus.insertAwake.capacity());
+    for (const StreamSlot& slot : m.streamSlots) f.streamBytes += int64_t(sizeof(StreamSlot)) + slot.capacityFrames * 2 * 4;
+    f.queueBytes = int64_t((m.commands.capacity() + m.pending.items.size()) * sizeof(Command) +
+                           m.events.capacity() * sizeof(EngineEvent));
+    f.scratchBytes = int64_t((m.scratchLeft.size() + m.scratchRight.size() + m.envelope.size() + m.window.size()) *
+                             sizeof(float));
+    for (const auto& [id, record] : m.sounds)
+        if (record.data) f.soundBytes += int64_t(record.data->storage.capacity() * sizeof(float));
+    return f;
+}
+
 bool Engine::idle() {
     update();
     return m_impl->liveVoices.empty() && m_impl->commands.empty();

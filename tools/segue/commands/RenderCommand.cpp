@@ -28,6 +28,7 @@ struct RenderArgs {
     std::string interpolation;
     std::string summaryJson;
     bool quiet = false;
+    bool noStreaming = false;
 };
 
 std::string extensionFormat(const std::string& path) {
@@ -59,7 +60,8 @@ int runRender(const RenderArgs& args) {
     SceneOverrides overrides{.sampleRate = args.sampleRate,
                              .blockFrames = args.blockFrames,
                              .interpolation = args.interpolation,
-                             .mode = RenderMode::Offline};
+                             .mode = RenderMode::Offline,
+                             .noStreaming = args.noStreaming};
     auto scene = loadScene(args.scene, overrides);
     if (!scene) return 2;
 
@@ -103,6 +105,10 @@ int runRender(const RenderArgs& args) {
     std::printf("voices     %lld started, %d at most at once, %lld stolen\n", (long long)s.voicesStarted,
                 s.peakVoices, (long long)s.voicesStolen);
     std::printf("speed      %.1fx real time (%.3f s)\n", s.realTimeFactor, s.wallSeconds);
+    const MemoryFootprint memory = scene->engine->memoryFootprint();
+    std::printf("memory     engine %.2f MB (%lld voice slots of %lld B, sounds %.2f MB), peak resident %.1f MB\n",
+                double(memory.total()) / 1e6, (long long)memory.voiceSlots, (long long)memory.bytesPerVoiceSlot,
+                double(memory.soundBytes) / 1e6, double(s.peakResidentBytes) / 1e6);
     if (s.streamStarvedFrames > 0 || s.commandsDropped > 0)
         std::printf("warnings   %lld starved stream frames, %lld dropped commands\n",
                     (long long)s.streamStarvedFrames, (long long)s.commandsDropped);
@@ -122,7 +128,9 @@ int runRender(const RenderArgs& args) {
                             {"stream_starved_frames", s.streamStarvedFrames},
                             {"real_time_factor", s.realTimeFactor},
                             {"wall_s", s.wallSeconds},
-                            {"peak_resident_bytes", s.peakResidentBytes}};
+                            {"peak_resident_bytes", s.peakResidentBytes},
+                            {"engine_bytes", memory.total()}, {"sound_bytes", memory.soundBytes},
+                            {"bytes_per_voice_slot", memory.bytesPerVoiceSlot}};
         std::ofstream(args.summaryJson) << j.dump(2) << "\n";
     }
     return 0;
@@ -144,6 +152,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--interpolation", args->interpolation, "linear | cubic | sinc (default: the scene's)");
     cmd->add_option("--json", args->summaryJson, "Also write the summary as JSON");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
+    cmd->add_flag("--no-stream", args->noStreaming, "Decode every sound into memory (no disk streaming)");
     auto* seed = cmd->add_option("--seed", args->seed, "Seed (dither); default: the scene's seed");
     cmd->callback([args, seed, &exitCode] {
         args->seedGiven = seed->count() > 0;

@@ -1,5 +1,6 @@
 #include "SceneSetup.h"
 
+#include <cstdint>
 #include <cstdio>
 
 namespace segue::cli {
@@ -12,6 +13,8 @@ std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverr
         return nullptr;
     }
     scene->desc = std::move(*desc);
+    if (overrides.noStreaming)
+        for (SceneSound& sound : scene->desc.sounds) sound.stream = StreamMode::Memory;
     EngineConfig config;
     config.sampleRate = scene->desc.sampleRate;
     config.outputChannels = scene->desc.outputChannels;
@@ -19,6 +22,7 @@ std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverr
     config.interpolation = scene->desc.interpolation;
     config.renderMode = overrides.mode;
     config.voiceCapacity = 256;
+    if (overrides.noStreaming) config.streamThresholdFrames = INT64_MAX;
     if (!overrides.interpolation.empty() &&
         !parseInterpolationTier(overrides.interpolation.c_str(), config.interpolation)) {
         std::fprintf(stderr, "segue: --interpolation: expected linear, cubic or sinc, found '%s'\n",

@@ -14,6 +14,7 @@ struct SceneOverrides {
     int blockFrames = 512;
     std::string interpolation; // empty: the scene's
     RenderMode mode = RenderMode::Offline;
+    bool noStreaming = false; // decode every sound into memory, even those the scene streams
 };
 
 struct LoadedScene {

@@ -102,6 +102,19 @@ struct EngineStats {
     int64_t planSwaps = 0;
 };
 
+// What an Engine allocated at creation, by part (bytes). Nothing grows while rendering.
+struct MemoryFootprint {
+    int64_t bytesPerVoiceSlot = 0; // voice state, id-map share and list entries of one slot
+    int64_t voiceSlots = 0;        // voiceCapacity plus the reserve for stolen voices fading out
+    int64_t voiceBytes = 0;
+    int64_t busBytes = 0;          // buffers and state of every bus slot
+    int64_t streamBytes = 0;       // ring buffers of every stream slot
+    int64_t queueBytes = 0;        // command, pending and event queues
+    int64_t scratchBytes = 0;      // render scratch (windows, envelopes)
+    int64_t soundBytes = 0;        // decoded in-memory sounds currently loaded
+    int64_t total() const { return voiceBytes + busBytes + streamBytes + queueBytes + scratchBytes + soundBytes; }
+};
+
 class Engine {
 public:
     // [control]
@@ -164,6 +177,7 @@ public:
     // Events since the last call (voice started/ended/stolen, overflows).
     std::vector<EngineEvent> takeEvents();
     EngineStats stats() const;
+    MemoryFootprint memoryFootprint() const;
     // True when no voice plays and no command waits: a render "until silence" may stop after tails.
     bool idle();
     // Frames rendered so far ([any]).
