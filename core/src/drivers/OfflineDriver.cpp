@@ -90,6 +90,7 @@ Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline, con
     summary.voicesStolen = stats.voicesStolen;
     summary.streamStarvedFrames = stats.streamStarvedFrames;
     summary.commandsDropped = stats.commandsDropped;
+    summary.faultyNodes = stats.faultyNodes;
     summary.wallSeconds = wall;
     summary.realTimeFactor = wall > 0.0 ? summary.durationSeconds / wall : 0.0;
     rusage usage{};

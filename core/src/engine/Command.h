@@ -41,6 +41,7 @@ struct StartVoiceArgs {
     LoopMode loop;
     InterpolationTier tier;
     int32_t priority;
+    VirtualMode whenVirtual;
 };
 
 struct Command {

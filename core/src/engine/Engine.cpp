@@ -43,6 +43,9 @@ Result<void> validate(const EngineConfig& c) {
     if (!(c.gainSmoothingSeconds >= 0.0 && c.gainSmoothingSeconds <= 1.0))
         return bad("gainSmoothingSeconds", "0..1", c.gainSmoothingSeconds);
     if (c.stealFadeFrames < 0) return bad("stealFadeFrames", ">= 0", double(c.stealFadeFrames));
+    if (c.realVoiceBudget < 0) return bad("realVoiceBudget", ">= 0 (0 = no budget)", c.realVoiceBudget);
+    if (std::isnan(c.virtualThresholdDb) || c.virtualThresholdDb > 0.0)
+        return bad("virtualThresholdDb", "<= 0 dB, or -inf to disable", c.virtualThresholdDb);
     return {};
 }
 
@@ -81,6 +84,10 @@ Engine::Impl::Impl(const EngineConfig& cfg)
     soloBelow.assign(size_t(cfg.busCapacity), 0);
     planParent.assign(size_t(cfg.busCapacity), kNoBus);
     meterWindowFrames = std::max<int64_t>(1, cfg.sampleRate / 20);
+    virtualEnabled = std::isfinite(cfg.virtualThresholdDb) || cfg.realVoiceBudget > 0;
+    virtualThresholdLinear = std::isfinite(cfg.virtualThresholdDb) ? float(dbToLinear(cfg.virtualThresholdDb)) : 0.0f;
+    budgetRanking.reserve(size_t(physicalVoices));
+    busAudibilityCache.assign(size_t(cfg.busCapacity), 1.0);
     loader = std::make_unique<Loader>(streamSlots, cfg.limits, cfg.streamThresholdFrames);
 }
 
@@ -475,6 +482,7 @@ VoiceHandle Engine::play(SoundHandle sound, const PlayParams& params) {
     a.loop = loop;
     a.tier = params.interpolation.value_or(m.config.interpolation);
     a.priority = params.priority;
+    a.whenVirtual = params.whenVirtual;
 
     if (data.streamed) {
         update();
@@ -581,6 +589,9 @@ EngineStats Engine::stats() const {
     s.eventsDropped = m.eventsDropped.load(std::memory_order_relaxed);
     s.streamStarvedFrames = m.streamStarvedFrames.load(std::memory_order_relaxed);
     s.planSwaps = m.planSwaps.load(std::memory_order_relaxed);
+    s.faultyNodes = m.faultyNodes.load(std::memory_order_relaxed);
+    s.virtualVoices = m.virtualVoicesNow.load(std::memory_order_relaxed);
+    s.virtualVoiceFrames = m.virtualVoiceFrames.load(std::memory_order_relaxed);
     return s;
 }
 

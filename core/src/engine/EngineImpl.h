@@ -51,7 +51,20 @@ struct VoiceSlot {
     int32_t priority = 0;
     int64_t startedFrame = 0;
     float audibility = 1.0f; // last envelope gain, for StealPolicy::Quietest
+    // virtual voices
+    bool isVirtual = false;
+    bool goingVirtual = false;  // fading out to turn virtual (budget)
+    bool virtualByBudget = false; // virtual because of the budget (returns with a fade), not inaudible
+    Ramp virtualGain = Ramp::settled(1.0);
+    VirtualMode whenVirtual = VirtualMode::KeepTime;
+    int64_t startOffsetFrames = 0;
+    uint8_t wantReal = 1; // scratch of updateVirtualVoices
 };
+
+// Virtual-voice decisions are taken every kVirtualGridFrames absolute frames; a voice pushed out by the
+// real-voice budget fades over kVirtualFadeFrames first (and back in when it returns).
+constexpr int64_t kVirtualGridFrames = 128;
+constexpr int64_t kVirtualFadeFrames = 64;
 
 // Streamed voices are limited to this step: their rings hold four blocks at this step (EngineConfig check).
 constexpr uint64_t kMaxStreamStep = uint64_t{4} << kFixedShift;
@@ -72,6 +85,12 @@ struct BusRuntime {
     bool muted = false;
     bool soloed = false;
     double muteTarget = 1.0; // where muteGain is heading once this block's events are applied
+    // Audibility bookkeeping, updated when commands apply (exact frames, so virtual decisions are
+    // independent of block size): while a ramp runs, the louder of its old and new target counts.
+    double gainTarget = 1.0, gainPreviousTarget = 1.0;
+    int64_t gainRampEndFrame = 0;
+    double mutePreviousTarget = 1.0;
+    int64_t muteRampEndFrame = 0;
     uint64_t planGeneration = 0; // plan that last saw this slot: resets state of reused slots
     std::vector<uint8_t> insertAwake; // per insert: 0 after it returned Sleep with silent input
     // metering window
@@ -167,6 +186,7 @@ struct Engine::Impl {
     std::atomic<int> peakVoices{0};
     std::atomic<int64_t> voicesStarted{0}, voicesStolen{0}, voicesRejected{0};
     std::atomic<int64_t> eventsDropped{0}, streamStarvedFrames{0}, planSwaps{0};
+    std::atomic<int64_t> faultyNodes{0};
     std::atomic<int64_t> commandsDropped{0}; // control only writes; atomic so stats() is [any]
 
     // ---- control thread only ----
@@ -207,6 +227,15 @@ struct Engine::Impl {
     bool anySolo = false;
     bool soloDirty = false;
     int64_t meterWindowFrames = 0;
+    bool virtualEnabled = false;
+    bool virtualDirty = false; // a gain or mute went up: decide again at this frame, not at the next grid
+    float virtualThresholdLinear = 0.0f;
+    std::vector<int> budgetRanking;        // slots competing for the real-voice budget
+    std::vector<double> busAudibilityCache; // by bus slot, at the last virtual-voice grid point
+    int64_t virtualFramesThisBlock = 0;
+    int virtualCount = 0;
+    std::atomic<int> virtualVoicesNow{0};
+    std::atomic<int64_t> virtualVoiceFrames{0};
     std::unique_ptr<detail::Loader> loader; // last: its thread starts when everything else exists
 
     // control helpers (Engine.cpp)
@@ -227,6 +256,9 @@ struct Engine::Impl {
     bool renderVoice(detail::VoiceSlot& voice, int slot, int64_t segmentStart, int offset, int frames) noexcept;
     void processBuses(float* out, int frames, int64_t blockStart) noexcept;
     void recomputeSolo() noexcept;
+    double busAudibility(uint32_t bus, int64_t frame) const noexcept;
+    double voiceAudibility(const detail::VoiceSlot& voice, int64_t frame) const noexcept;
+    void updateVirtualVoices(int64_t frame) noexcept;
     float* touchBus(uint32_t index, int frames) noexcept;
     void emit(const EngineEvent& event) noexcept;
     void swapPlan() noexcept;

@@ -100,6 +100,7 @@ void Engine::Impl::renderBlock(float* out, int frames) noexcept {
     blockNodeEvents.clear();
 
     int64_t cursor = blockStart;
+    virtualFramesThisBlock = 0;
     while (cursor < blockEnd) {
         while (pending.size > 0 && pending.top().frame <= cursor) {
             applyCommand(pending.top(), blockStart);
@@ -107,12 +108,22 @@ void Engine::Impl::renderBlock(float* out, int frames) noexcept {
         }
         int64_t next = blockEnd;
         if (pending.size > 0 && pending.top().frame < blockEnd) next = pending.top().frame;
+        if (virtualEnabled) {
+            // Virtual-voice decisions are taken on a grid of absolute frames (block-size independent).
+            if (cursor % kVirtualGridFrames == 0 || virtualDirty) updateVirtualVoices(cursor);
+            virtualDirty = false;
+            next = std::min(next, (cursor / kVirtualGridFrames + 1) * kVirtualGridFrames);
+        }
         renderVoices(cursor, int(cursor - blockStart), int(next - cursor));
         cursor = next;
     }
 
     processBuses(out, frames, blockStart);
     frameCursor = blockEnd;
+    if (virtualEnabled) {
+        virtualVoicesNow.store(virtualCount, std::memory_order_relaxed);
+        virtualVoiceFrames.fetch_add(virtualFramesThisBlock, std::memory_order_relaxed);
+    }
     activeVoices.store(liveVoiceCount, std::memory_order_relaxed);
     renderedFrames.store(blockEnd, std::memory_order_release);
 }
@@ -158,7 +169,10 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
         }
         break;
     case CommandType::VoiceGain:
-        if (VoiceSlot* v = voiceSlot()) v->gainLinear.retarget(c.param.value, ramp(c.param.rampFrames));
+        if (VoiceSlot* v = voiceSlot()) {
+            virtualDirty = virtualDirty || (v->isVirtual && c.param.value > v->gainLinear.to);
+            v->gainLinear.retarget(c.param.value, ramp(c.param.rampFrames));
+        }
         break;
     case CommandType::VoicePan:
         if (VoiceSlot* v = voiceSlot()) v->pan.retarget(c.param.value, ramp(c.param.rampFrames));
@@ -178,7 +192,13 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
             break;
         }
         if (c.type == CommandType::BusGain) {
-            blockBusEvents.push_back({offset, c.busIndex, c.type, c.param.value, ramp(c.param.rampFrames)});
+            const int64_t rampFrames = ramp(c.param.rampFrames);
+            blockBusEvents.push_back({offset, c.busIndex, c.type, c.param.value, rampFrames});
+            BusRuntime& b = busState[c.busIndex];
+            b.gainPreviousTarget = now < b.gainRampEndFrame ? std::max(b.gainPreviousTarget, b.gainTarget) : b.gainTarget;
+            virtualDirty = virtualDirty || c.param.value > b.gainTarget;
+            b.gainTarget = c.param.value;
+            b.gainRampEndFrame = now + rampFrames;
             break;
         }
         BusRuntime& bus = busState[c.busIndex];
@@ -192,7 +212,10 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
             const double target = silent ? 0.0 : 1.0;
             if (b.muteTarget != target && blockBusEvents.size() < blockBusEvents.capacity()) {
                 blockBusEvents.push_back({offset, pb.index, CommandType::BusMute, target, smoothingFrames});
+                b.mutePreviousTarget = now < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
+                virtualDirty = virtualDirty || target > b.muteTarget;
                 b.muteTarget = target;
+                b.muteRampEndFrame = now + smoothingFrames;
             }
         }
         break;
@@ -304,6 +327,8 @@ void Engine::Impl::startVoice(const Command& c, int64_t frame) noexcept {
     v.fadeInFrames = a.fadeInFrames;
     v.fadeInCurve = a.fadeInCurve;
     v.priority = a.priority;
+    v.whenVirtual = a.whenVirtual;
+    v.startOffsetFrames = a.offsetFrames;
     v.startedFrame = frame;
     v.step = voiceStep(v);
     if (a.streamSlot >= 0) {
@@ -338,6 +363,100 @@ void Engine::Impl::endVoice(int slot, EngineEventType why, int64_t frame) noexce
     v.state = VoiceState::Free;
     v.id = 0;
     freeVoiceSlots.push_back(slot);
+}
+
+double Engine::Impl::busAudibility(uint32_t bus, int64_t frame) const noexcept {
+    const BusRuntime& b = busState[bus];
+    const double gain = frame < b.gainRampEndFrame ? std::max(b.gainPreviousTarget, b.gainTarget) : b.gainTarget;
+    const double mute = frame < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
+    return gain * mute;
+}
+
+double Engine::Impl::voiceAudibility(const VoiceSlot& v, int64_t frame) const noexcept {
+    (void)frame;
+    double g = v.gainLinear.moving() ? std::max(v.gainLinear.from, v.gainLinear.to) : v.gainLinear.to;
+    if (v.fadeInPosition < v.fadeInFrames) // where the fade will be at the next grid point
+        g *= fadeGain(v.fadeInCurve, double(std::min(v.fadeInFrames, v.fadeInPosition + kVirtualGridFrames)) /
+                                         double(v.fadeInFrames));
+    if (v.state == VoiceState::Stopping)
+        g *= fadeGain(v.fadeOutCurve, 1.0 - double(v.fadeOutPosition) / double(v.fadeOutFrames));
+    return g * double(v.sound->peak) * busAudibilityCache[v.busIndex];
+}
+
+void Engine::Impl::updateVirtualVoices(int64_t frame) noexcept {
+    // Bus audibility: its own gain and mute times the loudest way out (parent, or a send). Plan order
+    // has every bus before the buses it feeds, so walk it backwards.
+    for (size_t i = plan->order.size(); i-- > 0;) {
+        const PlanBus& pb = plan->order[i];
+        const BusRuntime& b = busState[pb.index];
+        const double mute = frame < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
+        const double own = busAudibility(pb.index, frame);
+        double out = pb.parent == kNoBus ? 1.0 : own * busAudibilityCache[pb.parent];
+        for (const PlanSend& send : pb.sends)
+            out = std::max(out, (send.tap == SendTap::PreFader ? mute : own) * double(send.gainLinear) *
+                                    busAudibilityCache[send.target]);
+        busAudibilityCache[pb.index] = pb.parent == kNoBus ? own : out;
+    }
+    budgetRanking.clear();
+    for (const int slot : activeList) {
+        VoiceSlot& v = voices[size_t(slot)];
+        const double a = voiceAudibility(v, frame);
+        v.audibility = float(a);
+        if (a >= double(virtualThresholdLinear)) budgetRanking.push_back(slot);
+    }
+    // The budget keeps the highest priorities, then the loudest, then the oldest.
+    size_t keep = budgetRanking.size();
+    if (config.realVoiceBudget > 0 && budgetRanking.size() > size_t(config.realVoiceBudget)) {
+        keep = size_t(config.realVoiceBudget);
+        std::nth_element(budgetRanking.begin(), budgetRanking.begin() + std::ptrdiff_t(keep), budgetRanking.end(),
+                         [&](int x, int y) {
+                             const VoiceSlot& a = voices[size_t(x)];
+                             const VoiceSlot& b = voices[size_t(y)];
+                             if (a.priority != b.priority) return a.priority > b.priority;
+                             if (a.audibility != b.audibility) return a.audibility > b.audibility;
+                             return a.id < b.id;
+                         });
+    }
+    // Mark: 1 = stays real, 2 = over budget, 0 = below the threshold.
+    for (const int slot : activeList) voices[size_t(slot)].wantReal = 0;
+    for (size_t i = 0; i < budgetRanking.size(); ++i) voices[size_t(budgetRanking[i])].wantReal = i < keep ? 1 : 2;
+    virtualCount = 0;
+    for (size_t i = 0; i < activeList.size();) {
+        const int slot = activeList[i];
+        VoiceSlot& v = voices[size_t(slot)];
+        if (v.wantReal == 1) {
+            if (v.isVirtual || v.goingVirtual) {
+                if (v.isVirtual && v.whenVirtual == VirtualMode::Restart) {
+                    v.position = SourcePosition{v.startOffsetFrames, 0};
+                    v.wrapped = false;
+                }
+                // Back from the budget: fade in. Back from inaudible: the gain or mute ramp that made it
+                // audible again starts now, at this frame, and is the fade.
+                if (v.virtualByBudget || v.goingVirtual) v.virtualGain.retarget(1.0, kVirtualFadeFrames);
+                else v.virtualGain = Ramp::settled(1.0);
+                v.isVirtual = false;
+                v.goingVirtual = false;
+                v.virtualByBudget = false;
+            }
+        } else if (!v.isVirtual) {
+            if (v.wantReal == 0) { // inaudible already: no fade needed
+                v.isVirtual = true;
+                v.goingVirtual = false;
+                v.virtualByBudget = false;
+                v.virtualGain = Ramp::settled(0.0);
+            } else if (!v.goingVirtual) { // audible but over budget: fade out first
+                v.goingVirtual = true;
+                v.virtualByBudget = true;
+                v.virtualGain.retarget(0.0, kVirtualFadeFrames);
+            }
+            if (v.isVirtual && v.whenVirtual == VirtualMode::Stop) {
+                endVoice(slot, EngineEventType::VoiceEnded, frame);
+                continue;
+            }
+        }
+        if (v.isVirtual) ++virtualCount;
+        ++i;
+    }
 }
 
 void Engine::Impl::renderVoices(int64_t segmentStart, int offset, int frames) noexcept {
@@ -402,13 +521,15 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
         float* buffer = touchBus(pb.index, frames);
         float* chans[2] = {buffer, buffer + stride};
 
-        // Insert chain.
+        // Insert chain. `silent`: the chain's signal at this point is exactly zero (no input reached the
+        // bus and every insert so far slept), so an instrument or a tail upstream wakes what follows it.
+        bool silent = !hadInput;
         for (size_t i = 0; i < pb.inserts.size(); ++i) {
             int count = 0;
             for (const BlockNodeEvent& e : blockNodeEvents)
                 if (e.busIndex == pb.index && e.insertIndex == int32_t(i) && count < int(nodeEventScratch.size()))
                     nodeEventScratch[size_t(count++)] = e.event;
-            if (!hadInput && !bus.insertAwake[i] && count == 0) continue;
+            if (silent && !bus.insertAwake[i] && count == 0) continue;
             ProcessContext context;
             context.inputs = chans;
             context.outputs = chans;
@@ -417,9 +538,19 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
             context.events = nodeEventScratch.data();
             context.eventCount = count;
             context.engineFrame = blockStart;
-            context.inputSilent = !hadInput;
+            context.inputSilent = silent;
             const ProcessStatus status = pb.inserts[i]->process(context);
             bus.insertAwake[i] = !(status == ProcessStatus::Sleep);
+            if (status != ProcessStatus::Sleep) silent = false;
+            if (status == ProcessStatus::Faulted) {
+                faultyNodes.fetch_add(1, std::memory_order_relaxed);
+                EngineEvent fault{};
+                fault.type = EngineEventType::PluginFault;
+                fault.frame = blockStart;
+                fault.bus = BusHandle{pb.index + 1};
+                fault.insert = int32_t(i);
+                emit(fault);
+            }
         }
 
         // Envelopes: gain * mute, and mute alone for pre-fader sends.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 
 namespace segue::detail {
@@ -157,6 +158,9 @@ void Loader::decode(const DecodeJob& job) {
                 sound->storage.assign(size_t(sound->frames + 2 * kGuardFrames) * size_t(channels), 0.0f);
                 std::memcpy(sound->storage.data() + kGuardFrames * channels, decoded->samples.data(),
                             decoded->samples.size() * sizeof(float));
+                float peak = 0.0f;
+                for (float x : decoded->samples) peak = std::max(peak, std::fabs(x));
+                sound->peak = peak;
             }
         }
         if (sound) result = std::shared_ptr<SoundData>(std::move(sound));

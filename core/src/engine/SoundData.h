@@ -20,6 +20,7 @@ struct SoundData {
     int channels = 0;
     int64_t frames = 0;
     bool streamed = false;
+    float peak = 1.0f; // largest |sample| (1 for streamed sounds, whose frames are not all known)
     std::vector<float> storage; // (kGuardFrames + frames + kGuardFrames) * channels, in-memory only
 
     // [any] Frame 0 of the sound (in-memory only).

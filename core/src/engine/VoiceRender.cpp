@@ -101,110 +101,133 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
         const int64_t maxChunk = int64_t((Wide)(windowFrames - extent.before - extent.after - 4)
                                          * kFixedOne / step);
         n = std::max<int64_t>(1, std::min(n, maxChunk));
-        const SourcePosition last = advanced(v.position, step, n - 1);
-        const int64_t first = v.position.frame - extent.before;
-        const int64_t lastNeeded = last.frame + extent.after;
-
-        const float* src = nullptr;
-        SourcePosition local = v.position;
-        bool direct = !stream;
-        // Inside a loop the kernel must not read past the loop end, nor (once wrapped) before its start.
-        if (direct && v.loop == LoopMode::Loop)
-            direct = lastNeeded < v.loopEnd && (!v.wrapped || first >= v.loopStart);
-        if (direct) {
-            src = sound.frameZero();
+        if (v.virtualGain.moving()) n = std::min(n, v.virtualGain.remaining());
+        if (v.isVirtual) {
+            // Virtual: the position advances exactly as if it played; nothing is read or mixed.
+            v.position = advanced(v.position, step, n);
+            if (stream)
+                ring->readFrame.store(std::max<int64_t>(0, v.position.frame - kStreamHistoryFrames),
+                                      std::memory_order_release);
+            virtualFramesThisBlock += n;
         } else {
-            // Gather [first, lastNeeded] into the window, mapping loop wraps and stream rings.
-            const int64_t count = lastNeeded - first + 1;
-            float* w = window.data();
-            if (stream) {
-                const bool ready = ring->generation.load(std::memory_order_acquire) == v.streamGeneration;
-                const int64_t available = ready ? ring->writeFrame.load(std::memory_order_acquire) : 0;
-                const int64_t streamEnd = ring->endFrame.load(std::memory_order_acquire);
-                bool starved = !ready;
-                for (int64_t i = 0; i < count; ++i) {
-                    const int64_t t = first + i;
-                    float* dst = w + i * srcChannels;
-                    if (t < 0 || t >= streamEnd || t >= available) {
-                        if (t >= 0 && t < streamEnd && t >= available) starved = true;
-                        for (int ch = 0; ch < srcChannels; ++ch) dst[ch] = 0.0f;
-                        continue;
-                    }
-                    const float* frame = ring->frameAt(t);
-                    for (int ch = 0; ch < srcChannels; ++ch) dst[ch] = frame[ch];
-                }
-                if (starved) streamStarvedFrames.fetch_add(n, std::memory_order_relaxed);
+            const SourcePosition last = advanced(v.position, step, n - 1);
+            const int64_t first = v.position.frame - extent.before;
+            const int64_t lastNeeded = last.frame + extent.after;
+
+            const float* src = nullptr;
+            SourcePosition local = v.position;
+            bool direct = !stream;
+            // Inside a loop the kernel must not read past the loop end, nor (once wrapped) before its start.
+            if (direct && v.loop == LoopMode::Loop)
+                direct = lastNeeded < v.loopEnd && (!v.wrapped || first >= v.loopStart);
+            if (direct) {
+                src = sound.frameZero();
             } else {
-                const int64_t length = v.loopEnd - v.loopStart;
-                const float* base = sound.frameZero();
-                for (int64_t i = 0; i < count; ++i) {
-                    int64_t f = first + i;
-                    if (f >= v.loopEnd || (v.wrapped && f < v.loopStart)) {
-                        const int64_t r = (f - v.loopStart) % length;
-                        f = v.loopStart + (r < 0 ? r + length : r);
+                // Gather [first, lastNeeded] into the window, mapping loop wraps and stream rings.
+                const int64_t count = lastNeeded - first + 1;
+                float* w = window.data();
+                if (stream) {
+                    const bool ready = ring->generation.load(std::memory_order_acquire) == v.streamGeneration;
+                    const int64_t available = ready ? ring->writeFrame.load(std::memory_order_acquire) : 0;
+                    const int64_t streamEnd = ring->endFrame.load(std::memory_order_acquire);
+                    bool starved = !ready;
+                    for (int64_t i = 0; i < count; ++i) {
+                        const int64_t t = first + i;
+                        float* dst = w + i * srcChannels;
+                        if (t < 0 || t >= streamEnd || t >= available) {
+                            if (t >= 0 && t < streamEnd && t >= available) starved = true;
+                            for (int ch = 0; ch < srcChannels; ++ch) dst[ch] = 0.0f;
+                            continue;
+                        }
+                        const float* frame = ring->frameAt(t);
+                        for (int ch = 0; ch < srcChannels; ++ch) dst[ch] = frame[ch];
                     }
-                    const float* frame = base + f * srcChannels; // guard zeros cover -kGuardFrames..-1
-                    for (int ch = 0; ch < srcChannels; ++ch) w[i * srcChannels + ch] = frame[ch];
+                    if (starved) streamStarvedFrames.fetch_add(n, std::memory_order_relaxed);
+                } else {
+                    const int64_t length = v.loopEnd - v.loopStart;
+                    const float* base = sound.frameZero();
+                    for (int64_t i = 0; i < count; ++i) {
+                        int64_t f = first + i;
+                        if (f >= v.loopEnd || (v.wrapped && f < v.loopStart)) {
+                            const int64_t r = (f - v.loopStart) % length;
+                            f = v.loopStart + (r < 0 ? r + length : r);
+                        }
+                        const float* frame = base + f * srcChannels; // guard zeros cover -kGuardFrames..-1
+                        for (int ch = 0; ch < srcChannels; ++ch) w[i * srcChannels + ch] = frame[ch];
+                    }
+                }
+                src = w;
+                local.frame = v.position.frame - first;
+            }
+            const int64_t base = src == window.data() ? first : 0;
+            resample(v.tier, src, srcChannels, local, step, scratchLeft.data(), scratchRight.data(), int(n));
+            v.position = SourcePosition{local.frame + base, local.frac};
+            if (stream)
+                ring->readFrame.store(std::max<int64_t>(0, v.position.frame - kStreamHistoryFrames),
+                                      std::memory_order_release);
+
+            // Envelope: gain ramp * fade in * fade out.
+            const bool fading = v.fadeInPosition < v.fadeInFrames || v.state == VoiceState::Stopping ||
+                                v.virtualGain.moving();
+            const bool constantGain = !v.gainLinear.moving() && !fading;
+            float* env = envelope.data();
+            float g = float(v.gainLinear.value());
+            if (!constantGain) {
+                for (int64_t i = 0; i < n; ++i) {
+                    double e = v.gainLinear.valueAt(i);
+                    if (v.fadeInPosition < v.fadeInFrames)
+                        e *= fadeGain(v.fadeInCurve, double(v.fadeInPosition + i) / double(v.fadeInFrames));
+                    if (v.state == VoiceState::Stopping)
+                        e *= fadeGain(v.fadeOutCurve, 1.0 - double(v.fadeOutPosition + i + 1) / double(v.fadeOutFrames));
+                    if (v.virtualGain.moving()) e *= v.virtualGain.valueAt(i + 1);
+                    env[i] = float(e);
+                }
+                g = env[n - 1];
+            }
+            if (!virtualEnabled) v.audibility = g;
+            const bool stereoSource = srcChannels > 1;
+            float panLeft = 1.0f, panRight = 1.0f;
+            if (!v.pan.moving()) panGains(v.pan.value(), stereoSource, panLeft, panRight);
+
+            float* dl = bus + offset + done;
+            float* dr = busRight ? busRight + done : nullptr;
+            const float* sl = scratchLeft.data();
+            const float* sr = stereoSource ? scratchRight.data() : scratchLeft.data();
+            if (channels == 1) {
+                const float scale = stereoSource ? 0.5f : 1.0f;
+                for (int64_t i = 0; i < n; ++i) {
+                    const float x = stereoSource ? (sl[i] + sr[i]) * scale : sl[i];
+                    dl[i] += x * (constantGain ? g : env[i]);
+                }
+            } else if (constantGain && !v.pan.moving()) {
+                const float gl = g * panLeft, gr = g * panRight;
+                for (int64_t i = 0; i < n; ++i) {
+                    dl[i] += sl[i] * gl;
+                    dr[i] += sr[i] * gr;
+                }
+            } else {
+                for (int64_t i = 0; i < n; ++i) {
+                    if (v.pan.moving()) panGains(v.pan.valueAt(i), stereoSource, panLeft, panRight);
+                    const float e = constantGain ? g : env[i];
+                    dl[i] += sl[i] * (e * panLeft);
+                    dr[i] += sr[i] * (e * panRight);
                 }
             }
-            src = w;
-            local.frame = v.position.frame - first;
-        }
-        const int64_t base = src == window.data() ? first : 0;
-        resample(v.tier, src, srcChannels, local, step, scratchLeft.data(), scratchRight.data(), int(n));
-        v.position = SourcePosition{local.frame + base, local.frac};
-        if (stream)
-            ring->readFrame.store(std::max<int64_t>(0, v.position.frame - kStreamHistoryFrames),
-                                  std::memory_order_release);
 
-        // Envelope: gain ramp * fade in * fade out.
-        const bool fading = v.fadeInPosition < v.fadeInFrames || v.state == VoiceState::Stopping;
-        const bool constantGain = !v.gainLinear.moving() && !fading;
-        float* env = envelope.data();
-        float g = float(v.gainLinear.value());
-        if (!constantGain) {
-            for (int64_t i = 0; i < n; ++i) {
-                double e = v.gainLinear.valueAt(i);
-                if (v.fadeInPosition < v.fadeInFrames)
-                    e *= fadeGain(v.fadeInCurve, double(v.fadeInPosition + i) / double(v.fadeInFrames));
-                if (v.state == VoiceState::Stopping)
-                    e *= fadeGain(v.fadeOutCurve, 1.0 - double(v.fadeOutPosition + i + 1) / double(v.fadeOutFrames));
-                env[i] = float(e);
-            }
-            g = env[n - 1];
         }
-        v.audibility = g;
-        const bool stereoSource = srcChannels > 1;
-        float panLeft = 1.0f, panRight = 1.0f;
-        if (!v.pan.moving()) panGains(v.pan.value(), stereoSource, panLeft, panRight);
-
-        float* dl = bus + offset + done;
-        float* dr = busRight ? busRight + done : nullptr;
-        const float* sl = scratchLeft.data();
-        const float* sr = stereoSource ? scratchRight.data() : scratchLeft.data();
-        if (channels == 1) {
-            const float scale = stereoSource ? 0.5f : 1.0f;
-            for (int64_t i = 0; i < n; ++i) {
-                const float x = stereoSource ? (sl[i] + sr[i]) * scale : sl[i];
-                dl[i] += x * (constantGain ? g : env[i]);
-            }
-        } else if (constantGain && !v.pan.moving()) {
-            const float gl = g * panLeft, gr = g * panRight;
-            for (int64_t i = 0; i < n; ++i) {
-                dl[i] += sl[i] * gl;
-                dr[i] += sr[i] * gr;
-            }
-        } else {
-            for (int64_t i = 0; i < n; ++i) {
-                if (v.pan.moving()) panGains(v.pan.valueAt(i), stereoSource, panLeft, panRight);
-                const float e = constantGain ? g : env[i];
-                dl[i] += sl[i] * (e * panLeft);
-                dr[i] += sr[i] * (e * panRight);
-            }
-        }
-
         v.gainLinear.advance(n);
         v.pan.advance(n);
+        if (v.virtualGain.moving()) {
+            v.virtualGain.advance(n);
+            if (v.goingVirtual && !v.virtualGain.moving()) { // faded out for the budget: now virtual
+                v.goingVirtual = false;
+                v.isVirtual = true;
+                if (v.whenVirtual == VirtualMode::Stop) {
+                    endVoice(slot, EngineEventType::VoiceEnded, segmentStart + done + n);
+                    return false;
+                }
+            }
+        }
         v.pitchSemitones.advance(n);
         if (v.fadeInPosition < v.fadeInFrames) v.fadeInPosition += n;
         done += int(n);

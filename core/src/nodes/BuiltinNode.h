@@ -12,6 +12,7 @@
 // reset and the protected hooks are [audio]; parameterCount/parameterInfo/tailFrames are [any].
 
 #include "segue/core/Node.h"
+#include "segue/core/dsp/Svf.h"
 
 #include <cstdint>
 #include <string>
@@ -56,12 +57,9 @@ struct LinearRamp {
     bool settled() const noexcept { return remaining == 0; }
 };
 
-// Below this magnitude (-300 dB) recursive state is set to exactly 0: no denormal can arise, whatever the
-// thread's flush-to-zero flags say.
-constexpr double kStateFloor = 1e-15;
-inline double flushTiny(double x) noexcept {
-    return (x < kStateFloor && x > -kStateFloor) ? 0.0 : x;
-}
+// Below -300 dB recursive state is set to exactly 0 (segue/core/dsp/Svf.h).
+using dsp::flushTiny;
+using dsp::kStateFloor;
 
 class BuiltinNode : public Node {
 public:

@@ -11,44 +11,17 @@
 // Threads: see BuiltinNode.h.
 
 #include "nodes/BuiltinNode.h"
+#include "segue/core/dsp/Svf.h"
 
 #include <atomic>
 #include <vector>
 
 namespace segue::nodes {
 
-// The filter's inner step, kept apart so tests can drive it with arbitrary per-sample coefficients.
-struct SvfCoefficients {
-    double a1 = 1.0, a2 = 0.0, a3 = 0.0;
-    double k = 1.0; // 1 / q
-
-    // g = tan(pi * cutoff / sampleRate)
-    static SvfCoefficients make(double g, double k) noexcept {
-        SvfCoefficients c;
-        c.k = k;
-        c.a1 = 1.0 / (1.0 + g * (g + k));
-        c.a2 = g * c.a1;
-        c.a3 = g * c.a2;
-        return c;
-    }
-};
-
-struct SvfState {
-    double ic1 = 0.0, ic2 = 0.0; // the two integrators' trapezoidal memories
-
-    struct Outputs {
-        double low, band, high;
-    };
-    Outputs step(const SvfCoefficients& c, double input) noexcept {
-        const double v3 = input - ic2;
-        const double v1 = c.a1 * ic1 + c.a2 * v3;
-        const double v2 = ic2 + c.a2 * ic1 + c.a3 * v3;
-        ic1 = flushTiny(2.0 * v1 - ic1);
-        ic2 = flushTiny(2.0 * v2 - ic2);
-        return {v2, v1, input - c.k * v1 - v2};
-    }
-    bool zero() const noexcept { return ic1 == 0.0 && ic2 == 0.0; }
-};
+// The filter's inner step lives in segue/core/dsp/Svf.h (shared with the plug-ins); tests drive it with
+// arbitrary per-sample coefficients.
+using dsp::SvfCoefficients;
+using dsp::SvfState;
 
 class FilterNode final : public BuiltinNode {
 public:

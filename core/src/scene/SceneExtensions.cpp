@@ -13,6 +13,7 @@ struct Registry {
     std::mutex mutex;
     std::vector<std::string> sections;
     std::map<std::string, NodeFactory> nodeTypes;
+    std::map<std::string, NodeParameterResolver> parameterResolvers;
     std::vector<std::pair<std::string, SceneExtensionFactory>> extensions;
 };
 
@@ -33,6 +34,19 @@ void registerNodeType(const std::string& type, NodeFactory factory) {
     Registry& r = registry();
     std::lock_guard lock(r.mutex);
     r.nodeTypes[type] = std::move(factory);
+}
+
+void registerNodeParameters(const std::string& type, NodeParameterResolver resolver) {
+    Registry& r = registry();
+    std::lock_guard lock(r.mutex);
+    r.parameterResolvers[type] = std::move(resolver);
+}
+
+const NodeParameterResolver* findNodeParameterResolver(const std::string& type) {
+    Registry& r = registry();
+    std::lock_guard lock(r.mutex);
+    const auto it = r.parameterResolvers.find(type);
+    return it == r.parameterResolvers.end() ? nullptr : &it->second;
 }
 
 void registerSceneExtension(const std::string& section, SceneExtensionFactory factory) {

@@ -15,6 +15,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <optional>
+#include <tuple>
 #include <set>
 #include <sstream>
 
@@ -62,11 +65,17 @@ const std::vector<std::string> kSetVoiceKeys =
 const std::vector<std::string> kSetBusGainKeys =
     concat(kTimeKeys, {"set", "bus", "value", "ramp_s", "ramp_frames"});
 const std::vector<std::string> kSetBusMuteKeys = concat(kTimeKeys, {"set", "bus", "value"});
-const std::vector<std::string> kSetParamKeys = concat(kTimeKeys, {"set", "bus", "insert", "param", "value"});
+const std::vector<std::string> kSetParamKeys =
+    concat(kTimeKeys, {"set", "bus", "insert", "param", "value", "ramp_s", "ramp_frames", "curve"});
+const std::vector<std::string> kMidiKeys = concat(kTimeKeys, {"midi", "bus", "insert"});
+const std::vector<std::string> kNoteKeys =
+    concat(kTimeKeys, {"note", "velocity", "length_s", "length_frames", "channel", "bus", "insert"});
+const std::vector<std::string> kParamCurveNames{"linear", "exponential", "s_curve"};
 
 std::vector<std::string> allEventKeys() {
     std::vector<std::string> all;
-    for (const auto* list : {&kPlayKeys, &kStopKeys, &kSetVoiceKeys, &kSetBusGainKeys, &kSetParamKeys})
+    for (const auto* list :
+         {&kPlayKeys, &kStopKeys, &kSetVoiceKeys, &kSetBusGainKeys, &kSetParamKeys, &kMidiKeys, &kNoteKeys})
         for (const std::string& k : *list)
             if (std::find(all.begin(), all.end(), k) == all.end()) all.push_back(k);
     return all;
@@ -417,17 +426,17 @@ public:
 
     SceneEvent parse(const Json& value, const std::string& pointer, std::string& voicePointer) {
         if (!value.is_object()) m_context.expected(pointer, "an event (object)", describeJson(value));
-        const char* kinds[] = {"play", "stop", "set"};
+        const char* kinds[] = {"play", "stop", "set", "midi", "note"};
         std::vector<std::string> present;
         for (const char* k : kinds)
             if (value.contains(k)) present.push_back(k);
         if (present.empty()) {
             const ObjectView any(m_context, value, pointer, allEventKeys(), "an event");
-            m_context.expected(pointer, "an event with one of the keys 'play', 'stop', 'set'",
+            m_context.expected(pointer, "an event with one of the keys 'play', 'stop', 'set', 'midi', 'note'",
                                "none of them");
         }
         if (present.size() > 1)
-            m_context.expected(pointer, "exactly one of the keys 'play', 'stop', 'set'",
+            m_context.expected(pointer, "exactly one of the keys 'play', 'stop', 'set', 'midi', 'note'",
                                "both '" + present[0] + "' and '" + present[1] + "'");
         SceneEvent event;
         event.pointer = pointer;
@@ -443,6 +452,35 @@ public:
             voicePointer = view.child("stop");
             if (const Json* fade = view.find("fade_out"))
                 event.fade = parseFade(m_context, *fade, view.child("fade_out"), m_rate);
+        } else if (present[0] == "midi") {
+            const ObjectView view(m_context, value, pointer, kMidiKeys, "a midi event");
+            event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
+            event.action = SceneAction::Midi;
+            event.bus = busReference(view, "bus", true);
+            event.insert = insertIndex(view, event.bus);
+            parseMidiBytes(view, event);
+        } else if (present[0] == "note") {
+            const ObjectView view(m_context, value, pointer, kNoteKeys, "a note event");
+            event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
+            event.action = SceneAction::Midi;
+            event.bus = busReference(view, "bus", true);
+            event.insert = insertIndex(view, event.bus);
+            const Json* noteValue = view.find("note");
+            const int note = int(scene::integerValue(m_context, *noteValue, view.child("note"), 0, 127));
+            const int velocity = int(view.integer("velocity", 100, 1, 127));
+            const int channel = int(view.integer("channel", 0, 0, 15));
+            const int64_t length = framesOf(view, "length_s", "length_frames", m_rate, true, "the note's length");
+            if (length < 1)
+                m_context.expected(view.has("length_s") ? view.child("length_s") : view.child("length_frames"),
+                                   "a note length of at least one frame", "0 frames");
+            event.midi[0] = uint8_t(0x90 | channel);
+            event.midi[1] = uint8_t(note);
+            event.midi[2] = uint8_t(velocity);
+            SceneEvent off = event;
+            off.frame = event.frame + length;
+            off.midi[0] = uint8_t(0x80 | channel);
+            off.midi[2] = 0;
+            m_noteOff = off;
         } else {
             const Json& set = value["set"];
             const std::string setPointer = pointer + "/set";
@@ -462,6 +500,38 @@ private:
             m_context.expected(view.child(key), "the id of a bus in /buses or \"master\"",
                                jsonQuoted(id) + didYouMean(id, m_busIds));
         return id;
+    }
+
+    // The `insert` index of an event that targets an insert of `busId`.
+    int insertIndex(const ObjectView& view, const std::string& busId) const {
+        const SceneBus* bus = nullptr;
+        for (const SceneBus& b : m_desc.buses)
+            if (b.id == busId) bus = &b;
+        const size_t insertCount = bus ? bus->inserts.size() : 0;
+        const Json* insert = view.find("insert");
+        if (!insert)
+            m_context.expected(view.child("insert"), "an insert index (required key 'insert')", "nothing");
+        if (insertCount == 0)
+            m_context.expected(view.child("insert"), "the index of an insert of bus '" + busId + "'",
+                               describeJson(*insert) + " (the bus has no inserts)");
+        return int(scene::integerValue(m_context, *insert, view.child("insert"), 0, int64_t(insertCount) - 1));
+    }
+
+    // "midi": [status, data1, data2]: one MIDI 1.0 channel voice message.
+    void parseMidiBytes(const ObjectView& view, SceneEvent& event) const {
+        const Json& bytes = *view.find("midi");
+        const std::string pointer = view.child("midi");
+        const std::string what = "a MIDI 1.0 channel message [status 128..239, data 0..127 ...]";
+        if (!bytes.is_array() || bytes.empty() || bytes.size() > 3) m_context.expected(pointer, what, describeJson(bytes));
+        const int status = int(scene::integerValue(m_context, bytes[0], pointer + "/0", 0x80, 0xEF));
+        const size_t needed = ((status & 0xF0) == 0xC0 || (status & 0xF0) == 0xD0) ? 2 : 3;
+        if (bytes.size() != needed)
+            m_context.expected(pointer, std::to_string(needed) + " bytes for status " + std::to_string(status),
+                               describeJson(bytes));
+        event.midi[0] = uint8_t(status);
+        for (size_t i = 1; i < needed; ++i)
+            event.midi[i] =
+                uint8_t(scene::integerValue(m_context, bytes[i], pointer + "/" + std::to_string(i), 0, 127));
     }
 
     void parsePlay(const ObjectView& view, SceneEvent& event) const {
@@ -537,49 +607,76 @@ private:
             event.action = SceneAction::SetParam;
             parseSetParam(view, event);
         }
-        if (kind != "bus_mute" && kind != "param")
-            event.rampFrames = framesOf(view, "ramp_s", "ramp_frames", m_rate, false, "");
+        if (kind != "bus_mute") event.rampFrames = framesOf(view, "ramp_s", "ramp_frames", m_rate, false, "");
+        if (kind == "param") {
+            if (event.rampFrames == 0) event.rampFrames = -1; // a ramp of no length is a step
+            event.curve = ParamCurve(view.choice("curve", 0, kParamCurveNames));
+            if (view.has("curve") && event.rampFrames < 0)
+                m_context.expected(view.child("curve"), "a curve only with 'ramp_s' or 'ramp_frames'",
+                                   "a curve without a ramp");
+        }
     }
 
     void parseSetParam(const ObjectView& view, SceneEvent& event) const {
         const SceneBus* bus = nullptr;
         for (const SceneBus& b : m_desc.buses)
             if (b.id == event.bus) bus = &b;
-        const size_t insertCount = bus ? bus->inserts.size() : 0;
-        const Json* insert = view.find("insert");
-        if (!insert)
-            m_context.expected(view.child("insert"), "an insert index (required key 'insert')", "nothing");
-        if (insertCount == 0)
-            m_context.expected(view.child("insert"), "the index of an insert of bus '" + event.bus + "'",
-                               describeJson(*insert) + " (the bus has no inserts)");
-        event.insert =
-            int(scene::integerValue(m_context, *insert, view.child("insert"), 0, int64_t(insertCount) - 1));
+        event.insert = insertIndex(view, event.bus);
         const SceneInsert& target = bus->inserts[size_t(event.insert)];
         event.param = view.requiredString("param", "a parameter name");
         const std::vector<nodes::BuiltinParameter> params = nodes::builtinParameters(target.type);
-        std::vector<std::string> names;
-        for (const nodes::BuiltinParameter& p : params)
-            names.push_back(p.info.name);
-        const auto found = std::find(names.begin(), names.end(), event.param);
-        if (found == names.end())
-            m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" + target.type +
-                                                    "'; expected one of " + joinNames(names) +
-                                                    didYouMean(event.param, names));
-        const nodes::BuiltinParameter& p = params[size_t(found - names.begin())];
+        NodeParameterRef ref;
+        if (params.empty()) {
+            const NodeParameterResolver* resolver = findNodeParameterResolver(target.type);
+            if (!resolver)
+                m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" + target.type +
+                                                        "' (the node type has no parameters)");
+            Result<NodeParameterRef> resolved = (*resolver)(target, event.param, view.child("param"));
+            if (!resolved)
+                throw SceneFailure{makeError(ErrorCode::SceneSchema, m_context.file() + ": " + resolved.error().message)};
+            ref = *resolved;
+        } else {
+            std::vector<std::string> names;
+            for (const nodes::BuiltinParameter& p : params)
+                names.push_back(p.info.name);
+            const auto found = std::find(names.begin(), names.end(), event.param);
+            if (found == names.end())
+                m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" + target.type +
+                                                        "'; expected one of " + joinNames(names) +
+                                                        didYouMean(event.param, names));
+            const nodes::BuiltinParameter& p = params[size_t(found - names.begin())];
+            ref.id = p.info.id;
+            ref.unit = p.info.unit;
+            ref.minValue = p.info.minValue;
+            ref.maxValue = p.info.maxValue;
+            ref.integer = p.integer;
+            const auto initial = target.params.find(p.info.name);
+            ref.initialValue = initial != target.params.end() ? initial->second : p.info.defaultValue;
+        }
         const Json& v = requiredValue(view, "a parameter value");
-        event.value = scene::numberValue(m_context, v, view.child("value"), p.info.minValue, p.info.maxValue,
-                                         p.info.unit);
-        if (p.integer && event.value != std::floor(event.value))
-            m_context.expected(view.child("value"), "a whole number for '" + p.info.name + "'",
-                               describeJson(v));
-        event.parameterId = p.info.id;
+        event.value = scene::numberValue(m_context, v, view.child("value"), ref.minValue, ref.maxValue, ref.unit);
+        if (ref.integer && event.value != std::floor(event.value))
+            m_context.expected(view.child("value"), "a whole number for '" + event.param + "'", describeJson(v));
+        event.parameterId = ref.id;
+        event.rampFromValue = ref.initialValue; // replaced by the value in effect once events are sorted
     }
 
+public:
+    // A "note" event gives a second event, its note-off: taken once after parse().
+    bool takeNoteOff(SceneEvent& out) {
+        if (!m_noteOff) return false;
+        out = std::move(*m_noteOff);
+        m_noteOff.reset();
+        return true;
+    }
+
+private:
     const SceneContext& m_context;
     const SceneDesc& m_desc;
     int m_rate;
     std::vector<std::string> m_busIds;
     std::vector<std::string> m_soundIds;
+    std::optional<SceneEvent> m_noteOff;
 };
 
 // ---- the whole scene ------------------------------------------------------------------------------------
@@ -685,6 +782,11 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
             std::string voicePointer;
             desc.events.push_back(parser.parse((*events)[i], "/events/" + std::to_string(i), voicePointer));
             voicePointers.push_back(voicePointer);
+            SceneEvent noteOff;
+            if (parser.takeNoteOff(noteOff)) {
+                desc.events.push_back(std::move(noteOff));
+                voicePointers.emplace_back();
+            }
         }
         std::vector<size_t> order(desc.events.size());
         for (size_t i = 0; i < order.size(); ++i)
@@ -715,6 +817,16 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         for (size_t index : order)
             sorted.push_back(std::move(desc.events[index]));
         desc.events = std::move(sorted);
+        // Ramps start from the value in effect: the last `set param` of that parameter before, else the
+        // insert's starting value.
+        std::map<std::tuple<std::string, int, uint32_t>, double> current;
+        for (SceneEvent& e : desc.events) {
+            if (e.action != SceneAction::SetParam) continue;
+            const auto key = std::make_tuple(e.bus, e.insert, e.parameterId);
+            const auto it = current.find(key);
+            if (it != current.end()) e.rampFromValue = it->second;
+            current[key] = e.value;
+        }
     }
     return desc;
 }

@@ -5,13 +5,18 @@
 
 #include "segue/core/Scene.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
 namespace segue {
 
 SceneTimeline::SceneTimeline(const SceneDesc& scene, const SceneInstance& instance)
     : m_events(&scene.events), m_instance(&instance) {}
 
 bool SceneTimeline::finished() const {
-    if (m_next < m_events->size()) return false;
+    if (m_next < m_events->size() || !m_ramps.empty()) return false;
     for (const auto& extension : m_instance->extensions)
         if (!extension->finished()) return false;
     return true;
@@ -19,6 +24,42 @@ bool SceneTimeline::finished() const {
 
 int64_t SceneTimeline::lastEventFrame() const {
     return m_events->empty() ? -1 : m_events->back().frame;
+}
+
+namespace {
+
+double rampValue(ParamCurve curve, double from, double to, double x) {
+    switch (curve) {
+    case ParamCurve::Linear:
+        break;
+    case ParamCurve::Exponential:
+        if (from > 0.0 && to > 0.0) return std::exp(std::log(from) + (std::log(to) - std::log(from)) * x);
+        break;
+    case ParamCurve::SCurve:
+        x = 0.5 - 0.5 * std::cos(std::numbers::pi * x);
+        break;
+    }
+    return from + (to - from) * x;
+}
+
+} // namespace
+
+// Sends the points of every ramp in progress whose frame is before `beforeFrame`: one on each multiple of
+// kParamRampGridFrames inside the ramp and one at its end (exactly the target value).
+void SceneTimeline::sendRampPoints(Engine& engine, int64_t beforeFrame) {
+    for (ParamRamp& ramp : m_ramps) {
+        const auto bus = m_instance->buses.find(ramp.bus);
+        const BusHandle handle = bus == m_instance->buses.end() ? BusHandle{} : bus->second;
+        const int64_t end = ramp.startFrame + ramp.frames;
+        while (ramp.nextFrame <= end && ramp.nextFrame < beforeFrame) {
+            const double x = double(ramp.nextFrame - ramp.startFrame) / double(ramp.frames);
+            const double value = ramp.nextFrame == end ? ramp.to : rampValue(ramp.curve, ramp.from, ramp.to, x);
+            engine.setInsertParameter(handle, ramp.insert, ramp.parameterId, value, ramp.nextFrame);
+            const int64_t grid = (ramp.nextFrame / kParamRampGridFrames + 1) * kParamRampGridFrames;
+            ramp.nextFrame = ramp.nextFrame == end ? end + 1 : std::min(grid, end);
+        }
+    }
+    std::erase_if(m_ramps, [](const ParamRamp& r) { return r.nextFrame > r.startFrame + r.frames; });
 }
 
 int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
@@ -32,7 +73,11 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
     };
     int sent = 0;
     for (const auto& extension : m_instance->extensions) extension->dispatch(engine, untilFrame);
-    while (m_next < m_events->size() && (*m_events)[m_next].frame < untilFrame) {
+    while (true) {
+        const int64_t nextEvent =
+            m_next < m_events->size() ? (*m_events)[m_next].frame : std::numeric_limits<int64_t>::max();
+        sendRampPoints(engine, std::min(nextEvent, untilFrame));
+        if (nextEvent >= untilFrame) break;
         const SceneEvent& event = (*m_events)[m_next++];
         ++sent;
         switch (event.action) {
@@ -65,8 +110,28 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
             engine.setBusMute(bus(event.bus), event.value != 0.0, event.frame);
             break;
         case SceneAction::SetParam:
-            engine.setInsertParameter(bus(event.bus), event.insert, event.parameterId, event.value,
-                                      event.frame);
+            // A later change of the same parameter ends a ramp in progress.
+            std::erase_if(m_ramps, [&](const ParamRamp& r) {
+                return r.bus == event.bus && r.insert == event.insert && r.parameterId == event.parameterId;
+            });
+            if (event.rampFrames > 0) {
+                m_ramps.push_back(ParamRamp{.bus = event.bus,
+                                            .insert = event.insert,
+                                            .parameterId = event.parameterId,
+                                            .from = event.rampFromValue,
+                                            .to = event.value,
+                                            .startFrame = event.frame,
+                                            .frames = event.rampFrames,
+                                            .curve = event.curve,
+                                            .nextFrame = event.frame});
+                sendRampPoints(engine, event.frame + 1); // the starting point, before later events
+            } else {
+                engine.setInsertParameter(bus(event.bus), event.insert, event.parameterId, event.value,
+                                          event.frame);
+            }
+            break;
+        case SceneAction::Midi:
+            engine.sendMidi(bus(event.bus), event.insert, event.midi, event.frame);
             break;
         }
     }

@@ -112,6 +112,9 @@ int runRender(const RenderArgs& args) {
     if (s.streamStarvedFrames > 0 || s.commandsDropped > 0)
         std::printf("warnings   %lld starved stream frames, %lld dropped commands\n",
                     (long long)s.streamStarvedFrames, (long long)s.commandsDropped);
+    if (s.faultyNodes > 0)
+        std::printf("faults     %lld plug-in inserts bypassed (NaN, Inf, runaway output or an exception)\n",
+                    (long long)s.faultyNodes);
     if (!args.summaryJson.empty()) {
         nlohmann::json j = {{"output", args.output},
                             {"scene", args.scene},
@@ -126,6 +129,7 @@ int runRender(const RenderArgs& args) {
                             {"peak_voices", s.peakVoices},
                             {"voices_stolen", s.voicesStolen},
                             {"stream_starved_frames", s.streamStarvedFrames},
+                            {"faulty_nodes", s.faultyNodes},
                             {"real_time_factor", s.realTimeFactor},
                             {"wall_s", s.wallSeconds},
                             {"peak_resident_bytes", s.peakResidentBytes},

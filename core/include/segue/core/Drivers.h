@@ -46,6 +46,7 @@ struct RenderSummary {
     int64_t voicesStolen = 0;
     int64_t streamStarvedFrames = 0;
     int64_t commandsDropped = 0;
+    int64_t faultyNodes = 0; // plug-in inserts found faulty and bypassed (EngineStats::faultyNodes)
     double wallSeconds = 0.0;
     double realTimeFactor = 0.0; // durationSeconds / wallSeconds
     int64_t peakResidentBytes = 0;

@@ -64,7 +64,8 @@ struct PlayParams {
     int64_t offsetFrames = 0;   // source frame to start reading at
     int64_t startFrame = -1;    // engine frame to start at; -1 = at the next block
     Fade fadeIn{};
-    int priority = 0; // larger survives stealing longer
+    int priority = 0; // larger survives stealing (and the real-voice budget) longer
+    VirtualMode whenVirtual = VirtualMode::KeepTime;
     std::optional<InterpolationTier> interpolation; // default: EngineConfig::interpolation
 };
 
@@ -75,6 +76,7 @@ enum class EngineEventType : uint8_t {
     VoiceRejected, // no slot (StealPolicy::Reject), or its sound was not ready
     QueueOverflow, // `count` commands were dropped because the command queue was full
     StreamStarved, // `count` frames of a stream played as silence
+    PluginFault,   // insert `insert` of `bus` returned ProcessStatus::Faulted and is bypassed from now on
 };
 
 struct EngineEvent {
@@ -82,6 +84,8 @@ struct EngineEvent {
     VoiceHandle voice{};
     int64_t frame = 0; // engine frame it happened at
     int64_t count = 0;
+    BusHandle bus{};   // PluginFault
+    int32_t insert = -1; // PluginFault: index in the bus's insert chain
 };
 
 struct BusMeter {
@@ -100,6 +104,9 @@ struct EngineStats {
     int64_t eventsDropped = 0;   // event queue full
     int64_t streamStarvedFrames = 0;
     int64_t planSwaps = 0;
+    int64_t faultyNodes = 0;      // inserts that reported ProcessStatus::Faulted and are bypassed
+    int virtualVoices = 0;        // voices playing virtually now
+    int64_t virtualVoiceFrames = 0; // voice-frames advanced without mixing
 };
 
 // What an Engine allocated at creation, by part (bytes). Nothing grows while rendering.
@@ -133,6 +140,11 @@ public:
     SoundHandle loadSoundAsync(const std::string& path, const LoadOptions& options = {});
     // Waits for one asynchronous load; returns its error if it failed.
     Result<void> waitForSound(SoundHandle sound);
+    // Adopts frames made in memory (a stretched loop, a synthesised sound) as an in-memory sound, ready at
+    // once: no file, no loader round trip. `interleaved` holds frames * channels finite samples (1 or 2
+    // channels, 8..192 kHz, at least one frame); `name` stands in for the path in soundInfo() and messages.
+    Result<SoundHandle> loadSoundFromMemory(std::vector<float> interleaved, int channels, int sampleRate,
+                                            const std::string& name);
     Result<SoundInfo> soundInfo(SoundHandle sound) const;
     // Frees the sound once no voice plays it.
     void unloadSound(SoundHandle sound);

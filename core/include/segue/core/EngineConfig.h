@@ -24,6 +24,12 @@ struct EngineConfig {
     InterpolationTier interpolation = InterpolationTier::Cubic;
     double gainSmoothingSeconds = 0.005; // unframed parameter changes ramp over this time
     RenderMode renderMode = RenderMode::RealTime;
+    // Virtual voices: a voice whose audibility estimate (sound peak x voice gain and fades x bus gains
+    // and mutes up to the master) is below this level is not mixed, only advanced. -inf disables.
+    double virtualThresholdDb = -80.0;
+    // At most this many voices are mixed (by priority, then audibility); the rest play virtually. 0 = no
+    // budget.
+    int realVoiceBudget = 0;
     AudioLimits limits{};
 };
 

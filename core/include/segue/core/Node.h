@@ -45,6 +45,10 @@ struct ProcessContext {
 enum class ProcessStatus : uint8_t {
     Continue, // keep calling
     Sleep,    // output is silent and the tail has ended: the host may skip the node until input returns
+    Faulted,  // this block the node found itself faulty (a plug-in's NaN, Inf, runaway output or exception)
+              // and wrote a safe output instead (its input for an effect, silence for an instrument). The
+              // engine reports it once (EngineEventType::PluginFault, EngineStats::faultyNodes) and keeps
+              // calling it like Continue; the node stays bypassed from then on.
 };
 
 struct ParameterInfo {

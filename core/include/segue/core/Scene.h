@@ -52,7 +52,18 @@ struct SceneBus {
     std::vector<SceneInsert> inserts;
 };
 
-enum class SceneAction : uint8_t { Play, Stop, SetGain, SetPan, SetPitch, SetBusGain, SetBusMute, SetParam };
+enum class SceneAction : uint8_t { Play, Stop, SetGain, SetPan, SetPitch, SetBusGain, SetBusMute, SetParam, Midi };
+
+// How a `set param` event with a ramp moves from the value in effect to its value.
+enum class ParamCurve : uint8_t {
+    Linear,      // linear in the plain value
+    Exponential, // linear in log(value) (frequencies); linear when either end is <= 0
+    SCurve,      // raised cosine: slow at both ends
+};
+
+// The timeline sends a parameter ramp as parameter changes on a grid of this many absolute engine frames
+// (plus the exact end), so a ramp renders the same at every block size; nodes smooth between the points.
+constexpr int64_t kParamRampGridFrames = 32;
 
 struct SceneEvent {
     int64_t frame = 0;    // engine frame, from "time_s" (rounded to the nearest frame) or "frame"
@@ -66,8 +77,11 @@ struct SceneEvent {
     int insert = 0;       // SetParam
     std::string param;    // SetParam parameter name
     uint32_t parameterId = 0; // SetParam: the parameter's id, resolved from `param` at parse time
-    int64_t rampFrames = -1;
+    int64_t rampFrames = -1; // SetGain .. SetBusGain; SetParam: -1 = a step, else a ramp of this length
     Fade fade{};          // Stop
+    ParamCurve curve = ParamCurve::Linear; // SetParam with a ramp
+    double rampFromValue = 0.0; // SetParam with a ramp: the value in effect at `frame` (set by the parser)
+    uint8_t midi[3] = {0, 0, 0}; // Midi: status, data1, data2 (a "note" event gives a note-on and a note-off)
 };
 
 struct SceneDesc {
@@ -94,6 +108,20 @@ void registerSceneSection(const std::string& key);
 // messages start with `where` (the insert's JSON pointer).
 using NodeFactory = std::function<Result<std::shared_ptr<Node>>(const SceneInsert& insert, const std::string& where)>;
 void registerNodeType(const std::string& type, NodeFactory factory);
+// What the parser needs to know of a parameter of a module's node type to check `set param` events.
+struct NodeParameterRef {
+    uint32_t id = 0;
+    std::string unit;
+    double minValue = 0.0, maxValue = 1.0;
+    double initialValue = 0.0; // the value the insert starts with (its "params" entry, else the default)
+    bool integer = false;      // stepped: values must be whole numbers
+};
+// Resolves parameter `name` of an insert of a module's type; errors start with `where` (the event's
+// /param pointer) and name what was expected.
+using NodeParameterResolver =
+    std::function<Result<NodeParameterRef>(const SceneInsert& insert, const std::string& name, const std::string& where)>;
+void registerNodeParameters(const std::string& type, NodeParameterResolver resolver);
+const NodeParameterResolver* findNodeParameterResolver(const std::string& type);
 // [control] Registered section keys and node types.
 std::vector<std::string> registeredSceneSections();
 std::vector<std::string> registeredNodeTypes();
@@ -154,6 +182,17 @@ private:
     const SceneInstance* m_instance;
     size_t m_next = 0;
     std::map<std::string, VoiceHandle> m_voices;
+    struct ParamRamp {
+        std::string bus;
+        int insert = 0;
+        uint32_t parameterId = 0;
+        double from = 0.0, to = 0.0;
+        int64_t startFrame = 0, frames = 1;
+        ParamCurve curve = ParamCurve::Linear;
+        int64_t nextFrame = 0; // the next point to send
+    };
+    std::vector<ParamRamp> m_ramps; // ramps in progress, in start order
+    void sendRampPoints(Engine& engine, int64_t beforeFrame);
 };
 
 // [control] Creates a built-in node by type name with parameters by name; the message names the

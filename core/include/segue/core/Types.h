@@ -54,6 +54,13 @@ enum class StreamMode : uint8_t {
 // Whom to take a slot from when every voice slot plays.
 enum class StealPolicy : uint8_t { Oldest, Quietest, LowestPriority, Reject };
 
+// What a voice does while it is virtual (too quiet to hear, or beyond the budget of mixed voices).
+enum class VirtualMode : uint8_t {
+    KeepTime, // keep advancing exactly; resume on the right frame when audible again
+    Restart,  // resume from its start offset when audible again
+    Stop,     // end when it turns virtual
+};
+
 // Whether render() runs against a real-time deadline (streams that starve play silence) or offline
 // (the driver waits for streams before each block, so renders are deterministic).
 enum class RenderMode : uint8_t { RealTime, Offline };

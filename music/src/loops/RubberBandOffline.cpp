@@ -1,0 +1,139 @@
+// RubberBandOffline: offline passes through Rubber Band 3.1.2 and the seamless loop render.
+#include "RubberBandOffline.h"
+
+#include <rubberband/RubberBandStretcher.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+namespace segue::music {
+
+namespace {
+std::atomic<int64_t> g_stretchCount{0};
+constexpr double kPi = 3.14159265358979323846;
+} // namespace
+
+int64_t loopStretchCount() noexcept { return g_stretchCount.load(std::memory_order_relaxed); }
+
+namespace detail {
+
+using RubberBand::RubberBandStretcher;
+
+int rubberBandOptions(StretchQuality quality, int channels, bool realTime) noexcept {
+    int options = RubberBandStretcher::OptionThreadingNever;
+    options |= realTime ? RubberBandStretcher::OptionProcessRealTime | RubberBandStretcher::OptionPitchHighConsistency
+                        : RubberBandStretcher::OptionProcessOffline;
+    if (channels == 2) options |= RubberBandStretcher::OptionChannelsTogether;
+    switch (quality) {
+    case StretchQuality::Fast: options |= RubberBandStretcher::OptionEngineFaster; break;
+    case StretchQuality::Finer: options |= RubberBandStretcher::OptionEngineFiner; break;
+    case StretchQuality::Short:
+        options |= RubberBandStretcher::OptionEngineFiner | RubberBandStretcher::OptionWindowShort;
+        break;
+    }
+    return options;
+}
+
+std::vector<float> stretchOffline(const float* interleaved, int64_t frames, int channels, int sampleRate,
+                                  const OfflineStretchSettings& settings) {
+    g_stretchCount.fetch_add(1, std::memory_order_relaxed);
+    RubberBandStretcher stretcher(size_t(sampleRate), size_t(channels),
+                                  rubberBandOptions(settings.quality, channels, false), settings.timeRatio,
+                                  settings.pitchScale);
+    const int maxProcess = std::max(1, settings.maxProcessFrames);
+    const int block = settings.blockPolicy == BlockPolicy::Clamp ? std::clamp(settings.blockFrames, 1, maxProcess)
+                                                                 : std::max(1, settings.blockFrames);
+    stretcher.setExpectedInputDuration(size_t(frames));
+    stretcher.setMaxProcessSize(size_t(maxProcess));
+
+    std::vector<std::vector<float>> planar(static_cast<size_t>(channels), std::vector<float>(static_cast<size_t>(block)));
+    std::vector<float*> inPointers(static_cast<size_t>(channels));
+    for (int c = 0; c < channels; ++c)
+        inPointers[size_t(c)] = planar[size_t(c)].data();
+    auto load = [&](int64_t start, int64_t count) {
+        for (int64_t i = 0; i < count; ++i)
+            for (int c = 0; c < channels; ++c)
+                planar[size_t(c)][size_t(i)] = interleaved[size_t((start + i) * channels + c)];
+    };
+
+    for (int64_t start = 0; start < frames; start += block) {
+        const int64_t count = std::min<int64_t>(block, frames - start);
+        load(start, count);
+        stretcher.study(inPointers.data(), size_t(count), start + count >= frames);
+    }
+
+    std::vector<float> out;
+    out.reserve(size_t(std::llround(double(frames) * settings.timeRatio) + 16) * size_t(channels));
+    std::vector<std::vector<float>> retrieved(static_cast<size_t>(channels), std::vector<float>(4096));
+    std::vector<float*> outPointers(static_cast<size_t>(channels));
+    for (int c = 0; c < channels; ++c)
+        outPointers[size_t(c)] = retrieved[size_t(c)].data();
+    auto drain = [&] {
+        for (int available = stretcher.available(); available > 0; available = stretcher.available()) {
+            const size_t got = stretcher.retrieve(outPointers.data(), std::min<size_t>(size_t(available), 4096));
+            for (size_t i = 0; i < got; ++i)
+                for (int c = 0; c < channels; ++c)
+                    out.push_back(retrieved[size_t(c)][i]);
+            if (got == 0) break;
+        }
+    };
+    for (int64_t start = 0; start < frames; start += block) {
+        const int64_t count = std::min<int64_t>(block, frames - start);
+        load(start, count);
+        const bool last = start + count >= frames;
+        stretcher.process(inPointers.data(), size_t(count), last && settings.finalBlock == FinalBlock::WithLastBlock);
+        drain();
+    }
+    if (settings.finalBlock == FinalBlock::EmptyCall) {
+        stretcher.process(nullptr, 0, true);
+        drain();
+    }
+    return out;
+}
+
+std::vector<float> renderSeamlessLoop(const float* interleaved, int64_t loopFrames, int channels, int sampleRate,
+                                      int64_t outputFrames, double pitchScale, StretchQuality quality,
+                                      SeamMode seam) {
+    const double ratio = double(outputFrames) / double(loopFrames);
+    OfflineStretchSettings settings{.timeRatio = ratio, .pitchScale = pitchScale, .quality = quality};
+    std::vector<float> result(size_t(outputFrames) * size_t(channels), 0.0f);
+    if (seam == SeamMode::Naive) {
+        const std::vector<float> y = stretchOffline(interleaved, loopFrames, channels, sampleRate, settings);
+        std::copy_n(y.begin(), std::min(y.size(), result.size()), result.begin());
+        return result;
+    }
+
+    // [tail | loop | head], all wrapped loop audio (never the file's audio outside the loop).
+    const int64_t context = kSeamContextFrames;
+    const int64_t total = context + loopFrames + context;
+    std::vector<float> input(size_t(total) * size_t(channels));
+    for (int64_t i = 0; i < total; ++i) {
+        int64_t source = (i - context) % loopFrames;
+        if (source < 0) source += loopFrames;
+        for (int c = 0; c < channels; ++c)
+            input[size_t(i * channels + c)] = interleaved[size_t(source * channels + c)];
+    }
+    const std::vector<float> y = stretchOffline(input.data(), total, channels, sampleRate, settings);
+    const int64_t produced = int64_t(y.size()) / channels;
+    const int64_t start = std::llround(double(context) * ratio);
+    const int64_t fade = std::min<int64_t>(kSeamCrossfadeFrames, outputFrames / 4);
+    auto at = [&](int64_t frame, int c) -> float {
+        return frame >= 0 && frame < produced ? y[size_t(frame * channels + c)] : 0.0f;
+    };
+    for (int64_t i = 0; i < outputFrames; ++i) {
+        for (int c = 0; c < channels; ++c) {
+            double v = at(start + i, c);
+            if (i < fade) {
+                // Raised cosine from the continuation past the loop end into the body's own head.
+                const double g = 0.5 - 0.5 * std::cos(kPi * (double(i) + 0.5) / double(fade));
+                v = g * v + (1.0 - g) * at(start + outputFrames + i, c);
+            }
+            result[size_t(i * channels + c)] = float(v);
+        }
+    }
+    return result;
+}
+
+} // namespace detail
+} // namespace segue::music

@@ -1,0 +1,56 @@
+#pragma once
+// RubberBandOffline: one offline Rubber Band 3.1.2 pass over a block of interleaved audio, with the
+// library's known bugs worked around (private to segue_music; tests pin the bugs through the switches).
+//
+//   - R3 does not flush on process(nullptr, 0, true): about 5,000 tail frames are lost. The last real
+//     block is passed with final = true instead (FinalBlock::WithLastBlock).
+//   - A block larger than setMaxProcessSize corrupts the output: blocks are never larger than
+//     maxProcessFrames (BlockPolicy::Clamp).
+//   - Output length is round(frames x timeRatio) in both engines; callers still check it.
+//
+// Threads: [control][loader]. Allocates.
+
+#include "segue/music/loops/LoopStretch.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace segue::music::detail {
+
+enum class FinalBlock : uint8_t {
+    WithLastBlock, // the workaround: process(lastBlock, n, true)
+    EmptyCall,     // the pattern the documentation suggests: process(..., false) then process(nullptr, 0, true)
+};
+
+enum class BlockPolicy : uint8_t {
+    Clamp,    // blocks of at most maxProcessFrames
+    Oversize, // feed blockFrames even when larger than maxProcessFrames (pins the corruption bug)
+};
+
+struct OfflineStretchSettings {
+    double timeRatio = 1.0;
+    double pitchScale = 1.0;
+    StretchQuality quality = StretchQuality::Fast;
+    int blockFrames = 4096;
+    int maxProcessFrames = 4096;
+    FinalBlock finalBlock = FinalBlock::WithLastBlock;
+    BlockPolicy blockPolicy = BlockPolicy::Clamp;
+};
+
+// [any] Rubber Band option flags for a quality (offline or real time).
+int rubberBandOptions(StretchQuality quality, int channels, bool realTime) noexcept;
+
+// [control][loader] Stretches `frames` interleaved frames; returns everything Rubber Band produced
+// (interleaved), not padded or cut. Counts one stretch (loopStretchCount).
+std::vector<float> stretchOffline(const float* interleaved, int64_t frames, int channels, int sampleRate,
+                                  const OfflineStretchSettings& settings);
+
+// [control][loader] Renders one seamless repetition of a loop (see LoopStretch.h): wrapped context,
+// cut at round(P x ratio) with P x ratio == outputFrames exactly, continuation crossfaded into the head.
+// `seam` = false renders the loop alone in one pass and cuts it (the naive method; tests compare).
+enum class SeamMode : uint8_t { WrapAndCrossfade, Naive };
+std::vector<float> renderSeamlessLoop(const float* interleaved, int64_t loopFrames, int channels, int sampleRate,
+                                      int64_t outputFrames, double pitchScale, StretchQuality quality,
+                                      SeamMode seam = SeamMode::WrapAndCrossfade);
+
+} // namespace segue::music::detail
