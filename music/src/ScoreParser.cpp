@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <functional>
+#include <tuple>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -44,12 +47,6 @@ const std::vector<std::string> kExitNames = {"immediate",   "next_grid", "next_b
 const std::vector<std::string> kEntryNames = {"entry_marker", "same_beat", "marker", "last_exit"};
 const std::vector<std::string> kStingerSyncNames = {"immediate", "next_grid", "next_beat", "next_bar", "next_marker"};
 const std::vector<std::string> kModeNames = {"sequence", "random", "shuffle"};
-
-std::string words(const std::vector<std::string>& names) {
-    std::string out;
-    for (const auto& n : names) out += (out.empty() ? "" : "|") + n;
-    return out;
-}
 
 class ScoreParser {
 public:

@@ -18,6 +18,8 @@ constexpr int kBlockEventCapacity = 4096;
 constexpr size_t kEventBacklogCapacity = 1 << 16;
 constexpr int kStealReserve = 32;
 
+Command busCommand(CommandType type, BusHandle bus, double value, int64_t atFrame, int64_t rampFrames);
+
 std::string busLabel(const std::vector<BusRecord>& buses, uint32_t index) {
     return index < buses.size() ? "'" + buses[index].name + "'" : "#" + std::to_string(index);
 }
@@ -66,6 +68,8 @@ Engine::Impl::Impl(const EngineConfig& cfg)
     for (int i = physicalVoices - 1; i >= 0; --i) freeVoiceSlots.push_back(i);
     activeList.reserve(size_t(physicalVoices));
     activeIndex.assign(size_t(physicalVoices), -1);
+    frozenList.reserve(size_t(physicalVoices));
+    frozenIndex.assign(size_t(physicalVoices), -1);
     for (auto& bus : busState) {
         bus.buffer.assign(size_t(cfg.blockFrames) * size_t(channels), 0.0f);
         bus.insertAwake.assign(kMaxInsertsPerBus, 1);
@@ -284,7 +288,7 @@ Result<BusHandle> Engine::createBus(const BusDesc& desc) {
     m.publishPlan();
     const BusHandle handle{uint32_t(m.buses.size())};
     setBusGain(handle, desc.gainDb, -1, 0);
-    if (desc.muted) setBusMute(handle, true);
+    if (desc.muted) m.send(busCommand(CommandType::BusMute, handle, 1.0, -1, 0)); // silent from the start
     return handle;
 }
 

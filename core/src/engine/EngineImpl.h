@@ -59,12 +59,42 @@ struct VoiceSlot {
     VirtualMode whenVirtual = VirtualMode::KeepTime;
     int64_t startOffsetFrames = 0;
     uint8_t wantReal = 1; // scratch of updateVirtualVoices
+    uint64_t startOrder = 0; // order of starting: the order voices are mixed in
+    // A frozen voice is virtual and not visited at all: its state is that of frozenFrame, advanced in
+    // closed form when it wakes (at the first grid point after frozenDeadline, or when a command or a
+    // re-decision needs it). frozenEndFrame is the exact frame it ends at, or -1.
+    bool frozen = false;
+    int64_t frozenFrame = 0;
+    int64_t frozenDeadline = 0;
+    int64_t frozenEndFrame = -1;
 };
 
 // Virtual-voice decisions are taken every kVirtualGridFrames absolute frames; a voice pushed out by the
 // real-voice budget fades over kVirtualFadeFrames first (and back in when it returns).
 constexpr int64_t kVirtualGridFrames = 128;
 constexpr int64_t kVirtualFadeFrames = 64;
+
+__extension__ using Wide = unsigned __int128;
+
+// Pitch ramps update the step on this grid of absolute engine frames, so the result does not depend
+// on how frames are split into blocks.
+constexpr int64_t kPitchGridFrames = 16;
+// Output frames, starting at `pos`, whose position is below `end` (at least 0).
+inline int64_t framesBefore(SourcePosition pos, uint64_t step, int64_t end) noexcept {
+    if (pos.frame >= end) return 0;
+    const Wide distance =
+        (static_cast<Wide>(uint64_t(end - pos.frame)) << kFixedShift) - pos.frac;
+    const Wide n = (distance + step - 1) / step;
+    return n > (Wide)INT32_MAX ? INT32_MAX : int64_t(n);
+}
+
+inline SourcePosition advanced(SourcePosition pos, uint64_t step, int64_t frames) noexcept {
+    const Wide total = static_cast<Wide>(step) * uint64_t(frames) + pos.frac;
+    pos.frame += int64_t(total >> kFixedShift);
+    pos.frac = uint32_t(total & 0xFFFFFFFFu);
+    return pos;
+}
+
 
 // Streamed voices are limited to this step: their rings hold four blocks at this step (EngineConfig check).
 constexpr uint64_t kMaxStreamStep = uint64_t{4} << kFixedShift;
@@ -210,6 +240,11 @@ struct Engine::Impl {
     std::vector<int> freeVoiceSlots; // stack
     std::vector<int> activeList;     // slots that play, in start order (deterministic mixing order)
     std::vector<int> activeIndex;    // slot -> position in activeList, -1 when free
+    std::vector<int> frozenList;     // frozen virtual voices (any order)
+    std::vector<int> frozenIndex;    // slot -> position in frozenList, -1 when not frozen
+    int64_t nextFrozenDeadline = INT64_MAX;
+    uint64_t nextStartOrder = 1;
+    bool virtualFullPending = false; // re-decide every voice, frozen ones too, at the next grid point
     int64_t frameCursor = 0;         // first frame of the next block
     int currentBlockFrames = 0;
     detail::VoiceIdMap voiceIds;
@@ -258,7 +293,14 @@ struct Engine::Impl {
     void recomputeSolo() noexcept;
     double busAudibility(uint32_t bus, int64_t frame) const noexcept;
     double voiceAudibility(const detail::VoiceSlot& voice, int64_t frame) const noexcept;
-    void updateVirtualVoices(int64_t frame) noexcept;
+    void updateVirtualVoices(int64_t frame, bool all) noexcept;
+    void freezeVoice(int slot, int64_t frame) noexcept;
+    // Brings a frozen voice's state to `frame` and back into activeList; false when it ended by then.
+    bool thawVoice(int slot, int64_t frame) noexcept;
+    void wakeFrozenVoices(int64_t frame) noexcept;
+    void insertActive(int slot) noexcept; // by startOrder
+    void removeActive(int slot) noexcept;
+    void removeFrozen(int slot) noexcept;
     float* touchBus(uint32_t index, int frames) noexcept;
     void emit(const EngineEvent& event) noexcept;
     void swapPlan() noexcept;

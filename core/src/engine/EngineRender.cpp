@@ -110,7 +110,15 @@ void Engine::Impl::renderBlock(float* out, int frames) noexcept {
         if (pending.size > 0 && pending.top().frame < blockEnd) next = pending.top().frame;
         if (virtualEnabled) {
             // Virtual-voice decisions are taken on a grid of absolute frames (block-size independent).
-            if (cursor % kVirtualGridFrames == 0 || virtualDirty) updateVirtualVoices(cursor);
+            // A raised gain or mute re-decides every voice at its own frame; the grid re-decides the voices
+            // that play (virtual or not); frozen voices wake at grid points after their deadlines.
+            if (cursor % kVirtualGridFrames == 0) {
+                wakeFrozenVoices(cursor);
+                updateVirtualVoices(cursor, virtualDirty || virtualFullPending);
+                virtualFullPending = false;
+            } else if (virtualDirty) {
+                updateVirtualVoices(cursor, true);
+            }
             virtualDirty = false;
             next = std::min(next, (cursor / kVirtualGridFrames + 1) * kVirtualGridFrames);
         }
@@ -133,7 +141,9 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
     const int32_t offset = int32_t(now - blockStart);
     auto voiceSlot = [&]() -> VoiceSlot* {
         const int slot = voiceIds.find(c.voiceId);
-        return slot < 0 ? nullptr : &voices[size_t(slot)];
+        if (slot < 0) return nullptr;
+        if (voices[size_t(slot)].frozen && !thawVoice(slot, now)) return nullptr; // it ended meanwhile
+        return &voices[size_t(slot)];
     };
     auto ramp = [&](int64_t requested) { return requested < 0 ? smoothingFrames : requested; };
     switch (c.type) {
@@ -141,6 +151,7 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
     case CommandType::StopVoice: {
         const int slot = voiceIds.find(c.voiceId);
         if (slot < 0) break;
+        if (voices[size_t(slot)].frozen && !thawVoice(slot, now)) break;
         VoiceSlot& v = voices[size_t(slot)];
         if (c.stop.fadeFrames == 0) {
             endVoice(slot, EngineEventType::VoiceEnded, now);
@@ -154,6 +165,7 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
         break;
     }
     case CommandType::StopAll:
+        while (!frozenList.empty()) thawVoice(frozenList.back(), now);
         for (size_t i = activeList.size(); i-- > 0;) {
             const int slot = activeList[i];
             VoiceSlot& v = voices[size_t(slot)];
@@ -211,11 +223,13 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
             const bool silent = b.muted || (anySolo && !soloPath[pb.index]);
             const double target = silent ? 0.0 : 1.0;
             if (b.muteTarget != target && blockBusEvents.size() < blockBusEvents.capacity()) {
-                blockBusEvents.push_back({offset, pb.index, CommandType::BusMute, target, smoothingFrames});
+                // A bus created muted starts silent (ramp 0); later mutes and solos ramp.
+                const int64_t muteRamp = c.param.rampFrames >= 0 ? c.param.rampFrames : smoothingFrames;
+                blockBusEvents.push_back({offset, pb.index, CommandType::BusMute, target, muteRamp});
                 b.mutePreviousTarget = now < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
                 virtualDirty = virtualDirty || target > b.muteTarget;
                 b.muteTarget = target;
-                b.muteRampEndFrame = now + smoothingFrames;
+                b.muteRampEndFrame = now + muteRamp;
             }
         }
         break;
@@ -254,10 +268,10 @@ void Engine::Impl::recomputeSolo() noexcept {
 
 int Engine::Impl::stealVoice() noexcept {
     int victim = -1;
-    for (const int slot : activeList) {
+    const auto consider = [&](int slot) {
         const VoiceSlot& v = voices[size_t(slot)];
-        if (v.state != VoiceState::Playing) continue;
-        if (victim < 0) { victim = slot; continue; }
+        if (v.state != VoiceState::Playing) return;
+        if (victim < 0) { victim = slot; return; }
         const VoiceSlot& best = voices[size_t(victim)];
         bool better = false;
         switch (config.stealPolicy) {
@@ -270,7 +284,10 @@ int Engine::Impl::stealVoice() noexcept {
         case StealPolicy::Reject: break;
         }
         if (better) victim = slot;
-    }
+    };
+    for (const int slot : activeList) consider(slot);
+    for (const int slot : frozenList) consider(slot);
+    if (victim >= 0 && voices[size_t(victim)].frozen && !thawVoice(victim, frameCursor)) return stealVoice();
     return victim;
 }
 
@@ -330,6 +347,7 @@ void Engine::Impl::startVoice(const Command& c, int64_t frame) noexcept {
     v.whenVirtual = a.whenVirtual;
     v.startOffsetFrames = a.offsetFrames;
     v.startedFrame = frame;
+    v.startOrder = nextStartOrder++;
     v.step = voiceStep(v);
     if (a.streamSlot >= 0) {
         // Streams are unrolled by the loader: the voice reads its own timeline from 0.
@@ -343,6 +361,7 @@ void Engine::Impl::startVoice(const Command& c, int64_t frame) noexcept {
     activeIndex[size_t(slot)] = int(activeList.size());
     activeList.push_back(slot);
     ++liveVoiceCount;
+    if (config.realVoiceBudget > 0) virtualFullPending = true; // rank it against every voice at the grid
     voicesStarted.fetch_add(1, std::memory_order_relaxed);
     if (liveVoiceCount > peakVoices.load(std::memory_order_relaxed))
         peakVoices.store(liveVoiceCount, std::memory_order_relaxed);
@@ -355,108 +374,12 @@ void Engine::Impl::endVoice(int slot, EngineEventType why, int64_t frame) noexce
     if (v.state == VoiceState::Playing) --liveVoiceCount;
     emit({why, VoiceHandle{v.id}, frame, 0});
     voiceIds.erase(v.id);
-    // Keep activeList in start order: shift the tail down (order decides the summation order).
-    const int index = activeIndex[size_t(slot)];
-    activeList.erase(activeList.begin() + index);
-    for (size_t i = size_t(index); i < activeList.size(); ++i) activeIndex[size_t(activeList[i])] = int(i);
-    activeIndex[size_t(slot)] = -1;
+    if (v.frozen) removeFrozen(slot);
+    else removeActive(slot);
+    if (config.realVoiceBudget > 0) virtualFullPending = true; // a budget place may have come free
     v.state = VoiceState::Free;
     v.id = 0;
     freeVoiceSlots.push_back(slot);
-}
-
-double Engine::Impl::busAudibility(uint32_t bus, int64_t frame) const noexcept {
-    const BusRuntime& b = busState[bus];
-    const double gain = frame < b.gainRampEndFrame ? std::max(b.gainPreviousTarget, b.gainTarget) : b.gainTarget;
-    const double mute = frame < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
-    return gain * mute;
-}
-
-double Engine::Impl::voiceAudibility(const VoiceSlot& v, int64_t frame) const noexcept {
-    (void)frame;
-    double g = v.gainLinear.moving() ? std::max(v.gainLinear.from, v.gainLinear.to) : v.gainLinear.to;
-    if (v.fadeInPosition < v.fadeInFrames) // where the fade will be at the next grid point
-        g *= fadeGain(v.fadeInCurve, double(std::min(v.fadeInFrames, v.fadeInPosition + kVirtualGridFrames)) /
-                                         double(v.fadeInFrames));
-    if (v.state == VoiceState::Stopping)
-        g *= fadeGain(v.fadeOutCurve, 1.0 - double(v.fadeOutPosition) / double(v.fadeOutFrames));
-    return g * double(v.sound->peak) * busAudibilityCache[v.busIndex];
-}
-
-void Engine::Impl::updateVirtualVoices(int64_t frame) noexcept {
-    // Bus audibility: its own gain and mute times the loudest way out (parent, or a send). Plan order
-    // has every bus before the buses it feeds, so walk it backwards.
-    for (size_t i = plan->order.size(); i-- > 0;) {
-        const PlanBus& pb = plan->order[i];
-        const BusRuntime& b = busState[pb.index];
-        const double mute = frame < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
-        const double own = busAudibility(pb.index, frame);
-        double out = pb.parent == kNoBus ? 1.0 : own * busAudibilityCache[pb.parent];
-        for (const PlanSend& send : pb.sends)
-            out = std::max(out, (send.tap == SendTap::PreFader ? mute : own) * double(send.gainLinear) *
-                                    busAudibilityCache[send.target]);
-        busAudibilityCache[pb.index] = pb.parent == kNoBus ? own : out;
-    }
-    budgetRanking.clear();
-    for (const int slot : activeList) {
-        VoiceSlot& v = voices[size_t(slot)];
-        const double a = voiceAudibility(v, frame);
-        v.audibility = float(a);
-        if (a >= double(virtualThresholdLinear)) budgetRanking.push_back(slot);
-    }
-    // The budget keeps the highest priorities, then the loudest, then the oldest.
-    size_t keep = budgetRanking.size();
-    if (config.realVoiceBudget > 0 && budgetRanking.size() > size_t(config.realVoiceBudget)) {
-        keep = size_t(config.realVoiceBudget);
-        std::nth_element(budgetRanking.begin(), budgetRanking.begin() + std::ptrdiff_t(keep), budgetRanking.end(),
-                         [&](int x, int y) {
-                             const VoiceSlot& a = voices[size_t(x)];
-                             const VoiceSlot& b = voices[size_t(y)];
-                             if (a.priority != b.priority) return a.priority > b.priority;
-                             if (a.audibility != b.audibility) return a.audibility > b.audibility;
-                             return a.id < b.id;
-                         });
-    }
-    // Mark: 1 = stays real, 2 = over budget, 0 = below the threshold.
-    for (const int slot : activeList) voices[size_t(slot)].wantReal = 0;
-    for (size_t i = 0; i < budgetRanking.size(); ++i) voices[size_t(budgetRanking[i])].wantReal = i < keep ? 1 : 2;
-    virtualCount = 0;
-    for (size_t i = 0; i < activeList.size();) {
-        const int slot = activeList[i];
-        VoiceSlot& v = voices[size_t(slot)];
-        if (v.wantReal == 1) {
-            if (v.isVirtual || v.goingVirtual) {
-                if (v.isVirtual && v.whenVirtual == VirtualMode::Restart) {
-                    v.position = SourcePosition{v.startOffsetFrames, 0};
-                    v.wrapped = false;
-                }
-                // Back from the budget: fade in. Back from inaudible: the gain or mute ramp that made it
-                // audible again starts now, at this frame, and is the fade.
-                if (v.virtualByBudget || v.goingVirtual) v.virtualGain.retarget(1.0, kVirtualFadeFrames);
-                else v.virtualGain = Ramp::settled(1.0);
-                v.isVirtual = false;
-                v.goingVirtual = false;
-                v.virtualByBudget = false;
-            }
-        } else if (!v.isVirtual) {
-            if (v.wantReal == 0) { // inaudible already: no fade needed
-                v.isVirtual = true;
-                v.goingVirtual = false;
-                v.virtualByBudget = false;
-                v.virtualGain = Ramp::settled(0.0);
-            } else if (!v.goingVirtual) { // audible but over budget: fade out first
-                v.goingVirtual = true;
-                v.virtualByBudget = true;
-                v.virtualGain.retarget(0.0, kVirtualFadeFrames);
-            }
-            if (v.isVirtual && v.whenVirtual == VirtualMode::Stop) {
-                endVoice(slot, EngineEventType::VoiceEnded, frame);
-                continue;
-            }
-        }
-        if (v.isVirtual) ++virtualCount;
-        ++i;
-    }
 }
 
 void Engine::Impl::renderVoices(int64_t segmentStart, int offset, int frames) noexcept {

@@ -15,27 +15,6 @@ using namespace detail;
 
 namespace {
 
-__extension__ using Wide = unsigned __int128;
-
-// Pitch ramps update the step on this grid of absolute engine frames, so the result does not depend
-// on how frames are split into blocks.
-constexpr int64_t kPitchGridFrames = 16;
-// Output frames, starting at `pos`, whose position is below `end` (at least 0).
-int64_t framesBefore(SourcePosition pos, uint64_t step, int64_t end) noexcept {
-    if (pos.frame >= end) return 0;
-    const Wide distance =
-        (static_cast<Wide>(uint64_t(end - pos.frame)) << kFixedShift) - pos.frac;
-    const Wide n = (distance + step - 1) / step;
-    return n > (Wide)INT32_MAX ? INT32_MAX : int64_t(n);
-}
-
-SourcePosition advanced(SourcePosition pos, uint64_t step, int64_t frames) noexcept {
-    const Wide total = static_cast<Wide>(step) * uint64_t(frames) + pos.frac;
-    pos.frame += int64_t(total >> kFixedShift);
-    pos.frac = uint32_t(total & 0xFFFFFFFFu);
-    return pos;
-}
-
 void panGains(double pan, bool stereoSource, float& left, float& right) noexcept {
     const double theta = (std::clamp(pan, -1.0, 1.0) + 1.0) * std::numbers::pi / 4.0;
     double l = std::cos(theta), r = std::sin(theta);

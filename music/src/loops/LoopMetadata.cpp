@@ -118,7 +118,10 @@ Result<LoopMetadata> readLoopMetadata(const std::string& path, const LoopOverrid
             m.beats = loopInfo.num_beats;
             m.meterNumerator = loopInfo.time_sig_num;
             m.meterDenominator = loopInfo.time_sig_den;
-            m.storedBpm = loopInfo.bpm;
+            // The tempo comes from the raw bytes: libsndfile turns a NaN tempo into inf.
+            float tempo;
+            std::memcpy(&tempo, acid.data() + 20, 4);
+            m.storedBpm = tempo;
             if (loopInfo.root_key >= 0) m.rootNote = loopInfo.root_key + (m.flags.highOctave ? 12 : 0);
         } else {
             // libsndfile did not parse it: read the same fields from the raw bytes.

@@ -52,7 +52,9 @@ RealtimeLoopStretcher::create(std::shared_ptr<const std::vector<float>> audio, i
     impl->horizonFrames = 2.0 * config.sampleRate;
     impl->stretcher = std::make_unique<RubberBandStretcher>(
         size_t(config.sampleRate), size_t(config.channels),
-        detail::rubberBandOptions(config.quality, config.channels, true), config.initialTimeRatio, config.pitchScale);
+        detail::rubberBandOptions(config.quality, config.channels, true) &
+            ~(config.pitchHighConsistency ? 0 : int(RubberBandStretcher::OptionPitchHighConsistency)),
+        config.initialTimeRatio, config.pitchScale);
     impl->stretcher->setMaxProcessSize(size_t(impl->config.maxProcessFrames));
     impl->lastRatioSet = config.initialTimeRatio;
     const size_t block = size_t(impl->config.maxProcessFrames);

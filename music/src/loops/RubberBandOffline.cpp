@@ -86,7 +86,8 @@ std::vector<float> stretchOffline(const float* interleaved, int64_t frames, int 
         drain();
     }
     if (settings.finalBlock == FinalBlock::EmptyCall) {
-        stretcher.process(nullptr, 0, true);
+        // Zero frames through valid channel pointers: R2 dereferences the array even for 0 frames.
+        stretcher.process(inPointers.data(), 0, true);
         drain();
     }
     return out;

@@ -19,7 +19,7 @@ namespace segue::music::detail {
 
 enum class FinalBlock : uint8_t {
     WithLastBlock, // the workaround: process(lastBlock, n, true)
-    EmptyCall,     // the pattern the documentation suggests: process(..., false) then process(nullptr, 0, true)
+    EmptyCall,     // the documented pattern: every block with final = false, then an empty final call
 };
 
 enum class BlockPolicy : uint8_t {

@@ -1,11 +1,14 @@
-// segue info FILE [--json]: what a file is (container, encoding, rate, channels, length) and how loud
-// (sample peak, RMS, EBU R128 integrated loudness). Exit 0, or 2 when the file cannot be decoded.
+// segue info FILE [--json]: what a file is (container, encoding, rate, channels, length), how loud
+// (sample peak, RMS, EBU R128 integrated loudness) and, for acid / basc / smpl files, its loop metadata
+// (tempo derived from beats and length, stored tempo, meter, root, flags). Exit 0, or 2 when the file
+// cannot be decoded; a malformed loop chunk is reported (stderr and "loop.error") with exit 0.
 //
 // Threads: [control] (the CLI's main thread).
 
 #include "Commands.h"
 
 #include "segue/core/AudioFile.h"
+#include "segue/music/loops/LoopMetadata.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -33,6 +36,61 @@ std::string levelText(double db, const char* unit, const char* silentText) {
     return text;
 }
 
+// The loop part of `segue info`: null when the file has no loop metadata.
+nlohmann::json loopJson(const Result<music::LoopMetadata>& loop) {
+    if (!loop) return {{"error", loop.error().describe()}};
+    const music::LoopMetadata& m = *loop;
+    if (!m.hasLoopMetadata() && m.sampleLoops.empty()) return nullptr;
+    nlohmann::json j = {
+        {"chunk", m.chunk == music::LoopChunk::Acid ? "acid" : m.chunk == music::LoopChunk::Basc ? "basc" : "none"},
+        {"kind", m.kind == music::LoopKind::Loop ? "loop" : "one-shot"},
+        {"beats", m.beats},
+        {"meter", std::to_string(m.meterNumerator) + "/" + std::to_string(m.meterDenominator)},
+        {"bpm", m.bpm},
+        {"storedBpm", m.storedBpm},
+        {"rootNote", m.rootNote ? nlohmann::json(*m.rootNote) : nlohmann::json(nullptr)},
+        {"rootName", m.rootNote ? nlohmann::json(music::noteName(*m.rootNote)) : nlohmann::json(nullptr)},
+        {"loopStartFrame", m.loopStartFrame},
+        {"loopEndFrame", m.loopEndFrame},
+    };
+    if (m.chunk == music::LoopChunk::Acid)
+        j["flags"] = {{"oneShot", m.flags.oneShot},       {"rootNoteSet", m.flags.rootNoteSet},
+                      {"stretch", m.flags.stretch},       {"diskBased", m.flags.diskBased},
+                      {"highOctave", m.flags.highOctave}, {"raw", m.flags.raw}};
+    nlohmann::json loops = nlohmann::json::array();
+    for (const music::SampleLoop& l : m.sampleLoops)
+        loops.push_back({{"startFrame", l.startFrame}, {"endFrame", l.endFrame}, {"mode", l.mode}});
+    j["sampleLoops"] = loops;
+    return j;
+}
+
+void printLoop(const Result<music::LoopMetadata>& loop) {
+    if (!loop) {
+        std::printf("%-12s invalid: %s\n", "loop", loop.error().describe().c_str());
+        return;
+    }
+    const music::LoopMetadata& m = *loop;
+    if (!m.hasLoopMetadata() && m.sampleLoops.empty()) return;
+    if (m.hasLoopMetadata()) {
+        std::printf("%-12s %s (%s chunk)\n", "loop", m.kind == music::LoopKind::Loop ? "loop" : "one-shot",
+                    m.chunk == music::LoopChunk::Acid ? "acid" : "basc");
+        std::printf("%-12s %d in %d/%d\n", "beats", m.beats, m.meterNumerator, m.meterDenominator);
+        if (m.kind == music::LoopKind::Loop)
+            std::printf("%-12s %.3f bpm from beats and length", "tempo", m.bpm);
+        else
+            std::printf("%-12s not stretched (one-shot)", "tempo");
+        if (m.chunk == music::LoopChunk::Acid) std::printf(", %.3f bpm stored", m.storedBpm);
+        std::printf("\n%-12s %s\n", "root", m.rootNote ? music::noteName(*m.rootNote).c_str() : "none (not transposed)");
+        if (m.chunk == music::LoopChunk::Acid)
+            std::printf("%-12s 0x%02x%s%s%s%s%s\n", "acid flags", m.flags.raw, m.flags.oneShot ? " one-shot" : "",
+                        m.flags.rootNoteSet ? " root-set" : "", m.flags.stretch ? " stretch" : "",
+                        m.flags.diskBased ? " disk-based" : "", m.flags.highOctave ? " high-octave" : "");
+    }
+    for (const music::SampleLoop& l : m.sampleLoops)
+        std::printf("%-12s %lld..%lld (%s)\n", "smpl loop", static_cast<long long>(l.startFrame),
+                    static_cast<long long>(l.endFrame), l.mode == 0 ? "forward" : l.mode == 1 ? "ping-pong" : "backward");
+}
+
 int runInfo(const InfoArgs& args) {
     auto decoded = decodeAudioFile(args.path);
     if (!decoded) {
@@ -42,10 +100,12 @@ int runInfo(const InfoArgs& args) {
     const AudioFileInfo& info = decoded->info;
     const SignalStats stats =
         measureSignal(decoded->samples.data(), info.frames, info.channels, info.sampleRate);
+    const Result<music::LoopMetadata> loop = music::readLoopMetadata(args.path);
+    if (!loop) std::fprintf(stderr, "segue info: %s\n", loop.error().describe().c_str());
 
     if (args.json) {
         // Levels keep the library's -300 for silence, so that the field is always a number.
-        const nlohmann::json out = {
+        nlohmann::json out = {
             {"path", info.path},
             {"container", info.container},
             {"encoding", info.encoding},
@@ -58,6 +118,7 @@ int runInfo(const InfoArgs& args) {
             {"rmsDbfs", stats.rmsDbfs},
             {"integratedLufs", stats.integratedLufs},
         };
+        out["loop"] = loopJson(loop);
         std::printf("%s\n", out.dump(2).c_str());
         return 0;
     }
@@ -75,6 +136,7 @@ int runInfo(const InfoArgs& args) {
     std::printf(
         "%-12s %s\n", "loudness",
         levelText(stats.integratedLufs, "LUFS integrated", "none (everything below the R128 gate)").c_str());
+    printLoop(loop);
     return 0;
 }
 

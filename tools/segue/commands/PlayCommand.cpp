@@ -23,10 +23,12 @@ struct PlayArgs {
     int blockFrames = 512;
     int framesPerBuffer = 0;
     bool null = false;
+    std::string events;
 };
 
 int runPlay(const PlayArgs& args) {
-    SceneOverrides overrides{.blockFrames = args.blockFrames, .mode = RenderMode::RealTime};
+    SceneOverrides overrides{
+        .blockFrames = args.blockFrames, .mode = RenderMode::RealTime, .eventsPath = args.events};
     auto scene = loadScene(args.scene, overrides);
     if (!scene) return 2;
     Engine& engine = *scene->engine;
@@ -104,6 +106,7 @@ void addPlayCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--buffer-frames", args->framesPerBuffer,
                     "PortAudio frames per buffer (0: driver's choice)");
     cmd->add_flag("--null", args->null, "Render in real time to no device");
+    cmd->add_option("--events", args->events, "Music event script (JSON) replacing the scene's own");
     cmd->callback([args, &exitCode] { exitCode = runPlay(*args); });
 }
 

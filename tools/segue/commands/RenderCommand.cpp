@@ -29,6 +29,7 @@ struct RenderArgs {
     std::string summaryJson;
     bool quiet = false;
     bool noStreaming = false;
+    std::string events;
 };
 
 std::string extensionFormat(const std::string& path) {
@@ -61,7 +62,8 @@ int runRender(const RenderArgs& args) {
                              .blockFrames = args.blockFrames,
                              .interpolation = args.interpolation,
                              .mode = RenderMode::Offline,
-                             .noStreaming = args.noStreaming};
+                             .noStreaming = args.noStreaming,
+                             .eventsPath = args.events};
     auto scene = loadScene(args.scene, overrides);
     if (!scene) return 2;
 
@@ -155,6 +157,7 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--bits", args->bits, "16 | 24 | 32f (16-bit is TPDF-dithered)");
     cmd->add_option("--interpolation", args->interpolation, "linear | cubic | sinc (default: the scene's)");
     cmd->add_option("--json", args->summaryJson, "Also write the summary as JSON");
+    cmd->add_option("--events", args->events, "Music event script (JSON) replacing the scene's own");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->add_flag("--no-stream", args->noStreaming, "Decode every sound into memory (no disk streaming)");
     auto* seed = cmd->add_option("--seed", args->seed, "Seed (dither); default: the scene's seed");

@@ -1,11 +1,14 @@
 #include "SceneSetup.h"
 
+#include "segue/music/MusicScene.h"
+
 #include <cstdint>
 #include <cstdio>
 
 namespace segue::cli {
 
 std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverrides& overrides) {
+    music::registerSceneExtensions(); // the "music" section of scenes
     auto scene = std::make_unique<LoadedScene>();
     auto desc = loadSceneFile(path, overrides.sampleRate);
     if (!desc) {
@@ -41,6 +44,12 @@ std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverr
         return nullptr;
     }
     scene->instance = std::move(*instance);
+    if (!overrides.eventsPath.empty()) {
+        if (auto attached = music::attachEventScript(scene->instance, overrides.eventsPath); !attached) {
+            std::fprintf(stderr, "segue: --events: %s\n", attached.error().describe().c_str());
+            return nullptr;
+        }
+    }
     scene->timeline = std::make_unique<SceneTimeline>(scene->desc, scene->instance);
     return scene;
 }

@@ -15,6 +15,7 @@ struct SceneOverrides {
     std::string interpolation; // empty: the scene's
     RenderMode mode = RenderMode::Offline;
     bool noStreaming = false; // decode every sound into memory, even those the scene streams
+    std::string eventsPath;   // a music event script (--events) replacing the scene's own; empty: none
 };
 
 struct LoadedScene {

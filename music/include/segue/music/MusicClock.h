@@ -37,7 +37,7 @@ struct TempoPoint {
 
 class TempoMap {
 public:
-    TempoMap() : TempoMap(constant(120.0)) {}
+    TempoMap() : m_points{TempoPoint{}}, m_segments{Segment{0.0L, 0.0L, 120.0L, 120.0L, 0.0L, 0.0L}} {} // 120 bpm
     // [any] Points sorted by beat, the first at beat 0, tempi in 1..1000 bpm, ramps ending before the next
     // point. The message says which point is wrong.
     static Result<TempoMap> create(const std::vector<TempoPoint>& points);
@@ -121,7 +121,7 @@ public:
     double anchorBeat() const noexcept { return m_anchorBeat; }
 
 private:
-    TempoMap m_tempo = TempoMap::constant(120.0);
+    TempoMap m_tempo;
     MeterMap m_meter;
     int m_sampleRate = 48000;
     int64_t m_anchorFrame = 0;

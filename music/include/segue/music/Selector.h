@@ -21,6 +21,7 @@
 //
 // Threads: [control] (a Selector is owned by one engine; nothing is shared between threads).
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

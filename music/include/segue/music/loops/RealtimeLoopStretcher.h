@@ -38,6 +38,7 @@ struct RealtimeStretchConfig {
     int64_t startFrame = 0;       // source frame (inside the loop) heard at output frame 0
     int maxProcessFrames = 1024;  // largest block ever handed to Rubber Band (setMaxProcessSize)
     bool correctDrift = true;     // the counter feedback (off only to measure what it corrects)
+    bool pitchHighConsistency = true; // off only to pin 3.1.2's wrong start delay in tests
 };
 
 class RealtimeLoopStretcher {

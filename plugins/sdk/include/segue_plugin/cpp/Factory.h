@@ -1,13 +1,13 @@
 #pragma once
 // Factories and the exported entry for plug-ins written with the helper layer. Header-only, C++17.
 //
-//   class MyGain : public segue_plugin::cpp::Plugin {
+//   class MyGain : public segue::sdk::Plugin {
 //   public:
 //       static const segue_plugin_descriptor descriptor; // id, name, vendor, version, kind, features
 //       explicit MyGain(const segue_host* host) : Plugin(host, &descriptor) { addParam(...); }
-//       void render(const segue_plugin::cpp::AudioBlock& block) override { ... }
+//       void render(const segue::sdk::AudioBlock& block) override { ... }
 //   };
-//   SEGUE_PLUGIN_ENTRY(segue_plugin::cpp::factoryOf<MyGain>())
+//   SEGUE_PLUGIN_ENTRY(segue::sdk::factoryOf<MyGain>())
 //
 // factoryOf<A, B, ...>() lists several plug-ins in one library. Threads: [main].
 
@@ -15,7 +15,7 @@
 
 #include <cstring>
 
-namespace segue_plugin::cpp {
+namespace segue::sdk {
 
 struct PluginClass {
     const segue_plugin_descriptor* descriptor;
@@ -63,7 +63,7 @@ template <class... Ts> const segue_plugin_factory* factoryOf() {
     return &table.factory;
 }
 
-} // namespace segue_plugin::cpp
+} // namespace segue::sdk
 
 // Defines the library's exported segue_plugin_entry around a factory expression. One per library.
 #define SEGUE_PLUGIN_ENTRY(factoryExpression)                                                                \

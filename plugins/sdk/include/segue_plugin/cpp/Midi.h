@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-namespace segue_plugin::cpp {
+namespace segue::sdk {
 
 struct MidiMessage {
     enum class Kind : uint8_t { Other, NoteOff, NoteOn, PolyPressure, ControlChange, ProgramChange, ChannelPressure, PitchBend };
@@ -43,4 +43,4 @@ constexpr uint8_t kCcAllSoundOff = 120;
 constexpr uint8_t kCcResetControllers = 121;
 constexpr uint8_t kCcAllNotesOff = 123;
 
-} // namespace segue_plugin::cpp
+} // namespace segue::sdk

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace segue_plugin::cpp {
+namespace segue::sdk {
 
 struct ParamSpec {
     uint32_t id = 0;
@@ -100,4 +100,4 @@ inline bool textToValue(const ParamSpec& p, const char* text, double* value) {
     return true;
 }
 
-} // namespace segue_plugin::cpp
+} // namespace segue::sdk

@@ -33,7 +33,7 @@
 #include <xmmintrin.h>
 #endif
 
-namespace segue_plugin::cpp {
+namespace segue::sdk {
 
 // One stretch of the block between two events: frames [offset, offset + frames) of the process call.
 struct AudioBlock {
@@ -524,4 +524,4 @@ private:
     bool m_faulted = false;
 };
 
-} // namespace segue_plugin::cpp
+} // namespace segue::sdk

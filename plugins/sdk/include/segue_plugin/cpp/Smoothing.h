@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace segue_plugin::cpp {
+namespace segue::sdk {
 
 class LinearSmoother {
 public:
@@ -67,4 +67,4 @@ private:
     double m_current = 0.0, m_target = 0.0, m_coefficient = 0.0;
 };
 
-} // namespace segue_plugin::cpp
+} // namespace segue::sdk

@@ -1,0 +1,151 @@
+// BankPlayer's state file: the repetition memory of every selection stream, as versioned JSON.
+//
+//   {"segue_bank_state": 1,
+//    "banks": [{"id": "coin", "variations": ["coin-1", "coin-2", "coin-3"],
+//               "global": [2, 0, 1],                 (BankMemory::Global: the recent picks, oldest first)
+//               "emitters": {"reel1": [1, 0]}}]}     (BankMemory::PerEmitter)
+//
+// A bank whose variation list changed since the save is skipped (its memory no longer means anything);
+// a bank the file does not name keeps its memory.
+#include "banks/BankPlayerImpl.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <sstream>
+
+namespace segue::music {
+
+namespace {
+
+constexpr int kBankStateVersion = 1;
+
+using Json = nlohmann::json;
+
+Json recentOf(const SelectionStream& stream) {
+    Json list = Json::array();
+    // Restored picks entered `recent` when they were read, so a save right after a restore is the same.
+    for (int index : stream.recent) list.push_back(index);
+    return list;
+}
+
+} // namespace
+
+std::string BankPlayer::saveStateText() const {
+    const Impl& m = *m_impl;
+    Json banks = Json::array();
+    for (const BankRuntime& runtime : m.banks) {
+        const BankDesc& desc = *runtime.desc;
+        if (desc.variations.empty()) continue;
+        Json bank = {{"id", desc.id}};
+        Json names = Json::array();
+        for (const auto& v : desc.variations) names.push_back(v.sound.id);
+        bank["variations"] = names;
+        if (runtime.stream) bank["global"] = recentOf(*runtime.stream);
+        Json emitters = Json::object();
+        for (const auto& [id, state] : runtime.emitters)
+            if (state.stream) emitters[m.emitterNames[id]] = recentOf(*state.stream);
+        if (!emitters.empty()) bank["emitters"] = emitters;
+        banks.push_back(bank);
+    }
+    return Json{{"segue_bank_state", kBankStateVersion}, {"banks", banks}}.dump(1) + "\n";
+}
+
+Result<void> BankPlayer::restoreStateText(const std::string& text, const std::string& name) {
+    Impl& m = *m_impl;
+    Json root;
+    try {
+        root = Json::parse(text);
+    } catch (const Json::parse_error& e) {
+        return makeError(ErrorCode::CorruptFile, name + ": malformed JSON: " + e.what());
+    }
+    auto fail = [&](const std::string& pointer, const std::string& what) {
+        return makeError(ErrorCode::CorruptFile, name + ": " + pointer + ": expected " + what);
+    };
+    if (!root.is_object()) return fail("(root)", "a bank state object");
+    const auto version = root.find("segue_bank_state");
+    if (version == root.end() || !version->is_number_integer() || version->get<int64_t>() != kBankStateVersion)
+        return fail("/segue_bank_state", "bank state format version 1");
+    const auto banks = root.find("banks");
+    if (banks == root.end() || !banks->is_array()) return fail("/banks", "an array of banks");
+
+    // Check everything first, then apply: nothing changes on error.
+    struct Restore {
+        int bank;
+        std::string emitter;
+        bool global;
+        std::vector<int> picks;
+    };
+    std::vector<Restore> restores;
+    auto readPicks = [&](const Json& list, const std::string& pointer, size_t variations,
+                         std::vector<int>& out) -> Result<void> {
+        if (!list.is_array()) return fail(pointer, "an array of variation indices");
+        for (size_t i = 0; i < list.size(); ++i) {
+            const Json& v = list[i];
+            if (!v.is_number_integer() || v.get<int64_t>() < 0 || v.get<int64_t>() >= int64_t(variations))
+                return fail(pointer + "/" + std::to_string(i),
+                            "a variation index 0.." + std::to_string(int64_t(variations) - 1));
+            out.push_back(v.get<int>());
+        }
+        return {};
+    };
+    for (size_t b = 0; b < banks->size(); ++b) {
+        const Json& entry = (*banks)[b];
+        const std::string at = "/banks/" + std::to_string(b);
+        if (!entry.is_object() || !entry.contains("id") || !entry["id"].is_string())
+            return fail(at, "a bank with an id");
+        const int bank = m.set->findBank(entry["id"].get<std::string>());
+        if (bank < 0) continue; // a bank that no longer exists
+        const BankDesc& desc = m.set->banks[size_t(bank)];
+        const auto names = entry.find("variations");
+        if (names == entry.end() || !names->is_array()) return fail(at + "/variations", "an array of sound ids");
+        bool same = names->size() == desc.variations.size();
+        for (size_t i = 0; same && i < names->size(); ++i)
+            same = (*names)[i].is_string() && (*names)[i].get<std::string>() == desc.variations[i].sound.id;
+        if (!same) continue; // the content changed: its memory no longer applies
+        if (const auto global = entry.find("global"); global != entry.end()) {
+            Restore r{bank, "", true, {}};
+            if (auto ok = readPicks(*global, at + "/global", desc.variations.size(), r.picks); !ok) return ok;
+            if (desc.memory == BankMemory::Global) restores.push_back(std::move(r));
+        }
+        if (const auto emitters = entry.find("emitters"); emitters != entry.end()) {
+            if (!emitters->is_object()) return fail(at + "/emitters", "an object of emitter -> picks");
+            for (const auto& [emitterName, list] : emitters->items()) {
+                Restore r{bank, emitterName, false, {}};
+                if (auto ok = readPicks(list, at + "/emitters/" + emitterName, desc.variations.size(), r.picks); !ok)
+                    return ok;
+                if (desc.memory == BankMemory::PerEmitter) restores.push_back(std::move(r));
+            }
+        }
+    }
+    for (Restore& r : restores) {
+        BankRuntime& runtime = m.banks[size_t(r.bank)];
+        std::unique_ptr<SelectionStream>* slot = &runtime.stream;
+        if (!r.global) slot = &runtime.emitters[emitter(r.emitter)].stream;
+        *slot = std::make_unique<SelectionStream>(*runtime.desc);
+        SelectionStream& stream = **slot;
+        // The history and the measures continue from the saved picks.
+        for (int index : r.picks) m.notePick(runtime, stream, index, false);
+        stream.replay = std::move(r.picks);
+    }
+    return {};
+}
+
+Result<void> BankPlayer::saveState(const std::string& path) const {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    if (!out) return makeError(ErrorCode::WriteFailed, path + ": cannot open the bank state file for writing");
+    out << saveStateText();
+    out.close();
+    if (!out) return makeError(ErrorCode::WriteFailed, path + ": cannot write the bank state file");
+    return {};
+}
+
+Result<void> BankPlayer::loadState(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return makeError(ErrorCode::FileNotFound, path + ": no bank state file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return restoreStateText(text.str(), path);
+}
+
+} // namespace segue::music

@@ -1,0 +1,12 @@
+// The built-in plug-ins linked into segue::plugins, in listing order.
+#include "common/Builtin.h"
+#include "segue/plugins/PluginHost.h"
+
+namespace segue::plugins {
+
+std::vector<const segue_plugin_factory*> builtinFactories() {
+    using namespace segue::builtin;
+    return {synthFactory(), filterFactory(), reverbFactory(), driveFactory()};
+}
+
+} // namespace segue::plugins

@@ -1,0 +1,34 @@
+#pragma once
+// Shared bits of Segue's built-in plug-ins: each is an ordinary plug-in written against the SDK's C++
+// helper layer (segue_plugin/cpp), listed by segue::plugins::builtinFactories() when linked into the host
+// and built as a loadable module too (ModuleEntry.cpp).
+//
+// Threads: see segue_plugin/cpp/Plugin.h.
+
+#include "segue_plugin/cpp/Factory.h"
+#include "segue_plugin/cpp/Smoothing.h"
+#include "segue/core/dsp/Svf.h"
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+namespace segue::builtin {
+
+inline constexpr const char* kVendor = "Segue";
+inline constexpr const char* kVersion = "1.0.0";
+
+inline double dbToGain(double db) noexcept { return db <= -144.0 ? 0.0 : std::pow(10.0, db / 20.0); }
+
+// The factories of the built-ins (one plug-in each).
+const segue_plugin_factory* synthFactory();
+const segue_plugin_factory* samplerFactory();
+const segue_plugin_factory* filterFactory();
+const segue_plugin_factory* eqFactory();
+const segue_plugin_factory* delayFactory();
+const segue_plugin_factory* reverbFactory();
+const segue_plugin_factory* compressorFactory();
+const segue_plugin_factory* chorusFactory();
+const segue_plugin_factory* driveFactory();
+
+} // namespace segue::builtin
