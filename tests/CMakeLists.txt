@@ -53,3 +53,12 @@ segue_add_golden_test(NAME demo SCENE ${PROJECT_SOURCE_DIR}/content/demo.json
 add_test(NAME cli.bad-input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:segue>
   ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.bad-input PROPERTIES LABELS "cli")
+
+# Numerical stress (label "stress"): a short form here; -DSEGUE_LONG_TESTS=ON for 10 minutes per pattern.
+file(GLOB SEGUE_STRESS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stress/*.cpp)
+add_executable(segue_stress_tests ${SEGUE_STRESS_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
+target_include_directories(segue_stress_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(segue_stress_tests PRIVATE segue::core Catch2::Catch2WithMain)
+target_compile_definitions(segue_stress_tests PRIVATE SEGUE_LONG_TESTS=$<BOOL:${SEGUE_LONG_TESTS}>
+  SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+catch_discover_tests(segue_stress_tests PROPERTIES LABELS "stress")

@@ -140,7 +140,7 @@ int runStretch(const StretchArgs& args) {
         std::fprintf(stderr, "segue stretch: %s\n", source.error().describe().c_str());
         return 2;
     }
-    if (source->metadata.kind == LoopKind::Loop && !source->metadata.hasLoopMetadata() && args.beats <= 0) {
+    if (!source->metadata.hasLoopMetadata() && args.beats <= 0) {
         std::fprintf(stderr, "segue stretch: %s: no acid/basc chunk: give --beats\n", args.input.c_str());
         return 2;
     }
