@@ -415,30 +415,34 @@ void Engine::setBusSolo(BusHandle bus, bool soloed, int64_t atFrame) {
     m_impl->send(busCommand(CommandType::BusSolo, bus, soloed ? 1.0 : 0.0, atFrame, -1));
 }
 
-void Engine::setInsertParameter(BusHandle bus, int insertIndex, uint32_t parameterId, double value,
-                                int64_t atFrame) {
-    if (!bus.valid() || bus.id > m_impl->buses.size()) return;
+namespace {
+Command nodeCommand(BusHandle bus, int insertIndex, const NodeEvent& event, int64_t atFrame) {
     Command c{};
     c.type = CommandType::NodeEvent;
     c.frame = atFrame;
     c.node.busIndex = bus.id - 1;
     c.node.insertIndex = insertIndex;
-    c.node.event.type = NodeEventType::Parameter;
-    c.node.event.parameterId = parameterId;
-    c.node.event.value = value;
-    m_impl->send(c);
+    c.node.event = event;
+    return c;
+}
+} // namespace
+
+void Engine::setInsertParameter(BusHandle bus, int insertIndex, uint32_t parameterId, double value,
+                                int64_t atFrame) {
+    if (!bus.valid() || bus.id > m_impl->buses.size()) return;
+    NodeEvent event;
+    event.type = NodeEventType::Parameter;
+    event.parameterId = parameterId;
+    event.value = value;
+    m_impl->send(nodeCommand(bus, insertIndex, event, atFrame));
 }
 
 void Engine::sendMidi(BusHandle bus, int insertIndex, const uint8_t (&message)[3], int64_t atFrame) {
     if (!bus.valid() || bus.id > m_impl->buses.size()) return;
-    Command c{};
-    c.type = CommandType::NodeEvent;
-    c.frame = atFrame;
-    c.node.busIndex = bus.id - 1;
-    c.node.insertIndex = insertIndex;
-    c.node.event.type = NodeEventType::Midi;
-    std::copy(message, message + 3, c.node.event.midi);
-    m_impl->send(c);
+    NodeEvent event;
+    event.type = NodeEventType::Midi;
+    std::copy(message, message + 3, event.midi);
+    m_impl->send(nodeCommand(bus, insertIndex, event, atFrame));
 }
 
 BusMeter Engine::busMeter(BusHandle bus) const {

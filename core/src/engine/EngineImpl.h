@@ -285,6 +285,8 @@ struct Engine::Impl {
     void applyCommand(const detail::Command& command, int64_t blockStart) noexcept;
     void startVoice(const detail::Command& command, int64_t frame) noexcept;
     void endVoice(int slot, EngineEventType why, int64_t frame) noexcept;
+    // Ends the voice at `frame`, or starts its fade-out there.
+    void stopVoice(int slot, int64_t fadeFrames, FadeCurve curve, int64_t frame) noexcept;
     int stealVoice() noexcept;
     void renderVoices(int64_t segmentStart, int offset, int frames) noexcept;
     // Renders one voice; returns false when the voice ended inside the segment.

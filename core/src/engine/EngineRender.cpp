@@ -152,33 +152,12 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
         const int slot = voiceIds.find(c.voiceId);
         if (slot < 0) break;
         if (voices[size_t(slot)].frozen && !thawVoice(slot, now)) break;
-        VoiceSlot& v = voices[size_t(slot)];
-        if (c.stop.fadeFrames == 0) {
-            endVoice(slot, EngineEventType::VoiceEnded, now);
-        } else if (v.state == VoiceState::Playing) {
-            v.state = VoiceState::Stopping;
-            --liveVoiceCount;
-            v.fadeOutFrames = c.stop.fadeFrames;
-            v.fadeOutPosition = 0;
-            v.fadeOutCurve = c.stop.curve;
-        }
+        stopVoice(slot, c.stop.fadeFrames, c.stop.curve, now);
         break;
     }
     case CommandType::StopAll:
         while (!frozenList.empty()) thawVoice(frozenList.back(), now);
-        for (size_t i = activeList.size(); i-- > 0;) {
-            const int slot = activeList[i];
-            VoiceSlot& v = voices[size_t(slot)];
-            if (c.stop.fadeFrames == 0) {
-                endVoice(slot, EngineEventType::VoiceEnded, now);
-            } else if (v.state == VoiceState::Playing) {
-                v.state = VoiceState::Stopping;
-                --liveVoiceCount;
-                v.fadeOutFrames = c.stop.fadeFrames;
-                v.fadeOutPosition = 0;
-                v.fadeOutCurve = c.stop.curve;
-            }
-        }
+        for (size_t i = activeList.size(); i-- > 0;) stopVoice(activeList[i], c.stop.fadeFrames, c.stop.curve, now);
         break;
     case CommandType::VoiceGain:
         if (VoiceSlot* v = voiceSlot()) {
@@ -300,14 +279,10 @@ void Engine::Impl::startVoice(const Command& c, int64_t frame) noexcept {
             emit({EngineEventType::VoiceRejected, VoiceHandle{c.voiceId}, frame, 0});
             return;
         }
-        VoiceSlot& v = voices[size_t(victim)];
-        v.state = VoiceState::Stopping;
-        --liveVoiceCount;
-        v.fadeOutFrames = std::max<int64_t>(1, config.stealFadeFrames);
-        v.fadeOutPosition = 0;
-        v.fadeOutCurve = FadeCurve::Linear;
+        const uint32_t stolenId = voices[size_t(victim)].id;
+        stopVoice(victim, std::max<int64_t>(1, config.stealFadeFrames), FadeCurve::Linear, frame);
         voicesStolen.fetch_add(1, std::memory_order_relaxed);
-        emit({EngineEventType::VoiceStolen, VoiceHandle{v.id}, frame, 0});
+        emit({EngineEventType::VoiceStolen, VoiceHandle{stolenId}, frame, 0});
     }
     if (freeVoiceSlots.empty()) {
         // Every reserve slot is fading out a stolen voice: cut the oldest of them.
@@ -366,6 +341,19 @@ void Engine::Impl::startVoice(const Command& c, int64_t frame) noexcept {
     if (liveVoiceCount > peakVoices.load(std::memory_order_relaxed))
         peakVoices.store(liveVoiceCount, std::memory_order_relaxed);
     emit({EngineEventType::VoiceStarted, VoiceHandle{v.id}, frame, 0});
+}
+
+void Engine::Impl::stopVoice(int slot, int64_t fadeFrames, FadeCurve curve, int64_t frame) noexcept {
+    VoiceSlot& v = voices[size_t(slot)];
+    if (fadeFrames == 0) {
+        endVoice(slot, EngineEventType::VoiceEnded, frame);
+    } else if (v.state == VoiceState::Playing) { // a voice already fading out keeps its fade
+        v.state = VoiceState::Stopping;
+        --liveVoiceCount;
+        v.fadeOutFrames = fadeFrames;
+        v.fadeOutPosition = 0;
+        v.fadeOutCurve = curve;
+    }
 }
 
 void Engine::Impl::endVoice(int slot, EngineEventType why, int64_t frame) noexcept {
