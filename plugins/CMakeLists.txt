@@ -71,3 +71,12 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/SeguePluginSdkConfig.cmake
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/sdk/segue-plugin-sdk.pc.in ${CMAKE_CURRENT_BINARY_DIR}/segue-plugin-sdk.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/segue-plugin-sdk.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
   COMPONENT sdk)
+
+# segue-plugin-probe: the clean process of `segue plugin validate`'s load test (C, libc + libdl only),
+# next to the segue program.
+add_executable(segue-plugin-probe ${CMAKE_CURRENT_SOURCE_DIR}/probe/Probe.c)
+target_link_libraries(segue-plugin-probe PRIVATE segue::plugin_sdk ${CMAKE_DL_LIBS})
+set_target_properties(segue-plugin-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
+add_dependencies(segue_plugins segue-plugin-probe)
+target_compile_definitions(segue_plugins PRIVATE SEGUE_PLUGIN_PROBE_PATH="${PROJECT_BINARY_DIR}/tools/segue-plugin-probe")
+install(TARGETS segue-plugin-probe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT plugins)

@@ -62,3 +62,24 @@ target_link_libraries(segue_stress_tests PRIVATE segue::core Catch2::Catch2WithM
 target_compile_definitions(segue_stress_tests PRIVATE SEGUE_LONG_TESTS=$<BOOL:${SEGUE_LONG_TESTS}>
   SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 catch_discover_tests(segue_stress_tests PROPERTIES LABELS "stress")
+
+# Fuzz targets. In the normal build they replay the committed corpus (tests/fuzz/corpus/<target>/);
+# configured with clang and -DSEGUE_FUZZ=ON they are libFuzzer binaries (see docs/reliability.md).
+option(SEGUE_FUZZ "Build the fuzz targets with libFuzzer (clang)" OFF)
+foreach(target scene audio)
+  if(target STREQUAL "scene")
+    set(source ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/FuzzScene.cpp)
+  else()
+    set(source ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/FuzzAudioFile.cpp)
+  endif()
+  if(SEGUE_FUZZ)
+    add_executable(segue_fuzz_${target} ${source})
+    target_compile_options(segue_fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(segue_fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+  else()
+    add_executable(segue_fuzz_${target} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/ReplayMain.cpp)
+  endif()
+  target_link_libraries(segue_fuzz_${target} PRIVATE segue::core)
+  add_test(NAME fuzz.replay.${target} COMMAND segue_fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
+  set_tests_properties(fuzz.replay.${target} PROPERTIES LABELS "fuzz")
+endforeach()

@@ -16,3 +16,6 @@ endif()
 # Builds the demo content's assets from code (content/make-assets is the committed generator).
 add_executable(segue-make-assets ${CMAKE_CURRENT_SOURCE_DIR}/make-assets/main.cpp)
 target_link_libraries(segue-make-assets PRIVATE segue::core)
+if(TARGET segue_music)
+  target_link_libraries(segue-make-assets PRIVATE segue::music) # acid chunks for content/loops
+endif()

@@ -16,17 +16,25 @@
 //   - ambience.flac is 20 s at 22050 Hz. Its drone is periodic in 20 s by the same rule; its noise layer is
 //     rendered 1 s longer and the extra second is crossfaded (equal power) into the first second.
 //
-// Usage: segue-make-assets OUTDIR
+// Acid loops (content/loops/, 22.05 kHz mono, one bar of 4/4 each): every loop is rendered with its notes'
+// tails running past the bar and folded back onto its start (sample i + N added to sample i), so the bar
+// is periodic; the pad uses partials with whole cycles in the bar. Each file is tagged with an acid chunk
+// by segue::music::tagLoopFile (the code behind `segue loop tag`): drums without a root note, bass and pad
+// with one. Tempos are chosen so that one bar is a whole number of frames (22050 x 240 / bpm).
+//
+// Usage: segue-make-assets OUTDIR [LOOPDIR]   (LOOPDIR defaults to OUTDIR/../loops)
 //
 // Threads: a single-threaded command-line tool; everything runs on its [control] thread.
 
 #include "segue/core/AudioFile.h"
+#include "segue/music/loops/LoopMetadata.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -488,6 +496,392 @@ Asset makeAmbience() {
 }
 
 // ---------------------------------------------------------------------------------------------------
+// Slot machine (content/slots/, for the short-cue bank demo content/slots.json). 22.05 kHz mono.
+
+constexpr int kSlotRate = 22050;
+
+// Reel stop: a mechanical clunk. A low body thump (a sine dropping in pitch), a bandpassed latch click and
+// a short metallic ring; `variant` changes the pitches, the click's colour and the noise seed.
+Asset makeReelStop(int variant) {
+    Asset asset{.fileName = "reel-stop-" + std::to_string(variant + 1) + ".wav", .sampleRate = kSlotRate,
+                .channels = 1, .ditherSeed = uint64_t(201 + variant)};
+    const int rate = asset.sampleRate;
+    const int64_t frames = framesForSeconds(0.2, rate);
+    asset.samples.resize(size_t(frames));
+    NoiseSource noise(0x7265656Cull + uint64_t(variant) * 7919);
+    const double bodyHz[] = {150.0, 132.0, 168.0, 141.0};
+    const double clickHz[] = {2400.0, 3100.0, 2750.0, 1900.0};
+    const double ringHz[] = {1250.0, 1410.0, 1130.0, 1590.0};
+    StateVariableFilter click;
+    click.setCutoff(clickHz[variant], 2.5, rate);
+    double bodyPhase = 0.0; // the body's pitch falls: its phase is summed per frame (a tool, not a loop)
+    for (int64_t n = 0; n < frames; ++n) {
+        const double t = double(n) / rate;
+        const double hz = bodyHz[variant] * (1.0 + 0.8 * std::exp(-t / 0.012));
+        bodyPhase += hz / rate;
+        const double body = std::exp(-t / 0.045) * sinCycles(bodyPhase);
+        const double latch = click.process(noise.nextBipolar()).bandpass * std::exp(-t / 0.006) * 2.5;
+        const double ring = 0.18 * std::exp(-t / 0.05) * sineAt(ringHz[variant], n, rate);
+        asset.samples[size_t(n)] = float(std::tanh(1.4 * (body + latch + ring)));
+    }
+    applyEdgeFades(asset.samples, 1, framesForSeconds(0.0005, rate), framesForSeconds(0.04, rate));
+    normalizePeak(asset.samples, -1.0);
+    return asset;
+}
+
+// Coin: a small bright bell, inharmonic partials over a fundamental near 2 kHz, with a tiny strike.
+Asset makeCoin(int variant) {
+    Asset asset{.fileName = "coin-" + std::to_string(variant + 1) + ".wav", .sampleRate = kSlotRate,
+                .channels = 1, .ditherSeed = uint64_t(211 + variant)};
+    const int rate = asset.sampleRate;
+    const int64_t frames = framesForSeconds(0.35, rate);
+    asset.samples.resize(size_t(frames));
+    const double baseHz[] = {1975.0, 2210.0, 2093.0};
+    const double ratios[] = {1.0, 1.503, 2.41, 2.98, 3.66};
+    const double amplitudes[] = {1.0, 0.55, 0.35, 0.22, 0.12};
+    NoiseSource noise(0x636F696Eull + uint64_t(variant) * 104729);
+    OnePoleHighpass strikeFilter;
+    strikeFilter.setCutoff(5000.0, rate);
+    for (int64_t n = 0; n < frames; ++n) {
+        const double t = double(n) / rate;
+        double ring = 0.0;
+        for (size_t i = 0; i < std::size(ratios); ++i) {
+            const double hz = baseHz[variant] * ratios[i];
+            if (hz > 0.45 * rate) continue;
+            ring += amplitudes[i] * std::exp(-t / (0.12 / (1.0 + 0.6 * double(i)))) * sineAt(hz, n, rate, 0.1 * double(i));
+        }
+        const double strike = strikeFilter.process(noise.nextBipolar()) * std::exp(-t / 0.002) * 0.6;
+        asset.samples[size_t(n)] = float(ring * 0.5 + strike);
+    }
+    applyEdgeFades(asset.samples, 1, framesForSeconds(0.0005, rate), framesForSeconds(0.08, rate));
+    normalizePeak(asset.samples, -1.0);
+    return asset;
+}
+
+// A plucked bell note for the win jingles: a few partials of `hz` with their own decays.
+double bellNote(double hz, double t, int64_t n, int rate) {
+    if (t < 0.0) return 0.0;
+    const double attack = std::min(1.0, t / 0.004);
+    double out = 0.0;
+    const double ratios[] = {1.0, 2.0, 3.01, 4.2};
+    const double amplitudes[] = {1.0, 0.45, 0.2, 0.08};
+    for (size_t i = 0; i < std::size(ratios); ++i) {
+        if (hz * ratios[i] > 0.45 * rate) continue;
+        out += amplitudes[i] * std::exp(-t / (0.45 / (1.0 + double(i)))) * sineAt(hz * ratios[i], n, rate);
+    }
+    return attack * out;
+}
+
+double midiHz(int note) { return 440.0 * std::pow(2.0, double(note - 69) / 12.0); }
+
+// Win jingles, written in C minor (root C5 = MIDI 72, C4 = 60 for the big win) so that banks transpose
+// them to the key of the music: notes (MIDI) at beat times of 120 bpm sixteenths.
+struct JingleNote {
+    double beat;
+    int note;
+    double amplitude;
+};
+
+Asset makeJingle(const std::string& fileName, uint64_t ditherSeed, double seconds,
+                 const std::vector<JingleNote>& notes) {
+    Asset asset{.fileName = fileName, .sampleRate = kSlotRate, .channels = 1, .ditherSeed = ditherSeed};
+    const int rate = asset.sampleRate;
+    const int64_t frames = framesForSeconds(seconds, rate);
+    asset.samples.resize(size_t(frames));
+    for (int64_t n = 0; n < frames; ++n) {
+        const double t = double(n) / rate;
+        double out = 0.0;
+        for (const JingleNote& note : notes) out += note.amplitude * bellNote(midiHz(note.note), t - note.beat * 0.5, n, rate);
+        asset.samples[size_t(n)] = float(std::tanh(0.6 * out));
+    }
+    applyEdgeFades(asset.samples, 1, framesForSeconds(0.001, rate), framesForSeconds(0.3, rate));
+    normalizePeak(asset.samples, -1.0);
+    return asset;
+}
+
+Asset makeWinSmall1() {
+    return makeJingle("win-small-1-c5.wav", 221, 1.0,
+                      {{0.0, 72, 1.0}, {0.25, 75, 0.9}, {0.5, 79, 0.9}, {0.75, 84, 1.0}, {0.75, 72, 0.4}});
+}
+
+Asset makeWinSmall2() {
+    return makeJingle("win-small-2-c5.wav", 222, 1.0,
+                      {{0.0, 79, 0.9}, {0.25, 75, 0.8}, {0.5, 79, 0.9}, {0.75, 84, 1.0}, {0.75, 67, 0.4}});
+}
+
+Asset makeWinBig() {
+    std::vector<JingleNote> notes;
+    const int run[] = {60, 63, 67, 72, 75, 79, 84, 87};
+    for (int i = 0; i < 8; ++i) notes.push_back({0.25 * i, run[i], 0.8});
+    for (int i = 0; i < 3; ++i) notes.push_back({2.0, run[i + 3], 0.8}); // a C minor chord on beat 3
+    notes.push_back({2.0, 48, 0.6});
+    notes.push_back({2.5, 84, 0.7});
+    notes.push_back({2.75, 91, 0.5});
+    return makeJingle("win-big-c4.wav", 223, 1.9, notes);
+}
+
+// Arcade blips for the ambience scatterer: short square-ish beeps with a pitch step.
+Asset makeBlip(int variant) {
+    Asset asset{.fileName = "blip-" + std::to_string(variant + 1) + ".wav", .sampleRate = kSlotRate,
+                .channels = 1, .ditherSeed = uint64_t(231 + variant)};
+    const int rate = asset.sampleRate;
+    const int64_t frames = framesForSeconds(0.16, rate);
+    asset.samples.resize(size_t(frames));
+    const double firstHz[] = {880.0, 1320.0, 660.0};
+    const double secondHz[] = {1320.0, 990.0, 990.0};
+    for (int64_t n = 0; n < frames; ++n) {
+        const double t = double(n) / rate;
+        const double hz = t < 0.06 ? firstHz[variant] : secondHz[variant];
+        double out = 0.0;
+        for (int k = 1; k <= 7; k += 2) out += sineAt(hz * k, n, rate) / k; // odd harmonics, soft square
+        asset.samples[size_t(n)] = float(out * std::exp(-t / 0.08));
+    }
+    applyEdgeFades(asset.samples, 1, framesForSeconds(0.002, rate), framesForSeconds(0.03, rate));
+    normalizePeak(asset.samples, -1.0);
+    return asset;
+}
+
+// The reels' spin, in three parts that join seamlessly. A steady motor signal is periodic in the loop's
+// 11025 frames (0.5 s): a hum of multiples of 2 Hz evaluated from the frame index, and eight ratchet
+// ticks per period whose noise comes from the position in the period. The loop is that signal; the start
+// part is the signal of the frames just before the loop's frame 0 (so it ends where the loop begins)
+// under a rising envelope with a swell of noise; the stop part is the signal from the loop's frame 0 on,
+// slowing down (a time warp whose rate falls from 1 to 0.25) under a falling envelope, with a clunk at
+// the end. Loop, start and stop share one scale, so the joins match sample for sample.
+constexpr int64_t kSpinLoopFrames = 11025;
+
+double spinSignal(double position) {
+    // `position` in loop frames, may be fractional or negative; periodic in kSpinLoopFrames.
+    const double period = double(kSpinLoopFrames);
+    double p = std::fmod(position, period);
+    if (p < 0.0) p += period;
+    const double cycles = p / period; // 0..1 over the loop
+    double hum = 0.0;
+    const int harmonics[] = {32, 64, 96, 128, 190};   // x 2 Hz: 64, 128, 192, 256, 380 Hz
+    const double amplitudes[] = {0.5, 0.35, 0.2, 0.12, 0.06};
+    for (size_t i = 0; i < std::size(harmonics); ++i) hum += amplitudes[i] * sinCycles(harmonics[i] * cycles);
+    hum *= 0.8 + 0.2 * sinCycles(4.0 * cycles); // wobble, 8 Hz, whole periods
+    double ticks = 0.0;
+    for (int k = 0; k < 8; ++k) {
+        const double tickStart = double(k) * period / 8.0;
+        double age = p - tickStart;
+        if (age < 0.0) age += period;
+        if (age < 600.0) {
+            NoiseSource noise(0x7469636Bull + uint64_t(k) * 31 + uint64_t(age));
+            ticks += noise.nextBipolar() * std::exp(-age / 90.0) * (k % 2 == 0 ? 0.9 : 0.6);
+        }
+    }
+    return 0.6 * hum + 0.5 * ticks;
+}
+
+std::vector<Asset> makeSpinParts() {
+    const int rate = kSlotRate;
+    Asset start{.fileName = "spin-start.wav", .sampleRate = rate, .channels = 1, .ditherSeed = 241};
+    Asset loop{.fileName = "spin-loop.wav", .sampleRate = rate, .channels = 1, .ditherSeed = 242};
+    Asset stop{.fileName = "spin-stop.wav", .sampleRate = rate, .channels = 1, .ditherSeed = 243};
+    const int64_t startFrames = 8820; // 0.4 s
+    const int64_t stopFrames = 15435; // 0.7 s
+    start.samples.resize(size_t(startFrames));
+    loop.samples.resize(size_t(kSpinLoopFrames));
+    stop.samples.resize(size_t(stopFrames));
+    NoiseSource swell(0x7377656Cull);
+    OnePoleLowpass swellFilter;
+    swellFilter.setCutoff(1800.0, rate);
+    for (int64_t n = 0; n < startFrames; ++n) {
+        const double x = double(n) / double(startFrames);
+        const double envelope = 0.5 - 0.5 * std::cos(kPi * std::min(1.0, x * 1.25)); // 1 over the last 20 %
+        const double noise = swellFilter.process(swell.nextBipolar()) * std::sin(kPi * x) * 0.8;
+        start.samples[size_t(n)] = float(envelope * spinSignal(double(n - startFrames)) + noise * (1.0 - x));
+    }
+    for (int64_t n = 0; n < kSpinLoopFrames; ++n) loop.samples[size_t(n)] = float(spinSignal(double(n)));
+    for (int64_t n = 0; n < stopFrames; ++n) {
+        const double x = double(n) / double(stopFrames);
+        const double warped = double(n) * (1.0 - 0.375 * x); // rate 1 - 0.75 x: from 1 to 0.25
+        const double envelope = x < 0.1 ? 1.0 : 0.5 + 0.5 * std::cos(kPi * (x - 0.1) / 0.9);
+        const double t = double(n) / rate;
+        const double clunkAge = t - 0.5;
+        double clunk = 0.0;
+        if (clunkAge >= 0.0)
+            clunk = std::exp(-clunkAge / 0.04) * sineAt(110.0, n, rate) * std::min(1.0, clunkAge / 0.001) * 0.9;
+        stop.samples[size_t(n)] = float(envelope * spinSignal(warped) + clunk);
+    }
+    // One scale for the three parts.
+    float peak = 0.0f;
+    for (const Asset* a : {&start, &loop, &stop})
+        for (float v : a->samples) peak = std::max(peak, std::fabs(v));
+    const double scale = std::pow(10.0, -3.0 / 20.0) / double(peak);
+    for (Asset* a : {&start, &loop, &stop})
+        for (float& v : a->samples) v = float(double(v) * scale);
+    // Only the outer ends are faded: the first frames of the start and the last of the stop.
+    applyEdgeFades(start.samples, 1, framesForSeconds(0.002, rate), 0);
+    applyEdgeFades(stop.samples, 1, 0, framesForSeconds(0.02, rate));
+    return {start, loop, stop};
+}
+
+std::vector<Asset> makeSlotAssets() {
+    std::vector<Asset> assets;
+    for (int i = 0; i < 4; ++i) assets.push_back(makeReelStop(i));
+    for (int i = 0; i < 3; ++i) assets.push_back(makeCoin(i));
+    assets.push_back(makeWinSmall1());
+    assets.push_back(makeWinSmall2());
+    assets.push_back(makeWinBig());
+    for (int i = 0; i < 3; ++i) assets.push_back(makeBlip(i));
+    for (Asset& part : makeSpinParts()) assets.push_back(std::move(part));
+    return assets;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The demo interactive score (content/score.json).
+
+#include "ScoreAssets.inc"
+
+// ---------------------------------------------------------------------------------------------------
+
+// ---------------------------------------------------------------------------------------------------
+// Acid loops
+
+struct LoopAsset {
+    Asset asset;
+    int beats = 4;
+    std::optional<int> rootNote; // MIDI; none for drums
+    double bpm = 120.0;
+};
+
+// One bar at `bpm` and 22050 Hz: exactly 22050 x 240 / bpm frames (the tempos below make it whole).
+int64_t barFrames(double bpm) {
+    return int64_t(std::llround(22050.0 * 240.0 / bpm));
+}
+
+// Folds a render of 2N frames onto N: tails past the bar end continue at its start.
+std::vector<float> foldLoop(const std::vector<double>& rendered, int64_t frames) {
+    std::vector<float> loop(static_cast<size_t>(frames));
+    for (int64_t n = 0; n < frames; ++n)
+        loop[size_t(n)] = float(rendered[size_t(n)] + rendered[size_t(n + frames)]);
+    return loop;
+}
+
+// 44.1 kHz to 22.05 kHz: a 7-tap half-band-ish lowpass (binomial), then every other sample.
+std::vector<double> halfRate(const std::vector<float>& x) {
+    static constexpr double kTaps[] = {1.0 / 64, 6.0 / 64, 15.0 / 64, 20.0 / 64, 15.0 / 64, 6.0 / 64, 1.0 / 64};
+    std::vector<double> y(x.size() / 2);
+    for (size_t n = 0; n < y.size(); ++n) {
+        double sum = 0.0;
+        for (int k = 0; k < 7; ++k) {
+            const int64_t i = int64_t(2 * n) + k - 3;
+            if (i >= 0 && i < int64_t(x.size())) sum += kTaps[k] * x[size_t(i)];
+        }
+        y[n] = sum;
+    }
+    return y;
+}
+
+void mixAt(std::vector<double>& out, const std::vector<double>& hit, int64_t at, double gain) {
+    for (size_t i = 0; i < hit.size() && at + int64_t(i) < int64_t(out.size()); ++i)
+        out[size_t(at + int64_t(i))] += gain * hit[i];
+}
+
+// Drums: kick, snare and hats from the one-shots above (halved to 22.05 kHz) on a sixteenth grid.
+LoopAsset makeDrumLoop(const char* fileName, double bpm, const char* kick, const char* snare, const char* hat,
+                       uint64_t seed) {
+    const int64_t frames = barFrames(bpm);
+    const std::vector<double> kickHit = halfRate(makeKick().samples);
+    const std::vector<double> snareHit = halfRate(makeSnare().samples);
+    const std::vector<double> hatHit = halfRate(makeHat().samples);
+    std::vector<double> render(size_t(frames * 2), 0.0);
+    for (int step = 0; step < 16; ++step) {
+        const int64_t at = int64_t(std::llround(double(step) * double(frames) / 16.0));
+        if (kick[step] != '.') mixAt(render, kickHit, at, kick[step] == 'X' ? 1.0 : 0.6);
+        if (snare[step] != '.') mixAt(render, snareHit, at, snare[step] == 'X' ? 0.9 : 0.3);
+        if (hat[step] != '.') mixAt(render, hatHit, at, hat[step] == 'X' ? 0.45 : 0.25);
+    }
+    LoopAsset loop{.asset = Asset{.fileName = fileName, .sampleRate = 22050, .channels = 1, .ditherSeed = seed},
+                   .beats = 4,
+                   .bpm = bpm};
+    loop.asset.samples = foldLoop(render, frames);
+    normalizePeak(loop.asset.samples, -1.0);
+    return loop;
+}
+
+// A bass pluck note (the A1 pluck's recipe at any pitch) added into `out` at `at`.
+void addPluck(std::vector<double>& out, int64_t at, double hz, double seconds, int rate) {
+    const int64_t frames = framesForSeconds(seconds, rate);
+    const int harmonics = std::max(1, int(0.45 * rate / hz));
+    OnePoleLowpass first, second;
+    for (int64_t n = 0; n < frames && at + n < int64_t(out.size()); ++n) {
+        const double t = double(n) / rate;
+        const double cycles = hz * double(n) / rate;
+        double saw = 0.0;
+        for (int k = 1; k <= harmonics; ++k)
+            saw += sinCycles(cycles * k) / k;
+        const double cutoff = 2.0 * hz + 2600.0 * std::exp(-t / 0.07) + 300.0 * std::exp(-t / 0.3);
+        first.setCutoff(cutoff, rate);
+        second.setCutoff(cutoff * 1.5, rate);
+        const double body = second.process(first.process(saw * 2.0 / kPi)) * 1.3 + 0.35 * sinCycles(cycles);
+        double gain = std::exp(-t / 0.35);
+        if (n < 40) gain *= double(n) / 40.0;                              // 2 ms attack
+        if (frames - n < 400) gain *= double(frames - n) / 400.0;          // release
+        out[size_t(at + n)] += std::tanh(1.3 * body * gain);
+    }
+}
+
+// Bass line: (sixteenth step, semitones above the root, length in sixteenths).
+LoopAsset makeBassLoop(const char* fileName, double bpm, int rootMidi, uint64_t seed) {
+    const int rate = 22050;
+    const int64_t frames = barFrames(bpm);
+    const struct {
+        int step, semitones, length;
+    } notes[] = {{0, 0, 3}, {3, 0, 1}, {4, 12, 2}, {6, 0, 2}, {8, 7, 3}, {11, 5, 1}, {12, 3, 2}, {14, 0, 2}};
+    std::vector<double> render(size_t(frames * 2), 0.0);
+    const double sixteenthSeconds = 60.0 / bpm / 4.0;
+    for (const auto& note : notes) {
+        const int64_t at = int64_t(std::llround(double(note.step) * double(frames) / 16.0));
+        const double hz = 440.0 * std::exp2((rootMidi + note.semitones - 69) / 12.0);
+        addPluck(render, at, hz, note.length * sixteenthSeconds, rate);
+    }
+    LoopAsset loop{.asset = Asset{.fileName = fileName, .sampleRate = rate, .channels = 1, .ditherSeed = seed},
+                   .beats = 4,
+                   .rootNote = rootMidi,
+                   .bpm = bpm};
+    loop.asset.samples = foldLoop(render, frames);
+    normalizePeak(loop.asset.samples, -1.0);
+    return loop;
+}
+
+// Pad: a minor triad plus octave and ninth of soft saws; every partial completes a whole number of cycles
+// in the bar (frequencies rounded to multiples of 22050 / N Hz, within a few cents), phases exact in integers.
+LoopAsset makePadLoopBar(const char* fileName, double bpm, int rootMidi, uint64_t seed) {
+    const int rate = 22050;
+    const int64_t frames = barFrames(bpm);
+    const int intervals[] = {0, 3, 7, 12, 14};
+    const double amplitudes[] = {0.8, 0.55, 0.5, 0.35, 0.25};
+    NoiseSource phases(seed * 7919);
+    std::vector<double> sum(size_t(frames), 0.0);
+    for (size_t v = 0; v < std::size(intervals); ++v) {
+        const double hz = 440.0 * std::exp2((rootMidi + intervals[v] - 69) / 12.0);
+        for (int detune : {-1, 0, 1}) {
+            const int64_t cyclesPerLoop = int64_t(std::llround(hz * double(frames) / rate)) + detune;
+            for (int64_t k = 1; double(cyclesPerLoop * k) * rate / double(frames) < 5000.0; ++k) {
+                const double partialHz = double(cyclesPerLoop * k) * rate / double(frames);
+                const double amplitude = amplitudes[v] / double(k) / (1.0 + (partialHz / 900.0) * (partialHz / 900.0)) / 3.0;
+                const double phase = phases.nextUnit();
+                const int64_t step = (cyclesPerLoop * k) % frames;
+                for (int64_t n = 0; n < frames; ++n)
+                    sum[size_t(n)] += amplitude * sinCycles(double((step * n) % frames) / double(frames) + phase);
+            }
+        }
+    }
+    LoopAsset loop{.asset = Asset{.fileName = fileName, .sampleRate = rate, .channels = 1, .ditherSeed = seed},
+                   .beats = 4,
+                   .rootNote = rootMidi,
+                   .bpm = bpm};
+    loop.asset.samples.resize(size_t(frames));
+    for (int64_t n = 0; n < frames; ++n) {
+        const double p = double(n) / double(frames);
+        loop.asset.samples[size_t(n)] = float(sum[size_t(n)] * (0.85 + 0.15 * sinCycles(p)));
+    }
+    normalizePeak(loop.asset.samples, -3.0);
+    return loop;
+}
 
 segue::Result<void> writeAsset(const std::filesystem::path& directory, const Asset& asset) {
     const std::filesystem::path path = directory / asset.fileName;
@@ -516,12 +910,17 @@ segue::Result<void> writeAsset(const std::filesystem::path& directory, const Ass
 } // namespace
 
 int main(int argc, char** argv) {
-    if (argc != 2) {
+    const bool slots = argc == 3 && std::string(argv[1]) == "--slots";
+    const bool score = argc == 3 && std::string(argv[1]) == "--score";
+    if (argc != 2 && !slots && !score) {
         std::fprintf(stderr, "usage: segue-make-assets OUTDIR\n"
-                             "Synthesises Segue's demo sounds (deterministic) into OUTDIR.\n");
+                             "       segue-make-assets --slots OUTDIR\n"
+                             "       segue-make-assets --score OUTDIR\n"
+                             "Synthesises Segue's demo sounds (deterministic) into OUTDIR; with --slots, the\n"
+                             "slot-machine sounds of content/slots.json.\n");
         return 2;
     }
-    const std::filesystem::path directory(argv[1]);
+    const std::filesystem::path directory(argv[argc - 1]);
     std::error_code directoryError;
     std::filesystem::create_directories(directory, directoryError);
     if (directoryError) {
@@ -530,12 +929,19 @@ int main(int argc, char** argv) {
         return 1;
     }
 
-    using Maker = Asset (*)();
-    const Maker makers[] = {makeKick,  makeSnare,   makeHat,     makeBassPluck,
-                            makeChime, makePadLoop, makeAmbience};
+    std::vector<Asset> assets;
+    if (slots) {
+        assets = makeSlotAssets();
+    } else if (score) {
+        assets = makeScoreAssets(); // the stems of content/score.json
+    } else {
+        using Maker = Asset (*)();
+        const Maker makers[] = {makeKick,  makeSnare,   makeHat,     makeBassPluck,
+                                makeChime, makePadLoop, makeAmbience};
+        for (Maker make : makers) assets.push_back(make());
+    }
     int64_t totalBytes = 0;
-    for (Maker make : makers) {
-        const Asset asset = make();
+    for (const Asset& asset : assets) {
         if (auto written = writeAsset(directory, asset); !written) {
             std::fprintf(stderr, "segue-make-assets: %s\n", written.error().describe().c_str());
             return 1;
@@ -545,5 +951,47 @@ int main(int argc, char** argv) {
         if (!sizeError) totalBytes += int64_t(bytes);
     }
     std::printf("total %lld bytes in %s\n", static_cast<long long>(totalBytes), directory.string().c_str());
+
+    // Acid loops: written untagged to a temporary file, then tagged by the library (`segue loop tag`).
+    const std::filesystem::path loopDirectory =
+        argc > 2 ? std::filesystem::path(argv[2]) : directory.parent_path() / "loops";
+    std::filesystem::create_directories(loopDirectory, directoryError);
+    if (directoryError) {
+        std::fprintf(stderr, "segue-make-assets: cannot create %s: %s\n", loopDirectory.string().c_str(),
+                     directoryError.message().c_str());
+        return 1;
+    }
+    const LoopAsset loops[] = {
+        makeDrumLoop("drums-100bpm.wav", 100.0, "X.....x.X.......", "....X......x..X.", "x.X.x.X.x.X.x.XX", 201),
+        makeDrumLoop("drums-126bpm.wav", 126.0, "X..x..X...X..x..", "....X.......X..x", "XxXxXxXxXxXxXxXx", 202),
+        makeBassLoop("bass-120bpm-a.wav", 120.0, 33, 203),   // A1
+        makeBassLoop("bass-90bpm-e.wav", 90.0, 40, 204),     // E2
+        makePadLoopBar("pad-84bpm-d.wav", 84.0, 50, 205),    // D3
+    };
+    int64_t loopBytes = 0;
+    for (const LoopAsset& loop : loops) {
+        Asset untagged = loop.asset;
+        untagged.fileName = ".untagged-" + loop.asset.fileName;
+        if (auto written = writeAsset(loopDirectory, untagged); !written) {
+            std::fprintf(stderr, "segue-make-assets: %s\n", written.error().describe().c_str());
+            return 1;
+        }
+        const std::filesystem::path temporary = loopDirectory / untagged.fileName;
+        const std::filesystem::path finalPath = loopDirectory / loop.asset.fileName;
+        auto tagged = segue::music::tagLoopFile(
+            temporary.string(), finalPath.string(),
+            segue::music::AcidTag{.beats = loop.beats, .rootNote = loop.rootNote, .bpm = loop.bpm});
+        std::filesystem::remove(temporary, directoryError);
+        if (!tagged) {
+            std::fprintf(stderr, "segue-make-assets: %s\n", tagged.error().describe().c_str());
+            return 1;
+        }
+        std::printf("  tagged %s: %d beats, %.3f bpm, root %s\n", loop.asset.fileName.c_str(), tagged->beats,
+                    tagged->bpm, tagged->rootNote ? segue::music::noteName(*tagged->rootNote).c_str() : "none");
+        std::error_code sizeError;
+        const auto bytes = std::filesystem::file_size(finalPath, sizeError);
+        if (!sizeError) loopBytes += int64_t(bytes);
+    }
+    std::printf("total %lld bytes in %s\n", static_cast<long long>(loopBytes), loopDirectory.string().c_str());
     return 0;
 }

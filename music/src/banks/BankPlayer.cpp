@@ -189,6 +189,7 @@ void BankPlayer::Impl::handle(const Pending& p) {
 void BankPlayer::Impl::handleTrigger(Pending p) {
     BankRuntime& runtime = banks[size_t(p.bank)];
     const BankDesc& desc = *runtime.desc;
+    const bool wasQueued = p.fromQueue;
     if (p.fromQueue) {
         --runtime.queuedNow;
         p.fromQueue = false;
@@ -211,11 +212,21 @@ void BankPlayer::Impl::handleTrigger(Pending p) {
     const int64_t frame = p.frame;
     BankEmitterState& emitterState = runtime.emitters[p.emitter];
     // Cooldowns, to the frame: a trigger exactly `cooldownFrames` after the last accepted one plays.
-    if ((desc.cooldownFrames > 0 && runtime.lastAcceptFrame != std::numeric_limits<int64_t>::min() &&
-         frame - runtime.lastAcceptFrame < desc.cooldownFrames) ||
-        (desc.emitterCooldownFrames > 0 && emitterState.lastAcceptFrame != std::numeric_limits<int64_t>::min() &&
-         frame - emitterState.lastAcceptFrame < desc.emitterCooldownFrames)) {
-        ++runtime.stats.droppedCooldown;
+    // A trigger the rate limit queued waits for the cooldown instead of being dropped.
+    constexpr int64_t kNever = std::numeric_limits<int64_t>::min();
+    int64_t coolFrame = frame;
+    if (desc.cooldownFrames > 0 && runtime.lastAcceptFrame != kNever)
+        coolFrame = std::max(coolFrame, runtime.lastAcceptFrame + desc.cooldownFrames);
+    if (desc.emitterCooldownFrames > 0 && emitterState.lastAcceptFrame != kNever)
+        coolFrame = std::max(coolFrame, emitterState.lastAcceptFrame + desc.emitterCooldownFrames);
+    if (coolFrame > frame) {
+        if (wasQueued) {
+            ++runtime.queuedNow;
+            push(Pending{.frame = coolFrame, .kind = PendingKind::Trigger, .stage = 0, .fromQueue = true,
+                         .bank = p.bank, .emitter = p.emitter, .requestFrame = p.requestFrame});
+        } else {
+            ++runtime.stats.droppedCooldown;
+        }
         return;
     }
     // A running spin or scatterer is not started twice.

@@ -72,6 +72,7 @@ Result<BankReport> simulateBanks(std::shared_ptr<const BankSet> set, const BankR
         // Transitions between consecutive picks: picks minus one per stream (approximated by one stream
         // for global memory; per-emitter streams make the rate slightly conservative).
         const int64_t transitions = std::max<int64_t>(1, entry.stats.picks - 1);
+        entry.repetitionApplies = desc.variations.size() >= 2;
         entry.immediateRepeatRate = entry.stats.picks > 1 ? double(entry.stats.immediateRepeats) / double(transitions) : 0.0;
         double weightSum = 0.0;
         for (const auto& v : desc.variations) weightSum += v.weight;
@@ -100,11 +101,13 @@ std::string formatBankReport(const BankReport& report) {
     out += line;
     for (const auto& b : report.banks) {
         const BankStats& s = b.stats;
-        std::snprintf(line, sizeof line, "%-14s %-10s %9lld %9lld %8lld %8lld %8lld %8lld %8lld %9.4f %7s\n",
+        char repeat[32] = "-";
+        if (b.repetitionApplies) std::snprintf(repeat, sizeof repeat, "%.4f", 100.0 * b.immediateRepeatRate);
+        const std::string gap = b.repetitionApplies && s.minGap >= 0 ? std::to_string(s.minGap) : "-";
+        std::snprintf(line, sizeof line, "%-14s %-10s %9lld %9lld %8lld %8lld %8lld %8lld %8lld %9s %7s\n",
                       b.id.c_str(), b.kind.c_str(), (long long)s.triggers, (long long)s.plays,
                       (long long)s.droppedCooldown, (long long)s.droppedRate, (long long)s.queued,
-                      (long long)s.stolen, (long long)s.rejected, 100.0 * b.immediateRepeatRate,
-                      s.minGap < 0 ? "-" : std::to_string(s.minGap).c_str());
+                      (long long)s.stolen, (long long)s.rejected, repeat, gap.c_str());
         out += line;
     }
     out += "\nplays per variation (share of the bank's plays / share of its weights)\n";

@@ -200,16 +200,18 @@ QualityResult measure(StretchQuality quality, bool quick) {
         }
         if (auto stretched = prepareLoop(clicks, target, Transpose::none(), quality, cache)) {
             const auto& y = *(*stretched)->audio;
-            float peak = 0.0f;
-            for (float v : y)
-                peak = std::max(peak, std::abs(v));
             const double exact = exactLoopFrames(kBeats, target, kRate);
             double sum = 0.0, worst = 0.0;
             for (int b = 0; b < kBeats; ++b) {
+                // The first crossing of half the local peak within a quarter beat of the expected onset.
                 const int64_t expected = std::llround(double(b) * exact / kBeats);
+                const int64_t from = std::max<int64_t>(0, expected - beatFrames(target) / 4);
+                const int64_t to = std::min<int64_t>(int64_t(y.size()), expected + beatFrames(target) / 4);
+                float peak = 0.0f;
+                for (int64_t i = from; i < to; ++i)
+                    peak = std::max(peak, std::abs(y[size_t(i)]));
                 int64_t found = -1;
-                for (int64_t i = std::max<int64_t>(0, expected - beatFrames(target) / 4);
-                     i < std::min<int64_t>(int64_t(y.size()), expected + beatFrames(target) / 4); ++i)
+                for (int64_t i = from; i < to; ++i)
                     if (std::abs(y[size_t(i)]) > 0.5f * peak) {
                         found = i;
                         break;

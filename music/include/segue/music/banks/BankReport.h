@@ -32,7 +32,8 @@ struct BankReportEntry {
     std::string id;
     std::string kind; // "one_shot" | "multi_part" | "scatter"
     BankStats stats;
-    double immediateRepeatRate = 0.0; // immediate repeats / (picks - streams)
+    bool repetitionApplies = false;   // two or more variations
+    double immediateRepeatRate = 0.0; // immediate repeats / (picks - 1)
     std::vector<BankVariationReport> variations;
 };
 

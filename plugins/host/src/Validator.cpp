@@ -1,0 +1,905 @@
+// The plug-in validator: see segue/plugins/Validator.h for the tests. Each test runs in a forked child
+// that loads the library itself (the parent never does), writes one line "P|F reason" to a pipe and
+// exits; the parent enforces the timeout.
+#include "segue/plugins/Validator.h"
+
+#include "segue/plugins/PluginHost.h"
+#include "segue_plugin/segue_plugin.h"
+
+#include <dlfcn.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <random>
+#include <sstream>
+
+namespace segue::plugins {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const std::vector<std::string> kTests{"load",  "scan-time", "unknown-ids", "descriptor", "params", "process", "reset",
+                                      "midi",  "param-fuzz", "state",      "realtime",   "latency", "tail"};
+
+struct Failure {
+    std::string reason;
+};
+[[noreturn]] void fail(const std::string& reason) { throw Failure{reason}; }
+
+std::string fmt(double v, int digits = 4) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*g", digits, v);
+    return b;
+}
+
+uint64_t fnv(const std::string& s, uint64_t h = 1469598103934665603ull) {
+    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+    return h;
+}
+
+// ---- the child's side: a small host around one instance -------------------------------------------
+
+union AnyEvent {
+    segue_event_header header;
+    segue_event_midi midi;
+    segue_event_param_value param;
+    segue_event_transport transport;
+};
+
+struct EventList {
+    std::vector<AnyEvent> events;
+    static uint32_t size(const segue_input_events* l) { return uint32_t(static_cast<EventList*>(l->ctx)->events.size()); }
+    static const segue_event_header* get(const segue_input_events* l, uint32_t i) {
+        auto* e = static_cast<EventList*>(l->ctx);
+        return i < e->events.size() ? &e->events[i].header : nullptr;
+    }
+    static bool push(const segue_output_events*, const segue_event_header*) { return true; }
+    void midi(uint32_t frame, uint8_t a, uint8_t b, uint8_t c) {
+        AnyEvent e{};
+        e.midi.header = segue_event_header{uint32_t(sizeof(segue_event_midi)), frame, SEGUE_EVENT_MIDI, 0};
+        e.midi.data[0] = a, e.midi.data[1] = b, e.midi.data[2] = c;
+        events.push_back(e);
+    }
+    void param(uint32_t frame, uint32_t id, double value) {
+        AnyEvent e{};
+        e.param.header = segue_event_header{uint32_t(sizeof(segue_event_param_value)), frame, SEGUE_EVENT_PARAM_VALUE, 0};
+        e.param.param_id = id;
+        e.param.value = value;
+        events.push_back(e);
+    }
+    void sort() {
+        std::stable_sort(events.begin(), events.end(),
+                         [](const AnyEvent& a, const AnyEvent& b) { return a.header.frame < b.header.frame; });
+    }
+};
+
+struct OutputCheck {
+    bool finite = true, subnormal = false;
+    float peak = 0.0f;
+    void add(const float* y, uint32_t n) {
+        for (uint32_t i = 0; i < n; ++i) {
+            const float x = y[i];
+            if (!std::isfinite(x)) finite = false;
+            else if (std::fpclassify(x) == FP_SUBNORMAL) subnormal = true;
+            else peak = std::max(peak, std::fabs(x));
+        }
+    }
+    void require(const std::string& where, float limit = 100.0f) const {
+        if (!finite) fail(where + ": NaN or Inf output");
+        if (subnormal) fail(where + ": subnormal output");
+        if (peak > limit) fail(where + ": runaway output, peak " + fmt(20.0 * std::log10(peak)) + " dBFS");
+    }
+};
+
+class Harness {
+public:
+    Harness(const std::string& path, const std::string& id) {
+        Result<std::shared_ptr<PluginLibrary>> library = PluginLibrary::open(path);
+        if (!library) fail(library.error().message);
+        Result<std::unique_ptr<PluginInstance>> instance = PluginInstance::create(*library, id);
+        if (!instance) fail(instance.error().message);
+        m_instance = std::move(*instance);
+    }
+    PluginInstance& instance() { return *m_instance; }
+    const segue_plugin* plugin() { return m_instance->plugin(); }
+    bool instrument() const { return m_instance->info().kind == PluginKind::Instrument; }
+
+    void activate(double rate, uint32_t maxFrames) {
+        if (Result<void> r = m_instance->activate(rate, 1, maxFrames); !r) fail(r.error().message);
+        m_rate = rate;
+        m_maxFrames = maxFrames;
+        const size_t ins = size_t(m_instance->inputChannels()), outs = size_t(m_instance->outputChannels());
+        m_in.assign(ins, std::vector<float>(maxFrames, 0.0f));
+        m_out.assign(outs, std::vector<float>(maxFrames, 0.0f));
+        m_inPtr.resize(std::max<size_t>(ins, 1));
+        m_outPtr.resize(outs);
+        for (size_t c = 0; c < ins; ++c) m_inPtr[c] = m_in[c].data();
+        for (size_t c = 0; c < outs; ++c) m_outPtr[c] = m_out[c].data();
+    }
+    double rate() const { return m_rate; }
+    uint32_t maxFrames() const { return m_maxFrames; }
+    std::vector<std::vector<float>>& in() { return m_in; }
+    std::vector<std::vector<float>>& out() { return m_out; }
+
+    // One process call of `frames`; the input buffers hold the input. Events must be sorted.
+    segue_process_status process(uint32_t frames, EventList& events, bool silent, int64_t steadyFrame = -1) {
+        const segue_input_events in{&events, &EventList::size, &EventList::get};
+        const segue_output_events out{&events, &EventList::push};
+        segue_process p{};
+        p.steady_frame = steadyFrame;
+        p.frames_count = frames;
+        p.flags = silent ? SEGUE_PROCESS_INPUT_SILENT : 0u;
+        p.input_channels = uint32_t(m_in.size());
+        p.inputs = m_in.empty() ? nullptr : m_inPtr.data();
+        p.output_channels = uint32_t(m_out.size());
+        p.outputs = m_outPtr.data();
+        p.in_events = &in;
+        p.out_events = &out;
+        for (auto& ch : m_out) std::fill(ch.begin(), ch.begin() + frames, 1.0f); // stale data the plug-in must overwrite
+        rt::t_watching = true;
+        const segue_process_status status = plugin()->process(plugin(), &p);
+        rt::t_watching = false;
+        if (status == SEGUE_PROCESS_ERROR) fail("process() returned SEGUE_PROCESS_ERROR");
+        return status;
+    }
+
+private:
+    std::unique_ptr<PluginInstance> m_instance;
+    double m_rate = 48000.0;
+    uint32_t m_maxFrames = 0;
+    std::vector<std::vector<float>> m_in, m_out;
+    std::vector<const float*> m_inPtr;
+    std::vector<float*> m_outPtr;
+};
+
+enum class Signal { Silence, Noise, Impulses, Denormals };
+const char* signalName(Signal s) {
+    switch (s) {
+    case Signal::Silence: return "silence";
+    case Signal::Noise: return "noise";
+    case Signal::Impulses: return "impulses";
+    case Signal::Denormals: return "denormals";
+    }
+    return "?";
+}
+
+void fillInput(Harness& h, Signal s, uint32_t frames, std::mt19937_64& random) {
+    std::uniform_real_distribution<float> noise(-0.5f, 0.5f);
+    std::uniform_int_distribution<int> sparse(0, 999);
+    for (auto& ch : h.in())
+        for (uint32_t i = 0; i < frames; ++i) {
+            switch (s) {
+            case Signal::Silence: ch[i] = 0.0f; break;
+            case Signal::Noise: ch[i] = noise(random); break;
+            case Signal::Impulses: ch[i] = sparse(random) == 0 ? 1.0f : 0.0f; break;
+            case Signal::Denormals: ch[i] = (sparse(random) & 1 ? 1.0f : -1.0f) * 1e-40f * float(1 + sparse(random)); break;
+            }
+        }
+}
+
+// A block size in 1..max, log-uniform so that tiny blocks are common.
+uint32_t randomBlock(std::mt19937_64& random, uint32_t maxFrames) {
+    std::uniform_real_distribution<double> u(0.0, std::log2(double(maxFrames)));
+    return std::clamp<uint32_t>(uint32_t(std::exp2(u(random))), 1, maxFrames);
+}
+
+void randomNotes(EventList& events, uint32_t frames, std::mt19937_64& random, int count) {
+    std::uniform_int_distribution<int> note(36, 96), velocity(1, 127), frame(0, int(frames) - 1), onOff(0, 2);
+    for (int i = 0; i < count; ++i) {
+        const uint8_t n = uint8_t(note(random));
+        events.midi(uint32_t(frame(random)), onOff(random) ? 0x90 : 0x80, n, uint8_t(velocity(random)));
+    }
+    events.sort();
+}
+
+struct Context {
+    std::string path;
+    std::string id;
+    int strictness = 5;
+    std::mt19937_64 random;
+    std::string note; // a remark on a passing test
+};
+
+std::vector<double> ratesFor(int strictness) {
+    if (strictness <= 3) return {44100.0, 48000.0};
+    if (strictness <= 6) return {22050.0, 48000.0, 96000.0};
+    return {22050.0, 44100.0, 48000.0, 88200.0, 96000.0, 192000.0};
+}
+double secondsPerRun(int strictness) { return 0.1 + 0.12 * strictness; }
+
+// ---- the tests --------------------------------------------------------------------------------------
+
+void testDescriptor(Context& c) {
+    Result<std::shared_ptr<PluginLibrary>> library = PluginLibrary::open(c.path);
+    if (!library) fail(library.error().message);
+    const segue_plugin_factory* f = (*library)->factory();
+    const uint32_t count = f->get_plugin_count(f);
+    std::vector<std::string> ids;
+    for (uint32_t i = 0; i < count; ++i) {
+        const segue_plugin_descriptor* d = f->get_plugin_descriptor(f, i);
+        if (!d) fail("descriptor " + std::to_string(i) + " of " + std::to_string(count) + " is NULL");
+        if (!d->id) fail("descriptor " + std::to_string(i) + " has no id");
+        if (std::find(ids.begin(), ids.end(), d->id) != ids.end()) fail(std::string("id '") + d->id + "' appears twice");
+        ids.emplace_back(d->id);
+    }
+    const segue_plugin_descriptor* d = nullptr;
+    for (uint32_t i = 0; i < count; ++i)
+        if (c.id == f->get_plugin_descriptor(f, i)->id) d = f->get_plugin_descriptor(f, i);
+    if (!d) fail("no descriptor with id '" + c.id + "'");
+    if (!segue_version_is_compatible(d->abi)) fail("descriptor ABI version " + std::to_string(d->abi.major) + "." + std::to_string(d->abi.minor));
+    const std::string id = d->id;
+    bool charsOk = !id.empty() && id.front() != '.' && id.back() != '.' && id.find('.') != std::string::npos &&
+                   id.find("..") == std::string::npos;
+    for (char ch : id) charsOk = charsOk && (std::isalnum((unsigned char)ch) || ch == '.' || ch == '-' || ch == '_');
+    if (!charsOk) fail("id '" + id + "' is not reverse-domain ([A-Za-z0-9._-], at least one dot, no empty part)");
+    for (const char* field : {d->name, d->vendor, d->version})
+        if (!field || !*field) fail("name, vendor and version must be non-empty strings");
+    if (!d->description) fail("description is NULL (use \"\")");
+    if (d->kind != SEGUE_PLUGIN_INSTRUMENT && d->kind != SEGUE_PLUGIN_EFFECT && d->kind != SEGUE_PLUGIN_TRANSFORMER)
+        fail("kind " + std::to_string(int(d->kind)) + " is none of instrument, effect, transformer");
+    if (!d->features) fail("features is NULL (use an empty list)");
+    for (const char* const* ft = d->features; *ft; ++ft)
+        if (!**ft || std::strchr(*ft, ' ')) fail(std::string("feature '") + *ft + "' is empty or has a space");
+    Harness h(c.path, c.id);
+    if (h.plugin()->desc != d) fail("plugin->desc is not the factory's descriptor");
+    const PluginInstance& in = h.instance();
+    if (d->kind == SEGUE_PLUGIN_INSTRUMENT && in.inputChannels() != 0)
+        fail("an instrument declares " + std::to_string(in.inputChannels()) + " input channels (expected 0)");
+    if (d->kind != SEGUE_PLUGIN_INSTRUMENT && in.inputChannels() == 0) fail("an effect declares no input channel");
+    if (in.outputChannels() < 1) fail("no output channel");
+}
+
+void testParams(Context& c) {
+    Harness h(c.path, c.id);
+    PluginInstance& in = h.instance();
+    const segue_plugin_params* ext = in.paramsExtension();
+    if (!ext) {
+        c.note = "no parameters";
+        return;
+    }
+    if (!ext->count || !ext->get_info || !ext->get_value || !ext->value_to_text || !ext->text_to_value || !ext->flush)
+        fail("segue.params/1 has a NULL function");
+    segue_param_info info{};
+    if (ext->get_info(h.plugin(), ext->count(h.plugin()), &info)) fail("get_info(count) returned true");
+    std::vector<uint32_t> ids;
+    std::vector<std::string> names;
+    for (const ParamDesc& p : in.params()) {
+        const std::string where = "parameter " + std::to_string(p.id) + " '" + p.name + "'";
+        if (p.name.empty()) fail("parameter " + std::to_string(p.id) + " has no name");
+        if (std::find(ids.begin(), ids.end(), p.id) != ids.end()) fail(where + ": id used twice");
+        if (std::find(names.begin(), names.end(), p.name) != names.end()) fail(where + ": name used twice");
+        ids.push_back(p.id);
+        names.push_back(p.name);
+        if (!std::isfinite(p.minValue) || !std::isfinite(p.maxValue) || !std::isfinite(p.defaultValue))
+            fail(where + ": non-finite range or default");
+        if (!(p.minValue < p.maxValue)) fail(where + ": min " + fmt(p.minValue) + " is not below max " + fmt(p.maxValue));
+        if (p.defaultValue < p.minValue || p.defaultValue > p.maxValue) fail(where + ": default outside the range");
+        if (p.stepped() && (p.minValue != std::floor(p.minValue) || p.maxValue != std::floor(p.maxValue) ||
+                            p.defaultValue != std::floor(p.defaultValue)))
+            fail(where + ": stepped, but its range or default is not whole");
+        if ((p.flags & SEGUE_PARAM_BYPASS) && (p.minValue != 0.0 || p.maxValue != 1.0)) fail(where + ": bypass must range 0..1");
+        Result<double> value = in.paramValue(p.id);
+        if (!value || *value != p.defaultValue) fail(where + ": get_value after create is not the default");
+        // value -> text -> value at a spread of values
+        std::vector<double> probes{p.minValue, p.maxValue, p.defaultValue};
+        std::uniform_real_distribution<double> u(p.minValue, p.maxValue);
+        for (int i = 0; i < 5 + 2 * c.strictness; ++i) probes.push_back(p.stepped() ? std::round(u(c.random)) : u(c.random));
+        std::vector<std::string> enumNames;
+        for (double v : probes) {
+            const std::string text = in.valueToText(p.id, v);
+            if (text.empty()) fail(where + ": value_to_text(" + fmt(v) + ") gave nothing");
+            Result<double> back = in.textToValue(p.id, text);
+            if (!back) fail(where + ": text_to_value('" + text + "') failed");
+            const double tolerance = p.stepped() ? 0.0 : 1e-3 * (std::fabs(v) + (p.maxValue - p.minValue) * 1e-3);
+            if (!(std::fabs(*back - v) <= tolerance))
+                fail(where + ": " + fmt(v, 9) + " -> '" + text + "' -> " + fmt(*back, 9));
+        }
+        if (p.isEnum()) {
+            for (double v = p.minValue; v <= p.maxValue; v += 1.0) {
+                const std::string name = in.valueToText(p.id, v);
+                if (std::find(enumNames.begin(), enumNames.end(), name) != enumNames.end())
+                    fail(where + ": enum value name '" + name + "' used twice");
+                enumNames.push_back(name);
+            }
+        }
+    }
+    char small[1];
+    if (!in.params().empty() && ext->value_to_text(h.plugin(), in.params()[0].id, in.params()[0].defaultValue, small, 0))
+        fail("value_to_text into a buffer of 0 bytes returned true");
+    c.note = std::to_string(in.params().size()) + " parameters";
+}
+
+void testProcess(Context& c) {
+    const uint32_t maxFrames = c.strictness >= 4 ? 8192 : 1024;
+    for (double rate : ratesFor(c.strictness)) {
+        Harness h(c.path, c.id);
+        h.activate(rate, maxFrames);
+        for (Signal s : {Signal::Silence, Signal::Noise, Signal::Impulses, Signal::Denormals}) {
+            const int64_t total = int64_t(rate * secondsPerRun(c.strictness));
+            OutputCheck check;
+            for (int64_t done = 0; done < total;) {
+                const uint32_t frames = randomBlock(c.random, maxFrames);
+                fillInput(h, s, frames, c.random);
+                EventList events;
+                if (h.instrument()) randomNotes(events, frames, c.random, s == Signal::Silence ? 0 : 3);
+                const bool silent = s == Signal::Silence;
+                h.process(frames, events, silent, done);
+                for (auto& ch : h.out()) check.add(ch.data(), frames);
+                done += frames;
+            }
+            check.require(std::string(signalName(s)) + " at " + fmt(rate, 6) + " Hz");
+        }
+    }
+}
+
+// Runs `h` through the same seeded sequence; returns the output (channel 0 then 1 ...).
+std::vector<float> runSequence(Harness& h, uint64_t seed, int blocks) {
+    std::mt19937_64 random(seed);
+    std::vector<float> out;
+    for (int b = 0; b < blocks; ++b) {
+        const uint32_t frames = 256;
+        fillInput(h, Signal::Noise, frames, random);
+        EventList events;
+        if (h.instrument()) randomNotes(events, frames, random, 4);
+        h.process(frames, events, false, int64_t(b) * frames);
+        for (auto& ch : h.out()) out.insert(out.end(), ch.begin(), ch.begin() + frames);
+    }
+    return out;
+}
+
+void compareRuns(const std::vector<float>& a, const std::vector<float>& b, const std::string& what, bool exact) {
+    double worst = 0.0;
+    size_t at = 0;
+    for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+        const double d = std::fabs(double(a[i]) - double(b[i]));
+        if (!(d <= worst)) worst = d, at = i;
+    }
+    if (std::isnan(worst) || worst > (exact ? 0.0 : 1e-6))
+        fail(what + " differs from a fresh instance by " + fmt(worst) + " at sample " + std::to_string(at));
+}
+
+void testReset(Context& c) {
+    const int blocks = 20 + 4 * c.strictness;
+    const bool exact = c.strictness >= 8;
+    Harness a(c.path, c.id), fresh(c.path, c.id), fresh96(c.path, c.id);
+    a.activate(48000.0, 512);
+    fresh.activate(48000.0, 512);
+    (void)runSequence(a, c.random(), blocks); // dirty state
+    a.plugin()->reset(a.plugin());
+    const uint64_t seed = c.random();
+    compareRuns(runSequence(a, seed, blocks), runSequence(fresh, seed, blocks), "output after reset()", exact);
+    a.instance().deactivate();
+    a.activate(96000.0, 512);
+    fresh96.activate(96000.0, 512);
+    const uint64_t seed2 = c.random();
+    compareRuns(runSequence(a, seed2, blocks), runSequence(fresh96, seed2, blocks), "output after re-activation at 96 kHz", exact);
+}
+
+void testMidi(Context& c) {
+    Harness h(c.path, c.id);
+    h.activate(48000.0, 1024);
+    std::uniform_int_distribution<int> byte(0, 255), data(0, 127), kind(0, 11), frameOf(0, 1023), ch(0, 15);
+    OutputCheck check;
+    const int blocks = 40 + 20 * c.strictness;
+    for (int b = 0; b < blocks; ++b) {
+        const uint32_t frames = randomBlock(c.random, 1024);
+        std::uniform_int_distribution<int> frameIn(0, int(frames) - 1);
+        fillInput(h, Signal::Noise, frames, c.random);
+        EventList events;
+        for (int e = 0; e < 8; ++e) {
+            const uint32_t f = uint32_t(frameIn(c.random));
+            const uint8_t chan = uint8_t(ch(c.random));
+            switch (kind(c.random)) {
+            case 0: events.midi(f, 0x80 | chan, uint8_t(data(c.random)), 0); break;                      // note-off, maybe without note-on
+            case 1: case 2: events.midi(f, 0x90 | chan, uint8_t(data(c.random)), uint8_t(data(c.random))); break; // note-on (velocity 0 = off)
+            case 3: events.midi(f, 0x90 | chan, 60, 100); events.midi(f, 0x90 | chan, 60, 100); break; // the same note twice
+            case 4: events.midi(f, 0xB0 | chan, 64, uint8_t(data(c.random) >= 64 ? 127 : 0)); break;  // sustain
+            case 5: events.midi(f, 0xB0 | chan, uint8_t(data(c.random)), uint8_t(data(c.random))); break;
+            case 6: events.midi(f, 0xE0 | chan, uint8_t(data(c.random)), uint8_t(byte(c.random) & 1 ? 127 : 0)); break;
+            case 7: events.midi(f, 0xC0 | chan, uint8_t(data(c.random)), 0); break;
+            case 8: events.midi(f, 0xA0 | chan, uint8_t(data(c.random)), uint8_t(data(c.random))); break;
+            case 9: events.midi(f, 0xD0 | chan, uint8_t(data(c.random)), 0); break;
+            case 10: events.midi(f, uint8_t(byte(c.random)), uint8_t(byte(c.random)), uint8_t(byte(c.random))); break; // garbage
+            default: events.midi(f, 0xB0 | chan, 123, 0); break; // all notes off
+            }
+        }
+        events.sort();
+        h.process(frames, events, false);
+        for (auto& o : h.out()) check.add(o.data(), frames);
+    }
+    check.require("random MIDI");
+    // All sound off on every channel, then silence: an instrument must fall silent at once.
+    EventList off;
+    for (int chan = 0; chan < 16; ++chan) {
+        off.midi(0, uint8_t(0xB0 | chan), 64, 0);
+        off.midi(0, uint8_t(0xB0 | chan), 123, 0);
+        off.midi(0, uint8_t(0xB0 | chan), 120, 0);
+    }
+    fillInput(h, Signal::Silence, 1024, c.random);
+    h.process(1024, off, true);
+    if (h.instrument()) {
+        EventList none;
+        for (int b = 0; b < 4; ++b) h.process(1024, none, true);
+        float peak = 0.0f;
+        for (auto& o : h.out()) for (uint32_t i = 0; i < 1024; ++i) peak = std::max(peak, std::fabs(o[i]));
+        if (peak > 1e-5f) fail("still sounding (peak " + fmt(20 * std::log10(peak)) + " dBFS) 85 ms after all sound off (CC 120)");
+    }
+}
+
+void testParamFuzz(Context& c) {
+    Harness h(c.path, c.id);
+    std::vector<ParamDesc> params;
+    for (const ParamDesc& p : h.instance().params())
+        if (p.flags & SEGUE_PARAM_AUTOMATABLE) params.push_back(p);
+    if (params.empty()) {
+        c.note = "no automatable parameter";
+        return;
+    }
+    h.activate(48000.0, 2048);
+    std::uniform_int_distribution<size_t> pick(0, params.size() - 1);
+    std::uniform_real_distribution<double> unit(-0.1, 1.1);
+    OutputCheck check;
+    const int blocks = 10 + 10 * c.strictness;
+    for (int b = 0; b < blocks; ++b) {
+        const uint32_t frames = randomBlock(c.random, 2048);
+        fillInput(h, Signal::Noise, frames, c.random);
+        EventList events;
+        for (uint32_t f = 0; f < frames; ++f) { // a change on every frame, values beyond the range included
+            const ParamDesc& p = params[pick(c.random)];
+            events.param(f, p.id, p.minValue + unit(c.random) * (p.maxValue - p.minValue));
+        }
+        if (h.instrument()) {
+            EventList notes;
+            randomNotes(notes, frames, c.random, 4);
+            events.events.insert(events.events.end(), notes.events.begin(), notes.events.end());
+            events.sort();
+        }
+        h.process(frames, events, false);
+        for (auto& o : h.out()) check.add(o.data(), frames);
+    }
+    check.require("parameters changed on every frame", 1e4f); // +80 dBFS: extreme settings may be loud, not unbounded
+    c.note = std::to_string(params.size()) + " parameters";
+}
+
+void testState(Context& c) {
+    Harness a(c.path, c.id), b(c.path, c.id);
+    Result<std::string> s1 = a.instance().saveState();
+    if (!s1) fail(s1.error().message);
+    if (s1->empty()) {
+        c.note = "no state";
+        return;
+    }
+    if (Result<void> r = b.instance().loadState(*s1); !r) fail("loading its own default state: " + r.error().message);
+    Result<std::string> s2 = b.instance().saveState();
+    if (!s2 || *s2 != *s1) fail("save, load, save of the defaults gives other bytes");
+    // Random values.
+    std::vector<std::pair<uint32_t, double>> values;
+    for (const ParamDesc& p : a.instance().params()) {
+        std::uniform_real_distribution<double> u(p.minValue, p.maxValue);
+        values.emplace_back(p.id, p.stepped() ? std::round(u(c.random)) : u(c.random));
+    }
+    a.instance().setParams(values);
+    a.activate(48000.0, 512); // flushed values are applied on activation
+    Result<std::string> s3 = a.instance().saveState();
+    Harness d(c.path, c.id);
+    if (!s3 || !d.instance().loadState(*s3)) fail("loading a state with random parameter values failed");
+    Result<std::string> s4 = d.instance().saveState();
+    if (!s4 || *s4 != *s3) fail("save, load, save with random parameter values gives other bytes");
+    for (const auto& [id, v] : values) {
+        Result<double> got = d.instance().paramValue(id);
+        Result<double> want = a.instance().paramValue(id);
+        if (!got || !want || *got != *want) fail("parameter " + std::to_string(id) + " did not survive the state");
+    }
+    // Garbage: nothing of it may be accepted, and the instance keeps working.
+    Harness g(c.path, c.id);
+    std::vector<std::string> garbage{"", std::string(1, '\0'), "garbage", std::string(7, '\xff')};
+    std::uniform_int_distribution<int> byte(0, 255);
+    for (int i = 0; i < 4 + c.strictness; ++i) {
+        std::string r(size_t(1 + byte(c.random) * (1 + i * 8)), '\0');
+        for (char& ch : r) ch = char(byte(c.random));
+        garbage.push_back(r);
+    }
+    const size_t cuts = c.strictness >= 8 ? s3->size() : std::min<size_t>(s3->size(), 16);
+    for (size_t i = 0; i < cuts; ++i) garbage.push_back(s3->substr(0, c.strictness >= 8 ? i : i * s3->size() / cuts));
+    for (const std::string& bytes : garbage)
+        if (g.instance().loadState(bytes)) fail("accepted a garbage state of " + std::to_string(bytes.size()) + " bytes");
+    g.activate(48000.0, 512);
+    OutputCheck check;
+    for (int i = 0; i < 8; ++i) {
+        fillInput(g, Signal::Noise, 512, c.random);
+        EventList events;
+        if (g.instrument()) randomNotes(events, 512, c.random, 3);
+        g.process(512, events, false);
+        for (auto& o : g.out()) check.add(o.data(), 512);
+    }
+    check.require("after garbage states");
+    // Loading while active reaches the audio thread.
+    if (!g.instance().loadState(*s3)) fail("loading a valid state while active failed");
+    c.note = std::to_string(s3->size()) + " bytes";
+}
+
+void testRealtime(Context& c) {
+    if (!rt::g_interposed.load()) {
+        c.note = "not checked: this program does not interpose malloc";
+        return;
+    }
+    Harness h(c.path, c.id);
+    h.activate(48000.0, 4096);
+    std::vector<ParamDesc> params = h.instance().params();
+    const long allocations = rt::g_allocations.load(), locks = rt::g_locks.load();
+    for (int b = 0; b < 20 + 10 * c.strictness; ++b) {
+        const uint32_t frames = randomBlock(c.random, 4096);
+        fillInput(h, b % 3 == 2 ? Signal::Silence : Signal::Noise, frames, c.random);
+        EventList events;
+        events.events.reserve(64);
+        randomNotes(events, frames, c.random, 4);
+        for (int i = 0; i < 4 && !params.empty(); ++i) {
+            const ParamDesc& p = params[size_t(c.random() % params.size())];
+            std::uniform_real_distribution<double> u(p.minValue, p.maxValue);
+            events.param(uint32_t(c.random() % frames), p.id, u(c.random));
+        }
+        events.sort();
+        h.process(frames, events, b % 3 == 2);
+    }
+    const long a = rt::g_allocations.load() - allocations, l = rt::g_locks.load() - locks;
+    if (a > 0 || l > 0)
+        fail(std::to_string(a) + " allocations and " + std::to_string(l) + " lock calls inside process()");
+}
+
+void testLatency(Context& c) {
+    Harness h(c.path, c.id);
+    if (h.instrument()) {
+        c.note = "not applicable (instrument)";
+        return;
+    }
+    h.activate(48000.0, 64);
+    const uint32_t declared = h.instance().latencyFrames();
+    const int64_t total = int64_t(declared) + 4096;
+    std::vector<float> y;
+    for (int64_t done = 0; done < total; done += 64) {
+        for (auto& ch : h.in()) std::fill(ch.begin(), ch.end(), 0.0f);
+        if (done == 0) for (auto& ch : h.in()) ch[0] = 0.5f;
+        EventList none;
+        h.process(64, none, done != 0);
+        y.insert(y.end(), h.out()[0].begin(), h.out()[0].begin() + 64);
+    }
+    float peak = 0.0f;
+    for (float v : y) peak = std::max(peak, std::isfinite(v) ? std::fabs(v) : 1e30f);
+    if (!(peak > 0.0f) || peak >= 1e30f) fail(peak >= 1e30f ? "NaN or Inf in the impulse response" : "no output for an impulse");
+    size_t measured = 0;
+    while (measured < y.size() && std::fabs(y[measured]) <= 1e-3f * peak) ++measured;
+    if (measured != declared)
+        fail("declared latency " + std::to_string(declared) + " frames, measured impulse delay " + std::to_string(measured));
+    c.note = std::to_string(declared) + " frames";
+}
+
+void testTail(Context& c) {
+    Harness h(c.path, c.id);
+    const double rate = 48000.0;
+    h.activate(rate, 512);
+    uint32_t tail = h.instance().tailFrames();
+    if (tail == SEGUE_TAIL_INFINITE) {
+        c.note = "infinite tail declared";
+        return;
+    }
+    // Half a second of signal (noise, or notes for an instrument), then silence.
+    for (int b = 0; b < int(rate / 2 / 512); ++b) {
+        fillInput(h, Signal::Noise, 512, c.random);
+        EventList events;
+        if (h.instrument() && b == 0) for (int n = 0; n < 4; ++n) events.midi(0, 0x90, uint8_t(48 + 5 * n), 100);
+        h.process(512, events, false);
+    }
+    tail = h.instance().tailFrames();
+    EventList release;
+    if (h.instrument()) { // instruments: the release after all notes off counts as the tail (10 s at most)
+        release.midi(0, 0xB0, 123, 0);
+        tail = std::max<uint32_t>(tail, uint32_t(10 * rate));
+    }
+    int64_t silentFrames = 0, sleptAt = -1;
+    float latePeak = 0.0f;
+    const int64_t limit = int64_t(tail) + 4 * 512;
+    while (silentFrames < limit) {
+        fillInput(h, Signal::Silence, 512, c.random);
+        EventList none;
+        const segue_process_status s = h.process(512, silentFrames == 0 ? release : none, true);
+        for (auto& o : h.out())
+            for (int i = 0; i < 512; ++i)
+                if (silentFrames + i >= int64_t(tail)) latePeak = std::max(latePeak, std::fabs(o[size_t(i)]));
+        silentFrames += 512;
+        if (s == SEGUE_PROCESS_SLEEP) {
+            sleptAt = silentFrames;
+            break;
+        }
+    }
+    if (latePeak > 1e-5f)
+        fail("output at " + fmt(20 * std::log10(latePeak)) + " dBFS after the declared tail of " + std::to_string(tail) + " frames");
+    if (sleptAt < 0) fail("did not return SEGUE_PROCESS_SLEEP within the tail (" + std::to_string(tail) + " frames) + 4 blocks");
+    c.note = "tail " + std::to_string(tail) + " frames, asleep after " + std::to_string(sleptAt);
+}
+
+// The raw entry of a library, for the tests that call it directly.
+const segue_plugin_entry_t* rawEntry(const std::string& path) {
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+        const char* why = dlerror();
+        fail(std::string("dlopen(RTLD_NOW): ") + (why ? why : "?"));
+    }
+    const auto* entry = static_cast<const segue_plugin_entry_t*>(dlsym(handle, SEGUE_PLUGIN_ENTRY_SYMBOL));
+    if (!entry) fail("no symbol segue_plugin_entry");
+    return entry; // the child exits soon: never closed
+}
+
+void testUnknownIds(Context& c) {
+    const segue_plugin_entry_t* entry = rawEntry(c.path);
+    if (!segue_version_is_compatible(entry->abi) || !entry->init(c.path.c_str())) fail("entry init failed");
+    if (entry->get_factory("segue.no-such-factory/1")) fail("get_factory of an unknown id is not NULL");
+    if (entry->get_factory("segue.plugin-factory/999")) fail("get_factory of an unknown revision is not NULL");
+    const auto* f = static_cast<const segue_plugin_factory*>(entry->get_factory(SEGUE_PLUGIN_FACTORY_ID));
+    if (!f) fail("no plug-in factory");
+    const uint32_t count = f->get_plugin_count(f);
+    if (f->get_plugin_descriptor(f, count)) fail("get_plugin_descriptor(count) is not NULL");
+    if (f->get_plugin_descriptor(f, count + 1000)) fail("get_plugin_descriptor(count + 1000) is not NULL");
+    segue_host host{};
+    host.abi = SEGUE_PLUGIN_VERSION_INIT;
+    host.name = host.vendor = host.version = "validator";
+    host.get_extension = [](const segue_host*, const char*) -> const void* { return nullptr; };
+    host.request_restart = [](const segue_host*) {};
+    host.request_process = [](const segue_host*) {};
+    if (f->create_plugin(f, &host, "org.segue.validator.no-such-plugin")) fail("create_plugin of an unknown id is not NULL");
+    if (f->create_plugin(f, &host, "")) fail("create_plugin of \"\" is not NULL");
+    for (uint32_t i = 0; i < count; ++i) {
+        const segue_plugin_descriptor* d = f->get_plugin_descriptor(f, i);
+        const segue_plugin* p = d ? f->create_plugin(f, &host, d->id) : nullptr;
+        if (!p) fail(std::string("create_plugin of its own id '") + (d ? d->id : "?") + "' gave NULL");
+        if (!p->init(p)) fail("init failed");
+        for (const char* id : {"segue.no-such-extension/1", "segue.params/999", "", "segue.params"})
+            if (p->get_extension(p, id)) fail(std::string("get_extension(\"") + id + "\") is not NULL");
+        p->destroy(p);
+    }
+    entry->deinit();
+}
+
+void testScanTime(Context& c) {
+    const auto start = Clock::now();
+    {
+        Result<std::shared_ptr<PluginLibrary>> library = PluginLibrary::open(c.path);
+        if (!library) fail(library.error().message);
+        (void)(*library)->describe();
+    }
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    const double limit = c.strictness >= 8 ? 100.0 : 250.0;
+    if (ms > limit) fail("load, list and unload took " + fmt(ms) + " ms (limit " + fmt(limit) + " ms)");
+    c.note = fmt(ms, 3) + " ms";
+}
+
+using TestFunction = void (*)(Context&);
+const std::map<std::string, TestFunction>& testFunctions() {
+    static const std::map<std::string, TestFunction> functions{
+        {"scan-time", &testScanTime}, {"unknown-ids", &testUnknownIds}, {"descriptor", &testDescriptor},
+        {"params", &testParams},      {"process", &testProcess},        {"reset", &testReset},
+        {"midi", &testMidi},          {"param-fuzz", &testParamFuzz},   {"state", &testState},
+        {"realtime", &testRealtime},  {"latency", &testLatency},        {"tail", &testTail}};
+    return functions;
+}
+
+// ---- the parent's side ------------------------------------------------------------------------------
+
+std::string signalDescription(int sig) {
+    const char* name = strsignal(sig);
+    return "crashed: signal " + std::to_string(sig) + " (" + (name ? name : "?") + ")";
+}
+
+// Runs `body` in a child; its result line comes back through a pipe. `body` returns "P note" or "F why".
+TestResult runInChild(const std::string& plugin, const std::string& test, double timeoutSeconds,
+                      const std::function<std::string()>& body) {
+    TestResult result;
+    result.plugin = plugin;
+    result.test = test;
+    int fds[2];
+    if (pipe(fds) != 0) {
+        result.reason = "pipe() failed";
+        return result;
+    }
+    std::fflush(stdout);
+    std::fflush(stderr);
+    const auto start = Clock::now();
+    const pid_t pid = fork();
+    if (pid < 0) {
+        close(fds[0]);
+        close(fds[1]);
+        result.reason = "fork() failed";
+        return result;
+    }
+    if (pid == 0) {
+        close(fds[0]);
+        std::string line;
+        try {
+            line = body();
+        } catch (const Failure& f) {
+            line = "F " + f.reason;
+        } catch (const std::exception& e) {
+            line = std::string("F exception: ") + e.what();
+        } catch (...) {
+            line = "F unknown exception";
+        }
+        line += "\n";
+        ssize_t written = 0;
+        while (written < ssize_t(line.size())) {
+            const ssize_t n = write(fds[1], line.data() + written, line.size() - size_t(written));
+            if (n <= 0) break;
+            written += n;
+        }
+        close(fds[1]);
+        _exit(0);
+    }
+    close(fds[1]);
+    std::string text;
+    bool timedOut = false;
+    for (;;) {
+        const double left = timeoutSeconds - std::chrono::duration<double>(Clock::now() - start).count();
+        if (left <= 0.0) {
+            timedOut = true;
+            break;
+        }
+        pollfd p{fds[0], POLLIN, 0};
+        const int ready = poll(&p, 1, int(std::min(left, 1.0) * 1000.0) + 1);
+        if (ready < 0 && errno == EINTR) continue;
+        if (ready <= 0) continue;
+        char buffer[4096];
+        const ssize_t n = read(fds[0], buffer, sizeof buffer);
+        if (n <= 0) break;
+        text.append(buffer, size_t(n));
+    }
+    close(fds[0]);
+    int status = 0;
+    if (timedOut) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        result.reason = "timed out after " + fmt(timeoutSeconds) + " s";
+    } else {
+        waitpid(pid, &status, 0);
+        if (WIFSIGNALED(status)) result.reason = signalDescription(WTERMSIG(status));
+        else if (text.size() >= 2 && text[0] == 'P') result.passed = true, result.reason = text.substr(2);
+        else if (text.size() >= 2 && text[0] == 'F') result.reason = text.substr(2);
+        else result.reason = "the test process exited with status " + std::to_string(WEXITSTATUS(status)) + " and no result";
+    }
+    while (!result.reason.empty() && result.reason.back() == '\n') result.reason.pop_back();
+    result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    return result;
+}
+
+std::string findProbe(const ValidateOptions& options) {
+    namespace fs = std::filesystem;
+    if (!options.probeExecutable.empty()) return options.probeExecutable;
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const fs::path probe = self.parent_path() / "segue-plugin-probe";
+        if (fs::exists(probe, ec)) return probe.string();
+    }
+#ifdef SEGUE_PLUGIN_PROBE_PATH
+    if (fs::exists(SEGUE_PLUGIN_PROBE_PATH, ec)) return SEGUE_PLUGIN_PROBE_PATH;
+#endif
+    return {};
+}
+
+// `load`: the probe program dlopens the library in a process of its own (exec: nothing else loaded).
+TestResult runLoad(const ValidateOptions& options, const std::string& label) {
+    const std::string probe = findProbe(options);
+    if (probe.empty()) {
+        TestResult r = runInChild(label, "load", options.timeoutSeconds, [&] {
+            (void)rawEntry(options.path);
+            return std::string("P in a forked child (segue-plugin-probe not found)");
+        });
+        return r;
+    }
+    return runInChild(label, "load", options.timeoutSeconds, [&]() -> std::string {
+        int fds[2];
+        if (pipe(fds) != 0) return "F pipe() failed";
+        const pid_t pid = fork();
+        if (pid == 0) {
+            dup2(fds[1], STDOUT_FILENO);
+            dup2(fds[1], STDERR_FILENO);
+            close(fds[0]);
+            execl(probe.c_str(), probe.c_str(), options.path.c_str(), static_cast<char*>(nullptr));
+            _exit(127);
+        }
+        close(fds[1]);
+        std::string out;
+        char buffer[1024];
+        ssize_t n;
+        while ((n = read(fds[0], buffer, sizeof buffer)) > 0) out.append(buffer, size_t(n));
+        close(fds[0]);
+        int status = 0;
+        waitpid(pid, &status, 0);
+        while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+        if (WIFSIGNALED(status)) return "F " + signalDescription(WTERMSIG(status)) + " while loading";
+        if (WEXITSTATUS(status) != 0) return "F " + (out.empty() ? "the probe failed" : out);
+        return "P " + out;
+    });
+}
+
+} // namespace
+
+const std::vector<std::string>& validatorTests() { return kTests; }
+
+Result<ValidateReport> validatePlugins(const ValidateOptions& options) {
+    if (options.strictness < 1 || options.strictness > 10)
+        return makeError(ErrorCode::InvalidArgument, "--strictness: expected 1..10, found " + std::to_string(options.strictness));
+    for (const std::string& t : options.only)
+        if (std::find(kTests.begin(), kTests.end(), t) == kTests.end())
+            return makeError(ErrorCode::InvalidArgument, "unknown test '" + t + "'");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(options.path, ec))
+        return makeError(ErrorCode::FileNotFound, options.path + ": expected a plug-in library (a file), found none");
+    const auto wanted = [&](const std::string& t) {
+        return options.only.empty() || std::find(options.only.begin(), options.only.end(), t) != options.only.end();
+    };
+    const std::string label = std::filesystem::path(options.path).filename().string();
+    ValidateReport report;
+    if (wanted("load")) {
+        report.results.push_back(runLoad(options, label));
+        if (!report.results.back().passed) return report; // nothing else can run
+    }
+    const auto contextFor = [&](const std::string& id, const std::string& test) {
+        Context c;
+        c.path = options.path;
+        c.id = id;
+        c.strictness = options.strictness;
+        c.random.seed(fnv(id + "/" + test, fnv(std::to_string(options.seed))));
+        return c;
+    };
+    const auto run = [&](const std::string& plugin, const std::string& id, const std::string& test) {
+        report.results.push_back(runInChild(plugin, test, options.timeoutSeconds, [&]() -> std::string {
+            Context c = contextFor(id, test);
+            testFunctions().at(test)(c);
+            return "P " + c.note;
+        }));
+    };
+    for (const char* test : {"scan-time", "unknown-ids"})
+        if (wanted(test)) run(label, "", test);
+    // The ids, listed by a child (the parent never loads the library).
+    std::vector<std::string> ids;
+    TestResult listing = runInChild(label, "list", options.timeoutSeconds, [&]() -> std::string {
+        Result<std::shared_ptr<PluginLibrary>> library = PluginLibrary::open(options.path);
+        if (!library) fail(library.error().message);
+        std::string line = "P";
+        for (const PluginInfo& info : (*library)->describe()) line += " " + info.id;
+        return line;
+    });
+    if (!listing.passed) {
+        report.results.push_back(listing);
+        return report;
+    }
+    std::istringstream words(listing.reason);
+    for (std::string id; words >> id;)
+        if (options.id.empty() || id == options.id) ids.push_back(id);
+    if (ids.empty()) {
+        TestResult r;
+        r.plugin = label;
+        r.test = "descriptor";
+        r.reason = options.id.empty() ? "the library lists no plug-in" : "no plug-in with id '" + options.id + "'";
+        report.results.push_back(r);
+        return report;
+    }
+    for (const std::string& id : ids)
+        for (const std::string& test : kTests) {
+            if (test == "load" || test == "scan-time" || test == "unknown-ids" || !wanted(test)) continue;
+            run(id, id, test);
+        }
+    return report;
+}
+
+} // namespace segue::plugins

@@ -1,0 +1,111 @@
+// segue plugin list | validate | probe: the plug-in host's command line.
+//   segue plugin list [--json FILE]
+//   segue plugin validate PATH [--id ID] [--seed N] [--strictness 1..10] [--timeout S] [--test NAME]... [--json FILE]
+// Also registers the "plugin" scene insert type, so `segue render` and `segue play` handle scenes with
+// plug-ins.
+#include "Commands.h"
+
+#include "segue/plugins/PluginHost.h"
+#include "segue/plugins/PluginScene.h"
+#include "segue/plugins/Validator.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+namespace segue::cli {
+
+namespace {
+
+// Scene files with plug-ins work in every command.
+struct RegisterPluginScenes {
+    RegisterPluginScenes() { plugins::registerSceneTypes(); }
+} g_registerPluginScenes;
+
+struct ListArgs {
+    std::string json;
+};
+
+int runList(const ListArgs& args) {
+    plugins::PluginRegistry& registry = plugins::PluginRegistry::global();
+    const auto& list = registry.plugins();
+    std::printf("%-22s %-12s %-8s %-20s %s\n", "id", "kind", "version", "name", "from");
+    for (const plugins::PluginInfo& p : list)
+        std::printf("%-22s %-12s %-8s %-20s %s\n", p.id.c_str(), plugins::toString(p.kind), p.version.c_str(),
+                    p.name.c_str(), p.path.empty() ? "(built in)" : p.path.c_str());
+    for (const plugins::PluginInfo& p : registry.shadowed())
+        std::printf("%-22s %-12s %-8s %-20s %s (shadowed)\n", p.id.c_str(), plugins::toString(p.kind),
+                    p.version.c_str(), p.name.c_str(), p.path.c_str());
+    for (const plugins::ScanProblem& problem : registry.problems())
+        std::fprintf(stderr, "segue plugin list: %s\n", problem.message.c_str());
+    std::printf("search path:");
+    for (const std::string& folder : plugins::PluginRegistry::searchPaths()) std::printf(" %s", folder.c_str());
+    std::printf("\n");
+    if (!args.json.empty()) {
+        nlohmann::json j = nlohmann::json::array();
+        for (const plugins::PluginInfo& p : list)
+            j.push_back({{"id", p.id}, {"name", p.name}, {"vendor", p.vendor}, {"version", p.version},
+                         {"kind", plugins::toString(p.kind)}, {"features", p.features}, {"path", p.path}});
+        std::ofstream(args.json) << j.dump(2) << "\n";
+    }
+    return 0;
+}
+
+struct ValidateArgs {
+    plugins::ValidateOptions options;
+    std::string json;
+};
+
+int runValidate(const ValidateArgs& args) {
+    std::printf("validating %s (seed %llu, strictness %d)\n", args.options.path.c_str(),
+                (unsigned long long)args.options.seed, args.options.strictness);
+    std::fflush(stdout);
+    Result<plugins::ValidateReport> report = plugins::validatePlugins(args.options);
+    if (!report) {
+        std::fprintf(stderr, "segue plugin validate: %s\n", report.error().describe().c_str());
+        return 2;
+    }
+    int failed = 0;
+    for (const plugins::TestResult& r : report->results) {
+        failed += r.passed ? 0 : 1;
+        std::printf("%-4s %-22s %-12s %7.2f s  %s\n", r.passed ? "pass" : "FAIL", r.plugin.c_str(), r.test.c_str(),
+                    r.seconds, r.reason.c_str());
+    }
+    std::printf("%d of %zu tests passed\n", int(report->results.size()) - failed, report->results.size());
+    if (!args.json.empty()) {
+        nlohmann::json j = {{"path", args.options.path}, {"seed", args.options.seed},
+                            {"strictness", args.options.strictness}, {"results", nlohmann::json::array()}};
+        for (const plugins::TestResult& r : report->results)
+            j["results"].push_back({{"plugin", r.plugin}, {"test", r.test}, {"passed", r.passed},
+                                    {"reason", r.reason}, {"seconds", r.seconds}});
+        std::ofstream(args.json) << j.dump(2) << "\n";
+    }
+    return report->allPassed() ? 0 : 1;
+}
+
+void addPluginCommands(CLI::App& plugin, int& exitCode) {
+    auto list = std::make_shared<ListArgs>();
+    CLI::App* listCmd = plugin.add_subcommand("list", "List the plug-ins: built in, then SEGUE_PLUGIN_PATH and the default folder");
+    listCmd->add_option("--json", list->json, "Also write the list as JSON");
+    listCmd->callback([list, &exitCode] { exitCode = runList(*list); });
+
+    auto validate = std::make_shared<ValidateArgs>();
+    CLI::App* v = plugin.add_subcommand("validate", "Test a plug-in library, each test in a child process with a timeout");
+    v->add_option("path", validate->options.path, "The plug-in library (.so)")->required();
+    v->add_option("--id", validate->options.id, "Only this plug-in of the library");
+    v->add_option("--seed", validate->options.seed, "Seed of the random inputs (default 1)");
+    v->add_option("--strictness", validate->options.strictness, "1 (quick) .. 10 (every rate, longest runs; default 5)");
+    v->add_option("--timeout", validate->options.timeoutSeconds, "Seconds per test (default 60)");
+    v->add_option("--test", validate->options.only, "Run only this test (repeatable)");
+    v->add_option("--json", validate->json, "Also write the results as JSON");
+    v->callback([validate, &exitCode] { exitCode = runValidate(*validate); });
+}
+
+} // namespace
+
+static const CommandRegistration registration{"plugin", 10, addPluginCommands};
+
+} // namespace segue::cli
