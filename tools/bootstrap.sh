@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian machine for Segue: installs the Debian packages that are missing, builds the
-# release preset, and renders the bundled demo scene to build/demo.wav with a summary.
+# release preset, and renders the bundled interactive score to build/score.wav (and the mix and
+# slot-machine demos to build/demo.wav and build/slots.wav), each with a summary.
 #
 #   tools/bootstrap.sh            install (as root, or through sudo), build, render the demo
 #   SEGUE_PRESET=debug tools/bootstrap.sh
@@ -12,6 +13,7 @@ packages=(
   build-essential cmake pkg-config
   libsndfile1-dev portaudio19-dev librubberband-dev libebur128-dev
   nlohmann-json3-dev libcli11-dev catch2
+  liblilv-dev lv2-dev            # LV2 hosting
   libasound2-plugins alsa-utils
   libopenal-dev   # optional: OpenAL Soft as the reference point of `segue bench mixer`
 )
@@ -31,5 +33,11 @@ fi
 cmake --preset "$preset"
 cmake --build --preset "$preset"
 
-out="build/demo.wav"
-"build/$preset/tools/segue" render content/demo.json -o "$out"
+segue="build/$preset/tools/segue"
+# The main job: the interactive score played through a 3-minute gameplay session (explore, tension,
+# battle, bridges, stingers), then the mix demo and the slot-machine banks.
+"$segue" render content/score.json --events content/score-session.json -o build/score.wav
+echo
+"$segue" render content/demo.json -o build/demo.wav
+echo
+"$segue" render content/slots.json -o build/slots.wav

@@ -3,6 +3,8 @@
 #include "SceneSetup.h"
 
 #include "segue/core/Drivers.h"
+#include "segue/music/MusicScene.h"
+#include "segue/music/banks/BankScene.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -114,6 +116,31 @@ int runRender(const RenderArgs& args) {
     if (s.streamStarvedFrames > 0 || s.commandsDropped > 0)
         std::printf("warnings   %lld starved stream frames, %lld dropped commands\n",
                     (long long)s.streamStarvedFrames, (long long)s.commandsDropped);
+    // The modules' part of the scene: what the music engine and the short-cue banks did.
+    nlohmann::json modules = nlohmann::json::object();
+    if (const music::MusicEngine* musicEngine = music::findMusicEngine(scene->instance)) {
+        const music::MusicStats m = musicEngine->stats();
+        std::printf("music      %lld cues started, %lld transitions, %lld stingers (%lld rejected)\n",
+                    (long long)m.cuesStarted, (long long)m.transitions, (long long)m.stingersPlayed,
+                    (long long)m.stingersRejected);
+        modules["music"] = {{"cues_started", m.cuesStarted}, {"transitions", m.transitions},
+                            {"stingers_played", m.stingersPlayed}, {"stingers_rejected", m.stingersRejected}};
+    }
+    if (const music::BankPlayer* banks = music::findBankPlayer(scene->instance)) {
+        int64_t triggers = 0, plays = 0, dropped = 0, repeats = 0;
+        const int bankCount = int(banks->set().banks.size());
+        for (int b = 0; b < bankCount; ++b) {
+            const music::BankStats& st = banks->stats(b);
+            triggers += st.triggers;
+            plays += st.plays;
+            dropped += st.droppedCooldown + st.droppedRate + st.rejected;
+            repeats += st.immediateRepeats;
+        }
+        std::printf("banks      %d banks, %lld triggers, %lld plays, %lld dropped, %lld immediate repeats\n",
+                    bankCount, (long long)triggers, (long long)plays, (long long)dropped, (long long)repeats);
+        modules["banks"] = {{"banks", bankCount}, {"triggers", triggers}, {"plays", plays}, {"dropped", dropped},
+                            {"immediate_repeats", repeats}};
+    }
     if (s.faultyNodes > 0)
         std::printf("faults     %lld plug-in inserts bypassed (NaN, Inf, runaway output or an exception)\n",
                     (long long)s.faultyNodes);
@@ -137,6 +164,7 @@ int runRender(const RenderArgs& args) {
                             {"peak_resident_bytes", s.peakResidentBytes},
                             {"engine_bytes", memory.total()}, {"sound_bytes", memory.soundBytes},
                             {"bytes_per_voice_slot", memory.bytesPerVoiceSlot}};
+        if (!modules.empty()) j["modules"] = modules;
         std::ofstream(args.summaryJson) << j.dump(2) << "\n";
     }
     return 0;
