@@ -169,6 +169,13 @@ Json parseJson(const std::string& text, const std::string& file) {
         throw SceneFailure{makeError(ErrorCode::SceneSyntax, file + ":" + std::to_string(line) + ":" +
                                                                  std::to_string(column) +
                                                                  ": malformed JSON: " + detail)};
+    } catch (const Json::out_of_range& e) {
+        // A number beyond the range of a double (1e400): the parser gives no position for it.
+        std::string detail = e.what();
+        const size_t quote = detail.find('\'');
+        const std::string number = quote == std::string::npos ? detail : detail.substr(quote);
+        throw SceneFailure{makeError(ErrorCode::SceneSyntax,
+                                     file + ": malformed JSON: a number beyond the range of a double: " + number)};
     }
     if (!duplicates.duplicatePointer().empty())
         throw SceneFailure{makeError(ErrorCode::SceneSchema, file + ": " + duplicates.duplicatePointer() +
