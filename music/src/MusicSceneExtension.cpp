@@ -1,9 +1,18 @@
 // The "music" scene extension: parses the section, builds a MusicEngine over the scene's Engine and
 // advances it before every block (offline and in real time).
 //
+// Acid-style loops: an audio stem whose file is tagged as a loop (WAV acid chunk, AIFF basc) plays at its
+// cue's tempo and, when the loop has a root note and the cue a key, in the cue's key (smallest
+// interval). It is pre-rendered here, when the scene loads, with an exact length and a click-free seam
+// (prepareLoop), cached by content, ratio, semitones and quality, and registered as a sound of its own;
+// a loop at its native tempo and key, and every one-shot, plays its own file untouched.
+//
 // Threads: [control].
 #include "segue/music/MusicScene.h"
+#include "segue/music/banks/Bank.h"
+#include "segue/music/loops/LoopStretch.h"
 
+#include <cmath>
 #include <mutex>
 
 namespace segue::music {
@@ -32,16 +41,71 @@ private:
     std::unique_ptr<MusicEngine> m_engine;
 };
 
+// One cache per process: scenes loaded again (or other scenes using the same loops at the same tempo and
+// key) find their loops rendered.
+LoopCache& loopCache() {
+    static LoopCache cache;
+    return cache;
+}
+
+// Replaces each acid-loop stem's sound by the loop rendered at the cue's tempo (and key): a sound of its
+// own, "<sound>@<bpm>bpm<semitones>", shared by every stem that needs the same rendering.
+Result<void> stretchLoops(Engine& engine, const SceneDesc& scene, Score& score, std::map<std::string, MusicSound>& sounds) {
+    std::map<std::string, std::shared_ptr<LoopSource>> sources; // by sound id; null: not a loop
+    for (size_t c = 0; c < score.cues.size(); ++c) {
+        Cue& cue = score.cues[c];
+        for (size_t s = 0; s < cue.stems.size(); ++s) {
+            Stem& stem = cue.stems[s];
+            if (stem.sound.empty()) continue;
+            const std::string where = scene.path + ": /music/cues/" + std::to_string(c) + " (" + cue.id + ")";
+            auto known = sources.find(stem.sound);
+            if (known == sources.end()) {
+                std::shared_ptr<LoopSource> source;
+                for (const SceneSound& sound : scene.sounds) {
+                    if (sound.id != stem.sound) continue;
+                    auto metadata = readLoopMetadata(sound.path);
+                    if (!metadata) return makeError(metadata.error().code, where + ": " + metadata.error().message);
+                    if (metadata->kind == LoopKind::Loop && metadata->beats > 0) {
+                        auto loaded = loadLoopSource(sound.path);
+                        if (!loaded) return makeError(loaded.error().code, where + ": " + loaded.error().message);
+                        source = std::make_shared<LoopSource>(std::move(*loaded));
+                    }
+                }
+                known = sources.emplace(stem.sound, std::move(source)).first;
+            }
+            if (!known->second) continue; // a one-shot or an untagged file: played as it is
+            const LoopSource& source = *known->second;
+            const double bpm = cue.tempo.bpmAtBeat(0.0);
+            const int tonic = keyTonicPitchClass(cue.key);
+            const Transpose transpose = tonic >= 0 ? Transpose::toKey(60 + tonic) : Transpose::none();
+            auto prepared = prepareLoop(source, bpm, transpose, StretchQuality::Finer, loopCache());
+            if (!prepared) return makeError(prepared.error().code, where + ": " + prepared.error().message);
+            if ((*prepared)->passthrough) continue;
+            char suffix[64];
+            std::snprintf(suffix, sizeof suffix, "@%.6gbpm%+.6g", bpm, (*prepared)->semitones);
+            const std::string id = stem.sound + suffix;
+            if (!sounds.count(id)) {
+                auto handle = registerPreparedLoop(engine, **prepared);
+                if (!handle) return makeError(handle.error().code, where + ": " + handle.error().message);
+                sounds[id] = MusicSound{*handle, (*prepared)->sampleRate, (*prepared)->frames};
+            }
+            stem.sound = id;
+        }
+    }
+    return {};
+}
+
 Result<std::unique_ptr<SceneExtension>> createExtension(Engine& engine, const SceneDesc& scene, const SceneInstance& instance) {
     auto score = parseScore(scene);
     if (!score) return score.error();
-    auto shared = std::make_shared<const Score>(std::move(*score));
     std::map<std::string, MusicSound> sounds;
     for (const auto& [id, handle] : instance.sounds) {
         auto info = engine.soundInfo(handle);
         if (!info) return makeError(info.error().code, scene.path + ": /sounds: " + id + ": " + info.error().message);
         sounds[id] = MusicSound{handle, info->sampleRate, info->frames};
     }
+    if (auto stretched = stretchLoops(engine, scene, *score, sounds); !stretched) return stretched.error();
+    auto shared = std::make_shared<const Score>(std::move(*score));
     auto extension = std::make_unique<MusicSceneExtension>(shared, engine);
     const MusicEngineConfig config{.sampleRate = scene.sampleRate, .seed = scene.seed};
     if (auto built = extension->build(config, std::move(sounds), instance.buses); !built)

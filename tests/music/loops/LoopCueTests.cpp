@@ -1,0 +1,130 @@
+// Acid loops in cues: a stem whose file carries an acid chunk plays at the cue's tempo and in its key,
+// stretched once when the scene loads and found in the cache when it loads again; a loop at its native
+// tempo and key is not processed.
+#include "LoopTestUtil.h"
+#include "TestSupport.h"
+
+#include "segue/core/Engine.h"
+#include "segue/core/Scene.h"
+#include "segue/music/MusicScene.h"
+#include "segue/music/loops/LoopMetadata.h"
+#include "segue/music/loops/LoopStretch.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <vector>
+
+using namespace segue;
+using namespace segue::music;
+
+namespace {
+
+constexpr int kRate = 44100;
+
+// 2 bars of 4/4 at 100 bpm (4.8 s = 211680 frames) of A4 = 440 Hz: 2112 whole cycles, a seamless loop
+// with root note A (69).
+std::string writeTaggedLoop(const std::string& dir) {
+    const int64_t frames = 211680;
+    std::vector<float> samples(static_cast<size_t>(frames));
+    for (int64_t i = 0; i < frames; ++i)
+        samples[size_t(i)] = float(0.5 * std::sin(2.0 * M_PI * 440.0 * double(i) / kRate));
+    const std::string path = dir + "/a440-100bpm.wav";
+    AcidTag tag;
+    tag.beats = 8;
+    tag.rootNote = 69;
+    REQUIRE(writeLoopWav(path, samples.data(), frames, 1, kRate, LoopSampleFormat::Float32, tag).ok());
+    return path;
+}
+
+std::string sceneText(const std::string& loopPath, double bpm, const std::string& key) {
+    return R"({"segue_scene": 1, "sample_rate": 44100, "channels": 1,
+      "sounds": [{"id": "loop", "file": ")" + loopPath + R"(", "stream": "memory"}],
+      "music": {
+        "cues": [{"id": "a", "sound": "loop", "tempo_bpm": )" + std::to_string(bpm) + R"(, "key": ")" + key +
+           R"(", "length_bars": 2, "categories": ["x"], "tail_beats": 0}],
+        "initial": {"category": "x"}
+      }})";
+}
+
+// Renders `seconds` of the scene offline (mono).
+std::vector<float> render(const std::string& text, const std::string& path, double seconds) {
+    registerSceneExtensions();
+    auto scene = parseScene(text, path);
+    REQUIRE(scene.ok());
+    auto engine = Engine::create({.sampleRate = kRate, .blockFrames = 512, .outputChannels = 1,
+                                  .renderMode = RenderMode::Offline});
+    REQUIRE(engine.ok());
+    auto instance = applyScene(**engine, *scene);
+    if (!instance) FAIL(instance.error().describe());
+    SceneTimeline timeline(*scene, *instance);
+    const int64_t frames = int64_t(seconds * kRate);
+    std::vector<float> out(static_cast<size_t>(frames));
+    for (int64_t at = 0; at < frames; at += 512) {
+        const int n = int(std::min<int64_t>(512, frames - at));
+        timeline.dispatch(**engine, at + n);
+        (*engine)->render(out.data() + at, n);
+    }
+    return out;
+}
+
+// Frequency from rising zero crossings (interpolated) over [from, to).
+double measuredHz(const std::vector<float>& x, int64_t from, int64_t to) {
+    double first = -1.0, last = -1.0;
+    int crossings = 0;
+    for (int64_t i = from + 1; i < to; ++i) {
+        if (x[size_t(i - 1)] < 0.0f && x[size_t(i)] >= 0.0f) {
+            const double t = double(i - 1) + double(-x[size_t(i - 1)]) / double(x[size_t(i)] - x[size_t(i - 1)]);
+            if (first < 0.0) first = t;
+            else ++crossings;
+            last = t;
+        }
+    }
+    return crossings > 0 ? double(crossings) * kRate / (last - first) : 0.0;
+}
+
+} // namespace
+
+TEST_CASE("An acid loop in a cue plays at the cue's tempo and in its key, stretched once", "[loops][music]") {
+    const std::string dir = test::makeTempDir("loop-cue");
+    const std::string loop = writeTaggedLoop(dir);
+    const std::string path = dir + "/scene.json";
+
+    const int64_t before = loopStretchCount();
+    // 120 bpm in C major: the A loop moves by the smallest interval, +3 semitones, to C5 = 523.25 Hz.
+    const auto out = render(sceneText(loop, 120.0, "C major"), path, 3.0);
+    CHECK(loopStretchCount() - before == 1);
+    const double hz = measuredHz(out, kRate / 2, 5 * kRate / 2);
+    const double expected = 440.0 * std::pow(2.0, 3.0 / 12.0);
+    INFO("measured " << hz << " Hz, expected " << expected << " Hz");
+    CHECK(std::abs(1200.0 * std::log2(hz / expected)) < 1.0); // within 1 cent (Rubber Band R3)
+
+    // The same loop at the same tempo and key, in a scene loaded again: a cache hit, no stretching.
+    const auto again = render(sceneText(loop, 120.0, "C major"), path, 0.5);
+    CHECK(loopStretchCount() - before == 1);
+    CHECK(again == std::vector<float>(out.begin(), out.begin() + long(again.size())));
+
+    // At its native tempo and key the loop is not processed, and sounds at 440 Hz.
+    const auto native = render(sceneText(loop, 100.0, "A minor"), path, 3.0);
+    CHECK(loopStretchCount() - before == 1);
+    CHECK(std::abs(1200.0 * std::log2(measuredHz(native, kRate / 2, 5 * kRate / 2) / 440.0)) < 0.01);
+}
+
+TEST_CASE("A malformed acid chunk in a cue's sound is refused with the cue and the file named", "[loops][music]") {
+    const std::string dir = test::makeTempDir("loop-cue-bad");
+    const std::string bad = dir + "/zero-beats.wav";
+    // An acid chunk that claims a loop of 0 beats.
+    std::ofstream(bad, std::ios::binary) << test::loops::wavBytes(kRate, 44100, "acid", test::loops::acidBody(0, 0x3C, 0, 4, 4, 120.0f));
+    registerSceneExtensions();
+    auto scene = parseScene(sceneText(bad, 120.0, "C major"), dir + "/scene.json");
+    REQUIRE(scene.ok());
+    auto engine = Engine::create({.sampleRate = kRate, .blockFrames = 512, .outputChannels = 1,
+                                  .renderMode = RenderMode::Offline});
+    REQUIRE(engine.ok());
+    auto instance = applyScene(**engine, *scene);
+    REQUIRE_FALSE(instance.ok());
+    INFO(instance.error().describe());
+    CHECK(instance.error().message.find("/music/cues/0 (a)") != std::string::npos);
+    CHECK(instance.error().message.find("zero-beats.wav") != std::string::npos);
+}
