@@ -35,9 +35,11 @@ cmake --build --preset "$preset"
 
 segue="build/$preset/tools/segue"
 # The main job: the interactive score played through a 3-minute gameplay session (explore, tension,
-# battle, bridges, stingers), then the mix demo and the slot-machine banks.
+# battle, bridges, stingers), then the mix demo, the slot-machine banks and the acid loops.
 "$segue" render content/score.json --events content/score-session.json -o build/score.wav
 echo
 "$segue" render content/demo.json -o build/demo.wav
 echo
 "$segue" render content/slots.json -o build/slots.wav
+echo
+"$segue" render content/loops.json -o build/loops.wav
