@@ -5,7 +5,8 @@
 // cue's tempo and, when the loop has a root note and the cue a key, in the cue's key (smallest
 // interval). It is pre-rendered here, when the scene loads, with an exact length and a click-free seam
 // (prepareLoop), cached by content, ratio, semitones and quality, and registered as a sound of its own;
-// a loop at its native tempo and key, and every one-shot, plays its own file untouched.
+// a loop at its native tempo and key, and every one-shot, plays its own file untouched. A cue with a
+// stretched loop has no tail (tail_beats 0): the loop wraps instead.
 //
 // Threads: [control].
 #include "segue/music/MusicScene.h"
@@ -40,6 +41,8 @@ private:
     EngineMusicOutput m_output;
     std::unique_ptr<MusicEngine> m_engine;
 };
+
+constexpr int64_t kLoopExtensionFrames = 64;
 
 // One cache per process: scenes loaded again (or other scenes using the same loops at the same tempo and
 // key) find their loops rendered.
@@ -85,11 +88,21 @@ Result<void> stretchLoops(Engine& engine, const SceneDesc& scene, Score& score, 
             std::snprintf(suffix, sizeof suffix, "@%.6gbpm%+.6g", bpm, (*prepared)->semitones);
             const std::string id = stem.sound + suffix;
             if (!sounds.count(id)) {
-                auto handle = registerPreparedLoop(engine, **prepared);
+                // The rendered loop is round(L) frames; a cue lasts ceil(L) on the music clock (it is
+                // re-anchored on a whole frame at each start). The loop is extended by its own head
+                // (seamless by construction), and the cue cut at its exit, so that no repetition ends a
+                // frame early (a gap) or late (an overlap).
+                const PreparedLoop& loop = **prepared;
+                const size_t channels = size_t(loop.channels);
+                std::vector<float> extended(*loop.audio);
+                const int64_t extra = std::min<int64_t>(kLoopExtensionFrames, loop.frames);
+                extended.insert(extended.end(), loop.audio->begin(), loop.audio->begin() + long(size_t(extra) * channels));
+                auto handle = engine.loadSoundFromMemory(std::move(extended), loop.channels, loop.sampleRate, loop.name);
                 if (!handle) return makeError(handle.error().code, where + ": " + handle.error().message);
-                sounds[id] = MusicSound{*handle, (*prepared)->sampleRate, (*prepared)->frames};
+                sounds[id] = MusicSound{*handle, loop.sampleRate, loop.frames + extra};
             }
             stem.sound = id;
+            cue.tailBeats = 0.0; // a loop wraps instead of ringing on: nothing plays past the exit
         }
     }
     return {};

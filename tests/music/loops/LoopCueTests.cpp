@@ -128,3 +128,29 @@ TEST_CASE("A malformed acid chunk in a cue's sound is refused with the cue and t
     CHECK(instance.error().message.find("/music/cues/0 (a)") != std::string::npos);
     CHECK(instance.error().message.find("zero-beats.wav") != std::string::npos);
 }
+
+TEST_CASE("A stretched loop repeats with no gap and no overlap where the cue starts again", "[loops][music]") {
+    const std::string dir = test::makeTempDir("loop-cue-seam");
+    const std::string loop = writeTaggedLoop(dir);
+    // 110 bpm: one repetition is 8 x 60 x 44100 / 110 = 192436.36 frames: rendered as 192436, while the
+    // cue, re-anchored on a whole frame, lasts 192437. Three repetitions cross two such boundaries.
+    const auto out = render(sceneText(loop, 110.0, "C major"), dir + "/scene.json", 13.0);
+    const int64_t boundary = 192437;
+    // A 523.25 Hz sine of amplitude 0.5 moves at most 2 pi f / rate x 0.5 = 0.0373 per frame; a missing
+    // frame (a 0) or a doubled one would step by up to 0.5.
+    double largestStep = 0.0;
+    int64_t at = 0;
+    for (size_t i = 1; i < out.size(); ++i) {
+        const double step = std::abs(double(out[i]) - double(out[i - 1]));
+        if (step > largestStep) largestStep = step, at = int64_t(i);
+    }
+    INFO("largest step " << largestStep << " at frame " << at << " (boundaries at " << boundary << ", "
+                         << 2 * boundary << ")");
+    CHECK(largestStep < 0.045);
+    // And the loop really repeated: it sounds on both sides of each boundary.
+    for (int64_t b : {boundary, 2 * boundary}) {
+        double energy = 0.0;
+        for (int64_t i = b - 100; i < b + 100; ++i) energy += double(out[size_t(i)]) * out[size_t(i)];
+        CHECK(energy / 200.0 > 0.1); // a 0.5 sine has a mean square of 0.125
+    }
+}
