@@ -6,7 +6,8 @@ namespace segue::plugins {
 
 std::vector<const segue_plugin_factory*> builtinFactories() {
     using namespace segue::builtin;
-    return {synthFactory(), filterFactory(), reverbFactory(), driveFactory()};
+    return {synthFactory(),  samplerFactory(),    filterFactory(), eqFactory(),   delayFactory(),
+            reverbFactory(), compressorFactory(), chorusFactory(), driveFactory()};
 }
 
 } // namespace segue::plugins
