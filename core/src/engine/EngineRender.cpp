@@ -399,6 +399,8 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
         const bool hadInput = bus.touched;
         bool anyAwake = false;
         for (size_t i = 0; i < pb.inserts.size(); ++i) anyAwake = anyAwake || bus.insertAwake[i];
+        // An event for an insert wakes it (a note for a sleeping instrument), input or not.
+        for (const BlockNodeEvent& e : blockNodeEvents) anyAwake = anyAwake || e.busIndex == pb.index;
 
         // Gain and mute automation of this block, split at its events.
         bool hasEvents = false;

@@ -3,6 +3,7 @@
 // exits; the parent enforces the timeout.
 #include "segue/plugins/Validator.h"
 
+#include "segue/plugins/Lv2Host.h"
 #include "segue/plugins/PluginHost.h"
 #include "segue_plugin/segue_plugin.h"
 
@@ -243,6 +244,9 @@ void testDescriptor(Context& c) {
     bool charsOk = !id.empty() && id.front() != '.' && id.back() != '.' && id.find('.') != std::string::npos &&
                    id.find("..") == std::string::npos;
     for (char ch : id) charsOk = charsOk && (std::isalnum((unsigned char)ch) || ch == '.' || ch == '-' || ch == '_');
+    // LV2 plug-ins hosted through segue-lv2.so keep their URI: "lv2:<URI>" (no space or control character).
+    if (id.rfind(lv2::kIdPrefix, 0) == 0)
+        charsOk = id.size() > 4 && std::none_of(id.begin(), id.end(), [](char ch) { return (unsigned char)ch <= ' '; });
     if (!charsOk) fail("id '" + id + "' is not reverse-domain ([A-Za-z0-9._-], at least one dot, no empty part)");
     for (const char* field : {d->name, d->vendor, d->version})
         if (!field || !*field) fail("name, vendor and version must be non-empty strings");
@@ -724,6 +728,9 @@ TestResult runInChild(const std::string& plugin, const std::string& test, double
     }
     if (pid == 0) {
         close(fds[0]);
+        // The default action for the crash signals: a handler of the program running the validator (a test
+        // framework's, a crash reporter's) must not turn the plug-in's crash into an ordinary exit.
+        for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTRAP, SIGSYS}) ::signal(sig, SIG_DFL);
         std::string line;
         try {
             line = body();
@@ -835,7 +842,33 @@ TestResult runLoad(const ValidateOptions& options, const std::string& label) {
 
 const std::vector<std::string>& validatorTests() { return kTests; }
 
+// An LV2 plug-in ("lv2:<URI>"): the battery runs on the bridge library segue-lv2.so with SEGUE_LV2_ONLY set,
+// so each child loads the bridge, which lists that plug-in alone (and its `load` test dlopens the plug-in's
+// binary with RTLD_NOW in the probe's clean process).
+static Result<ValidateReport> validateLv2(const ValidateOptions& options) {
+    ValidateOptions bridged = options;
+    bridged.id = options.path;
+    bridged.path.clear();
+    std::error_code ec;
+    for (const std::string& folder : PluginRegistry::searchPaths())
+        if (bridged.path.empty() && std::filesystem::is_regular_file(folder + "/" + lv2::kModuleName, ec))
+            bridged.path = folder + "/" + lv2::kModuleName;
+    if (bridged.path.empty())
+        return makeError(ErrorCode::FileNotFound, options.path + ": the LV2 bridge " + lv2::kModuleName +
+                                                      " is not on the plug-in search path");
+    const char* previous = std::getenv(lv2::kOnlyEnv);
+    const std::string saved = previous ? previous : "";
+    setenv(lv2::kOnlyEnv, options.path.c_str(), 1);
+    Result<ValidateReport> report = validatePlugins(bridged);
+    if (previous) setenv(lv2::kOnlyEnv, saved.c_str(), 1);
+    else unsetenv(lv2::kOnlyEnv);
+    if (report)
+        for (TestResult& r : report->results) r.plugin = options.path;
+    return report;
+}
+
 Result<ValidateReport> validatePlugins(const ValidateOptions& options) {
+    if (options.path.rfind(lv2::kIdPrefix, 0) == 0) return validateLv2(options);
     if (options.strictness < 1 || options.strictness > 10)
         return makeError(ErrorCode::InvalidArgument, "--strictness: expected 1..10, found " + std::to_string(options.strictness));
     for (const std::string& t : options.only)

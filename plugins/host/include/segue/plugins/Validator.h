@@ -50,7 +50,8 @@ inline std::atomic<bool> g_interposed{false};
 } // namespace rt
 
 struct ValidateOptions {
-    std::string path;                  // the plug-in library
+    std::string path;                  // the plug-in library, or "lv2:<URI>": an LV2 plug-in through the bridge
+                                       // segue-lv2.so (segue/plugins/Lv2Host.h)
     std::string id;                    // only this plug-in (empty = every plug-in of the library)
     uint64_t seed = 1;
     int strictness = 5;                // 1 (quick) .. 10 (every rate, longest runs, exact comparisons)
