@@ -4,6 +4,7 @@
 #include "segue/music/MusicEngine.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -50,6 +51,11 @@ void RecordingMusicOutput::setVoiceGain(VoiceHandle voice, double gainDb, int64_
     if (m_keep) commands.push_back({Kind::Gain, voice, {}, atFrame, rampFrames, gainDb, FadeCurve::Linear});
 }
 
+void RecordingMusicOutput::sendMidi(BusHandle bus, int insert, const uint8_t (&message)[3], int64_t atFrame) {
+    ++count;
+    if (m_keep) midi.push_back({atFrame, bus, insert, {message[0], message[1], message[2]}});
+}
+
 struct MusicEngine::Impl {
     struct StemVoice {
         VoiceHandle voice;
@@ -71,6 +77,26 @@ struct MusicEngine::Impl {
         std::string transitionFrom;
         double nextBeat = 0.0; // the next whole beat to report
         size_t nextMarker = 0;
+        std::vector<uint32_t> midi; // its MIDI stems' playbacks (ids in midiPlays)
+    };
+    // One pass of a MIDI stem's clip (see "MIDI stems" in MusicEngine.h).
+    struct MidiPlayback {
+        uint32_t id = 0;
+        int cue = -1;
+        int stem = -1;
+        const midi::MidiClip* clip = nullptr; // owned by the score
+        MusicClock clock;
+        BusHandle bus{};
+        int insert = 0;
+        bool isStinger = false;
+        double extraGainDb = 0.0;
+        size_t cursor = 0;                    // the next clip event
+        int64_t startFrame = 0;               // events before it are skipped
+        int64_t stopFrame = 0;                // no note-on at or after it; held notes are released here
+        int64_t nextFrame = 0;                // the next event's frame or stopFrame, whichever is first
+        std::array<uint8_t, 16 * 128> held{}; // notes on, per channel and key
+        uint16_t sustained = 0;               // channels with the sustain pedal down
+        uint16_t bent = 0;                    // channels with the pitch bend off centre
     };
     struct PlaylistFrame {
         int container;
@@ -92,6 +118,7 @@ struct MusicEngine::Impl {
     MusicOutput* out = nullptr;
     std::vector<std::vector<MusicSound>> stemSounds; // per cue, per stem
     std::vector<std::vector<BusHandle>> stemBuses;
+    std::vector<std::vector<int>> stemInserts; // MIDI stems: the instrument's insert index
     std::vector<BusHandle> stingerBuses;
     std::vector<int64_t> pickupFrames; // per cue, at the engine rate
     int64_t maxPickupFrames = 0;
@@ -127,6 +154,8 @@ struct MusicEngine::Impl {
     MusicStats stats;
     bool recordingPicks = false;
     std::vector<PickRecord> picks;
+    std::vector<MidiPlayback> midiPlays; // in creation order (the order messages at one frame are sent)
+    uint32_t nextMidiId = 1;
 
     int rate() const { return config.sampleRate; }
     const Cue& cueAt(int index) const { return score->cues[size_t(index)]; }
@@ -231,6 +260,29 @@ struct MusicEngine::Impl {
         const double intensity = intensityAt(syncFrame);
         for (size_t s = 0; s < cue.stems.size(); ++s) {
             const Stem& stem = cue.stems[s];
+            if (stem.midi) {
+                MidiPlayback pb;
+                pb.id = nextMidiId++;
+                pb.cue = cueIndex;
+                pb.stem = int(s);
+                pb.clip = stem.midi.get();
+                pb.clock = inst.clock;
+                pb.bus = stemBuses[size_t(cueIndex)][s];
+                pb.insert = stemInserts[size_t(cueIndex)][s];
+                pb.isStinger = isStinger;
+                pb.extraGainDb = extraGainDb;
+                pb.startFrame = voiceStart;
+                double endBeat = pb.clip->endBeat;
+                if (!isStinger && cue.tailBeats >= 0.0)
+                    endBeat = std::min(endBeat, cue.exitBeats + cue.tailBeats);
+                pb.stopFrame = std::max(voiceStart, inst.clock.frameOfBeat(endBeat));
+                scheduleMidi(pb);
+                inst.midi.push_back(pb.id);
+                inst.firstVoiceFrame = std::min(inst.firstVoiceFrame, voiceStart);
+                inst.endFrame = std::max(inst.endFrame, pb.stopFrame);
+                midiPlays.push_back(pb);
+                continue;
+            }
             const MusicSound& sound = stemSounds[size_t(cueIndex)][s];
             const double ratio = double(sound.sampleRate) / double(rate());
             const MusicClock source(cue.tempo, cue.meter, sound.sampleRate, 0, -cue.pickupBeats);
@@ -271,6 +323,120 @@ struct MusicEngine::Impl {
         return inst;
     }
 
+    // ---- MIDI stems --------------------------------------------------------------------------------
+    int64_t eventFrame(const MidiPlayback& pb, size_t i) const {
+        return pb.clock.frameOfBeat(pb.clip->events[i].beat);
+    }
+
+    // Skips what lies before the start and finds the next frame the playback has something to do.
+    void scheduleMidi(MidiPlayback& pb) const {
+        while (pb.cursor < pb.clip->events.size() && eventFrame(pb, pb.cursor) < pb.startFrame)
+            ++pb.cursor;
+        const int64_t next = pb.cursor < pb.clip->events.size() ? eventFrame(pb, pb.cursor) : kNever;
+        pb.nextFrame = std::min(next, pb.stopFrame);
+    }
+
+    // Ends a playback at `frame` (never later than it would end anyway).
+    void stopMidi(uint32_t id, int64_t frame) {
+        for (MidiPlayback& pb : midiPlays)
+            if (pb.id == id && frame < pb.stopFrame) {
+                pb.stopFrame = std::max(frame, simFrame);
+                scheduleMidi(pb);
+            }
+    }
+
+    // The gain (dB) a MIDI stem's note-on at `frame` plays with: the curve read at the last point the
+    // stem allows a change (the note's frame, its beat or its bar line), plus the stem's and cue's gains.
+    double midiGainDb(const MidiPlayback& pb, int64_t frame) const {
+        const Cue& cue = cueAt(pb.cue);
+        const Stem& stem = cue.stems[size_t(pb.stem)];
+        if (pb.isStinger) return stem.gainDb + cue.gainDb + pb.extraGainDb;
+        int64_t at = frame;
+        if (stem.changeAt != StemChange::Immediate) {
+            const double beat = pb.clock.beatAt(frame);
+            double from = std::floor(beat + 1e-9);
+            if (stem.changeAt == StemChange::Bar)
+                from = beat - pb.clock.meter().positionAtBeat(beat).beatInBar;
+            at = std::min(frame, pb.clock.frameOfBeat(from));
+        }
+        return curveDb(stem, intensityAt(at)) + cue.gainDb;
+    }
+
+    void sendMidi(const MidiPlayback& pb, uint8_t status, uint8_t data1, uint8_t data2, int64_t frame) {
+        const uint8_t message[3] = {status, data1, data2};
+        out->sendMidi(pb.bus, pb.insert, message, frame);
+        ++stats.midiMessages;
+        ++stats.commands;
+    }
+
+    void midiEvent(MidiPlayback& pb, const midi::MidiClipEvent& e, int64_t frame) {
+        const uint8_t status = e.bytes[0], type = status & 0xF0, channel = status & 0x0F;
+        uint8_t& held = pb.held[size_t(channel) * 128 + (e.bytes[1] & 0x7F)];
+        switch (type) {
+        case 0x90: {
+            const double db = midiGainDb(pb, frame);
+            if (db <= -143.9 || held == 255) return;
+            const long velocity = std::min(127L, std::lround(double(e.bytes[2]) * std::pow(10.0, db / 20.0)));
+            if (velocity < 1) return; // too quiet to sound: the note (and its note-off) is left out
+            sendMidi(pb, status, e.bytes[1], uint8_t(velocity), frame);
+            ++held;
+            return;
+        }
+        case 0x80:
+            if (held == 0) return; // its note-on was left out
+            sendMidi(pb, status, e.bytes[1], e.bytes[2], frame);
+            --held;
+            return;
+        case 0xB0:
+            if (e.bytes[1] == 64)
+                pb.sustained = e.bytes[2] >= 64 ? uint16_t(pb.sustained | (1u << channel))
+                                                : uint16_t(pb.sustained & ~(1u << channel));
+            break;
+        case 0xE0:
+            pb.bent = (e.bytes[1] == 0 && e.bytes[2] == 64) ? uint16_t(pb.bent & ~(1u << channel))
+                                                            : uint16_t(pb.bent | (1u << channel));
+            break;
+        default:
+            break;
+        }
+        sendMidi(pb, status, e.bytes[1], e.bytes[2], frame);
+    }
+
+    // Releases everything the playback holds at its stop frame.
+    void releaseMidi(MidiPlayback& pb) {
+        const int64_t at = pb.stopFrame;
+        for (size_t i = 0; i < pb.held.size(); ++i) {
+            for (; pb.held[i] > 0; --pb.held[i]) {
+                sendMidi(pb, uint8_t(0x80 | (i / 128)), uint8_t(i % 128), 0, at);
+                ++stats.midiNotesCut;
+            }
+        }
+        for (uint8_t ch = 0; ch < 16; ++ch) {
+            if (pb.sustained & (1u << ch)) sendMidi(pb, uint8_t(0xB0 | ch), 64, 0, at);
+            if (pb.bent & (1u << ch)) sendMidi(pb, uint8_t(0xE0 | ch), 0, 64, at);
+        }
+    }
+
+    // Everything due at `frame`, playbacks in creation order; finished playbacks are dropped.
+    void stepMidi(int64_t frame) {
+        for (MidiPlayback& pb : midiPlays) {
+            if (pb.nextFrame != frame) continue;
+            while (pb.cursor < pb.clip->events.size() && frame < pb.stopFrame &&
+                   eventFrame(pb, pb.cursor) == frame)
+                midiEvent(pb, pb.clip->events[pb.cursor++], frame);
+            if (frame >= pb.stopFrame) {
+                releaseMidi(pb);
+                pb.nextFrame = kNever;
+                pb.clip = nullptr;
+            } else {
+                scheduleMidi(pb);
+            }
+        }
+        midiPlays.erase(std::remove_if(midiPlays.begin(), midiPlays.end(),
+                                       [](const MidiPlayback& pb) { return pb.clip == nullptr; }),
+                        midiPlays.end());
+    }
+
     Instance silence(int64_t frame) {
         Instance inst;
         inst.cue = -1;
@@ -279,6 +445,8 @@ struct MusicEngine::Impl {
     }
 
     void cancel(Instance& inst, int64_t at) {
+        for (uint32_t id : inst.midi)
+            stopMidi(id, at);
         for (const StemVoice& sv : inst.stems) {
             for (LiveVoice& lv : live)
                 if (lv.voice == sv.voice) {
@@ -457,6 +625,12 @@ struct MusicEngine::Impl {
                 else continue;
                 ++stats.commands;
             }
+            for (uint32_t id : from->midi) {
+                if (fadeLength > 0)
+                    stopMidi(id, fadeStart + fadeLength);
+                else if (!natural)
+                    stopMidi(id, sync);
+            }
             // Where it was left, for a later "last_exit" entry (none when left at or after its exit).
             const double pos = from->clock.beatAt(sync);
             const double len = cueAt(from->cue).exitBeats;
@@ -522,6 +696,11 @@ struct MusicEngine::Impl {
                 ++stats.commands;
                 lv.endFrame = std::max(fadeStart, lv.startFrame) + fadeLength;
             }
+            std::vector<uint32_t> ids;
+            for (const MidiPlayback& pb : midiPlays)
+                ids.push_back(pb.id);
+            for (uint32_t id : ids)
+                stopMidi(id, fadeStart + fadeLength);
             if (from) from->cutFrame = sync;
             upcoming.push_back(silence(sync));
             categoryRoot = -1;
@@ -655,7 +834,11 @@ struct MusicEngine::Impl {
             const int64_t fTick = nextTick;
             int64_t fStinger = kNever;
             for (const auto& p : stingerEmits) fStinger = std::min(fStinger, p.frame);
-            const int64_t f = std::min({fAction, fBecome, fCommit, fBeat, fMarker, fTick, fStinger});
+            int64_t fMidi = kNever;
+            for (const MidiPlayback& pb : midiPlays)
+                fMidi = std::min(fMidi, pb.nextFrame);
+            // MIDI comes last at a frame, so a transition or stop at that frame is known before notes start.
+            const int64_t f = std::min({fAction, fBecome, fCommit, fBeat, fMarker, fTick, fStinger, fMidi});
             if (f >= until) break;
             simFrame = f;
             if (f == fAction) {
@@ -678,13 +861,15 @@ struct MusicEngine::Impl {
                 if (hasCurrent) updateStems(current, StemChange::Immediate, f, next);
                 for (Instance& u : upcoming) updateStems(u, StemChange::Immediate, f, next);
                 nextTick = f >= ticksUntil ? kNever : next;
-            } else {
+            } else if (f == fStinger) {
                 for (size_t i = 0; i < stingerEmits.size(); ++i)
                     if (stingerEmits[i].frame == f) {
                         emit(MusicEvent{MusicEventType::StingerPlayed, f, f, score->stingers[size_t(stingerEmits[i].stinger)].id});
                         stingerEmits.erase(stingerEmits.begin() + long(i));
                         break;
                     }
+            } else {
+                stepMidi(f);
             }
         }
         now = std::max(now, until);
@@ -726,7 +911,14 @@ Result<std::unique_ptr<MusicEngine>> MusicEngine::create(std::shared_ptr<const S
     for (const Cue& cue : score->cues) {
         std::vector<MusicSound> stemSounds;
         std::vector<BusHandle> stemBuses;
+        std::vector<int> stemInserts;
         for (const Stem& stem : cue.stems) {
+            stemInserts.push_back(stem.instrument.insert);
+            if (stem.midi) { // no sound: its events go to the instrument
+                stemSounds.push_back(MusicSound{});
+                stemBuses.push_back(busOf(stem.instrument.bus));
+                continue;
+            }
             const auto it = sounds.find(stem.sound);
             if (it == sounds.end())
                 return makeError(ErrorCode::NotFound, "music engine: cue '" + cue.id + "': unknown sound '" + stem.sound + "'");
@@ -735,6 +927,7 @@ Result<std::unique_ptr<MusicEngine>> MusicEngine::create(std::shared_ptr<const S
         }
         impl->stemSounds.push_back(stemSounds);
         impl->stemBuses.push_back(stemBuses);
+        impl->stemInserts.push_back(stemInserts);
         const MusicClock clock(cue.tempo, cue.meter, config.sampleRate, 0, 0.0);
         const int64_t pickup = -clock.frameOfBeat(-cue.pickupBeats);
         impl->pickupFrames.push_back(pickup);
@@ -830,7 +1023,8 @@ std::vector<MusicEvent> MusicEngine::takeEvents() {
 
 bool MusicEngine::finished() const {
     const Impl& m = *m_impl;
-    return !m.hasCurrent && m.upcoming.empty() && m.timed.empty() && m.byBar.empty() && m.now >= m.stopEndFrame;
+    return !m.hasCurrent && m.upcoming.empty() && m.timed.empty() && m.byBar.empty() && m.midiPlays.empty() &&
+           m.now >= m.stopEndFrame;
 }
 
 int64_t MusicEngine::now() const { return m_impl->now; }

@@ -2,17 +2,20 @@
 // parser's JSON walker, so messages read "<file>: /music/cues/2/tempo_bpm: expected ..., found ...".
 #include "segue/music/MusicScene.h"
 
+#include "midi/MidiSceneClip.h"
 #include "scene/SceneJson.h"
+#include "segue/music/midi/MidiFile.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
-#include <tuple>
 #include <limits>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace segue::music {
 
@@ -366,11 +369,81 @@ private:
         return *map;
     }
 
-    Stem parseStem(const Json& value, const std::string& p, int index) const {
-        const ObjectView v(m_context, value, p, {"id", "sound", "bus", "gain_db", "intensity_curve", "change_at", "ramp"}, "a stem");
+    // A stem's or a cue's "midi" (a .mid file, relative to the scene's folder, or a clip) and "instrument".
+    void parseMidi(const ObjectView& v, Stem& stem, const Cue& cue, TempoMap* fileTempo,
+                   bool* hasFileTempo) const {
+        const Json& value = *v.find("midi");
+        const int beatUnit = cue.meter.points().front().beatUnit;
+        if (value.is_string()) {
+            const std::string file = value.get<std::string>();
+            if (file.empty() || file.find('\0') != std::string::npos || file.find("://") != std::string::npos)
+                m_context.expected(v.child("midi"),
+                                   "a path to a Standard MIDI File, relative to the scene's folder",
+                                   scene::describeJson(value));
+            namespace fs = std::filesystem;
+            const fs::path relative(file);
+            const fs::path base = fs::path(m_scene.path).parent_path();
+            const std::string path = relative.is_absolute() || base.empty()
+                                         ? relative.lexically_normal().string()
+                                         : (base / relative).lexically_normal().string();
+            Result<midi::MidiFile> loaded = midi::loadMidiFile(path);
+            if (!loaded) m_context.fail(v.child("midi"), loaded.error().message);
+            stem.midi = std::make_shared<const midi::MidiClip>(
+                midi::clipFromFile(*loaded, beatUnit, -cue.pickupBeats));
+            if (fileTempo && hasFileTempo)
+                *hasFileTempo = midi::tempoFromFile(*loaded, beatUnit, -cue.pickupBeats, *fileTempo);
+        } else {
+            stem.midi = midi::parseInlineClip(m_context, value, v.child("midi"), cue.meter, cue.pickupBeats);
+        }
+        if (!v.has("instrument"))
+            m_context.expected(v.child("instrument"),
+                               "the instrument that plays the MIDI (required key 'instrument': a bus id, "
+                               "or {\"bus\": ID, \"insert\": N})",
+                               "nothing");
+        const Json& target = *v.find("instrument");
+        const std::string q = v.child("instrument");
+        if (target.is_string()) {
+            stem.instrument.bus = target.get<std::string>();
+        } else {
+            const ObjectView t(m_context, target, q, {"bus", "insert"},
+                               "an instrument (a bus id or {\"bus\": ID, \"insert\": N})");
+            stem.instrument.bus = t.requiredString("bus", "a bus id");
+            stem.instrument.insert = int(t.integer("insert", 0, 0, 15));
+        }
+        const std::string busPointer = target.is_string() ? q : q + "/bus";
+        const SceneBus* found = nullptr;
+        std::vector<std::string> ids;
+        for (const SceneBus& bus : m_scene.buses) {
+            ids.push_back(bus.id);
+            if (bus.id == stem.instrument.bus) found = &bus;
+        }
+        if (!found) unknown(busPointer, "bus", stem.instrument.bus, ids);
+        if (stem.instrument.insert >= int(found->inserts.size()))
+            m_context.expected(target.is_string() ? q : q + "/insert",
+                               "the index of an insert of bus '" + found->id + "' (it has " +
+                                   std::to_string(found->inserts.size()) + ")",
+                               std::to_string(stem.instrument.insert));
+    }
+
+    Stem parseStem(const Json& value, const std::string& p, int index, const Cue& cue) const {
+        const ObjectView v(
+            m_context, value, p,
+            {"id", "sound", "midi", "instrument", "bus", "gain_db", "intensity_curve", "change_at", "ramp"},
+            "a stem");
         Stem stem;
         stem.id = v.string("id", "stem" + std::to_string(index), "a stem id");
-        stem.sound = soundId(v, "sound");
+        if (v.has("sound") == v.has("midi"))
+            m_context.expected(p, "exactly one of 'sound' or 'midi'", v.has("sound") ? "both" : "neither");
+        if (v.has("midi")) {
+            if (v.has("bus"))
+                m_context.expected(v.child("bus"),
+                                   "no 'bus' on a MIDI stem (it sounds on its instrument's bus)", "a bus");
+            parseMidi(v, stem, cue, nullptr, nullptr);
+        } else {
+            if (v.has("instrument"))
+                m_context.expected(v.child("instrument"), "'instrument' only with 'midi'", "it with a sound");
+            stem.sound = soundId(v, "sound");
+        }
         stem.bus = busId(v, "bus");
         stem.gainDb = v.number("gain_db", 0.0, -144.0, 24.0, "dB");
         if (const Json* curve = v.array("intensity_curve", "curve points [[intensity, gain_db], ...]")) {
@@ -406,33 +479,54 @@ private:
 
     void parseCue(const Json& value, const std::string& p, Cue& cue) const {
         const ObjectView v(m_context, value, p,
-                           {"id", "sound", "stems", "midi", "bus", "tempo_bpm", "tempo", "meter", "key", "grid_beats",
-                            "pickup_beats", "length_bars", "length_beats", "tail_beats", "markers", "categories", "intensity",
-                            "loops", "gain_db"},
+                           {"id",         "sound",        "stems",       "midi",         "instrument",
+                            "bus",        "tempo_bpm",    "tempo",       "meter",        "key",
+                            "grid_beats", "pickup_beats", "length_bars", "length_beats", "tail_beats",
+                            "markers",    "categories",   "intensity",   "loops",        "gain_db"},
                            "a cue");
-        if (v.has("midi"))
-            m_context.expected(v.child("midi"), "audio stems ('sound' or 'stems'; MIDI cues need the plug-in host)", "a MIDI clip");
-        if (v.has("sound") == v.has("stems")) m_context.expected(p, "exactly one of 'sound' or 'stems'", v.has("sound") ? "both" : "neither");
+        const int kinds = int(v.has("sound")) + int(v.has("stems")) + int(v.has("midi"));
+        if (kinds != 1)
+            m_context.expected(p, "exactly one of 'sound', 'stems' or 'midi'", kinds ? "several" : "none");
+        if (v.has("instrument") && !v.has("midi"))
+            m_context.expected(v.child("instrument"), "'instrument' only with 'midi'",
+                               "it without a MIDI clip");
+        // Meter and pickup first: MIDI clips are placed with them.
+        cue.meter = v.has("meter") ? meterValue(*v.find("meter"), v.child("meter")) : m_defaultMeter;
+        cue.pickupBeats = v.number("pickup_beats", 0.0, 0.0, 256.0, "beats");
         const std::string bus = busId(v, "bus");
+        TempoMap fileTempo;
+        bool hasFileTempo = false;
         if (v.has("sound")) {
             Stem stem;
             stem.id = "main";
             stem.sound = soundId(v, "sound");
             cue.stems.push_back(stem);
+        } else if (v.has("midi")) {
+            cue.kind = CueKind::Midi;
+            if (v.has("bus"))
+                m_context.expected(v.child("bus"),
+                                   "no 'bus' on a MIDI cue (it sounds on its instrument's bus)", "a bus");
+            Stem stem;
+            stem.id = "main";
+            parseMidi(v, stem, cue, &fileTempo, &hasFileTempo);
+            cue.stems.push_back(stem);
         } else {
             const Json* stems = v.array("stems", "stems");
             if (stems->empty() || stems->size() > 16) m_context.expected(v.child("stems"), "1 to 16 stems", scene::describeJson(*stems));
-            for (size_t i = 0; i < stems->size(); ++i) cue.stems.push_back(parseStem((*stems)[i], v.child("stems") + "/" + std::to_string(i), int(i)));
+            for (size_t i = 0; i < stems->size(); ++i)
+                cue.stems.push_back(
+                    parseStem((*stems)[i], v.child("stems") + "/" + std::to_string(i), int(i), cue));
         }
         for (Stem& stem : cue.stems)
-            if (stem.bus.empty()) stem.bus = bus;
+            if (stem.bus.empty() && !stem.midi) stem.bus = bus;
         if (v.has("tempo_bpm") && v.has("tempo")) m_context.expected(p, "one of 'tempo_bpm' or 'tempo'", "both");
+        // A MIDI file's own tempo map applies when the cue gives none.
         cue.tempo = v.has("tempo") ? tempoValue(*v.find("tempo"), v.child("tempo"))
-                                   : TempoMap::constant(v.number("tempo_bpm", m_defaultBpm, 1.0, 1000.0, "bpm"));
-        cue.meter = v.has("meter") ? meterValue(*v.find("meter"), v.child("meter")) : m_defaultMeter;
+                    : (hasFileTempo && !v.has("tempo_bpm"))
+                        ? fileTempo
+                        : TempoMap::constant(v.number("tempo_bpm", m_defaultBpm, 1.0, 1000.0, "bpm"));
         cue.key = v.string("key", m_defaultKey, "a key name");
         cue.gridBeats = v.number("grid_beats", m_defaultGrid, 1.0 / 64.0, 256.0, "beats");
-        cue.pickupBeats = v.number("pickup_beats", 0.0, 0.0, 256.0, "beats");
         if (v.has("length_bars") == v.has("length_beats"))
             m_context.expected(p, "exactly one of 'length_bars' or 'length_beats'", v.has("length_bars") ? "both" : "neither");
         cue.exitBeats = v.has("length_bars") ? cue.meter.beatOfBar(v.integer("length_bars", 1, 1, 100000))
@@ -613,7 +707,7 @@ Result<std::vector<ScriptAction>> parseEventScript(const std::string& text, cons
     Json root;
     try {
         root = Json::parse(text);
-    } catch (const Json::parse_error& e) {
+    } catch (const Json::exception& e) { // parse_error, or out_of_range for a number beyond double
         return makeError(ErrorCode::SceneSyntax, path + ": malformed JSON: " + e.what());
     }
     try {

@@ -32,8 +32,12 @@ size_t recentCapacityOf(const BankDesc& desc) {
 } // namespace
 
 SelectionStream::SelectionStream(const BankDesc& desc)
-    : selector(selectorConfig(desc), selectorItems(desc)), lastPickNumber(desc.variations.size(), -1),
-      recentCapacity(recentCapacityOf(desc)) {}
+    : selector(selectorConfig(desc), selectorItems(desc), &history),
+      lastPickNumber(desc.variations.size(), -1), recentCapacity(recentCapacityOf(desc)) {
+    for (const auto& v : desc.variations)
+        copies.push_back(std::max(1, int(std::lround(v.weight))));
+    bag = copies;
+}
 
 int BankSet::findBank(const std::string& id) const {
     for (size_t i = 0; i < banks.size(); ++i)
@@ -247,7 +251,7 @@ void BankPlayer::Impl::handleTrigger(Pending p) {
                 const int64_t when =
                     runtime.acceptFrames[runtime.acceptFrames.size() - size_t(rate.maxTriggers)] + rate.windowFrames;
                 ++runtime.queuedNow;
-                ++runtime.stats.queued;
+                if (!wasQueued) ++runtime.stats.queued; // a trigger counts once, however often it waits
                 push(Pending{.frame = std::max(when, frame + 1), .kind = PendingKind::Trigger, .stage = 0,
                              .fromQueue = true, .bank = p.bank, .emitter = p.emitter,
                              .requestFrame = p.requestFrame});
@@ -481,6 +485,13 @@ void BankPlayer::Impl::notePick(BankRuntime& runtime, SelectionStream& stream, i
     }
     stream.lastPickNumber[size_t(index)] = stream.picks;
     stream.previous = index;
+    if (stream.selector.config().mode == SelectionMode::Shuffle) {
+        // The selector refills (adds a full set) when the picked variation had no copy left.
+        if (stream.bag[size_t(index)] <= 0)
+            for (size_t i = 0; i < stream.bag.size(); ++i)
+                stream.bag[i] += stream.copies[i];
+        --stream.bag[size_t(index)];
+    }
     stream.recent.push_back(index);
     while (stream.recent.size() > stream.recentCapacity) stream.recent.pop_front();
     if (counted) {
@@ -489,21 +500,47 @@ void BankPlayer::Impl::notePick(BankRuntime& runtime, SelectionStream& stream, i
     }
 }
 
-int BankPlayer::Impl::pick(SelectionStream& stream, int64_t frame) {
-    if (!stream.replay.empty()) {
-        // Restored memory: replay the saved picks (each the only eligible item) so the history, the bag
-        // and the sequence position are as they were. The draws of the replay are not the player's.
-        SeededRandom scratch(0);
-        std::vector<uint8_t>& only = scratchFlags;
-        only.assign(size_t(stream.selector.size()), 0);
-        for (int index : stream.replay) {
-            if (index < 0 || index >= stream.selector.size()) continue;
-            only[size_t(index)] = 1;
-            stream.selector.pick(scratch, frame, &only);
-            only[size_t(index)] = 0;
-        }
-        stream.replay.clear();
+void BankPlayer::Impl::rebuildRestored(SelectionStream& stream, int64_t frame) {
+    // Restored memory: draw from a full bag the copies that the saved bag lacks, and the sequence's last
+    // pick (each the only eligible item, from a generator that is not the player's), then set the history
+    // to the saved picks.
+    stream.restorePending = false;
+    SeededRandom scratch(0);
+    std::vector<uint8_t>& only = scratchFlags;
+    only.assign(size_t(stream.selector.size()), 0);
+    bool drew = false;
+    auto drawOnly = [&](int index) {
+        only[size_t(index)] = 1;
+        stream.selector.pick(scratch, frame, &only);
+        only[size_t(index)] = 0;
+        drew = true;
+    };
+    const SelectionMode mode = stream.selector.config().mode;
+    if (mode == SelectionMode::Shuffle) {
+        for (size_t i = 0; i < stream.copies.size(); ++i)
+            for (int n = stream.copies[i] - std::clamp(stream.bag[i], 0, stream.copies[i]); n > 0; --n)
+                drawOnly(int(i));
+        for (size_t i = 0; i < stream.copies.size(); ++i)
+            stream.bag[i] = std::clamp(stream.bag[i], 0, stream.copies[i]);
+    } else if (mode == SelectionMode::Sequence && !stream.recent.empty()) {
+        drawOnly(stream.recent.back());
     }
+    stream.history.clear();
+    for (int index : stream.recent)
+        stream.history.push(uint32_t(index));
+    stream.lastPickFrame = drew ? frame : -1;
+}
+
+int BankPlayer::Impl::pick(SelectionStream& stream, int64_t frame) {
+    if (stream.restorePending) rebuildRestored(stream, frame);
+    // A pick after the reset timeout starts afresh: the selector refills its bag and restarts its
+    // sequence; the history is the stream's, cleared here.
+    const int64_t timeout = stream.selector.config().resetTimeoutFrames;
+    if (timeout >= 0 && stream.lastPickFrame >= 0 && frame - stream.lastPickFrame > timeout) {
+        stream.history.clear();
+        stream.bag = stream.copies;
+    }
+    stream.lastPickFrame = frame;
     return stream.selector.pick(random, frame);
 }
 

@@ -19,15 +19,25 @@ constexpr int64_t kForeverFrames = std::numeric_limits<int64_t>::max();
 
 // One selection stream (a bank's, or a bank's on one emitter): the Selector and what the player
 // measures and saves of it.
+//
+// The selector's history is the stream's own (passed as the selector's shared history), so a restore can
+// set it directly. A reset timeout clears it like the selector clears its own. The shuffle bag is mirrored
+// pick by pick (`bag`), saved, and rebuilt on restore by drawing the missing copies from a full bag.
 struct SelectionStream {
-    SelectionStream(const BankDesc& desc);
+    explicit SelectionStream(const BankDesc& desc);
+    SelectionStream(const SelectionStream&) = delete;
+    SelectionStream& operator=(const SelectionStream&) = delete;
+    RepetitionHistory history; // before `selector`, which keeps a pointer to it
     Selector selector;
     std::vector<int64_t> lastPickNumber; // per variation, -1 = never
     int64_t picks = 0;
     int previous = -1;
     std::deque<int> recent;  // newest last, capped at recentCapacity (what the state file keeps)
     size_t recentCapacity = 0;
-    std::vector<int> replay; // picks restored from a state file, replayed before the next pick
+    std::vector<int> copies; // Shuffle: copies of each variation in a full bag
+    std::vector<int> bag;    // Shuffle: copies left in the selector's bag
+    int64_t lastPickFrame = -1;
+    bool restorePending = false; // restored from a state file: rebuild the selector before the next pick
 };
 
 struct Spin {
@@ -133,6 +143,7 @@ struct BankPlayer::Impl {
     void startSpin(int bank, uint32_t emitter, int64_t frame, int64_t requestFrame);
     int pick(SelectionStream& stream, int64_t frame);
     void notePick(BankRuntime& runtime, SelectionStream& stream, int index, bool counted);
+    void rebuildRestored(SelectionStream& stream, int64_t frame);
     void log(const BankPlay& play);
     int64_t engineFrames(const SoundRef& sound, double pitchSemitones) const;
     double draw(const UniformRange& range);

@@ -3,7 +3,9 @@
 //   {"segue_bank_state": 1,
 //    "banks": [{"id": "coin", "variations": ["coin-1", "coin-2", "coin-3"],
 //               "global": [2, 0, 1],                 (BankMemory::Global: the recent picks, oldest first)
-//               "emitters": {"reel1": [1, 0]}}]}     (BankMemory::PerEmitter)
+//               "emitters": {"reel1": [1, 0]},       (BankMemory::PerEmitter)
+//               "global_bag": [1, 0, 1],             (shuffle banks: copies left in the bag, per variation)
+//               "emitter_bags": {"reel1": [0, 1, 1]}}]}
 //
 // A bank whose variation list changed since the save is skipped (its memory no longer means anything);
 // a bank the file does not name keeps its memory.
@@ -21,6 +23,13 @@ namespace {
 constexpr int kBankStateVersion = 1;
 
 using Json = nlohmann::json;
+
+Json bagOf(const SelectionStream& stream) {
+    Json list = Json::array();
+    for (int n : stream.bag)
+        list.push_back(n);
+    return list;
+}
 
 Json recentOf(const SelectionStream& stream) {
     Json list = Json::array();
@@ -41,11 +50,19 @@ std::string BankPlayer::saveStateText() const {
         Json names = Json::array();
         for (const auto& v : desc.variations) names.push_back(v.sound.id);
         bank["variations"] = names;
-        if (runtime.stream) bank["global"] = recentOf(*runtime.stream);
-        Json emitters = Json::object();
+        const bool shuffle = desc.selection == SelectionMode::Shuffle;
+        if (runtime.stream) {
+            bank["global"] = recentOf(*runtime.stream);
+            if (shuffle) bank["global_bag"] = bagOf(*runtime.stream);
+        }
+        Json emitters = Json::object(), bags = Json::object();
         for (const auto& [id, state] : runtime.emitters)
-            if (state.stream) emitters[m.emitterNames[id]] = recentOf(*state.stream);
+            if (state.stream) {
+                emitters[m.emitterNames[id]] = recentOf(*state.stream);
+                if (shuffle) bags[m.emitterNames[id]] = bagOf(*state.stream);
+            }
         if (!emitters.empty()) bank["emitters"] = emitters;
+        if (!bags.empty()) bank["emitter_bags"] = bags;
         banks.push_back(bank);
     }
     return Json{{"segue_bank_state", kBankStateVersion}, {"banks", banks}}.dump(1) + "\n";
@@ -56,7 +73,7 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
     Json root;
     try {
         root = Json::parse(text);
-    } catch (const Json::parse_error& e) {
+    } catch (const Json::exception& e) { // parse_error, or out_of_range for a number beyond double
         return makeError(ErrorCode::CorruptFile, name + ": malformed JSON: " + e.what());
     }
     auto fail = [&](const std::string& pointer, const std::string& what) {
@@ -75,6 +92,7 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
         std::string emitter;
         bool global;
         std::vector<int> picks;
+        std::vector<int> bag; // empty = not saved
     };
     std::vector<Restore> restores;
     auto readPicks = [&](const Json& list, const std::string& pointer, size_t variations,
@@ -86,6 +104,18 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
                 return fail(pointer + "/" + std::to_string(i),
                             "a variation index 0.." + std::to_string(int64_t(variations) - 1));
             out.push_back(v.get<int>());
+        }
+        return {};
+    };
+    auto readBag = [&](const Json& list, const std::string& pointer, const BankDesc& desc,
+                       std::vector<int>& out) -> Result<void> {
+        if (!list.is_array() || list.size() != desc.variations.size())
+            return fail(pointer, "an array of " + std::to_string(desc.variations.size()) + " copy counts");
+        for (size_t i = 0; i < list.size(); ++i) {
+            if (!list[i].is_number_integer() || list[i].get<int64_t>() < 0 ||
+                list[i].get<int64_t>() > 1000000)
+                return fail(pointer + "/" + std::to_string(i), "a copy count 0..1000000");
+            out.push_back(list[i].get<int>());
         }
         return {};
     };
@@ -106,6 +136,8 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
         if (const auto global = entry.find("global"); global != entry.end()) {
             Restore r{bank, "", true, {}};
             if (auto ok = readPicks(*global, at + "/global", desc.variations.size(), r.picks); !ok) return ok;
+            if (const auto bag = entry.find("global_bag"); bag != entry.end())
+                if (auto ok = readBag(*bag, at + "/global_bag", desc, r.bag); !ok) return ok;
             if (desc.memory == BankMemory::Global) restores.push_back(std::move(r));
         }
         if (const auto emitters = entry.find("emitters"); emitters != entry.end()) {
@@ -114,6 +146,13 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
                 Restore r{bank, emitterName, false, {}};
                 if (auto ok = readPicks(list, at + "/emitters/" + emitterName, desc.variations.size(), r.picks); !ok)
                     return ok;
+                if (const auto bags = entry.find("emitter_bags"); bags != entry.end()) {
+                    if (!bags->is_object())
+                        return fail(at + "/emitter_bags", "an object of emitter -> copy counts");
+                    if (const auto bag = bags->find(emitterName); bag != bags->end())
+                        if (auto ok = readBag(*bag, at + "/emitter_bags/" + emitterName, desc, r.bag); !ok)
+                            return ok;
+                }
                 if (desc.memory == BankMemory::PerEmitter) restores.push_back(std::move(r));
             }
         }
@@ -126,7 +165,8 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
         SelectionStream& stream = **slot;
         // The history and the measures continue from the saved picks.
         for (int index : r.picks) m.notePick(runtime, stream, index, false);
-        stream.replay = std::move(r.picks);
+        if (!r.bag.empty()) stream.bag = std::move(r.bag); // else as the saved picks left a full bag
+        stream.restorePending = true;
     }
     return {};
 }

@@ -15,6 +15,12 @@
 //   - Commit point: the next cue after a natural end is chosen `lookahead + longest pickup` before the
 //     exit marker. A request that arrives after a queued cue has started sounding (its pickup) transitions
 //     from that cue; otherwise the queued cue is cancelled.
+//   - MIDI stems: each playback keeps a cursor into its clip and sends every message when the simulation
+//     reaches its frame (the clip's beat through the playing cue's clock, closed form), so a transition
+//     decided later can still silence what comes after it. A playback ends at its natural end (the clip's
+//     end, or exit + tail), at the sync point of a transition without a fade (the end of the fade with
+//     one), or at a stop's fade end: there every note it holds gets its note-off at that exact frame, a
+//     held sustain pedal is lifted and a bent channel re-centred. No note-on is sent at or after it.
 //   - Stingers (policy): placed on the current cue's grid/beat/bar/marker, with their pickup before the sync
 //     point. If the current cue stops being current (its exit, or a scheduled transition) before that sync
 //     point, the stinger is moved to the boundary frame where the next cue enters. A trigger within
@@ -42,6 +48,10 @@ public:
     virtual VoiceHandle play(SoundHandle sound, const PlayParams& params) = 0;
     virtual void stop(VoiceHandle voice, const Fade& fadeOut, int64_t atFrame) = 0;
     virtual void setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame, int64_t rampFrames) = 0;
+    // A MIDI 1.0 message to insert `insert` of `bus` (an instrument node) at engine frame `atFrame`.
+    virtual void sendMidi(BusHandle bus, int insert, const uint8_t (&message)[3], int64_t atFrame) {
+        (void)bus, (void)insert, (void)message, (void)atFrame;
+    }
 };
 
 class EngineMusicOutput final : public MusicOutput {
@@ -51,6 +61,9 @@ public:
     void stop(VoiceHandle voice, const Fade& fadeOut, int64_t atFrame) override { m_engine.stop(voice, fadeOut, atFrame); }
     void setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame, int64_t rampFrames) override {
         m_engine.setVoiceGain(voice, gainDb, atFrame, rampFrames);
+    }
+    void sendMidi(BusHandle bus, int insert, const uint8_t (&message)[3], int64_t atFrame) override {
+        m_engine.sendMidi(bus, insert, message, atFrame);
     }
 
 private:
@@ -74,7 +87,15 @@ public:
     VoiceHandle play(SoundHandle sound, const PlayParams& p) override;
     void stop(VoiceHandle voice, const Fade& fade, int64_t atFrame) override;
     void setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame, int64_t rampFrames) override;
+    void sendMidi(BusHandle bus, int insert, const uint8_t (&message)[3], int64_t atFrame) override;
+    struct MidiCommand {
+        int64_t frame;
+        BusHandle bus;
+        int insert;
+        uint8_t bytes[3];
+    };
     std::vector<Command> commands;
+    std::vector<MidiCommand> midi; // MIDI messages, in the order sent (counted in `count` too)
     int64_t count = 0;
 
 private:
@@ -138,6 +159,8 @@ struct MusicStats {
     int64_t stingersRejected = 0;
     int64_t eventsDropped = 0;
     int64_t commands = 0;
+    int64_t midiMessages = 0; // MIDI messages sent to instruments (MIDI stems)
+    int64_t midiNotesCut = 0; // notes released early (a transition, a stop, the end of a cue)
 };
 
 class MusicEngine {

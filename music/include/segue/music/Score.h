@@ -6,8 +6,9 @@
 //   - Shared and immutable after parsing (Cue / CuePlayback split: what plays lives in MusicEngine).
 //   - Cue time: beat 0 is the entry marker; the audio file starts at beat -pickupBeats; the exit marker
 //     is at exitBeats; what follows it in the file is the tail, which overlaps the next cue.
-//   - A cue holds one or more stems of audio that play in lockstep. CueKind::Midi is reserved for MIDI
-//     clips played through instrument plug-ins (the plug-in host's part); version 1 parses audio only.
+//   - A cue holds one or more stems that play in lockstep: audio (a scene sound) or MIDI (a clip whose
+//     events the engine sends to an instrument node of the graph at their exact frames). CueKind::Midi
+//     marks a cue written with "midi" (one MIDI stem); stems of any cue may be either kind.
 //
 // Threads: [any] once built (read-only).
 
@@ -15,8 +16,10 @@
 #include "segue/core/Types.h"
 #include "segue/music/MusicClock.h"
 #include "segue/music/Selector.h"
+#include "segue/music/midi/MidiClip.h"
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,10 +47,20 @@ struct CurvePoint {
     double gainDb = 0.0; // <= -144 is silence
 };
 
+// Where a MIDI stem's events go: insert `insert` of bus `bus` (an instrument node, e.g. a "plugin" insert).
+struct MidiTarget {
+    std::string bus;
+    int insert = 0;
+};
+
 struct Stem {
     std::string id;
-    std::string sound;   // id in the scene's "sounds"
+    std::string sound;   // id in the scene's "sounds" (audio stems)
     std::string bus;     // scene bus id; empty = the score's bus
+    // MIDI stems: a clip (from a Standard MIDI File or written in the scene) played through `instrument`.
+    // Gains (curve + gain_db + the cue's) scale note-on velocities; see docs/scene-format.md.
+    std::shared_ptr<const midi::MidiClip> midi;
+    MidiTarget instrument;
     double gainDb = 0.0; // added to the curve
     std::vector<CurvePoint> curve; // empty = always 0 dB
     StemChange changeAt = StemChange::Immediate;
