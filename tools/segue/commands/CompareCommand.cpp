@@ -6,11 +6,15 @@
 //
 // Pass/fail: a length or format mismatch always fails. With neither tolerance given, B must be
 // bit-identical to A (--max-abs 0). With tolerances, each one given must hold. Exit 0 within tolerance,
-// 1 outside it, 2 when a file cannot be decoded.
+// 1 outside it, 2 when a file cannot be decoded (or a difference file cannot be written).
+//
+// On a failure, --diff-wav FILE writes B - A as a 32-bit float WAV and --diff-png FILE a picture of A, B
+// and B - A (waveforms and spectrograms; see DiffPicture.h). Nothing is written when the files match.
 //
 // Threads: [control] (the CLI's main thread).
 
 #include "Commands.h"
+#include "DiffPicture.h"
 
 #include "segue/core/AudioFile.h"
 
@@ -35,6 +39,8 @@ struct CompareArgs {
     double maxAbs = 0.0;
     double minSnrDb = 0.0;
     bool json = false;
+    std::string diffWav; // written on a failure only
+    std::string diffPng;
     // Set after parsing: which tolerances the user gave.
     bool maxAbsGiven = false;
     bool minSnrGiven = false;
@@ -99,6 +105,20 @@ int runCompare(const CompareArgs& args) {
                            format("%.2f", args.minSnrDb) + " dB");
     const bool pass = failures.empty();
     const bool identical = result.firstDiffFrame < 0;
+    if (!pass) {
+        if (!args.diffWav.empty()) {
+            if (auto ok = writeDifferenceWav(args.diffWav, *a, *b); !ok) {
+                std::fprintf(stderr, "segue compare: --diff-wav: %s\n", ok.error().describe().c_str());
+                return 2;
+            }
+        }
+        if (!args.diffPng.empty()) {
+            if (auto ok = writeDifferencePicture(args.diffPng, *a, *b); !ok) {
+                std::fprintf(stderr, "segue compare: --diff-png: %s\n", ok.error().describe().c_str());
+                return 2;
+            }
+        }
+    }
 
     if (args.json) {
         nlohmann::json tolerance = {{"maxAbs", finiteOrNull(maxAbs)}};
@@ -118,6 +138,8 @@ int runCompare(const CompareArgs& args) {
             {"tolerance", tolerance},
             {"pass", pass},
             {"failures", failures},
+            {"diffWav", !pass && !args.diffWav.empty() ? nlohmann::json(args.diffWav) : nlohmann::json()},
+            {"diffPng", !pass && !args.diffPng.empty() ? nlohmann::json(args.diffPng) : nlohmann::json()},
         };
         std::printf("%s\n", out.dump(2).c_str());
         return pass ? 0 : 1;
@@ -155,6 +177,10 @@ int runCompare(const CompareArgs& args) {
         std::printf("%-13s FAIL\n", "result");
         for (const std::string& failure : failures)
             std::printf("  %s\n", failure.c_str());
+        if (!args.diffWav.empty())
+            std::printf("%-13s %s (B - A, %lld frames)\n", "difference", args.diffWav.c_str(),
+                        static_cast<long long>(differenceFrames(*a, *b)));
+        if (!args.diffPng.empty()) std::printf("%-13s %s (A, B, B - A)\n", "picture", args.diffPng.c_str());
     }
     return pass ? 0 : 1;
 }
@@ -183,6 +209,9 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     CLI::Option* minSnr =
         cmd->add_option("--min-snr-db", args->minSnrDb, "Smallest allowed SNR of A against A - B, dB");
     cmd->add_flag("--json", args->json, "Print one JSON object instead of a report");
+    cmd->add_option("--diff-wav", args->diffWav, "On a failure, write B - A to this WAV (32-bit float)");
+    cmd->add_option("--diff-png", args->diffPng,
+                    "On a failure, write a PNG of A, B and B - A (waveforms and spectrograms)");
     cmd->callback([args, maxAbs, minSnr, &exitCode] {
         args->maxAbsGiven = maxAbs->count() > 0;
         args->minSnrGiven = minSnr->count() > 0;

@@ -1,0 +1,359 @@
+/* segue.h: the C API of Segue, for games and for any language with a C foreign-function interface.
+ *
+ * Design note
+ *   - Plain C99: opaque engine pointers, handles that are small structs of one id, fixed-size integer
+ *     types, no C++ type crosses this header. Link `Segue::segue` (CMake, static) or
+ *     `Segue::segue_shared` (one shared library exporting only the segue_* functions), or `segue`
+ *     (pkg-config). Both hold the engine, the plug-in host, the music engine and the banks.
+ *   - No exception leaves a function of this header: a failure inside becomes SEGUE_ERROR_INTERNAL (or
+ *     SEGUE_ERROR_OUT_OF_MEMORY) with a message.
+ *   - Errors: every function that can fail returns a segue_result (SEGUE_OK = 0). The message of the
+ *     last call that returned a segue_result on the calling thread is kept in a thread-local buffer:
+ *     segue_last_error() (empty after a call that succeeded). Out-parameters are written only on success.
+ *   - Threads (the words of segue/core/Threading.h): every function says who may call it.
+ *       [control]  the thread that created the engine (the game thread). A [control] function called on
+ *                  another thread, or inside the audio callback, does nothing and returns
+ *                  SEGUE_ERROR_WRONG_THREAD.
+ *       [audio]    the render thread (PortAudio's callback). No C API function runs there: the engine
+ *                  renders by itself once started with a device.
+ *       [any]      any thread.
+ *   - Handles: segue_scene, segue_sound, segue_bus and segue_voice are ids, never pointers; id 0 is never
+ *     issued. An id this engine never issued gives SEGUE_ERROR_INVALID_HANDLE; a voice that has ended or a
+ *     scene that was unloaded gives SEGUE_ERROR_STALE_HANDLE, which is harmless (nothing was done). An
+ *     engine pointer that was destroyed (or never created) gives SEGUE_ERROR_INVALID_HANDLE.
+ *   - Time is counted in frames (one frame = one sample per channel) of the engine's sample rate, as
+ *     int64_t. Every "at_frame" argument is an absolute engine frame; -1 means "as soon as possible".
+ *   - Offline engines render when you call segue_engine_render(); device engines render on PortAudio's
+ *     thread and segue_engine_update() keeps the scenes' timelines and the music ahead of the play
+ *     position. The same calls with the same frames give bit-identical audio in both modes.
+ *
+ * The reference (docs/api.md) is generated from the comments of this file by tools/gen-api-doc.py: the
+ * comment just before a declaration documents it; "---- name ----" comments open sections.
+ */
+#ifndef SEGUE_SEGUE_H
+#define SEGUE_SEGUE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(_WIN32)
+#define SEGUE_API
+#elif defined(__GNUC__)
+#define SEGUE_API __attribute__((visibility("default")))
+#else
+#define SEGUE_API
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- version ------------------------------------------------------------------------------------ */
+
+#define SEGUE_VERSION_MAJOR 0
+#define SEGUE_VERSION_MINOR 1
+#define SEGUE_VERSION_PATCH 0
+/* The version this header describes, as (major << 16) | (minor << 8) | patch. */
+#define SEGUE_VERSION ((SEGUE_VERSION_MAJOR << 16) | (SEGUE_VERSION_MINOR << 8) | SEGUE_VERSION_PATCH)
+
+/* [any] The version of the library actually linked, as SEGUE_VERSION packs it. Compare it with
+ * SEGUE_VERSION to detect a header/library mismatch. */
+SEGUE_API uint32_t segue_version(void);
+/* [any] The same version as text, "0.1.0". Static storage. */
+SEGUE_API const char* segue_version_string(void);
+
+/* ---- errors ------------------------------------------------------------------------------------- */
+
+typedef int32_t segue_result;
+enum {
+    SEGUE_OK = 0,
+    SEGUE_ERROR_INVALID_ARGUMENT = 1, /* a value out of range, an unknown name, a config not initialised */
+    SEGUE_ERROR_NULL_POINTER = 2,     /* a required pointer argument was NULL */
+    SEGUE_ERROR_INVALID_HANDLE = 3,   /* 0, an id this engine never issued, or a destroyed engine */
+    SEGUE_ERROR_STALE_HANDLE = 4,     /* a voice that ended, a scene that was unloaded: nothing was done */
+    SEGUE_ERROR_WRONG_THREAD = 5,     /* a [control] function called off the engine's control thread */
+    SEGUE_ERROR_WRONG_MODE = 6,       /* segue_engine_render() on an engine that plays on a device */
+    SEGUE_ERROR_FILE_NOT_FOUND = 7,
+    SEGUE_ERROR_FILE_UNREADABLE = 8,
+    SEGUE_ERROR_UNSUPPORTED_FORMAT = 9,
+    SEGUE_ERROR_LIMIT_EXCEEDED = 10,
+    SEGUE_ERROR_CORRUPT_FILE = 11,
+    SEGUE_ERROR_SCENE_SYNTAX = 12, /* malformed JSON */
+    SEGUE_ERROR_SCENE_SCHEMA = 13, /* well-formed JSON of the wrong shape; the message names the place */
+    SEGUE_ERROR_ROUTING_CYCLE = 14,
+    SEGUE_ERROR_CAPACITY_EXCEEDED = 15, /* voices, buses, queues or events exhausted */
+    SEGUE_ERROR_NOT_FOUND = 16,         /* a sound, bus, state, stinger or bank id that does not exist */
+    SEGUE_ERROR_DEVICE = 17,            /* PortAudio refused */
+    SEGUE_ERROR_WRITE_FAILED = 18,
+    SEGUE_ERROR_NOT_AVAILABLE = 19, /* the scene has no "music" (or "banks") section */
+    SEGUE_ERROR_OUT_OF_MEMORY = 20,
+    SEGUE_ERROR_INTERNAL = 21
+};
+
+/* [any] A stable lower-case name of a result code ("ok", "invalid-handle", ...). Static storage; an
+ * unknown code gives "unknown". */
+SEGUE_API const char* segue_result_name(segue_result result);
+/* [any] The message of the last call on this thread that returned a segue_result: what failed, naming the
+ * file, the place in it and what was expected; "" after a success. Valid until the next such call on this
+ * thread. */
+SEGUE_API const char* segue_last_error(void);
+
+/* ---- handles ------------------------------------------------------------------------------------ */
+
+typedef struct segue_engine segue_engine; /* opaque; one per output */
+typedef struct segue_scene {
+    uint32_t id;
+} segue_scene;
+typedef struct segue_sound {
+    uint32_t id;
+} segue_sound;
+typedef struct segue_bus {
+    uint32_t id;
+} segue_bus;
+typedef struct segue_voice {
+    uint32_t id;
+} segue_voice;
+
+/* ---- engine ------------------------------------------------------------------------------------- */
+
+typedef int32_t segue_output;
+enum {
+    SEGUE_OUTPUT_OFFLINE = 0, /* nothing plays; segue_engine_render() renders into your buffer */
+    SEGUE_OUTPUT_DEVICE = 1,  /* real time through PortAudio (device_name, or the default device) */
+    SEGUE_OUTPUT_NULL = 2     /* real time on a thread paced by the clock, output discarded (headless) */
+};
+
+typedef int32_t segue_interpolation;
+enum {
+    SEGUE_INTERPOLATION_LINEAR = 0,
+    SEGUE_INTERPOLATION_CUBIC = 1, /* the default, as in scene files */
+    SEGUE_INTERPOLATION_SINC = 2   /* band-limited: best for pitching up */
+};
+
+typedef struct segue_engine_config {
+    uint32_t struct_size;     /* set by segue_engine_config_default(); 0 is rejected */
+    segue_output output;      /* default SEGUE_OUTPUT_OFFLINE */
+    int32_t sample_rate;      /* 8000 .. 192000; default 48000. Scenes are converted to this rate */
+    int32_t channels;         /* 1 or 2; default 2 */
+    int32_t block_frames;     /* largest block rendered at once, 1 .. 8192; default 512 */
+    int32_t voice_capacity;   /* voice slots; default 256 */
+    int32_t event_capacity;   /* events kept for segue_engine_read_events(); more are counted as dropped;
+                                 default 4096 */
+    int64_t lookahead_frames; /* device/null output: how far ahead of the play position update() sends
+                                 timeline and music commands; -1 (the default) = sample_rate / 5 */
+    const char* device_name;  /* device output: part of a device name; NULL = the default device. Copied */
+    double latency_seconds;   /* device output: 0 = the device's default low latency */
+    segue_interpolation interpolation; /* default SEGUE_INTERPOLATION_CUBIC. It stands for a scene file's
+                                    top-level "interpolation" key (an engine outlives its scenes); events
+                                    that name their own interpolation keep it */
+} segue_engine_config;
+
+/* [any] A config with every default filled in. */
+SEGUE_API segue_engine_config segue_engine_config_default(void);
+
+/* [control] Creates an engine; the calling thread becomes its control thread. With a device or null
+ * output the stream starts at once (playing silence until something plays). */
+SEGUE_API segue_result segue_engine_create(const segue_engine_config* config, segue_engine** out_engine);
+/* [control] Stops the output, unloads every scene and frees the engine. NULL is a no-op (SEGUE_OK). */
+SEGUE_API segue_result segue_engine_destroy(segue_engine* engine);
+
+/* [control] Housekeeping, once per game frame: device/null engines send the scenes' timelines and music
+ * commands up to the play position plus lookahead_frames; every engine collects the events of what has
+ * been heard so far (segue_engine_read_events) and frees what finished voices held. */
+SEGUE_API segue_result segue_engine_update(segue_engine* engine);
+
+/* [control] Offline engines only: renders `frames` interleaved frames of `channels` floats into `out`
+ * (frames * channels values), driving the scenes' timelines, the music and the banks with exact frames,
+ * then collects events as update() does. Any `frames` >= 0 works; a sequence of calls renders the same
+ * audio as one call of their total. SEGUE_ERROR_WRONG_MODE for device and null engines. */
+SEGUE_API segue_result segue_engine_render(segue_engine* engine, float* out, int64_t frames);
+
+/* [control] The frames rendered so far (the play position). */
+SEGUE_API segue_result segue_engine_rendered_frames(segue_engine* engine, int64_t* out_frames);
+/* [control] The engine's sample rate and channel count (either pointer may be NULL). */
+SEGUE_API segue_result segue_engine_format(segue_engine* engine, int32_t* out_sample_rate,
+                                           int32_t* out_channels);
+
+typedef struct segue_engine_stats {
+    int64_t rendered_frames;
+    int32_t active_voices;
+    int32_t peak_voices;
+    int64_t voices_started;
+    int64_t voices_stolen;
+    int64_t commands_dropped; /* command queue full (nothing blocks) */
+    int64_t events_dropped;   /* events not read before event_capacity filled up */
+    int64_t underruns;        /* device output: callbacks PortAudio flagged as late */
+} segue_engine_stats;
+
+/* [control] Counters of the engine and its output. */
+SEGUE_API segue_result segue_engine_get_stats(segue_engine* engine, segue_engine_stats* out_stats);
+
+/* ---- scenes ------------------------------------------------------------------------------------- */
+
+/* [control] Loads a scene file (docs/scene-format.md, with optional "music" and "banks" sections and
+ * plug-in inserts) into the engine, all or nothing: its sounds, buses and effects, its timeline, its music
+ * and its banks. The scene is converted to the engine's sample rate. Its timeline counts engine frames from
+ * 0: load a scene before rendering for exact timings (in a running engine the events already due are sent
+ * at once). Several scenes may be loaded at once if their bus ids (other than "master") differ. Errors
+ * name the file and the place in it (a JSON pointer): SEGUE_ERROR_FILE_NOT_FOUND, _SCENE_SYNTAX,
+ * _SCENE_SCHEMA, ... and nothing of the scene stays loaded. */
+SEGUE_API segue_result segue_scene_load(segue_engine* engine, const char* path, segue_scene* out_scene);
+/* [control] Unloads a scene: stops every voice of the engine with a fade of `fade_frames` (>= 0) and drops
+ * the scene's timeline, music and banks now; its buses and sounds are freed once the fade has been
+ * rendered. The handle is stale from now on. */
+SEGUE_API segue_result segue_scene_unload(segue_engine* engine, segue_scene scene, int64_t fade_frames);
+/* [control] Whether the scene's timeline, music and banks have nothing more to start (1) or not (0). */
+SEGUE_API segue_result segue_scene_finished(segue_engine* engine, segue_scene scene, int32_t* out_finished);
+
+/* ---- sounds and buses --------------------------------------------------------------------------- */
+
+/* [control] The sound a loaded scene knows by `sound_id` (its "sounds" entry). */
+SEGUE_API segue_result segue_sound_find(segue_engine* engine, segue_scene scene, const char* sound_id,
+                                        segue_sound* out_sound);
+/* [control] Decodes an audio file (WAV, FLAC, AIFF, Ogg ...) and waits for it. */
+SEGUE_API segue_result segue_sound_load(segue_engine* engine, const char* path, segue_sound* out_sound);
+/* [control] Frees a sound from segue_sound_load() once no voice plays it. Scene sounds are freed with
+ * their scene (SEGUE_ERROR_INVALID_ARGUMENT). */
+SEGUE_API segue_result segue_sound_unload(segue_engine* engine, segue_sound sound);
+
+/* [control] The master bus. */
+SEGUE_API segue_result segue_bus_master(segue_engine* engine, segue_bus* out_bus);
+/* [control] A bus of any loaded scene by its id ("master" included). */
+SEGUE_API segue_result segue_bus_find(segue_engine* engine, const char* bus_id, segue_bus* out_bus);
+/* [control] Sets a bus gain in dB (-300 .. +24), ramped over `ramp_frames` (-1 = the engine's 5 ms
+ * smoothing) starting at `at_frame` (-1 = the next block). */
+SEGUE_API segue_result segue_bus_set_gain(segue_engine* engine, segue_bus bus, double gain_db,
+                                          int64_t at_frame, int64_t ramp_frames);
+
+/* ---- voices ------------------------------------------------------------------------------------- */
+
+typedef struct segue_play_params {
+    uint32_t struct_size;   /* set by segue_play_params_default(); 0 is rejected */
+    segue_bus bus;          /* {0} = the master */
+    double gain_db;         /* default 0 */
+    double pan;             /* -1 (left) .. +1 (right); default 0 */
+    double pitch_semitones; /* default 0 */
+    int32_t loop;           /* 1 = loop the whole sound; default 0 */
+    int32_t priority;       /* larger survives voice stealing longer; default 0 */
+    int64_t start_frame;    /* engine frame to start at; -1 = the next block */
+    int64_t fade_in_frames; /* default 0 */
+} segue_play_params;
+
+/* [any] Play parameters with every default filled in. */
+SEGUE_API segue_play_params segue_play_params_default(void);
+
+/* [control] Starts a voice; `params` may be NULL for the defaults. SEGUE_ERROR_INVALID_HANDLE for a sound
+ * that is not loaded, SEGUE_ERROR_CAPACITY_EXCEEDED when the command queue is full. Whether a voice slot
+ * is free is decided on the audio thread: a voice that finds none is reported by a
+ * SEGUE_EVENT_VOICE_REJECTED or steals another (SEGUE_EVENT_VOICE_STOLEN). */
+SEGUE_API segue_result segue_voice_play(segue_engine* engine, segue_sound sound,
+                                        const segue_play_params* params, segue_voice* out_voice);
+/* [control] Stops a voice with a linear fade of `fade_frames` (>= 0) at `at_frame` (-1 = the next block).
+ * A voice that already ended gives SEGUE_ERROR_STALE_HANDLE (nothing to do). */
+SEGUE_API segue_result segue_voice_stop(segue_engine* engine, segue_voice voice, int64_t fade_frames,
+                                        int64_t at_frame);
+/* [control] Sets a voice's gain in dB, ramped over `ramp_frames` (-1 = the engine's smoothing) from
+ * `at_frame` (-1 = the next block). */
+SEGUE_API segue_result segue_voice_set_gain(segue_engine* engine, segue_voice voice, double gain_db,
+                                            int64_t at_frame, int64_t ramp_frames);
+/* [control] Whether a voice is still playing as far as the events read so far tell (1) or has ended (0). */
+SEGUE_API segue_result segue_voice_playing(segue_engine* engine, segue_voice voice, int32_t* out_playing);
+
+/* ---- events ------------------------------------------------------------------------------------- */
+
+typedef int32_t segue_event_type;
+enum {
+    SEGUE_EVENT_VOICE_STARTED = 1,
+    SEGUE_EVENT_VOICE_ENDED = 2, /* played to its end or stopped; `frame` is its last frame + 1 */
+    SEGUE_EVENT_VOICE_STOLEN = 3,
+    SEGUE_EVENT_VOICE_REJECTED = 4, /* no voice slot, or its sound was not ready */
+    SEGUE_EVENT_BEAT = 10,          /* `bar`, `beat` */
+    SEGUE_EVENT_BAR = 11,           /* `bar` (beat 1) */
+    SEGUE_EVENT_CUE_START = 12,     /* `name` = the cue */
+    SEGUE_EVENT_CUE_END = 13,       /* `name` = the cue that stopped being current (its tail may sound on) */
+    SEGUE_EVENT_MARKER = 14,        /* `name` = the marker, `from` = its cue */
+    SEGUE_EVENT_TRANSITION_SCHEDULED = 15, /* `frame` = when it will happen, `name` = to, `from` = from */
+    SEGUE_EVENT_TRANSITION = 16,           /* `name` = the cue entered, `from` = the cue left */
+    SEGUE_EVENT_STINGER_SCHEDULED = 17,
+    SEGUE_EVENT_STINGER_PLAYED = 18, /* `name` = the stinger */
+    SEGUE_EVENT_STINGER_REJECTED = 19,
+    SEGUE_EVENT_STATE_CHANGED = 20, /* `name` = the new music state (category) */
+    SEGUE_EVENT_MUSIC_STOPPED = 21,
+    SEGUE_EVENT_OVERFLOW = 30 /* `count` events or commands were dropped (a queue was full) */
+};
+
+#define SEGUE_EVENT_NAME_CAPACITY 64
+
+typedef struct segue_event {
+    segue_event_type type;
+    segue_scene scene;                    /* music events: the scene whose music sent it; {0} otherwise */
+    int64_t frame;                        /* engine frame it happens at */
+    segue_voice voice;                    /* voice events */
+    int64_t bar;                          /* music events: 1-based bar since the music started */
+    int32_t beat;                         /* music events: 1-based beat in the bar */
+    int64_t count;                        /* SEGUE_EVENT_OVERFLOW */
+    char name[SEGUE_EVENT_NAME_CAPACITY]; /* NUL-terminated, truncated; "" when unused */
+    char from[SEGUE_EVENT_NAME_CAPACITY];
+} segue_event;
+
+/* [control] Copies up to `capacity` events, oldest first, into `out` and removes them; `*out_count` gets
+ * how many (fewer than `capacity`: the queue is empty now). Events are collected by update() and render(),
+ * in frame order per collection; music events are held back until their frame has been rendered, so a beat
+ * arrives when it is heard (scheduled and rejected events: when they are decided). When event_capacity
+ * events wait unread, newer ones are dropped and counted in segue_engine_stats.events_dropped. */
+SEGUE_API segue_result segue_engine_read_events(segue_engine* engine, segue_event* out, int32_t capacity,
+                                                int32_t* out_count);
+/* [any] A stable lower-case name of an event type ("voice-ended", "beat", ...); "unknown" otherwise. */
+SEGUE_API const char* segue_event_type_name(segue_event_type type);
+
+/* ---- music (the scene's "music" section; SEGUE_ERROR_NOT_AVAILABLE without one) ------------------ */
+
+/* [control] Asks the music of `scene` to move to state (category) `state` at `at_frame` (-1 = now: the
+ * frame the music has been sent up to). The transition rules of the score decide where it lands.
+ * SEGUE_ERROR_NOT_FOUND for a state the score does not have. */
+SEGUE_API segue_result segue_music_set_state(segue_engine* engine, segue_scene scene, const char* state,
+                                             int64_t at_frame);
+/* [control] Sets the music intensity (0 .. 1), reached over `ramp_frames` (>= 0) from `at_frame`. */
+SEGUE_API segue_result segue_music_set_intensity(segue_engine* engine, segue_scene scene, double intensity,
+                                                 int64_t ramp_frames, int64_t at_frame);
+/* [control] Plays stinger `stinger` on its sync point after `at_frame`. A trigger within its cooldown is
+ * rejected by the music (a SEGUE_EVENT_STINGER_REJECTED event), not by this call. */
+SEGUE_API segue_result segue_music_trigger_stinger(segue_engine* engine, segue_scene scene,
+                                                   const char* stinger, int64_t at_frame);
+/* [control] Stops the music with a fade of `fade_frames` (>= 0) from `at_frame`. */
+SEGUE_API segue_result segue_music_stop(segue_engine* engine, segue_scene scene, int64_t fade_frames,
+                                        int64_t at_frame);
+/* [control] The current music state and cue, NUL-terminated and truncated to `capacity` bytes (either
+ * buffer may be NULL when its capacity is 0). */
+SEGUE_API segue_result segue_music_current(segue_engine* engine, segue_scene scene, char* out_state,
+                                           int32_t state_capacity, char* out_cue, int32_t cue_capacity);
+
+/* ---- banks (the scene's "banks" section; SEGUE_ERROR_NOT_AVAILABLE without one) ------------------ */
+
+/* [control] Triggers bank `bank` for `emitter` (a name such as "player"; NULL or "" = the default emitter)
+ * at `at_frame` (-1 = now). Quantisation, cooldowns, rate and voice limits apply as the bank says.
+ * SEGUE_ERROR_NOT_FOUND for an unknown bank. */
+SEGUE_API segue_result segue_bank_trigger(segue_engine* engine, segue_scene scene, const char* bank,
+                                          const char* emitter, int64_t at_frame);
+/* [control] Releases a multi-part or scatter bank of `emitter` (its stop part at the loop's next wrap). */
+SEGUE_API segue_result segue_bank_release(segue_engine* engine, segue_scene scene, const char* bank,
+                                          const char* emitter, int64_t at_frame);
+
+/* ---- audio files (for offline renders) ---------------------------------------------------------- */
+
+typedef struct segue_writer segue_writer; /* opaque */
+
+/* [control] Creates an audio file: the format follows the extension (.wav, .flac, .aiff), `bits` is 16
+ * (TPDF-dithered with a fixed seed), 24 or 32 (float; WAV and AIFF only). */
+SEGUE_API segue_result segue_writer_open(const char* path, int32_t sample_rate, int32_t channels,
+                                         int32_t bits, segue_writer** out_writer);
+/* [control] Appends `frames` interleaved frames. */
+SEGUE_API segue_result segue_writer_write(segue_writer* writer, const float* interleaved, int64_t frames);
+/* [control] Flushes, closes and frees the writer (also when the flush fails). NULL is a no-op. */
+SEGUE_API segue_result segue_writer_close(segue_writer* writer);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* SEGUE_SEGUE_H */
