@@ -8,6 +8,8 @@ pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(PORTAUDIO REQUIRED IMPORTED_TARGET portaudio-2.0)
 pkg_check_modules(RUBBERBAND REQUIRED IMPORTED_TARGET rubberband)
 pkg_check_modules(EBUR128 REQUIRED IMPORTED_TARGET libebur128)
+# LV2 hosting (plugins/lv2): lilv (Debian liblilv-dev) and the LV2 headers (lv2-dev).
+pkg_check_modules(LILV REQUIRED IMPORTED_TARGET lilv-0)
 
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -12,7 +12,7 @@ add_library(segue::plugin_sdk ALIAS segue_plugin_sdk)
 target_include_directories(segue_plugin_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sdk/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
-set(SEGUE_BUILTIN_PLUGINS synth filter reverb drive)
+set(SEGUE_BUILTIN_PLUGINS synth sampler filter eq delay reverb compressor chorus drive)
 set(SEGUE_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/lib/segue/plugins)
 set(SEGUE_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/segue/plugins)
 set(SEGUE_PLUGIN_BUILD_DIR ${SEGUE_PLUGIN_BUILD_DIR} PARENT_SCOPE)
@@ -33,6 +33,9 @@ target_include_directories(segue_plugins
 target_link_libraries(segue_plugins
   PUBLIC segue::core segue::plugin_sdk
   PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# LV2 hosting through lilv (plugins/lv2): segue::lv2 and the bridge module segue-lv2.so.
+include(${CMAKE_CURRENT_SOURCE_DIR}/lv2/Lv2.cmake)
+target_link_libraries(segue_plugins PUBLIC segue::lv2)
 target_compile_definitions(segue_plugins PRIVATE
   SEGUE_PLUGIN_DEFAULT_DIRS="${SEGUE_PLUGIN_BUILD_DIR}:${SEGUE_PLUGIN_INSTALL_DIR}")
 
@@ -50,7 +53,7 @@ foreach(name ${SEGUE_BUILTIN_PLUGINS})
   add_dependencies(segue_plugins segue_plugin_${name})
 endforeach()
 # The sampler decodes its zones' files with segue::decodeAudioFile.
-#target_link_libraries(segue_plugin_sampler PRIVATE segue::core)
+target_link_libraries(segue_plugin_sampler PRIVATE segue::core nlohmann_json::nlohmann_json)
 
 foreach(name ${SEGUE_BUILTIN_PLUGINS})
   install(TARGETS segue_plugin_${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/segue/plugins COMPONENT plugins)

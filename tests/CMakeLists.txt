@@ -29,7 +29,12 @@ add_executable(segue_rt_tests ${CMAKE_CURRENT_SOURCE_DIR}/rt/RealtimeSafetyTests
   ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
 target_include_directories(segue_rt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(segue_rt_tests PRIVATE segue::core Catch2::Catch2WithMain ${CMAKE_DL_LIBS})
-target_compile_definitions(segue_rt_tests PRIVATE
+# Every module in a real-time session (tests/rt/ModuleSessionTests.cpp).
+if(TARGET segue_music AND TARGET segue_plugins)
+  target_sources(segue_rt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/rt/ModuleSessionTests.cpp)
+  target_link_libraries(segue_rt_tests PRIVATE segue::music segue::plugins)
+endif()
+target_compile_definitions(segue_rt_tests PRIVATE SEGUE_LONG_TESTS=$<BOOL:${SEGUE_LONG_TESTS}>
   SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 # PortAudio's default device is ALSA's file plugin over the null device, configured in a HOME of its own.
 set(SEGUE_ALSA_HOME ${CMAKE_CURRENT_BINARY_DIR}/alsa-home)
@@ -63,23 +68,77 @@ target_compile_definitions(segue_stress_tests PRIVATE SEGUE_LONG_TESTS=$<BOOL:${
   SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 catch_discover_tests(segue_stress_tests PROPERTIES LABELS "stress")
 
-# Fuzz targets. In the normal build they replay the committed corpus (tests/fuzz/corpus/<target>/);
-# configured with clang and -DSEGUE_FUZZ=ON they are libFuzzer binaries (see docs/reliability.md).
+# Fuzz targets (tests/fuzz/Fuzz<Name>.cpp). In the normal build each replays its committed corpus
+# (tests/fuzz/corpus/<target>/, ctest fuzz.replay.*) and runs a short seeded mutation session
+# (fuzz.mutate.*, SEGUE_FUZZ_MUTATIONS inputs); configured with clang and -DSEGUE_FUZZ=ON they are
+# libFuzzer binaries for long sessions (docs/reliability.md).
 option(SEGUE_FUZZ "Build the fuzz targets with libFuzzer (clang)" OFF)
-foreach(target scene audio)
-  if(target STREQUAL "scene")
-    set(source ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/FuzzScene.cpp)
-  else()
-    set(source ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/FuzzAudioFile.cpp)
-  endif()
+set(SEGUE_FUZZ_MUTATIONS 3000 CACHE STRING "Inputs per target in the ctest mutation session")
+set(segue_fuzz_targets scene:FuzzScene:segue_core audio:FuzzAudioFile:segue_core)
+if(TARGET segue_music)
+  list(APPEND segue_fuzz_targets acid:FuzzAcidChunk:segue_music script:FuzzEventScript:segue_music
+    bank-state:FuzzBankState:segue_music midi:FuzzMidiFile:segue_music)
+endif()
+if(TARGET segue_plugins)
+  list(APPEND segue_fuzz_targets plugin-state:FuzzPluginState:segue_plugins)
+endif()
+foreach(entry ${segue_fuzz_targets})
+  string(REPLACE ":" ";" parts ${entry})
+  list(GET parts 0 target)
+  list(GET parts 1 source)
+  list(GET parts 2 library)
+  set(source ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${source}.cpp)
   if(SEGUE_FUZZ)
     add_executable(segue_fuzz_${target} ${source})
     target_compile_options(segue_fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(segue_fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
   else()
     add_executable(segue_fuzz_${target} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/ReplayMain.cpp)
+    add_test(NAME fuzz.mutate.${target} COMMAND segue_fuzz_${target} --mutate ${SEGUE_FUZZ_MUTATIONS} --seed 1
+      ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(fuzz.mutate.${target} PROPERTIES LABELS "fuzz")
   endif()
-  target_link_libraries(segue_fuzz_${target} PRIVATE segue::core)
-  add_test(NAME fuzz.replay.${target} COMMAND segue_fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
+  target_link_libraries(segue_fuzz_${target} PRIVATE ${library})
+  target_compile_definitions(segue_fuzz_${target} PRIVATE SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # libFuzzer given a folder fuzzes forever; -runs=0 only replays it.
+  set(replay_flags)
+  if(SEGUE_FUZZ)
+    set(replay_flags -runs=0)
+  endif()
+  add_test(NAME fuzz.replay.${target}
+    COMMAND segue_fuzz_${target} ${replay_flags} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
   set_tests_properties(fuzz.replay.${target} PROPERTIES LABELS "fuzz")
 endforeach()
+
+# Test plug-ins that misbehave on purpose, for tests/plugins (MODULE libraries built against the SDK only).
+add_subdirectory(fixtures/plugins)
+
+# `segue plugin validate` exit statuses for a good built-in and for the test plug-ins.
+add_test(NAME cli.plugin-validate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plugin_validate_test.sh $<TARGET_FILE:segue>
+  ${PROJECT_BINARY_DIR}/lib/segue/plugins ${CMAKE_CURRENT_BINARY_DIR}/fixtures/plugins)
+set_tests_properties(cli.plugin-validate PROPERTIES LABELS "cli")
+
+# The C API (capi/): a C99 program that includes segue.h and links libsegue.so, the shared library's
+# exports against the header, and the C API against the C++ API it wraps (label "capi").
+if(TARGET segue_capi)
+  add_executable(segue_capi_c_test ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiCTest.c)
+  set_target_properties(segue_capi_c_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(segue_capi_c_test PRIVATE -pedantic-errors -Werror)
+  target_link_libraries(segue_capi_c_test PRIVATE segue::segue_shared m)
+  add_test(NAME capi.c99 COMMAND segue_capi_c_test ${PROJECT_SOURCE_DIR})
+  add_test(NAME capi.exports COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/capi/check_exports.py
+    $<TARGET_FILE:segue_capi_shared> ${PROJECT_SOURCE_DIR}/capi/include/segue/segue.h)
+  # docs/api.md is generated from segue.h and up to date; every function carries a thread annotation.
+  add_test(NAME capi.api-doc COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/gen-api-doc.py
+    ${PROJECT_SOURCE_DIR}/capi/include/segue/segue.h --check ${PROJECT_SOURCE_DIR}/docs/api.md)
+  set_tests_properties(capi.c99 capi.exports capi.api-doc PROPERTIES LABELS "capi")
+  add_executable(segue_capi_tests ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiTests.cpp)
+  target_link_libraries(segue_capi_tests PRIVATE segue::segue Catch2::Catch2WithMain)
+  target_compile_definitions(segue_capi_tests PRIVATE
+    SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  catch_discover_tests(segue_capi_tests PROPERTIES LABELS "unit;capi")
+endif()
+# `segue compare --diff-wav/--diff-png` on a failing comparison: a valid PNG and a WAV of the right length.
+add_test(NAME cli.compare-diff COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_diff_test.py
+  $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/compare-diff-scratch)
+set_tests_properties(cli.compare-diff PROPERTIES LABELS "cli")

@@ -5,6 +5,7 @@
 // plug-ins.
 #include "Commands.h"
 
+#include "segue/plugins/Lv2Host.h"
 #include "segue/plugins/PluginHost.h"
 #include "segue/plugins/PluginScene.h"
 #include "segue/plugins/Validator.h"
@@ -12,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -27,7 +29,67 @@ struct RegisterPluginScenes {
 
 struct ListArgs {
     std::string json;
+    bool details = false;
 };
+
+// The LV2 plug-ins lilv finds: kind, ports, parameters, latency, and why Segue refuses some.
+nlohmann::json listLv2(bool details) {
+    namespace lv2 = plugins::lv2;
+    nlohmann::json out = nlohmann::json::array();
+    const auto& infos = lv2::scanPlugins();
+    std::printf("\nLV2 plug-ins (lilv, LV2_PATH honoured): %zu\n", infos.size());
+    std::printf("%-11s %-7s %-5s %-6s %-8s %-30s %s\n", "kind", "audio", "midi", "params", "latency", "name",
+                "uri / status");
+    for (const lv2::Lv2PluginInfo& p : infos) {
+        const std::string audio = std::to_string(p.ports.audioIn) + "/" + std::to_string(p.ports.audioOut);
+        std::printf("%-11s %-7s %-5s %-6zu %-8s %-30.30s %s%s%s\n",
+                    p.generator ? "generator" : lv2::toString(p.kind), audio.c_str(),
+                    p.ports.midiIn ? "in" : "-", p.params.size(), p.latencyPort >= 0 ? "reported" : "-",
+                    p.name.c_str(), p.id.c_str(),
+                    p.supported ? "" : "  UNSUPPORTED: ", p.unsupportedReason.c_str());
+        nlohmann::json params = nlohmann::json::array();
+        for (const lv2::Lv2Param& q : p.params) {
+            params.push_back({{"id", q.portIndex},
+                              {"name", q.symbol},
+                              {"label", q.name},
+                              {"unit", q.unit},
+                              {"min", q.minValue},
+                              {"max", q.maxValue},
+                              {"default", q.defaultValue},
+                              {"integer", q.integer},
+                              {"toggled", q.toggled},
+                              {"enumeration", q.enumeration},
+                              {"logarithmic", q.logarithmic},
+                              {"scale_points", q.scalePoints.size()}});
+            if (!details) continue;
+            std::string flags = std::string(q.integer ? " integer" : "") + (q.toggled ? " toggled" : "") +
+                                (q.enumeration ? " enum" : "") + (q.logarithmic ? " log" : "");
+            std::string points;
+            for (const lv2::Lv2ScalePoint& sp : q.scalePoints)
+                points += (points.empty() ? " {" : ", ") + sp.label + "=" + nlohmann::json(sp.value).dump();
+            if (!points.empty()) points += "}";
+            std::printf("    %-3u %-20s %g .. %g, default %g %s%s%s\n", q.portIndex, q.symbol.c_str(),
+                        q.minValue, q.maxValue, q.defaultValue, q.unit.c_str(), flags.c_str(),
+                        points.c_str());
+        }
+        out.push_back({{"id", p.id},
+                       {"name", p.name},
+                       {"author", p.author},
+                       {"class", p.className},
+                       {"kind", p.generator ? "generator" : lv2::toString(p.kind)},
+                       {"audio_in", p.ports.audioIn},
+                       {"audio_out", p.ports.audioOut},
+                       {"midi_in", p.ports.midiIn},
+                       {"cv_in", p.ports.cvIn},
+                       {"latency_port", p.latencyPort},
+                       {"parameters", params},
+                       {"required_features", p.requiredFeatures},
+                       {"supported", p.supported},
+                       {"unsupported_reason", p.unsupportedReason},
+                       {"binary", p.binaryPath}});
+    }
+    return out;
+}
 
 int runList(const ListArgs& args) {
     plugins::PluginRegistry& registry = plugins::PluginRegistry::global();
@@ -44,11 +106,21 @@ int runList(const ListArgs& args) {
     std::printf("search path:");
     for (const std::string& folder : plugins::PluginRegistry::searchPaths()) std::printf(" %s", folder.c_str());
     std::printf("\n");
+    const nlohmann::json lv2 = listLv2(args.details);
     if (!args.json.empty()) {
         nlohmann::json j = nlohmann::json::array();
         for (const plugins::PluginInfo& p : list)
             j.push_back({{"id", p.id}, {"name", p.name}, {"vendor", p.vendor}, {"version", p.version},
                          {"kind", plugins::toString(p.kind)}, {"features", p.features}, {"path", p.path}});
+        // LV2 plug-ins: the hosted ones get their LV2 details; the refused ones are listed with the reason.
+        for (const nlohmann::json& l : lv2) {
+            auto it =
+                std::find_if(j.begin(), j.end(), [&](const nlohmann::json& e) { return e["id"] == l["id"]; });
+            if (it != j.end())
+                (*it)["lv2"] = l;
+            else
+                j.push_back({{"id", l["id"]}, {"name", l["name"]}, {"kind", l["kind"]}, {"lv2", l}});
+        }
         std::ofstream(args.json) << j.dump(2) << "\n";
     }
     return 0;
@@ -90,11 +162,13 @@ void addPluginCommands(CLI::App& plugin, int& exitCode) {
     auto list = std::make_shared<ListArgs>();
     CLI::App* listCmd = plugin.add_subcommand("list", "List the plug-ins: built in, then SEGUE_PLUGIN_PATH and the default folder");
     listCmd->add_option("--json", list->json, "Also write the list as JSON");
+    listCmd->add_flag("--details", list->details, "Also print every LV2 plug-in's parameters");
     listCmd->callback([list, &exitCode] { exitCode = runList(*list); });
 
     auto validate = std::make_shared<ValidateArgs>();
     CLI::App* v = plugin.add_subcommand("validate", "Test a plug-in library, each test in a child process with a timeout");
-    v->add_option("path", validate->options.path, "The plug-in library (.so)")->required();
+    v->add_option("path", validate->options.path, "The plug-in library (.so), or an LV2 plug-in as lv2:URI")
+        ->required();
     v->add_option("--id", validate->options.id, "Only this plug-in of the library");
     v->add_option("--seed", validate->options.seed, "Seed of the random inputs (default 1)");
     v->add_option("--strictness", validate->options.strictness, "1 (quick) .. 10 (every rate, longest runs; default 5)");
