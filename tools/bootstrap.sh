@@ -14,7 +14,7 @@ packages=(
   libsndfile1-dev portaudio19-dev librubberband-dev libebur128-dev
   nlohmann-json3-dev libcli11-dev catch2
   liblilv-dev lv2-dev            # LV2 hosting
-  mda-lv2 swh-lv2 lv2-examples   # LV2 plug-ins for the LV2 tests, golden scene and compatibility report
+  mda-lv2 swh-lv2                # LV2 plug-ins for the LV2 tests and the golden LV2 scene
   libasound2-plugins alsa-utils
   libopenal-dev   # optional: OpenAL Soft as the reference point of `segue bench mixer`
 )

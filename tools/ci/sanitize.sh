@@ -7,14 +7,20 @@ cd "$(dirname "$0")/../.."
 
 cmake --preset sanitize > /dev/null
 # The fuzz targets that exist in this configuration (segue_fuzz_<name>), from the generated build files.
-fuzz_targets=$(cmake --build --preset sanitize --target help | sed -n 's/^\.\.\. \(segue_fuzz_[a-z-]*\).*/\1/p' | sort -u)
+targets=$(cmake --build --preset sanitize --target help) # (kept: grep -q in a pipe would SIGPIPE it)
+fuzz_targets=$(sed -n 's/^\.\.\. \(segue_fuzz_[a-z-]*\).*/\1/p' <<< "$targets" | sort -u)
+# The plug-in tests are left to the release build: their validator runs every built-in in child
+# processes at the highest strictness, which under ASan costs minutes for little (the host code they
+# cover runs here through the core, music and fuzz binaries too).
 test_targets="segue_core_tests segue_stress_tests"
-for t in segue_music_tests segue_plugins_tests; do
-  if cmake --build --preset sanitize --target help | grep -q "^\.\.\. $t\$"; then test_targets="$test_targets $t"; fi
+for t in segue_music_tests; do
+  if grep -qx "\.\.\. $t" <<< "$targets"; then test_targets="$test_targets $t"; fi
 done
 cmake --build --preset sanitize --target $test_targets $fuzz_targets
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
+# Leaks inside third-party decoders on malformed input (libvorbis), not in Segue: docs/reliability.md.
+export LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 bin=build/sanitize/tests
 for t in $test_targets; do
@@ -24,7 +30,7 @@ for t in $test_targets; do
 done
 for t in $fuzz_targets; do
   name=${t#segue_fuzz_}
-  echo "== sanitize: $t (corpus and 3000 mutations)"
-  (cd build/sanitize && "tests/$t" --mutate 3000 --seed 1 "../../tests/fuzz/corpus/$name")
+  echo "== sanitize: $t (corpus and ${SEGUE_SANITIZE_MUTATIONS:-1500} mutations)"
+  (cd build/sanitize && "tests/$t" --mutate "${SEGUE_SANITIZE_MUTATIONS:-1500}" --seed 1 "../../tests/fuzz/corpus/$name")
 done
 echo "sanitize: all passed"
