@@ -18,18 +18,30 @@ constexpr uint32_t kContainerKeyBit = 0x80000000u;
 
 const char* toString(MusicEventType type) noexcept {
     switch (type) {
-    case MusicEventType::Beat: return "beat";
-    case MusicEventType::Bar: return "bar";
-    case MusicEventType::CueStart: return "cue_start";
-    case MusicEventType::CueEnd: return "cue_end";
-    case MusicEventType::Marker: return "marker";
-    case MusicEventType::TransitionScheduled: return "transition_scheduled";
-    case MusicEventType::TransitionPerformed: return "transition_performed";
-    case MusicEventType::StingerScheduled: return "stinger_scheduled";
-    case MusicEventType::StingerPlayed: return "stinger_played";
-    case MusicEventType::StingerRejected: return "stinger_rejected";
-    case MusicEventType::CategoryChanged: return "category_changed";
-    case MusicEventType::Stopped: return "stopped";
+    case MusicEventType::Beat:
+        return "beat";
+    case MusicEventType::Bar:
+        return "bar";
+    case MusicEventType::CueStart:
+        return "cue_start";
+    case MusicEventType::CueEnd:
+        return "cue_end";
+    case MusicEventType::Marker:
+        return "marker";
+    case MusicEventType::TransitionScheduled:
+        return "transition_scheduled";
+    case MusicEventType::TransitionPerformed:
+        return "transition_performed";
+    case MusicEventType::StingerScheduled:
+        return "stinger_scheduled";
+    case MusicEventType::StingerPlayed:
+        return "stinger_played";
+    case MusicEventType::StingerRejected:
+        return "stinger_rejected";
+    case MusicEventType::CategoryChanged:
+        return "category_changed";
+    case MusicEventType::Stopped:
+        return "stopped";
     }
     return "?";
 }
@@ -37,7 +49,9 @@ const char* toString(MusicEventType type) noexcept {
 VoiceHandle RecordingMusicOutput::play(SoundHandle sound, const PlayParams& p) {
     ++count;
     const VoiceHandle voice{m_next++};
-    if (m_keep) commands.push_back({Kind::Play, voice, sound, p.startFrame, p.offsetFrames, p.gainDb, p.fadeIn.curve});
+    if (m_keep)
+        commands.push_back(
+            {Kind::Play, voice, sound, p.startFrame, p.offsetFrames, p.gainDb, p.fadeIn.curve});
     return voice;
 }
 
@@ -46,7 +60,8 @@ void RecordingMusicOutput::stop(VoiceHandle voice, const Fade& fade, int64_t atF
     if (m_keep) commands.push_back({Kind::Stop, voice, {}, atFrame, fade.frames, 0.0, fade.curve});
 }
 
-void RecordingMusicOutput::setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame, int64_t rampFrames) {
+void RecordingMusicOutput::setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame,
+                                        int64_t rampFrames) {
     ++count;
     if (m_keep) commands.push_back({Kind::Gain, voice, {}, atFrame, rampFrames, gainDb, FadeCurve::Linear});
 }
@@ -70,9 +85,9 @@ struct MusicEngine::Impl {
         int64_t syncFrame = 0;       // becomes current here
         int64_t firstVoiceFrame = 0; // its first voice starts here (pickups start before syncFrame)
         int64_t exitFrame = 0;
-        int64_t endFrame = 0;        // its audio ends
-        int64_t cutFrame = -1;       // a transition leaves it here (fades already issued)
-        int repeatsLeft = 1;         // -1 = forever
+        int64_t endFrame = 0;  // its audio ends
+        int64_t cutFrame = -1; // a transition leaves it here (fades already issued)
+        int repeatsLeft = 1;   // -1 = forever
         std::vector<StemVoice> stems;
         std::string transitionFrom;
         double nextBeat = 0.0; // the next whole beat to report
@@ -142,9 +157,9 @@ struct MusicEngine::Impl {
     double intensityFrom = 0.0, intensityTo = 0.0;
     int64_t intensityStart = 0, intensityLength = 0;
     int64_t nextTick = kNever, ticksUntil = -1;
-    std::vector<ScriptAction> timed;   // sorted by frame (stable)
-    std::vector<ScriptAction> byBar;   // bar:beat actions, in order
-    std::vector<double> lastExitBeat;  // per cue, -1 = none
+    std::vector<ScriptAction> timed;  // sorted by frame (stable)
+    std::vector<ScriptAction> byBar;  // bar:beat actions, in order
+    std::vector<double> lastExitBeat; // per cue, -1 = none
     std::vector<int64_t> stingerLastSync;
     std::vector<PendingStinger> stingerEmits;
     int64_t musicBar = 0;
@@ -172,9 +187,11 @@ struct MusicEngine::Impl {
 
     // ---- intensity and stems ------------------------------------------------------------------------
     double intensityAt(int64_t frame) const {
-        if (intensityLength <= 0 || frame >= intensityStart + intensityLength) return frame < intensityStart ? intensityFrom : intensityTo;
+        if (intensityLength <= 0 || frame >= intensityStart + intensityLength)
+            return frame < intensityStart ? intensityFrom : intensityTo;
         if (frame <= intensityStart) return intensityFrom;
-        return intensityFrom + (intensityTo - intensityFrom) * double(frame - intensityStart) / double(intensityLength);
+        return intensityFrom +
+               (intensityTo - intensityFrom) * double(frame - intensityStart) / double(intensityLength);
     }
 
     static double curveDb(const Stem& stem, double intensity) {
@@ -188,7 +205,8 @@ struct MusicEngine::Impl {
                 const CurvePoint& b = stem.curve[i];
                 if (intensity < a.intensity) break;
                 if (intensity <= b.intensity) {
-                    db = a.gainDb + (b.gainDb - a.gainDb) * (intensity - a.intensity) / (b.intensity - a.intensity);
+                    db = a.gainDb +
+                         (b.gainDb - a.gainDb) * (intensity - a.intensity) / (b.intensity - a.intensity);
                     break;
                 }
             }
@@ -201,9 +219,13 @@ struct MusicEngine::Impl {
     int64_t lengthFrames(const MusicClock& clock, int64_t at, const MusicLength& length) const {
         const double value = std::max(0.0, length.value);
         switch (length.unit) {
-        case LengthUnit::Seconds: return int64_t(std::llround(value * rate()));
-        case LengthUnit::Beats: return clock.framesForBeats(at, value);
-        case LengthUnit::Bars: return clock.framesForBeats(at, value * clock.meter().positionAtBeat(clock.beatAt(at)).beatsPerBar);
+        case LengthUnit::Seconds:
+            return int64_t(std::llround(value * rate()));
+        case LengthUnit::Beats:
+            return clock.framesForBeats(at, value);
+        case LengthUnit::Bars:
+            return clock.framesForBeats(at,
+                                        value * clock.meter().positionAtBeat(clock.beatAt(at)).beatsPerBar);
         }
         return 0;
     }
@@ -211,7 +233,8 @@ struct MusicEngine::Impl {
     int64_t offsetFrames(const MusicClock& clock, int64_t at, const MusicLength& length) const {
         if (length.unit == LengthUnit::Seconds) return int64_t(std::llround(length.value * rate()));
         double beats = length.value;
-        if (length.unit == LengthUnit::Bars) beats *= clock.meter().positionAtBeat(clock.beatAt(at)).beatsPerBar;
+        if (length.unit == LengthUnit::Bars)
+            beats *= clock.meter().positionAtBeat(clock.beatAt(at)).beatsPerBar;
         return clock.frameOfBeat(clock.beatAt(at) + beats) - at;
     }
 
@@ -229,7 +252,8 @@ struct MusicEngine::Impl {
             const Stem& stem = cue.stems[size_t(sv.stem)];
             if (stem.changeAt != kind || stem.curve.empty()) continue;
             const int64_t stemRamp = std::max<int64_t>(1, lengthFrames(inst.clock, at, stem.ramp));
-            const double target = curveDb(stem, intensityAt(kind == StemChange::Immediate ? nextAt : at)) + cue.gainDb;
+            const double target =
+                curveDb(stem, intensityAt(kind == StemChange::Immediate ? nextAt : at)) + cue.gainDb;
             const int64_t ramp = kind == StemChange::Immediate ? std::max(stemRamp, nextAt - at) : stemRamp;
             setStemGain(sv, target, at, ramp);
         }
@@ -251,9 +275,12 @@ struct MusicEngine::Impl {
         inst.exitFrame = inst.clock.frameOfBeat(cue.exitBeats);
         inst.repeatsLeft = cue.loops == 0 ? -1 : cue.loops;
         inst.nextBeat = std::ceil(startBeat - 1e-9);
-        while (inst.nextMarker < cue.markers.size() && cue.markers[inst.nextMarker].beat < startBeat - 1e-9) ++inst.nextMarker;
-        int64_t voiceStart = (pickup && startBeat == 0.0) ? inst.clock.frameOfBeat(-cue.pickupBeats) : syncFrame;
-        if (fade.frames > 0 && fadeStart > voiceStart) voiceStart = fadeStart; // a fade-in skips what is before it
+        while (inst.nextMarker < cue.markers.size() && cue.markers[inst.nextMarker].beat < startBeat - 1e-9)
+            ++inst.nextMarker;
+        int64_t voiceStart =
+            (pickup && startBeat == 0.0) ? inst.clock.frameOfBeat(-cue.pickupBeats) : syncFrame;
+        if (fade.frames > 0 && fadeStart > voiceStart)
+            voiceStart = fadeStart; // a fade-in skips what is before it
         voiceStart = std::max(voiceStart, earliest);
         inst.firstVoiceFrame = kNever;
         inst.endFrame = syncFrame;
@@ -295,10 +322,13 @@ struct MusicEngine::Impl {
             }
             if (offset >= sound.frames) continue;
             Fade fadeIn{};
-            if (fade.frames > 0) fadeIn = Fade{std::max<int64_t>(0, fade.frames - std::max<int64_t>(0, start - fadeStart)), fade.curve};
+            if (fade.frames > 0)
+                fadeIn = Fade{std::max<int64_t>(0, fade.frames - std::max<int64_t>(0, start - fadeStart)),
+                              fade.curve};
             PlayParams params;
             params.bus = busOverride.valid() ? busOverride : stemBuses[size_t(cueIndex)][s];
-            const double gainDb = isStinger ? stem.gainDb + cue.gainDb + extraGainDb : curveDb(stem, intensity) + cue.gainDb;
+            const double gainDb =
+                isStinger ? stem.gainDb + cue.gainDb + extraGainDb : curveDb(stem, intensity) + cue.gainDb;
             params.gainDb = gainDb;
             params.offsetFrames = offset;
             params.startFrame = start;
@@ -462,8 +492,10 @@ struct MusicEngine::Impl {
     Instance* governing(int64_t at, bool cancelUncommitted) {
         if (cancelUncommitted) {
             size_t keep = 0;
-            while (keep < upcoming.size() && upcoming[keep].cue >= 0 && upcoming[keep].firstVoiceFrame < at) ++keep;
-            for (size_t i = keep; i < upcoming.size(); ++i) cancel(upcoming[i], at);
+            while (keep < upcoming.size() && upcoming[keep].cue >= 0 && upcoming[keep].firstVoiceFrame < at)
+                ++keep;
+            for (size_t i = keep; i < upcoming.size(); ++i)
+                cancel(upcoming[i], at);
             upcoming.erase(upcoming.begin() + long(keep), upcoming.end());
             if (keep > 0) return &upcoming.back();
         } else {
@@ -474,28 +506,44 @@ struct MusicEngine::Impl {
     }
 
     // The first sync point of `inst` at or after `from`, clamped to its exit marker (always a sync point).
-    int64_t syncFrame(const Instance& inst, ExitSync sync, int everyBars, const std::string& marker, int64_t from,
-                      int64_t request) const {
+    int64_t syncFrame(const Instance& inst, ExitSync sync, int everyBars, const std::string& marker,
+                      int64_t from, int64_t request) const {
         const Cue& cue = cueAt(inst.cue);
         int64_t frame = from;
         switch (sync) {
-        case ExitSync::Immediate: frame = request; break;
-        case ExitSync::NextGrid: frame = inst.clock.nextGridFrame(from, cue.gridBeats, 0.0); break;
-        case ExitSync::NextBeat: frame = inst.clock.nextBeatFrame(from); break;
-        case ExitSync::NextBar: frame = inst.clock.nextBarFrame(from, 1); break;
-        case ExitSync::NextBars: frame = inst.clock.nextBarFrame(from, everyBars); break;
+        case ExitSync::Immediate:
+            frame = request;
+            break;
+        case ExitSync::NextGrid:
+            frame = inst.clock.nextGridFrame(from, cue.gridBeats, 0.0);
+            break;
+        case ExitSync::NextBeat:
+            frame = inst.clock.nextBeatFrame(from);
+            break;
+        case ExitSync::NextBar:
+            frame = inst.clock.nextBarFrame(from, 1);
+            break;
+        case ExitSync::NextBars:
+            frame = inst.clock.nextBarFrame(from, everyBars);
+            break;
         case ExitSync::NextMarker:
         case ExitSync::NamedMarker: {
             frame = kNever;
             for (const CueMarker& m : cue.markers) {
                 if (sync == ExitSync::NamedMarker && m.name != marker) continue;
                 const int64_t f = inst.clock.frameOfBeat(m.beat);
-                if (f >= from) { frame = f; break; }
+                if (f >= from) {
+                    frame = f;
+                    break;
+                }
             }
             break;
         }
-        case ExitSync::ExitMarker: frame = std::max(inst.exitFrame, request); break;
-        case ExitSync::CueEnd: return std::max(inst.endFrame, request);
+        case ExitSync::ExitMarker:
+            frame = std::max(inst.exitFrame, request);
+            break;
+        case ExitSync::CueEnd:
+            return std::max(inst.endFrame, request);
         }
         if (frame > inst.exitFrame && inst.exitFrame >= request) frame = inst.exitFrame;
         return std::max(frame, request);
@@ -535,8 +583,9 @@ struct MusicEngine::Impl {
             if (!ch.isContainer) return ch.index;
             const Container& inner = score->containers[size_t(ch.index)];
             const int count = inner.loopCount == 0 ? -1
-                              : inner.selector.mode == SelectionMode::Sequence ? inner.loopCount * int(inner.children.size())
-                                                                                : inner.loopCount;
+                              : inner.selector.mode == SelectionMode::Sequence
+                                  ? inner.loopCount * int(inner.children.size())
+                                  : inner.loopCount;
             stack.push_back({ch.index, count});
         }
         return -1;
@@ -545,12 +594,14 @@ struct MusicEngine::Impl {
     const TransitionRule* findRule(int fromCue, int toCue) const {
         auto score1 = [&](const RuleMatch& m, int cue) -> int {
             switch (m.kind) {
-            case RuleMatch::Kind::Any: return 0;
+            case RuleMatch::Kind::Any:
+                return 0;
             case RuleMatch::Kind::Category: {
                 const auto& cats = cueAt(cue).categories;
                 return std::find(cats.begin(), cats.end(), m.name) != cats.end() ? 1 : -1;
             }
-            case RuleMatch::Kind::Cue: return cueAt(cue).id == m.name ? 2 : -1;
+            case RuleMatch::Kind::Cue:
+                return cueAt(cue).id == m.name ? 2 : -1;
             }
             return -1;
         };
@@ -585,13 +636,20 @@ struct MusicEngine::Impl {
         const Cue& dest = cueAt(destination);
         double startBeat = 0.0;
         switch (rule.entry) {
-        case EntryMode::EntryMarker: break;
-        case EntryMode::SameBeat: break; // resolved at the sync point below
+        case EntryMode::EntryMarker:
+            break;
+        case EntryMode::SameBeat:
+            break; // resolved at the sync point below
         case EntryMode::NamedMarker:
             for (const CueMarker& m : dest.markers)
-                if (m.name == rule.entryMarker) { startBeat = m.beat; break; }
+                if (m.name == rule.entryMarker) {
+                    startBeat = m.beat;
+                    break;
+                }
             break;
-        case EntryMode::LastExit: startBeat = std::max(0.0, lastExitBeat[size_t(destination)]); break;
+        case EntryMode::LastExit:
+            startBeat = std::max(0.0, lastExitBeat[size_t(destination)]);
+            break;
         }
         // A pickup plays only when entering at the entry marker (or a bridge), and not on immediate exits.
         const bool atEntry = rule.bridge >= 0 || rule.entry == EntryMode::EntryMarker ||
@@ -604,8 +662,10 @@ struct MusicEngine::Impl {
             sync = from->cutFrame;
         } else {
             int64_t earliest = at + lead;
-            if (from != &current) earliest = std::max(earliest, from->syncFrame + (rule.exit == ExitSync::Immediate ? 0 : 1));
-            sync = syncFrame(*from, rule.exit, rule.everyBars, rule.exitMarker, earliest, std::max(at, from != &current ? from->syncFrame : at));
+            if (from != &current)
+                earliest = std::max(earliest, from->syncFrame + (rule.exit == ExitSync::Immediate ? 0 : 1));
+            sync = syncFrame(*from, rule.exit, rule.everyBars, rule.exitMarker, earliest,
+                             std::max(at, from != &current ? from->syncFrame : at));
         }
         if (rule.bridge < 0 && rule.entry == EntryMode::SameBeat) {
             const double length = dest.exitBeats;
@@ -616,13 +676,17 @@ struct MusicEngine::Impl {
         // Leave `from`: fade it (or cut it) at the sync point; at the exit marker or the end its tail plays.
         if (!alreadyLeaving) {
             from->cutFrame = sync;
-            const int64_t fadeStart = std::max(at, sync + offsetFrames(from->clock, sync, rule.fadeOut.offset));
+            const int64_t fadeStart =
+                std::max(at, sync + offsetFrames(from->clock, sync, rule.fadeOut.offset));
             const int64_t fadeLength = lengthFrames(from->clock, fadeStart, rule.fadeOut.length);
             const bool natural = rule.exit == ExitSync::ExitMarker || rule.exit == ExitSync::CueEnd;
             for (const StemVoice& sv : from->stems) {
-                if (fadeLength > 0) out->stop(sv.voice, Fade{fadeLength, rule.fadeOut.curve}, fadeStart);
-                else if (!natural) out->stop(sv.voice, {}, sync);
-                else continue;
+                if (fadeLength > 0)
+                    out->stop(sv.voice, Fade{fadeLength, rule.fadeOut.curve}, fadeStart);
+                else if (!natural)
+                    out->stop(sv.voice, {}, sync);
+                else
+                    continue;
                 ++stats.commands;
             }
             for (uint32_t id : from->midi) {
@@ -638,10 +702,15 @@ struct MusicEngine::Impl {
         }
         const int64_t fadeInStart = std::max(at, sync + offsetFrames(from->clock, sync, rule.fadeIn.offset));
         const int64_t fadeInLength = lengthFrames(from->clock, fadeInStart, rule.fadeIn.length);
-        Instance next = makeInstance(entering, sync, rule.bridge >= 0 ? 0.0 : startBeat, withPickup, at, fadeInStart,
-                                     Fade{fadeInLength, rule.fadeIn.curve});
+        Instance next = makeInstance(entering, sync, rule.bridge >= 0 ? 0.0 : startBeat, withPickup, at,
+                                     fadeInStart, Fade{fadeInLength, rule.fadeIn.curve});
         next.transitionFrom = cueAt(from->cue).id;
-        MusicEvent e{MusicEventType::TransitionScheduled, sync, at, cueAt(destination).id, cueAt(from->cue).id, rule.pointer};
+        MusicEvent e{MusicEventType::TransitionScheduled,
+                     sync,
+                     at,
+                     cueAt(destination).id,
+                     cueAt(from->cue).id,
+                     rule.pointer};
         emit(e);
         ++stats.transitions;
         if (rule.bridge >= 0) {
@@ -680,14 +749,21 @@ struct MusicEngine::Impl {
             nextTick = at;
             ticksUntil = at + intensityLength;
             break;
-        case ActionType::Stinger: playStinger(score->findStinger(a.name), at); break;
-        case ActionType::OverridePick: forcedCue = score->findCue(a.name); break;
+        case ActionType::Stinger:
+            playStinger(score->findStinger(a.name), at);
+            break;
+        case ActionType::OverridePick:
+            forcedCue = score->findCue(a.name);
+            break;
         case ActionType::Stop: {
             Instance* from = governing(at, true);
             int64_t sync = at;
-            if (from && from->cutFrame >= 0) sync = from->cutFrame;
-            else if (from) sync = syncFrame(*from, a.sync, 1, "", at, at);
-            const MusicClock clock = from ? from->clock : MusicClock(TempoMap::constant(120.0), MeterMap{}, rate(), at, 0.0);
+            if (from && from->cutFrame >= 0)
+                sync = from->cutFrame;
+            else if (from)
+                sync = syncFrame(*from, a.sync, 1, "", at, at);
+            const MusicClock clock =
+                from ? from->clock : MusicClock(TempoMap::constant(120.0), MeterMap{}, rate(), at, 0.0);
             const int64_t fadeStart = std::max(at, sync + offsetFrames(clock, sync, a.fade.offset));
             const int64_t fadeLength = lengthFrames(clock, fadeStart, a.fade.length);
             for (LiveVoice& lv : live) {
@@ -734,13 +810,17 @@ struct MusicEngine::Impl {
             // Policy: never past the point where the next cue takes over; it moves to that boundary.
             int64_t boundary = inst->cutFrame >= 0 ? inst->cutFrame : inst->exitFrame;
             for (const Instance& u : upcoming)
-                if (u.syncFrame > at) { boundary = std::min(boundary, u.syncFrame); break; }
+                if (u.syncFrame > at) {
+                    boundary = std::min(boundary, u.syncFrame);
+                    break;
+                }
             if (boundary >= at) sync = std::min(sync, boundary);
         } else if (s.sync == StingerSync::Immediate) {
             sync = at;
         }
         const BusHandle bus = stingerBuses[size_t(index)];
-        Instance one = makeInstance(s.cue, sync, 0.0, s.sync != StingerSync::Immediate, at, 0, {}, bus, s.gainDb, true);
+        Instance one =
+            makeInstance(s.cue, sync, 0.0, s.sync != StingerSync::Immediate, at, 0, {}, bus, s.gainDb, true);
         stingerLastSync[size_t(index)] = sync;
         e.type = MusicEventType::StingerScheduled;
         e.frame = sync;
@@ -813,7 +893,8 @@ struct MusicEngine::Impl {
         updateStems(current, StemChange::Beat, at, at);
         if (downbeat) updateStems(current, StemChange::Bar, at, at);
         // Script actions written as bar:beat fire on the first beat at or after their position.
-        while (!byBar.empty() && (byBar.front().bar < musicBar || (byBar.front().bar == musicBar && byBar.front().beat <= musicBeat))) {
+        while (!byBar.empty() && (byBar.front().bar < musicBar ||
+                                  (byBar.front().bar == musicBar && byBar.front().beat <= musicBeat))) {
             ScriptAction a = byBar.front();
             byBar.erase(byBar.begin());
             a.frame = at;
@@ -833,7 +914,8 @@ struct MusicEngine::Impl {
                 fMarker = current.clock.frameOfBeat(cueAt(current.cue).markers[current.nextMarker].beat);
             const int64_t fTick = nextTick;
             int64_t fStinger = kNever;
-            for (const auto& p : stingerEmits) fStinger = std::min(fStinger, p.frame);
+            for (const auto& p : stingerEmits)
+                fStinger = std::min(fStinger, p.frame);
             int64_t fMidi = kNever;
             for (const MidiPlayback& pb : midiPlays)
                 fMidi = std::min(fMidi, pb.nextFrame);
@@ -859,12 +941,14 @@ struct MusicEngine::Impl {
             } else if (f == fTick) {
                 const int64_t next = (f / tickFrames + 1) * tickFrames;
                 if (hasCurrent) updateStems(current, StemChange::Immediate, f, next);
-                for (Instance& u : upcoming) updateStems(u, StemChange::Immediate, f, next);
+                for (Instance& u : upcoming)
+                    updateStems(u, StemChange::Immediate, f, next);
                 nextTick = f >= ticksUntil ? kNever : next;
             } else if (f == fStinger) {
                 for (size_t i = 0; i < stingerEmits.size(); ++i)
                     if (stingerEmits[i].frame == f) {
-                        emit(MusicEvent{MusicEventType::StingerPlayed, f, f, score->stingers[size_t(stingerEmits[i].stinger)].id});
+                        emit(MusicEvent{MusicEventType::StingerPlayed, f, f,
+                                        score->stingers[size_t(stingerEmits[i].stinger)].id});
                         stingerEmits.erase(stingerEmits.begin() + long(i));
                         break;
                     }
@@ -875,7 +959,9 @@ struct MusicEngine::Impl {
         now = std::max(now, until);
         simFrame = now;
         // Forget voices that have ended.
-        live.erase(std::remove_if(live.begin(), live.end(), [&](const LiveVoice& v) { return v.endFrame < now; }), live.end());
+        live.erase(
+            std::remove_if(live.begin(), live.end(), [&](const LiveVoice& v) { return v.endFrame < now; }),
+            live.end());
         if (!hasCurrent && upcoming.empty()) byBar.clear();
     }
 
@@ -891,9 +977,11 @@ struct MusicEngine::Impl {
     }
 };
 
-Result<std::unique_ptr<MusicEngine>> MusicEngine::create(std::shared_ptr<const Score> score, const MusicEngineConfig& config,
+Result<std::unique_ptr<MusicEngine>> MusicEngine::create(std::shared_ptr<const Score> score,
+                                                         const MusicEngineConfig& config,
                                                          std::map<std::string, MusicSound> sounds,
-                                                         std::map<std::string, BusHandle> buses, MusicOutput& output) {
+                                                         std::map<std::string, BusHandle> buses,
+                                                         MusicOutput& output) {
     if (!score) return makeError(ErrorCode::InvalidArgument, "music engine: no score");
     if (config.sampleRate < 8000 || config.sampleRate > 192000)
         return makeError(ErrorCode::InvalidArgument, "music engine: sample rate out of 8000..192000");
@@ -921,7 +1009,8 @@ Result<std::unique_ptr<MusicEngine>> MusicEngine::create(std::shared_ptr<const S
             }
             const auto it = sounds.find(stem.sound);
             if (it == sounds.end())
-                return makeError(ErrorCode::NotFound, "music engine: cue '" + cue.id + "': unknown sound '" + stem.sound + "'");
+                return makeError(ErrorCode::NotFound,
+                                 "music engine: cue '" + cue.id + "': unknown sound '" + stem.sound + "'");
             stemSounds.push_back(it->second);
             stemBuses.push_back(busOf(stem.bus.empty() ? score->bus : stem.bus));
         }
@@ -932,18 +1021,22 @@ Result<std::unique_ptr<MusicEngine>> MusicEngine::create(std::shared_ptr<const S
         const int64_t pickup = -clock.frameOfBeat(-cue.pickupBeats);
         impl->pickupFrames.push_back(pickup);
     }
-    for (const Stinger& s : score->stingers) impl->stingerBuses.push_back(busOf(s.bus.empty() ? score->stingerBus : s.bus));
+    for (const Stinger& s : score->stingers)
+        impl->stingerBuses.push_back(busOf(s.bus.empty() ? score->stingerBus : s.bus));
     for (size_t i = 0; i < score->cues.size(); ++i) {
         bool isStinger = false;
-        for (const Stinger& s : score->stingers) isStinger = isStinger || s.cue == int(i);
+        for (const Stinger& s : score->stingers)
+            isStinger = isStinger || s.cue == int(i);
         if (!isStinger) impl->maxPickupFrames = std::max(impl->maxPickupFrames, impl->pickupFrames[i]);
     }
     impl->selectors.reserve(score->containers.size());
     for (const Container& c : score->containers) {
         std::vector<SelectorItem> items;
         for (const ContainerChild& ch : c.children)
-            items.push_back({ch.isContainer ? (kContainerKeyBit | uint32_t(ch.index)) : uint32_t(ch.index), ch.weight});
-        impl->selectors.emplace_back(c.selector, items, c.scope == RepetitionScope::Global ? &impl->globalHistory : nullptr);
+            items.push_back(
+                {ch.isContainer ? (kContainerKeyBit | uint32_t(ch.index)) : uint32_t(ch.index), ch.weight});
+        impl->selectors.emplace_back(c.selector, items,
+                                     c.scope == RepetitionScope::Global ? &impl->globalHistory : nullptr);
     }
     impl->lastExitBeat.assign(score->cues.size(), -1.0);
     impl->stingerLastSync.assign(score->stingers.size(), -1);
@@ -1008,12 +1101,17 @@ void MusicEngine::overrideNextPick(const std::string& cue, int64_t atFrame) {
 void MusicEngine::setScript(std::vector<ScriptAction> script) {
     // Script actions that have not happened yet are replaced; API actions stay.
     auto& timed = m_impl->timed;
-    timed.erase(std::remove_if(timed.begin(), timed.end(), [](const ScriptAction& a) { return !a.pointer.empty(); }), timed.end());
+    timed.erase(
+        std::remove_if(timed.begin(), timed.end(), [](const ScriptAction& a) { return !a.pointer.empty(); }),
+        timed.end());
     m_impl->byBar.clear();
-    for (ScriptAction& a : script) m_impl->addAction(std::move(a));
+    for (ScriptAction& a : script)
+        m_impl->addAction(std::move(a));
 }
 
-void MusicEngine::advance(int64_t untilFrame) { m_impl->advance(untilFrame); }
+void MusicEngine::advance(int64_t untilFrame) {
+    m_impl->advance(untilFrame);
+}
 
 std::vector<MusicEvent> MusicEngine::takeEvents() {
     std::vector<MusicEvent> out;
@@ -1027,7 +1125,9 @@ bool MusicEngine::finished() const {
            m.now >= m.stopEndFrame;
 }
 
-int64_t MusicEngine::now() const { return m_impl->now; }
+int64_t MusicEngine::now() const {
+    return m_impl->now;
+}
 
 int64_t MusicEngine::nextBeatFrame(int64_t frame) const {
     return m_impl->hasCurrent ? m_impl->current.clock.nextBeatFrame(frame) : frame;
@@ -1039,14 +1139,32 @@ int64_t MusicEngine::nextGridFrame(int64_t frame) const {
     if (!m_impl->hasCurrent) return frame;
     return m_impl->current.clock.nextGridFrame(frame, m_impl->cueAt(m_impl->current.cue).gridBeats, 0.0);
 }
-std::string MusicEngine::currentKey() const { return m_impl->hasCurrent ? m_impl->cueAt(m_impl->current.cue).key : std::string(); }
-std::string MusicEngine::currentCue() const { return m_impl->hasCurrent ? m_impl->cueAt(m_impl->current.cue).id : std::string(); }
-std::string MusicEngine::currentCategory() const { return m_impl->category; }
-double MusicEngine::intensityAt(int64_t frame) const { return m_impl->intensityAt(frame); }
-const MusicClock* MusicEngine::currentClock() const { return m_impl->hasCurrent ? &m_impl->current.clock : nullptr; }
-const Score& MusicEngine::score() const { return *m_impl->score; }
-MusicStats MusicEngine::stats() const { return m_impl->stats; }
-void MusicEngine::recordPicks(bool enabled) { m_impl->recordingPicks = enabled; }
-const std::vector<PickRecord>& MusicEngine::picks() const { return m_impl->picks; }
+std::string MusicEngine::currentKey() const {
+    return m_impl->hasCurrent ? m_impl->cueAt(m_impl->current.cue).key : std::string();
+}
+std::string MusicEngine::currentCue() const {
+    return m_impl->hasCurrent ? m_impl->cueAt(m_impl->current.cue).id : std::string();
+}
+std::string MusicEngine::currentCategory() const {
+    return m_impl->category;
+}
+double MusicEngine::intensityAt(int64_t frame) const {
+    return m_impl->intensityAt(frame);
+}
+const MusicClock* MusicEngine::currentClock() const {
+    return m_impl->hasCurrent ? &m_impl->current.clock : nullptr;
+}
+const Score& MusicEngine::score() const {
+    return *m_impl->score;
+}
+MusicStats MusicEngine::stats() const {
+    return m_impl->stats;
+}
+void MusicEngine::recordPicks(bool enabled) {
+    m_impl->recordingPicks = enabled;
+}
+const std::vector<PickRecord>& MusicEngine::picks() const {
+    return m_impl->picks;
+}
 
 } // namespace segue::music

@@ -22,7 +22,8 @@ namespace {
 
 class MusicSceneExtension final : public SceneExtension {
 public:
-    MusicSceneExtension(std::shared_ptr<const Score> score, Engine& engine) : m_score(std::move(score)), m_output(engine) {}
+    MusicSceneExtension(std::shared_ptr<const Score> score, Engine& engine)
+        : m_score(std::move(score)), m_output(engine) {}
 
     Result<void> build(const MusicEngineConfig& config, std::map<std::string, MusicSound> sounds,
                        std::map<std::string, BusHandle> buses) {
@@ -53,7 +54,8 @@ LoopCache& loopCache() {
 
 // Replaces each acid-loop stem's sound by the loop rendered at the cue's tempo (and key): a sound of its
 // own, "<sound>@<bpm>bpm<semitones>", shared by every stem that needs the same rendering.
-Result<void> stretchLoops(Engine& engine, const SceneDesc& scene, Score& score, std::map<std::string, MusicSound>& sounds) {
+Result<void> stretchLoops(Engine& engine, const SceneDesc& scene, Score& score,
+                          std::map<std::string, MusicSound>& sounds) {
     std::map<std::string, std::shared_ptr<LoopSource>> sources; // by sound id; null: not a loop
     for (size_t c = 0; c < score.cues.size(); ++c) {
         Cue& cue = score.cues[c];
@@ -67,10 +69,12 @@ Result<void> stretchLoops(Engine& engine, const SceneDesc& scene, Score& score, 
                 for (const SceneSound& sound : scene.sounds) {
                     if (sound.id != stem.sound) continue;
                     auto metadata = readLoopMetadata(sound.path);
-                    if (!metadata) return makeError(metadata.error().code, where + ": " + metadata.error().message);
+                    if (!metadata)
+                        return makeError(metadata.error().code, where + ": " + metadata.error().message);
                     if (metadata->kind == LoopKind::Loop && metadata->beats > 0) {
                         auto loaded = loadLoopSource(sound.path);
-                        if (!loaded) return makeError(loaded.error().code, where + ": " + loaded.error().message);
+                        if (!loaded)
+                            return makeError(loaded.error().code, where + ": " + loaded.error().message);
                         source = std::make_shared<LoopSource>(std::move(*loaded));
                     }
                 }
@@ -96,8 +100,10 @@ Result<void> stretchLoops(Engine& engine, const SceneDesc& scene, Score& score, 
                 const size_t channels = size_t(loop.channels);
                 std::vector<float> extended(*loop.audio);
                 const int64_t extra = std::min<int64_t>(kLoopExtensionFrames, loop.frames);
-                extended.insert(extended.end(), loop.audio->begin(), loop.audio->begin() + long(size_t(extra) * channels));
-                auto handle = engine.loadSoundFromMemory(std::move(extended), loop.channels, loop.sampleRate, loop.name);
+                extended.insert(extended.end(), loop.audio->begin(),
+                                loop.audio->begin() + long(size_t(extra) * channels));
+                auto handle = engine.loadSoundFromMemory(std::move(extended), loop.channels, loop.sampleRate,
+                                                         loop.name);
                 if (!handle) return makeError(handle.error().code, where + ": " + handle.error().message);
                 sounds[id] = MusicSound{*handle, loop.sampleRate, loop.frames + extra};
             }
@@ -108,13 +114,16 @@ Result<void> stretchLoops(Engine& engine, const SceneDesc& scene, Score& score, 
     return {};
 }
 
-Result<std::unique_ptr<SceneExtension>> createExtension(Engine& engine, const SceneDesc& scene, const SceneInstance& instance) {
+Result<std::unique_ptr<SceneExtension>> createExtension(Engine& engine, const SceneDesc& scene,
+                                                        const SceneInstance& instance) {
     auto score = parseScore(scene);
     if (!score) return score.error();
     std::map<std::string, MusicSound> sounds;
     for (const auto& [id, handle] : instance.sounds) {
         auto info = engine.soundInfo(handle);
-        if (!info) return makeError(info.error().code, scene.path + ": /sounds: " + id + ": " + info.error().message);
+        if (!info)
+            return makeError(info.error().code,
+                             scene.path + ": /sounds: " + id + ": " + info.error().message);
         sounds[id] = MusicSound{handle, info->sampleRate, info->frames};
     }
     if (auto stretched = stretchLoops(engine, scene, *score, sounds); !stretched) return stretched.error();
@@ -141,7 +150,9 @@ MusicEngine* findMusicEngine(const SceneInstance& instance) {
 
 Result<void> attachEventScript(const SceneInstance& instance, const std::string& scriptPath) {
     MusicEngine* engine = findMusicEngine(instance);
-    if (!engine) return makeError(ErrorCode::InvalidArgument, scriptPath + ": the scene has no \"music\" section to drive");
+    if (!engine)
+        return makeError(ErrorCode::InvalidArgument,
+                         scriptPath + ": the scene has no \"music\" section to drive");
     auto script = loadEventScript(scriptPath, engine->score(), engine->score().sampleRate);
     if (!script) return script.error();
     engine->setScript(std::move(*script));

@@ -45,10 +45,12 @@ int Score::findCategory(const std::string& name) const {
 namespace {
 
 const std::vector<std::string> kCurveNames = {"linear", "equal_power", "s_curve", "exponential"};
-const std::vector<std::string> kExitNames = {"immediate",   "next_grid", "next_beat",   "next_bar", "next_bars",
-                                             "next_marker", "marker",    "exit_marker", "end"};
+const std::vector<std::string> kExitNames = {"immediate", "next_grid",   "next_beat",
+                                             "next_bar",  "next_bars",   "next_marker",
+                                             "marker",    "exit_marker", "end"};
 const std::vector<std::string> kEntryNames = {"entry_marker", "same_beat", "marker", "last_exit"};
-const std::vector<std::string> kStingerSyncNames = {"immediate", "next_grid", "next_beat", "next_bar", "next_marker"};
+const std::vector<std::string> kStingerSyncNames = {"immediate", "next_grid", "next_beat", "next_bar",
+                                                    "next_marker"};
 const std::vector<std::string> kModeNames = {"sequence", "random", "shuffle"};
 
 class ScoreParser {
@@ -59,8 +61,9 @@ public:
     Score parse(const Json& root) {
         const std::string at = "/music";
         const ObjectView view(m_context, root, at,
-                              {"bus", "stinger_bus", "tempo_bpm", "meter", "key", "grid_beats", "cues", "containers",
-                               "categories", "transitions", "stingers", "initial", "script", "script_duration_s"},
+                              {"bus", "stinger_bus", "tempo_bpm", "meter", "key", "grid_beats", "cues",
+                               "containers", "categories", "transitions", "stingers", "initial", "script",
+                               "script_duration_s"},
                               "the music section");
         m_score.sampleRate = m_rate;
         m_score.bus = busId(view, "bus");
@@ -72,7 +75,8 @@ public:
         m_defaultGrid = view.number("grid_beats", 1.0, 1.0 / 64.0, 256.0, "beats");
 
         const Json* cues = view.array("cues", "cues");
-        if (!cues || cues->empty()) m_context.expected(view.child("cues"), "at least one cue", cues ? "array of 0" : "nothing");
+        if (!cues || cues->empty())
+            m_context.expected(view.child("cues"), "at least one cue", cues ? "array of 0" : "nothing");
         // Ids first, so containers, rules and stingers may refer to cues defined anywhere.
         for (size_t i = 0; i < cues->size(); ++i) {
             const std::string p = view.child("cues") + "/" + std::to_string(i);
@@ -80,15 +84,18 @@ public:
             if (!c.is_object()) m_context.expected(p, "a cue (object)", scene::describeJson(c));
             const auto it = c.find("id");
             if (it == c.end() || !it->is_string() || it->get<std::string>().empty())
-                m_context.expected(p + "/id", "a cue id (non-empty string)", it == c.end() ? "nothing" : scene::describeJson(*it));
+                m_context.expected(p + "/id", "a cue id (non-empty string)",
+                                   it == c.end() ? "nothing" : scene::describeJson(*it));
             const std::string id = it->get<std::string>();
             for (const Cue& other : m_score.cues)
-                if (other.id == id) m_context.fail(p + "/id", "expected a unique cue id, found '" + id + "' again");
+                if (other.id == id)
+                    m_context.fail(p + "/id", "expected a unique cue id, found '" + id + "' again");
             Cue cue;
             cue.id = id;
             m_score.cues.push_back(cue);
         }
-        for (size_t i = 0; i < cues->size(); ++i) parseCue((*cues)[i], view.child("cues") + "/" + std::to_string(i), m_score.cues[i]);
+        for (size_t i = 0; i < cues->size(); ++i)
+            parseCue((*cues)[i], view.child("cues") + "/" + std::to_string(i), m_score.cues[i]);
 
         if (const Json* containers = view.array("containers", "containers")) {
             for (size_t i = 0; i < containers->size(); ++i) {
@@ -101,20 +108,24 @@ public:
                                        it == c.end() ? "nothing" : scene::describeJson(*it));
                 for (const Container& other : m_score.containers)
                     if (other.id == it->get<std::string>())
-                        m_context.fail(p + "/id", "expected a unique container id, found '" + other.id + "' again");
+                        m_context.fail(p + "/id",
+                                       "expected a unique container id, found '" + other.id + "' again");
                 Container container;
                 container.id = it->get<std::string>();
                 m_score.containers.push_back(container);
             }
             for (size_t i = 0; i < containers->size(); ++i)
-                parseContainer((*containers)[i], view.child("containers") + "/" + std::to_string(i), m_score.containers[i]);
+                parseContainer((*containers)[i], view.child("containers") + "/" + std::to_string(i),
+                               m_score.containers[i]);
             checkContainerCycles(view.child("containers"));
         }
         if (const Json* categories = view.find("categories")) {
-            const ObjectView cats(m_context, *categories, view.child("categories"), keysOf(*categories), "categories");
+            const ObjectView cats(m_context, *categories, view.child("categories"), keysOf(*categories),
+                                  "categories");
             for (const auto& item : categories->items()) {
                 const std::string p = cats.child(item.key());
-                if (!item.value().is_string()) m_context.expected(p, "a container id (string)", scene::describeJson(item.value()));
+                if (!item.value().is_string())
+                    m_context.expected(p, "a container id (string)", scene::describeJson(item.value()));
                 const int index = findContainer(item.value().get<std::string>());
                 if (index < 0) unknown(p, "container", item.value().get<std::string>(), containerIds());
                 m_score.categories.emplace_back(item.key(), index);
@@ -139,12 +150,15 @@ public:
         }
         if (const Json* rules = view.array("transitions", "transition rules"))
             for (size_t i = 0; i < rules->size(); ++i)
-                m_score.transitions.push_back(parseRule((*rules)[i], view.child("transitions") + "/" + std::to_string(i)));
+                m_score.transitions.push_back(
+                    parseRule((*rules)[i], view.child("transitions") + "/" + std::to_string(i)));
         if (const Json* stingers = view.array("stingers", "stingers"))
             for (size_t i = 0; i < stingers->size(); ++i)
-                m_score.stingers.push_back(parseStinger((*stingers)[i], view.child("stingers") + "/" + std::to_string(i)));
+                m_score.stingers.push_back(
+                    parseStinger((*stingers)[i], view.child("stingers") + "/" + std::to_string(i)));
         if (const Json* initial = view.find("initial")) {
-            const ObjectView init(m_context, *initial, view.child("initial"), {"category", "intensity"}, "the initial state");
+            const ObjectView init(m_context, *initial, view.child("initial"), {"category", "intensity"},
+                                  "the initial state");
             m_score.initialCategory = init.string("category", "", "a category");
             if (!m_score.initialCategory.empty() && m_score.findCategory(m_score.initialCategory) < 0)
                 unknown(init.child("category"), "category", m_score.initialCategory, categoryNames());
@@ -157,8 +171,8 @@ public:
     }
 
     // Shared with event-script files.
-    static std::vector<ScriptAction> parseActions(const SceneContext& context, const Json& array, const std::string& at,
-                                                  const Score& score, int rate) {
+    static std::vector<ScriptAction> parseActions(const SceneContext& context, const Json& array,
+                                                  const std::string& at, const Score& score, int rate) {
         std::vector<ScriptAction> out;
         for (size_t i = 0; i < array.size(); ++i) {
             const std::string p = at + "/" + std::to_string(i);
@@ -178,22 +192,25 @@ public:
                 long long bar = 0;
                 int beat = 0;
                 char tail = 0;
-                if (std::sscanf(text.get<std::string>().c_str(), "%lld:%d%c", &bar, &beat, &tail) != 2 || bar < 1 || beat < 1)
+                if (std::sscanf(text.get<std::string>().c_str(), "%lld:%d%c", &bar, &beat, &tail) != 2 ||
+                    bar < 1 || beat < 1)
                     context.expected(v.child("at"), what, scene::describeJson(text));
                 a.bar = bar;
                 a.beat = beat;
             }
-            const int kinds = int(v.has("category")) + int(v.has("intensity")) + int(v.has("stinger")) + int(v.has("stop")) +
-                              int(v.has("pick"));
+            const int kinds = int(v.has("category")) + int(v.has("intensity")) + int(v.has("stinger")) +
+                              int(v.has("stop")) + int(v.has("pick"));
             if (kinds != 1)
                 context.expected(p, "exactly one of 'category', 'intensity', 'stinger', 'stop', 'pick'",
                                  std::to_string(kinds) + " of them");
             if (v.has("ramp_s") && !v.has("intensity"))
-                context.expected(v.child("ramp_s"), "'ramp_s' only with 'intensity'", "it with another action");
+                context.expected(v.child("ramp_s"), "'ramp_s' only with 'intensity'",
+                                 "it with another action");
             if (v.has("category")) {
                 a.type = ActionType::SetCategory;
                 a.name = v.requiredString("category", "a category");
-                if (score.findCategory(a.name) < 0) unknownIn(context, v.child("category"), "category", a.name, score);
+                if (score.findCategory(a.name) < 0)
+                    unknownIn(context, v.child("category"), "category", a.name, score);
             } else if (v.has("intensity")) {
                 a.type = ActionType::SetIntensity;
                 a.value = v.number("intensity", 0.0, 0.0, 1.0, "");
@@ -203,7 +220,8 @@ public:
                 a.name = v.requiredString("stinger", "a stinger id");
                 if (score.findStinger(a.name) < 0) {
                     std::vector<std::string> ids;
-                    for (const auto& s : score.stingers) ids.push_back(s.id);
+                    for (const auto& s : score.stingers)
+                        ids.push_back(s.id);
                     failUnknown(context, v.child("stinger"), "stinger", a.name, ids);
                 }
             } else if (v.has("pick")) {
@@ -211,16 +229,20 @@ public:
                 a.name = v.requiredString("pick", "a cue id");
                 if (score.findCue(a.name) < 0) {
                     std::vector<std::string> ids;
-                    for (const auto& c : score.cues) ids.push_back(c.id);
+                    for (const auto& c : score.cues)
+                        ids.push_back(c.id);
                     failUnknown(context, v.child("pick"), "cue", a.name, ids);
                 }
             } else {
                 a.type = ActionType::Stop;
                 const Json& stop = *v.find("stop");
                 if (!stop.is_boolean() || !stop.get<bool>()) {
-                    const ObjectView s(context, stop, v.child("stop"), {"exit", "fade"}, "a stop (true or object)");
-                    a.sync = ExitSync(s.choice("exit", 0, {"immediate", "next_grid", "next_beat", "next_bar"}));
-                    if (const Json* fade = s.find("fade")) a.fade = parseFadeValue(context, *fade, s.child("fade"));
+                    const ObjectView s(context, stop, v.child("stop"), {"exit", "fade"},
+                                       "a stop (true or object)");
+                    a.sync =
+                        ExitSync(s.choice("exit", 0, {"immediate", "next_grid", "next_beat", "next_bar"}));
+                    if (const Json* fade = s.find("fade"))
+                        a.fade = parseFadeValue(context, *fade, s.child("fade"));
                 }
             }
             out.push_back(a);
@@ -233,10 +255,12 @@ public:
         return out;
     }
 
-    static MusicLength lengthOf(const SceneContext& context, const ObjectView& v, const std::string& prefix, bool allowNegative) {
+    static MusicLength lengthOf(const SceneContext& context, const ObjectView& v, const std::string& prefix,
+                                bool allowNegative) {
         const std::string b = prefix + "beats", r = prefix + "bars", s = prefix + "seconds";
         const int given = int(v.has(b)) + int(v.has(r)) + int(v.has(s));
-        if (given > 1) context.expected(v.pointer(), "one of '" + b + "', '" + r + "', '" + s + "'", "several");
+        if (given > 1)
+            context.expected(v.pointer(), "one of '" + b + "', '" + r + "', '" + s + "'", "several");
         const double lo = allowNegative ? -1e4 : 0.0;
         if (v.has(b)) return {v.number(b, 0.0, lo, 1e4, "beats"), LengthUnit::Beats};
         if (v.has(r)) return {v.number(r, 0.0, lo, 1e4, "bars"), LengthUnit::Bars};
@@ -245,8 +269,9 @@ public:
     }
 
     static MusicFade parseFadeValue(const SceneContext& context, const Json& value, const std::string& p) {
-        const ObjectView v(context, value, p,
-                           {"beats", "bars", "seconds", "offset_beats", "offset_bars", "offset_seconds", "curve"}, "a fade");
+        const ObjectView v(
+            context, value, p,
+            {"beats", "bars", "seconds", "offset_beats", "offset_bars", "offset_seconds", "curve"}, "a fade");
         MusicFade fade;
         fade.length = lengthOf(context, v, "", false);
         fade.offset = lengthOf(context, v, "offset_", true);
@@ -258,21 +283,25 @@ private:
     static std::vector<std::string> keysOf(const Json& object) {
         std::vector<std::string> keys;
         if (object.is_object())
-            for (const auto& item : object.items()) keys.push_back(item.key());
+            for (const auto& item : object.items())
+                keys.push_back(item.key());
         return keys;
     }
 
-    [[noreturn]] static void failUnknown(const SceneContext& context, const std::string& p, const std::string& what,
-                                         const std::string& name, const std::vector<std::string>& ids) {
-        std::string text = "expected a " + what + " id (one of " + scene::joinNames(ids) + "), found '" + name + "'";
+    [[noreturn]] static void failUnknown(const SceneContext& context, const std::string& p,
+                                         const std::string& what, const std::string& name,
+                                         const std::vector<std::string>& ids) {
+        std::string text =
+            "expected a " + what + " id (one of " + scene::joinNames(ids) + "), found '" + name + "'";
         const std::string suggestion = scene::closestName(name, ids);
         if (!suggestion.empty()) text += " (did you mean '" + suggestion + "'?)";
         context.fail(p, text);
     }
-    [[noreturn]] static void unknownIn(const SceneContext& context, const std::string& p, const std::string& what,
-                                       const std::string& name, const Score& score) {
+    [[noreturn]] static void unknownIn(const SceneContext& context, const std::string& p,
+                                       const std::string& what, const std::string& name, const Score& score) {
         std::vector<std::string> ids;
-        for (const auto& c : score.categories) ids.push_back(c.first);
+        for (const auto& c : score.categories)
+            ids.push_back(c.first);
         failUnknown(context, p, what, name, ids);
     }
     [[noreturn]] void unknown(const std::string& p, const std::string& what, const std::string& name,
@@ -282,17 +311,20 @@ private:
 
     std::vector<std::string> cueIds() const {
         std::vector<std::string> ids;
-        for (const auto& c : m_score.cues) ids.push_back(c.id);
+        for (const auto& c : m_score.cues)
+            ids.push_back(c.id);
         return ids;
     }
     std::vector<std::string> containerIds() const {
         std::vector<std::string> ids;
-        for (const auto& c : m_score.containers) ids.push_back(c.id);
+        for (const auto& c : m_score.containers)
+            ids.push_back(c.id);
         return ids;
     }
     std::vector<std::string> categoryNames() const {
         std::vector<std::string> ids;
-        for (const auto& c : m_score.categories) ids.push_back(c.first);
+        for (const auto& c : m_score.categories)
+            ids.push_back(c.first);
         return ids;
     }
     int findContainer(const std::string& id) const {
@@ -317,7 +349,8 @@ private:
         auto one = [&](const Json& text, const std::string& where) {
             int n = 0, d = 0;
             char tail = 0;
-            if (!text.is_string() || std::sscanf(text.get<std::string>().c_str(), "%d/%d%c", &n, &d, &tail) != 2 || n < 1 ||
+            if (!text.is_string() ||
+                std::sscanf(text.get<std::string>().c_str(), "%d/%d%c", &n, &d, &tail) != 2 || n < 1 ||
                 n > 64 || d < 1 || d > 64)
                 m_context.expected(where, what, scene::describeJson(text));
             return std::pair<int, int>(n, d);
@@ -333,11 +366,15 @@ private:
             const ObjectView v(m_context, value[i], q, {"bar", "meter"}, "a meter change");
             MeterPoint point;
             point.bar = v.integer("bar", 0, 0, 1 << 20);
-            if (!v.has("meter")) m_context.expected(v.child("meter"), what + " (required key 'meter')", "nothing");
+            if (!v.has("meter"))
+                m_context.expected(v.child("meter"), what + " (required key 'meter')", "nothing");
             std::tie(point.beatsPerBar, point.beatUnit) = one(*v.find("meter"), v.child("meter"));
-            if (i == 0 && point.bar != 0) m_context.expected(v.child("bar"), "the first meter change at bar 0", std::to_string(point.bar));
+            if (i == 0 && point.bar != 0)
+                m_context.expected(v.child("bar"), "the first meter change at bar 0",
+                                   std::to_string(point.bar));
             if (i > 0 && point.bar <= points.back().bar)
-                m_context.expected(v.child("bar"), "a bar after " + std::to_string(points.back().bar), std::to_string(point.bar));
+                m_context.expected(v.child("bar"), "a bar after " + std::to_string(points.back().bar),
+                                   std::to_string(point.bar));
             points.push_back(point);
         }
         return *MeterMap::create(points);
@@ -345,18 +382,24 @@ private:
 
     TempoMap tempoValue(const Json& value, const std::string& p) const {
         if (!value.is_array() || value.empty())
-            m_context.expected(p, "tempo points [{\"beat\": 0, \"bpm\": 120, \"ramp_to_bpm\": 140, \"ramp_beats\": 8}, ...]",
-                               scene::describeJson(value));
+            m_context.expected(
+                p, "tempo points [{\"beat\": 0, \"bpm\": 120, \"ramp_to_bpm\": 140, \"ramp_beats\": 8}, ...]",
+                scene::describeJson(value));
         std::vector<TempoPoint> points;
         for (size_t i = 0; i < value.size(); ++i) {
             const std::string q = p + "/" + std::to_string(i);
-            const ObjectView v(m_context, value[i], q, {"beat", "bpm", "ramp_to_bpm", "ramp_beats"}, "a tempo point");
+            const ObjectView v(m_context, value[i], q, {"beat", "bpm", "ramp_to_bpm", "ramp_beats"},
+                               "a tempo point");
             TempoPoint t;
             t.beat = v.number("beat", 0.0, 0.0, 1e6, "beats");
-            if (i == 0 && t.beat != 0.0) m_context.expected(v.child("beat"), "the first tempo point at beat 0", "beat " + std::to_string(t.beat));
+            if (i == 0 && t.beat != 0.0)
+                m_context.expected(v.child("beat"), "the first tempo point at beat 0",
+                                   "beat " + std::to_string(t.beat));
             if (i > 0 && t.beat <= points.back().beat + points.back().rampBeats)
-                m_context.expected(v.child("beat"), "a beat after the previous point and its ramp", scene::describeJson(*v.find("beat")));
-            if (!v.has("bpm")) m_context.expected(v.child("bpm"), "a tempo in bpm (required key 'bpm')", "nothing");
+                m_context.expected(v.child("beat"), "a beat after the previous point and its ramp",
+                                   scene::describeJson(*v.find("beat")));
+            if (!v.has("bpm"))
+                m_context.expected(v.child("bpm"), "a tempo in bpm (required key 'bpm')", "nothing");
             t.bpm = v.number("bpm", 120.0, 1.0, 1000.0, "bpm");
             if (v.has("ramp_to_bpm") != v.has("ramp_beats"))
                 m_context.expected(q, "'ramp_to_bpm' and 'ramp_beats' together", "only one of them");
@@ -451,17 +494,20 @@ private:
                 const std::string q = v.child("intensity_curve") + "/" + std::to_string(i);
                 const Json& pt = (*curve)[i];
                 if (!pt.is_array() || pt.size() != 2)
-                    m_context.expected(q, "a curve point [intensity 0..1, gain_db -144..24]", scene::describeJson(pt));
+                    m_context.expected(q, "a curve point [intensity 0..1, gain_db -144..24]",
+                                       scene::describeJson(pt));
                 CurvePoint cp{scene::numberValue(m_context, pt[0], q + "/0", 0.0, 1.0, ""),
                               scene::numberValue(m_context, pt[1], q + "/1", -144.0, 24.0, "dB")};
                 if (!stem.curve.empty() && cp.intensity <= stem.curve.back().intensity)
-                    m_context.expected(q + "/0", "intensities in increasing order", scene::describeJson(pt[0]));
+                    m_context.expected(q + "/0", "intensities in increasing order",
+                                       scene::describeJson(pt[0]));
                 stem.curve.push_back(cp);
             }
         }
         stem.changeAt = StemChange(v.choice("change_at", 0, {"immediate", "beat", "bar"}));
         if (const Json* ramp = v.find("ramp")) {
-            const ObjectView r(m_context, *ramp, v.child("ramp"), {"beats", "bars", "seconds"}, "a ramp length");
+            const ObjectView r(m_context, *ramp, v.child("ramp"), {"beats", "bars", "seconds"},
+                               "a ramp length");
             stem.ramp = lengthOf(m_context, r, "", false);
         }
         return stem;
@@ -512,14 +558,16 @@ private:
             cue.stems.push_back(stem);
         } else {
             const Json* stems = v.array("stems", "stems");
-            if (stems->empty() || stems->size() > 16) m_context.expected(v.child("stems"), "1 to 16 stems", scene::describeJson(*stems));
+            if (stems->empty() || stems->size() > 16)
+                m_context.expected(v.child("stems"), "1 to 16 stems", scene::describeJson(*stems));
             for (size_t i = 0; i < stems->size(); ++i)
                 cue.stems.push_back(
                     parseStem((*stems)[i], v.child("stems") + "/" + std::to_string(i), int(i), cue));
         }
         for (Stem& stem : cue.stems)
             if (stem.bus.empty() && !stem.midi) stem.bus = bus;
-        if (v.has("tempo_bpm") && v.has("tempo")) m_context.expected(p, "one of 'tempo_bpm' or 'tempo'", "both");
+        if (v.has("tempo_bpm") && v.has("tempo"))
+            m_context.expected(p, "one of 'tempo_bpm' or 'tempo'", "both");
         // A MIDI file's own tempo map applies when the cue gives none.
         cue.tempo = v.has("tempo") ? tempoValue(*v.find("tempo"), v.child("tempo"))
                     : (hasFileTempo && !v.has("tempo_bpm"))
@@ -528,7 +576,8 @@ private:
         cue.key = v.string("key", m_defaultKey, "a key name");
         cue.gridBeats = v.number("grid_beats", m_defaultGrid, 1.0 / 64.0, 256.0, "beats");
         if (v.has("length_bars") == v.has("length_beats"))
-            m_context.expected(p, "exactly one of 'length_bars' or 'length_beats'", v.has("length_bars") ? "both" : "neither");
+            m_context.expected(p, "exactly one of 'length_bars' or 'length_beats'",
+                               v.has("length_bars") ? "both" : "neither");
         cue.exitBeats = v.has("length_bars") ? cue.meter.beatOfBar(v.integer("length_bars", 1, 1, 100000))
                                              : v.number("length_beats", 1.0, 1.0 / 64.0, 1e6, "beats");
         cue.tailBeats = v.number("tail_beats", -1.0, 0.0, 1e4, "beats");
@@ -536,32 +585,41 @@ private:
             for (size_t i = 0; i < markers->size(); ++i) {
                 const std::string q = v.child("markers") + "/" + std::to_string(i);
                 const ObjectView m(m_context, (*markers)[i], q, {"name", "beat"}, "a marker");
-                CueMarker marker{m.requiredString("name", "a marker name"), m.number("beat", 0.0, 0.0, cue.exitBeats, "beats")};
-                if (!m.has("beat")) m_context.expected(m.child("beat"), "a beat from the entry marker (required key 'beat')", "nothing");
+                CueMarker marker{m.requiredString("name", "a marker name"),
+                                 m.number("beat", 0.0, 0.0, cue.exitBeats, "beats")};
+                if (!m.has("beat"))
+                    m_context.expected(m.child("beat"), "a beat from the entry marker (required key 'beat')",
+                                       "nothing");
                 cue.markers.push_back(marker);
             }
-            std::stable_sort(cue.markers.begin(), cue.markers.end(), [](const CueMarker& a, const CueMarker& b) { return a.beat < b.beat; });
+            std::stable_sort(cue.markers.begin(), cue.markers.end(),
+                             [](const CueMarker& a, const CueMarker& b) { return a.beat < b.beat; });
         }
         if (const Json* cats = v.array("categories", "category names")) {
             for (size_t i = 0; i < cats->size(); ++i) {
                 const Json& c = (*cats)[i];
                 if (!c.is_string() || c.get<std::string>().empty())
-                    m_context.expected(v.child("categories") + "/" + std::to_string(i), "a category name (non-empty string)", scene::describeJson(c));
+                    m_context.expected(v.child("categories") + "/" + std::to_string(i),
+                                       "a category name (non-empty string)", scene::describeJson(c));
                 cue.categories.push_back(c.get<std::string>());
             }
         }
         if (const Json* range = v.find("intensity")) {
             const std::string q = v.child("intensity");
-            if (!range->is_array() || range->size() != 2) m_context.expected(q, "an intensity range [min, max] in 0..1", scene::describeJson(*range));
+            if (!range->is_array() || range->size() != 2)
+                m_context.expected(q, "an intensity range [min, max] in 0..1", scene::describeJson(*range));
             cue.intensityMin = scene::numberValue(m_context, (*range)[0], q + "/0", 0.0, 1.0, "");
-            cue.intensityMax = scene::numberValue(m_context, (*range)[1], q + "/1", cue.intensityMin, 1.0, "");
+            cue.intensityMax =
+                scene::numberValue(m_context, (*range)[1], q + "/1", cue.intensityMin, 1.0, "");
         }
         cue.loops = int(v.integer("loops", 1, 0, 1000000));
         cue.gainDb = v.number("gain_db", 0.0, -144.0, 24.0, "dB");
     }
 
     void parseContainer(const Json& value, const std::string& p, Container& container) const {
-        const ObjectView v(m_context, value, p, {"id", "mode", "avoid_last", "scope", "reset_s", "loop_count", "items"}, "a container");
+        const ObjectView v(m_context, value, p,
+                           {"id", "mode", "avoid_last", "scope", "reset_s", "loop_count", "items"},
+                           "a container");
         container.selector.mode = SelectionMode(v.choice("mode", 2, kModeNames));
         container.selector.avoidLastN = int(v.integer("avoid_last", 0, 0, 999));
         container.scope = RepetitionScope(v.choice("scope", 0, {"container", "global"}));
@@ -569,7 +627,8 @@ private:
         container.selector.resetTimeoutFrames = reset < 0.0 ? -1 : int64_t(std::llround(reset * m_rate));
         container.loopCount = int(v.integer("loop_count", 1, 0, 1000000));
         const Json* items = v.array("items", "container items");
-        if (!items || items->empty()) m_context.expected(v.child("items"), "at least one item", items ? "array of 0" : "nothing");
+        if (!items || items->empty())
+            m_context.expected(v.child("items"), "at least one item", items ? "array of 0" : "nothing");
         for (size_t i = 0; i < items->size(); ++i) {
             const std::string q = v.child("items") + "/" + std::to_string(i);
             const Json& item = (*items)[i];
@@ -578,8 +637,11 @@ private:
                 child.index = m_score.findCue(item.get<std::string>());
                 if (child.index < 0) unknown(q, "cue", item.get<std::string>(), cueIds());
             } else {
-                const ObjectView iv(m_context, item, q, {"cue", "container", "weight"}, "a container item (cue id or object)");
-                if (iv.has("cue") == iv.has("container")) m_context.expected(q, "exactly one of 'cue' or 'container'", iv.has("cue") ? "both" : "neither");
+                const ObjectView iv(m_context, item, q, {"cue", "container", "weight"},
+                                    "a container item (cue id or object)");
+                if (iv.has("cue") == iv.has("container"))
+                    m_context.expected(q, "exactly one of 'cue' or 'container'",
+                                       iv.has("cue") ? "both" : "neither");
                 if (iv.has("cue")) {
                     const std::string id = iv.requiredString("cue", "a cue id");
                     child.index = m_score.findCue(id);
@@ -604,9 +666,10 @@ private:
             for (const ContainerChild& child : m_score.containers[size_t(c)].children) {
                 if (!child.isContainer) continue;
                 if (state[size_t(child.index)] == 1)
-                    m_context.fail(at + "/" + std::to_string(c), "expected containers without cycles, found '" +
-                                                                    m_score.containers[size_t(c)].id + "' containing '" +
-                                                                    m_score.containers[size_t(child.index)].id + "' which contains it");
+                    m_context.fail(at + "/" + std::to_string(c),
+                                   "expected containers without cycles, found '" +
+                                       m_score.containers[size_t(c)].id + "' containing '" +
+                                       m_score.containers[size_t(child.index)].id + "' which contains it");
                 if (state[size_t(child.index)] == 0) visit(child.index);
             }
             state[size_t(c)] = 2;
@@ -629,7 +692,8 @@ private:
 
     TransitionRule parseRule(const Json& value, const std::string& p) const {
         const ObjectView v(m_context, value, p,
-                           {"from", "to", "exit", "every_bars", "marker", "entry", "entry_marker", "bridge", "fade_out", "fade_in"},
+                           {"from", "to", "exit", "every_bars", "marker", "entry", "entry_marker", "bridge",
+                            "fade_out", "fade_in"},
                            "a transition rule");
         TransitionRule rule;
         rule.pointer = p;
@@ -638,10 +702,12 @@ private:
         rule.exit = ExitSync(v.choice("exit", int(ExitSync::NextBar), kExitNames));
         rule.everyBars = int(v.integer("every_bars", 1, 1, 1024));
         if (v.has("every_bars") && rule.exit != ExitSync::NextBars)
-            m_context.expected(v.child("every_bars"), "'every_bars' only with \"exit\": \"next_bars\"", "exit " + kExitNames[size_t(rule.exit)]);
+            m_context.expected(v.child("every_bars"), "'every_bars' only with \"exit\": \"next_bars\"",
+                               "exit " + kExitNames[size_t(rule.exit)]);
         rule.exitMarker = v.string("marker", "", "a marker name");
         if ((rule.exit == ExitSync::NamedMarker) != v.has("marker"))
-            m_context.expected(v.child("marker"), "'marker' exactly when \"exit\": \"marker\"", v.has("marker") ? "a marker" : "nothing");
+            m_context.expected(v.child("marker"), "'marker' exactly when \"exit\": \"marker\"",
+                               v.has("marker") ? "a marker" : "nothing");
         rule.entry = EntryMode(v.choice("entry", 0, kEntryNames));
         rule.entryMarker = v.string("entry_marker", "", "a marker name");
         if ((rule.entry == EntryMode::NamedMarker) != v.has("entry_marker"))
@@ -652,17 +718,21 @@ private:
             rule.bridge = m_score.findCue(id);
             if (rule.bridge < 0) unknown(v.child("bridge"), "cue", id, cueIds());
         }
-        if (const Json* f = v.find("fade_out")) rule.fadeOut = parseFadeValue(m_context, *f, v.child("fade_out"));
-        if (const Json* f = v.find("fade_in")) rule.fadeIn = parseFadeValue(m_context, *f, v.child("fade_in"));
+        if (const Json* f = v.find("fade_out"))
+            rule.fadeOut = parseFadeValue(m_context, *f, v.child("fade_out"));
+        if (const Json* f = v.find("fade_in"))
+            rule.fadeIn = parseFadeValue(m_context, *f, v.child("fade_in"));
         return rule;
     }
 
     Stinger parseStinger(const Json& value, const std::string& p) const {
-        const ObjectView v(m_context, value, p, {"id", "cue", "sync", "cooldown_s", "gain_db", "bus"}, "a stinger");
+        const ObjectView v(m_context, value, p, {"id", "cue", "sync", "cooldown_s", "gain_db", "bus"},
+                           "a stinger");
         Stinger s;
         s.id = v.requiredString("id", "a stinger id");
         for (const Stinger& other : m_score.stingers)
-            if (other.id == s.id) m_context.fail(v.child("id"), "expected a unique stinger id, found '" + s.id + "' again");
+            if (other.id == s.id)
+                m_context.fail(v.child("id"), "expected a unique stinger id, found '" + s.id + "' again");
         const std::string cue = v.requiredString("cue", "a cue id");
         s.cue = m_score.findCue(cue);
         if (s.cue < 0) unknown(v.child("cue"), "cue", cue, cueIds());
@@ -688,7 +758,8 @@ private:
 Result<Score> parseScore(const SceneDesc& scene) {
     const auto it = scene.sections.find("music");
     if (it == scene.sections.end())
-        return makeError(ErrorCode::SceneSchema, scene.path + ": /music: expected a music section, found nothing");
+        return makeError(ErrorCode::SceneSchema,
+                         scene.path + ": /music: expected a music section, found nothing");
     const SceneContext context(scene.path);
     try {
         const Json root = Json::parse(it->second);
@@ -701,8 +772,9 @@ Result<Score> parseScore(const SceneDesc& scene) {
     }
 }
 
-Result<std::vector<ScriptAction>> parseEventScript(const std::string& text, const std::string& path, const Score& score,
-                                                   int sampleRate, double* durationSeconds) {
+Result<std::vector<ScriptAction>> parseEventScript(const std::string& text, const std::string& path,
+                                                   const Score& score, int sampleRate,
+                                                   double* durationSeconds) {
     const SceneContext context(path);
     Json root;
     try {
@@ -711,7 +783,8 @@ Result<std::vector<ScriptAction>> parseEventScript(const std::string& text, cons
         return makeError(ErrorCode::SceneSyntax, path + ": malformed JSON: " + e.what());
     }
     try {
-        const ObjectView v(context, root, "", {"segue_music_script", "duration_s", "events"}, "an event script");
+        const ObjectView v(context, root, "", {"segue_music_script", "duration_s", "events"},
+                           "an event script");
         const Json* version = v.find("segue_music_script");
         if (!version || !version->is_number_integer() || version->get<int64_t>() != kMusicScriptVersion)
             context.expected("/segue_music_script", "music script format version 1",

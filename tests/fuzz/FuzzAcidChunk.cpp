@@ -14,11 +14,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // libsndfile reads files: the input goes through a per-process file (the name tells WAV from AIFF).
     const bool aiff = size >= 4 && data[0] == 'F' && data[1] == 'O' && data[2] == 'R' && data[3] == 'M';
     const std::string path = "/tmp/segue-fuzz-acid-" + std::to_string(::getpid()) + (aiff ? ".aiff" : ".wav");
-    std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data), std::streamsize(size));
+    std::ofstream(path, std::ios::binary | std::ios::trunc)
+        .write(reinterpret_cast<const char*>(data), std::streamsize(size));
     auto metadata = segue::music::readLoopMetadata(path);
     if (metadata) {
         if (!segue::music::validateLoopMetadata(*metadata)) __builtin_trap(); // read must validate
-        if (metadata->kind == segue::music::LoopKind::Loop && !(std::isfinite(metadata->bpm) && metadata->bpm > 0.0))
+        if (metadata->kind == segue::music::LoopKind::Loop &&
+            !(std::isfinite(metadata->bpm) && metadata->bpm > 0.0))
             __builtin_trap();
         if (metadata->loopStartFrame < 0 || metadata->loopEndFrame > metadata->fileFrames) __builtin_trap();
     } else if (metadata.error().message.find(path) == std::string::npos) {

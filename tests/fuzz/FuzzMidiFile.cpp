@@ -18,7 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (const auto& e : file->events) {
         if (e.tick < lastTick) __builtin_trap(); // merged by tick
         lastTick = e.tick;
-        if (e.bytes[0] < 0x80 || e.bytes[0] > 0xEF || e.bytes[1] > 0x7F || e.bytes[2] > 0x7F) __builtin_trap();
+        if (e.bytes[0] < 0x80 || e.bytes[0] > 0xEF || e.bytes[1] > 0x7F || e.bytes[2] > 0x7F)
+            __builtin_trap();
         if (e.size != 2 && e.size != 3) __builtin_trap();
     }
     for (const auto& t : file->tempi)

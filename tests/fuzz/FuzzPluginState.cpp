@@ -45,7 +45,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!again || *again != *saved) __builtin_trap();
     for (const auto& param : plugin.params()) {
         auto value = plugin.paramValue(param.id);
-        if (!value || !std::isfinite(*value) || *value < param.minValue || *value > param.maxValue) __builtin_trap();
+        if (!value || !std::isfinite(*value) || *value < param.minValue || *value > param.maxValue)
+            __builtin_trap();
     }
     return 0;
 }

@@ -41,10 +41,11 @@ struct Random {
 
 // Tokens that reach deeper into the parsers than random bytes do: JSON structure and numbers at the
 // edges of ranges, and the chunk ids of RIFF/AIFF files.
-const char* const kTokens[] = {"{",     "}",    "[",       "]",      ",",      ":",    "\"",    "null",
-                               "true",  "false", "-1",     "0",      "1e308",  "-1e308", "NaN",  "1e-320",
-                               "4294967296", "9223372036854775807", "-0", "0.5", "\"\\u0000\"", "RIFF",
-                               "WAVE",  "fmt ", "data",    "acid",   "smpl",   "FORM", "AIFF", "basc"};
+const char* const kTokens[] = {
+    "{",     "}",    "[",           "]",     ",",      ":",    "\"",     "null",       "true",
+    "false", "-1",   "0",           "1e308", "-1e308", "NaN",  "1e-320", "4294967296", "9223372036854775807",
+    "-0",    "0.5",  "\"\\u0000\"", "RIFF",  "WAVE",   "fmt ", "data",   "acid",       "smpl",
+    "FORM",  "AIFF", "basc"};
 
 void mutate(Bytes& b, Random& rng, const std::vector<Bytes>& seeds) {
     const int rounds = 1 + int(rng.below(4));
@@ -57,8 +58,9 @@ void mutate(Bytes& b, Random& rng, const std::vector<Bytes>& seeds) {
             if (!b.empty()) b[rng.below(b.size())] = uint8_t(rng.next());
             break;
         case 2: { // an interesting value (little endian), at a random place
-            static const uint32_t values[] = {0, 1, 0x7F, 0x80, 0xFF, 0x7FFF, 0x8000, 0xFFFF, 0x7FFFFFFF,
-                                              0x80000000u, 0xFFFFFFFFu, 44100, 48000, 192000};
+            static const uint32_t values[] = {0,           1,      0x7F,   0x80,       0xFF,
+                                              0x7FFF,      0x8000, 0xFFFF, 0x7FFFFFFF, 0x80000000u,
+                                              0xFFFFFFFFu, 44100,  48000,  192000};
             const uint32_t v = values[rng.below(std::size(values))];
             if (b.size() >= 4) std::memcpy(&b[rng.below(b.size() - 3)], &v, 4);
             break;

@@ -43,9 +43,12 @@ SessionResult runSession(const std::string& scenePath, const std::string& events
     plugins::registerSceneTypes();
     auto scene = loadSceneFile(scenePath);
     REQUIRE(scene.ok());
-    EngineConfig config{.sampleRate = scene->sampleRate, .blockFrames = kBlockFrames,
-                        .outputChannels = scene->outputChannels, .voiceCapacity = 128,
-                        .interpolation = scene->interpolation, .renderMode = RenderMode::RealTime};
+    EngineConfig config{.sampleRate = scene->sampleRate,
+                        .blockFrames = kBlockFrames,
+                        .outputChannels = scene->outputChannels,
+                        .voiceCapacity = 128,
+                        .interpolation = scene->interpolation,
+                        .renderMode = RenderMode::RealTime};
     auto created = Engine::create(config);
     REQUIRE(created.ok());
     Engine& engine = **created;
@@ -71,7 +74,8 @@ SessionResult runSession(const std::string& scenePath, const std::string& events
                 continue;
             }
             engine.render(out.data(), kBlockFrames);
-            for (float v : out) peak = std::max(peak, double(std::abs(v)));
+            for (float v : out)
+                peak = std::max(peak, double(std::abs(v)));
             done += kBlockFrames;
             renderedFrames.store(done, std::memory_order_release);
         }
@@ -108,22 +112,26 @@ void requireNoWaiting(const SessionResult& r) {
 
 } // namespace
 
-TEST_CASE("The interactive score's session renders with no allocation, lock or I/O on the audio thread", "[rt][modules]") {
-    const auto r = runSession(SEGUE_SOURCE_DIR "/content/score.json", SEGUE_SOURCE_DIR "/content/score-session.json");
+TEST_CASE("The interactive score's session renders with no allocation, lock or I/O on the audio thread",
+          "[rt][modules]") {
+    const auto r =
+        runSession(SEGUE_SOURCE_DIR "/content/score.json", SEGUE_SOURCE_DIR "/content/score-session.json");
     REQUIRE(r.stats.voicesStarted >= 10); // the score really played
     REQUIRE(r.peak > 0.01);
     requireNoWaiting(r);
 }
 
-TEST_CASE("The slot-machine banks render with no allocation, lock or I/O on the audio thread", "[rt][modules]") {
+TEST_CASE("The slot-machine banks render with no allocation, lock or I/O on the audio thread",
+          "[rt][modules]") {
     const auto r = runSession(SEGUE_SOURCE_DIR "/content/slots.json");
     REQUIRE(r.stats.voicesStarted >= 50);
     REQUIRE(r.peak > 0.01);
     requireNoWaiting(r);
 }
 
-TEST_CASE("An instrument plug-in through plug-in effects, played by MIDI, renders with no allocation, lock or I/O",
-          "[rt][modules]") {
+TEST_CASE(
+    "An instrument plug-in through plug-in effects, played by MIDI, renders with no allocation, lock or I/O",
+    "[rt][modules]") {
     // One bar of chords every second, the synth through filter, drive and reverb inserts whose
     // parameters the timeline automates.
     const std::string dir = makeTempDir("rt-plugins");
@@ -131,21 +139,24 @@ TEST_CASE("An instrument plug-in through plug-in effects, played by MIDI, render
     for (int second = 0; second < int(kSessionSeconds); ++second) {
         for (int n = 0; n < 4; ++n) {
             const int note = 48 + (second * 5 + n * 4) % 24;
-            events += (events.empty() ? "" : ",\n") + std::string("    {\"time_s\": ") + std::to_string(second + 0.1 * n) +
-                      ", \"note\": " + std::to_string(note) + ", \"velocity\": 100, \"length_s\": 0.6, \"bus\": \"keys\", \"insert\": 0}";
+            events += (events.empty() ? "" : ",\n") + std::string("    {\"time_s\": ") +
+                      std::to_string(second + 0.1 * n) + ", \"note\": " + std::to_string(note) +
+                      ", \"velocity\": 100, \"length_s\": 0.6, \"bus\": \"keys\", \"insert\": 0}";
         }
-        events += ",\n    {\"time_s\": " + std::to_string(second + 0.5) +
-                  ", \"set\": \"param\", \"bus\": \"keys\", \"insert\": 1, \"param\": \"cutoff_hz\", \"value\": " +
-                  std::to_string(300 + (second * 977) % 8000) + ", \"ramp_s\": 0.4}";
+        events +=
+            ",\n    {\"time_s\": " + std::to_string(second + 0.5) +
+            ", \"set\": \"param\", \"bus\": \"keys\", \"insert\": 1, \"param\": \"cutoff_hz\", \"value\": " +
+            std::to_string(300 + (second * 977) % 8000) + ", \"ramp_s\": 0.4}";
     }
-    const std::string scene = "{\n  \"segue_scene\": 1, \"sample_rate\": 48000, \"channels\": 2, \"duration_s\": " +
-                              std::to_string(kSessionSeconds) + ",\n  \"sounds\": [],\n" +
-                              "  \"buses\": [{\"id\": \"keys\", \"gain_db\": -12, \"inserts\": [\n"
-                              "    {\"type\": \"plugin\", \"id\": \"org.segue.synth\"},\n"
-                              "    {\"type\": \"plugin\", \"id\": \"org.segue.filter\"},\n"
-                              "    {\"type\": \"plugin\", \"id\": \"org.segue.drive\"},\n"
-                              "    {\"type\": \"plugin\", \"id\": \"org.segue.reverb\"}]}],\n" +
-                              "  \"events\": [\n" + events + "\n  ]\n}\n";
+    const std::string scene =
+        "{\n  \"segue_scene\": 1, \"sample_rate\": 48000, \"channels\": 2, \"duration_s\": " +
+        std::to_string(kSessionSeconds) + ",\n  \"sounds\": [],\n" +
+        "  \"buses\": [{\"id\": \"keys\", \"gain_db\": -12, \"inserts\": [\n"
+        "    {\"type\": \"plugin\", \"id\": \"org.segue.synth\"},\n"
+        "    {\"type\": \"plugin\", \"id\": \"org.segue.filter\"},\n"
+        "    {\"type\": \"plugin\", \"id\": \"org.segue.drive\"},\n"
+        "    {\"type\": \"plugin\", \"id\": \"org.segue.reverb\"}]}],\n" +
+        "  \"events\": [\n" + events + "\n  ]\n}\n";
     const std::string path = dir + "/plugins.json";
     std::ofstream(path) << scene;
     const auto r = runSession(path);

@@ -503,8 +503,10 @@ constexpr int kSlotRate = 22050;
 // Reel stop: a mechanical clunk. A low body thump (a sine dropping in pitch), a bandpassed latch click and
 // a short metallic ring; `variant` changes the pitches, the click's colour and the noise seed.
 Asset makeReelStop(int variant) {
-    Asset asset{.fileName = "reel-stop-" + std::to_string(variant + 1) + ".wav", .sampleRate = kSlotRate,
-                .channels = 1, .ditherSeed = uint64_t(201 + variant)};
+    Asset asset{.fileName = "reel-stop-" + std::to_string(variant + 1) + ".wav",
+                .sampleRate = kSlotRate,
+                .channels = 1,
+                .ditherSeed = uint64_t(201 + variant)};
     const int rate = asset.sampleRate;
     const int64_t frames = framesForSeconds(0.2, rate);
     asset.samples.resize(size_t(frames));
@@ -531,8 +533,10 @@ Asset makeReelStop(int variant) {
 
 // Coin: a small bright bell, inharmonic partials over a fundamental near 2 kHz, with a tiny strike.
 Asset makeCoin(int variant) {
-    Asset asset{.fileName = "coin-" + std::to_string(variant + 1) + ".wav", .sampleRate = kSlotRate,
-                .channels = 1, .ditherSeed = uint64_t(211 + variant)};
+    Asset asset{.fileName = "coin-" + std::to_string(variant + 1) + ".wav",
+                .sampleRate = kSlotRate,
+                .channels = 1,
+                .ditherSeed = uint64_t(211 + variant)};
     const int rate = asset.sampleRate;
     const int64_t frames = framesForSeconds(0.35, rate);
     asset.samples.resize(size_t(frames));
@@ -548,7 +552,8 @@ Asset makeCoin(int variant) {
         for (size_t i = 0; i < std::size(ratios); ++i) {
             const double hz = baseHz[variant] * ratios[i];
             if (hz > 0.45 * rate) continue;
-            ring += amplitudes[i] * std::exp(-t / (0.12 / (1.0 + 0.6 * double(i)))) * sineAt(hz, n, rate, 0.1 * double(i));
+            ring += amplitudes[i] * std::exp(-t / (0.12 / (1.0 + 0.6 * double(i)))) *
+                    sineAt(hz, n, rate, 0.1 * double(i));
         }
         const double strike = strikeFilter.process(noise.nextBipolar()) * std::exp(-t / 0.002) * 0.6;
         asset.samples[size_t(n)] = float(ring * 0.5 + strike);
@@ -572,7 +577,9 @@ double bellNote(double hz, double t, int64_t n, int rate) {
     return attack * out;
 }
 
-double midiHz(int note) { return 440.0 * std::pow(2.0, double(note - 69) / 12.0); }
+double midiHz(int note) {
+    return 440.0 * std::pow(2.0, double(note - 69) / 12.0);
+}
 
 // Win jingles, written in C minor (root C5 = MIDI 72, C4 = 60 for the big win) so that banks transpose
 // them to the key of the music: notes (MIDI) at beat times of 120 bpm sixteenths.
@@ -591,7 +598,8 @@ Asset makeJingle(const std::string& fileName, uint64_t ditherSeed, double second
     for (int64_t n = 0; n < frames; ++n) {
         const double t = double(n) / rate;
         double out = 0.0;
-        for (const JingleNote& note : notes) out += note.amplitude * bellNote(midiHz(note.note), t - note.beat * 0.5, n, rate);
+        for (const JingleNote& note : notes)
+            out += note.amplitude * bellNote(midiHz(note.note), t - note.beat * 0.5, n, rate);
         asset.samples[size_t(n)] = float(std::tanh(0.6 * out));
     }
     applyEdgeFades(asset.samples, 1, framesForSeconds(0.001, rate), framesForSeconds(0.3, rate));
@@ -612,8 +620,10 @@ Asset makeWinSmall2() {
 Asset makeWinBig() {
     std::vector<JingleNote> notes;
     const int run[] = {60, 63, 67, 72, 75, 79, 84, 87};
-    for (int i = 0; i < 8; ++i) notes.push_back({0.25 * i, run[i], 0.8});
-    for (int i = 0; i < 3; ++i) notes.push_back({2.0, run[i + 3], 0.8}); // a C minor chord on beat 3
+    for (int i = 0; i < 8; ++i)
+        notes.push_back({0.25 * i, run[i], 0.8});
+    for (int i = 0; i < 3; ++i)
+        notes.push_back({2.0, run[i + 3], 0.8}); // a C minor chord on beat 3
     notes.push_back({2.0, 48, 0.6});
     notes.push_back({2.5, 84, 0.7});
     notes.push_back({2.75, 91, 0.5});
@@ -622,8 +632,10 @@ Asset makeWinBig() {
 
 // Arcade blips for the ambience scatterer: short square-ish beeps with a pitch step.
 Asset makeBlip(int variant) {
-    Asset asset{.fileName = "blip-" + std::to_string(variant + 1) + ".wav", .sampleRate = kSlotRate,
-                .channels = 1, .ditherSeed = uint64_t(231 + variant)};
+    Asset asset{.fileName = "blip-" + std::to_string(variant + 1) + ".wav",
+                .sampleRate = kSlotRate,
+                .channels = 1,
+                .ditherSeed = uint64_t(231 + variant)};
     const int rate = asset.sampleRate;
     const int64_t frames = framesForSeconds(0.16, rate);
     asset.samples.resize(size_t(frames));
@@ -633,7 +645,8 @@ Asset makeBlip(int variant) {
         const double t = double(n) / rate;
         const double hz = t < 0.06 ? firstHz[variant] : secondHz[variant];
         double out = 0.0;
-        for (int k = 1; k <= 7; k += 2) out += sineAt(hz * k, n, rate) / k; // odd harmonics, soft square
+        for (int k = 1; k <= 7; k += 2)
+            out += sineAt(hz * k, n, rate) / k; // odd harmonics, soft square
         asset.samples[size_t(n)] = float(out * std::exp(-t / 0.08));
     }
     applyEdgeFades(asset.samples, 1, framesForSeconds(0.002, rate), framesForSeconds(0.03, rate));
@@ -657,9 +670,10 @@ double spinSignal(double position) {
     if (p < 0.0) p += period;
     const double cycles = p / period; // 0..1 over the loop
     double hum = 0.0;
-    const int harmonics[] = {32, 64, 96, 128, 190};   // x 2 Hz: 64, 128, 192, 256, 380 Hz
+    const int harmonics[] = {32, 64, 96, 128, 190}; // x 2 Hz: 64, 128, 192, 256, 380 Hz
     const double amplitudes[] = {0.5, 0.35, 0.2, 0.12, 0.06};
-    for (size_t i = 0; i < std::size(harmonics); ++i) hum += amplitudes[i] * sinCycles(harmonics[i] * cycles);
+    for (size_t i = 0; i < std::size(harmonics); ++i)
+        hum += amplitudes[i] * sinCycles(harmonics[i] * cycles);
     hum *= 0.8 + 0.2 * sinCycles(4.0 * cycles); // wobble, 8 Hz, whole periods
     double ticks = 0.0;
     for (int k = 0; k < 8; ++k) {
@@ -693,7 +707,8 @@ std::vector<Asset> makeSpinParts() {
         const double noise = swellFilter.process(swell.nextBipolar()) * std::sin(kPi * x) * 0.8;
         start.samples[size_t(n)] = float(envelope * spinSignal(double(n - startFrames)) + noise * (1.0 - x));
     }
-    for (int64_t n = 0; n < kSpinLoopFrames; ++n) loop.samples[size_t(n)] = float(spinSignal(double(n)));
+    for (int64_t n = 0; n < kSpinLoopFrames; ++n)
+        loop.samples[size_t(n)] = float(spinSignal(double(n)));
     for (int64_t n = 0; n < stopFrames; ++n) {
         const double x = double(n) / double(stopFrames);
         const double warped = double(n) * (1.0 - 0.375 * x); // rate 1 - 0.75 x: from 1 to 0.25
@@ -702,16 +717,19 @@ std::vector<Asset> makeSpinParts() {
         const double clunkAge = t - 0.5;
         double clunk = 0.0;
         if (clunkAge >= 0.0)
-            clunk = std::exp(-clunkAge / 0.04) * sineAt(110.0, n, rate) * std::min(1.0, clunkAge / 0.001) * 0.9;
+            clunk =
+                std::exp(-clunkAge / 0.04) * sineAt(110.0, n, rate) * std::min(1.0, clunkAge / 0.001) * 0.9;
         stop.samples[size_t(n)] = float(envelope * spinSignal(warped) + clunk);
     }
     // One scale for the three parts.
     float peak = 0.0f;
     for (const Asset* a : {&start, &loop, &stop})
-        for (float v : a->samples) peak = std::max(peak, std::fabs(v));
+        for (float v : a->samples)
+            peak = std::max(peak, std::fabs(v));
     const double scale = std::pow(10.0, -3.0 / 20.0) / double(peak);
     for (Asset* a : {&start, &loop, &stop})
-        for (float& v : a->samples) v = float(double(v) * scale);
+        for (float& v : a->samples)
+            v = float(double(v) * scale);
     // Only the outer ends are faded: the first frames of the start and the last of the stop.
     applyEdgeFades(start.samples, 1, framesForSeconds(0.002, rate), 0);
     applyEdgeFades(stop.samples, 1, 0, framesForSeconds(0.02, rate));
@@ -720,13 +738,17 @@ std::vector<Asset> makeSpinParts() {
 
 std::vector<Asset> makeSlotAssets() {
     std::vector<Asset> assets;
-    for (int i = 0; i < 4; ++i) assets.push_back(makeReelStop(i));
-    for (int i = 0; i < 3; ++i) assets.push_back(makeCoin(i));
+    for (int i = 0; i < 4; ++i)
+        assets.push_back(makeReelStop(i));
+    for (int i = 0; i < 3; ++i)
+        assets.push_back(makeCoin(i));
     assets.push_back(makeWinSmall1());
     assets.push_back(makeWinSmall2());
     assets.push_back(makeWinBig());
-    for (int i = 0; i < 3; ++i) assets.push_back(makeBlip(i));
-    for (Asset& part : makeSpinParts()) assets.push_back(std::move(part));
+    for (int i = 0; i < 3; ++i)
+        assets.push_back(makeBlip(i));
+    for (Asset& part : makeSpinParts())
+        assets.push_back(std::move(part));
     return assets;
 }
 
@@ -762,7 +784,8 @@ std::vector<float> foldLoop(const std::vector<double>& rendered, int64_t frames)
 
 // 44.1 kHz to 22.05 kHz: a 7-tap half-band-ish lowpass (binomial), then every other sample.
 std::vector<double> halfRate(const std::vector<float>& x) {
-    static constexpr double kTaps[] = {1.0 / 64, 6.0 / 64, 15.0 / 64, 20.0 / 64, 15.0 / 64, 6.0 / 64, 1.0 / 64};
+    static constexpr double kTaps[] = {1.0 / 64,  6.0 / 64, 15.0 / 64, 20.0 / 64,
+                                       15.0 / 64, 6.0 / 64, 1.0 / 64};
     std::vector<double> y(x.size() / 2);
     for (size_t n = 0; n < y.size(); ++n) {
         double sum = 0.0;
@@ -794,7 +817,8 @@ LoopAsset makeDrumLoop(const char* fileName, double bpm, const char* kick, const
         if (snare[step] != '.') mixAt(render, snareHit, at, snare[step] == 'X' ? 0.9 : 0.3);
         if (hat[step] != '.') mixAt(render, hatHit, at, hat[step] == 'X' ? 0.45 : 0.25);
     }
-    LoopAsset loop{.asset = Asset{.fileName = fileName, .sampleRate = 22050, .channels = 1, .ditherSeed = seed},
+    LoopAsset loop{.asset =
+                       Asset{.fileName = fileName, .sampleRate = 22050, .channels = 1, .ditherSeed = seed},
                    .beats = 4,
                    .bpm = bpm};
     loop.asset.samples = foldLoop(render, frames);
@@ -818,8 +842,8 @@ void addPluck(std::vector<double>& out, int64_t at, double hz, double seconds, i
         second.setCutoff(cutoff * 1.5, rate);
         const double body = second.process(first.process(saw * 2.0 / kPi)) * 1.3 + 0.35 * sinCycles(cycles);
         double gain = std::exp(-t / 0.35);
-        if (n < 40) gain *= double(n) / 40.0;                              // 2 ms attack
-        if (frames - n < 400) gain *= double(frames - n) / 400.0;          // release
+        if (n < 40) gain *= double(n) / 40.0;                     // 2 ms attack
+        if (frames - n < 400) gain *= double(frames - n) / 400.0; // release
         out[size_t(at + n)] += std::tanh(1.3 * body * gain);
     }
 }
@@ -838,7 +862,8 @@ LoopAsset makeBassLoop(const char* fileName, double bpm, int rootMidi, uint64_t 
         const double hz = 440.0 * std::exp2((rootMidi + note.semitones - 69) / 12.0);
         addPluck(render, at, hz, note.length * sixteenthSeconds, rate);
     }
-    LoopAsset loop{.asset = Asset{.fileName = fileName, .sampleRate = rate, .channels = 1, .ditherSeed = seed},
+    LoopAsset loop{.asset =
+                       Asset{.fileName = fileName, .sampleRate = rate, .channels = 1, .ditherSeed = seed},
                    .beats = 4,
                    .rootNote = rootMidi,
                    .bpm = bpm};
@@ -848,7 +873,8 @@ LoopAsset makeBassLoop(const char* fileName, double bpm, int rootMidi, uint64_t 
 }
 
 // Pad: a minor triad plus octave and ninth of soft saws; every partial completes a whole number of cycles
-// in the bar (frequencies rounded to multiples of 22050 / N Hz, within a few cents), phases exact in integers.
+// in the bar (frequencies rounded to multiples of 22050 / N Hz, within a few cents), phases exact in
+// integers.
 LoopAsset makePadLoopBar(const char* fileName, double bpm, int rootMidi, uint64_t seed) {
     const int rate = 22050;
     const int64_t frames = barFrames(bpm);
@@ -862,15 +888,18 @@ LoopAsset makePadLoopBar(const char* fileName, double bpm, int rootMidi, uint64_
             const int64_t cyclesPerLoop = int64_t(std::llround(hz * double(frames) / rate)) + detune;
             for (int64_t k = 1; double(cyclesPerLoop * k) * rate / double(frames) < 5000.0; ++k) {
                 const double partialHz = double(cyclesPerLoop * k) * rate / double(frames);
-                const double amplitude = amplitudes[v] / double(k) / (1.0 + (partialHz / 900.0) * (partialHz / 900.0)) / 3.0;
+                const double amplitude =
+                    amplitudes[v] / double(k) / (1.0 + (partialHz / 900.0) * (partialHz / 900.0)) / 3.0;
                 const double phase = phases.nextUnit();
                 const int64_t step = (cyclesPerLoop * k) % frames;
                 for (int64_t n = 0; n < frames; ++n)
-                    sum[size_t(n)] += amplitude * sinCycles(double((step * n) % frames) / double(frames) + phase);
+                    sum[size_t(n)] +=
+                        amplitude * sinCycles(double((step * n) % frames) / double(frames) + phase);
             }
         }
     }
-    LoopAsset loop{.asset = Asset{.fileName = fileName, .sampleRate = rate, .channels = 1, .ditherSeed = seed},
+    LoopAsset loop{.asset =
+                       Asset{.fileName = fileName, .sampleRate = rate, .channels = 1, .ditherSeed = seed},
                    .beats = 4,
                    .rootNote = rootMidi,
                    .bpm = bpm};
@@ -913,11 +942,12 @@ int main(int argc, char** argv) {
     const bool slots = argc == 3 && std::string(argv[1]) == "--slots";
     const bool score = argc == 3 && std::string(argv[1]) == "--score";
     if (argc != 2 && !slots && !score) {
-        std::fprintf(stderr, "usage: segue-make-assets OUTDIR\n"
-                             "       segue-make-assets --slots OUTDIR\n"
-                             "       segue-make-assets --score OUTDIR\n"
-                             "Synthesises Segue's demo sounds (deterministic) into OUTDIR; with --slots, the\n"
-                             "slot-machine sounds of content/slots.json.\n");
+        std::fprintf(stderr,
+                     "usage: segue-make-assets OUTDIR\n"
+                     "       segue-make-assets --slots OUTDIR\n"
+                     "       segue-make-assets --score OUTDIR\n"
+                     "Synthesises Segue's demo sounds (deterministic) into OUTDIR; with --slots, the\n"
+                     "slot-machine sounds of content/slots.json.\n");
         return 2;
     }
     const std::filesystem::path directory(argv[argc - 1]);
@@ -938,7 +968,8 @@ int main(int argc, char** argv) {
         using Maker = Asset (*)();
         const Maker makers[] = {makeKick,  makeSnare,   makeHat,     makeBassPluck,
                                 makeChime, makePadLoop, makeAmbience};
-        for (Maker make : makers) assets.push_back(make());
+        for (Maker make : makers)
+            assets.push_back(make());
     }
     int64_t totalBytes = 0;
     for (const Asset& asset : assets) {
@@ -962,11 +993,13 @@ int main(int argc, char** argv) {
         return 1;
     }
     const LoopAsset loops[] = {
-        makeDrumLoop("drums-100bpm.wav", 100.0, "X.....x.X.......", "....X......x..X.", "x.X.x.X.x.X.x.XX", 201),
-        makeDrumLoop("drums-126bpm.wav", 126.0, "X..x..X...X..x..", "....X.......X..x", "XxXxXxXxXxXxXxXx", 202),
-        makeBassLoop("bass-120bpm-a.wav", 120.0, 33, 203),   // A1
-        makeBassLoop("bass-90bpm-e.wav", 90.0, 40, 204),     // E2
-        makePadLoopBar("pad-84bpm-d.wav", 84.0, 50, 205),    // D3
+        makeDrumLoop("drums-100bpm.wav", 100.0, "X.....x.X.......", "....X......x..X.", "x.X.x.X.x.X.x.XX",
+                     201),
+        makeDrumLoop("drums-126bpm.wav", 126.0, "X..x..X...X..x..", "....X.......X..x", "XxXxXxXxXxXxXxXx",
+                     202),
+        makeBassLoop("bass-120bpm-a.wav", 120.0, 33, 203), // A1
+        makeBassLoop("bass-90bpm-e.wav", 90.0, 40, 204),   // E2
+        makePadLoopBar("pad-84bpm-d.wav", 84.0, 50, 205),  // D3
     };
     int64_t loopBytes = 0;
     for (const LoopAsset& loop : loops) {
@@ -987,11 +1020,13 @@ int main(int argc, char** argv) {
             return 1;
         }
         std::printf("  tagged %s: %d beats, %.3f bpm, root %s\n", loop.asset.fileName.c_str(), tagged->beats,
-                    tagged->bpm, tagged->rootNote ? segue::music::noteName(*tagged->rootNote).c_str() : "none");
+                    tagged->bpm,
+                    tagged->rootNote ? segue::music::noteName(*tagged->rootNote).c_str() : "none");
         std::error_code sizeError;
         const auto bytes = std::filesystem::file_size(finalPath, sizeError);
         if (!sizeError) loopBytes += int64_t(bytes);
     }
-    std::printf("total %lld bytes in %s\n", static_cast<long long>(loopBytes), loopDirectory.string().c_str());
+    std::printf("total %lld bytes in %s\n", static_cast<long long>(loopBytes),
+                loopDirectory.string().c_str());
     return 0;
 }

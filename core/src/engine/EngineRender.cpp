@@ -62,7 +62,8 @@ void Engine::Impl::swapPlan() noexcept {
     if (plan != nullptr && !retired.push(plan)) {
         // The control thread has not collected old plans: keep the current one, try next block.
         RenderPlan* expected = nullptr;
-        if (!pendingPlan.compare_exchange_strong(expected, next, std::memory_order_acq_rel)) retired.push(next);
+        if (!pendingPlan.compare_exchange_strong(expected, next, std::memory_order_acq_rel))
+            retired.push(next);
         return;
     }
     plan = next;
@@ -80,7 +81,8 @@ float* Engine::Impl::touchBus(uint32_t index, int frames) noexcept {
     BusRuntime& bus = busState[index];
     if (!bus.touched) {
         for (int c = 0; c < channels; ++c)
-            std::memset(bus.buffer.data() + size_t(c) * size_t(config.blockFrames), 0, sizeof(float) * size_t(frames));
+            std::memset(bus.buffer.data() + size_t(c) * size_t(config.blockFrames), 0,
+                        sizeof(float) * size_t(frames));
         bus.touched = true;
     }
     return bus.buffer.data();
@@ -93,9 +95,11 @@ void Engine::Impl::renderBlock(float* out, int frames) noexcept {
     currentBlockFrames = frames;
 
     Command command;
-    while (!pending.full() && commands.pop(command)) pending.push(command);
+    while (!pending.full() && commands.pop(command))
+        pending.push(command);
 
-    for (const PlanBus& bus : plan->order) busState[bus.index].touched = false;
+    for (const PlanBus& bus : plan->order)
+        busState[bus.index].touched = false;
     blockBusEvents.clear();
     blockNodeEvents.clear();
 
@@ -147,7 +151,9 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
     };
     auto ramp = [&](int64_t requested) { return requested < 0 ? smoothingFrames : requested; };
     switch (c.type) {
-    case CommandType::StartVoice: startVoice(c, now); break;
+    case CommandType::StartVoice:
+        startVoice(c, now);
+        break;
     case CommandType::StopVoice: {
         const int slot = voiceIds.find(c.voiceId);
         if (slot < 0) break;
@@ -156,8 +162,10 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
         break;
     }
     case CommandType::StopAll:
-        while (!frozenList.empty()) thawVoice(frozenList.back(), now);
-        for (size_t i = activeList.size(); i-- > 0;) stopVoice(activeList[i], c.stop.fadeFrames, c.stop.curve, now);
+        while (!frozenList.empty())
+            thawVoice(frozenList.back(), now);
+        for (size_t i = activeList.size(); i-- > 0;)
+            stopVoice(activeList[i], c.stop.fadeFrames, c.stop.curve, now);
         break;
     case CommandType::VoiceGain:
         if (VoiceSlot* v = voiceSlot()) {
@@ -186,15 +194,18 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
             const int64_t rampFrames = ramp(c.param.rampFrames);
             blockBusEvents.push_back({offset, c.busIndex, c.type, c.param.value, rampFrames});
             BusRuntime& b = busState[c.busIndex];
-            b.gainPreviousTarget = now < b.gainRampEndFrame ? std::max(b.gainPreviousTarget, b.gainTarget) : b.gainTarget;
+            b.gainPreviousTarget =
+                now < b.gainRampEndFrame ? std::max(b.gainPreviousTarget, b.gainTarget) : b.gainTarget;
             virtualDirty = virtualDirty || c.param.value > b.gainTarget;
             b.gainTarget = c.param.value;
             b.gainRampEndFrame = now + rampFrames;
             break;
         }
         BusRuntime& bus = busState[c.busIndex];
-        if (c.type == CommandType::BusMute) bus.muted = c.param.value != 0.0;
-        else bus.soloed = c.param.value != 0.0;
+        if (c.type == CommandType::BusMute)
+            bus.muted = c.param.value != 0.0;
+        else
+            bus.soloed = c.param.value != 0.0;
         // Mute and solo change the audible set; every bus whose state flips gets a ramp at this offset.
         recomputeSolo();
         for (const PlanBus& pb : plan->order) {
@@ -205,7 +216,8 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
                 // A bus created muted starts silent (ramp 0); later mutes and solos ramp.
                 const int64_t muteRamp = c.param.rampFrames >= 0 ? c.param.rampFrames : smoothingFrames;
                 blockBusEvents.push_back({offset, pb.index, CommandType::BusMute, target, muteRamp});
-                b.mutePreviousTarget = now < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
+                b.mutePreviousTarget =
+                    now < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
                 virtualDirty = virtualDirty || target > b.muteTarget;
                 b.muteTarget = target;
                 b.muteRampEndFrame = now + muteRamp;
@@ -236,7 +248,8 @@ void Engine::Impl::recomputeSolo() noexcept {
     // Children come before parents in plan order: a forward pass marks buses with a soloed descendant,
     // a backward pass marks buses under a soloed ancestor.
     for (const PlanBus& pb : plan->order) {
-        if (pb.parent != kNoBus && (soloBelow[pb.index] || busState[pb.index].soloed)) soloBelow[pb.parent] = 1;
+        if (pb.parent != kNoBus && (soloBelow[pb.index] || busState[pb.index].soloed))
+            soloBelow[pb.parent] = 1;
     }
     for (size_t i = plan->order.size(); i-- > 0;) {
         const PlanBus& pb = plan->order[i];
@@ -250,22 +263,32 @@ int Engine::Impl::stealVoice() noexcept {
     const auto consider = [&](int slot) {
         const VoiceSlot& v = voices[size_t(slot)];
         if (v.state != VoiceState::Playing) return;
-        if (victim < 0) { victim = slot; return; }
+        if (victim < 0) {
+            victim = slot;
+            return;
+        }
         const VoiceSlot& best = voices[size_t(victim)];
         bool better = false;
         switch (config.stealPolicy) {
-        case StealPolicy::Oldest: better = v.startedFrame < best.startedFrame; break;
-        case StealPolicy::Quietest: better = v.audibility < best.audibility; break;
+        case StealPolicy::Oldest:
+            better = v.startedFrame < best.startedFrame;
+            break;
+        case StealPolicy::Quietest:
+            better = v.audibility < best.audibility;
+            break;
         case StealPolicy::LowestPriority:
             better = v.priority < best.priority ||
                      (v.priority == best.priority && v.startedFrame < best.startedFrame);
             break;
-        case StealPolicy::Reject: break;
+        case StealPolicy::Reject:
+            break;
         }
         if (better) victim = slot;
     };
-    for (const int slot : activeList) consider(slot);
-    for (const int slot : frozenList) consider(slot);
+    for (const int slot : activeList)
+        consider(slot);
+    for (const int slot : frozenList)
+        consider(slot);
     if (victim >= 0 && voices[size_t(victim)].frozen && !thawVoice(victim, frameCursor)) return stealVoice();
     return victim;
 }
@@ -362,8 +385,10 @@ void Engine::Impl::endVoice(int slot, EngineEventType why, int64_t frame) noexce
     if (v.state == VoiceState::Playing) --liveVoiceCount;
     emit({why, VoiceHandle{v.id}, frame, 0});
     voiceIds.erase(v.id);
-    if (v.frozen) removeFrozen(slot);
-    else removeActive(slot);
+    if (v.frozen)
+        removeFrozen(slot);
+    else
+        removeActive(slot);
     if (config.realVoiceBudget > 0) virtualFullPending = true; // a budget place may have come free
     v.state = VoiceState::Free;
     v.id = 0;
@@ -383,7 +408,8 @@ namespace {
 
 // Fills env[0, n) with the product of a gain ramp and a mute ramp, advancing both.
 void fillBusEnvelope(Ramp& gain, Ramp& mute, float* env, int n) noexcept {
-    for (int i = 0; i < n; ++i) env[i] = float(gain.valueAt(i) * mute.valueAt(i));
+    for (int i = 0; i < n; ++i)
+        env[i] = float(gain.valueAt(i) * mute.valueAt(i));
     gain.advance(n);
     mute.advance(n);
 }
@@ -398,13 +424,16 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
         BusRuntime& bus = busState[pb.index];
         const bool hadInput = bus.touched;
         bool anyAwake = false;
-        for (size_t i = 0; i < pb.inserts.size(); ++i) anyAwake = anyAwake || bus.insertAwake[i];
+        for (size_t i = 0; i < pb.inserts.size(); ++i)
+            anyAwake = anyAwake || bus.insertAwake[i];
         // An event for an insert wakes it (a note for a sleeping instrument), input or not.
-        for (const BlockNodeEvent& e : blockNodeEvents) anyAwake = anyAwake || e.busIndex == pb.index;
+        for (const BlockNodeEvent& e : blockNodeEvents)
+            anyAwake = anyAwake || e.busIndex == pb.index;
 
         // Gain and mute automation of this block, split at its events.
         bool hasEvents = false;
-        for (const BlockBusEvent& e : blockBusEvents) hasEvents = hasEvents || e.busIndex == pb.index;
+        for (const BlockBusEvent& e : blockBusEvents)
+            hasEvents = hasEvents || e.busIndex == pb.index;
         const bool steady = !hasEvents && !bus.gainLinear.moving() && !bus.muteGain.moving();
 
         if (!hadInput && !(anyAwake && !pb.inserts.empty())) {
@@ -416,8 +445,10 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
                     bus.gainLinear.advance(e.offset - from);
                     bus.muteGain.advance(e.offset - from);
                     from = e.offset;
-                    if (e.type == CommandType::BusGain) bus.gainLinear.retarget(e.value, e.rampFrames);
-                    else bus.muteGain.retarget(e.value, e.rampFrames);
+                    if (e.type == CommandType::BusGain)
+                        bus.gainLinear.retarget(e.value, e.rampFrames);
+                    else
+                        bus.muteGain.retarget(e.value, e.rampFrames);
                 }
                 bus.gainLinear.advance(frames - from);
                 bus.muteGain.advance(frames - from);
@@ -440,7 +471,8 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
         for (size_t i = 0; i < pb.inserts.size(); ++i) {
             int count = 0;
             for (const BlockNodeEvent& e : blockNodeEvents)
-                if (e.busIndex == pb.index && e.insertIndex == int32_t(i) && count < int(nodeEventScratch.size()))
+                if (e.busIndex == pb.index && e.insertIndex == int32_t(i) &&
+                    count < int(nodeEventScratch.size()))
                     nodeEventScratch[size_t(count++)] = e.event;
             if (silent && !bus.insertAwake[i] && count == 0) continue;
             ProcessContext context;
@@ -471,13 +503,17 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
             int from = 0;
             for (const BlockBusEvent& e : blockBusEvents) {
                 if (e.busIndex != pb.index) continue;
-                for (int k = from; k < e.offset; ++k) muteEnv[k] = float(bus.muteGain.valueAt(k - from));
+                for (int k = from; k < e.offset; ++k)
+                    muteEnv[k] = float(bus.muteGain.valueAt(k - from));
                 fillBusEnvelope(bus.gainLinear, bus.muteGain, env + from, e.offset - from);
                 from = e.offset;
-                if (e.type == CommandType::BusGain) bus.gainLinear.retarget(e.value, e.rampFrames);
-                else bus.muteGain.retarget(e.value, e.rampFrames);
+                if (e.type == CommandType::BusGain)
+                    bus.gainLinear.retarget(e.value, e.rampFrames);
+                else
+                    bus.muteGain.retarget(e.value, e.rampFrames);
             }
-            for (int k = from; k < frames; ++k) muteEnv[k] = float(bus.muteGain.valueAt(k - from));
+            for (int k = from; k < frames; ++k)
+                muteEnv[k] = float(bus.muteGain.valueAt(k - from));
             fillBusEnvelope(bus.gainLinear, bus.muteGain, env + from, frames - from);
         }
         const float steadyMute = float(bus.muteGain.value());
@@ -490,18 +526,22 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
                 const float* src = chans[c];
                 float* dst = target + size_t(c) * stride;
                 if (steady)
-                    for (int k = 0; k < frames; ++k) dst[k] += src[k] * (steadyMute * send.gainLinear);
+                    for (int k = 0; k < frames; ++k)
+                        dst[k] += src[k] * (steadyMute * send.gainLinear);
                 else
-                    for (int k = 0; k < frames; ++k) dst[k] += src[k] * (muteEnv[k] * send.gainLinear);
+                    for (int k = 0; k < frames; ++k)
+                        dst[k] += src[k] * (muteEnv[k] * send.gainLinear);
             }
         }
         for (int c = 0; c < channels; ++c) {
             float* s = chans[c];
             if (steady) {
                 if (steadyGain != 1.0f)
-                    for (int k = 0; k < frames; ++k) s[k] *= steadyGain;
+                    for (int k = 0; k < frames; ++k)
+                        s[k] *= steadyGain;
             } else {
-                for (int k = 0; k < frames; ++k) s[k] *= env[k];
+                for (int k = 0; k < frames; ++k)
+                    s[k] *= env[k];
             }
         }
         for (const PlanSend& send : pb.sends) {
@@ -510,7 +550,8 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
             for (int c = 0; c < channels; ++c) {
                 const float* src = chans[c];
                 float* dst = target + size_t(c) * stride;
-                for (int k = 0; k < frames; ++k) dst[k] += src[k] * send.gainLinear;
+                for (int k = 0; k < frames; ++k)
+                    dst[k] += src[k] * send.gainLinear;
             }
         }
 
@@ -528,8 +569,9 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
         bus.meterFrames += frames;
         if (bus.meterFrames >= meterWindowFrames) {
             meters[pb.index].peak.store(bus.meterPeak, std::memory_order_relaxed);
-            meters[pb.index].rms.store(float(std::sqrt(bus.meterSumSquares / double(bus.meterFrames * channels))),
-                                       std::memory_order_relaxed);
+            meters[pb.index].rms.store(
+                float(std::sqrt(bus.meterSumSquares / double(bus.meterFrames * channels))),
+                std::memory_order_relaxed);
             bus.meterPeak = 0.0f;
             bus.meterSumSquares = 0.0;
             bus.meterFrames = 0;
@@ -540,11 +582,13 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
             for (int c = 0; c < channels; ++c) {
                 float* dst = parent + size_t(c) * stride;
                 const float* src = chans[c];
-                for (int k = 0; k < frames; ++k) dst[k] += src[k];
+                for (int k = 0; k < frames; ++k)
+                    dst[k] += src[k];
             }
         } else {
             for (int k = 0; k < frames; ++k)
-                for (int c = 0; c < channels; ++c) out[size_t(k) * size_t(channels) + size_t(c)] = chans[c][k];
+                for (int c = 0; c < channels; ++c)
+                    out[size_t(k) * size_t(channels) + size_t(c)] = chans[c][k];
         }
     }
 }

@@ -17,9 +17,9 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <tuple>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace segue {
 
@@ -174,8 +174,9 @@ Json parseJson(const std::string& text, const std::string& file) {
         std::string detail = e.what();
         const size_t quote = detail.find('\'');
         const std::string number = quote == std::string::npos ? detail : detail.substr(quote);
-        throw SceneFailure{makeError(ErrorCode::SceneSyntax,
-                                     file + ": malformed JSON: a number beyond the range of a double: " + number)};
+        throw SceneFailure{
+            makeError(ErrorCode::SceneSyntax,
+                      file + ": malformed JSON: a number beyond the range of a double: " + number)};
     }
     if (!duplicates.duplicatePointer().empty())
         throw SceneFailure{makeError(ErrorCode::SceneSchema, file + ": " + duplicates.duplicatePointer() +
@@ -278,7 +279,8 @@ std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
         insert.type = item.requiredString("type", "a node type");
         insert.json = raw.dump();
         std::vector<std::string> types = nodes::builtinNodeTypes();
-        for (const std::string& t : registeredNodeTypes()) types.push_back(t);
+        for (const std::string& t : registeredNodeTypes())
+            types.push_back(t);
         if (std::find(types.begin(), types.end(), insert.type) == types.end())
             context.fail(item.child("type"), "unknown node type '" + insert.type + "'; expected one of " +
                                                  joinNames(types) + didYouMean(insert.type, types));
@@ -476,9 +478,11 @@ public:
             const int note = int(scene::integerValue(m_context, *noteValue, view.child("note"), 0, 127));
             const int velocity = int(view.integer("velocity", 100, 1, 127));
             const int channel = int(view.integer("channel", 0, 0, 15));
-            const int64_t length = framesOf(view, "length_s", "length_frames", m_rate, true, "the note's length");
+            const int64_t length =
+                framesOf(view, "length_s", "length_frames", m_rate, true, "the note's length");
             if (length < 1)
-                m_context.expected(view.has("length_s") ? view.child("length_s") : view.child("length_frames"),
+                m_context.expected(view.has("length_s") ? view.child("length_s")
+                                                        : view.child("length_frames"),
                                    "a note length of at least one frame", "0 frames");
             event.midi[0] = uint8_t(0x90 | channel);
             event.midi[1] = uint8_t(note);
@@ -521,7 +525,8 @@ private:
         if (insertCount == 0)
             m_context.expected(view.child("insert"), "the index of an insert of bus '" + busId + "'",
                                describeJson(*insert) + " (the bus has no inserts)");
-        return int(scene::integerValue(m_context, *insert, view.child("insert"), 0, int64_t(insertCount) - 1));
+        return int(
+            scene::integerValue(m_context, *insert, view.child("insert"), 0, int64_t(insertCount) - 1));
     }
 
     // "midi": [status, data1, data2]: one MIDI 1.0 channel voice message.
@@ -529,11 +534,13 @@ private:
         const Json& bytes = *view.find("midi");
         const std::string pointer = view.child("midi");
         const std::string what = "a MIDI 1.0 channel message [status 128..239, data 0..127 ...]";
-        if (!bytes.is_array() || bytes.empty() || bytes.size() > 3) m_context.expected(pointer, what, describeJson(bytes));
+        if (!bytes.is_array() || bytes.empty() || bytes.size() > 3)
+            m_context.expected(pointer, what, describeJson(bytes));
         const int status = int(scene::integerValue(m_context, bytes[0], pointer + "/0", 0x80, 0xEF));
         const size_t needed = ((status & 0xF0) == 0xC0 || (status & 0xF0) == 0xD0) ? 2 : 3;
         if (bytes.size() != needed)
-            m_context.expected(pointer, std::to_string(needed) + " bytes for status " + std::to_string(status),
+            m_context.expected(pointer,
+                               std::to_string(needed) + " bytes for status " + std::to_string(status),
                                describeJson(bytes));
         event.midi[0] = uint8_t(status);
         for (size_t i = 1; i < needed; ++i)
@@ -636,11 +643,12 @@ private:
         if (params.empty()) {
             const NodeParameterResolver* resolver = findNodeParameterResolver(target.type);
             if (!resolver)
-                m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" + target.type +
-                                                        "' (the node type has no parameters)");
+                m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" +
+                                                        target.type + "' (the node type has no parameters)");
             Result<NodeParameterRef> resolved = (*resolver)(target, event.param, view.child("param"));
             if (!resolved)
-                throw SceneFailure{makeError(ErrorCode::SceneSchema, m_context.file() + ": " + resolved.error().message)};
+                throw SceneFailure{
+                    makeError(ErrorCode::SceneSchema, m_context.file() + ": " + resolved.error().message)};
             ref = *resolved;
         } else {
             std::vector<std::string> names;
@@ -648,9 +656,9 @@ private:
                 names.push_back(p.info.name);
             const auto found = std::find(names.begin(), names.end(), event.param);
             if (found == names.end())
-                m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" + target.type +
-                                                        "'; expected one of " + joinNames(names) +
-                                                        didYouMean(event.param, names));
+                m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" +
+                                                        target.type + "'; expected one of " +
+                                                        joinNames(names) + didYouMean(event.param, names));
             const nodes::BuiltinParameter& p = params[size_t(found - names.begin())];
             ref.id = p.info.id;
             ref.unit = p.info.unit;
@@ -661,9 +669,11 @@ private:
             ref.initialValue = initial != target.params.end() ? initial->second : p.info.defaultValue;
         }
         const Json& v = requiredValue(view, "a parameter value");
-        event.value = scene::numberValue(m_context, v, view.child("value"), ref.minValue, ref.maxValue, ref.unit);
+        event.value =
+            scene::numberValue(m_context, v, view.child("value"), ref.minValue, ref.maxValue, ref.unit);
         if (ref.integer && event.value != std::floor(event.value))
-            m_context.expected(view.child("value"), "a whole number for '" + event.param + "'", describeJson(v));
+            m_context.expected(view.child("value"), "a whole number for '" + event.param + "'",
+                               describeJson(v));
         event.parameterId = ref.id;
         event.rampFromValue = ref.initialValue; // replaced by the value in effect once events are sorted
     }
@@ -709,8 +719,8 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         context.expected("/segue_scene", "scene format version 1 (the only one this Segue reads)",
                          "version " + version->dump());
 
-    std::vector<std::string> topKeys{"segue_scene", "sample_rate", "channels", "duration_s", "seed",
-                                     "interpolation", "sounds", "buses", "master", "events"};
+    std::vector<std::string> topKeys{"segue_scene",   "sample_rate", "channels", "duration_s", "seed",
+                                     "interpolation", "sounds",      "buses",    "master",     "events"};
     const std::vector<std::string> sectionKeys = registeredSceneSections();
     topKeys.insert(topKeys.end(), sectionKeys.begin(), sectionKeys.end());
     const ObjectView top(context, root, "", topKeys, "a scene");

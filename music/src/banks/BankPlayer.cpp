@@ -11,21 +11,22 @@ namespace segue::music {
 namespace {
 
 SelectorConfig selectorConfig(const BankDesc& desc) {
-    return SelectorConfig{.mode = desc.selection,
-                          .avoidLastN = desc.avoidLastN,
-                          .resetTimeoutFrames = desc.resetTimeoutFrames};
+    return SelectorConfig{
+        .mode = desc.selection, .avoidLastN = desc.avoidLastN, .resetTimeoutFrames = desc.resetTimeoutFrames};
 }
 
 std::vector<SelectorItem> selectorItems(const BankDesc& desc) {
     std::vector<SelectorItem> items;
-    for (size_t i = 0; i < desc.variations.size(); ++i) items.push_back({uint32_t(i), desc.variations[i].weight});
+    for (size_t i = 0; i < desc.variations.size(); ++i)
+        items.push_back({uint32_t(i), desc.variations[i].weight});
     return items;
 }
 
 size_t recentCapacityOf(const BankDesc& desc) {
     // Enough to rebuild the avoid-last-N window and one full bag.
     int64_t copies = 0;
-    for (const auto& v : desc.variations) copies += std::max<int64_t>(1, std::llround(v.weight));
+    for (const auto& v : desc.variations)
+        copies += std::max<int64_t>(1, std::llround(v.weight));
     return size_t(std::min<int64_t>(RepetitionHistory::kCapacity, desc.avoidLastN + copies + 1));
 }
 
@@ -56,9 +57,11 @@ Result<std::unique_ptr<BankPlayer>> BankPlayer::create(std::shared_ptr<const Ban
     if (!set) return makeError(ErrorCode::InvalidArgument, "BankPlayer: no bank set");
     for (const auto& bank : set->banks) {
         if (bank.kind != BankKind::MultiPart && bank.variations.empty())
-            return makeError(ErrorCode::InvalidArgument, "BankPlayer: bank '" + bank.id + "' has no variations");
+            return makeError(ErrorCode::InvalidArgument,
+                             "BankPlayer: bank '" + bank.id + "' has no variations");
         if (bank.kind == BankKind::MultiPart && !bank.parts.loop.handle.valid())
-            return makeError(ErrorCode::InvalidArgument, "BankPlayer: bank '" + bank.id + "' has no loop part");
+            return makeError(ErrorCode::InvalidArgument,
+                             "BankPlayer: bank '" + bank.id + "' has no loop part");
         if (bank.group >= int(set->groups.size()))
             return makeError(ErrorCode::InvalidArgument, "BankPlayer: bank '" + bank.id + "' names no group");
     }
@@ -89,7 +92,9 @@ uint32_t BankPlayer::emitter(const std::string& name) {
     return it->second;
 }
 
-int BankPlayer::findBank(const std::string& id) const { return m_impl->set->findBank(id); }
+int BankPlayer::findBank(const std::string& id) const {
+    return m_impl->set->findBank(id);
+}
 
 void BankPlayer::trigger(const std::string& bank, const std::string& emitterName, int64_t atFrame) {
     const int index = findBank(bank);
@@ -108,7 +113,10 @@ void BankPlayer::trigger(int bank, uint32_t emitterId, int64_t atFrame) {
     }
     const int64_t frame = std::max(atFrame, m_impl->now);
     ++m_impl->banks[size_t(bank)].stats.triggers;
-    m_impl->push(Pending{.frame = frame, .kind = PendingKind::Trigger, .bank = bank, .emitter = emitterId,
+    m_impl->push(Pending{.frame = frame,
+                         .kind = PendingKind::Trigger,
+                         .bank = bank,
+                         .emitter = emitterId,
                          .requestFrame = frame});
 }
 
@@ -125,7 +133,10 @@ void BankPlayer::release(int bank, uint32_t emitterId, int64_t atFrame) {
     SEGUE_ASSERT_THREAD(ThreadRole::Control);
     if (bank < 0 || bank >= int(m_impl->banks.size())) return;
     const int64_t frame = std::max(atFrame, m_impl->now);
-    m_impl->push(Pending{.frame = frame, .kind = PendingKind::Release, .bank = bank, .emitter = emitterId,
+    m_impl->push(Pending{.frame = frame,
+                         .kind = PendingKind::Release,
+                         .bank = bank,
+                         .emitter = emitterId,
                          .requestFrame = frame});
 }
 
@@ -142,7 +153,9 @@ void BankPlayer::dispatch(int64_t untilFrame) {
     m.prune(m.now);
 }
 
-int64_t BankPlayer::now() const noexcept { return m_impl->now; }
+int64_t BankPlayer::now() const noexcept {
+    return m_impl->now;
+}
 
 bool BankPlayer::idle() const noexcept {
     return m_impl->pending.empty() && m_impl->activeSpins == 0 && m_impl->activeScatters == 0;
@@ -152,14 +165,28 @@ void BankPlayer::setClock(std::shared_ptr<const BankClock> clock) {
     if (clock) m_impl->clock = std::move(clock);
 }
 
-const BankClock& BankPlayer::clock() const noexcept { return *m_impl->clock; }
+const BankClock& BankPlayer::clock() const noexcept {
+    return *m_impl->clock;
+}
 
-const std::vector<BankPlay>& BankPlayer::plays() const noexcept { return m_impl->plays; }
-void BankPlayer::clearPlays() { m_impl->plays.clear(); }
-int64_t BankPlayer::playsNotLogged() const noexcept { return m_impl->playsNotLogged; }
-const BankStats& BankPlayer::stats(int bank) const { return m_impl->banks.at(size_t(bank)).stats; }
-int64_t BankPlayer::unknownTriggers() const noexcept { return m_impl->unknownTriggers; }
-const BankSet& BankPlayer::set() const noexcept { return *m_impl->set; }
+const std::vector<BankPlay>& BankPlayer::plays() const noexcept {
+    return m_impl->plays;
+}
+void BankPlayer::clearPlays() {
+    m_impl->plays.clear();
+}
+int64_t BankPlayer::playsNotLogged() const noexcept {
+    return m_impl->playsNotLogged;
+}
+const BankStats& BankPlayer::stats(int bank) const {
+    return m_impl->banks.at(size_t(bank)).stats;
+}
+int64_t BankPlayer::unknownTriggers() const noexcept {
+    return m_impl->unknownTriggers;
+}
+const BankSet& BankPlayer::set() const noexcept {
+    return *m_impl->set;
+}
 
 int BankPlayer::activeVoices(int bank, int64_t frame) const {
     int count = 0;
@@ -184,9 +211,15 @@ void BankPlayer::Impl::push(Pending p) {
 
 void BankPlayer::Impl::handle(const Pending& p) {
     switch (p.kind) {
-    case PendingKind::Trigger: handleTrigger(p); break;
-    case PendingKind::Release: handleRelease(p); break;
-    case PendingKind::ScatterSpawn: handleSpawn(p); break;
+    case PendingKind::Trigger:
+        handleTrigger(p);
+        break;
+    case PendingKind::Release:
+        handleRelease(p);
+        break;
+    case PendingKind::ScatterSpawn:
+        handleSpawn(p);
+        break;
     }
 }
 
@@ -201,10 +234,17 @@ void BankPlayer::Impl::handleTrigger(Pending p) {
     if (p.stage == 0) {
         int64_t start = p.frame;
         switch (desc.quantize) {
-        case BankQuantize::None: break;
-        case BankQuantize::Beat: start = clock->nextBeatFrame(p.frame); break;
-        case BankQuantize::Bar: start = clock->nextBarFrame(p.frame); break;
-        case BankQuantize::Grid: start = clock->nextGridFrame(p.frame); break;
+        case BankQuantize::None:
+            break;
+        case BankQuantize::Beat:
+            start = clock->nextBeatFrame(p.frame);
+            break;
+        case BankQuantize::Bar:
+            start = clock->nextBarFrame(p.frame);
+            break;
+        case BankQuantize::Grid:
+            start = clock->nextGridFrame(p.frame);
+            break;
         }
         p.stage = 1;
         if (start > p.frame) {
@@ -226,8 +266,13 @@ void BankPlayer::Impl::handleTrigger(Pending p) {
     if (coolFrame > frame) {
         if (wasQueued) {
             ++runtime.queuedNow;
-            push(Pending{.frame = coolFrame, .kind = PendingKind::Trigger, .stage = 0, .fromQueue = true,
-                         .bank = p.bank, .emitter = p.emitter, .requestFrame = p.requestFrame});
+            push(Pending{.frame = coolFrame,
+                         .kind = PendingKind::Trigger,
+                         .stage = 0,
+                         .fromQueue = true,
+                         .bank = p.bank,
+                         .emitter = p.emitter,
+                         .requestFrame = p.requestFrame});
         } else {
             ++runtime.stats.droppedCooldown;
         }
@@ -249,11 +294,16 @@ void BankPlayer::Impl::handleTrigger(Pending p) {
                 // The frame at which the oldest trigger that counts leaves the window; if another queued
                 // trigger takes that place first, this one is queued again then.
                 const int64_t when =
-                    runtime.acceptFrames[runtime.acceptFrames.size() - size_t(rate.maxTriggers)] + rate.windowFrames;
+                    runtime.acceptFrames[runtime.acceptFrames.size() - size_t(rate.maxTriggers)] +
+                    rate.windowFrames;
                 ++runtime.queuedNow;
                 if (!wasQueued) ++runtime.stats.queued; // a trigger counts once, however often it waits
-                push(Pending{.frame = std::max(when, frame + 1), .kind = PendingKind::Trigger, .stage = 0,
-                             .fromQueue = true, .bank = p.bank, .emitter = p.emitter,
+                push(Pending{.frame = std::max(when, frame + 1),
+                             .kind = PendingKind::Trigger,
+                             .stage = 0,
+                             .fromQueue = true,
+                             .bank = p.bank,
+                             .emitter = p.emitter,
                              .requestFrame = p.requestFrame});
             } else {
                 ++runtime.stats.droppedRate;
@@ -274,8 +324,12 @@ void BankPlayer::Impl::handleTrigger(Pending p) {
         emitterState.scatter.spawned = 0;
         ++emitterState.scatter.generation;
         ++activeScatters;
-        push(Pending{.frame = frame, .kind = PendingKind::ScatterSpawn, .bank = p.bank, .emitter = p.emitter,
-                     .requestFrame = p.requestFrame, .generation = emitterState.scatter.generation});
+        push(Pending{.frame = frame,
+                     .kind = PendingKind::ScatterSpawn,
+                     .bank = p.bank,
+                     .emitter = p.emitter,
+                     .requestFrame = p.requestFrame,
+                     .generation = emitterState.scatter.generation});
     }
     runtime.lastAcceptFrame = frame;
     emitterState.lastAcceptFrame = frame;
@@ -321,9 +375,15 @@ void BankPlayer::Impl::handleRelease(const Pending& p) {
         params.loop = LoopMode::Once;
         params.startFrame = wrap;
         spin.stop = output->play(desc.parts.stop.handle, params);
-        log(BankPlay{.bank = p.bank, .emitter = p.emitter, .part = BankPart::Stop, .requestFrame = p.requestFrame,
-                     .startFrame = wrap, .endFrame = wrap + spin.stopFrames,
-                     .pitchSemitones = params.pitchSemitones, .gainDb = params.gainDb, .pan = params.pan,
+        log(BankPlay{.bank = p.bank,
+                     .emitter = p.emitter,
+                     .part = BankPart::Stop,
+                     .requestFrame = p.requestFrame,
+                     .startFrame = wrap,
+                     .endFrame = wrap + spin.stopFrames,
+                     .pitchSemitones = params.pitchSemitones,
+                     .gainDb = params.gainDb,
+                     .pan = params.pan,
                      .voice = spin.stop});
         if (voice && voice->voiceCount < 3) {
             voice->voiceStartFrames[voice->voiceCount] = wrap;
@@ -355,16 +415,21 @@ void BankPlayer::Impl::handleSpawn(const Pending& p) {
         return;
     }
     const int64_t span = std::max<int64_t>(0, scatter.maxIntervalFrames - scatter.minIntervalFrames);
-    const int64_t interval =
-        std::max<int64_t>(1, scatter.minIntervalFrames + std::min(span, int64_t(random.nextUnit() * double(span + 1))));
-    push(Pending{.frame = p.frame + interval, .kind = PendingKind::ScatterSpawn, .bank = p.bank,
-                 .emitter = p.emitter, .requestFrame = p.frame + interval, .generation = p.generation});
+    const int64_t interval = std::max<int64_t>(
+        1, scatter.minIntervalFrames + std::min(span, int64_t(random.nextUnit() * double(span + 1))));
+    push(Pending{.frame = p.frame + interval,
+                 .kind = PendingKind::ScatterSpawn,
+                 .bank = p.bank,
+                 .emitter = p.emitter,
+                 .requestFrame = p.frame + interval,
+                 .generation = p.generation});
 }
 
 // ---- voices --------------------------------------------------------------------------------------
 
 void BankPlayer::Impl::prune(int64_t frame) {
-    voices.erase(std::remove_if(voices.begin(), voices.end(), [frame](const ActiveVoice& v) { return v.endFrame <= frame; }),
+    voices.erase(std::remove_if(voices.begin(), voices.end(),
+                                [frame](const ActiveVoice& v) { return v.endFrame <= frame; }),
                  voices.end());
 }
 
@@ -380,7 +445,9 @@ int BankPlayer::Impl::chooseVictim(StealPolicy policy, int bank, int group, int 
         if (v.priority > priority) continue; // a voice that matters more is never taken
         double score = 0.0;                  // smallest is taken
         switch (policy) {
-        case StealPolicy::Oldest: score = double(v.order); break;
+        case StealPolicy::Oldest:
+            score = double(v.order);
+            break;
         case StealPolicy::Quietest: {
             // Level estimate: the play gain, decaying 40 dB over the one-shot's length (a spin holds).
             double level = v.gainDb;
@@ -389,8 +456,11 @@ int BankPlayer::Impl::chooseVictim(StealPolicy policy, int bank, int group, int 
             score = level * 1e12 + double(v.order);
             break;
         }
-        case StealPolicy::LowestPriority: score = double(v.priority) * 1e15 + double(v.order); break;
-        case StealPolicy::Reject: break;
+        case StealPolicy::LowestPriority:
+            score = double(v.priority) * 1e15 + double(v.order);
+            break;
+        case StealPolicy::Reject:
+            break;
         }
         if (best < 0 || score < bestScore) best = i, bestScore = score;
     }
@@ -403,7 +473,8 @@ bool BankPlayer::Impl::makeRoom(int bank, int64_t frame) {
     int bankVictim = -1;
     if (desc.maxVoices > 0) {
         int count = 0;
-        for (const auto& v : voices) count += v.bank == bank ? 1 : 0;
+        for (const auto& v : voices)
+            count += v.bank == bank ? 1 : 0;
         if (count >= desc.maxVoices) {
             bankVictim = chooseVictim(desc.steal, bank, -1, desc.priority, frame, -1);
             if (bankVictim < 0) return false;
@@ -414,7 +485,8 @@ bool BankPlayer::Impl::makeRoom(int bank, int64_t frame) {
         const BankGroup& group = set->groups[size_t(desc.group)];
         if (group.maxVoices > 0) {
             int count = 0;
-            for (const auto& v : voices) count += v.group == desc.group ? 1 : 0;
+            for (const auto& v : voices)
+                count += v.group == desc.group ? 1 : 0;
             if (bankVictim >= 0) --count;
             if (count >= group.maxVoices) {
                 groupVictim = chooseVictim(group.steal, -1, desc.group, desc.priority, frame, bankVictim);
@@ -493,7 +565,8 @@ void BankPlayer::Impl::notePick(BankRuntime& runtime, SelectionStream& stream, i
         --stream.bag[size_t(index)];
     }
     stream.recent.push_back(index);
-    while (stream.recent.size() > stream.recentCapacity) stream.recent.pop_front();
+    while (stream.recent.size() > stream.recentCapacity)
+        stream.recent.pop_front();
     if (counted) {
         ++runtime.stats.picks;
         ++runtime.stats.playsPerVariation[size_t(index)];
@@ -568,8 +641,8 @@ bool BankPlayer::Impl::playOneShot(int bank, uint32_t emitter, int64_t frame, in
     const double pan = std::clamp(draw(desc.pan), -1.0, 1.0);
     if (desc.transpose == BankTranspose::ToKey && variation.rootNote >= 0)
         pitch += transposeToKeySemitones(variation.rootNote, clock->currentKey());
-    const int64_t offsetFrames = std::clamp<int64_t>(std::llround(offsetSeconds * variation.sound.sampleRate), 0,
-                                                     std::max<int64_t>(0, variation.sound.frames - 1));
+    const int64_t offsetFrames = std::clamp<int64_t>(std::llround(offsetSeconds * variation.sound.sampleRate),
+                                                     0, std::max<int64_t>(0, variation.sound.frames - 1));
     PlayParams params;
     params.bus = desc.bus;
     params.gainDb = gainDb;
@@ -597,11 +670,21 @@ bool BankPlayer::Impl::playOneShot(int bank, uint32_t emitter, int64_t frame, in
     voices.push_back(active);
     ++runtime.stats.plays;
     int count = 0;
-    for (const auto& v : voices) count += v.bank == bank ? 1 : 0;
+    for (const auto& v : voices)
+        count += v.bank == bank ? 1 : 0;
     runtime.stats.peakVoices = std::max(runtime.stats.peakVoices, count);
-    log(BankPlay{.bank = bank, .emitter = emitter, .variation = index, .part = BankPart::OneShot,
-                 .requestFrame = requestFrame, .startFrame = frame, .endFrame = endFrame, .pitchSemitones = pitch,
-                 .gainDb = gainDb, .pan = pan, .offsetFrames = offsetFrames, .voice = voice});
+    log(BankPlay{.bank = bank,
+                 .emitter = emitter,
+                 .variation = index,
+                 .part = BankPart::OneShot,
+                 .requestFrame = requestFrame,
+                 .startFrame = frame,
+                 .endFrame = endFrame,
+                 .pitchSemitones = pitch,
+                 .gainDb = gainDb,
+                 .pan = pan,
+                 .offsetFrames = offsetFrames,
+                 .voice = voice});
     return true;
 }
 
@@ -631,9 +714,16 @@ void BankPlayer::Impl::startSpin(int bank, uint32_t emitter, int64_t frame, int6
         spin.start = output->play(desc.parts.start.handle, p);
         active.voiceStartFrames[active.voiceCount] = frame;
         active.voices[active.voiceCount++] = spin.start;
-        log(BankPlay{.bank = bank, .emitter = emitter, .part = BankPart::Start, .requestFrame = requestFrame,
-                     .startFrame = frame, .endFrame = frame + startFrames, .pitchSemitones = pitch, .gainDb = gainDb,
-                     .pan = pan, .voice = spin.start});
+        log(BankPlay{.bank = bank,
+                     .emitter = emitter,
+                     .part = BankPart::Start,
+                     .requestFrame = requestFrame,
+                     .startFrame = frame,
+                     .endFrame = frame + startFrames,
+                     .pitchSemitones = pitch,
+                     .gainDb = gainDb,
+                     .pan = pan,
+                     .voice = spin.start});
         loopStart = frame + startFrames;
     }
     spin.loopStartFrame = loopStart;
@@ -645,9 +735,16 @@ void BankPlayer::Impl::startSpin(int bank, uint32_t emitter, int64_t frame, int6
     spin.loop = output->play(desc.parts.loop.handle, p);
     active.voiceStartFrames[active.voiceCount] = loopStart;
     active.voices[active.voiceCount++] = spin.loop;
-    log(BankPlay{.bank = bank, .emitter = emitter, .part = BankPart::Loop, .requestFrame = requestFrame,
-                 .startFrame = loopStart, .endFrame = kForeverFrames, .pitchSemitones = pitch, .gainDb = gainDb,
-                 .pan = pan, .voice = spin.loop});
+    log(BankPlay{.bank = bank,
+                 .emitter = emitter,
+                 .part = BankPart::Loop,
+                 .requestFrame = requestFrame,
+                 .startFrame = loopStart,
+                 .endFrame = kForeverFrames,
+                 .pitchSemitones = pitch,
+                 .gainDb = gainDb,
+                 .pan = pan,
+                 .voice = spin.loop});
     active.bank = bank;
     active.group = desc.group;
     active.emitter = emitter;
@@ -662,7 +759,8 @@ void BankPlayer::Impl::startSpin(int bank, uint32_t emitter, int64_t frame, int6
     ++activeSpins;
     ++runtime.stats.plays;
     int count = 0;
-    for (const auto& v : voices) count += v.bank == bank ? 1 : 0;
+    for (const auto& v : voices)
+        count += v.bank == bank ? 1 : 0;
     runtime.stats.peakVoices = std::max(runtime.stats.peakVoices, count);
 }
 
@@ -670,7 +768,8 @@ void BankPlayer::Impl::startSpin(int bank, uint32_t emitter, int64_t frame, int6
 
 int keyTonicPitchClass(const std::string& key) noexcept {
     size_t i = 0;
-    while (i < key.size() && key[i] == ' ') ++i;
+    while (i < key.size() && key[i] == ' ')
+        ++i;
     if (i >= key.size()) return -1;
     static const int kLetters[7] = {9, 11, 0, 2, 4, 5, 7}; // A B C D E F G
     const char letter = char(key[i] >= 'a' && key[i] <= 'z' ? key[i] - 32 : key[i]);
@@ -695,8 +794,8 @@ int transposeToKeySemitones(int rootNote, const std::string& key) noexcept {
 // ---- clocks --------------------------------------------------------------------------------------
 
 FixedBankClock::FixedBankClock(const BankClockDesc& desc, int sampleRate)
-    : m_clock(TempoMap::constant(desc.tempoBpm), MeterMap::simple(desc.beatsPerBar, desc.beatUnit), sampleRate,
-              desc.anchorFrame, 0.0),
+    : m_clock(TempoMap::constant(desc.tempoBpm), MeterMap::simple(desc.beatsPerBar, desc.beatUnit),
+              sampleRate, desc.anchorFrame, 0.0),
       m_gridBeats(desc.gridBeats), m_key(desc.key) {}
 
 } // namespace segue::music

@@ -32,7 +32,7 @@ struct SelectionStream {
     std::vector<int64_t> lastPickNumber; // per variation, -1 = never
     int64_t picks = 0;
     int previous = -1;
-    std::deque<int> recent;  // newest last, capped at recentCapacity (what the state file keeps)
+    std::deque<int> recent; // newest last, capped at recentCapacity (what the state file keeps)
     size_t recentCapacity = 0;
     std::vector<int> copies; // Shuffle: copies of each variation in a full bag
     std::vector<int> bag;    // Shuffle: copies left in the selector's bag

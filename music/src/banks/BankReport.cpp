@@ -13,9 +13,12 @@ namespace {
 
 const char* kindName(BankKind kind) {
     switch (kind) {
-    case BankKind::OneShot: return "one_shot";
-    case BankKind::MultiPart: return "multi_part";
-    case BankKind::Scatter: return "scatter";
+    case BankKind::OneShot:
+        return "one_shot";
+    case BankKind::MultiPart:
+        return "multi_part";
+    case BankKind::Scatter:
+        return "scatter";
     }
     return "one_shot";
 }
@@ -39,7 +42,8 @@ Result<BankReport> simulateBanks(std::shared_ptr<const BankSet> set, const BankR
         std::max<int64_t>({int64_t(std::llround(seeded->scriptDurationSeconds * rate)), lastEvent + rate, 1});
     const int64_t total = int64_t(std::llround(options.hours * 3600.0 * rate));
     std::vector<uint32_t> emitters;
-    for (const auto& e : seeded->events) emitters.push_back(p.emitter(e.emitter));
+    for (const auto& e : seeded->events)
+        emitters.push_back(p.emitter(e.emitter));
 
     BankReport report;
     report.seed = seeded->seed;
@@ -73,14 +77,17 @@ Result<BankReport> simulateBanks(std::shared_ptr<const BankSet> set, const BankR
         // for global memory; per-emitter streams make the rate slightly conservative).
         const int64_t transitions = std::max<int64_t>(1, entry.stats.picks - 1);
         entry.repetitionApplies = desc.variations.size() >= 2;
-        entry.immediateRepeatRate = entry.stats.picks > 1 ? double(entry.stats.immediateRepeats) / double(transitions) : 0.0;
+        entry.immediateRepeatRate =
+            entry.stats.picks > 1 ? double(entry.stats.immediateRepeats) / double(transitions) : 0.0;
         double weightSum = 0.0;
-        for (const auto& v : desc.variations) weightSum += v.weight;
+        for (const auto& v : desc.variations)
+            weightSum += v.weight;
         for (size_t i = 0; i < desc.variations.size(); ++i) {
             BankVariationReport variation;
             variation.sound = desc.variations[i].sound.id;
             variation.plays = entry.stats.playsPerVariation[i];
-            variation.share = entry.stats.picks > 0 ? double(variation.plays) / double(entry.stats.picks) : 0.0;
+            variation.share =
+                entry.stats.picks > 0 ? double(variation.plays) / double(entry.stats.picks) : 0.0;
             variation.targetShare = weightSum > 0.0 ? desc.variations[i].weight / weightSum : 0.0;
             entry.variations.push_back(variation);
         }
@@ -96,8 +103,9 @@ std::string formatBankReport(const BankReport& report) {
                   report.simulatedSeconds / 3600.0, (long long)report.scriptPasses,
                   (unsigned long long)report.seed);
     out += line;
-    std::snprintf(line, sizeof line, "%-14s %-10s %9s %9s %8s %8s %8s %8s %8s %9s %7s\n", "bank", "kind", "triggers",
-                  "plays", "cooldown", "rate", "queued", "stolen", "rejected", "repeat%", "min gap");
+    std::snprintf(line, sizeof line, "%-14s %-10s %9s %9s %8s %8s %8s %8s %8s %9s %7s\n", "bank", "kind",
+                  "triggers", "plays", "cooldown", "rate", "queued", "stolen", "rejected", "repeat%",
+                  "min gap");
     out += line;
     for (const auto& b : report.banks) {
         const BankStats& s = b.stats;
@@ -129,8 +137,10 @@ std::string bankReportJson(const BankReport& report) {
     for (const auto& b : report.banks) {
         nlohmann::json variations = nlohmann::json::array();
         for (const auto& v : b.variations)
-            variations.push_back(
-                {{"sound", v.sound}, {"plays", v.plays}, {"share", v.share}, {"target_share", v.targetShare}});
+            variations.push_back({{"sound", v.sound},
+                                  {"plays", v.plays},
+                                  {"share", v.share},
+                                  {"target_share", v.targetShare}});
         const BankStats& s = b.stats;
         banks.push_back({{"id", b.id},
                          {"kind", b.kind},

@@ -34,7 +34,8 @@ Json bagOf(const SelectionStream& stream) {
 Json recentOf(const SelectionStream& stream) {
     Json list = Json::array();
     // Restored picks entered `recent` when they were read, so a save right after a restore is the same.
-    for (int index : stream.recent) list.push_back(index);
+    for (int index : stream.recent)
+        list.push_back(index);
     return list;
 }
 
@@ -48,7 +49,8 @@ std::string BankPlayer::saveStateText() const {
         if (desc.variations.empty()) continue;
         Json bank = {{"id", desc.id}};
         Json names = Json::array();
-        for (const auto& v : desc.variations) names.push_back(v.sound.id);
+        for (const auto& v : desc.variations)
+            names.push_back(v.sound.id);
         bank["variations"] = names;
         const bool shuffle = desc.selection == SelectionMode::Shuffle;
         if (runtime.stream) {
@@ -81,7 +83,8 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
     };
     if (!root.is_object()) return fail("(root)", "a bank state object");
     const auto version = root.find("segue_bank_state");
-    if (version == root.end() || !version->is_number_integer() || version->get<int64_t>() != kBankStateVersion)
+    if (version == root.end() || !version->is_number_integer() ||
+        version->get<int64_t>() != kBankStateVersion)
         return fail("/segue_bank_state", "bank state format version 1");
     const auto banks = root.find("banks");
     if (banks == root.end() || !banks->is_array()) return fail("/banks", "an array of banks");
@@ -128,7 +131,8 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
         if (bank < 0) continue; // a bank that no longer exists
         const BankDesc& desc = m.set->banks[size_t(bank)];
         const auto names = entry.find("variations");
-        if (names == entry.end() || !names->is_array()) return fail(at + "/variations", "an array of sound ids");
+        if (names == entry.end() || !names->is_array())
+            return fail(at + "/variations", "an array of sound ids");
         bool same = names->size() == desc.variations.size();
         for (size_t i = 0; same && i < names->size(); ++i)
             same = (*names)[i].is_string() && (*names)[i].get<std::string>() == desc.variations[i].sound.id;
@@ -144,7 +148,9 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
             if (!emitters->is_object()) return fail(at + "/emitters", "an object of emitter -> picks");
             for (const auto& [emitterName, list] : emitters->items()) {
                 Restore r{bank, emitterName, false, {}};
-                if (auto ok = readPicks(list, at + "/emitters/" + emitterName, desc.variations.size(), r.picks); !ok)
+                if (auto ok =
+                        readPicks(list, at + "/emitters/" + emitterName, desc.variations.size(), r.picks);
+                    !ok)
                     return ok;
                 if (const auto bags = entry.find("emitter_bags"); bags != entry.end()) {
                     if (!bags->is_object())
@@ -164,7 +170,8 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
         *slot = std::make_unique<SelectionStream>(*runtime.desc);
         SelectionStream& stream = **slot;
         // The history and the measures continue from the saved picks.
-        for (int index : r.picks) m.notePick(runtime, stream, index, false);
+        for (int index : r.picks)
+            m.notePick(runtime, stream, index, false);
         if (!r.bag.empty()) stream.bag = std::move(r.bag); // else as the saved picks left a full bag
         stream.restorePending = true;
     }
@@ -173,7 +180,8 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
 
 Result<void> BankPlayer::saveState(const std::string& path) const {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    if (!out) return makeError(ErrorCode::WriteFailed, path + ": cannot open the bank state file for writing");
+    if (!out)
+        return makeError(ErrorCode::WriteFailed, path + ": cannot open the bank state file for writing");
     out << saveStateText();
     out.close();
     if (!out) return makeError(ErrorCode::WriteFailed, path + ": cannot write the bank state file");

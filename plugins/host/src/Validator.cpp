@@ -15,9 +15,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -31,13 +31,16 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-const std::vector<std::string> kTests{"load",  "scan-time", "unknown-ids", "descriptor", "params", "process", "reset",
-                                      "midi",  "param-fuzz", "state",      "realtime",   "latency", "tail"};
+const std::vector<std::string> kTests{"load",     "scan-time", "unknown-ids", "descriptor", "params",
+                                      "process",  "reset",     "midi",        "param-fuzz", "state",
+                                      "realtime", "latency",   "tail"};
 
 struct Failure {
     std::string reason;
 };
-[[noreturn]] void fail(const std::string& reason) { throw Failure{reason}; }
+[[noreturn]] void fail(const std::string& reason) {
+    throw Failure{reason};
+}
 
 std::string fmt(double v, int digits = 4) {
     char b[64];
@@ -46,7 +49,8 @@ std::string fmt(double v, int digits = 4) {
 }
 
 uint64_t fnv(const std::string& s, uint64_t h = 1469598103934665603ull) {
-    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+    for (unsigned char c : s)
+        h = (h ^ c) * 1099511628211ull;
     return h;
 }
 
@@ -61,7 +65,9 @@ union AnyEvent {
 
 struct EventList {
     std::vector<AnyEvent> events;
-    static uint32_t size(const segue_input_events* l) { return uint32_t(static_cast<EventList*>(l->ctx)->events.size()); }
+    static uint32_t size(const segue_input_events* l) {
+        return uint32_t(static_cast<EventList*>(l->ctx)->events.size());
+    }
     static const segue_event_header* get(const segue_input_events* l, uint32_t i) {
         auto* e = static_cast<EventList*>(l->ctx);
         return i < e->events.size() ? &e->events[i].header : nullptr;
@@ -75,14 +81,16 @@ struct EventList {
     }
     void param(uint32_t frame, uint32_t id, double value) {
         AnyEvent e{};
-        e.param.header = segue_event_header{uint32_t(sizeof(segue_event_param_value)), frame, SEGUE_EVENT_PARAM_VALUE, 0};
+        e.param.header =
+            segue_event_header{uint32_t(sizeof(segue_event_param_value)), frame, SEGUE_EVENT_PARAM_VALUE, 0};
         e.param.param_id = id;
         e.param.value = value;
         events.push_back(e);
     }
     void sort() {
-        std::stable_sort(events.begin(), events.end(),
-                         [](const AnyEvent& a, const AnyEvent& b) { return a.header.frame < b.header.frame; });
+        std::stable_sort(events.begin(), events.end(), [](const AnyEvent& a, const AnyEvent& b) {
+            return a.header.frame < b.header.frame;
+        });
     }
 };
 
@@ -92,9 +100,12 @@ struct OutputCheck {
     void add(const float* y, uint32_t n) {
         for (uint32_t i = 0; i < n; ++i) {
             const float x = y[i];
-            if (!std::isfinite(x)) finite = false;
-            else if (std::fpclassify(x) == FP_SUBNORMAL) subnormal = true;
-            else peak = std::max(peak, std::fabs(x));
+            if (!std::isfinite(x))
+                finite = false;
+            else if (std::fpclassify(x) == FP_SUBNORMAL)
+                subnormal = true;
+            else
+                peak = std::max(peak, std::fabs(x));
         }
     }
     void require(const std::string& where, float limit = 100.0f) const {
@@ -126,8 +137,10 @@ public:
         m_out.assign(outs, std::vector<float>(maxFrames, 0.0f));
         m_inPtr.resize(std::max<size_t>(ins, 1));
         m_outPtr.resize(outs);
-        for (size_t c = 0; c < ins; ++c) m_inPtr[c] = m_in[c].data();
-        for (size_t c = 0; c < outs; ++c) m_outPtr[c] = m_out[c].data();
+        for (size_t c = 0; c < ins; ++c)
+            m_inPtr[c] = m_in[c].data();
+        for (size_t c = 0; c < outs; ++c)
+            m_outPtr[c] = m_out[c].data();
     }
     double rate() const { return m_rate; }
     uint32_t maxFrames() const { return m_maxFrames; }
@@ -148,7 +161,8 @@ public:
         p.outputs = m_outPtr.data();
         p.in_events = &in;
         p.out_events = &out;
-        for (auto& ch : m_out) std::fill(ch.begin(), ch.begin() + frames, 1.0f); // stale data the plug-in must overwrite
+        for (auto& ch : m_out)
+            std::fill(ch.begin(), ch.begin() + frames, 1.0f); // stale data the plug-in must overwrite
         rt::t_watching = true;
         const segue_process_status status = plugin()->process(plugin(), &p);
         rt::t_watching = false;
@@ -168,10 +182,14 @@ private:
 enum class Signal { Silence, Noise, Impulses, Denormals };
 const char* signalName(Signal s) {
     switch (s) {
-    case Signal::Silence: return "silence";
-    case Signal::Noise: return "noise";
-    case Signal::Impulses: return "impulses";
-    case Signal::Denormals: return "denormals";
+    case Signal::Silence:
+        return "silence";
+    case Signal::Noise:
+        return "noise";
+    case Signal::Impulses:
+        return "impulses";
+    case Signal::Denormals:
+        return "denormals";
     }
     return "?";
 }
@@ -182,10 +200,18 @@ void fillInput(Harness& h, Signal s, uint32_t frames, std::mt19937_64& random) {
     for (auto& ch : h.in())
         for (uint32_t i = 0; i < frames; ++i) {
             switch (s) {
-            case Signal::Silence: ch[i] = 0.0f; break;
-            case Signal::Noise: ch[i] = noise(random); break;
-            case Signal::Impulses: ch[i] = sparse(random) == 0 ? 1.0f : 0.0f; break;
-            case Signal::Denormals: ch[i] = (sparse(random) & 1 ? 1.0f : -1.0f) * 1e-40f * float(1 + sparse(random)); break;
+            case Signal::Silence:
+                ch[i] = 0.0f;
+                break;
+            case Signal::Noise:
+                ch[i] = noise(random);
+                break;
+            case Signal::Impulses:
+                ch[i] = sparse(random) == 0 ? 1.0f : 0.0f;
+                break;
+            case Signal::Denormals:
+                ch[i] = (sparse(random) & 1 ? 1.0f : -1.0f) * 1e-40f * float(1 + sparse(random));
+                break;
             }
         }
 }
@@ -218,7 +244,9 @@ std::vector<double> ratesFor(int strictness) {
     if (strictness <= 6) return {22050.0, 48000.0, 96000.0};
     return {22050.0, 44100.0, 48000.0, 88200.0, 96000.0, 192000.0};
 }
-double secondsPerRun(int strictness) { return 0.1 + 0.12 * strictness; }
+double secondsPerRun(int strictness) {
+    return 0.1 + 0.12 * strictness;
+}
 
 // ---- the tests --------------------------------------------------------------------------------------
 
@@ -232,36 +260,44 @@ void testDescriptor(Context& c) {
         const segue_plugin_descriptor* d = f->get_plugin_descriptor(f, i);
         if (!d) fail("descriptor " + std::to_string(i) + " of " + std::to_string(count) + " is NULL");
         if (!d->id) fail("descriptor " + std::to_string(i) + " has no id");
-        if (std::find(ids.begin(), ids.end(), d->id) != ids.end()) fail(std::string("id '") + d->id + "' appears twice");
+        if (std::find(ids.begin(), ids.end(), d->id) != ids.end())
+            fail(std::string("id '") + d->id + "' appears twice");
         ids.emplace_back(d->id);
     }
     const segue_plugin_descriptor* d = nullptr;
     for (uint32_t i = 0; i < count; ++i)
         if (c.id == f->get_plugin_descriptor(f, i)->id) d = f->get_plugin_descriptor(f, i);
     if (!d) fail("no descriptor with id '" + c.id + "'");
-    if (!segue_version_is_compatible(d->abi)) fail("descriptor ABI version " + std::to_string(d->abi.major) + "." + std::to_string(d->abi.minor));
+    if (!segue_version_is_compatible(d->abi))
+        fail("descriptor ABI version " + std::to_string(d->abi.major) + "." + std::to_string(d->abi.minor));
     const std::string id = d->id;
-    bool charsOk = !id.empty() && id.front() != '.' && id.back() != '.' && id.find('.') != std::string::npos &&
-                   id.find("..") == std::string::npos;
-    for (char ch : id) charsOk = charsOk && (std::isalnum((unsigned char)ch) || ch == '.' || ch == '-' || ch == '_');
+    bool charsOk = !id.empty() && id.front() != '.' && id.back() != '.' &&
+                   id.find('.') != std::string::npos && id.find("..") == std::string::npos;
+    for (char ch : id)
+        charsOk = charsOk && (std::isalnum((unsigned char)ch) || ch == '.' || ch == '-' || ch == '_');
     // LV2 plug-ins hosted through segue-lv2.so keep their URI: "lv2:<URI>" (no space or control character).
     if (id.rfind(lv2::kIdPrefix, 0) == 0)
-        charsOk = id.size() > 4 && std::none_of(id.begin(), id.end(), [](char ch) { return (unsigned char)ch <= ' '; });
-    if (!charsOk) fail("id '" + id + "' is not reverse-domain ([A-Za-z0-9._-], at least one dot, no empty part)");
+        charsOk = id.size() > 4 &&
+                  std::none_of(id.begin(), id.end(), [](char ch) { return (unsigned char)ch <= ' '; });
+    if (!charsOk)
+        fail("id '" + id + "' is not reverse-domain ([A-Za-z0-9._-], at least one dot, no empty part)");
     for (const char* field : {d->name, d->vendor, d->version})
         if (!field || !*field) fail("name, vendor and version must be non-empty strings");
     if (!d->description) fail("description is NULL (use \"\")");
-    if (d->kind != SEGUE_PLUGIN_INSTRUMENT && d->kind != SEGUE_PLUGIN_EFFECT && d->kind != SEGUE_PLUGIN_TRANSFORMER)
+    if (d->kind != SEGUE_PLUGIN_INSTRUMENT && d->kind != SEGUE_PLUGIN_EFFECT &&
+        d->kind != SEGUE_PLUGIN_TRANSFORMER)
         fail("kind " + std::to_string(int(d->kind)) + " is none of instrument, effect, transformer");
     if (!d->features) fail("features is NULL (use an empty list)");
     for (const char* const* ft = d->features; *ft; ++ft)
-        if (!**ft || std::strchr(*ft, ' ')) fail(std::string("feature '") + *ft + "' is empty or has a space");
+        if (!**ft || std::strchr(*ft, ' '))
+            fail(std::string("feature '") + *ft + "' is empty or has a space");
     Harness h(c.path, c.id);
     if (h.plugin()->desc != d) fail("plugin->desc is not the factory's descriptor");
     const PluginInstance& in = h.instance();
     if (d->kind == SEGUE_PLUGIN_INSTRUMENT && in.inputChannels() != 0)
         fail("an instrument declares " + std::to_string(in.inputChannels()) + " input channels (expected 0)");
-    if (d->kind != SEGUE_PLUGIN_INSTRUMENT && in.inputChannels() == 0) fail("an effect declares no input channel");
+    if (d->kind != SEGUE_PLUGIN_INSTRUMENT && in.inputChannels() == 0)
+        fail("an effect declares no input channel");
     if (in.outputChannels() < 1) fail("no output channel");
 }
 
@@ -273,7 +309,8 @@ void testParams(Context& c) {
         c.note = "no parameters";
         return;
     }
-    if (!ext->count || !ext->get_info || !ext->get_value || !ext->value_to_text || !ext->text_to_value || !ext->flush)
+    if (!ext->count || !ext->get_info || !ext->get_value || !ext->value_to_text || !ext->text_to_value ||
+        !ext->flush)
         fail("segue.params/1 has a NULL function");
     segue_param_info info{};
     if (ext->get_info(h.plugin(), ext->count(h.plugin()), &info)) fail("get_info(count) returned true");
@@ -288,25 +325,30 @@ void testParams(Context& c) {
         names.push_back(p.name);
         if (!std::isfinite(p.minValue) || !std::isfinite(p.maxValue) || !std::isfinite(p.defaultValue))
             fail(where + ": non-finite range or default");
-        if (!(p.minValue < p.maxValue)) fail(where + ": min " + fmt(p.minValue) + " is not below max " + fmt(p.maxValue));
-        if (p.defaultValue < p.minValue || p.defaultValue > p.maxValue) fail(where + ": default outside the range");
+        if (!(p.minValue < p.maxValue))
+            fail(where + ": min " + fmt(p.minValue) + " is not below max " + fmt(p.maxValue));
+        if (p.defaultValue < p.minValue || p.defaultValue > p.maxValue)
+            fail(where + ": default outside the range");
         if (p.stepped() && (p.minValue != std::floor(p.minValue) || p.maxValue != std::floor(p.maxValue) ||
                             p.defaultValue != std::floor(p.defaultValue)))
             fail(where + ": stepped, but its range or default is not whole");
-        if ((p.flags & SEGUE_PARAM_BYPASS) && (p.minValue != 0.0 || p.maxValue != 1.0)) fail(where + ": bypass must range 0..1");
+        if ((p.flags & SEGUE_PARAM_BYPASS) && (p.minValue != 0.0 || p.maxValue != 1.0))
+            fail(where + ": bypass must range 0..1");
         Result<double> value = in.paramValue(p.id);
         if (!value || *value != p.defaultValue) fail(where + ": get_value after create is not the default");
         // value -> text -> value at a spread of values
         std::vector<double> probes{p.minValue, p.maxValue, p.defaultValue};
         std::uniform_real_distribution<double> u(p.minValue, p.maxValue);
-        for (int i = 0; i < 5 + 2 * c.strictness; ++i) probes.push_back(p.stepped() ? std::round(u(c.random)) : u(c.random));
+        for (int i = 0; i < 5 + 2 * c.strictness; ++i)
+            probes.push_back(p.stepped() ? std::round(u(c.random)) : u(c.random));
         std::vector<std::string> enumNames;
         for (double v : probes) {
             const std::string text = in.valueToText(p.id, v);
             if (text.empty()) fail(where + ": value_to_text(" + fmt(v) + ") gave nothing");
             Result<double> back = in.textToValue(p.id, text);
             if (!back) fail(where + ": text_to_value('" + text + "') failed");
-            const double tolerance = p.stepped() ? 0.0 : 1e-3 * (std::fabs(v) + (p.maxValue - p.minValue) * 1e-3);
+            const double tolerance =
+                p.stepped() ? 0.0 : 1e-3 * (std::fabs(v) + (p.maxValue - p.minValue) * 1e-3);
             if (!(std::fabs(*back - v) <= tolerance))
                 fail(where + ": " + fmt(v, 9) + " -> '" + text + "' -> " + fmt(*back, 9));
         }
@@ -320,7 +362,8 @@ void testParams(Context& c) {
         }
     }
     char small[1];
-    if (!in.params().empty() && ext->value_to_text(h.plugin(), in.params()[0].id, in.params()[0].defaultValue, small, 0))
+    if (!in.params().empty() &&
+        ext->value_to_text(h.plugin(), in.params()[0].id, in.params()[0].defaultValue, small, 0))
         fail("value_to_text into a buffer of 0 bytes returned true");
     c.note = std::to_string(in.params().size()) + " parameters";
 }
@@ -340,7 +383,8 @@ void testProcess(Context& c) {
                 if (h.instrument()) randomNotes(events, frames, c.random, s == Signal::Silence ? 0 : 3);
                 const bool silent = s == Signal::Silence;
                 h.process(frames, events, silent, done);
-                for (auto& ch : h.out()) check.add(ch.data(), frames);
+                for (auto& ch : h.out())
+                    check.add(ch.data(), frames);
                 done += frames;
             }
             check.require(std::string(signalName(s)) + " at " + fmt(rate, 6) + " Hz");
@@ -358,12 +402,14 @@ std::vector<float> runSequence(Harness& h, uint64_t seed, int blocks) {
         EventList events;
         if (h.instrument()) randomNotes(events, frames, random, 4);
         h.process(frames, events, false, int64_t(b) * frames);
-        for (auto& ch : h.out()) out.insert(out.end(), ch.begin(), ch.begin() + frames);
+        for (auto& ch : h.out())
+            out.insert(out.end(), ch.begin(), ch.begin() + frames);
     }
     return out;
 }
 
-void compareRuns(const std::vector<float>& a, const std::vector<float>& b, const std::string& what, bool exact) {
+void compareRuns(const std::vector<float>& a, const std::vector<float>& b, const std::string& what,
+                 bool exact) {
     double worst = 0.0;
     size_t at = 0;
     for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
@@ -383,12 +429,14 @@ void testReset(Context& c) {
     (void)runSequence(a, c.random(), blocks); // dirty state
     a.plugin()->reset(a.plugin());
     const uint64_t seed = c.random();
-    compareRuns(runSequence(a, seed, blocks), runSequence(fresh, seed, blocks), "output after reset()", exact);
+    compareRuns(runSequence(a, seed, blocks), runSequence(fresh, seed, blocks), "output after reset()",
+                exact);
     a.instance().deactivate();
     a.activate(96000.0, 512);
     fresh96.activate(96000.0, 512);
     const uint64_t seed2 = c.random();
-    compareRuns(runSequence(a, seed2, blocks), runSequence(fresh96, seed2, blocks), "output after re-activation at 96 kHz", exact);
+    compareRuns(runSequence(a, seed2, blocks), runSequence(fresh96, seed2, blocks),
+                "output after re-activation at 96 kHz", exact);
 }
 
 void testMidi(Context& c) {
@@ -406,22 +454,47 @@ void testMidi(Context& c) {
             const uint32_t f = uint32_t(frameIn(c.random));
             const uint8_t chan = uint8_t(ch(c.random));
             switch (kind(c.random)) {
-            case 0: events.midi(f, 0x80 | chan, uint8_t(data(c.random)), 0); break;                      // note-off, maybe without note-on
-            case 1: case 2: events.midi(f, 0x90 | chan, uint8_t(data(c.random)), uint8_t(data(c.random))); break; // note-on (velocity 0 = off)
-            case 3: events.midi(f, 0x90 | chan, 60, 100); events.midi(f, 0x90 | chan, 60, 100); break; // the same note twice
-            case 4: events.midi(f, 0xB0 | chan, 64, uint8_t(data(c.random) >= 64 ? 127 : 0)); break;  // sustain
-            case 5: events.midi(f, 0xB0 | chan, uint8_t(data(c.random)), uint8_t(data(c.random))); break;
-            case 6: events.midi(f, 0xE0 | chan, uint8_t(data(c.random)), uint8_t(byte(c.random) & 1 ? 127 : 0)); break;
-            case 7: events.midi(f, 0xC0 | chan, uint8_t(data(c.random)), 0); break;
-            case 8: events.midi(f, 0xA0 | chan, uint8_t(data(c.random)), uint8_t(data(c.random))); break;
-            case 9: events.midi(f, 0xD0 | chan, uint8_t(data(c.random)), 0); break;
-            case 10: events.midi(f, uint8_t(byte(c.random)), uint8_t(byte(c.random)), uint8_t(byte(c.random))); break; // garbage
-            default: events.midi(f, 0xB0 | chan, 123, 0); break; // all notes off
+            case 0:
+                events.midi(f, 0x80 | chan, uint8_t(data(c.random)), 0);
+                break; // note-off, maybe without note-on
+            case 1:
+            case 2:
+                events.midi(f, 0x90 | chan, uint8_t(data(c.random)), uint8_t(data(c.random)));
+                break; // note-on (velocity 0 = off)
+            case 3:
+                events.midi(f, 0x90 | chan, 60, 100);
+                events.midi(f, 0x90 | chan, 60, 100);
+                break; // the same note twice
+            case 4:
+                events.midi(f, 0xB0 | chan, 64, uint8_t(data(c.random) >= 64 ? 127 : 0));
+                break; // sustain
+            case 5:
+                events.midi(f, 0xB0 | chan, uint8_t(data(c.random)), uint8_t(data(c.random)));
+                break;
+            case 6:
+                events.midi(f, 0xE0 | chan, uint8_t(data(c.random)), uint8_t(byte(c.random) & 1 ? 127 : 0));
+                break;
+            case 7:
+                events.midi(f, 0xC0 | chan, uint8_t(data(c.random)), 0);
+                break;
+            case 8:
+                events.midi(f, 0xA0 | chan, uint8_t(data(c.random)), uint8_t(data(c.random)));
+                break;
+            case 9:
+                events.midi(f, 0xD0 | chan, uint8_t(data(c.random)), 0);
+                break;
+            case 10:
+                events.midi(f, uint8_t(byte(c.random)), uint8_t(byte(c.random)), uint8_t(byte(c.random)));
+                break; // garbage
+            default:
+                events.midi(f, 0xB0 | chan, 123, 0);
+                break; // all notes off
             }
         }
         events.sort();
         h.process(frames, events, false);
-        for (auto& o : h.out()) check.add(o.data(), frames);
+        for (auto& o : h.out())
+            check.add(o.data(), frames);
     }
     check.require("random MIDI");
     // All sound off on every channel, then silence: an instrument must fall silent at once.
@@ -435,10 +508,15 @@ void testMidi(Context& c) {
     h.process(1024, off, true);
     if (h.instrument()) {
         EventList none;
-        for (int b = 0; b < 4; ++b) h.process(1024, none, true);
+        for (int b = 0; b < 4; ++b)
+            h.process(1024, none, true);
         float peak = 0.0f;
-        for (auto& o : h.out()) for (uint32_t i = 0; i < 1024; ++i) peak = std::max(peak, std::fabs(o[i]));
-        if (peak > 1e-5f) fail("still sounding (peak " + fmt(20 * std::log10(peak)) + " dBFS) 85 ms after all sound off (CC 120)");
+        for (auto& o : h.out())
+            for (uint32_t i = 0; i < 1024; ++i)
+                peak = std::max(peak, std::fabs(o[i]));
+        if (peak > 1e-5f)
+            fail("still sounding (peak " + fmt(20 * std::log10(peak)) +
+                 " dBFS) 85 ms after all sound off (CC 120)");
     }
 }
 
@@ -471,9 +549,11 @@ void testParamFuzz(Context& c) {
             events.sort();
         }
         h.process(frames, events, false);
-        for (auto& o : h.out()) check.add(o.data(), frames);
+        for (auto& o : h.out())
+            check.add(o.data(), frames);
     }
-    check.require("parameters changed on every frame", 1e4f); // +80 dBFS: extreme settings may be loud, not unbounded
+    check.require("parameters changed on every frame",
+                  1e4f); // +80 dBFS: extreme settings may be loud, not unbounded
     c.note = std::to_string(params.size()) + " parameters";
 }
 
@@ -485,7 +565,8 @@ void testState(Context& c) {
         c.note = "no state";
         return;
     }
-    if (Result<void> r = b.instance().loadState(*s1); !r) fail("loading its own default state: " + r.error().message);
+    if (Result<void> r = b.instance().loadState(*s1); !r)
+        fail("loading its own default state: " + r.error().message);
     Result<std::string> s2 = b.instance().saveState();
     if (!s2 || *s2 != *s1) fail("save, load, save of the defaults gives other bytes");
     // Random values.
@@ -504,7 +585,8 @@ void testState(Context& c) {
     for (const auto& [id, v] : values) {
         Result<double> got = d.instance().paramValue(id);
         Result<double> want = a.instance().paramValue(id);
-        if (!got || !want || *got != *want) fail("parameter " + std::to_string(id) + " did not survive the state");
+        if (!got || !want || *got != *want)
+            fail("parameter " + std::to_string(id) + " did not survive the state");
     }
     // Garbage: nothing of it may be accepted, and the instance keeps working.
     Harness g(c.path, c.id);
@@ -512,13 +594,16 @@ void testState(Context& c) {
     std::uniform_int_distribution<int> byte(0, 255);
     for (int i = 0; i < 4 + c.strictness; ++i) {
         std::string r(size_t(1 + byte(c.random) * (1 + i * 8)), '\0');
-        for (char& ch : r) ch = char(byte(c.random));
+        for (char& ch : r)
+            ch = char(byte(c.random));
         garbage.push_back(r);
     }
     const size_t cuts = c.strictness >= 8 ? s3->size() : std::min<size_t>(s3->size(), 16);
-    for (size_t i = 0; i < cuts; ++i) garbage.push_back(s3->substr(0, c.strictness >= 8 ? i : i * s3->size() / cuts));
+    for (size_t i = 0; i < cuts; ++i)
+        garbage.push_back(s3->substr(0, c.strictness >= 8 ? i : i * s3->size() / cuts));
     for (const std::string& bytes : garbage)
-        if (g.instance().loadState(bytes)) fail("accepted a garbage state of " + std::to_string(bytes.size()) + " bytes");
+        if (g.instance().loadState(bytes))
+            fail("accepted a garbage state of " + std::to_string(bytes.size()) + " bytes");
     g.activate(48000.0, 512);
     OutputCheck check;
     for (int i = 0; i < 8; ++i) {
@@ -526,7 +611,8 @@ void testState(Context& c) {
         EventList events;
         if (g.instrument()) randomNotes(events, 512, c.random, 3);
         g.process(512, events, false);
-        for (auto& o : g.out()) check.add(o.data(), 512);
+        for (auto& o : g.out())
+            check.add(o.data(), 512);
     }
     check.require("after garbage states");
     // Loading while active reaches the audio thread.
@@ -573,19 +659,26 @@ void testLatency(Context& c) {
     const int64_t total = int64_t(declared) + 4096;
     std::vector<float> y;
     for (int64_t done = 0; done < total; done += 64) {
-        for (auto& ch : h.in()) std::fill(ch.begin(), ch.end(), 0.0f);
-        if (done == 0) for (auto& ch : h.in()) ch[0] = 0.5f;
+        for (auto& ch : h.in())
+            std::fill(ch.begin(), ch.end(), 0.0f);
+        if (done == 0)
+            for (auto& ch : h.in())
+                ch[0] = 0.5f;
         EventList none;
         h.process(64, none, done != 0);
         y.insert(y.end(), h.out()[0].begin(), h.out()[0].begin() + 64);
     }
     float peak = 0.0f;
-    for (float v : y) peak = std::max(peak, std::isfinite(v) ? std::fabs(v) : 1e30f);
-    if (!(peak > 0.0f) || peak >= 1e30f) fail(peak >= 1e30f ? "NaN or Inf in the impulse response" : "no output for an impulse");
+    for (float v : y)
+        peak = std::max(peak, std::isfinite(v) ? std::fabs(v) : 1e30f);
+    if (!(peak > 0.0f) || peak >= 1e30f)
+        fail(peak >= 1e30f ? "NaN or Inf in the impulse response" : "no output for an impulse");
     size_t measured = 0;
-    while (measured < y.size() && std::fabs(y[measured]) <= 1e-3f * peak) ++measured;
+    while (measured < y.size() && std::fabs(y[measured]) <= 1e-3f * peak)
+        ++measured;
     if (measured != declared)
-        fail("declared latency " + std::to_string(declared) + " frames, measured impulse delay " + std::to_string(measured));
+        fail("declared latency " + std::to_string(declared) + " frames, measured impulse delay " +
+             std::to_string(measured));
     c.note = std::to_string(declared) + " frames";
 }
 
@@ -602,7 +695,9 @@ void testTail(Context& c) {
     for (int b = 0; b < int(rate / 2 / 512); ++b) {
         fillInput(h, Signal::Noise, 512, c.random);
         EventList events;
-        if (h.instrument() && b == 0) for (int n = 0; n < 4; ++n) events.midi(0, 0x90, uint8_t(48 + 5 * n), 100);
+        if (h.instrument() && b == 0)
+            for (int n = 0; n < 4; ++n)
+                events.midi(0, 0x90, uint8_t(48 + 5 * n), 100);
         h.process(512, events, false);
     }
     tail = h.instance().tailFrames();
@@ -628,8 +723,11 @@ void testTail(Context& c) {
         }
     }
     if (latePeak > 1e-5f)
-        fail("output at " + fmt(20 * std::log10(latePeak)) + " dBFS after the declared tail of " + std::to_string(tail) + " frames");
-    if (sleptAt < 0) fail("did not return SEGUE_PROCESS_SLEEP within the tail (" + std::to_string(tail) + " frames) + 4 blocks");
+        fail("output at " + fmt(20 * std::log10(latePeak)) + " dBFS after the declared tail of " +
+             std::to_string(tail) + " frames");
+    if (sleptAt < 0)
+        fail("did not return SEGUE_PROCESS_SLEEP within the tail (" + std::to_string(tail) +
+             " frames) + 4 blocks");
     c.note = "tail " + std::to_string(tail) + " frames, asleep after " + std::to_string(sleptAt);
 }
 
@@ -649,7 +747,8 @@ void testUnknownIds(Context& c) {
     const segue_plugin_entry_t* entry = rawEntry(c.path);
     if (!segue_version_is_compatible(entry->abi) || !entry->init(c.path.c_str())) fail("entry init failed");
     if (entry->get_factory("segue.no-such-factory/1")) fail("get_factory of an unknown id is not NULL");
-    if (entry->get_factory("segue.plugin-factory/999")) fail("get_factory of an unknown revision is not NULL");
+    if (entry->get_factory("segue.plugin-factory/999"))
+        fail("get_factory of an unknown revision is not NULL");
     const auto* f = static_cast<const segue_plugin_factory*>(entry->get_factory(SEGUE_PLUGIN_FACTORY_ID));
     if (!f) fail("no plug-in factory");
     const uint32_t count = f->get_plugin_count(f);
@@ -661,7 +760,8 @@ void testUnknownIds(Context& c) {
     host.get_extension = [](const segue_host*, const char*) -> const void* { return nullptr; };
     host.request_restart = [](const segue_host*) {};
     host.request_process = [](const segue_host*) {};
-    if (f->create_plugin(f, &host, "org.segue.validator.no-such-plugin")) fail("create_plugin of an unknown id is not NULL");
+    if (f->create_plugin(f, &host, "org.segue.validator.no-such-plugin"))
+        fail("create_plugin of an unknown id is not NULL");
     if (f->create_plugin(f, &host, "")) fail("create_plugin of \"\" is not NULL");
     for (uint32_t i = 0; i < count; ++i) {
         const segue_plugin_descriptor* d = f->get_plugin_descriptor(f, i);
@@ -730,7 +830,8 @@ TestResult runInChild(const std::string& plugin, const std::string& test, double
         close(fds[0]);
         // The default action for the crash signals: a handler of the program running the validator (a test
         // framework's, a crash reporter's) must not turn the plug-in's crash into an ordinary exit.
-        for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTRAP, SIGSYS}) ::signal(sig, SIG_DFL);
+        for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTRAP, SIGSYS})
+            ::signal(sig, SIG_DFL);
         std::string line;
         try {
             line = body();
@@ -777,12 +878,18 @@ TestResult runInChild(const std::string& plugin, const std::string& test, double
         result.reason = "timed out after " + fmt(timeoutSeconds) + " s";
     } else {
         waitpid(pid, &status, 0);
-        if (WIFSIGNALED(status)) result.reason = signalDescription(WTERMSIG(status));
-        else if (text.size() >= 2 && text[0] == 'P') result.passed = true, result.reason = text.substr(2);
-        else if (text.size() >= 2 && text[0] == 'F') result.reason = text.substr(2);
-        else result.reason = "the test process exited with status " + std::to_string(WEXITSTATUS(status)) + " and no result";
+        if (WIFSIGNALED(status))
+            result.reason = signalDescription(WTERMSIG(status));
+        else if (text.size() >= 2 && text[0] == 'P')
+            result.passed = true, result.reason = text.substr(2);
+        else if (text.size() >= 2 && text[0] == 'F')
+            result.reason = text.substr(2);
+        else
+            result.reason = "the test process exited with status " + std::to_string(WEXITSTATUS(status)) +
+                            " and no result";
     }
-    while (!result.reason.empty() && result.reason.back() == '\n') result.reason.pop_back();
+    while (!result.reason.empty() && result.reason.back() == '\n')
+        result.reason.pop_back();
     result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return result;
 }
@@ -827,11 +934,13 @@ TestResult runLoad(const ValidateOptions& options, const std::string& label) {
         std::string out;
         char buffer[1024];
         ssize_t n;
-        while ((n = read(fds[0], buffer, sizeof buffer)) > 0) out.append(buffer, size_t(n));
+        while ((n = read(fds[0], buffer, sizeof buffer)) > 0)
+            out.append(buffer, size_t(n));
         close(fds[0]);
         int status = 0;
         waitpid(pid, &status, 0);
-        while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+        while (!out.empty() && (out.back() == '\n' || out.back() == '\r'))
+            out.pop_back();
         if (WIFSIGNALED(status)) return "F " + signalDescription(WTERMSIG(status)) + " while loading";
         if (WEXITSTATUS(status) != 0) return "F " + (out.empty() ? "the probe failed" : out);
         return "P " + out;
@@ -840,7 +949,9 @@ TestResult runLoad(const ValidateOptions& options, const std::string& label) {
 
 } // namespace
 
-const std::vector<std::string>& validatorTests() { return kTests; }
+const std::vector<std::string>& validatorTests() {
+    return kTests;
+}
 
 // An LV2 plug-in ("lv2:<URI>"): the battery runs on the bridge library segue-lv2.so with SEGUE_LV2_ONLY set,
 // so each child loads the bridge, which lists that plug-in alone (and its `load` test dlopens the plug-in's
@@ -860,25 +971,31 @@ static Result<ValidateReport> validateLv2(const ValidateOptions& options) {
     const std::string saved = previous ? previous : "";
     setenv(lv2::kOnlyEnv, options.path.c_str(), 1);
     Result<ValidateReport> report = validatePlugins(bridged);
-    if (previous) setenv(lv2::kOnlyEnv, saved.c_str(), 1);
-    else unsetenv(lv2::kOnlyEnv);
+    if (previous)
+        setenv(lv2::kOnlyEnv, saved.c_str(), 1);
+    else
+        unsetenv(lv2::kOnlyEnv);
     if (report)
-        for (TestResult& r : report->results) r.plugin = options.path;
+        for (TestResult& r : report->results)
+            r.plugin = options.path;
     return report;
 }
 
 Result<ValidateReport> validatePlugins(const ValidateOptions& options) {
     if (options.path.rfind(lv2::kIdPrefix, 0) == 0) return validateLv2(options);
     if (options.strictness < 1 || options.strictness > 10)
-        return makeError(ErrorCode::InvalidArgument, "--strictness: expected 1..10, found " + std::to_string(options.strictness));
+        return makeError(ErrorCode::InvalidArgument,
+                         "--strictness: expected 1..10, found " + std::to_string(options.strictness));
     for (const std::string& t : options.only)
         if (std::find(kTests.begin(), kTests.end(), t) == kTests.end())
             return makeError(ErrorCode::InvalidArgument, "unknown test '" + t + "'");
     std::error_code ec;
     if (!std::filesystem::is_regular_file(options.path, ec))
-        return makeError(ErrorCode::FileNotFound, options.path + ": expected a plug-in library (a file), found none");
+        return makeError(ErrorCode::FileNotFound,
+                         options.path + ": expected a plug-in library (a file), found none");
     const auto wanted = [&](const std::string& t) {
-        return options.only.empty() || std::find(options.only.begin(), options.only.end(), t) != options.only.end();
+        return options.only.empty() ||
+               std::find(options.only.begin(), options.only.end(), t) != options.only.end();
     };
     const std::string label = std::filesystem::path(options.path).filename().string();
     ValidateReport report;
@@ -909,7 +1026,8 @@ Result<ValidateReport> validatePlugins(const ValidateOptions& options) {
         Result<std::shared_ptr<PluginLibrary>> library = PluginLibrary::open(options.path);
         if (!library) fail(library.error().message);
         std::string line = "P";
-        for (const PluginInfo& info : (*library)->describe()) line += " " + info.id;
+        for (const PluginInfo& info : (*library)->describe())
+            line += " " + info.id;
         return line;
     });
     if (!listing.passed) {
@@ -923,7 +1041,8 @@ Result<ValidateReport> validatePlugins(const ValidateOptions& options) {
         TestResult r;
         r.plugin = label;
         r.test = "descriptor";
-        r.reason = options.id.empty() ? "the library lists no plug-in" : "no plug-in with id '" + options.id + "'";
+        r.reason =
+            options.id.empty() ? "the library lists no plug-in" : "no plug-in with id '" + options.id + "'";
         report.results.push_back(r);
         return report;
     }

@@ -40,9 +40,11 @@ std::string writeTaggedLoop(const std::string& dir) {
 
 std::string sceneText(const std::string& loopPath, double bpm, const std::string& key) {
     return R"({"segue_scene": 1, "sample_rate": 44100, "channels": 1,
-      "sounds": [{"id": "loop", "file": ")" + loopPath + R"(", "stream": "memory"}],
+      "sounds": [{"id": "loop", "file": ")" +
+           loopPath + R"(", "stream": "memory"}],
       "music": {
-        "cues": [{"id": "a", "sound": "loop", "tempo_bpm": )" + std::to_string(bpm) + R"(, "key": ")" + key +
+        "cues": [{"id": "a", "sound": "loop", "tempo_bpm": )" +
+           std::to_string(bpm) + R"(, "key": ")" + key +
            R"(", "length_bars": 2, "categories": ["x"], "tail_beats": 0}],
         "initial": {"category": "x"}
       }})";
@@ -53,8 +55,8 @@ std::vector<float> render(const std::string& text, const std::string& path, doub
     registerSceneExtensions();
     auto scene = parseScene(text, path);
     REQUIRE(scene.ok());
-    auto engine = Engine::create({.sampleRate = kRate, .blockFrames = 512, .outputChannels = 1,
-                                  .renderMode = RenderMode::Offline});
+    auto engine = Engine::create(
+        {.sampleRate = kRate, .blockFrames = 512, .outputChannels = 1, .renderMode = RenderMode::Offline});
     REQUIRE(engine.ok());
     auto instance = applyScene(**engine, *scene);
     if (!instance) FAIL(instance.error().describe());
@@ -75,9 +77,12 @@ double measuredHz(const std::vector<float>& x, int64_t from, int64_t to) {
     int crossings = 0;
     for (int64_t i = from + 1; i < to; ++i) {
         if (x[size_t(i - 1)] < 0.0f && x[size_t(i)] >= 0.0f) {
-            const double t = double(i - 1) + double(-x[size_t(i - 1)]) / double(x[size_t(i)] - x[size_t(i - 1)]);
-            if (first < 0.0) first = t;
-            else ++crossings;
+            const double t =
+                double(i - 1) + double(-x[size_t(i - 1)]) / double(x[size_t(i)] - x[size_t(i - 1)]);
+            if (first < 0.0)
+                first = t;
+            else
+                ++crossings;
             last = t;
         }
     }
@@ -111,16 +116,18 @@ TEST_CASE("An acid loop in a cue plays at the cue's tempo and in its key, stretc
     CHECK(std::abs(1200.0 * std::log2(measuredHz(native, kRate / 2, 5 * kRate / 2) / 440.0)) < 0.01);
 }
 
-TEST_CASE("A malformed acid chunk in a cue's sound is refused with the cue and the file named", "[loops][music]") {
+TEST_CASE("A malformed acid chunk in a cue's sound is refused with the cue and the file named",
+          "[loops][music]") {
     const std::string dir = test::makeTempDir("loop-cue-bad");
     const std::string bad = dir + "/zero-beats.wav";
     // An acid chunk that claims a loop of 0 beats.
-    std::ofstream(bad, std::ios::binary) << test::loops::wavBytes(kRate, 44100, "acid", test::loops::acidBody(0, 0x3C, 0, 4, 4, 120.0f));
+    std::ofstream(bad, std::ios::binary)
+        << test::loops::wavBytes(kRate, 44100, "acid", test::loops::acidBody(0, 0x3C, 0, 4, 4, 120.0f));
     registerSceneExtensions();
     auto scene = parseScene(sceneText(bad, 120.0, "C major"), dir + "/scene.json");
     REQUIRE(scene.ok());
-    auto engine = Engine::create({.sampleRate = kRate, .blockFrames = 512, .outputChannels = 1,
-                                  .renderMode = RenderMode::Offline});
+    auto engine = Engine::create(
+        {.sampleRate = kRate, .blockFrames = 512, .outputChannels = 1, .renderMode = RenderMode::Offline});
     REQUIRE(engine.ok());
     auto instance = applyScene(**engine, *scene);
     REQUIRE_FALSE(instance.ok());
@@ -129,7 +136,8 @@ TEST_CASE("A malformed acid chunk in a cue's sound is refused with the cue and t
     CHECK(instance.error().message.find("zero-beats.wav") != std::string::npos);
 }
 
-TEST_CASE("A stretched loop repeats with no gap and no overlap where the cue starts again", "[loops][music]") {
+TEST_CASE("A stretched loop repeats with no gap and no overlap where the cue starts again",
+          "[loops][music]") {
     const std::string dir = test::makeTempDir("loop-cue-seam");
     const std::string loop = writeTaggedLoop(dir);
     // 110 bpm: one repetition is 8 x 60 x 44100 / 110 = 192436.36 frames: rendered as 192436, while the
@@ -150,7 +158,8 @@ TEST_CASE("A stretched loop repeats with no gap and no overlap where the cue sta
     // And the loop really repeated: it sounds on both sides of each boundary.
     for (int64_t b : {boundary, 2 * boundary}) {
         double energy = 0.0;
-        for (int64_t i = b - 100; i < b + 100; ++i) energy += double(out[size_t(i)]) * out[size_t(i)];
+        for (int64_t i = b - 100; i < b + 100; ++i)
+            energy += double(out[size_t(i)]) * out[size_t(i)];
         CHECK(energy / 200.0 > 0.1); // a 0.5 sine has a mean square of 0.125
     }
 }

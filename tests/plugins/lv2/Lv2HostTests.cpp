@@ -125,7 +125,8 @@ TEST_CASE("lv2: a MIDI note-on at an exact frame starts the synth's output there
         CHECK(rig.node->instance().info().kind == PluginKind::Instrument);
         CHECK(rig.node->latencyFrames() == 0);
         REQUIRE(rig.block(512, 0.0f) == ProcessStatus::Continue); // silence before
-        for (const auto& b : rig.buffers) CHECK(*std::max_element(b.begin(), b.end()) == 0.0f);
+        for (const auto& b : rig.buffers)
+            CHECK(*std::max_element(b.begin(), b.end()) == 0.0f);
         rig.block(512, 0.0f, {midiEvent(frame, 0x90, 60, 100)}, 512);
         std::vector<float> y = rig.buffers[0];
         rig.block(512, 0.0f, {}, 1024);
@@ -138,7 +139,8 @@ TEST_CASE("lv2: a MIDI note-on at an exact frame starts the synth's output there
         CHECK(first - y.begin() >= frame);
         CHECK(first - y.begin() <= frame + 1);
         float peak = 0.0f;
-        for (float v : y) peak = std::max(peak, std::fabs(v));
+        for (float v : y)
+            peak = std::max(peak, std::fabs(v));
         CHECK(peak > 0.01f); // audible (above -40 dBFS) within 1024 frames
     }
 }

@@ -43,9 +43,12 @@ constexpr double kSourceBpm = 120.0;
 constexpr double kTargets[] = {100.0, 140.0};
 constexpr double kPi = std::numbers::pi;
 
-int64_t beatFrames(double bpm) { return std::llround(60.0 * kRate / bpm); }
+int64_t beatFrames(double bpm) {
+    return std::llround(60.0 * kRate / bpm);
+}
 
-// Clicks (a 2 ms decaying 3 kHz burst) on every beat over a quiet 441 Hz tone, at `bpm`, loop length round(L).
+// Clicks (a 2 ms decaying 3 kHz burst) on every beat over a quiet 441 Hz tone, at `bpm`, loop length
+// round(L).
 std::vector<float> clickLoop(double bpm) {
     const double exact = exactLoopFrames(kBeats, bpm, kRate);
     const int64_t frames = std::llround(exact);
@@ -179,15 +182,16 @@ QualityResult measure(StretchQuality quality, bool quick) {
             LoopCache cache; // empty: every run stretches
             const auto t0 = std::chrono::steady_clock::now();
             auto prepared = prepareLoop(tonal, target, Transpose::bySemitones(2.0), quality, cache);
-            best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            best =
+                std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
             if (prepared) loop = *prepared;
         }
         if (!loop) continue;
         outputSeconds += double(loop->frames) / kRate;
         wallSeconds += best;
-        r.lengthErrorFrames =
-            std::max<int64_t>(r.lengthErrorFrames, std::abs(int64_t(loop->audio->size()) -
-                                                            std::llround(exactLoopFrames(kBeats, target, kRate))));
+        r.lengthErrorFrames = std::max<int64_t>(
+            r.lengthErrorFrames,
+            std::abs(int64_t(loop->audio->size()) - std::llround(exactLoopFrames(kBeats, target, kRate))));
         r.seamScore = std::max(r.seamScore, seamScore(*loop->audio));
 
         LoopCache cache;
@@ -195,7 +199,8 @@ QualityResult measure(StretchQuality quality, bool quick) {
             const auto& y = *(*shifted)->audio;
             const double expected = 441.0 * std::exp2(3.0 / 12.0) / kRate;
             const int64_t skip = int64_t(y.size()) / 8;
-            const double f = dsp::estimateFrequency(y.data() + skip, int64_t(y.size()) - 2 * skip, expected, 4096);
+            const double f =
+                dsp::estimateFrequency(y.data() + skip, int64_t(y.size()) - 2 * skip, expected, 4096);
             r.pitchErrorCents = std::max(r.pitchErrorCents, std::abs(1200.0 * std::log2(f / expected)));
         }
         if (auto stretched = prepareLoop(clicks, target, Transpose::none(), quality, cache)) {
@@ -216,7 +221,8 @@ QualityResult measure(StretchQuality quality, bool quick) {
                         found = i;
                         break;
                     }
-                const double error = found < 0 ? double(beatFrames(target) / 4) : std::abs(double(found - expected));
+                const double error =
+                    found < 0 ? double(beatFrames(target) / 4) : std::abs(double(found - expected));
                 sum += error;
                 worst = std::max(worst, error);
             }
@@ -249,13 +255,15 @@ int runBench(const BenchArgs& args) {
     std::vector<QualityResult> results;
     for (StretchQuality q : {StretchQuality::Fast, StretchQuality::Finer, StretchQuality::Short})
         results.push_back(measure(q, args.quick));
-    std::printf("loop stretch: 8 beats 4/4 at 120 bpm, 44.1 kHz mono -> 100 and 140 bpm (worst of the two)\n");
+    std::printf(
+        "loop stretch: 8 beats 4/4 at 120 bpm, 44.1 kHz mono -> 100 and 140 bpm (worst of the two)\n");
     std::printf("%-7s | %12s | %10s | %11s | %17s | %13s | %10s\n", "quality", "x realtime/ch", "length err",
                 "pitch cents", "onset mean/max fr", "spectral dB", "seam score");
     for (const QualityResult& r : results)
-        std::printf("%-7s | %13.1f | %10lld | %11.4f | %8.1f / %6.0f | %13.2f | %10.3f\n", toString(r.quality),
-                    r.realTimePerChannel, static_cast<long long>(r.lengthErrorFrames), r.pitchErrorCents,
-                    r.onsetMeanFrames, r.onsetMaxFrames, r.spectralDistanceDb, r.seamScore);
+        std::printf("%-7s | %13.1f | %10lld | %11.4f | %8.1f / %6.0f | %13.2f | %10.3f\n",
+                    toString(r.quality), r.realTimePerChannel, static_cast<long long>(r.lengthErrorFrames),
+                    r.pitchErrorCents, r.onsetMeanFrames, r.onsetMaxFrames, r.spectralDistanceDb,
+                    r.seamScore);
     std::printf("SoundTouch: not installed (libsoundtouch-dev), not compared\n");
     bool ok = true;
     for (const QualityResult& r : results)
@@ -270,7 +278,8 @@ int runBench(const BenchArgs& args) {
             std::strftime(text, sizeof text, "%Y-%m-%d", std::gmtime(&now));
             return std::string(text);
         }();
-        doc["material"] = {{"beats", kBeats}, {"sourceBpm", kSourceBpm}, {"sampleRate", kRate}, {"targets", kTargets}};
+        doc["material"] = {
+            {"beats", kBeats}, {"sourceBpm", kSourceBpm}, {"sampleRate", kRate}, {"targets", kTargets}};
         for (const QualityResult& r : results)
             doc["qualities"].push_back({{"quality", toString(r.quality)},
                                         {"realTimeMultiplePerChannel", r.realTimePerChannel},

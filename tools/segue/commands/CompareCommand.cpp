@@ -219,7 +219,6 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     });
 }
 
-
 namespace {
 const CommandRegistration kCompareCommandRegistration{"", 50, addCompareCommand};
 } // namespace

@@ -1,6 +1,7 @@
 // segue plugin list | validate | probe: the plug-in host's command line.
 //   segue plugin list [--json FILE]
-//   segue plugin validate PATH [--id ID] [--seed N] [--strictness 1..10] [--timeout S] [--test NAME]... [--json FILE]
+//   segue plugin validate PATH [--id ID] [--seed N] [--strictness 1..10] [--timeout S] [--test NAME]...
+//   [--json FILE]
 // Also registers the "plugin" scene insert type, so `segue render` and `segue play` handle scenes with
 // plug-ins.
 #include "Commands.h"
@@ -104,14 +105,20 @@ int runList(const ListArgs& args) {
     for (const plugins::ScanProblem& problem : registry.problems())
         std::fprintf(stderr, "segue plugin list: %s\n", problem.message.c_str());
     std::printf("search path:");
-    for (const std::string& folder : plugins::PluginRegistry::searchPaths()) std::printf(" %s", folder.c_str());
+    for (const std::string& folder : plugins::PluginRegistry::searchPaths())
+        std::printf(" %s", folder.c_str());
     std::printf("\n");
     const nlohmann::json lv2 = listLv2(args.details);
     if (!args.json.empty()) {
         nlohmann::json j = nlohmann::json::array();
         for (const plugins::PluginInfo& p : list)
-            j.push_back({{"id", p.id}, {"name", p.name}, {"vendor", p.vendor}, {"version", p.version},
-                         {"kind", plugins::toString(p.kind)}, {"features", p.features}, {"path", p.path}});
+            j.push_back({{"id", p.id},
+                         {"name", p.name},
+                         {"vendor", p.vendor},
+                         {"version", p.version},
+                         {"kind", plugins::toString(p.kind)},
+                         {"features", p.features},
+                         {"path", p.path}});
         // LV2 plug-ins: the hosted ones get their LV2 details; the refused ones are listed with the reason.
         for (const nlohmann::json& l : lv2) {
             auto it =
@@ -143,16 +150,21 @@ int runValidate(const ValidateArgs& args) {
     int failed = 0;
     for (const plugins::TestResult& r : report->results) {
         failed += r.passed ? 0 : 1;
-        std::printf("%-4s %-22s %-12s %7.2f s  %s\n", r.passed ? "pass" : "FAIL", r.plugin.c_str(), r.test.c_str(),
-                    r.seconds, r.reason.c_str());
+        std::printf("%-4s %-22s %-12s %7.2f s  %s\n", r.passed ? "pass" : "FAIL", r.plugin.c_str(),
+                    r.test.c_str(), r.seconds, r.reason.c_str());
     }
     std::printf("%d of %zu tests passed\n", int(report->results.size()) - failed, report->results.size());
     if (!args.json.empty()) {
-        nlohmann::json j = {{"path", args.options.path}, {"seed", args.options.seed},
-                            {"strictness", args.options.strictness}, {"results", nlohmann::json::array()}};
+        nlohmann::json j = {{"path", args.options.path},
+                            {"seed", args.options.seed},
+                            {"strictness", args.options.strictness},
+                            {"results", nlohmann::json::array()}};
         for (const plugins::TestResult& r : report->results)
-            j["results"].push_back({{"plugin", r.plugin}, {"test", r.test}, {"passed", r.passed},
-                                    {"reason", r.reason}, {"seconds", r.seconds}});
+            j["results"].push_back({{"plugin", r.plugin},
+                                    {"test", r.test},
+                                    {"passed", r.passed},
+                                    {"reason", r.reason},
+                                    {"seconds", r.seconds}});
         std::ofstream(args.json) << j.dump(2) << "\n";
     }
     return report->allPassed() ? 0 : 1;
@@ -160,18 +172,21 @@ int runValidate(const ValidateArgs& args) {
 
 void addPluginCommands(CLI::App& plugin, int& exitCode) {
     auto list = std::make_shared<ListArgs>();
-    CLI::App* listCmd = plugin.add_subcommand("list", "List the plug-ins: built in, then SEGUE_PLUGIN_PATH and the default folder");
+    CLI::App* listCmd = plugin.add_subcommand(
+        "list", "List the plug-ins: built in, then SEGUE_PLUGIN_PATH and the default folder");
     listCmd->add_option("--json", list->json, "Also write the list as JSON");
     listCmd->add_flag("--details", list->details, "Also print every LV2 plug-in's parameters");
     listCmd->callback([list, &exitCode] { exitCode = runList(*list); });
 
     auto validate = std::make_shared<ValidateArgs>();
-    CLI::App* v = plugin.add_subcommand("validate", "Test a plug-in library, each test in a child process with a timeout");
+    CLI::App* v = plugin.add_subcommand(
+        "validate", "Test a plug-in library, each test in a child process with a timeout");
     v->add_option("path", validate->options.path, "The plug-in library (.so), or an LV2 plug-in as lv2:URI")
         ->required();
     v->add_option("--id", validate->options.id, "Only this plug-in of the library");
     v->add_option("--seed", validate->options.seed, "Seed of the random inputs (default 1)");
-    v->add_option("--strictness", validate->options.strictness, "1 (quick) .. 10 (every rate, longest runs; default 5)");
+    v->add_option("--strictness", validate->options.strictness,
+                  "1 (quick) .. 10 (every rate, longest runs; default 5)");
     v->add_option("--timeout", validate->options.timeoutSeconds, "Seconds per test (default 60)");
     v->add_option("--test", validate->options.only, "Run only this test (repeatable)");
     v->add_option("--json", validate->json, "Also write the results as JSON");

@@ -30,7 +30,9 @@ inline void countAllocation() {
 inline void countLock() {
     if (t_watching) g_locks.fetch_add(1, std::memory_order_relaxed);
 }
-template <class F> F nextSymbol(const char* name) { return reinterpret_cast<F>(dlsym(RTLD_NEXT, name)); }
+template <class F> F nextSymbol(const char* name) {
+    return reinterpret_cast<F>(dlsym(RTLD_NEXT, name));
+}
 
 struct MarkInterposed {
     MarkInterposed() { segue::plugins::rt::g_interposed.store(true); }
@@ -44,7 +46,9 @@ void* malloc(size_t size) {
     countAllocation();
     return __libc_malloc(size);
 }
-void free(void* p) { __libc_free(p); }
+void free(void* p) {
+    __libc_free(p);
+}
 void* calloc(size_t n, size_t size) {
     countAllocation();
     return __libc_calloc(n, size);

@@ -110,9 +110,10 @@ int runRender(const RenderArgs& args) {
                 s.peakVoices, (long long)s.voicesStolen);
     std::printf("speed      %.1fx real time (%.3f s)\n", s.realTimeFactor, s.wallSeconds);
     const MemoryFootprint memory = scene->engine->memoryFootprint();
-    std::printf("memory     engine %.2f MB (%lld voice slots of %lld B, sounds %.2f MB), peak resident %.1f MB\n",
-                double(memory.total()) / 1e6, (long long)memory.voiceSlots, (long long)memory.bytesPerVoiceSlot,
-                double(memory.soundBytes) / 1e6, double(s.peakResidentBytes) / 1e6);
+    std::printf(
+        "memory     engine %.2f MB (%lld voice slots of %lld B, sounds %.2f MB), peak resident %.1f MB\n",
+        double(memory.total()) / 1e6, (long long)memory.voiceSlots, (long long)memory.bytesPerVoiceSlot,
+        double(memory.soundBytes) / 1e6, double(s.peakResidentBytes) / 1e6);
     if (s.streamStarvedFrames > 0 || s.commandsDropped > 0)
         std::printf("warnings   %lld starved stream frames, %lld dropped commands\n",
                     (long long)s.streamStarvedFrames, (long long)s.commandsDropped);
@@ -123,8 +124,10 @@ int runRender(const RenderArgs& args) {
         std::printf("music      %lld cues started, %lld transitions, %lld stingers (%lld rejected)\n",
                     (long long)m.cuesStarted, (long long)m.transitions, (long long)m.stingersPlayed,
                     (long long)m.stingersRejected);
-        modules["music"] = {{"cues_started", m.cuesStarted}, {"transitions", m.transitions},
-                            {"stingers_played", m.stingersPlayed}, {"stingers_rejected", m.stingersRejected}};
+        modules["music"] = {{"cues_started", m.cuesStarted},
+                            {"transitions", m.transitions},
+                            {"stingers_played", m.stingersPlayed},
+                            {"stingers_rejected", m.stingersRejected}};
     }
     if (const music::BankPlayer* banks = music::findBankPlayer(scene->instance)) {
         int64_t triggers = 0, plays = 0, dropped = 0, repeats = 0;
@@ -138,7 +141,10 @@ int runRender(const RenderArgs& args) {
         }
         std::printf("banks      %d banks, %lld triggers, %lld plays, %lld dropped, %lld immediate repeats\n",
                     bankCount, (long long)triggers, (long long)plays, (long long)dropped, (long long)repeats);
-        modules["banks"] = {{"banks", bankCount}, {"triggers", triggers}, {"plays", plays}, {"dropped", dropped},
+        modules["banks"] = {{"banks", bankCount},
+                            {"triggers", triggers},
+                            {"plays", plays},
+                            {"dropped", dropped},
                             {"immediate_repeats", repeats}};
     }
     if (s.faultyNodes > 0)
@@ -162,7 +168,8 @@ int runRender(const RenderArgs& args) {
                             {"real_time_factor", s.realTimeFactor},
                             {"wall_s", s.wallSeconds},
                             {"peak_resident_bytes", s.peakResidentBytes},
-                            {"engine_bytes", memory.total()}, {"sound_bytes", memory.soundBytes},
+                            {"engine_bytes", memory.total()},
+                            {"sound_bytes", memory.soundBytes},
                             {"bytes_per_voice_slot", memory.bytesPerVoiceSlot}};
         if (!modules.empty()) j["modules"] = modules;
         std::ofstream(args.summaryJson) << j.dump(2) << "\n";
@@ -194,7 +201,6 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
         exitCode = runRender(*args);
     });
 }
-
 
 namespace {
 const CommandRegistration kRenderCommandRegistration{"", 10, addRenderCommand};

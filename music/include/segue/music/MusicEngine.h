@@ -57,8 +57,12 @@ public:
 class EngineMusicOutput final : public MusicOutput {
 public:
     explicit EngineMusicOutput(Engine& engine) : m_engine(engine) {}
-    VoiceHandle play(SoundHandle sound, const PlayParams& params) override { return m_engine.play(sound, params); }
-    void stop(VoiceHandle voice, const Fade& fadeOut, int64_t atFrame) override { m_engine.stop(voice, fadeOut, atFrame); }
+    VoiceHandle play(SoundHandle sound, const PlayParams& params) override {
+        return m_engine.play(sound, params);
+    }
+    void stop(VoiceHandle voice, const Fade& fadeOut, int64_t atFrame) override {
+        m_engine.stop(voice, fadeOut, atFrame);
+    }
     void setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame, int64_t rampFrames) override {
         m_engine.setVoiceGain(voice, gainDb, atFrame, rampFrames);
     }
@@ -78,8 +82,8 @@ public:
         Kind kind;
         VoiceHandle voice;
         SoundHandle sound;
-        int64_t frame;       // Play: startFrame; Stop/Gain: atFrame
-        int64_t frames;      // Play: offsetFrames; Stop: fade frames; Gain: ramp frames
+        int64_t frame;  // Play: startFrame; Stop/Gain: atFrame
+        int64_t frames; // Play: offsetFrames; Stop: fade frames; Gain: ramp frames
         double gainDb;
         FadeCurve curve;
     };
@@ -128,20 +132,20 @@ const char* toString(MusicEventType type) noexcept;
 
 struct MusicEvent {
     MusicEventType type = MusicEventType::Beat;
-    int64_t frame = 0;      // engine frame it happens at (for Scheduled events: the frame it will happen at)
+    int64_t frame = 0; // engine frame it happens at (for Scheduled events: the frame it will happen at)
     int64_t requestFrame = 0; // the frame the decision was taken
-    std::string cue;        // cue (or stinger) id; for transitions the destination
-    std::string from;       // transitions: the cue left
-    std::string name;       // marker name, category
-    int64_t bar = 0;        // music bar, 1-based, counted since the music started
-    int beat = 0;           // 1-based beat in the bar
+    std::string cue;          // cue (or stinger) id; for transitions the destination
+    std::string from;         // transitions: the cue left
+    std::string name;         // marker name, category
+    int64_t bar = 0;          // music bar, 1-based, counted since the music started
+    int beat = 0;             // 1-based beat in the bar
 };
 
 struct MusicEngineConfig {
     int sampleRate = 48000;
     uint64_t seed = 0;
-    double lookaheadSeconds = 0.2; // commit margin before a natural cue end
-    bool beatEvents = true;        // Beat and Bar events (off for long simulations)
+    double lookaheadSeconds = 0.2;  // commit margin before a natural cue end
+    bool beatEvents = true;         // Beat and Bar events (off for long simulations)
     size_t eventCapacity = 1 << 16; // events kept until takeEvents(); more are counted and dropped
 };
 
@@ -166,9 +170,11 @@ struct MusicStats {
 class MusicEngine {
 public:
     // [control] `sounds` by scene id, `buses` by scene id ("master" included).
-    static Result<std::unique_ptr<MusicEngine>> create(std::shared_ptr<const Score> score, const MusicEngineConfig& config,
+    static Result<std::unique_ptr<MusicEngine>> create(std::shared_ptr<const Score> score,
+                                                       const MusicEngineConfig& config,
                                                        std::map<std::string, MusicSound> sounds,
-                                                       std::map<std::string, BusHandle> buses, MusicOutput& output);
+                                                       std::map<std::string, BusHandle> buses,
+                                                       MusicOutput& output);
     ~MusicEngine();
     MusicEngine(const MusicEngine&) = delete;
     MusicEngine& operator=(const MusicEngine&) = delete;

@@ -34,8 +34,8 @@ struct MusicLength {
 };
 
 struct MusicFade {
-    MusicLength length{};  // 0 = no fade
-    MusicLength offset{};  // from the sync point to the start of the fade; negative = before it
+    MusicLength length{}; // 0 = no fade
+    MusicLength offset{}; // from the sync point to the start of the fade; negative = before it
     FadeCurve curve = FadeCurve::Linear;
 };
 
@@ -55,13 +55,13 @@ struct MidiTarget {
 
 struct Stem {
     std::string id;
-    std::string sound;   // id in the scene's "sounds" (audio stems)
-    std::string bus;     // scene bus id; empty = the score's bus
+    std::string sound; // id in the scene's "sounds" (audio stems)
+    std::string bus;   // scene bus id; empty = the score's bus
     // MIDI stems: a clip (from a Standard MIDI File or written in the scene) played through `instrument`.
     // Gains (curve + gain_db + the cue's) scale note-on velocities; see docs/scene-format.md.
     std::shared_ptr<const midi::MidiClip> midi;
     MidiTarget instrument;
-    double gainDb = 0.0; // added to the curve
+    double gainDb = 0.0;           // added to the curve
     std::vector<CurvePoint> curve; // empty = always 0 dB
     StemChange changeAt = StemChange::Immediate;
     MusicLength ramp{0.05, LengthUnit::Seconds}; // how long a change takes once allowed
@@ -82,9 +82,9 @@ struct Cue {
     MeterMap meter;
     std::string key;
     double gridBeats = 1.0;
-    double pickupBeats = 0.0; // audio before the entry marker
-    double exitBeats = 16.0;  // entry marker to exit marker (length_bars converted with the meter)
-    double tailBeats = -1.0;  // audio after the exit marker that plays on; -1 = the rest of the file
+    double pickupBeats = 0.0;       // audio before the entry marker
+    double exitBeats = 16.0;        // entry marker to exit marker (length_bars converted with the meter)
+    double tailBeats = -1.0;        // audio after the exit marker that plays on; -1 = the rest of the file
     std::vector<CueMarker> markers; // sorted by beat
     std::vector<std::string> categories;
     double intensityMin = 0.0;
@@ -101,9 +101,9 @@ struct ContainerChild {
 
 struct Container {
     std::string id;
-    SelectorConfig selector{};   // resetTimeoutFrames filled at the score's rate
+    SelectorConfig selector{}; // resetTimeoutFrames filled at the score's rate
     RepetitionScope scope = RepetitionScope::Container;
-    int loopCount = 1;           // Sequence: passes over the children; else picks; 0 = forever
+    int loopCount = 1; // Sequence: passes over the children; else picks; 0 = forever
     std::vector<ContainerChild> children;
 };
 
@@ -113,19 +113,29 @@ struct RuleMatch {
     std::string name;
 };
 
-enum class ExitSync : uint8_t { Immediate, NextGrid, NextBeat, NextBar, NextBars, NextMarker, NamedMarker, ExitMarker, CueEnd };
+enum class ExitSync : uint8_t {
+    Immediate,
+    NextGrid,
+    NextBeat,
+    NextBar,
+    NextBars,
+    NextMarker,
+    NamedMarker,
+    ExitMarker,
+    CueEnd
+};
 enum class EntryMode : uint8_t { EntryMarker, SameBeat, NamedMarker, LastExit };
 
 struct TransitionRule {
     RuleMatch from, to;
     ExitSync exit = ExitSync::NextBar;
-    int everyBars = 1;        // NextBars
-    std::string exitMarker;   // NamedMarker
+    int everyBars = 1;      // NextBars
+    std::string exitMarker; // NamedMarker
     EntryMode entry = EntryMode::EntryMarker;
-    std::string entryMarker;  // EntryMode::NamedMarker
-    int bridge = -1;          // a cue index, or -1
+    std::string entryMarker; // EntryMode::NamedMarker
+    int bridge = -1;         // a cue index, or -1
     MusicFade fadeOut{}, fadeIn{};
-    std::string pointer;      // where the rule is in the file (for reports)
+    std::string pointer; // where the rule is in the file (for reports)
 };
 
 enum class StingerSync : uint8_t { Immediate, NextGrid, NextBeat, NextBar, NextMarker };
@@ -144,13 +154,13 @@ enum class ActionType : uint8_t { SetCategory, SetIntensity, Stinger, Stop, Over
 
 struct ScriptAction {
     ActionType type = ActionType::SetCategory;
-    int64_t frame = -1;    // from "time_s"; -1 when given as bar:beat
-    int64_t bar = 0;       // 1-based music bar (counted since the music started) for "at"
-    int beat = 1;          // 1-based beat in that bar
-    std::string name;      // category, stinger or cue id
-    double value = 0.0;    // intensity
+    int64_t frame = -1; // from "time_s"; -1 when given as bar:beat
+    int64_t bar = 0;    // 1-based music bar (counted since the music started) for "at"
+    int beat = 1;       // 1-based beat in that bar
+    std::string name;   // category, stinger or cue id
+    double value = 0.0; // intensity
     int64_t rampFrames = 0;
-    MusicFade fade{};      // Stop
+    MusicFade fade{};                    // Stop
     ExitSync sync = ExitSync::Immediate; // Stop
     std::string pointer;
 };

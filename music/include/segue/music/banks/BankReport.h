@@ -46,7 +46,7 @@ struct BankReport {
 
 // [control] The set's events repeat every max(scriptDurationSeconds, last event + 1 s).
 Result<BankReport> simulateBanks(std::shared_ptr<const BankSet> set, const BankReportOptions& options);
-std::string formatBankReport(const BankReport& report);   // a table for a terminal
-std::string bankReportJson(const BankReport& report);     // JSON text
+std::string formatBankReport(const BankReport& report); // a table for a terminal
+std::string bankReportJson(const BankReport& report);   // JSON text
 
 } // namespace segue::music

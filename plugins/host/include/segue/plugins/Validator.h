@@ -13,7 +13,8 @@
 //                 consistent with the kind, plugin->desc is the descriptor
 //   params        finite metadata, min < max, default in range, unique ids and names, stepped bounds whole,
 //                 enum names unique, value -> text -> value round trip, get_value = default
-//   process       silence, noise, impulses and denormal input at 22.05 .. 192 kHz, block sizes 1 .. 8192 drawn
+//   process       silence, noise, impulses and denormal input at 22.05 .. 192 kHz, block sizes 1 .. 8192
+//   drawn
 //                 per call: no NaN, Inf, subnormal or runaway (> +40 dBFS) output
 //   reset         reset() and deactivate/activate give the output of a fresh instance, bit for bit
 //   midi          random and inconsistent MIDI (note-off without note-on, repeated note-ons, running garbage,
@@ -50,14 +51,14 @@ inline std::atomic<bool> g_interposed{false};
 } // namespace rt
 
 struct ValidateOptions {
-    std::string path;                  // the plug-in library, or "lv2:<URI>": an LV2 plug-in through the bridge
-                                       // segue-lv2.so (segue/plugins/Lv2Host.h)
-    std::string id;                    // only this plug-in (empty = every plug-in of the library)
+    std::string path; // the plug-in library, or "lv2:<URI>": an LV2 plug-in through the bridge
+                      // segue-lv2.so (segue/plugins/Lv2Host.h)
+    std::string id;   // only this plug-in (empty = every plug-in of the library)
     uint64_t seed = 1;
-    int strictness = 5;                // 1 (quick) .. 10 (every rate, longest runs, exact comparisons)
-    double timeoutSeconds = 60.0;      // per test
-    std::vector<std::string> only;     // run only these tests (empty = all)
-    std::string probeExecutable;       // segue-plugin-probe; empty = found next to this program
+    int strictness = 5;            // 1 (quick) .. 10 (every rate, longest runs, exact comparisons)
+    double timeoutSeconds = 60.0;  // per test
+    std::vector<std::string> only; // run only these tests (empty = all)
+    std::string probeExecutable;   // segue-plugin-probe; empty = found next to this program
 };
 
 struct TestResult {
