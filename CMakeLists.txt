@@ -12,6 +12,7 @@ option(SEGUE_BUILD_TOOLS "Build the segue command line" ON)
 option(SEGUE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SEGUE_WITH_OPENAL "Compare against OpenAL Soft in segue bench mixer when it is installed" ON)
 option(SEGUE_LONG_TESTS "Register the long forms of the soak and stress tests" OFF)
+option(SEGUE_FUZZ "Build the fuzz targets as libFuzzer binaries (clang; docs/reliability.md)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -22,6 +23,11 @@ add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic -W
 
 if(SEGUE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SEGUE_FUZZ)
+  # Coverage for libFuzzer in every library the targets reach; the targets link the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

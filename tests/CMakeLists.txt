@@ -72,7 +72,6 @@ catch_discover_tests(segue_stress_tests PROPERTIES LABELS "stress")
 # (tests/fuzz/corpus/<target>/, ctest fuzz.replay.*) and runs a short seeded mutation session
 # (fuzz.mutate.*, SEGUE_FUZZ_MUTATIONS inputs); configured with clang and -DSEGUE_FUZZ=ON they are
 # libFuzzer binaries for long sessions (docs/reliability.md).
-option(SEGUE_FUZZ "Build the fuzz targets with libFuzzer (clang)" OFF)
 set(SEGUE_FUZZ_MUTATIONS 3000 CACHE STRING "Inputs per target in the ctest mutation session")
 set(segue_fuzz_targets scene:FuzzScene:segue_core audio:FuzzAudioFile:segue_core)
 if(TARGET segue_music)
@@ -90,8 +89,7 @@ foreach(entry ${segue_fuzz_targets})
   set(source ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${source}.cpp)
   if(SEGUE_FUZZ)
     add_executable(segue_fuzz_${target} ${source})
-    target_compile_options(segue_fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_options(segue_fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(segue_fuzz_${target} PRIVATE -fsanitize=fuzzer)
   else()
     add_executable(segue_fuzz_${target} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/ReplayMain.cpp)
     add_test(NAME fuzz.mutate.${target} COMMAND segue_fuzz_${target} --mutate ${SEGUE_FUZZ_MUTATIONS} --seed 1

@@ -9,13 +9,15 @@ cmake --preset sanitize > /dev/null
 # The fuzz targets that exist in this configuration (segue_fuzz_<name>), from the generated build files.
 targets=$(cmake --build --preset sanitize --target help) # (kept: grep -q in a pipe would SIGPIPE it)
 fuzz_targets=$(sed -n 's/^\.\.\. \(segue_fuzz_[a-z-]*\).*/\1/p' <<< "$targets" | sort -u)
-# The plug-in tests are left to the release build: their validator runs every built-in in child
-# processes at the highest strictness, which under ASan costs minutes for little (the host code they
-# cover runs here through the core, music and fuzz binaries too).
+# The core unit tests and the stress tests; the music and plug-in code runs here through the fuzz
+# targets. The music and plug-in test binaries add ~5 minutes to CI: run them with SEGUE_SANITIZE_ALL=1
+# (docs/reliability.md).
 test_targets="segue_core_tests segue_stress_tests"
-for t in segue_music_tests; do
-  if grep -qx "\.\.\. $t" <<< "$targets"; then test_targets="$test_targets $t"; fi
-done
+if [[ "${SEGUE_SANITIZE_ALL:-0}" == 1 ]]; then
+  for t in segue_music_tests segue_plugins_tests; do
+    if grep -qx "\.\.\. $t" <<< "$targets"; then test_targets="$test_targets $t"; fi
+  done
+fi
 cmake --build --preset sanitize --target $test_targets $fuzz_targets
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
