@@ -8,6 +8,7 @@
 //   sustained    10,000 triggers per second into the engine, rendered: control and render time
 //   per voice    the render cost of held bank voices (32 .. 512) against an idle engine
 //   report       `segue music bank-report` speed on the slot-machine demo (simulated hours per second)
+#include "BenchClock.h"
 #include "Commands.h"
 #include "commands/SceneSetup.h"
 
@@ -44,14 +45,9 @@ constexpr int kBanks = 8;
 constexpr int kPolyphony = 32;
 constexpr int kTriggersPerSecond = 10000;
 
-// Times are the calling thread's CPU time: the figures hold on a machine shared with other work.
+// Times are the calling thread's CPU time (BenchClock.h).
 struct Clock {
-    using time_point = double;
-    static double now() {
-        timespec ts{};
-        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-        return double(ts.tv_sec) + double(ts.tv_nsec) * 1e-9;
-    }
+    static double now() { return threadCpuSeconds(); }
 };
 double since(double t) {
     return Clock::now() - t;

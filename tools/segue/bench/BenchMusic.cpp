@@ -10,6 +10,7 @@
 //                    timeline. Control (music engine + timeline) and render are timed apart.
 //   report           `segue music report` on the synthetic score and on content/score.json with its
 //                    session script
+#include "BenchClock.h"
 #include "Commands.h"
 
 #include "segue/core/AudioFile.h"
@@ -48,14 +49,9 @@ constexpr int kBlock = 512;
 constexpr int kCategories = 8;
 constexpr int kCuesPerCategory = 4;
 
-// Times are the calling thread's CPU time: the figures hold on a machine shared with other work.
+// Times are the calling thread's CPU time (BenchClock.h).
 struct Clock {
-    using time_point = double;
-    static double now() {
-        timespec ts{};
-        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-        return double(ts.tv_sec) + double(ts.tv_nsec) * 1e-9;
-    }
+    static double now() { return threadCpuSeconds(); }
 };
 double since(double t) {
     return Clock::now() - t;

@@ -8,6 +8,7 @@
 // The plug-ins run through their C ABI, as a host runs them (plugins/builtin/common/OfflineRunner.h). The
 // cost is the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), fastest of 3 runs of 4000 blocks: on a shared
 // machine wall-clock time also counts the time other processes held the core (it is in the JSON too).
+#include "BenchClock.h"
 #include "Commands.h"
 
 #include "../../../plugins/builtin/common/OfflineRunner.h"
@@ -73,9 +74,7 @@ std::unique_ptr<plugins::PluginInstance> instantiate(const std::string& id, cons
 }
 
 double threadCpuNs() {
-    timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return 1e9 * double(t.tv_sec) + double(t.tv_nsec);
+    return 1e9 * threadCpuSeconds();
 }
 
 struct Cost {
