@@ -22,6 +22,15 @@ segue_result checkFrame(const char* function, const char* name, int64_t value, i
                                                   std::to_string(value));
 }
 
+// The arguments of a gain change: gain_db in -300..24, at_frame and ramp_frames >= -1.
+segue_result checkGainChange(const char* function, double gainDb, int64_t atFrame, int64_t rampFrames) {
+    if (!(gainDb >= -300.0 && gainDb <= 24.0))
+        return fail(SEGUE_ERROR_INVALID_ARGUMENT,
+                    std::string(function) + ": gain_db: expected -300..24, found " + std::to_string(gainDb));
+    if (const segue_result r = checkFrame(function, "at_frame", atFrame, -1); r != SEGUE_OK) return r;
+    return checkFrame(function, "ramp_frames", rampFrames, -1);
+}
+
 } // namespace
 
 extern "C" {
@@ -166,12 +175,7 @@ segue_result segue_bus_set_gain(segue_engine* engine, segue_bus bus, double gain
                                 int64_t ramp_frames) {
     static const char* const kFunction = "segue_bus_set_gain";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
-        if (!(gain_db >= -300.0 && gain_db <= 24.0))
-            return fail(SEGUE_ERROR_INVALID_ARGUMENT, std::string(kFunction) +
-                                                          ": gain_db: expected -300..24, found " +
-                                                          std::to_string(gain_db));
-        if (const segue_result r = checkFrame(kFunction, "at_frame", at_frame, -1); r != SEGUE_OK) return r;
-        if (const segue_result r = checkFrame(kFunction, "ramp_frames", ramp_frames, -1); r != SEGUE_OK)
+        if (const segue_result r = checkGainChange(kFunction, gain_db, at_frame, ramp_frames); r != SEGUE_OK)
             return r;
         if (bus.id == 0) return fail(SEGUE_ERROR_INVALID_HANDLE, std::string(kFunction) + ": bus {0}");
         e.engine->setBusGain(BusHandle{bus.id}, gain_db, at_frame, ramp_frames);
@@ -259,12 +263,7 @@ segue_result segue_voice_set_gain(segue_engine* engine, segue_voice voice, doubl
                                   int64_t ramp_frames) {
     static const char* const kFunction = "segue_voice_set_gain";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
-        if (!(gain_db >= -300.0 && gain_db <= 24.0))
-            return fail(SEGUE_ERROR_INVALID_ARGUMENT, std::string(kFunction) +
-                                                          ": gain_db: expected -300..24, found " +
-                                                          std::to_string(gain_db));
-        if (const segue_result r = checkFrame(kFunction, "at_frame", at_frame, -1); r != SEGUE_OK) return r;
-        if (const segue_result r = checkFrame(kFunction, "ramp_frames", ramp_frames, -1); r != SEGUE_OK)
+        if (const segue_result r = checkGainChange(kFunction, gain_db, at_frame, ramp_frames); r != SEGUE_OK)
             return r;
         if (!validVoiceHandle(e, voice))
             return fail(SEGUE_ERROR_INVALID_HANDLE, std::string(kFunction) + ": voice " +
