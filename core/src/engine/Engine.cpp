@@ -367,7 +367,7 @@ Result<void> Engine::setInserts(BusHandle bus, std::vector<std::shared_ptr<Node>
     if (inserts.size() > size_t(kMaxInsertsPerBus))
         return makeError(ErrorCode::CapacityExceeded,
                          "bus " + busLabel(m.buses, b) + ": at most 16 inserts, found " + std::to_string(inserts.size()));
-    const NodePrepare prepare{m.config.sampleRate, m.config.blockFrames, m.channels};
+    const NodePrepare prepare{m.config.sampleRate, m.config.blockFrames, m.channels, m.config.renderMode};
     for (size_t i = 0; i < inserts.size(); ++i) {
         if (!inserts[i]) return makeError(ErrorCode::InvalidArgument, "setInserts: null node");
         if (auto ok = inserts[i]->prepare(prepare); !ok)

@@ -60,7 +60,8 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
 
     const NodePrepare prepare{.sampleRate = config.sampleRate,
                               .maxBlockFrames = config.blockFrames,
-                              .channels = config.outputChannels};
+                              .channels = config.outputChannels,
+                              .renderMode = config.renderMode};
     std::vector<std::vector<std::shared_ptr<Node>>> chains(scene.buses.size());
     for (size_t i = 0; i < scene.buses.size(); ++i) {
         for (size_t j = 0; j < scene.buses[i].inserts.size(); ++j) {

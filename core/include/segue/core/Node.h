@@ -9,6 +9,7 @@
 // retired.
 
 #include "segue/core/Error.h"
+#include "segue/core/Types.h"
 
 #include <cstdint>
 #include <string>
@@ -29,6 +30,10 @@ struct NodePrepare {
     int sampleRate = 48000;
     int maxBlockFrames = 512;
     int channels = 2;
+    // Offline: the engine renders faster than real time (to a file) and is not on a real-time thread,
+    // so a node may do work inside process() that would otherwise wait for another thread (a plug-in's
+    // worker runs synchronously): the render is then the same on every run.
+    RenderMode renderMode = RenderMode::RealTime;
 };
 
 struct ProcessContext {
