@@ -22,6 +22,21 @@ foreach(module music plugins)
     catch_discover_tests(segue_${module}_tests PROPERTIES LABELS "unit;${module}")
   endif()
 endforeach()
+# The LV2 tests' own plug-in that uses the worker (tests/plugins/lv2/worker-probe.lv2): a bundle in the build
+# tree, which tests/plugins/lv2/Lv2WorkerTests.cpp puts on LV2_PATH.
+if(TARGET segue_plugins_tests)
+  set(SEGUE_TEST_LV2_DIR ${CMAKE_CURRENT_BINARY_DIR}/lv2)
+  set(probe_source ${CMAKE_CURRENT_SOURCE_DIR}/plugins/lv2/worker-probe.lv2)
+  add_library(segue_test_lv2_worker_probe MODULE ${probe_source}/worker_probe.c)
+  set_target_properties(segue_test_lv2_worker_probe PROPERTIES PREFIX "" OUTPUT_NAME "worker_probe"
+    LIBRARY_OUTPUT_DIRECTORY ${SEGUE_TEST_LV2_DIR}/segue-worker-probe.lv2 C_VISIBILITY_PRESET hidden)
+  target_link_options(segue_test_lv2_worker_probe PRIVATE LINKER:--no-undefined)
+  foreach(ttl manifest.ttl worker_probe.ttl)
+    configure_file(${probe_source}/${ttl} ${SEGUE_TEST_LV2_DIR}/segue-worker-probe.lv2/${ttl} COPYONLY)
+  endforeach()
+  add_dependencies(segue_plugins_tests segue_test_lv2_worker_probe)
+  target_compile_definitions(segue_plugins_tests PRIVATE SEGUE_TEST_LV2_DIR="${SEGUE_TEST_LV2_DIR}")
+endif()
 
 # Real-time safety: this binary interposes malloc, free, pthread locks and read/write, so it is kept apart.
 add_executable(segue_rt_tests ${CMAKE_CURRENT_SOURCE_DIR}/rt/RealtimeSafetyTests.cpp

@@ -12,10 +12,14 @@ namespace segue::plugins {
 
 const char* toString(FaultReason reason) noexcept {
     switch (reason) {
-    case FaultReason::None: return "none";
-    case FaultReason::NotFinite: return "NaN or Inf output";
-    case FaultReason::Runaway: return "runaway output (above +40 dBFS)";
-    case FaultReason::ProcessError: return "process() returned an error (or threw)";
+    case FaultReason::None:
+        return "none";
+    case FaultReason::NotFinite:
+        return "NaN or Inf output";
+    case FaultReason::Runaway:
+        return "runaway output (above +40 dBFS)";
+    case FaultReason::ProcessError:
+        return "process() returned an error (or threw)";
     }
     return "?";
 }
@@ -67,16 +71,22 @@ Result<std::shared_ptr<PluginNode>> PluginNode::create(const std::string& id) {
 
 Result<void> PluginNode::setParameter(const std::string& name, double value) {
     const ParamDesc* p = m_instance->findParam(name);
-    if (!p) return makeError(ErrorCode::NotFound, "plug-in '" + m_instance->info().id + "' has no parameter '" + name + "'");
+    if (!p)
+        return makeError(ErrorCode::NotFound,
+                         "plug-in '" + m_instance->info().id + "' has no parameter '" + name + "'");
     m_pendingParams.emplace_back(p->id, value);
     return {};
 }
 
-Result<void> PluginNode::loadState(const std::string& bytes) { return m_instance->loadState(bytes); }
+Result<void> PluginNode::loadState(const std::string& bytes) {
+    return m_instance->loadState(bytes);
+}
 
 Result<void> PluginNode::mapCc(int channel, int cc, const std::string& paramName) {
     const ParamDesc* p = m_instance->findParam(paramName);
-    if (!p) return makeError(ErrorCode::NotFound, "plug-in '" + m_instance->info().id + "' has no parameter '" + paramName + "'");
+    if (!p)
+        return makeError(ErrorCode::NotFound,
+                         "plug-in '" + m_instance->info().id + "' has no parameter '" + paramName + "'");
     if (cc < 0 || cc > 127 || channel < -1 || channel > 15)
         return makeError(ErrorCode::InvalidArgument, "a CC mapping needs cc 0..127 and channel -1..15");
     for (int ch = 0; ch < 16; ++ch)
@@ -94,18 +104,23 @@ ParameterInfo PluginNode::parameterInfo(int index) const {
 Result<void> PluginNode::prepare(const NodePrepare& prepare) {
     SEGUE_ASSERT_THREAD(ThreadRole::Control);
     if (prepare.sampleRate <= 0 || prepare.maxBlockFrames <= 0 || prepare.channels <= 0)
-        return makeError(ErrorCode::InvalidArgument, "plugin: prepare needs a positive rate, block size and channel count");
+        return makeError(ErrorCode::InvalidArgument,
+                         "plugin: prepare needs a positive rate, block size and channel count");
     m_instance->setParams(m_pendingParams);
     m_pendingParams.clear();
-    if (Result<void> r = m_instance->activate(double(prepare.sampleRate), 1, uint32_t(prepare.maxBlockFrames)); !r)
+    if (Result<void> r =
+            m_instance->activate(double(prepare.sampleRate), 1, uint32_t(prepare.maxBlockFrames));
+        !r)
         return r;
     m_sampleRate = double(prepare.sampleRate);
     m_maxFrames = prepare.maxBlockFrames;
+    m_renderMode = prepare.renderMode;
     m_pluginInputs = m_instance->inputChannels();
     m_pluginOutputs = m_instance->outputChannels();
     m_outputStorage.assign(size_t(m_pluginOutputs) * size_t(m_maxFrames), 0.0f);
     m_outputs.resize(size_t(m_pluginOutputs));
-    for (int c = 0; c < m_pluginOutputs; ++c) m_outputs[size_t(c)] = m_outputStorage.data() + size_t(c) * size_t(m_maxFrames);
+    for (int c = 0; c < m_pluginOutputs; ++c)
+        m_outputs[size_t(c)] = m_outputStorage.data() + size_t(c) * size_t(m_maxFrames);
     m_inputs.assign(size_t(std::max(m_pluginInputs, 1)), nullptr);
     m_latencyFrames = int(m_instance->latencyFrames());
     const uint32_t tail = m_instance->tailFrames();
@@ -114,14 +129,16 @@ Result<void> PluginNode::prepare(const NodePrepare& prepare) {
 }
 
 void PluginNode::reset() noexcept {
-    if (m_instance->active() && m_instance->plugin()->reset) m_instance->plugin()->reset(m_instance->plugin());
+    if (m_instance->active() && m_instance->plugin()->reset)
+        m_instance->plugin()->reset(m_instance->plugin());
 }
 
 ProcessStatus PluginNode::fault(const ProcessContext& context, FaultReason reason) noexcept {
     m_faultReason.store(reason, std::memory_order_release);
     m_faulted.store(true, std::memory_order_release);
     if (m_instrument)
-        for (int c = 0; c < context.channels; ++c) std::fill(context.outputs[c], context.outputs[c] + context.frames, 0.0f);
+        for (int c = 0; c < context.channels; ++c)
+            std::fill(context.outputs[c], context.outputs[c] + context.frames, 0.0f);
     // An effect leaves its input in the buffers: bypassed, as if it were not in the chain.
     return ProcessStatus::Faulted;
 }
@@ -130,7 +147,8 @@ ProcessStatus PluginNode::process(const ProcessContext& context) noexcept {
     const int frames = context.frames;
     if (m_faulted.load(std::memory_order_relaxed) || !m_instance->active() || frames > m_maxFrames) {
         if (m_instrument) {
-            for (int c = 0; c < context.channels; ++c) std::fill(context.outputs[c], context.outputs[c] + frames, 0.0f);
+            for (int c = 0; c < context.channels; ++c)
+                std::fill(context.outputs[c], context.outputs[c] + frames, 0.0f);
             return ProcessStatus::Sleep;
         }
         return context.inputSilent ? ProcessStatus::Sleep : ProcessStatus::Continue;
@@ -162,7 +180,8 @@ ProcessStatus PluginNode::process(const ProcessContext& context) noexcept {
         EventSlot& slot = m_events[m_eventCount];
         if (e.type == NodeEventType::Parameter) {
             slot.param = segue_event_param_value{};
-            slot.param.header = segue_event_header{uint32_t(sizeof slot.param), frame, SEGUE_EVENT_PARAM_VALUE, 0};
+            slot.param.header =
+                segue_event_header{uint32_t(sizeof slot.param), frame, SEGUE_EVENT_PARAM_VALUE, 0};
             slot.param.param_id = e.parameterId;
             slot.param.value = e.value;
             ++m_eventCount;
@@ -174,15 +193,18 @@ ProcessStatus PluginNode::process(const ProcessContext& context) noexcept {
             if (learn >= 0) {
                 int64_t expected = learn;
                 if (m_learnParam.compare_exchange_strong(expected, -1, std::memory_order_acq_rel))
-                    for (int ch = 0; ch < 16; ++ch) m_ccMap[size_t(ch * 128 + (e.midi[1] & 0x7F))] = learn + 1;
+                    for (int ch = 0; ch < 16; ++ch)
+                        m_ccMap[size_t(ch * 128 + (e.midi[1] & 0x7F))] = learn + 1;
             }
             if (const int64_t mapped = m_ccMap[key]; mapped > 0) {
                 const ParamDesc* p = m_instance->findParam(uint32_t(mapped - 1));
                 if (p) {
-                    double value = p->minValue + (double(e.midi[2] & 0x7F) / 127.0) * (p->maxValue - p->minValue);
+                    double value =
+                        p->minValue + (double(e.midi[2] & 0x7F) / 127.0) * (p->maxValue - p->minValue);
                     if (p->stepped()) value = std::round(value);
                     slot.param = segue_event_param_value{};
-                    slot.param.header = segue_event_header{uint32_t(sizeof slot.param), frame, SEGUE_EVENT_PARAM_VALUE, 0};
+                    slot.param.header =
+                        segue_event_header{uint32_t(sizeof slot.param), frame, SEGUE_EVENT_PARAM_VALUE, 0};
                     slot.param.param_id = p->id;
                     slot.param.value = value;
                     ++m_eventCount;
@@ -196,13 +218,15 @@ ProcessStatus PluginNode::process(const ProcessContext& context) noexcept {
         ++m_eventCount;
     }
 
-    for (int c = 0; c < m_pluginInputs; ++c) m_inputs[size_t(c)] = context.inputs[std::min(c, context.channels - 1)];
+    for (int c = 0; c < m_pluginInputs; ++c)
+        m_inputs[size_t(c)] = context.inputs[std::min(c, context.channels - 1)];
     const segue_input_events in{this, &PluginNodeAbi::size, &PluginNodeAbi::get};
     const segue_output_events out{this, &PluginNodeAbi::push};
     segue_process p{};
     p.steady_frame = context.engineFrame;
     p.frames_count = uint32_t(frames);
-    p.flags = context.inputSilent ? SEGUE_PROCESS_INPUT_SILENT : 0u;
+    p.flags = (context.inputSilent ? SEGUE_PROCESS_INPUT_SILENT : 0u) |
+              (m_renderMode == RenderMode::Offline ? SEGUE_PROCESS_OFFLINE : 0u);
     p.input_channels = uint32_t(m_pluginInputs);
     p.inputs = m_pluginInputs > 0 ? m_inputs.data() : nullptr;
     p.output_channels = uint32_t(m_pluginOutputs);
@@ -211,7 +235,8 @@ ProcessStatus PluginNode::process(const ProcessContext& context) noexcept {
     p.out_events = &out;
     const segue_plugin* plugin = m_instance->plugin();
     const segue_process_status status = plugin->process(plugin, &p);
-    if (status != SEGUE_PROCESS_CONTINUE && status != SEGUE_PROCESS_SLEEP) return fault(context, FaultReason::ProcessError);
+    if (status != SEGUE_PROCESS_CONTINUE && status != SEGUE_PROCESS_SLEEP)
+        return fault(context, FaultReason::ProcessError);
 
     // The check: every sample finite and at most +40 dBFS (the comparison is false for NaN).
     for (int c = 0; c < m_pluginOutputs; ++c) {
@@ -226,7 +251,8 @@ ProcessStatus PluginNode::process(const ProcessContext& context) noexcept {
     if (context.channels == 1 && m_pluginOutputs >= 2) {
         const float* l = m_outputs[0];
         const float* r = m_outputs[1];
-        for (int i = 0; i < frames; ++i) context.outputs[0][i] = 0.5f * (l[i] + r[i]);
+        for (int i = 0; i < frames; ++i)
+            context.outputs[0][i] = 0.5f * (l[i] + r[i]);
     } else {
         for (int c = 0; c < context.channels; ++c) {
             const float* y = m_outputs[size_t(std::min(c, m_pluginOutputs - 1))];

@@ -336,6 +336,7 @@ private:
         m_capacity = maxFrames;
         m_workerIface = static_cast<const LV2_Worker_Interface*>(
             lilv_instance_get_extension_data(m_instance, LV2_WORKER__interface));
+        m_worker->attach(m_workerIface, lilv_instance_get_handle(m_instance));
         m_stateIface = static_cast<const LV2_State_Interface*>(
             lilv_instance_get_extension_data(m_instance, LV2_STATE__interface));
         m_zeros.assign(maxFrames, 0.0f);
@@ -372,7 +373,12 @@ private:
 
     void freeInstance() {
         if (!m_instance) return;
-        if (m_worker) m_worker->stop();
+        if (m_worker) {
+            m_worker->stop();
+            // The worker spec: work scheduled with success is passed to work() eventually (a plug-in frees
+            // what it no longer needs that way). Its answers have no run() left to go to.
+            m_worker->runPendingHere();
+        }
         lilv_instance_free(m_instance);
         m_instance = nullptr;
         m_worker.reset();
@@ -388,10 +394,14 @@ private:
         if (!m_instance && !instantiate(rate, maxFrames)) return false;
         m_maxFrames = maxFrames;
         lilv_instance_activate(m_instance);
+        // Work scheduled while inactive (a state restore's) is done now, on [main], in either render mode.
         m_worker->runPendingHere();
-        m_worker->start(m_workerIface, lilv_instance_get_handle(m_instance));
         m_active = true;
         settle();
+        // The thread starts after settle(): what settle's run() schedules waits in the ring, so whichever
+        // mode the first process() call picks, it is done before that call's run().
+        m_worker->start();
+        m_renderModeKnown = false;
         return true;
     }
 
@@ -480,6 +490,14 @@ private:
 
     segue_process_status process(const segue_process& p) noexcept {
         if (!m_active || p.frames_count == 0 || p.frames_count > m_maxFrames) return SEGUE_PROCESS_ERROR;
+        if (!m_renderModeKnown) {
+            // The first call of the activation says how the host renders, for the whole activation
+            // (SEGUE_PROCESS_OFFLINE does not change before deactivate). Offline, the worker runs inline:
+            // work scheduled in run() is done there and answered after it, so the render is the same on
+            // every run. Joining the idle worker thread waits, which an offline render allows.
+            m_renderModeKnown = true;
+            if ((p.flags & SEGUE_PROCESS_OFFLINE) != 0) m_worker->runInline();
+        }
         const DenormalsOff denormalsOff; // as on the engine's audio thread, whoever calls
         const uint32_t frames = p.frames_count;
         uint32_t start = 0;
@@ -554,7 +572,8 @@ private:
     bool restoreProps(const std::vector<Prop>& props) {
         if (!m_stateIface || !m_stateIface->restore) return props.empty();
         // No worker:schedule: restore is called on [main] while the instance does not run, so the plug-in
-        // restores synchronously (a schedule here made eg-sampler crash in its scheduled restore).
+        // restores synchronously (a schedule here made eg-sampler crash in its scheduled restore). That is
+        // the same in both render modes: a restored state is complete before the next process() call.
         const LV2_Feature* features[] = {&m_featureStore[6], &m_featureStore[7], nullptr};
         const LV2_State_Status status = m_stateIface->restore(
             lilv_instance_get_handle(m_instance), &retrieveProp, const_cast<std::vector<Prop>*>(&props),
@@ -708,6 +727,7 @@ private:
     std::vector<float*> m_scratchOut;
     std::vector<Prop> m_pendingProps; // a loaded state's properties, for the instance not made yet
     bool m_active = false;
+    bool m_renderModeKnown = false; // [audio] the activation's first process() call has set the worker mode
 
     // Port values: written by [main] while inactive and by the audio thread in process().
     std::vector<double> m_values;  // per parameter

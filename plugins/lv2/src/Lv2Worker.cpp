@@ -67,23 +67,44 @@ Worker::~Worker() {
     sem_destroy(&m_semaphore);
 }
 
-void Worker::start(const LV2_Worker_Interface* iface, LV2_Handle handle) {
+void Worker::attach(const LV2_Worker_Interface* iface, LV2_Handle handle) {
     stop();
     m_iface = iface;
     m_handle = handle;
+}
+
+void Worker::start() {
+    stop();
     if (!m_iface || !m_iface->work) return;
     m_stop.store(false, std::memory_order_release);
     m_thread = std::thread([this] { loop(); });
 }
 
-void Worker::stop() {
+void Worker::joinThread() noexcept {
     if (!m_thread.joinable()) return;
     m_stop.store(true, std::memory_order_release);
     sem_post(&m_semaphore);
     m_thread.join();
 }
 
+void Worker::stop() {
+    joinThread();
+    m_inline = false; // requests made while inactive wait for the next activation (runPendingHere)
+}
+
+void Worker::runInline() {
+    joinThread();
+    m_inline = true;
+    runPendingHere();
+}
+
 LV2_Worker_Status Worker::schedule(uint32_t size, const void* data) noexcept {
+    if (m_inline) {
+        // Offline: the work happens now, inside the plug-in's run() (or work_response()); what it responds
+        // is delivered after this run().
+        if (!m_iface || !m_iface->work) return LV2_WORKER_ERR_UNKNOWN;
+        return m_iface->work(m_handle, &Worker::respond, this, size, data);
+    }
     if (!m_requests.write(data, size)) {
         m_dropped.fetch_add(1, std::memory_order_relaxed);
         return LV2_WORKER_ERR_NO_SPACE;
@@ -122,8 +143,14 @@ void Worker::runPendingHere() {
 void Worker::deliver() noexcept {
     if (!m_iface) return;
     uint32_t size = 0;
+    // In Inline mode a work_response() that schedules work (eg-sampler frees the old sample that way) gets
+    // that work's responses into the ring at once: they are delivered in this loop too. The bound stops a
+    // plug-in whose responses keep asking for more from holding the thread forever (the rest wait for the
+    // next run()); no ring can hold more records than this at once.
+    size_t budget = kRingBytes / sizeof(uint32_t);
     if (m_iface->work_response)
-        while (m_responses.read(m_deliverBuffer.data(), uint32_t(m_deliverBuffer.size()), size))
+        while (budget-- > 0 &&
+               m_responses.read(m_deliverBuffer.data(), uint32_t(m_deliverBuffer.size()), size))
             m_iface->work_response(m_handle, size, m_deliverBuffer.data());
     if (m_iface->end_run) m_iface->end_run(m_handle);
 }

@@ -1,12 +1,19 @@
 #pragma once
-// The LV2 worker extension for one instance: schedule_work() (called by the plug-in inside run(), on the
-// audio thread) writes a request into a lock-free single-producer/single-consumer ring and posts a
-// semaphore; the worker thread runs work(), whose respond() writes into a second ring; the audio thread
-// delivers the responses after run() (work_response, then end_run). Nothing on the audio thread waits: a
-// full ring makes schedule_work return LV2_WORKER_ERR_NO_SPACE (counted).
+// The LV2 worker extension for one instance, in two modes chosen per activation:
+//   - Thread (real-time renders): schedule_work() (called by the plug-in inside run(), on the audio
+//     thread) writes a request into a lock-free single-producer/single-consumer ring and posts a
+//     semaphore; the worker thread runs work(), whose respond() writes into a second ring; the audio
+//     thread delivers the responses after run() (work_response, then end_run). Nothing on the audio thread
+//     waits: a full ring makes schedule_work return LV2_WORKER_ERR_NO_SPACE (counted).
+//   - Inline (offline renders, SEGUE_PROCESS_OFFLINE): schedule_work() calls work() at once on the calling
+//     thread, as the worker spec allows a host that is not real-time; its responses still go through the
+//     response ring and are delivered after that same run(), so where the work takes effect depends on the
+//     block, never on thread timing. work() may allocate and wait there (it is the plug-in's own job).
 //
-// Threads: start()/stop() [control]; schedule() [audio] (or [control] before start: kept until start);
-// deliver() [audio]; the worker thread is private.
+// Threads: attach()/start()/stop()/runPendingHere() [control]; schedule() [audio] (or [control] while
+// inactive, from a state restore: queued until runPendingHere() or the thread); deliver() and runInline()
+// [audio]; the worker thread is private. In Inline mode the worker thread is not running, so work() is
+// never called from two threads at once.
 #include <lv2/worker/worker.h>
 
 #include <semaphore.h>
@@ -46,20 +53,29 @@ public:
     Worker(const Worker&) = delete;
     Worker& operator=(const Worker&) = delete;
 
-    // [control] The plug-in's interface and handle; starts the thread.
-    void start(const LV2_Worker_Interface* iface, LV2_Handle handle);
+    // [control] The plug-in's interface (nullptr: it has none) and handle, right after instantiation.
+    void attach(const LV2_Worker_Interface* iface, LV2_Handle handle);
+    // [control] At activation: Thread mode, the worker thread started (the render mode is known only at
+    // the first process() call). stop() at deactivation joins it; requests it had not taken stay queued.
+    void start();
     void stop();
+    // [audio] Inline mode until the next start(): joins the worker thread (it finishes the request it is
+    // running), then runs the requests it had not taken, here. Waits: offline renders only.
+    void runInline();
     // [audio] For LV2_Worker_Schedule.
     LV2_Worker_Status schedule(uint32_t size, const void* data) noexcept;
-    // [audio] After run(): responses, then end_run.
+    // [audio] After run(): responses (including those of work scheduled by work_response itself, in
+    // Inline mode), then end_run.
     void deliver() noexcept;
-    // [control] Runs pending requests on the calling thread (state restore, or no thread started).
+    // [control] Runs pending requests on the calling thread (at activation, after a state restore while
+    // inactive); also [audio] inside runInline().
     void runPendingHere();
     int64_t dropped() const noexcept { return m_dropped.load(std::memory_order_relaxed); }
     LV2_Worker_Schedule* feature() noexcept { return &m_schedule; }
 
 private:
     void loop();
+    void joinThread() noexcept;
     static LV2_Worker_Status respond(LV2_Worker_Respond_Handle handle, uint32_t size, const void* data);
 
     const LV2_Worker_Interface* m_iface = nullptr;
@@ -70,6 +86,7 @@ private:
     std::vector<uint8_t> m_deliverBuffer; // audio thread
     sem_t m_semaphore;
     std::thread m_thread;
+    bool m_inline = false; // written by stop() and runInline(), read by schedule(): one thread at a time
     std::atomic<bool> m_stop{false};
     std::atomic<int64_t> m_dropped{0};
 };

@@ -23,11 +23,22 @@ typedef enum segue_process_status {
 
 /* Every input sample of this block is exactly 0. */
 #define SEGUE_PROCESS_INPUT_SILENT (1u << 0)
+/* The host renders offline: faster than real time (to a file) and not on a real-time thread, and it wants
+ * the same output on every run. The plug-in may then do work that waits inside process() instead of
+ * handing it to another thread and picking the result up some blocks later: load what a parameter or an
+ * event asks for, run its worker's jobs on the calling thread. That work may allocate, lock and do file
+ * I/O; without this flag process() may not (see [audio] in version.h). The flag is the same for every
+ * call between activate() and deactivate(); it changes only across a new activation.
+ *
+ * Versioning (version.h): an addition to ABI 1.0 that needs no version change. No struct changed; a
+ * plug-in built before the flag existed ignores a bit it does not know, and a host built before it never
+ * sets it, so either side alone falls back to the real-time rules. */
+#define SEGUE_PROCESS_OFFLINE (1u << 1)
 
 typedef struct segue_process {
     int64_t steady_frame;  /* the host's frame counter at the first frame; -1 when it has none */
     uint32_t frames_count; /* min_frames .. max_frames given to activate() */
-    uint32_t flags;        /* SEGUE_PROCESS_* */
+    uint32_t flags;        /* SEGUE_PROCESS_*; a plug-in ignores bits it does not know */
 
     /* The declared channel counts; each pointer is frames_count floats. When the plug-in declared
      * in-place processing, inputs[c] may equal outputs[c]; otherwise they never overlap. An instrument

@@ -14,6 +14,10 @@
 //     on: an effect passes its input through untouched, an instrument is silent. The block's status is
 //     ProcessStatus::Faulted (the engine reports it once), so the rest of the mix is bit-identical to a mix
 //     without the plug-in.
+//   - Render mode: prepare() keeps NodePrepare::renderMode; in an offline render every process() call
+//     carries SEGUE_PROCESS_OFFLINE, so a plug-in may do its waiting work inside the call (the LV2 bridge
+//     runs the worker there) and the render is the same on every run. prepare() activates the plug-in,
+//     so the flag changes only across an activation, as the ABI promises.
 //
 // Threads: construction, the set* calls and prepare() are [control], before the node enters a plan;
 // process() and reset() are [audio]; learnCc(), faulted() and the counters are [any].
@@ -54,7 +58,9 @@ public:
 
     // ---- [any] ----
     // The next CC this node receives (any channel) is mapped to `paramId`, and is not passed on.
-    void learnCc(uint32_t paramId) noexcept { m_learnParam.store(int64_t(paramId), std::memory_order_release); }
+    void learnCc(uint32_t paramId) noexcept {
+        m_learnParam.store(int64_t(paramId), std::memory_order_release);
+    }
     bool learning() const noexcept { return m_learnParam.load(std::memory_order_acquire) >= 0; }
     bool faulted() const noexcept { return m_faulted.load(std::memory_order_acquire); }
     FaultReason faultReason() const noexcept { return m_faultReason.load(std::memory_order_acquire); }
@@ -84,14 +90,15 @@ private:
     int m_pluginInputs = 0, m_pluginOutputs = 0;
     double m_sampleRate = 48000.0;
     int m_maxFrames = 0;
+    RenderMode m_renderMode = RenderMode::RealTime;
     int m_latencyFrames = 0;
     int64_t m_tailFrames = 0;
     double m_tempoBpm = 120.0;
     std::vector<float> m_outputStorage;
     std::vector<float*> m_outputs;
     std::vector<const float*> m_inputs;
-    struct EventSlot;                     // one event of any ABI type
-    std::unique_ptr<EventSlot[]> m_events; // kEventCapacity + 1 (the transport)
+    struct EventSlot;                                         // one event of any ABI type
+    std::unique_ptr<EventSlot[]> m_events;                    // kEventCapacity + 1 (the transport)
     std::vector<std::pair<uint32_t, double>> m_pendingParams; // [control] initial values, flushed in prepare
     // Audio thread (CC map also written by learn on the audio thread).
     std::array<int64_t, 16 * 128> m_ccMap{}; // (channel, cc) -> param id + 1, 0 = not mapped

@@ -16,11 +16,14 @@
 //     unit, scale points (an enumeration whose points cover every step is a Segue enum), logarithmic,
 //     toggled and integer. A control output port with lv2:reportsLatency is the latency.
 //   - Host features: urid:map, urid:unmap, options:options (sample rate, min/max/nominal block length,
-//     sequence size), buf-size:boundedBlockLength, worker:schedule (work runs on a worker thread of the
-//     instance; requests and responses go through lock-free single-producer/single-consumer rings, and
-//     responses are delivered on the audio thread after run()), log:log (dropped on the audio thread),
-//     state:mapPath and state:freePath for state:interface. A plug-in that requires anything else (for
-//     example buf-size:fixedBlockLength) is listed with the reason and never instantiated.
+//     sequence size), buf-size:boundedBlockLength, worker:schedule (responses are delivered on the
+//     audio thread after run(), then end_run; in a real-time render work runs on a worker thread of the
+//     instance, requests and responses going through lock-free single-producer/single-consumer rings; in
+//     an offline render, SEGUE_PROCESS_OFFLINE, work runs inside schedule_work on the calling thread and
+//     is answered after that same run(), so the render does not depend on thread timing), log:log
+//     (dropped on the audio thread), state:mapPath and state:freePath for state:interface. A plug-in that
+//     requires anything else (for example buf-size:fixedBlockLength) is listed with the reason and never
+//     instantiated.
 //   - Blocks are split at parameter changes, so automation lands on the exact frame; MIDI goes into the
 //     atom sequence with exact frame times.
 //   - Latency: a control output with lv2:reportsLatency (or designation lv2:latency) is read after one

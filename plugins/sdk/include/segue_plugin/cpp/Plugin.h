@@ -9,7 +9,8 @@
 //   - Nothing C++ crosses the ABI: every entry point catches exceptions. One escaping render() makes
 //     process() return SEGUE_PROCESS_ERROR (the host bypasses the instance and reports a fault).
 //   - process() never allocates or locks: parameter values set on [main] (state load, flush) reach the
-//     audio thread through per-parameter atomics, applied at the start of the next block.
+//     audio thread through per-parameter atomics, applied at the start of the next block. In an offline
+//     render (AudioBlock::offline, offline()) the derived class may wait and allocate in its hooks.
 //
 // Threads (see segue_plugin/version.h): the constructor, activate(), deactivate(), saveExtra() and
 // loadExtra() run on [main]; reset(), paramChanged(), midi(), transport(), render() and quiet() on
@@ -44,6 +45,9 @@ struct AudioBlock {
     uint32_t offset = 0;
     uint32_t frames = 0;
     bool inputSilent = false;
+    // SEGUE_PROCESS_OFFLINE: the host renders offline, so work that waits (a load) may be done here, and
+    // it may allocate. The same for every block of an activation.
+    bool offline = false;
 
     const float* in(uint32_t channel) const noexcept { return inputs[channel] + offset; }
     float* out(uint32_t channel) const noexcept { return outputs[channel] + offset; }
@@ -53,8 +57,12 @@ struct AudioBlock {
 class ScopedFlushToZero {
 public:
 #if defined(__x86_64__) || defined(__SSE__)
-    ScopedFlushToZero() noexcept : m_saved(_mm_getcsr()) { _mm_setcsr(m_saved | 0x8040u); }
-    ~ScopedFlushToZero() { _mm_setcsr(m_saved); }
+    ScopedFlushToZero() noexcept : m_saved(_mm_getcsr()) {
+        _mm_setcsr(m_saved | 0x8040u);
+    }
+    ~ScopedFlushToZero() {
+        _mm_setcsr(m_saved);
+    }
 
 private:
     unsigned m_saved;
@@ -98,7 +106,8 @@ protected:
         m_mappings.push_back(segue_midi_mapping{int16_t(channel), uint8_t(cc), paramId});
     }
     void setAudioPorts(uint32_t inputChannels, uint32_t outputChannels, bool inPlace) {
-        m_ports = segue_audio_ports_info{inputChannels, outputChannels, inPlace ? SEGUE_AUDIO_PORTS_IN_PLACE : 0u};
+        m_ports =
+            segue_audio_ports_info{inputChannels, outputChannels, inPlace ? SEGUE_AUDIO_PORTS_IN_PLACE : 0u};
     }
 
     // ---- hooks --------------------------------------------------------------------------------------
@@ -138,6 +147,9 @@ protected:
         return index < 0 ? 0.0 : m_params[size_t(index)]->audioValue;
     }
     double sampleRate() const noexcept { return m_sampleRate; }
+    // [audio] Inside a process call (render() and the event hooks): SEGUE_PROCESS_OFFLINE, as in
+    // AudioBlock::offline. The same for the whole activation; false before the first call.
+    bool offline() const noexcept { return m_offline; }
     uint32_t maxFrames() const noexcept { return m_maxFrames; }
     const segue_host* host() const noexcept { return m_host; }
     // [audio] inside render(): MIDI out at a frame of the current process call.
@@ -198,16 +210,19 @@ private:
     }
 
     static void zeroOutputs(const segue_process& p) noexcept {
-        for (uint32_t c = 0; c < p.output_channels; ++c) std::fill(p.outputs[c], p.outputs[c] + p.frames_count, 0.0f);
+        for (uint32_t c = 0; c < p.output_channels; ++c)
+            std::fill(p.outputs[c], p.outputs[c] + p.frames_count, 0.0f);
     }
 
     void renderRange(const segue_process& p, uint32_t from, uint32_t to, bool silent) {
         if (to <= from) return;
         AudioBlock block{p.inputs, p.outputs, p.input_channels, p.output_channels, from, to - from, silent};
+        block.offline = m_offline;
         if (m_bypassIndex >= 0 && m_params[size_t(m_bypassIndex)]->audioValue >= 0.5) {
             for (uint32_t c = 0; c < p.output_channels; ++c) {
                 float* out = block.out(c);
-                if (p.input_channels == 0) std::fill(out, out + block.frames, 0.0f);
+                if (p.input_channels == 0)
+                    std::fill(out, out + block.frames, 0.0f);
                 else {
                     const float* in = block.in(std::min(c, p.input_channels - 1));
                     if (in != out) std::copy(in, in + block.frames, out);
@@ -219,6 +234,7 @@ private:
     }
 
     segue_process_status processBlock(const segue_process& p) {
+        m_offline = (p.flags & SEGUE_PROCESS_OFFLINE) != 0;
         applyDirty();
         const bool silent = (p.flags & SEGUE_PROCESS_INPUT_SILENT) != 0;
         const uint32_t count = p.in_events ? p.in_events->size(p.in_events) : 0;
@@ -270,7 +286,8 @@ private:
     // ---- the ABI ------------------------------------------------------------------------------------
     static bool abiInit(const segue_plugin*) { return true; }
     static void abiDestroy(const segue_plugin* p) { delete &self(p); }
-    static bool abiActivate(const segue_plugin* p, double sampleRate, uint32_t minFrames, uint32_t maxFrames) {
+    static bool abiActivate(const segue_plugin* p, double sampleRate, uint32_t minFrames,
+                            uint32_t maxFrames) {
         Plugin& s = self(p);
         if (s.m_active || !(sampleRate > 0.0) || maxFrames == 0 || minFrames > maxFrames) return false;
         try {
@@ -284,6 +301,7 @@ private:
             s.reset();
             s.m_silentFramesBeforeBlock = 0;
             s.m_asleep = false;
+            s.m_offline = false;
             s.m_active = true;
             return true;
         } catch (...) {
@@ -365,13 +383,15 @@ private:
         if (index < 0) return false;
         return textToValue(s.m_params[size_t(index)]->spec, text, value);
     }
-    static void abiParamsFlush(const segue_plugin* p, const segue_input_events* in, const segue_output_events*) {
+    static void abiParamsFlush(const segue_plugin* p, const segue_input_events* in,
+                               const segue_output_events*) {
         Plugin& s = self(p);
         if (!in) return;
         const uint32_t count = in->size(in);
         for (uint32_t i = 0; i < count; ++i) {
             const segue_event_header* e = in->get(in, i);
-            if (!e || e->type != SEGUE_EVENT_PARAM_VALUE || e->size < sizeof(segue_event_param_value)) continue;
+            if (!e || e->type != SEGUE_EVENT_PARAM_VALUE || e->size < sizeof(segue_event_param_value))
+                continue;
             const auto* pv = reinterpret_cast<const segue_event_param_value*>(e);
             const int index = s.indexOf(pv->param_id);
             if (index >= 0) s.setFromMain(size_t(index), pv->value);
@@ -392,22 +412,26 @@ private:
     // segue.state/1: "SGST", format 1, plug-in id, the parameters (id, IEEE-754 bits) in declaration
     // order, then the plug-in's extra bytes. Little-endian.
     static void put32(std::string& out, uint32_t v) {
-        for (int i = 0; i < 4; ++i) out.push_back(char((v >> (8 * i)) & 0xFF));
+        for (int i = 0; i < 4; ++i)
+            out.push_back(char((v >> (8 * i)) & 0xFF));
     }
     static void put64(std::string& out, uint64_t v) {
-        for (int i = 0; i < 8; ++i) out.push_back(char((v >> (8 * i)) & 0xFF));
+        for (int i = 0; i < 8; ++i)
+            out.push_back(char((v >> (8 * i)) & 0xFF));
     }
     static bool get32(const std::string& in, size_t& at, uint32_t& v) {
         if (in.size() - at < 4 || at > in.size()) return false;
         v = 0;
-        for (int i = 0; i < 4; ++i) v |= uint32_t(uint8_t(in[at + size_t(i)])) << (8 * i);
+        for (int i = 0; i < 4; ++i)
+            v |= uint32_t(uint8_t(in[at + size_t(i)])) << (8 * i);
         at += 4;
         return true;
     }
     static bool get64(const std::string& in, size_t& at, uint64_t& v) {
         if (in.size() - at < 8 || at > in.size()) return false;
         v = 0;
-        for (int i = 0; i < 8; ++i) v |= uint64_t(uint8_t(in[at + size_t(i)])) << (8 * i);
+        for (int i = 0; i < 8; ++i)
+            v |= uint64_t(uint8_t(in[at + size_t(i)])) << (8 * i);
         at += 8;
         return true;
     }
@@ -479,7 +503,8 @@ private:
             }
             if (!get32(in, at, extraSize) || extraSize != in.size() - at) return false;
             if (!s.loadExtra(in.substr(at))) return false;
-            for (const auto& [index, v] : values) s.setFromMain(size_t(index), v);
+            for (const auto& [index, v] : values)
+                s.setFromMain(size_t(index), v);
             return true;
         } catch (...) {
             return false;
@@ -498,7 +523,8 @@ private:
         if (!id) return nullptr;
         if (std::strcmp(id, SEGUE_EXT_AUDIO_PORTS) == 0) return &ports;
         if (std::strcmp(id, SEGUE_EXT_PARAMS) == 0) return &params;
-        if (std::strcmp(id, SEGUE_EXT_MIDI_MAPPINGS) == 0) return self(p).m_mappings.empty() ? nullptr : &mappings;
+        if (std::strcmp(id, SEGUE_EXT_MIDI_MAPPINGS) == 0)
+            return self(p).m_mappings.empty() ? nullptr : &mappings;
         if (std::strcmp(id, SEGUE_EXT_LATENCY) == 0) return &latency;
         if (std::strcmp(id, SEGUE_EXT_TAIL) == 0) return &tail;
         if (std::strcmp(id, SEGUE_EXT_STATE) == 0) return &state;
@@ -522,6 +548,7 @@ private:
     uint64_t m_silentFramesBeforeBlock = 0; // frames of silent input (no event) before this block
     bool m_asleep = false;
     bool m_faulted = false;
+    bool m_offline = false; // SEGUE_PROCESS_OFFLINE of the current activation
 };
 
 } // namespace segue::sdk
