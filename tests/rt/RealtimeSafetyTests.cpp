@@ -1,6 +1,7 @@
 // The audio thread never waits: a busy scene rendered on a real-time thread while the control thread
 // keeps editing it makes no allocation, lock or file I/O inside Engine::render().
 #include "Interpose.h"
+#include "LatencyNode.h"
 #include "TestSupport.h"
 
 #include "segue/core/Engine.h"
@@ -53,6 +54,10 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
     REQUIRE((filter.ok() && delay.ok()));
     REQUIRE(engine.setInserts(*fx, {*filter, *delay}).ok());
     REQUIRE(engine.setSend(*music, *fx, -6.0).ok());
+    // An insert with latency: the music path is compensated, so the master and fx's voices go through
+    // latency lines too.
+    REQUIRE(engine.setInserts(*music, {std::make_shared<LatencyNode>(37)}).ok());
+    REQUIRE(engine.outputLatencyFrames() == 37);
 
     std::atomic<bool> running{true};
     std::atomic<long> blocks{0};
@@ -87,6 +92,8 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
         if (round % 40 == 0) engine.setBusMute(*fx, (round / 40) % 2 == 1, now + 10);
         if (round % 60 == 0) engine.setBusSolo(*music, (round / 60) % 2 == 1, now + 10);
         if (round % 100 == 0) REQUIRE(engine.setSend(*music, *fx, -double(round % 12)).ok()); // a new plan
+        if (round % 100 == 50) // a new plan whose latency lines are new
+            REQUIRE(engine.setInserts(*music, {std::make_shared<LatencyNode>(37 + round / 100)}).ok());
         engine.update();
         std::this_thread::sleep_for(std::chrono::microseconds(500));
     }

@@ -81,6 +81,7 @@ Engine::Impl::Impl(const EngineConfig& cfg)
     scratchLeft.assign(size_t(cfg.blockFrames), 0.0f);
     scratchRight.assign(size_t(cfg.blockFrames), 0.0f);
     envelope.assign(size_t(cfg.blockFrames) * 2, 0.0f);
+    edgeScratch.assign(size_t(cfg.blockFrames) * size_t(channels), 0.0f);
     windowFrames = 4096 + 2 * (kMaxKernelExtent + 2);
     window.assign(size_t(windowFrames) * 2, 0.0f);
     soloPath.assign(size_t(cfg.busCapacity), 1);
@@ -166,9 +167,49 @@ void Engine::Impl::publishPlan() {
     }
     assert(next->order.size() == size_t(std::count(next->inPlan.begin(), next->inPlan.end(), 1)) &&
            "cycles are rejected before publishing");
+    compensateLatency(*next);
     RenderPlan* previous = pendingPlan.exchange(next, std::memory_order_acq_rel);
     delete previous; // never seen by the audio thread
     collectRetired();
+}
+
+void Engine::Impl::compensateLatency(RenderPlan& next) {
+    // Feeders come first in plan order, so a bus's input latency is final when the pass reaches it.
+    std::vector<int> inputLatency(buses.size(), 0);
+    for (PlanBus& bus : next.order) {
+        int64_t out = inputLatency[bus.index];
+        for (const std::shared_ptr<Node>& node : bus.inserts)
+            out += std::max(0, node->latencyFrames());
+        bus.inputLatencyFrames = inputLatency[bus.index];
+        bus.outputLatencyFrames = int(std::min<int64_t>(out, INT32_MAX / 2));
+        if (bus.parent != kNoBus)
+            inputLatency[bus.parent] = std::max(inputLatency[bus.parent], bus.outputLatencyFrames);
+        for (const PlanSend& send : bus.sends)
+            inputLatency[send.target] = std::max(inputLatency[send.target], bus.outputLatencyFrames);
+    }
+    std::map<LatencyKey, std::shared_ptr<LatencyLine>> lines;
+    const auto line = [&](LatencyKey key, int delay) -> std::shared_ptr<LatencyLine> {
+        if (delay <= 0) return nullptr;
+        auto it = latencyLines.find(key);
+        std::shared_ptr<LatencyLine> l = it != latencyLines.end() && it->second->delayFrames() == delay
+                                             ? it->second
+                                             : std::make_shared<LatencyLine>(delay, channels);
+        lines[key] = l;
+        return l;
+    };
+    for (PlanBus& bus : next.order) {
+        bus.voiceDelay =
+            line({LatencyEdge::VoiceInput, bus.index, bus.index, SendTap::PostFader}, bus.inputLatencyFrames);
+        if (bus.parent != kNoBus)
+            bus.parentDelay = line({LatencyEdge::Parent, bus.index, bus.parent, SendTap::PostFader},
+                                   inputLatency[bus.parent] - bus.outputLatencyFrames);
+        for (PlanSend& send : bus.sends)
+            send.delay = line({LatencyEdge::Send, bus.index, send.target, send.tap},
+                              inputLatency[send.target] - bus.outputLatencyFrames);
+        if (bus.parent == kNoBus && bus.index == 0) next.outputLatencyFrames = bus.outputLatencyFrames;
+    }
+    latencyLines = std::move(lines);
+    outputLatencyFrames = next.outputLatencyFrames;
 }
 
 void Engine::Impl::collectRetired() {
@@ -291,6 +332,8 @@ Result<BusHandle> Engine::createBus(const BusDesc& desc) {
     if (desc.muted) m.send(busCommand(CommandType::BusMute, handle, 1.0, -1, 0)); // silent from the start
     return handle;
 }
+
+int Engine::outputLatencyFrames() const noexcept { return m_impl->outputLatencyFrames; }
 
 Result<BusHandle> Engine::findBus(const std::string& name) const {
     for (size_t i = 0; i < m_impl->buses.size(); ++i)
@@ -616,7 +659,7 @@ MemoryFootprint Engine::memoryFootprint() const {
     for (const StreamSlot& slot : m.streamSlots) f.streamBytes += int64_t(sizeof(StreamSlot)) + slot.capacityFrames * 2 * 4;
     f.queueBytes = int64_t((m.commands.capacity() + m.pending.items.size()) * sizeof(Command) +
                            m.events.capacity() * sizeof(EngineEvent));
-    f.scratchBytes = int64_t((m.scratchLeft.size() + m.scratchRight.size() + m.envelope.size() + m.window.size()) *
+    f.scratchBytes = int64_t((m.scratchLeft.size() + m.scratchRight.size() + m.envelope.size() + m.window.size() + m.edgeScratch.size()) *
                              sizeof(float));
     for (const auto& [id, record] : m.sounds)
         if (record.data) f.soundBytes += int64_t(record.data->storage.capacity() * sizeof(float));

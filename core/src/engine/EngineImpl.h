@@ -184,6 +184,16 @@ struct BlockBusEvent {
     int64_t rampFrames;
 };
 
+// One latency line's edge: a bus's voice input (target = the bus), its parent edge or one of its sends.
+enum class LatencyEdge : uint8_t { VoiceInput, Parent, Send };
+struct LatencyKey {
+    LatencyEdge edge;
+    uint32_t source;
+    uint32_t target;
+    SendTap tap;
+    auto operator<=>(const LatencyKey&) const = default;
+};
+
 struct BlockNodeEvent {
     uint32_t busIndex;
     int32_t insertIndex;
@@ -233,6 +243,10 @@ struct Engine::Impl {
     uint64_t nextSequence = 1;
     uint64_t nextPlanGeneration = 1;
     int pendingCommandsEstimate = 0;
+    // The latency lines of the last published plan, by edge: the next plan takes over those whose edge
+    // and delay are unchanged (LatencyLine.h).
+    std::map<detail::LatencyKey, std::shared_ptr<detail::LatencyLine>> latencyLines;
+    int outputLatencyFrames = 0; // of the last published plan
 
     // ---- audio thread only ----
     detail::RenderPlan* plan = nullptr;
@@ -256,6 +270,7 @@ struct Engine::Impl {
     std::vector<detail::BlockNodeEvent> blockNodeEvents;
     std::vector<NodeEvent> nodeEventScratch;
     std::vector<float> scratchLeft, scratchRight, envelope, window;
+    std::vector<float> edgeScratch; // channels * blockFrames: a send's signal on its way through a latency line
     int64_t windowFrames = 0;
     std::vector<uint8_t> soloPath, underSolo, soloBelow;
     std::vector<uint32_t> planParent; // by bus slot, from the current plan
@@ -276,6 +291,8 @@ struct Engine::Impl {
     // control helpers (Engine.cpp)
     bool send(detail::Command command);
     void publishPlan();
+    // Sets the plan's latencies and latency lines (RenderPlan.h), reusing the last plan's lines.
+    void compensateLatency(detail::RenderPlan& next);
     void collectRetired();
     void handleEvent(const EngineEvent& event);
     bool wouldCycle(uint32_t bus, uint32_t newParent, const std::vector<detail::BusRecord::Send>& sends) const;
@@ -292,6 +309,12 @@ struct Engine::Impl {
     // Renders one voice; returns false when the voice ended inside the segment.
     bool renderVoice(detail::VoiceSlot& voice, int slot, int64_t segmentStart, int offset, int frames) noexcept;
     void processBuses(float* out, int frames, int64_t blockStart) noexcept;
+    // Adds `frames` of planar `src` times `gain` (and times env[k] when env is not null) into bus
+    // `target`, through `delay` when the edge has one.
+    void addToBus(uint32_t target, const float* const* src, int frames, float gain, const float* env,
+                  detail::LatencyLine* delay) noexcept;
+    // A bus that was skipped this block still empties the latency lines of its outgoing edges.
+    void flushEdgeDelays(const detail::PlanBus& bus, int frames) noexcept;
     void recomputeSolo() noexcept;
     double busAudibility(uint32_t bus, int64_t frame) const noexcept;
     double voiceAudibility(const detail::VoiceSlot& voice, int64_t frame) const noexcept;

@@ -416,10 +416,60 @@ void fillBusEnvelope(Ramp& gain, Ramp& mute, float* env, int n) noexcept {
 
 } // namespace
 
+void Engine::Impl::addToBus(uint32_t target, const float* const* src, int frames, float gain,
+                            const float* env, LatencyLine* delay) noexcept {
+    const size_t stride = size_t(config.blockFrames);
+    float* dstBase = touchBus(target, frames);
+    if (delay == nullptr) {
+        for (int c = 0; c < channels; ++c) {
+            float* dst = dstBase + size_t(c) * stride;
+            if (env == nullptr)
+                for (int k = 0; k < frames; ++k)
+                    dst[k] += src[c][k] * gain;
+            else
+                for (int k = 0; k < frames; ++k)
+                    dst[k] += src[c][k] * (env[k] * gain);
+        }
+        return;
+    }
+    float* scratch[2] = {edgeScratch.data(), edgeScratch.data() + stride};
+    for (int c = 0; c < channels; ++c) {
+        if (src == nullptr)
+            std::memset(scratch[c], 0, sizeof(float) * size_t(frames));
+        else if (env == nullptr)
+            for (int k = 0; k < frames; ++k)
+                scratch[c][k] = src[c][k] * gain;
+        else
+            for (int k = 0; k < frames; ++k)
+                scratch[c][k] = src[c][k] * (env[k] * gain);
+    }
+    delay->process(scratch, frames);
+    for (int c = 0; c < channels; ++c) {
+        float* dst = dstBase + size_t(c) * stride;
+        for (int k = 0; k < frames; ++k)
+            dst[k] += scratch[c][k];
+    }
+}
+
+void Engine::Impl::flushEdgeDelays(const PlanBus& pb, int frames) noexcept {
+    if (pb.parentDelay && pb.parentDelay->holdsSignal())
+        addToBus(pb.parent, nullptr, frames, 1.0f, nullptr, pb.parentDelay.get());
+    for (const PlanSend& send : pb.sends)
+        if (send.delay && send.delay->holdsSignal())
+            addToBus(send.target, nullptr, frames, 1.0f, nullptr, send.delay.get());
+}
+
 void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noexcept {
     const size_t stride = size_t(config.blockFrames);
     float* env = envelope.data();
     float* muteEnv = envelope.data() + stride;
+    // Latency compensation of the voices' direct input (children and sends add later, already delayed).
+    for (const PlanBus& pb : plan->order) {
+        if (!pb.voiceDelay || (!busState[pb.index].touched && !pb.voiceDelay->holdsSignal())) continue;
+        float* buffer = touchBus(pb.index, frames);
+        float* chans[2] = {buffer, buffer + stride};
+        pb.voiceDelay->process(chans, frames);
+    }
     for (const PlanBus& pb : plan->order) {
         BusRuntime& bus = busState[pb.index];
         const bool hadInput = bus.touched;
@@ -460,6 +510,7 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
                 bus.meterFrames = 0;
             }
             if (pb.parent == kNoBus) std::memset(out, 0, sizeof(float) * size_t(frames) * size_t(channels));
+            flushEdgeDelays(pb, frames);
             continue;
         }
         float* buffer = touchBus(pb.index, frames);
@@ -521,17 +572,10 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
 
         for (const PlanSend& send : pb.sends) {
             if (send.tap != SendTap::PreFader) continue;
-            float* target = touchBus(send.target, frames);
-            for (int c = 0; c < channels; ++c) {
-                const float* src = chans[c];
-                float* dst = target + size_t(c) * stride;
-                if (steady)
-                    for (int k = 0; k < frames; ++k)
-                        dst[k] += src[k] * (steadyMute * send.gainLinear);
-                else
-                    for (int k = 0; k < frames; ++k)
-                        dst[k] += src[k] * (muteEnv[k] * send.gainLinear);
-            }
+            if (steady)
+                addToBus(send.target, chans, frames, steadyMute * send.gainLinear, nullptr, send.delay.get());
+            else
+                addToBus(send.target, chans, frames, send.gainLinear, muteEnv, send.delay.get());
         }
         for (int c = 0; c < channels; ++c) {
             float* s = chans[c];
@@ -544,16 +588,9 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
                     s[k] *= env[k];
             }
         }
-        for (const PlanSend& send : pb.sends) {
-            if (send.tap != SendTap::PostFader) continue;
-            float* target = touchBus(send.target, frames);
-            for (int c = 0; c < channels; ++c) {
-                const float* src = chans[c];
-                float* dst = target + size_t(c) * stride;
-                for (int k = 0; k < frames; ++k)
-                    dst[k] += src[k] * send.gainLinear;
-            }
-        }
+        for (const PlanSend& send : pb.sends)
+            if (send.tap == SendTap::PostFader)
+                addToBus(send.target, chans, frames, send.gainLinear, nullptr, send.delay.get());
 
         // Meter.
         float peak = bus.meterPeak;
@@ -578,6 +615,7 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
         }
 
         if (pb.parent != kNoBus) {
+            if (pb.parentDelay) pb.parentDelay->process(chans, frames); // the meter has seen it undelayed
             float* parent = touchBus(pb.parent, frames);
             for (int c = 0; c < channels; ++c) {
                 float* dst = parent + size_t(c) * stride;

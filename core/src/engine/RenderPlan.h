@@ -5,9 +5,17 @@
 //
 // Runtime state (bus buffers, gain ramps, meters, mute state) lives in the Engine's bus table, indexed
 // by bus slot, so it survives plan swaps.
+//
+// Latency compensation: every path from a voice to the output is delayed to the same total. A bus's
+// input latency is the largest output latency among the buses that feed it (0 for voices); its output
+// latency adds the latencies its inserts report. Voices playing on a bus are delayed by its input
+// latency, and each child-to-parent or send edge by the target's input latency minus the source's output
+// latency. Edges that need no delay have no line, so a graph without latency renders exactly as before.
 
 #include "segue/core/Engine.h"
 #include "segue/core/Node.h"
+
+#include "LatencyLine.h"
 
 #include <cstdint>
 #include <memory>
@@ -21,6 +29,7 @@ struct PlanSend {
     uint32_t target;
     float gainLinear;
     SendTap tap;
+    std::shared_ptr<LatencyLine> delay; // null when the edge needs no compensation
 };
 
 struct PlanBus {
@@ -28,12 +37,17 @@ struct PlanBus {
     uint32_t parent; // kNoBus for master
     std::vector<PlanSend> sends;
     std::vector<std::shared_ptr<Node>> inserts;
+    int inputLatencyFrames = 0;               // largest output latency of what feeds it
+    int outputLatencyFrames = 0;              // input latency + the inserts' latencies
+    std::shared_ptr<LatencyLine> voiceDelay;  // voices' direct input, by inputLatencyFrames
+    std::shared_ptr<LatencyLine> parentDelay; // its output into the parent
 };
 
 struct RenderPlan {
     uint64_t generation = 0;
-    std::vector<PlanBus> order; // every bus before its parent and before its send targets
+    std::vector<PlanBus> order;  // every bus before its parent and before its send targets
     std::vector<uint8_t> inPlan; // by bus slot: 1 when the bus is in `order`
+    int outputLatencyFrames = 0; // the master's: how late every path reaches the output
 };
 
 } // namespace segue::detail

@@ -117,6 +117,10 @@ private:
     }
     uint32_t latencyFrames() const noexcept override { return m_lookahead; }
     uint32_t tailFrames() const noexcept override { return m_lookahead + 1; }
+    // Silent input gives silent output after the lookahead, but the gain still releases: sleeping (which
+    // resets) before it is back at 0 dB would make the next onset depend on when the host's blocks let
+    // it sleep. At rest, reset() changes nothing, so the output is the same at any block size.
+    bool quiet() const noexcept override { return Plugin::quiet() && m_gainDb == 0.0 && m_makeup.settled(); }
 
     void render(const AudioBlock& block) override {
         const size_t size = m_need.size();

@@ -154,10 +154,11 @@ TEST_CASE("PluginNode: a CC mapped in the scene automates a parameter at the CC'
         CHECK(r.at(f, 1) == 0.0f);
 }
 
-TEST_CASE("PluginNode: a latency-declaring plug-in reports it, and its output lags by exactly that",
+TEST_CASE("PluginNode: a latency-declaring plug-in reports it, and the engine delays the dry path to match",
           "[plugins][graph]") {
     const std::string dir = soundsDir();
-    // The same impulse at frame 500 through a dry bus and through the 48-frame delay that declares 48.
+    // The same impulse at frame 500 through a dry bus and through the 48-frame delay that declares 48:
+    // the engine compensates, so both arrive 48 frames late, together.
     const Render r = renderScene(dir, R"({"segue_scene": 1,
       "sounds": [{"id": "imp", "file": "impulse.wav"}],
       "buses": [{"id": "dry"}, {"id": "late", "inserts": [{"type": "plugin", "id": "org.segue.test.latency"}]}],
@@ -169,9 +170,10 @@ TEST_CASE("PluginNode: a latency-declaring plug-in reports it, and its output la
         if (dryAt < 0 && r.at(f, 0) != 0.0f) dryAt = f;
         if (lateAt < 0 && r.at(f, 1) != 0.0f) lateAt = f;
     }
-    CHECK(dryAt == 500);
+    CHECK(dryAt == 548);
     CHECK(lateAt == 548);
-    CHECK(r.at(548, 1) == r.at(500, 0)); // delayed, not changed
+    CHECK(r.at(548, 1) == r.at(548, 0)); // delayed, not changed
+    CHECK(r.at(548, 0) != 0.0f);
 
     Result<std::shared_ptr<PluginNode>> node = PluginNode::create("org.segue.test.latency");
     REQUIRE(node.ok());

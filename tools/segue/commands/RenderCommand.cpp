@@ -108,6 +108,10 @@ int runRender(const RenderArgs& args) {
     std::printf("loudness   %.2f LUFS integrated\n", s.integratedLufs);
     std::printf("voices     %lld started, %d at most at once, %lld stolen\n", (long long)s.voicesStarted,
                 s.peakVoices, (long long)s.voicesStolen);
+    const int latencyFrames = scene->engine->outputLatencyFrames();
+    if (latencyFrames > 0)
+        std::printf("latency    %d frames (%.2f ms): inserts' latency, every path aligned to it\n",
+                    latencyFrames, 1000.0 * latencyFrames / s.sampleRate);
     std::printf("speed      %.1fx real time (%.3f s)\n", s.realTimeFactor, s.wallSeconds);
     const MemoryFootprint memory = scene->engine->memoryFootprint();
     std::printf(
@@ -165,6 +169,7 @@ int runRender(const RenderArgs& args) {
                             {"voices_stolen", s.voicesStolen},
                             {"stream_starved_frames", s.streamStarvedFrames},
                             {"faulty_nodes", s.faultyNodes},
+                            {"output_latency_frames", latencyFrames},
                             {"real_time_factor", s.realTimeFactor},
                             {"wall_s", s.wallSeconds},
                             {"peak_resident_bytes", s.peakResidentBytes},

@@ -172,6 +172,11 @@ public:
     // Sends a MIDI message to insert `insertIndex` of `bus`.
     void sendMidi(BusHandle bus, int insertIndex, const uint8_t (&message)[3], int64_t atFrame = -1);
     BusMeter busMeter(BusHandle bus) const; // [any]
+    // How many frames late every path reaches the output: the largest sum of insert latencies
+    // (Node::latencyFrames()) along any path from a voice to the master, counting the master's own
+    // inserts. The engine delays the shorter paths to match (latency compensation), so parallel paths
+    // stay sample-aligned; this is the delay that is left. 0 when no insert reports latency.
+    int outputLatencyFrames() const noexcept;
 
     // ---- voices [control] -------------------------------------------------------------------------
     // Returns an empty handle when the command queue is full or the sound is unknown (both counted).
