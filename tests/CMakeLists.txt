@@ -63,11 +63,12 @@ file(GLOB SEGUE_GOLDEN_SCENES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gold
 foreach(scene ${SEGUE_GOLDEN_SCENES})
   get_filename_component(name ${scene} NAME_WE)
   segue_add_golden_test(NAME ${name} SCENE ${scene}
-    GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/${name}.flac)
+    GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/${name}.flac BLOCK_SIZES 37)
 endforeach()
 # The demo's first 4 seconds at 24 kHz (the whole demo is rendered by tools/bootstrap.sh).
 segue_add_golden_test(NAME demo SCENE ${PROJECT_SOURCE_DIR}/content/demo.json
-  GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/demo.flac ARGS --seconds 4 --sample-rate 24000)
+  GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/demo.flac ARGS --seconds 4 --sample-rate 24000
+  BLOCK_SIZES 37)
 
 # The command line: exit statuses and messages for good and bad input.
 add_test(NAME cli.bad-input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:segue>
