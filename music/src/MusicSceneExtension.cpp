@@ -6,7 +6,10 @@
 // interval). It is pre-rendered here, when the scene loads, with an exact length and a click-free seam
 // (prepareLoop), cached by content, ratio, semitones and quality, and registered as a sound of its own;
 // a loop at its native tempo and key, and every one-shot, plays its own file untouched. A cue with a
-// stretched loop has no tail (tail_beats 0): the loop wraps instead.
+// stretched loop has no tail (tail_beats 0): the loop wraps instead. In a cue whose tempo moves (ramps or
+// steps in its tempo map) the loop is laid along the map instead (prepareLoopAlongTempo): one sound from
+// the pickup to the exit whose every beat lands where the cue's clock puts it, played like a stem that
+// was recorded to that tempo map.
 //
 // Threads: [control].
 #include "segue/music/MusicScene.h"
@@ -52,6 +55,16 @@ LoopCache& loopCache() {
     return cache;
 }
 
+// Beats rendered past a tempo-following stem's exit, so that the cut at the exit never finds it ended.
+constexpr double kAlongTempoExtraBeats = 0.25;
+
+// [any] One tempo for the whole cue (no ramp, no second point).
+bool constantTempo(const TempoMap& tempo) {
+    for (const TempoPoint& p : tempo.points())
+        if (p.bpm != tempo.points().front().bpm || (p.rampBeats > 0.0 && p.rampToBpm != p.bpm)) return false;
+    return true;
+}
+
 // Replaces each acid-loop stem's sound by the loop rendered at the cue's tempo (and key): a sound of its
 // own, "<sound>@<bpm>bpm<semitones>", shared by every stem that needs the same rendering.
 Result<void> stretchLoops(Engine& engine, const SceneDesc& scene, Score& score,
@@ -85,6 +98,26 @@ Result<void> stretchLoops(Engine& engine, const SceneDesc& scene, Score& score,
             const double bpm = cue.tempo.bpmAtBeat(0.0);
             const int tonic = keyTonicPitchClass(cue.key);
             const Transpose transpose = tonic >= 0 ? Transpose::toKey(60 + tonic) : Transpose::none();
+            if (!constantTempo(cue.tempo)) {
+                // The tempo moves inside the cue: one sound laid along the cue's tempo map from the pickup
+                // to a little past the exit (the cue is cut there), played like a recorded stem.
+                auto along = prepareLoopAlongTempo(source, cue.tempo, -cue.pickupBeats,
+                                                   cue.exitBeats + kAlongTempoExtraBeats, transpose,
+                                                   StretchQuality::Finer, loopCache());
+                if (!along) return makeError(along.error().code, where + ": " + along.error().message);
+                char suffix[64];
+                std::snprintf(suffix, sizeof suffix, "@%s-tempo%+.6g", cue.id.c_str(), (*along)->semitones);
+                const std::string id = stem.sound + suffix;
+                if (!sounds.count(id)) {
+                    const PreparedLoop& loop = **along;
+                    auto handle = engine.loadSoundFromMemory(*loop.audio, loop.channels, loop.sampleRate, loop.name);
+                    if (!handle) return makeError(handle.error().code, where + ": " + handle.error().message);
+                    sounds[id] = MusicSound{*handle, loop.sampleRate, loop.frames};
+                }
+                stem.sound = id;
+                cue.tailBeats = 0.0;
+                continue;
+            }
             auto prepared = prepareLoop(source, bpm, transpose, StretchQuality::Finer, loopCache());
             if (!prepared) return makeError(prepared.error().code, where + ": " + prepared.error().message);
             if ((*prepared)->passthrough) continue;

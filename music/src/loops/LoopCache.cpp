@@ -24,11 +24,12 @@ LoopCache::LoopCache(std::string directory) : m_directory(std::move(directory)) 
 std::string LoopCache::diskPath(const Key& key) const {
     uint64_t semitoneBits = 0;
     std::memcpy(&semitoneBits, &key.semitones, sizeof semitoneBits);
-    char name[160];
-    std::snprintf(name, sizeof name, "%016llx-%lld-%lld-%016llx-%s-%dch.f32",
+    char name[192];
+    std::snprintf(name, sizeof name, "%016llx-%lld-%lld-%016llx-%s-%dch%s%.0llx.f32",
                   static_cast<unsigned long long>(key.contentHash), static_cast<long long>(key.inputFrames),
                   static_cast<long long>(key.outputFrames), static_cast<unsigned long long>(semitoneBits),
-                  toString(key.quality), key.channels);
+                  toString(key.quality), key.channels, key.tempoHash ? "-tempo" : "",
+                  static_cast<unsigned long long>(key.tempoHash));
     return (std::filesystem::path(m_directory) / name).string();
 }
 

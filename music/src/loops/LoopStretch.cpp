@@ -195,6 +195,89 @@ Result<std::shared_ptr<const PreparedLoop>> prepareLoop(const LoopSource& source
     return std::shared_ptr<const PreparedLoop>(std::move(loop));
 }
 
+Result<std::shared_ptr<const PreparedLoop>> prepareLoopAlongTempo(const LoopSource& source, const TempoMap& tempo,
+                                                                  double fromBeat, double toBeat,
+                                                                  const Transpose& transpose, StretchQuality quality,
+                                                                  LoopCache& cache) {
+    const LoopMetadata& m = source.metadata;
+    if (!source.audio || source.frames() <= 0)
+        return makeError(ErrorCode::InvalidArgument, m.path + ": the loop source holds no audio");
+    if (m.kind != LoopKind::Loop || m.quarterNotes() <= 0.0)
+        return makeError(ErrorCode::InvalidArgument, m.path + ": only a loop with beats follows a tempo map");
+    if (!(std::isfinite(fromBeat) && std::isfinite(toBeat) && toBeat > fromBeat))
+        return makeError(ErrorCode::InvalidArgument, m.path + ": beat range: expected from < to, found " +
+                                                         number(fromBeat) + ".." + number(toBeat));
+    // The tempo at the ends of the range and at every point inside it (ramps are monotonic between).
+    std::vector<double> tempi{tempo.bpmAtBeat(fromBeat), tempo.bpmAtBeat(toBeat)};
+    for (const TempoPoint& p : tempo.points())
+        if (p.beat > fromBeat && p.beat < toBeat) {
+            tempi.push_back(p.bpm);
+            if (p.rampBeats > 0.0) tempi.push_back(p.rampToBpm);
+        }
+    for (double bpm : tempi)
+        if (!std::isfinite(bpm) || bpm < kMinLoopBpm || bpm > kMaxLoopBpm)
+            return makeError(ErrorCode::InvalidArgument, m.path + ": tempo along the cue: expected " +
+                                                             number(kMinLoopBpm) + ".." + number(kMaxLoopBpm) +
+                                                             " bpm, found " + number(bpm));
+    const double semitones = transposeSemitones(m, transpose);
+    if (!std::isfinite(semitones) || std::abs(semitones) > 24.0)
+        return makeError(ErrorCode::InvalidArgument,
+                         m.path + ": transposition: expected -24..24 semitones, found " + number(semitones));
+    const MusicClock clock(tempo, MeterMap{}, m.sampleRate, 0, fromBeat);
+    const double beats = toBeat - fromBeat;
+    const auto frameOfBeat = [&clock, fromBeat](double t) { return clock.frameOfBeat(fromBeat + t); };
+    const int64_t outputFrames = frameOfBeat(beats);
+    if (double(outputFrames) > 3600.0 * m.sampleRate)
+        return makeError(ErrorCode::InvalidArgument,
+                         m.path + ": " + number(beats) + " beats along the tempo map last more than an hour");
+
+    auto loop = std::make_shared<PreparedLoop>();
+    loop->channels = m.channels;
+    loop->sampleRate = m.sampleRate;
+    loop->kind = m.kind;
+    loop->beats = m.beats;
+    loop->meterNumerator = m.meterNumerator;
+    loop->meterDenominator = m.meterDenominator;
+    loop->sourceBpm = m.bpm;
+    loop->targetBpm = tempo.bpmAtBeat(fromBeat);
+    loop->quality = quality;
+    loop->semitones = semitones;
+    loop->rootNote = m.rootNote;
+    if (m.rootNote && semitones != 0.0) loop->rootNote = *m.rootNote + int(std::lround(semitones));
+    loop->frames = outputFrames;
+    loop->exactFrames = double(outputFrames);
+    loop->followsTempo = true;
+    const double inputFrames = beats * double(source.frames()) / m.quarterNotes();
+    loop->timeRatio = double(outputFrames) / inputFrames;
+    char settings[200];
+    std::snprintf(settings, sizeof settings, " along the tempo map, beats %.6g..%.6g %+.2f st %s", fromBeat, toBeat,
+                  semitones, toString(quality));
+    loop->name = m.path + settings;
+
+    uint64_t tempoHash = fnv1aValue(fnv1aValue(kFnvOffset, fromBeat), toBeat);
+    for (const TempoPoint& p : tempo.points())
+        tempoHash = fnv1aValue(fnv1aValue(fnv1aValue(fnv1aValue(tempoHash, p.beat), p.bpm), p.rampToBpm), p.rampBeats);
+    if (tempoHash == 0) tempoHash = 1;
+    const LoopCache::Key key{.contentHash = source.contentHash,
+                             .inputFrames = source.frames(),
+                             .outputFrames = outputFrames,
+                             .semitones = semitones,
+                             .quality = quality,
+                             .channels = m.channels,
+                             .tempoHash = tempoHash};
+    if (auto cached = cache.find(key)) {
+        loop->audio = std::move(cached);
+        loop->fromCache = true;
+        return std::shared_ptr<const PreparedLoop>(std::move(loop));
+    }
+    auto rendered = std::make_shared<const std::vector<float>>(detail::renderLoopAlongTempo(
+        source.audio->data(), source.frames(), m.quarterNotes(), m.channels, m.sampleRate, beats, frameOfBeat,
+        kTempoSegmentsPerBeat, std::exp2(semitones / 12.0), quality));
+    cache.store(key, rendered);
+    loop->audio = std::move(rendered);
+    return std::shared_ptr<const PreparedLoop>(std::move(loop));
+}
+
 Result<SoundHandle> registerPreparedLoop(Engine& engine, const PreparedLoop& loop) {
     if (!loop.audio) return makeError(ErrorCode::InvalidArgument, loop.name + ": no audio");
     return engine.loadSoundFromMemory(*loop.audio, loop.channels, loop.sampleRate, loop.name);

@@ -14,7 +14,9 @@ std::atomic<int64_t> g_stretchCount{0};
 constexpr double kPi = 3.14159265358979323846;
 } // namespace
 
-int64_t loopStretchCount() noexcept { return g_stretchCount.load(std::memory_order_relaxed); }
+int64_t loopStretchCount() noexcept {
+    return g_stretchCount.load(std::memory_order_relaxed);
+}
 
 namespace detail {
 
@@ -22,12 +24,17 @@ using RubberBand::RubberBandStretcher;
 
 int rubberBandOptions(StretchQuality quality, int channels, bool realTime) noexcept {
     int options = RubberBandStretcher::OptionThreadingNever;
-    options |= realTime ? RubberBandStretcher::OptionProcessRealTime | RubberBandStretcher::OptionPitchHighConsistency
+    options |= realTime ? RubberBandStretcher::OptionProcessRealTime |
+                              RubberBandStretcher::OptionPitchHighConsistency
                         : RubberBandStretcher::OptionProcessOffline;
     if (channels == 2) options |= RubberBandStretcher::OptionChannelsTogether;
     switch (quality) {
-    case StretchQuality::Fast: options |= RubberBandStretcher::OptionEngineFaster; break;
-    case StretchQuality::Finer: options |= RubberBandStretcher::OptionEngineFiner; break;
+    case StretchQuality::Fast:
+        options |= RubberBandStretcher::OptionEngineFaster;
+        break;
+    case StretchQuality::Finer:
+        options |= RubberBandStretcher::OptionEngineFiner;
+        break;
     case StretchQuality::Short:
         options |= RubberBandStretcher::OptionEngineFiner | RubberBandStretcher::OptionWindowShort;
         break;
@@ -42,12 +49,14 @@ std::vector<float> stretchOffline(const float* interleaved, int64_t frames, int 
                                   rubberBandOptions(settings.quality, channels, false), settings.timeRatio,
                                   settings.pitchScale);
     const int maxProcess = std::max(1, settings.maxProcessFrames);
-    const int block = settings.blockPolicy == BlockPolicy::Clamp ? std::clamp(settings.blockFrames, 1, maxProcess)
-                                                                 : std::max(1, settings.blockFrames);
+    const int block = settings.blockPolicy == BlockPolicy::Clamp
+                          ? std::clamp(settings.blockFrames, 1, maxProcess)
+                          : std::max(1, settings.blockFrames);
     stretcher.setExpectedInputDuration(size_t(frames));
     stretcher.setMaxProcessSize(size_t(maxProcess));
 
-    std::vector<std::vector<float>> planar(static_cast<size_t>(channels), std::vector<float>(static_cast<size_t>(block)));
+    std::vector<std::vector<float>> planar(static_cast<size_t>(channels),
+                                           std::vector<float>(static_cast<size_t>(block)));
     std::vector<float*> inPointers(static_cast<size_t>(channels));
     for (int c = 0; c < channels; ++c)
         inPointers[size_t(c)] = planar[size_t(c)].data();
@@ -71,7 +80,8 @@ std::vector<float> stretchOffline(const float* interleaved, int64_t frames, int 
         outPointers[size_t(c)] = retrieved[size_t(c)].data();
     auto drain = [&] {
         for (int available = stretcher.available(); available > 0; available = stretcher.available()) {
-            const size_t got = stretcher.retrieve(outPointers.data(), std::min<size_t>(size_t(available), 4096));
+            const size_t got =
+                stretcher.retrieve(outPointers.data(), std::min<size_t>(size_t(available), 4096));
             for (size_t i = 0; i < got; ++i)
                 for (int c = 0; c < channels; ++c)
                     out.push_back(retrieved[size_t(c)][i]);
@@ -82,7 +92,8 @@ std::vector<float> stretchOffline(const float* interleaved, int64_t frames, int 
         const int64_t count = std::min<int64_t>(block, frames - start);
         load(start, count);
         const bool last = start + count >= frames;
-        stretcher.process(inPointers.data(), size_t(count), last && settings.finalBlock == FinalBlock::WithLastBlock);
+        stretcher.process(inPointers.data(), size_t(count),
+                          last && settings.finalBlock == FinalBlock::WithLastBlock);
         drain();
     }
     if (settings.finalBlock == FinalBlock::EmptyCall) {
@@ -93,9 +104,9 @@ std::vector<float> stretchOffline(const float* interleaved, int64_t frames, int 
     return out;
 }
 
-std::vector<float> renderSeamlessLoop(const float* interleaved, int64_t loopFrames, int channels, int sampleRate,
-                                      int64_t outputFrames, double pitchScale, StretchQuality quality,
-                                      SeamMode seam) {
+std::vector<float> renderSeamlessLoop(const float* interleaved, int64_t loopFrames, int channels,
+                                      int sampleRate, int64_t outputFrames, double pitchScale,
+                                      StretchQuality quality, SeamMode seam) {
     const double ratio = double(outputFrames) / double(loopFrames);
     OfflineStretchSettings settings{.timeRatio = ratio, .pitchScale = pitchScale, .quality = quality};
     std::vector<float> result(size_t(outputFrames) * size_t(channels), 0.0f);
@@ -131,6 +142,80 @@ std::vector<float> renderSeamlessLoop(const float* interleaved, int64_t loopFram
                 v = g * v + (1.0 - g) * at(start + outputFrames + i, c);
             }
             result[size_t(i * channels + c)] = float(v);
+        }
+    }
+    return result;
+}
+
+// Two segments whose ratios differ by at most this (relative) are one stretch: the rounding of the
+// frames of beats, not a tempo change (a 10,000-frame segment then strays at most 1 frame).
+constexpr double kSameRatio = 1e-4;
+
+std::vector<float> renderLoopAlongTempo(const float* interleaved, int64_t loopFrames, double loopBeats,
+                                        int channels, int sampleRate, double beats,
+                                        const std::function<int64_t(double)>& outputFrameOfBeat,
+                                        int segmentsPerBeat, double pitchScale, StretchQuality quality) {
+    const double framesPerBeat = double(loopFrames) / loopBeats;
+    const int64_t outputFrames = outputFrameOfBeat(beats);
+    std::vector<float> result(size_t(outputFrames) * size_t(channels), 0.0f);
+    const int64_t context = kSeamContextFrames / 2;
+    const auto sourceAt = [&](int64_t frame, int c) {
+        int64_t f = frame % loopFrames;
+        if (f < 0) f += loopFrames;
+        return interleaved[size_t(f * channels + c)];
+    };
+    // Segment boundaries in beats; neighbours at the same ratio (a held tempo) are one stretch.
+    const int64_t segments = int64_t(std::ceil(beats * segmentsPerBeat - 1e-9));
+    const auto boundary = [&](int64_t k) { return std::min(beats, double(k) / segmentsPerBeat); };
+    const auto ratioOf = [&](double t0, double t1) {
+        return double(outputFrameOfBeat(t1) - outputFrameOfBeat(t0)) / ((t1 - t0) * framesPerBeat);
+    };
+    std::vector<double> cuts{0.0};
+    for (int64_t k = 1; k <= segments; ++k) {
+        const double t = boundary(k);
+        if (cuts.size() >= 2) {
+            const double held = ratioOf(cuts[cuts.size() - 2], cuts.back());
+            if (std::fabs(ratioOf(cuts.back(), t) - held) <= kSameRatio * held) {
+                cuts.back() = t; // extends the held segment
+                continue;
+            }
+        }
+        cuts.push_back(t);
+    }
+    for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+        const double t0 = cuts[k], t1 = cuts[k + 1];
+        const int64_t out0 = outputFrameOfBeat(t0), out1 = outputFrameOfBeat(t1);
+        const int64_t length = out1 - out0;
+        if (length <= 0) continue;
+        const double in0 = t0 * framesPerBeat, in1 = t1 * framesPerBeat;
+        const double ratio = double(length) / (in1 - in0);
+        // [context | segment | context] of wrapped loop audio; the segment's first source frame is in0.
+        const int64_t first = int64_t(std::floor(in0)) - context;
+        const int64_t total = int64_t(std::ceil(in1)) + context - first;
+        std::vector<float> input(size_t(total) * size_t(channels));
+        for (int64_t i = 0; i < total; ++i)
+            for (int c = 0; c < channels; ++c)
+                input[size_t(i * channels + c)] = sourceAt(first + i, c);
+        const OfflineStretchSettings settings{
+            .timeRatio = ratio, .pitchScale = pitchScale, .quality = quality};
+        const std::vector<float> y = stretchOffline(input.data(), total, channels, sampleRate, settings);
+        const int64_t produced = int64_t(y.size()) / channels;
+        const int64_t start = std::llround((in0 - double(first)) * ratio);
+        // Raised-cosine crossfade from the previous segment's continuation (already in `result`) into
+        // this segment's head; this one writes its own continuation past out1 for the next.
+        const int64_t fade = k == 0 ? 0 : std::min<int64_t>(kSeamCrossfadeFrames / 2, length / 4);
+        const int64_t fadeOut = std::min<int64_t>(kSeamCrossfadeFrames / 2, length / 4);
+        for (int64_t i = 0; i < length + fadeOut && out0 + i < outputFrames; ++i) {
+            for (int c = 0; c < channels; ++c) {
+                const float v = start + i < produced ? y[size_t((start + i) * channels + c)] : 0.0f;
+                float& slot = result[size_t((out0 + i) * channels + c)];
+                if (i < fade) {
+                    const double g = 0.5 - 0.5 * std::cos(kPi * (double(i) + 0.5) / double(fade));
+                    slot = float(g * v + (1.0 - g) * slot);
+                } else {
+                    slot = v;
+                }
+            }
         }
     }
     return result;

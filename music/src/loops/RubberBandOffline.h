@@ -13,6 +13,7 @@
 #include "segue/music/loops/LoopStretch.h"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace segue::music::detail {
@@ -52,5 +53,16 @@ enum class SeamMode : uint8_t { WrapAndCrossfade, Naive };
 std::vector<float> renderSeamlessLoop(const float* interleaved, int64_t loopFrames, int channels, int sampleRate,
                                       int64_t outputFrames, double pitchScale, StretchQuality quality,
                                       SeamMode seam = SeamMode::WrapAndCrossfade);
+
+// [control][loader] The loop repeated from its first frame and laid along a changing tempo: loop beat t
+// (t x loopFrames / loopBeats source frames after the loop's start) lands on output frame
+// outputFrameOfBeat(t) (increasing, 0 at t = 0). Rubber Band's key-frame maps drift by hundreds of frames
+// (3.1.2, both engines), so each 1/segmentsPerBeat beat is its own constant-ratio stretch with wrapped
+// context on both sides, cut to its exact frames and crossfaded into the next over 256 frames: exact at
+// every segment boundary, linear in between. The result is outputFrameOfBeat(beats) frames long.
+std::vector<float> renderLoopAlongTempo(const float* interleaved, int64_t loopFrames, double loopBeats, int channels,
+                                        int sampleRate, double beats,
+                                        const std::function<int64_t(double)>& outputFrameOfBeat,
+                                        int segmentsPerBeat, double pitchScale, StretchQuality quality);
 
 } // namespace segue::music::detail

@@ -163,3 +163,128 @@ TEST_CASE("A stretched loop repeats with no gap and no overlap where the cue sta
         CHECK(energy / 200.0 > 0.1); // a 0.5 sine has a mean square of 0.125
     }
 }
+
+namespace {
+
+// 2 bars of 4/4 at 100 bpm (8 beats, 211680 frames): a 30-frame click (a decaying 2 kHz burst) on every
+// beat, silence between. No root note: a drum loop.
+std::string writeClickLoop(const std::string& dir) {
+    const int64_t frames = 211680, beat = frames / 8;
+    std::vector<float> samples(static_cast<size_t>(frames), 0.0f);
+    for (int b = 0; b < 8; ++b)
+        for (int i = 0; i < 30; ++i)
+            samples[size_t(b * beat + i)] =
+                float(0.8 * std::exp(-i / 8.0) * std::sin(2.0 * M_PI * 2000.0 * i / kRate + 0.5));
+    const std::string path = dir + "/clicks-100bpm.wav";
+    AcidTag tag;
+    tag.beats = 8;
+    REQUIRE(writeLoopWav(path, samples.data(), frames, 1, kRate, LoopSampleFormat::Float32, tag).ok());
+    return path;
+}
+
+// A cue of 2 bars whose tempo ramps from 100 to 140 bpm over its first 6 beats.
+std::string rampSceneText(const std::string& loopPath) {
+    return R"({"segue_scene": 1, "sample_rate": 44100, "channels": 1,
+      "sounds": [{"id": "loop", "file": ")" +
+           loopPath + R"(", "stream": "memory"}],
+      "music": {
+        "cues": [{"id": "ramp", "sound": "loop",
+                  "tempo": [{"beat": 0, "bpm": 100, "ramp_to_bpm": 140, "ramp_beats": 6}],
+                  "length_bars": 2, "categories": ["x"], "tail_beats": 0}],
+        "initial": {"category": "x"}
+      }})";
+}
+
+// The first frame in [from, to) whose magnitude reaches half the window's peak.
+int64_t onsetIn(const std::vector<float>& x, int64_t from, int64_t to) {
+    float peak = 0.0f;
+    for (int64_t i = std::max<int64_t>(0, from); i < to; ++i)
+        peak = std::max(peak, std::fabs(x[size_t(i)]));
+    for (int64_t i = std::max<int64_t>(0, from); i < to; ++i)
+        if (std::fabs(x[size_t(i)]) >= 0.5f * peak) return i;
+    return -1;
+}
+
+} // namespace
+
+TEST_CASE("A loop in a cue whose tempo ramps follows the ramp: every beat lands on the clock's frame",
+          "[loops][music]") {
+    const std::string dir = test::makeTempDir("loop-ramp");
+    const std::string loop = writeClickLoop(dir);
+    const std::string path = dir + "/scene.json";
+    const int64_t before = loopStretchCount();
+    const auto out = render(rampSceneText(loop), path, 4.0);
+    const int64_t stretches = loopStretchCount() - before;
+    // The 6 beats of the ramp in half-beat segments, then the held tempo to a quarter beat past the exit
+    // in one: 13 stretches.
+    CHECK(stretches == 13);
+
+    auto tempo = TempoMap::create({{0.0, 100.0, 140.0, 6.0}});
+    REQUIRE(tempo.ok());
+    const MusicClock clock(*tempo, MeterMap{}, kRate, 0, 0.0);
+    int64_t worst = 0;
+    for (int b = 0; b < 8; ++b) {
+        const int64_t expected = clock.frameOfBeat(b);
+        const int64_t onset = onsetIn(out, expected - 4000, expected + 4000);
+        INFO("beat " << b << ": onset " << onset << ", clock " << expected);
+        REQUIRE(onset >= 0);
+        worst = std::max(worst, std::abs(onset - expected));
+    }
+    // The loop stretched to the first tempo alone would put beat 7 at 185220, the ramp puts it at
+    // clock.frameOfBeat(7) (about 29,000 frames earlier); laid along the tempo map, every click is within
+    // 96 frames (2.2 ms) of its beat, the transient smearing of Rubber Band R3 at these ratios.
+    CHECK(clock.frameOfBeat(7) < 185220 - 20000);
+    CHECK(worst <= 96);
+
+    // Loaded again: a cache hit, the same output.
+    const auto again = render(rampSceneText(loop), path, 1.0);
+    CHECK(loopStretchCount() - before == stretches);
+    CHECK(again == std::vector<float>(out.begin(), out.begin() + long(again.size())));
+}
+
+TEST_CASE("A loop laid along a tempo map has exactly the clock's length", "[loops]") {
+    std::vector<float> samples(size_t(44100) * 2, 0.0f); // 4 beats at 120 bpm, mono
+    for (size_t i = 0; i < samples.size(); ++i)
+        samples[i] = float(0.3 * std::sin(2.0 * M_PI * 330.0 * double(i) / kRate));
+    LoopMetadata metadata;
+    metadata.path = "generated";
+    metadata.kind = LoopKind::Loop;
+    metadata.channels = 1;
+    metadata.sampleRate = kRate;
+    metadata.fileFrames = int64_t(samples.size());
+    metadata.loopEndFrame = int64_t(samples.size());
+    metadata.beats = 4;
+    metadata.bpm = 120.0;
+    const LoopSource source = makeLoopSource(samples, metadata);
+    LoopCache cache;
+    struct Case {
+        std::vector<TempoPoint> points;
+        double from, to;
+    };
+    const Case cases[] = {{{{0.0, 90.0, 150.0, 8.0}}, -1.0, 12.25},
+                          {{{0.0, 120.0}, {4.0, 80.0}, {6.0, 80.0, 200.0, 3.5}}, 0.0, 10.0},
+                          {{{0.0, 60.0, 61.0, 0.5}}, 0.0, 3.0}};
+    for (const Case& c : cases) {
+        auto tempo = TempoMap::create(c.points);
+        REQUIRE(tempo.ok());
+        auto loop = prepareLoopAlongTempo(source, *tempo, c.from, c.to, Transpose::none(), StretchQuality::Fast,
+                                          cache);
+        REQUIRE(loop.ok());
+        const MusicClock clock(*tempo, MeterMap{}, kRate, 0, c.from);
+        CHECK((*loop)->followsTempo);
+        CHECK((*loop)->frames == clock.frameOfBeat(c.to));
+        CHECK(int64_t((*loop)->audio->size()) == (*loop)->frames);
+        // No click where segments meet: the largest second difference stays near the sine's own,
+        // 0.3 x (2 pi 330 / 44100)^2 = 6.6e-4 (past the first 4096 frames, where the stretcher settles).
+        const std::vector<float>& y = *(*loop)->audio;
+        double worst = 0.0;
+        for (size_t i = 4096; i + 1 < y.size(); ++i)
+            worst = std::max(worst, std::fabs(double(y[i + 1]) - 2.0 * y[i] + y[i - 1]));
+        CHECK(worst < 2.0e-3);
+    }
+    auto tempo = TempoMap::create({{0.0, 100.0, 900.0, 4.0}});
+    REQUIRE(tempo.ok());
+    auto tooFast = prepareLoopAlongTempo(source, *tempo, 0.0, 8.0, Transpose::none(), StretchQuality::Fast, cache);
+    REQUIRE_FALSE(tooFast.ok());
+    CHECK(tooFast.error().message.find("900") != std::string::npos);
+}

@@ -8,6 +8,9 @@
 //                  target tempo: mean over STFT frames of the RMS log-magnitude difference (dB)
 //   seam score     largest |second difference| at the wrap over the loop's 99.9th percentile (< 1: no click)
 // Material: 8 beats of 4/4 at 120 bpm, 44.1 kHz mono (4 s); targets 100 and 140 bpm.
+// Along a tempo ramp (prepareLoopAlongTempo): the click loop laid along 100 -> 140 bpm over its 8 beats,
+// then 8 beats held; length error against the clock's frame of beat 16 and onset error against the
+// clock's frame of every beat.
 //
 // Threads: runs on the CLI's [control] thread.
 
@@ -235,6 +238,52 @@ QualityResult measure(StretchQuality quality, bool quick) {
     return r;
 }
 
+struct RampResult {
+    StretchQuality quality{};
+    double realTimePerChannel = 0.0;
+    int64_t lengthErrorFrames = 0;
+    double onsetMeanFrames = 0.0, onsetMaxFrames = 0.0;
+};
+
+RampResult measureRamp(StretchQuality quality) {
+    RampResult r;
+    r.quality = quality;
+    const LoopSource clicks = source(clickLoop(kSourceBpm), std::nullopt);
+    auto tempo = TempoMap::create({{0.0, 100.0, 140.0, double(kBeats)}});
+    if (!tempo) return r;
+    constexpr double kRampBeats = 2.0 * kBeats;
+    LoopCache cache;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto laid = prepareLoopAlongTempo(clicks, *tempo, 0.0, kRampBeats, Transpose::none(), quality, cache);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!laid) return r;
+    const auto& y = *(*laid)->audio;
+    const MusicClock clock(*tempo, MeterMap{}, kRate, 0, 0.0);
+    r.realTimePerChannel = wall > 0.0 ? double(y.size()) / kRate / wall : 0.0;
+    r.lengthErrorFrames = std::abs(int64_t(y.size()) - clock.frameOfBeat(kRampBeats));
+    double sum = 0.0;
+    for (int b = 0; b < int(kRampBeats); ++b) {
+        const int64_t expected = clock.frameOfBeat(b);
+        const int64_t quarter = (clock.frameOfBeat(b + 1) - expected) / 4;
+        const int64_t from = std::max<int64_t>(0, expected - quarter);
+        const int64_t to = std::min<int64_t>(int64_t(y.size()), expected + quarter);
+        float peak = 0.0f;
+        for (int64_t i = from; i < to; ++i)
+            peak = std::max(peak, std::abs(y[size_t(i)]));
+        int64_t found = -1;
+        for (int64_t i = from; i < to; ++i)
+            if (std::abs(y[size_t(i)]) > 0.5f * peak) {
+                found = i;
+                break;
+            }
+        const double error = found < 0 ? double(quarter) : std::abs(double(found - expected));
+        sum += error;
+        r.onsetMaxFrames = std::max(r.onsetMaxFrames, error);
+    }
+    r.onsetMeanFrames = sum / kRampBeats;
+    return r;
+}
+
 std::string cpuModel() {
     std::ifstream in("/proc/cpuinfo");
     std::string line;
@@ -264,9 +313,19 @@ int runBench(const BenchArgs& args) {
                     toString(r.quality), r.realTimePerChannel, static_cast<long long>(r.lengthErrorFrames),
                     r.pitchErrorCents, r.onsetMeanFrames, r.onsetMaxFrames, r.spectralDistanceDb,
                     r.seamScore);
+    std::vector<RampResult> ramps;
+    for (StretchQuality q : {StretchQuality::Fast, StretchQuality::Finer, StretchQuality::Short})
+        ramps.push_back(measureRamp(q));
+    std::printf("\nalong a tempo ramp: the click loop laid along 100 -> 140 bpm over 8 beats, then 8 held\n");
+    std::printf("%-7s | %12s | %10s | %17s\n", "quality", "x realtime/ch", "length err", "onset mean/max fr");
+    for (const RampResult& r : ramps)
+        std::printf("%-7s | %13.1f | %10lld | %8.1f / %6.0f\n", toString(r.quality), r.realTimePerChannel,
+                    static_cast<long long>(r.lengthErrorFrames), r.onsetMeanFrames, r.onsetMaxFrames);
     std::printf("SoundTouch: not installed (libsoundtouch-dev), not compared\n");
     bool ok = true;
     for (const QualityResult& r : results)
+        ok = ok && r.lengthErrorFrames == 0;
+    for (const RampResult& r : ramps)
         ok = ok && r.lengthErrorFrames == 0;
     if (!args.json.empty()) {
         nlohmann::json doc;
@@ -289,6 +348,12 @@ int runBench(const BenchArgs& args) {
                                         {"onsetErrorMaxFrames", r.onsetMaxFrames},
                                         {"spectralDistanceDb", r.spectralDistanceDb},
                                         {"seamClickScore", r.seamScore}});
+        for (const RampResult& r : ramps)
+            doc["alongTempoRamp"].push_back({{"quality", toString(r.quality)},
+                                             {"realTimeMultiplePerChannel", r.realTimePerChannel},
+                                             {"lengthErrorFrames", r.lengthErrorFrames},
+                                             {"onsetErrorMeanFrames", r.onsetMeanFrames},
+                                             {"onsetErrorMaxFrames", r.onsetMaxFrames}});
         doc["soundtouch"] = nullptr;
         std::ofstream(args.json) << doc.dump(2) << "\n";
     }

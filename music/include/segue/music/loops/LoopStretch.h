@@ -18,6 +18,7 @@
 
 #include "segue/core/Engine.h"
 #include "segue/core/Error.h"
+#include "segue/music/MusicClock.h"
 #include "segue/music/loops/LoopMetadata.h"
 
 #include <atomic>
@@ -100,6 +101,7 @@ struct PreparedLoop {
     StretchQuality quality = StretchQuality::Fast;
     bool passthrough = false;       // the source's own frames: native tempo and key, or a one-shot
     bool fromCache = false;         // this request found its audio in the cache
+    bool followsTempo = false;      // prepareLoopAlongTempo: one sound along a tempo map, not a loop
 
     int64_t repetitionStartFrame(int64_t k) const { return music::repetitionStartFrame(exactFrames, k); }
     int64_t repetitionFrames(int64_t k) const { return music::repetitionFrames(exactFrames, k); }
@@ -129,7 +131,10 @@ public:
         double semitones = 0.0;
         StretchQuality quality = StretchQuality::Fast;
         int channels = 0;
-        auto tie() const { return std::tuple(contentHash, inputFrames, outputFrames, semitones, int(quality), channels); }
+        uint64_t tempoHash = 0; // prepareLoopAlongTempo: the tempo map and beat range; 0 = a constant tempo
+        auto tie() const {
+            return std::tuple(contentHash, inputFrames, outputFrames, semitones, int(quality), channels, tempoHash);
+        }
         bool operator<(const Key& other) const { return tie() < other.tie(); }
     };
 
@@ -157,6 +162,24 @@ private:
 Result<std::shared_ptr<const PreparedLoop>> prepareLoop(const LoopSource& source, double targetBpm,
                                                         const Transpose& transpose, StretchQuality quality,
                                                         LoopCache& cache);
+
+// Segments per beat of prepareLoopAlongTempo: each is stretched at its own constant ratio, so the map is
+// exact at every segment boundary and linear in between (a ramp of 40 bpm over 6 beats then strays at
+// most about 60 frames at 44.1 kHz mid-segment); segments of a held tempo are one stretch.
+constexpr int kTempoSegmentsPerBeat = 2;
+
+// [control][loader] The loop laid along a tempo map that changes (ramps, steps): repeated from its first
+// frame, which sounds at `fromBeat`, to `toBeat`, and stretched so that each of its beats (the loop's
+// quarter notes) sounds where `tempo` puts it: output frame of beat b = the frame of b on a MusicClock of
+// `tempo` at the loop's rate anchored with frame 0 at `fromBeat` (the rounding rule of MusicClock.h),
+// exact at every 1/kTempoSegmentsPerBeat beat. Pitch as for prepareLoop. The
+// result is one sound, not a loop: PreparedLoop::frames == the frame of `toBeat`. Cached like prepareLoop
+// (the key holds a hash of the tempo map and the beat range). Errors: a tempo outside
+// kMinLoopBpm..kMaxLoopBpm anywhere in the range, toBeat <= fromBeat, more than 3600 s of output.
+Result<std::shared_ptr<const PreparedLoop>> prepareLoopAlongTempo(const LoopSource& source, const TempoMap& tempo,
+                                                                  double fromBeat, double toBeat,
+                                                                  const Transpose& transpose, StretchQuality quality,
+                                                                  LoopCache& cache);
 
 // [control] Registers a prepared loop with an Engine (Engine::loadSoundFromMemory: a copy of its frames).
 // Play it with PlayParams{.loop = LoopMode::Loop}.
