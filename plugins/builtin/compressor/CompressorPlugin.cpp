@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <vector>
 
 namespace segue::builtin {
@@ -97,6 +98,9 @@ private:
             break;
         case kReleaseMs:
             m_release = std::exp(-1000.0 / (value * rate));
+            // From the deepest reduction (100 dB: +40 dBFS into a -60 dB threshold) to the 1e-9 dB snap.
+            m_restFrames.store(uint32_t(std::ceil(std::log(1e-9 / 100.0) / std::log(m_release))),
+                               std::memory_order_relaxed);
             break;
         case kMakeupDb:
             m_makeup.setTarget(dbToGain(value));
@@ -116,10 +120,13 @@ private:
         m_slope = m_limiter ? 1.0 : 1.0 - 1.0 / param(kRatio);
     }
     uint32_t latencyFrames() const noexcept override { return m_lookahead; }
-    uint32_t tailFrames() const noexcept override { return m_lookahead + 1; }
     // Silent input gives silent output after the lookahead, but the gain still releases: sleeping (which
     // resets) before it is back at 0 dB would make the next onset depend on when the host's blocks let
-    // it sleep. At rest, reset() changes nothing, so the output is the same at any block size.
+    // it sleep. So the tail runs until the gain is at rest, where reset() changes nothing and the output
+    // is the same at any block size: the lookahead plus the release from the deepest reduction.
+    uint32_t tailFrames() const noexcept override {
+        return m_lookahead + 1 + m_restFrames.load(std::memory_order_relaxed);
+    }
     bool quiet() const noexcept override { return Plugin::quiet() && m_gainDb == 0.0 && m_makeup.settled(); }
 
     void render(const AudioBlock& block) override {
@@ -173,6 +180,7 @@ private:
     sdk::LinearSmoother m_makeup;
     // Set on [main] in activate.
     uint32_t m_lookahead = 0;
+    std::atomic<uint32_t> m_restFrames{0}; // release to rest (paramChanged, read by tailFrames on any thread)
     bool m_activating = false;
 };
 

@@ -3,6 +3,7 @@
 // exits; the parent enforces the timeout.
 #include "segue/plugins/Validator.h"
 
+#include "segue/core/Types.h"
 #include "segue/plugins/Lv2Host.h"
 #include "segue/plugins/PluginHost.h"
 #include "segue_plugin/segue_plugin.h"
@@ -13,6 +14,12 @@
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 
 #include <algorithm>
 #include <cerrno>
@@ -22,6 +29,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -31,9 +39,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-const std::vector<std::string> kTests{"load",     "scan-time", "unknown-ids", "descriptor", "params",
-                                      "process",  "reset",     "midi",        "param-fuzz", "state",
-                                      "realtime", "latency",   "tail"};
+const std::vector<std::string> kTests{"load",    "scan-time", "unknown-ids", "descriptor", "params",
+                                      "process", "reset",     "determinism", "midi",       "param-fuzz",
+                                      "state",   "realtime",  "latency",     "tail"};
 
 struct Failure {
     std::string reason;
@@ -48,6 +56,11 @@ std::string fmt(double v, int digits = 4) {
     return b;
 }
 
+std::string signalDescription(int sig) {
+    const char* name = strsignal(sig);
+    return "crashed: signal " + std::to_string(sig) + " (" + (name ? name : "?") + ")";
+}
+
 uint64_t fnv(const std::string& s, uint64_t h = 1469598103934665603ull) {
     for (unsigned char c : s)
         h = (h ^ c) * 1099511628211ull;
@@ -55,6 +68,14 @@ uint64_t fnv(const std::string& s, uint64_t h = 1469598103934665603ull) {
 }
 
 // ---- the child's side: a small host around one instance -------------------------------------------
+
+// Fills 64 KB of the stack below the caller's frame with `fill`: the frames of the caller's next call go
+// there, so a local variable that call reads without having written it reads as that byte.
+[[gnu::noinline]] void fillStack(uint8_t fill) {
+    unsigned char below[64 * 1024];
+    static void* (*volatile set)(void*, int, size_t) = &std::memset; // a call the compiler cannot drop
+    set(below, fill, sizeof below);
+}
 
 union AnyEvent {
     segue_event_header header;
@@ -117,19 +138,26 @@ struct OutputCheck {
 
 class Harness {
 public:
-    Harness(const std::string& path, const std::string& id) {
-        Result<std::shared_ptr<PluginLibrary>> library = PluginLibrary::open(path);
-        if (!library) fail(library.error().message);
-        Result<std::unique_ptr<PluginInstance>> instance = PluginInstance::create(*library, id);
+    Harness(const std::string& path, const std::string& id) : Harness(openLibrary(path), id) {}
+    Harness(std::shared_ptr<PluginLibrary> library, const std::string& id) {
+        Result<std::unique_ptr<PluginInstance>> instance = PluginInstance::create(std::move(library), id);
         if (!instance) fail(instance.error().message);
         m_instance = std::move(*instance);
+    }
+    static std::shared_ptr<PluginLibrary> openLibrary(const std::string& path) {
+        Result<std::shared_ptr<PluginLibrary>> library = PluginLibrary::open(path);
+        if (!library) fail(library.error().message);
+        return std::move(*library);
     }
     PluginInstance& instance() { return *m_instance; }
     const segue_plugin* plugin() { return m_instance->plugin(); }
     bool instrument() const { return m_instance->info().kind == PluginKind::Instrument; }
 
-    void activate(double rate, uint32_t maxFrames) {
+    // Offline: process() calls carry SEGUE_PROCESS_OFFLINE until the next activation.
+    void activate(double rate, uint32_t maxFrames, RenderMode mode = RenderMode::RealTime) {
+        if (m_stackFill) fillStack(*m_stackFill);
         if (Result<void> r = m_instance->activate(rate, 1, maxFrames); !r) fail(r.error().message);
+        m_mode = mode;
         m_rate = rate;
         m_maxFrames = maxFrames;
         const size_t ins = size_t(m_instance->inputChannels()), outs = size_t(m_instance->outputChannels());
@@ -142,6 +170,8 @@ public:
         for (size_t c = 0; c < outs; ++c)
             m_outPtr[c] = m_out[c].data();
     }
+    // The stack below activate() and process() filled with `fill` before each call (see fillStack).
+    void fillStackBeforeCalls(uint8_t fill) { m_stackFill = fill; }
     double rate() const { return m_rate; }
     uint32_t maxFrames() const { return m_maxFrames; }
     std::vector<std::vector<float>>& in() { return m_in; }
@@ -154,7 +184,8 @@ public:
         segue_process p{};
         p.steady_frame = steadyFrame;
         p.frames_count = frames;
-        p.flags = silent ? SEGUE_PROCESS_INPUT_SILENT : 0u;
+        p.flags = (silent ? SEGUE_PROCESS_INPUT_SILENT : 0u) |
+                  (m_mode == RenderMode::Offline ? SEGUE_PROCESS_OFFLINE : 0u);
         p.input_channels = uint32_t(m_in.size());
         p.inputs = m_in.empty() ? nullptr : m_inPtr.data();
         p.output_channels = uint32_t(m_out.size());
@@ -163,6 +194,7 @@ public:
         p.out_events = &out;
         for (auto& ch : m_out)
             std::fill(ch.begin(), ch.begin() + frames, 1.0f); // stale data the plug-in must overwrite
+        if (m_stackFill) fillStack(*m_stackFill);
         rt::t_watching = true;
         const segue_process_status status = plugin()->process(plugin(), &p);
         rt::t_watching = false;
@@ -172,6 +204,8 @@ public:
 
 private:
     std::unique_ptr<PluginInstance> m_instance;
+    RenderMode m_mode = RenderMode::RealTime;
+    std::optional<uint8_t> m_stackFill;
     double m_rate = 48000.0;
     uint32_t m_maxFrames = 0;
     std::vector<std::vector<float>> m_in, m_out;
@@ -392,12 +426,16 @@ void testProcess(Context& c) {
     }
 }
 
-// Runs `h` through the same seeded sequence; returns the output (channel 0 then 1 ...).
+// The block of runSequence.
+constexpr uint32_t kSequenceFrames = 256;
+
+// Runs `h` through the same seeded sequence of kSequenceFrames-frame blocks; returns the output (per block,
+// channel 0 then 1 ...).
 std::vector<float> runSequence(Harness& h, uint64_t seed, int blocks) {
     std::mt19937_64 random(seed);
     std::vector<float> out;
     for (int b = 0; b < blocks; ++b) {
-        const uint32_t frames = 256;
+        const uint32_t frames = kSequenceFrames;
         fillInput(h, Signal::Noise, frames, random);
         EventList events;
         if (h.instrument()) randomNotes(events, frames, random, 4);
@@ -437,6 +475,395 @@ void testReset(Context& c) {
     const uint64_t seed2 = c.random();
     compareRuns(runSequence(a, seed2, blocks), runSequence(fresh96, seed2, blocks),
                 "output after re-activation at 96 kHz", exact);
+}
+
+// ---- determinism: the same render on differently filled heaps and stacks ----------------------------
+
+// While it lives, memory the allocator hands out holds the byte `fill`, so what a plug-in reads without
+// having written it reads as that byte (glibc; elsewhere it does nothing). M_PERTURB makes malloc fill
+// what it returns with ~perturb and free fill what it takes back with perturb, but neither touches the
+// chunks of the per-thread cache (tcache: requests up to 1032 bytes, 7 chunks per size), which are
+// handed out again as they were freed, so refill() takes those chunks out, fills them and gives them
+// back: they hold `fill` too, but for their first 16 bytes, where the cache keeps its own link and key
+// (the same in every run: not caught there). Call it again after other code freed small blocks.
+class HeapFill {
+public:
+    explicit HeapFill(uint8_t fill) : m_fill(fill) {
+#ifdef __GLIBC__
+        mallopt(M_PERTURB, int(m_fill ^ 0xFFu)); // malloc fills with perturb ^ 0xFF (a fill of 0xFF: off)
+        // Larger blocks, 2 KB .. 80 KB (below the default mmap threshold of 128 KB), filled and freed, so
+        // the bins hold the fill too (what realloc grows into in place). Once: releasing them trims the
+        // heap, and growing it again costs page faults.
+        void* blocks[10];
+        size_t size = 2048;
+        for (void*& p : blocks) {
+            p = std::malloc(size);
+            if (p) std::memset(p, m_fill, size);
+            size = size * 3 / 2;
+        }
+        for (void* p : blocks)
+            std::free(p);
+#endif
+        refill();
+    }
+    ~HeapFill() {
+#ifdef __GLIBC__
+        mallopt(M_PERTURB, 0);
+#endif
+    }
+    HeapFill(const HeapFill&) = delete;
+    HeapFill& operator=(const HeapFill&) = delete;
+
+#ifdef __GLIBC__
+    static constexpr bool kAvailable = true;
+#else
+    static constexpr bool kAvailable = false;
+#endif
+
+    // Fills the per-thread cache again (some 15 us).
+    void refill() const {
+#ifdef __GLIBC__
+        constexpr int kPerSize = 8; // one more than the cache holds
+        void* chunks[kPerSize];
+        for (size_t size = 16; size <= 1040; size += 16) { // one request per cache size class
+            for (void*& p : chunks) {
+                p = std::malloc(size);
+                if (p) std::memset(p, m_fill, malloc_usable_size(p));
+            }
+            for (void* p : chunks)
+                std::free(p);
+        }
+#endif
+    }
+
+private:
+    uint8_t m_fill;
+};
+
+// One render of a parameter set, as a render process sends it back.
+struct Render {
+    std::string parameters; // "defaults", "all minimum", "all maximum", "random set 1" ...
+    uint32_t channels = 0;
+    std::vector<float> samples; // runSequence's layout
+};
+
+std::string encodeRenders(const std::vector<Render>& renders) {
+    std::string out;
+    const auto put = [&](const void* data, size_t size) { out.append(static_cast<const char*>(data), size); };
+    for (const Render& r : renders) {
+        const uint64_t nameSize = r.parameters.size(), count = r.samples.size();
+        put(&nameSize, sizeof nameSize);
+        put(r.parameters.data(), r.parameters.size());
+        put(&r.channels, sizeof r.channels);
+        put(&count, sizeof count);
+        put(r.samples.data(), r.samples.size() * sizeof(float));
+    }
+    return out;
+}
+
+std::vector<Render> decodeRenders(const std::string& bytes) {
+    std::vector<Render> renders;
+    size_t at = 0;
+    const auto get = [&](void* data, size_t size) {
+        if (bytes.size() - at < size) fail("a render process sent a truncated result");
+        std::memcpy(data, bytes.data() + at, size);
+        at += size;
+    };
+    while (at < bytes.size()) {
+        Render r;
+        uint64_t nameSize = 0, count = 0;
+        get(&nameSize, sizeof nameSize);
+        if (nameSize > 256) fail("a render process sent a malformed result");
+        r.parameters.resize(size_t(nameSize));
+        get(r.parameters.data(), r.parameters.size());
+        get(&r.channels, sizeof r.channels);
+        get(&count, sizeof count);
+        if (count > (bytes.size() - at) / sizeof(float)) fail("a render process sent a truncated result");
+        r.samples.resize(size_t(count));
+        get(r.samples.data(), r.samples.size() * sizeof(float));
+        renders.push_back(std::move(r));
+    }
+    return renders;
+}
+
+struct DeterminismRun {
+    uint64_t inputSeed = 0; // the input and the MIDI (runSequence)
+    uint64_t paramSeed = 0; // the random parameter sets
+    int randomSets = 1;
+    int blocks = 16; // of runSequence; half as many for a parameter alone at an extreme
+};
+
+struct ParamSet {
+    std::string name;
+    std::vector<std::pair<uint32_t, double>> values; // the others at their defaults
+    int blocks = 0;
+};
+
+// The defaults, all at minimum, all at maximum, each alone at its minimum and at its maximum (an extreme
+// of one parameter may matter only while the others keep their defaults: mda JX10 reads memory it never
+// wrote with Vibrato below 0.5, and only hears it while OSC Mix is above 0), then run.randomSets seeded
+// random sets. Stepped parameters take whole values; bypass parameters stay at their default (off).
+std::vector<ParamSet> parameterSets(const std::vector<ParamDesc>& all, const DeterminismRun& run) {
+    std::vector<const ParamDesc*> params;
+    for (const ParamDesc& p : all)
+        if (!(p.flags & SEGUE_PARAM_BYPASS)) params.push_back(&p);
+    std::vector<ParamSet> sets{{"defaults", {}, run.blocks}};
+    if (params.empty()) return sets;
+    // Whole values inside the range (a stepped range without one: its bounds, as the params test says).
+    const auto whole = [](const ParamDesc& p) {
+        return p.stepped() && std::ceil(p.minValue) <= std::floor(p.maxValue);
+    };
+    const auto low = [&](const ParamDesc& p) { return whole(p) ? std::ceil(p.minValue) : p.minValue; };
+    const auto high = [&](const ParamDesc& p) { return whole(p) ? std::floor(p.maxValue) : p.maxValue; };
+    ParamSet minimum{"all minimum", {}, run.blocks}, maximum{"all maximum", {}, run.blocks};
+    for (const ParamDesc* p : params) {
+        minimum.values.emplace_back(p->id, low(*p));
+        maximum.values.emplace_back(p->id, high(*p));
+    }
+    sets.push_back(std::move(minimum));
+    sets.push_back(std::move(maximum));
+    if (params.size() > 1)
+        for (const ParamDesc* p : params)
+            for (const bool atMinimum : {true, false}) {
+                const double v = atMinimum ? low(*p) : high(*p);
+                if (v != p->defaultValue)
+                    sets.push_back({"'" + p->name + "' at " + (atMinimum ? "minimum" : "maximum") +
+                                        ", the others at their defaults",
+                                    {{p->id, v}},
+                                    std::max(4, run.blocks / 2)});
+            }
+    std::mt19937_64 random(run.paramSeed);
+    for (int k = 1; k <= run.randomSets; ++k) {
+        ParamSet set{"random set " + std::to_string(k), {}, run.blocks};
+        for (const ParamDesc* p : params) {
+            std::uniform_real_distribution<double> u(p->minValue, p->maxValue);
+            const double v = u(random);
+            set.values.emplace_back(p->id, whole(*p) ? std::clamp(std::round(v), low(*p), high(*p)) : v);
+        }
+        sets.push_back(std::move(set));
+    }
+    return sets;
+}
+
+// In a render process: the library opened, and a fresh instance made, activated and run offline
+// (SEGUE_PROCESS_OFFLINE: an LV2 plug-in's worker runs inline) for each parameter set, on a heap filled
+// with `fill` all along, and with the stack below activate() and each process() filled with it too.
+std::vector<Render> renderParameterSets(const Context& c, uint8_t fill, const DeterminismRun& run) {
+    HeapFill heap(fill);
+    const std::shared_ptr<PluginLibrary> library = Harness::openLibrary(c.path);
+    std::vector<ParamSet> sets;
+    std::vector<Render> renders;
+    for (size_t k = 0; k == 0 || k < sets.size(); ++k) {
+        // Before each step: what was freed since (by the last instance, by the host) sits at the front of
+        // the caches with the bytes it was last given, the same in every render process.
+        if (k > 0) heap.refill();
+        Harness h(library, c.id);
+        if (k == 0) sets = parameterSets(h.instance().params(), run);
+        h.instance().setParams(sets[k].values); // applied on activation
+        h.fillStackBeforeCalls(fill);
+        heap.refill();
+        h.activate(48000.0, kSequenceFrames, RenderMode::Offline); // where Segue promises the same output
+        heap.refill();
+        Render r;
+        r.parameters = sets[k].name;
+        r.samples = runSequence(h, run.inputSeed, sets[k].blocks);
+        r.channels = uint32_t(h.out().size());
+        renders.push_back(std::move(r));
+    }
+    return renders;
+}
+
+// The render processes of the determinism test, children of the test's process. They are forked one
+// after the other with nothing allocated in between, so each starts from the same copy of the test's
+// process (the same heap layout, so the same addresses for the plug-in: only the fill differs). Killed
+// with the test's process (a hang in one of them is the test's timeout) or when this object goes.
+class RenderProcesses {
+public:
+    static constexpr size_t kMax = 4;
+    RenderProcesses() = default;
+    RenderProcesses(const RenderProcesses&) = delete;
+    RenderProcesses& operator=(const RenderProcesses&) = delete;
+    ~RenderProcesses() {
+        for (size_t i = 0; i < m_count; ++i) {
+            if (m_fds[i] >= 0) close(m_fds[i]);
+            if (m_pids[i] > 0) {
+                kill(m_pids[i], SIGKILL);
+                waitpid(m_pids[i], nullptr, 0);
+            }
+        }
+    }
+
+    // Forks one process per fill; each writes "P" and body(fill), or "F" and why it failed.
+    void start(const uint8_t* fills, size_t count, const std::function<std::string(uint8_t)>& body) {
+        const pid_t parent = getpid();
+        std::fflush(stdout);
+        std::fflush(stderr);
+        for (size_t i = 0; i < count && i < kMax; ++i) {
+            int fds[2];
+            if (pipe(fds) != 0) fail("pipe() failed");
+            const pid_t pid = fork();
+            if (pid < 0) {
+                close(fds[0]);
+                close(fds[1]);
+                fail("fork() failed");
+            }
+            if (pid == 0) {
+                close(fds[0]);
+                for (size_t j = 0; j < m_count; ++j)
+                    close(m_fds[j]);
+#ifdef __linux__
+                prctl(PR_SET_PDEATHSIG, SIGKILL);
+                if (getppid() != parent) _exit(1);
+#endif
+                std::string line;
+                try {
+                    line = "P" + body(fills[i]);
+                } catch (const Failure& f) {
+                    line = "F" + f.reason;
+                } catch (const std::exception& e) {
+                    line = std::string("Fexception: ") + e.what();
+                } catch (...) {
+                    line = "Funknown exception";
+                }
+                size_t written = 0;
+                while (written < line.size()) {
+                    const ssize_t n = write(fds[1], line.data() + written, line.size() - written);
+                    if (n < 0 && errno == EINTR) continue;
+                    if (n <= 0) break;
+                    written += size_t(n);
+                }
+                close(fds[1]);
+                _exit(0);
+            }
+            close(fds[1]);
+            m_pids[m_count] = pid;
+            m_fds[m_count] = fds[0];
+            ++m_count;
+        }
+    }
+
+    // Waits for process i: what its body returned, or fail() with its reason.
+    std::string result(size_t i) {
+        std::string text;
+        char buffer[65536];
+        for (;;) {
+            const ssize_t n = read(m_fds[i], buffer, sizeof buffer);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) break;
+            text.append(buffer, size_t(n));
+        }
+        close(m_fds[i]);
+        m_fds[i] = -1;
+        int status = 0;
+        while (waitpid(m_pids[i], &status, 0) < 0 && errno == EINTR) {
+        }
+        m_pids[i] = 0;
+        if (WIFSIGNALED(status)) fail(signalDescription(WTERMSIG(status)));
+        if (!text.empty() && text[0] == 'F') fail(text.substr(1));
+        if (text.empty() || text[0] != 'P')
+            fail("a render process exited with status " + std::to_string(WEXITSTATUS(status)) +
+                 " and no result");
+        return text.substr(1);
+    }
+
+private:
+    pid_t m_pids[kMax] = {};
+    int m_fds[kMax] = {-1, -1, -1, -1};
+    size_t m_count = 0;
+};
+
+std::string hexByte(uint8_t b) {
+    char text[8];
+    std::snprintf(text, sizeof text, "0x%02x", unsigned(b));
+    return text;
+}
+
+// Fails when `b` is not bit for bit `a`, saying where and by how much. `sameFill`: both rendered on memory
+// filled alike, so what differs is not the memory.
+void compareRenders(const std::vector<Render>& a, const std::vector<Render>& b, const std::string& heaps,
+                    bool sameFill) {
+    const std::string who = "two instances " + heaps;
+    if (a.size() != b.size())
+        fail(who + " rendered " + std::to_string(a.size()) + " and " + std::to_string(b.size()) +
+             " parameter sets");
+    for (size_t k = 0; k < a.size(); ++k) {
+        const Render &x = a[k], &y = b[k];
+        const std::string set = " (parameters: " + x.parameters + ")";
+        if (x.parameters != y.parameters || x.channels != y.channels || x.samples.size() != y.samples.size())
+            fail(who + " rendered different shapes" + set);
+        if (x.samples.empty() ||
+            std::memcmp(x.samples.data(), y.samples.data(), x.samples.size() * sizeof(float)) == 0)
+            continue;
+        // The largest difference (NaN against a number counts as the largest), else the first that differs
+        // only in its bits (a signed zero, a NaN's payload).
+        size_t at = x.samples.size(), first = x.samples.size();
+        double worst = 0.0;
+        bool worstNaN = false;
+        for (size_t i = 0; i < x.samples.size(); ++i) {
+            if (std::memcmp(&x.samples[i], &y.samples[i], sizeof(float)) == 0) continue;
+            if (first == x.samples.size()) first = i;
+            const double d = std::fabs(double(x.samples[i]) - double(y.samples[i]));
+            if (std::isnan(d)) {
+                if (!worstNaN && !(std::isnan(x.samples[i]) && std::isnan(y.samples[i])))
+                    worstNaN = true, at = i;
+            } else if (!worstNaN && d > worst) {
+                worst = d, at = i;
+            }
+        }
+        if (at == x.samples.size()) at = first;
+        const size_t channels = std::max<size_t>(x.channels, 1), perBlock = kSequenceFrames * channels;
+        const size_t channel = at % perBlock / kSequenceFrames;
+        const size_t frame = at / perBlock * kSequenceFrames + at % kSequenceFrames;
+        const std::string by = worstNaN
+                                   ? "differ (NaN against " +
+                                         fmt(std::isnan(x.samples[at]) ? y.samples[at] : x.samples[at]) + ")"
+                               : worst > 0.0 ? "differ by " + fmt(worst)
+                                             : "differ in their bits (" + fmt(x.samples[at], 9) +
+                                                   " against " + fmt(y.samples[at], 9) + ")";
+        const std::string where = who + " " + by + " at frame " + std::to_string(frame) + " of channel " +
+                                  std::to_string(channel) + set;
+        if (sameFill)
+            fail(where +
+                 ": the output depends on something other than the input, the MIDI and the parameters "
+                 "(time, threads or a random source)");
+        fail(where + ": the plug-in reads memory it never wrote");
+    }
+}
+
+void testDeterminism(Context& c) {
+    // The first fill twice (the same memory twice gives the same render, else the difference is not the
+    // memory's), then bytes whose readings are far from 0 and from each other without being extreme (a
+    // tiny or huge value may vanish in a sum or saturate as well as 0): 0x40404040 is 3.0f, 32.5 as a
+    // double, a positive integer, 0xC0C0C0C0 is -6.0f, -8577.5, a negative integer.
+    constexpr uint8_t kFills[RenderProcesses::kMax] = {0x00, 0x00, 0x40, 0xC0};
+    const size_t runs = c.strictness >= 5 ? 4 : 3;
+    const std::string memory = HeapFill::kAvailable ? "heaps and stacks" : "stacks";
+    DeterminismRun run;
+    run.inputSeed = c.random();
+    run.paramSeed = c.random();
+    run.randomSets = 1 + c.strictness / 3;
+    run.blocks = 6 + c.strictness;
+    const std::function<std::string(uint8_t)> body = [&](uint8_t fill) {
+        return encodeRenders(renderParameterSets(c, fill, run));
+    };
+    RenderProcesses processes;
+    processes.start(kFills, runs, body);
+    std::vector<std::vector<Render>> renders;
+    for (size_t i = 0; i < runs; ++i)
+        renders.push_back(decodeRenders(processes.result(i)));
+    for (size_t i = 1; i < runs; ++i) {
+        const bool sameFill = kFills[i] == kFills[0];
+        compareRenders(renders[0], renders[i],
+                       sameFill ? "on " + memory + " filled alike (" + hexByte(kFills[0]) + ")"
+                                : "on differently filled " + memory + " (" + hexByte(kFills[0]) + " and " +
+                                      hexByte(kFills[i]) + ")",
+                       sameFill);
+    }
+    c.note = std::to_string(renders[0].size()) + " parameter sets, bit-identical on " + memory +
+             " filled with " + hexByte(kFills[0]) + " (twice)";
+    for (size_t i = 2; i < runs; ++i)
+        c.note += (i + 1 == runs ? " and " : ", ") + hexByte(kFills[i]);
+    if (!HeapFill::kAvailable) c.note += " (filling the heap needs glibc)";
 }
 
 void testMidi(Context& c) {
@@ -790,20 +1217,23 @@ void testScanTime(Context& c) {
 
 using TestFunction = void (*)(Context&);
 const std::map<std::string, TestFunction>& testFunctions() {
-    static const std::map<std::string, TestFunction> functions{
-        {"scan-time", &testScanTime}, {"unknown-ids", &testUnknownIds}, {"descriptor", &testDescriptor},
-        {"params", &testParams},      {"process", &testProcess},        {"reset", &testReset},
-        {"midi", &testMidi},          {"param-fuzz", &testParamFuzz},   {"state", &testState},
-        {"realtime", &testRealtime},  {"latency", &testLatency},        {"tail", &testTail}};
+    static const std::map<std::string, TestFunction> functions{{"scan-time", &testScanTime},
+                                                               {"unknown-ids", &testUnknownIds},
+                                                               {"descriptor", &testDescriptor},
+                                                               {"params", &testParams},
+                                                               {"process", &testProcess},
+                                                               {"reset", &testReset},
+                                                               {"determinism", &testDeterminism},
+                                                               {"midi", &testMidi},
+                                                               {"param-fuzz", &testParamFuzz},
+                                                               {"state", &testState},
+                                                               {"realtime", &testRealtime},
+                                                               {"latency", &testLatency},
+                                                               {"tail", &testTail}};
     return functions;
 }
 
 // ---- the parent's side ------------------------------------------------------------------------------
-
-std::string signalDescription(int sig) {
-    const char* name = strsignal(sig);
-    return "crashed: signal " + std::to_string(sig) + " (" + (name ? name : "?") + ")";
-}
 
 // Runs `body` in a child; its result line comes back through a pipe. `body` returns "P note" or "F why".
 TestResult runInChild(const std::string& plugin, const std::string& test, double timeoutSeconds,

@@ -82,8 +82,8 @@ void requireExactFailures(const ValidateReport& report, const std::string& file,
 }
 
 // The tests that call process().
-const std::set<std::string> kProcessing{"process", "reset",    "midi",    "param-fuzz",
-                                        "state",   "realtime", "latency", "tail"};
+const std::set<std::string> kProcessing{"process", "reset",    "determinism", "midi", "param-fuzz",
+                                        "state",   "realtime", "latency",     "tail"};
 
 } // namespace
 
@@ -165,6 +165,57 @@ TEST_CASE("Validator: an exception across the ABI fails exactly the midi test", 
     const ValidateReport report = validate(test::testPlugin("throw"), kFixtureStrictness);
     requireExactFailures(report, "segue-test-throw.so", "org.segue.test.throw", {"midi"},
                          "process() returned SEGUE_PROCESS_ERROR");
+}
+
+TEST_CASE("Validator: reading memory it never wrote fails exactly the determinism test",
+          "[plugins][validator]") {
+    // The fixtures read their uninitialised tables only with every parameter at its minimum ("worn"), not at
+    // the defaults: the test finds them through its parameter sets. org.segue.test.uninit reads a 2 KB
+    // block (filled by malloc's M_PERTURB) and a 24-byte one, org.segue.test.uninit-cached the 24-byte
+    // one alone (filled only by the validator's refill of the per-thread cache).
+    const ValidateReport report = validate(test::testPlugin("uninit"), kFixtureStrictness);
+#ifdef __GLIBC__
+    for (const char* id : {"org.segue.test.uninit", "org.segue.test.uninit-cached"})
+        requireExactFailures(report, "segue-test-uninit.so", id, {"determinism"},
+                             "(parameters: all minimum): the plug-in reads memory it never wrote");
+    const auto results = byName(report);
+    REQUIRE(results.count("org.segue.test.uninit/determinism"));
+    REQUIRE(results.count("org.segue.test.uninit-cached/determinism"));
+    // A heap of 0x00 reads as no offset, one of 0x40 as 4 bits set per table read, times 1.5e-5, on every
+    // frame (gain 0: the offset alone): the first frame is the worst.
+    CHECK_THAT(results.at("org.segue.test.uninit/determinism")->reason,
+               Catch::Matchers::StartsWith(
+                   "two instances on differently filled heaps and stacks (0x00 and 0x40) differ "
+                   "by 0.00012 at frame 0 of channel 0 (parameters: all minimum)"));
+    CHECK_THAT(results.at("org.segue.test.uninit-cached/determinism")->reason,
+               Catch::Matchers::StartsWith(
+                   "two instances on differently filled heaps and stacks (0x00 and 0x40) differ "
+                   "by 6e-05 at frame 0 of channel 0 (parameters: all minimum)"));
+#else
+    INFO(describe(report)); // without glibc the heap is not filled: their defect does not show
+    CHECK(failedTests(report, "").empty());
+#endif
+}
+
+TEST_CASE("Validator: the determinism test renders every parameter set on every heap fill",
+          "[plugins][validator]") {
+    for (int strictness : {1, 5}) {
+        const ValidateReport report = validate(test::testPlugin("nan"), strictness, 60.0, {"determinism"});
+        REQUIRE(report.results.size() == 1);
+        const TestResult& r = report.results[0];
+        INFO(r.reason);
+        CHECK(r.passed);
+        // Its one parameter (gain, default 1): the defaults, all minimum, all maximum (no set of one
+        // parameter alone: those are the same) and 1 + strictness / 3 random sets.
+        const std::string sets = std::to_string(3 + 1 + strictness / 3) + " parameter sets, bit-identical ";
+        const std::string fills = strictness >= 5 ? " filled with 0x00 (twice), 0x40 and 0xc0"
+                                                  : " filled with 0x00 (twice) and 0x40";
+#ifdef __GLIBC__
+        CHECK(r.reason == sets + "on heaps and stacks" + fills);
+#else
+        CHECK(r.reason == sets + "on stacks" + fills + " (filling the heap needs glibc)");
+#endif
+    }
 }
 
 TEST_CASE("Validator: a wrong latency declaration fails exactly the latency test", "[plugins][validator]") {

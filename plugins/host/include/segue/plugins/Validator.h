@@ -14,9 +14,17 @@
 //   params        finite metadata, min < max, default in range, unique ids and names, stepped bounds whole,
 //                 enum names unique, value -> text -> value round trip, get_value = default
 //   process       silence, noise, impulses and denormal input at 22.05 .. 192 kHz, block sizes 1 .. 8192
-//   drawn
-//                 per call: no NaN, Inf, subnormal or runaway (> +40 dBFS) output
+//                 drawn per call: no NaN, Inf, subnormal or runaway (> +40 dBFS) output
 //   reset         reset() and deactivate/activate give the output of a fresh instance, bit for bit
+//                 (at strictness >= 8; within 1e-6 below)
+//   determinism   fresh instances, each opened, made, activated and run in a process of its own on memory
+//                 filled with another byte (0x00 twice, 0x40, and 0xC0 at strictness >= 5): the heap
+//                 (glibc only: M_PERTURB, and the per-thread cache filled by hand) and the stack below
+//                 activate() and process(); rendered offline (SEGUE_PROCESS_OFFLINE) with the same input
+//                 and MIDI, for the defaults, all parameters at minimum, all at maximum, each alone at its
+//                 minimum and at its maximum, and seeded random sets: the renders are bit-identical, else
+//                 the plug-in reads memory it never wrote (or, when the two 0x00 runs differ, depends on
+//                 time, threads or a random source)
 //   midi          random and inconsistent MIDI (note-off without note-on, repeated note-ons, running garbage,
 //                 out-of-range data, sustain, all notes off / all sound off): output finite, and silent
 //                 after all sound off (instruments)
