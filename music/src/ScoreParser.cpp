@@ -4,6 +4,7 @@
 
 #include "midi/MidiSceneClip.h"
 #include "scene/SceneJson.h"
+#include "segue/music/banks/Bank.h"
 #include "segue/music/midi/MidiFile.h"
 
 #include <algorithm>
@@ -72,6 +73,7 @@ public:
         m_defaultBpm = view.number("tempo_bpm", 120.0, 1.0, 1000.0, "bpm");
         if (view.has("meter")) m_defaultMeter = meterValue(*view.find("meter"), view.child("meter"));
         m_defaultKey = view.string("key", "", "a key name");
+        checkKey(view, m_defaultKey);
         m_defaultGrid = view.number("grid_beats", 1.0, 1.0 / 64.0, 256.0, "beats");
 
         const Json* cues = view.array("cues", "cues");
@@ -333,6 +335,13 @@ private:
         return -1;
     }
 
+    // A key name the transposition understands (keyTonicPitchClass), or an error at its place.
+    void checkKey(const ObjectView& v, const std::string& key) const {
+        if (!key.empty() && keyTonicPitchClass(key) < 0)
+            m_context.expected(v.child("key"), "a key such as \"A minor\", \"F# major\" or \"Bb\"",
+                               "\"" + key + "\"");
+    }
+
     std::string busId(const ObjectView& v, const std::string& key) const {
         const std::string id = v.string(key, "", "a bus id");
         if (id.empty() || id == "master") return id;
@@ -574,6 +583,7 @@ private:
                         ? fileTempo
                         : TempoMap::constant(v.number("tempo_bpm", m_defaultBpm, 1.0, 1000.0, "bpm"));
         cue.key = v.string("key", m_defaultKey, "a key name");
+        if (v.has("key")) checkKey(v, cue.key);
         cue.gridBeats = v.number("grid_beats", m_defaultGrid, 1.0 / 64.0, 256.0, "beats");
         if (v.has("length_bars") == v.has("length_beats"))
             m_context.expected(p, "exactly one of 'length_bars' or 'length_beats'",

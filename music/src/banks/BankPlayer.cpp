@@ -1,5 +1,6 @@
 // BankPlayer: triggers, the two stages of a trigger, voice limits and stealing, spins and scatterers.
 #include "banks/BankPlayerImpl.h"
+#include "segue/music/loops/LoopMetadata.h"
 
 #include "segue/core/Threading.h"
 
@@ -767,9 +768,13 @@ void BankPlayer::Impl::startSpin(int bank, uint32_t emitter, int64_t frame, int6
 // ---- keys ----------------------------------------------------------------------------------------
 
 int keyTonicPitchClass(const std::string& key) noexcept {
+    // [spaces] letter [# | b] [spaces mode] [spaces], nothing else.
     size_t i = 0;
-    while (i < key.size() && key[i] == ' ')
-        ++i;
+    const auto spaces = [&] {
+        while (i < key.size() && key[i] == ' ')
+            ++i;
+    };
+    spaces();
     if (i >= key.size()) return -1;
     static const int kLetters[7] = {9, 11, 0, 2, 4, 5, 7}; // A B C D E F G
     const char letter = char(key[i] >= 'a' && key[i] <= 'z' ? key[i] - 32 : key[i]);
@@ -777,18 +782,27 @@ int keyTonicPitchClass(const std::string& key) noexcept {
     int pc = kLetters[letter - 'A'];
     ++i;
     if (i < key.size() && key[i] == '#')
-        ++pc;
+        ++pc, ++i;
     else if (i < key.size() && key[i] == 'b')
-        --pc;
+        --pc, ++i;
+    const size_t beforeMode = i;
+    spaces();
+    if (i < key.size()) {
+        if (i == beforeMode) return -1; // "Cx", "Cmajor": the mode is a separate word
+        std::string mode;
+        while (i < key.size() && key[i] != ' ')
+            mode.push_back(char(key[i] >= 'A' && key[i] <= 'Z' ? key[i] + 32 : key[i])), ++i;
+        if (mode != "major" && mode != "minor" && mode != "maj" && mode != "min" && mode != "m") return -1;
+        spaces();
+        if (i < key.size()) return -1;
+    }
     return (pc % 12 + 12) % 12;
 }
 
 int transposeToKeySemitones(int rootNote, const std::string& key) noexcept {
     const int tonic = keyTonicPitchClass(key);
     if (tonic < 0 || rootNote < 0) return 0;
-    int shift = ((tonic - rootNote % 12) % 12 + 12) % 12;
-    if (shift > 6) shift -= 12;
-    return shift;
+    return smallestInterval(rootNote, tonic); // -6..+5, as acid loops move
 }
 
 // ---- clocks --------------------------------------------------------------------------------------

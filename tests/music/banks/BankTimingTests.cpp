@@ -141,10 +141,17 @@ TEST_CASE("banks: transposition to a key moves a root note to the nearest tonic"
     CHECK(keyTonicPitchClass("Bb") == 10);
     CHECK(keyTonicPitchClass("") == -1);
     CHECK(keyTonicPitchClass("H major") == -1);
+    CHECK(keyTonicPitchClass("c min") == 0);
+    CHECK(keyTonicPitchClass("  Eb   MAJOR ") == 3);
+    CHECK(keyTonicPitchClass("G#m") == -1); // the mode is a word of its own
+    CHECK(keyTonicPitchClass("Cx major") == -1);
+    CHECK(keyTonicPitchClass("C majr") == -1);
+    CHECK(keyTonicPitchClass("C major minor") == -1);
     CHECK(transposeToKeySemitones(60, "A minor") == -3); // C -> A below
     CHECK(transposeToKeySemitones(64, "F# major") == 2); // E -> F#
     CHECK(transposeToKeySemitones(69, "A minor") == 0);
-    CHECK(transposeToKeySemitones(60, "F# major") == 6); // a tritone: up
+    CHECK(transposeToKeySemitones(60, "F# major") == -6); // a tritone: down, as acid loops move
+    CHECK(transposeToKeySemitones(60, "F major") == 5);
     CHECK(transposeToKeySemitones(60, "") == 0);
     CHECK(transposeToKeySemitones(-1, "A minor") == 0);
     // Through a fixed clock's key, on top of the bank's own pitch range.

@@ -401,6 +401,11 @@ TEST_CASE("MIDI cue: scene mistakes name the file and the place", "[music][midi]
     CHECK(load(R"({"id": "c", "length_bars": 1, "sound": "x", "midi": {"notes": [{"beat": 0, "note": 60}]}})")
               .find("/music/cues/0: expected exactly one of 'sound', 'stems' or 'midi'") !=
           std::string::npos);
+    // A key the transposition cannot read is refused where it is written, not ignored.
+    CHECK(load(R"({"id": "c", "length_bars": 1, "key": "Cx major", "instrument": "synth",
+                   "midi": {"notes": [{"beat": 0, "note": 60}]}})") ==
+          dir + "/s.json: /music/cues/0/key: expected a key such as \"A minor\", \"F# major\" or \"Bb\", "
+                "found \"Cx major\"");
 }
 
 TEST_CASE("MIDI cue: after an hour of loops every note is on its pass's frame", "[music][midi]") {

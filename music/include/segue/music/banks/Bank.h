@@ -155,10 +155,11 @@ struct BankSet {
 };
 
 // [any] The pitch class (0 = C .. 11 = B) of a key's tonic, e.g. "A minor" -> 9, "F# major" -> 6,
-// "Bb" -> 10; -1 when the text names no key.
+// "Bb" -> 10, "c min" -> 0: a letter A..G (any case), an optional # or b, then optionally a space and
+// one of major, minor, maj, min, m (any case). -1 for anything else ("Cx major", "H", "C majr").
 int keyTonicPitchClass(const std::string& key) noexcept;
-// [any] Semitones in -5..+6 that move a sound of MIDI `rootNote` to the nearest tonic of `key`; 0 when
-// either is unknown.
+// [any] Semitones in -6..+5 that move a sound of MIDI `rootNote` to the nearest tonic of `key` (the
+// tritone goes down, as for acid loops: smallestInterval); 0 when either is unknown.
 int transposeToKeySemitones(int rootNote, const std::string& key) noexcept;
 
 } // namespace segue::music
