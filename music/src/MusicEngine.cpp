@@ -164,6 +164,7 @@ struct MusicEngine::Impl {
     std::vector<PendingStinger> stingerEmits;
     int64_t musicBar = 0;
     int musicBeat = 0;
+    int64_t lastBeatFrame = -1; // frame of the last beat counted
     int64_t stopEndFrame = 0;
     std::vector<MusicEvent> events;
     MusicStats stats;
@@ -554,6 +555,20 @@ struct MusicEngine::Impl {
         if (forcedCue >= 0) {
             const int cue = forcedCue;
             forcedCue = -1;
+            // The innermost container of the category that holds the cue hears of it, as if it had
+            // picked it (avoid-last, shuffle bag); a cue of no such container enters the global history.
+            std::vector<int> levels; // innermost first; the root when nothing is pushed yet
+            for (size_t level = stack.size(); level-- > 0;)
+                levels.push_back(stack[level].container);
+            if (levels.empty() && categoryRoot >= 0) levels.push_back(categoryRoot);
+            for (const int c : levels) {
+                const Container& container = score->containers[size_t(c)];
+                for (size_t i = 0; i < container.children.size(); ++i)
+                    if (!container.children[i].isContainer && container.children[i].index == cue) {
+                        selectors[size_t(c)].noteExternal(int(i), at);
+                        return cue;
+                    }
+            }
             globalHistory.push(uint32_t(cue));
             return cue;
         }
@@ -880,25 +895,32 @@ struct MusicEngine::Impl {
         const Cue& cue = cueAt(current.cue);
         const BarPosition pos = cue.meter.positionAtBeat(current.nextBeat);
         const bool downbeat = std::fabs(pos.beatInBar) < 1e-9;
-        if (downbeat) {
+        // A cue that takes over on the frame of the beat it replaces (a transition on a bar line) has
+        // the same beat again: the music's count and its events move once per frame.
+        const bool again = at == lastBeatFrame;
+        lastBeatFrame = at;
+        if (again) {
+        } else if (downbeat) {
             ++musicBar;
             musicBeat = 1;
         } else {
             musicBeat = int(std::floor(pos.beatInBar + 1e-9)) + 1;
         }
-        if (config.beatEvents) {
+        if (config.beatEvents && !again) {
             if (downbeat) emit(MusicEvent{MusicEventType::Bar, at, at, cue.id});
             emit(MusicEvent{MusicEventType::Beat, at, at, cue.id});
         }
         updateStems(current, StemChange::Beat, at, at);
         if (downbeat) updateStems(current, StemChange::Bar, at, at);
         // Script actions written as bar:beat fire on the first beat at or after their position.
+        // They go first at this frame, in their order.
+        size_t due = 0;
         while (!byBar.empty() && (byBar.front().bar < musicBar ||
                                   (byBar.front().bar == musicBar && byBar.front().beat <= musicBeat))) {
             ScriptAction a = byBar.front();
             byBar.erase(byBar.begin());
             a.frame = at;
-            timed.insert(timed.begin(), a);
+            timed.insert(timed.begin() + long(due++), a);
         }
         current.nextBeat += 1.0;
     }
@@ -967,7 +989,11 @@ struct MusicEngine::Impl {
 
     void addAction(ScriptAction a) {
         if (a.frame < 0 && a.bar > 0) {
-            byBar.push_back(std::move(a));
+            // By position, then in the order given: an earlier bar never waits behind a later one.
+            const auto it = std::upper_bound(byBar.begin(), byBar.end(), a, [](const ScriptAction& x, const ScriptAction& y) {
+                return x.bar != y.bar ? x.bar < y.bar : x.beat < y.beat;
+            });
+            byBar.insert(it, std::move(a));
             return;
         }
         a.frame = std::max(a.frame < 0 ? now : a.frame, now);
@@ -1159,6 +1185,9 @@ const Score& MusicEngine::score() const {
 }
 MusicStats MusicEngine::stats() const {
     return m_impl->stats;
+}
+int64_t MusicEngine::musicBars() const {
+    return m_impl->musicBar;
 }
 void MusicEngine::recordPicks(bool enabled) {
     m_impl->recordingPicks = enabled;

@@ -85,12 +85,16 @@ Result<RepetitionReport> simulateRepetition(const SceneDesc& scene, const Report
     engine.setScript(script);
     for (int64_t start = 0; start < total; start += period) {
         if (start > 0 && !script.empty()) {
+            // The script again: seconds from the period's start, bar:beat from the bars played so far.
+            const int64_t bars = engine.musicBars();
             std::vector<ScriptAction> shifted;
-            for (ScriptAction a : script)
-                if (a.frame >= 0) {
+            for (ScriptAction a : script) {
+                if (a.frame >= 0)
                     a.frame += start;
-                    shifted.push_back(a);
-                }
+                else
+                    a.bar += bars;
+                shifted.push_back(a);
+            }
             engine.setScript(shifted);
         }
         for (int64_t f = start; f < std::min(total, start + period);) {

@@ -70,6 +70,13 @@ void Selector::overrideNext(int index) noexcept {
     if (index >= 0 && index < size()) m_forced = index;
 }
 
+void Selector::noteExternal(int index, int64_t nowFrame) noexcept {
+    if (index < 0 || index >= size()) return;
+    if (m_config.mode == SelectionMode::Shuffle && m_remaining[size_t(index)] > 0) --m_remaining[size_t(index)];
+    m_history->push(m_items[size_t(index)].key);
+    m_lastPickFrame = nowFrame;
+}
+
 void Selector::reset() noexcept {
     m_remaining = m_copies;
     m_cursor = 0;

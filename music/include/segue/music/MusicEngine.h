@@ -206,6 +206,8 @@ public:
     std::string currentCategory() const;
     double intensityAt(int64_t frame) const;
     const MusicClock* currentClock() const;
+    // Music bars begun since the music first started (what a script's "at": "bar:beat" counts).
+    int64_t musicBars() const;
 
     const Score& score() const;
     MusicStats stats() const;

@@ -82,6 +82,9 @@ public:
     int pick(SeededRandom& random, int64_t nowFrame, const std::vector<uint8_t>* eligible = nullptr);
     // [control] The next pick() returns `index` (ignored when out of range).
     void overrideNext(int index) noexcept;
+    // [control] Item `index` played although this selector did not pick it (a `pick` override): it
+    // enters the history (avoid-last sees it) and leaves a shuffle bag; picks() does not count it.
+    void noteExternal(int index, int64_t nowFrame) noexcept;
     // [control] Full bag, sequence at the start, own history cleared.
     void reset() noexcept;
 
