@@ -293,6 +293,9 @@ private:
         try {
             s.m_sampleRate = sampleRate;
             s.m_maxFrames = maxFrames;
+            // param() inside activate() already reads the values set on [main] (state, flush).
+            for (const auto& slot : s.m_params)
+                slot->audioValue = slot->spec.clamp(slot->mainValue.load(std::memory_order_relaxed));
             if (!s.activate(sampleRate, minFrames, maxFrames)) return false;
             for (size_t i = 0; i < s.m_params.size(); ++i) {
                 s.m_params[i]->dirty.store(false, std::memory_order_relaxed);
