@@ -341,6 +341,15 @@ segue_result segue_engine_rendered_frames(segue_engine* engine, int64_t* out_fra
     });
 }
 
+segue_result segue_engine_output_latency_frames(segue_engine* engine, int32_t* out_frames) {
+    return controlCall(engine, "segue_engine_output_latency_frames", [&](segue_engine& e) -> segue_result {
+        if (out_frames == nullptr)
+            return fail(SEGUE_ERROR_NULL_POINTER, "segue_engine_output_latency_frames: out_frames is NULL");
+        *out_frames = e.engine->outputLatencyFrames();
+        return succeed();
+    });
+}
+
 segue_result segue_engine_format(segue_engine* engine, int32_t* out_sample_rate, int32_t* out_channels) {
     return controlCall(engine, "segue_engine_format", [&](segue_engine& e) -> segue_result {
         if (out_sample_rate) *out_sample_rate = e.engine->config().sampleRate;

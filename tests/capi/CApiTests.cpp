@@ -300,3 +300,17 @@ TEST_CASE("capi: a state change and a stinger show up as events at their frames"
     CHECK(std::string(state) == "battle");
     CHECK(std::string(cue).rfind("battle", 0) == 0);
 }
+
+TEST_CASE("capi: the output latency of a scene with a lookahead insert", "[capi]") {
+    CEngine e(24000);
+    int32_t latency = -1;
+    REQUIRE(segue_engine_output_latency_frames(e.engine, &latency) == SEGUE_OK);
+    CHECK(latency == 0);
+    CHECK(segue_engine_output_latency_frames(e.engine, nullptr) == SEGUE_ERROR_NULL_POINTER);
+    // Parallel compression with 6 ms of lookahead at 24 kHz: every path arrives 144 frames late.
+    const std::string path = kSource + "/tests/golden/scenes/latency-parallel-compression.json";
+    segue_scene scene{};
+    REQUIRE(segue_scene_load(e.engine, path.c_str(), &scene) == SEGUE_OK);
+    REQUIRE(segue_engine_output_latency_frames(e.engine, &latency) == SEGUE_OK);
+    CHECK(latency == 144);
+}

@@ -170,6 +170,10 @@ SEGUE_API segue_result segue_engine_render(segue_engine* engine, float* out, int
 
 /* [control] The frames rendered so far (the play position). */
 SEGUE_API segue_result segue_engine_rendered_frames(segue_engine* engine, int64_t* out_frames);
+/* [control] How many frames late the output is: the inserts' latency along the slowest path from a
+ * voice to the output (a lookahead limiter, a plug-in's declared latency). Every other path is delayed to
+ * match, so everything stays aligned; 0 when no insert reports latency. Changes when inserts change. */
+SEGUE_API segue_result segue_engine_output_latency_frames(segue_engine* engine, int32_t* out_frames);
 /* [control] The engine's sample rate and channel count (either pointer may be NULL). */
 SEGUE_API segue_result segue_engine_format(segue_engine* engine, int32_t* out_sample_rate,
                                            int32_t* out_channels);

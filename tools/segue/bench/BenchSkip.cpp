@@ -6,12 +6,16 @@
 //   virtual      the cost of a virtual voice against a real one (same voices, all virtual vs all mixed)
 //   buses        32 effect buses (filter + delay inserts) with no input against none
 //   stems        8 stems on muted buses next to one audible stem against the audible stem alone
+//   latency      8 buses of 4 voices, one through org.segue.compressor with 5 ms of lookahead (240 frames,
+//                ratio 1: a pure delay): the 7 others through latency lines, against a lookahead of 0 (no
+//                lines); the check is the output 240 frames late, bit-exact
 #include "Commands.h"
 
 #include "segue/core/AudioFile.h"
 #include "segue/core/Engine.h"
 #include "segue/core/Scene.h"
 #include "segue/core/Threading.h"
+#include "segue/plugins/PluginNode.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -244,6 +248,42 @@ int runBenchSkip(const SkipArgs& args) {
                                  {"without_us_per_block", without.secondsPerBlock * 1e6},
                                  {"ratio", ratio},
                                  {"bit_exact", d.identical}};
+    }
+    // 5. Latency compensation: 7 latency lines against none.
+    {
+        auto graph = [&](double lookaheadMs) {
+            return [=](Engine& e) {
+                const SoundHandle s = *e.loadSound(tone);
+                for (int b = 0; b < 8; ++b) {
+                    auto bus = e.createBus({.name = "group" + std::to_string(b)});
+                    if (b == 0) {
+                        auto node = plugins::PluginNode::create("org.segue.compressor");
+                        if (node && (*node)->setParameter("ratio", 1.0) &&
+                            (*node)->setParameter("lookahead_ms", lookaheadMs))
+                            (void)e.setInserts(*bus, {*node});
+                    }
+                    for (int v = 0; v < 4; ++v)
+                        e.play(s, {.bus = *bus, .gainDb = -30.0, .pitchRatio = pitch(b * 4 + v), .loop = LoopMode::Loop,
+                                   .startFrame = 0});
+                }
+            };
+        };
+        const Scenario with = run(base, graph(5.0), blocks, repeats);
+        const Scenario without = run(base, graph(0.0), blocks, repeats);
+        const int latency = with.engine->outputLatencyFrames();
+        const size_t shift = size_t(latency) * 2;
+        bool aligned = latency == 240 && without.engine->outputLatencyFrames() == 0;
+        for (size_t i = 0; aligned && i + shift < with.output.size(); ++i)
+            aligned = i < shift ? with.output[i] == 0.0f : with.output[i] == without.output[i - shift];
+        const double ratio = with.secondsPerBlock / without.secondsPerBlock;
+        std::printf("%-34s %11.1f us %11.1f us %9.2fx   %s\n", "7 latency lines (240 frames)",
+                    with.secondsPerBlock * 1e6, without.secondsPerBlock * 1e6, ratio,
+                    aligned ? "bit-exact, 240 frames late" : "DIFFERS");
+        report["latency_lines"] = {{"with_us_per_block", with.secondsPerBlock * 1e6},
+                                   {"without_us_per_block", without.secondsPerBlock * 1e6},
+                                   {"ratio", ratio},
+                                   {"latency_frames", latency},
+                                   {"bit_exact_shifted", aligned}};
     }
     std::filesystem::remove_all(dir);
     if (!args.json.empty()) std::ofstream(args.json) << report.dump(2) << "\n";
