@@ -124,6 +124,29 @@ int64_t repetitionFrames(double exactFrames, int64_t k) noexcept {
     return repetitionStartFrame(exactFrames, k + 1) - repetitionStartFrame(exactFrames, k);
 }
 
+namespace {
+
+// What a prepared loop says of itself, before its audio.
+std::shared_ptr<PreparedLoop> describeLoop(const LoopMetadata& m, double targetBpm, double semitones,
+                                           StretchQuality quality) {
+    auto loop = std::make_shared<PreparedLoop>();
+    loop->channels = m.channels;
+    loop->sampleRate = m.sampleRate;
+    loop->kind = m.kind;
+    loop->beats = m.beats;
+    loop->meterNumerator = m.meterNumerator;
+    loop->meterDenominator = m.meterDenominator;
+    loop->sourceBpm = m.bpm;
+    loop->targetBpm = targetBpm;
+    loop->quality = quality;
+    loop->semitones = semitones;
+    loop->rootNote = m.rootNote;
+    if (m.rootNote && semitones != 0.0) loop->rootNote = *m.rootNote + int(std::lround(semitones));
+    return loop;
+}
+
+} // namespace
+
 Result<std::shared_ptr<const PreparedLoop>> prepareLoop(const LoopSource& source, double targetBpm,
                                                         const Transpose& transpose, StretchQuality quality,
                                                         LoopCache& cache) {
@@ -139,19 +162,7 @@ Result<std::shared_ptr<const PreparedLoop>> prepareLoop(const LoopSource& source
         return makeError(ErrorCode::InvalidArgument,
                          m.path + ": transposition: expected -24..24 semitones, found " + number(semitones));
 
-    auto loop = std::make_shared<PreparedLoop>();
-    loop->channels = m.channels;
-    loop->sampleRate = m.sampleRate;
-    loop->kind = m.kind;
-    loop->beats = m.beats;
-    loop->meterNumerator = m.meterNumerator;
-    loop->meterDenominator = m.meterDenominator;
-    loop->sourceBpm = m.bpm;
-    loop->targetBpm = targetBpm;
-    loop->quality = quality;
-    loop->semitones = semitones;
-    loop->rootNote = m.rootNote;
-    if (m.rootNote && semitones != 0.0) loop->rootNote = *m.rootNote + int(std::lround(semitones));
+    auto loop = describeLoop(m, targetBpm, semitones, quality);
 
     const int64_t inputFrames = source.frames();
     if (m.kind == LoopKind::OneShot) {
@@ -231,19 +242,7 @@ Result<std::shared_ptr<const PreparedLoop>> prepareLoopAlongTempo(const LoopSour
         return makeError(ErrorCode::InvalidArgument,
                          m.path + ": " + number(beats) + " beats along the tempo map last more than an hour");
 
-    auto loop = std::make_shared<PreparedLoop>();
-    loop->channels = m.channels;
-    loop->sampleRate = m.sampleRate;
-    loop->kind = m.kind;
-    loop->beats = m.beats;
-    loop->meterNumerator = m.meterNumerator;
-    loop->meterDenominator = m.meterDenominator;
-    loop->sourceBpm = m.bpm;
-    loop->targetBpm = tempo.bpmAtBeat(fromBeat);
-    loop->quality = quality;
-    loop->semitones = semitones;
-    loop->rootNote = m.rootNote;
-    if (m.rootNote && semitones != 0.0) loop->rootNote = *m.rootNote + int(std::lround(semitones));
+    auto loop = describeLoop(m, tempo.bpmAtBeat(fromBeat), semitones, quality);
     loop->frames = outputFrames;
     loop->exactFrames = double(outputFrames);
     loop->followsTempo = true;

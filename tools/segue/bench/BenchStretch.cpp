@@ -156,6 +156,18 @@ double spectralDistanceDb(const std::vector<float>& a, const std::vector<float>&
     return count ? total / count : 0.0;
 }
 
+// The first frame within `radius` of `expected` whose magnitude exceeds half the window's peak; -1 if none.
+int64_t onsetNear(const std::vector<float>& y, int64_t expected, int64_t radius) {
+    const int64_t from = std::max<int64_t>(0, expected - radius);
+    const int64_t to = std::min<int64_t>(int64_t(y.size()), expected + radius);
+    float peak = 0.0f;
+    for (int64_t i = from; i < to; ++i)
+        peak = std::max(peak, std::abs(y[size_t(i)]));
+    for (int64_t i = from; i < to; ++i)
+        if (std::abs(y[size_t(i)]) > 0.5f * peak) return i;
+    return -1;
+}
+
 struct QualityResult {
     StretchQuality quality{};
     double realTimePerChannel = 0.0;
@@ -213,17 +225,7 @@ QualityResult measure(StretchQuality quality, bool quick) {
             for (int b = 0; b < kBeats; ++b) {
                 // The first crossing of half the local peak within a quarter beat of the expected onset.
                 const int64_t expected = std::llround(double(b) * exact / kBeats);
-                const int64_t from = std::max<int64_t>(0, expected - beatFrames(target) / 4);
-                const int64_t to = std::min<int64_t>(int64_t(y.size()), expected + beatFrames(target) / 4);
-                float peak = 0.0f;
-                for (int64_t i = from; i < to; ++i)
-                    peak = std::max(peak, std::abs(y[size_t(i)]));
-                int64_t found = -1;
-                for (int64_t i = from; i < to; ++i)
-                    if (std::abs(y[size_t(i)]) > 0.5f * peak) {
-                        found = i;
-                        break;
-                    }
+                const int64_t found = onsetNear(y, expected, beatFrames(target) / 4);
                 const double error =
                     found < 0 ? double(beatFrames(target) / 4) : std::abs(double(found - expected));
                 sum += error;
@@ -265,17 +267,7 @@ RampResult measureRamp(StretchQuality quality) {
     for (int b = 0; b < int(kRampBeats); ++b) {
         const int64_t expected = clock.frameOfBeat(b);
         const int64_t quarter = (clock.frameOfBeat(b + 1) - expected) / 4;
-        const int64_t from = std::max<int64_t>(0, expected - quarter);
-        const int64_t to = std::min<int64_t>(int64_t(y.size()), expected + quarter);
-        float peak = 0.0f;
-        for (int64_t i = from; i < to; ++i)
-            peak = std::max(peak, std::abs(y[size_t(i)]));
-        int64_t found = -1;
-        for (int64_t i = from; i < to; ++i)
-            if (std::abs(y[size_t(i)]) > 0.5f * peak) {
-                found = i;
-                break;
-            }
+        const int64_t found = onsetNear(y, expected, quarter);
         const double error = found < 0 ? double(quarter) : std::abs(double(found - expected));
         sum += error;
         r.onsetMaxFrames = std::max(r.onsetMaxFrames, error);
