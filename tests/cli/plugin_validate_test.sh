@@ -18,12 +18,12 @@ expect() {
   fi
 }
 
-# A good built-in: every row passes, 14 rows (3 library tests + 11 for its one plug-in).
-expect 0 "14 of 14 tests passed"                                 -- "$segue" plugin validate "$builtins/segue-filter.so" --strictness 2
+# A good built-in: every row passes, 15 rows (3 library tests + 12 for its one plug-in).
+expect 0 "15 of 15 tests passed"                                 -- "$segue" plugin validate "$builtins/segue-filter.so" --strictness 2
 expect 0 "^pass +org.segue.filter +latency"                      -- "$segue" plugin validate "$builtins/segue-filter.so" --strictness 2
 # The NaN test plug-in: only `process` fails, with the reason, and the exit status says so.
 expect 1 "^FAIL +org.segue.test.nan +process .*NaN or Inf output" -- "$segue" plugin validate "$fixtures/segue-test-nan.so" --strictness 2
-expect 1 "13 of 14 tests passed"                                 -- "$segue" plugin validate "$fixtures/segue-test-nan.so" --strictness 2
+expect 1 "14 of 15 tests passed"                                 -- "$segue" plugin validate "$fixtures/segue-test-nan.so" --strictness 2
 expect 0 "1 of 1 tests passed"                                   -- "$segue" plugin validate "$fixtures/segue-test-nan.so" --test params
 # A crash does not take the tool down: the row says which signal.
 expect 1 "^FAIL +org.segue.test.crash +process .*signal 11"     -- "$segue" plugin validate "$fixtures/segue-test-crash.so" --strictness 1 --test process --test params

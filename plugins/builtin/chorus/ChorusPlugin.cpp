@@ -2,7 +2,9 @@
 //
 // Each channel reads its own delay line at delay_ms + depth_ms * sin(2 pi rate_hz t + phase) (cubic
 // interpolation), the right channel's LFO spread_deg ahead of the left one's; out = (1 - mix) x + mix w,
-// and feedback * w goes back into the line. One LFO (a phase in [0, 1) advanced per frame) per instance.
+// and feedback * w goes back into the line. One LFO (a phase in [0, 1) advanced per frame) per instance,
+// held at 0 after a reset until the first non-zero input frame: the lines are empty until then, and a
+// wake-up from sleep (a reset) then gives the same output whatever frame the host's block started on.
 #include "common/Builtin.h"
 #include "common/DelayLine.h"
 
@@ -49,6 +51,7 @@ private:
         for (DelayLine& line : m_lines)
             line.clear();
         m_phase = 0.0;
+        m_lfoRunning = false;
         for (sdk::LinearSmoother* s : {&m_depth, &m_delay, &m_feedback, &m_mix, &m_spread})
             s->snap();
     }
@@ -78,11 +81,13 @@ private:
         }
     }
     uint32_t tailFrames() const noexcept override {
-        // The longest path through the line, repeated until feedback^n < 10^-6.
-        const double feedback = std::max(m_feedback.current(), m_feedback.target());
+        // The longest path through the line, repeated until feedback^n < 10^-6, plus the 20 ms glide.
+        // From the target only: it changes at events, never while the input stays silent, so the frame
+        // the helper sleeps at does not depend on the host's blocks.
+        const double feedback = m_feedback.target();
         const double repeats = feedback <= 0.0 ? 1.0 : std::ceil(std::log(1e-6) / std::log(feedback)) + 1.0;
         const double longest = (kMaxDelayMs + kMaxDepthMs) * sampleRate() / 1000.0 + 4.0;
-        return uint32_t(std::ceil((repeats + 1.0) * longest)) + 64;
+        return uint32_t(std::ceil((repeats + 1.0) * longest + 0.020 * sampleRate())) + 64;
     }
 
     void render(const AudioBlock& block) override {
@@ -92,8 +97,9 @@ private:
         for (uint32_t i = 0; i < block.frames; ++i) {
             const double depth = m_depth.next(), delay = m_delay.next(), feedback = m_feedback.next();
             const double mix = m_mix.next(), spread = m_spread.next();
+            m_lfoRunning = m_lfoRunning || in[0][i] != 0.0f || in[1][i] != 0.0f;
             const double lfo[kChannels] = {std::sin(twoPi * m_phase), std::sin(twoPi * (m_phase + spread))};
-            m_phase += m_step;
+            if (m_lfoRunning) m_phase += m_step;
             if (m_phase >= 1.0) m_phase -= 1.0;
             for (int c = 0; c < kChannels; ++c) {
                 const double x = in[c][i];
@@ -106,6 +112,7 @@ private:
 
     std::array<DelayLine, kChannels> m_lines;
     double m_phase = 0.0, m_step = 0.0;
+    bool m_lfoRunning = false; // since the last reset, a non-zero input frame came
     sdk::LinearSmoother m_depth, m_delay, m_feedback, m_mix, m_spread;
 };
 

@@ -121,13 +121,11 @@ private:
     }
     uint32_t latencyFrames() const noexcept override { return m_lookahead; }
     // Silent input gives silent output after the lookahead, but the gain still releases: sleeping (which
-    // resets) before it is back at 0 dB would make the next onset depend on when the host's blocks let
-    // it sleep. So the tail runs until the gain is at rest, where reset() changes nothing and the output
-    // is the same at any block size: the lookahead plus the release from the deepest reduction.
+    // resets) before it is back at 0 dB would change the next onset. So the tail runs until the gain is
+    // at rest: the lookahead plus the release from the deepest reduction.
     uint32_t tailFrames() const noexcept override {
         return m_lookahead + 1 + m_restFrames.load(std::memory_order_relaxed);
     }
-    bool quiet() const noexcept override { return Plugin::quiet() && m_gainDb == 0.0 && m_makeup.settled(); }
 
     void render(const AudioBlock& block) override {
         const size_t size = m_need.size();

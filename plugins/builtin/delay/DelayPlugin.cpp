@@ -93,11 +93,13 @@ private:
         m_delay.setTarget(delayFrames(param(kTimeMs), int(param(kSync)), m_tempoBpm, sampleRate()));
     }
     uint32_t tailFrames() const noexcept override {
-        // Echo n has at most feedback^(n-1) of the input: -120 dB below full scale after n repeats.
-        const double feedback = std::max(m_feedback.current(), m_feedback.target());
+        // Echo n has at most feedback^(n-1) of the input: -120 dB below full scale after n repeats, plus
+        // the 50 ms glide of the time. From the targets only: they change at events, never while the
+        // input stays silent, so the frame the helper sleeps at does not depend on the host's blocks.
+        const double feedback = m_feedback.target();
         const double repeats = feedback <= 0.0 ? 1.0 : std::ceil(std::log(1e-6) / std::log(feedback)) + 1.0;
-        const double longest = std::max(m_delay.current(), m_delay.target());
-        return uint32_t(std::min((repeats + 1.0) * (longest + 1.0), 4.0e9)) + 64;
+        const double longest = m_delay.target();
+        return uint32_t(std::min((repeats + 1.0) * (longest + 1.0) + 0.050 * sampleRate(), 4.0e9)) + 64;
     }
 
     void render(const AudioBlock& block) override {

@@ -19,6 +19,8 @@ enum : uint32_t { kMode, kCutoffHz, kQ, kBypass };
 
 const char* const kFeatures[] = {SEGUE_FEATURE_FILTER, SEGUE_FEATURE_STEREO, nullptr};
 
+constexpr double kSmoothingSeconds = 0.010; // cutoff and q glide over this long
+
 class FilterPlugin final : public sdk::Plugin {
 public:
     static const segue_plugin_descriptor descriptor;
@@ -34,8 +36,8 @@ public:
 
 private:
     bool activate(double sampleRate, uint32_t, uint32_t) override {
-        m_log2Cutoff.setLength(sampleRate, 0.010);
-        m_q.setLength(sampleRate, 0.010);
+        m_log2Cutoff.setLength(sampleRate, kSmoothingSeconds);
+        m_q.setLength(sampleRate, kSmoothingSeconds);
         return true;
     }
     void reset() noexcept override {
@@ -52,11 +54,13 @@ private:
     }
     uint32_t tailFrames() const noexcept override {
         // A 2-pole section decays with time constant 2q / (2 pi fc): ln(10^6) of them for -100 dB below a
-        // full-scale input (with margin for the resonance peak), at the lowest cutoff and highest q on the way.
-        const double fc = std::exp2(std::min(m_log2Cutoff.current(), m_log2Cutoff.target()));
-        const double q = std::max(m_q.current(), m_q.target());
+        // full-scale input (with margin for the resonance peak), at the target cutoff and q, plus the
+        // smoothing on the way there. From the targets only: they change at events, never while the
+        // input stays silent, so the frame the helper sleeps at does not depend on the host's blocks.
+        const double fc = std::exp2(m_log2Cutoff.target());
+        const double q = m_q.target();
         const double seconds = std::log(1e6) * 2.0 * q / (2.0 * std::numbers::pi * fc);
-        return uint32_t(std::ceil(seconds * sampleRate())) + 64;
+        return uint32_t(std::ceil(seconds * sampleRate())) + uint32_t(kSmoothingSeconds * sampleRate()) + 64;
     }
 
     static SvfShape shapeOf(int mode) noexcept {

@@ -195,6 +195,7 @@ private:
     void reset() noexcept override {
         m_voices.reset();
         m_lfoPhase = 0.0;
+        m_lfoRunning = false;
         m_bendSemitones = 0.0;
         m_modWheel = 0.0;
         m_gain.snap();
@@ -207,6 +208,7 @@ private:
     }
     void midi(const MidiMessage& m, uint32_t) noexcept override {
         if (m.kind == MidiMessage::Kind::NoteOn) {
+            m_lfoRunning = true; // from the first note after a reset (not from the block a wake-up began)
             // Polyphony below the pool's size: steal before the pool is full.
             const int limit = int(m_shared.values[kPolyphony]);
             if (m_voices.activeCount() >= limit) stealOne();
@@ -244,7 +246,7 @@ private:
         const double velocityAmount = p[kVelocityToAmp];
         for (uint32_t i = 0; i < block.frames; ++i) {
             const double lfo = std::sin(2.0 * std::numbers::pi * m_lfoPhase);
-            m_lfoPhase += lfoStep;
+            if (m_lfoRunning) m_lfoPhase += lfoStep;
             if (m_lfoPhase >= 1.0) m_lfoPhase -= 1.0;
             const double pitchCents = lfo * (p[kLfoToPitchCents] + 50.0 * m_modWheel);
             const double log2Cutoff = m_cutoff.next() + lfo * p[kLfoToCutoffOctaves];
@@ -272,6 +274,7 @@ private:
     sdk::VoiceAllocator<Voice, kMaxVoices> m_voices;
     sdk::LinearSmoother m_gain, m_cutoff;
     double m_lfoPhase = 0.0;
+    bool m_lfoRunning = false; // since the last reset, a note came
     double m_bendSemitones = 0.0;
     double m_modWheel = 0.0;
 };

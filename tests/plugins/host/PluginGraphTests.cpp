@@ -297,32 +297,34 @@ TEST_CASE("PluginNode: a plug-in whose tail has ended is not called until an eve
     };
     const auto callsSince = [&](long from) { return calls() - from; };
 
-    // Frames 0..999 sound (blocks 0..15), then silence. The tail is 100 frames: silent blocks 16 and 17 are
-    // processed (0 and 64 silent frames before them), block 18 (128 >= 100) returns SLEEP. Then nothing.
+    // Frames 0..999 sound (blocks 0..15), then silence. The tail is 100 frames, so the instance sleeps on
+    // frame 1100 exactly: block 16 is processed (24 + 64 silent frames), block 17 (1088..1151) renders
+    // 12 frames and returns SLEEP. Then nothing.
     REQUIRE(engine.play(*sound, PlayParams{.bus = *bus, .startFrame = 0}).valid());
     renderBlocks(40);
-    CHECK(callsSince(start) == 19);
+    CHECK(callsSince(start) == 18);
     renderBlocks(100);
-    CHECK(callsSince(start) == 19);
+    CHECK(callsSince(start) == 18);
 
-    // An event wakes it: the block holding it, then the tail again (two silent blocks, then SLEEP).
+    // An event wakes it on its frame (5 into its block): that block, then the next one, where the tail
+    // (58 + 42 frames) ends and it sleeps again.
     const uint8_t cc[3] = {0xB0, 1, 64};
     const int64_t eventFrame = engine.renderedFrames() + 10 * 64 + 5;
     engine.sendMidi(*bus, 0, cc, eventFrame);
     renderBlocks(9);
-    CHECK(callsSince(start) == 19);
+    CHECK(callsSince(start) == 18);
     renderBlocks(40);
-    CHECK(callsSince(start) == 19 + 4);
+    CHECK(callsSince(start) == 18 + 2);
 
-    // Input that is not silent wakes it too: the sound again (16 blocks: 1000 frames from a block start),
-    // then two silent blocks and the one that sleeps.
+    // Input that is not silent wakes it too: the sound again (1000 frames from a block start: 16 blocks,
+    // the last with 24 silent frames), one silent block, and the one in which the tail ends.
     const long beforeSound = calls();
     REQUIRE(
         engine.play(*sound, PlayParams{.bus = *bus, .startFrame = engine.renderedFrames() + 64 * 5}).valid());
     renderBlocks(60);
-    CHECK(callsSince(beforeSound) == 16 + 3);
+    CHECK(callsSince(beforeSound) == 16 + 2);
     renderBlocks(20);
-    CHECK(callsSince(beforeSound) == 16 + 3);
+    CHECK(callsSince(beforeSound) == 16 + 2);
     dlclose(library);
 }
 

@@ -83,7 +83,7 @@ void requireExactFailures(const ValidateReport& report, const std::string& file,
 
 // The tests that call process().
 const std::set<std::string> kProcessing{"process", "reset",    "determinism", "midi", "param-fuzz",
-                                        "state",   "realtime", "latency",     "tail"};
+                                        "state",   "realtime", "latency",     "tail", "blocks"};
 
 } // namespace
 
@@ -231,6 +231,36 @@ TEST_CASE("Validator: a wrong latency declaration fails exactly the latency test
     CHECK(results.at("org.segue.test.latency-wrong/latency")->reason ==
           "declared latency 64 frames, measured impulse delay 48");
     CHECK(failedTests(report, "segue-test-latency.so").empty());
+}
+
+TEST_CASE("Validator: a control updated once per block fails exactly the blocks test",
+          "[plugins][validator]") {
+    // Its gain moves a quarter of the way to a new value per render() call: the blocks test's parameter
+    // changes show it, at any strictness, as the first pattern that splits the frames otherwise.
+    for (int strictness : {kFixtureStrictness, 10}) {
+        const ValidateReport report = validate(test::testPlugin("blockrate"), strictness);
+        requireExactFailures(report, "segue-test-blockrate.so", "org.segue.test.blockrate", {"blocks"},
+                             ": the output depends on how frames are split into blocks");
+        const auto results = byName(report);
+        REQUIRE(results.count("org.segue.test.blockrate/blocks"));
+        CHECK_THAT(results.at("org.segue.test.blockrate/blocks")->reason,
+                   Catch::Matchers::StartsWith("blocks of 37 and of 512 differ by "));
+    }
+}
+
+TEST_CASE("Validator: the blocks test sleeps between bursts and reports its patterns",
+          "[plugins][validator]") {
+    // A plain gain with no tail: it sleeps in every silence between the bursts (3 + strictness / 5) and its
+    // renders are bit-identical at every pattern.
+    const ValidateReport report = validate(test::testPlugin("nan"), 5, 60.0, {"blocks"});
+    REQUIRE(report.results.size() == 1);
+    const TestResult& r = report.results[0];
+    INFO(r.reason);
+    CHECK(r.passed);
+    CHECK_THAT(r.reason,
+               Catch::Matchers::StartsWith("blocks of 512, 37, random sizes 1..512 and 1 around the "
+                                           "second onset and 512 elsewhere: 4 bursts over "));
+    CHECK_THAT(r.reason, Catch::Matchers::EndsWith(" s, asleep 4 times; bit-identical"));
 }
 
 TEST_CASE("Validator: reproducible for a seed, and bad options are errors", "[plugins][validator]") {

@@ -36,6 +36,13 @@
 //                 running the validator: `segue` interposes malloc and pthread locks)
 //   latency       the declared latency equals the measured delay of an impulse (effects)
 //   tail          output below -100 dBFS after the declared tail, and SEGUE_PROCESS_SLEEP soon after
+//   blocks        fresh instances render the same seeded material at blocks of 512, 37, random sizes
+//                 1..512 and single frames around an onset (48 kHz, max block 512, offline): bursts of noise
+//                 (notes for an instrument) with parameter changes at exact frames, each after a silence of
+//                 the declared tail + 1 s (2 .. 6 s at most), with no process() call while the plug-in
+//                 sleeps and the input stays silent without events (as the engine runs an insert); the
+//                 renders are bit-identical (at strictness >= 8; within 1e-5 below), else the output
+//                 depends on the split (a sleep or reset before rest, or a block-rate control update)
 //
 // Threads: [control]; forks, so call it before starting threads.
 

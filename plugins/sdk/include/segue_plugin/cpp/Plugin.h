@@ -5,7 +5,8 @@
 // Aims:
 //   - A plug-in is a page of code: parameters are a table (ParamSpec), state save/load, value <-> text,
 //     MIDI decoding, sample-accurate splitting of the block at events and sleeping after the tail are
-//     done here.
+//     done here. Sleeping and waking happen on exact frames (tail frames into silent input; the first
+//     non-zero sample or event), so a plug-in's output does not depend on the host's block sizes.
 //   - Nothing C++ crosses the ABI: every entry point catches exceptions. One escaping render() makes
 //     process() return SEGUE_PROCESS_ERROR (the host bypasses the instance and reports a fault).
 //   - process() never allocates or locks: parameter values set on [main] (state load, flush) reach the
@@ -130,12 +131,11 @@ protected:
     // [main][audio] active.
     virtual uint32_t latencyFrames() const noexcept { return 0; }
     virtual uint32_t tailFrames() const noexcept { return 0; }
-    // [audio] True when silent input would give silent output from now on. The default: the input has
-    // been silent (and no event came) for longer than the tail. Instruments: no voice sounds.
-    virtual bool quiet() const noexcept {
-        const uint32_t tail = tailFrames();
-        return tail != SEGUE_TAIL_INFINITE && m_silentFramesBeforeBlock >= uint64_t(tail);
-    }
+    // [audio] True when silent input would give silent output from now on, judged after a block with
+    // silent input and no event (an instrument: no voice sounds); the instance then sleeps from the end
+    // of that block. The default: false. An effect does not need it: it sleeps exactly tailFrames()
+    // frames into a run of silent input (see processBlock), when tailFrames() is finite.
+    virtual bool quiet() const noexcept { return false; }
     // [main] State beyond the parameters (a sampler's zones). Deterministic bytes.
     virtual void saveExtra(std::string& out) const { (void)out; }
     virtual bool loadExtra(const std::string& in) { return in.empty(); }
@@ -233,30 +233,16 @@ private:
         render(block);
     }
 
-    segue_process_status processBlock(const segue_process& p) {
-        m_offline = (p.flags & SEGUE_PROCESS_OFFLINE) != 0;
-        applyDirty();
-        const bool silent = (p.flags & SEGUE_PROCESS_INPUT_SILENT) != 0;
+    // Renders [from, to), applying the events (index `next` on) whose frame is before `to` at their frames;
+    // events before `from` (only the transport, while asleep) are applied without rendering.
+    void renderSpan(const segue_process& p, uint32_t from, uint32_t to, uint32_t& next, bool silent) {
         const uint32_t count = p.in_events ? p.in_events->size(p.in_events) : 0;
-        bool wakes = false;
-        for (uint32_t i = 0; i < count && !wakes; ++i) {
-            const segue_event_header* e = p.in_events->get(p.in_events, i);
-            wakes = e && e->type != SEGUE_EVENT_TRANSPORT;
-        }
-        if (wakes || !silent) {
-            m_silentFramesBeforeBlock = 0;
-            m_asleep = false;
-        }
-        if (m_asleep) {
-            zeroOutputs(p);
-            return SEGUE_PROCESS_SLEEP;
-        }
-        m_outEvents = p.out_events;
-        uint32_t position = 0;
-        for (uint32_t i = 0; i < count; ++i) {
-            const segue_event_header* e = p.in_events->get(p.in_events, i);
+        uint32_t position = from;
+        for (; next < count; ++next) {
+            const segue_event_header* e = p.in_events->get(p.in_events, next);
             if (!e) continue;
-            const uint32_t frame = std::clamp(e->frame, position, p.frames_count);
+            if (e->frame >= to && to < p.frames_count) break;
+            const uint32_t frame = std::clamp(e->frame, position, to);
             renderRange(p, position, frame, silent);
             position = frame;
             if (e->type == SEGUE_EVENT_PARAM_VALUE && e->size >= sizeof(segue_event_param_value)) {
@@ -270,17 +256,98 @@ private:
                 transport(*reinterpret_cast<const segue_event_transport*>(e));
             }
         }
-        renderRange(p, position, p.frames_count, silent);
+        renderRange(p, position, to, silent);
+    }
+
+    static void zeroRange(const segue_process& p, uint32_t from, uint32_t to) noexcept {
+        for (uint32_t c = 0; c < p.output_channels; ++c)
+            std::fill(p.outputs[c] + from, p.outputs[c] + to, 0.0f);
+    }
+
+    // Sleeping is exact to the frame, so that output never depends on how the host splits time into
+    // blocks: an effect with a finite tail goes to sleep (output 0, reset()) exactly `tail` frames into
+    // a run of silent input without events, and a sleeping instance wakes on the frame of the first
+    // non-zero input sample or event, not at the start of the block that brings it.
+    segue_process_status processBlock(const segue_process& p) {
+        m_offline = (p.flags & SEGUE_PROCESS_OFFLINE) != 0;
+        applyDirty();
+        const uint32_t frames = p.frames_count;
+        const bool silent = (p.flags & SEGUE_PROCESS_INPUT_SILENT) != 0;
+        const uint32_t count = p.in_events ? p.in_events->size(p.in_events) : 0;
+        // The first and the last frame with activity: a non-zero input sample or an event that is not
+        // the transport.
+        uint32_t first = frames;
+        int64_t last = -1;
+        for (uint32_t i = 0; i < count; ++i) {
+            const segue_event_header* e = p.in_events->get(p.in_events, i);
+            if (!e || e->type == SEGUE_EVENT_TRANSPORT) continue;
+            const uint32_t f = std::min(e->frame, frames - 1);
+            first = std::min(first, f);
+            last = std::max<int64_t>(last, f);
+        }
+        if (!silent && p.inputs) {
+            for (uint32_t c = 0; c < p.input_channels; ++c) {
+                const float* x = p.inputs[c];
+                for (uint32_t i = 0; i < first; ++i)
+                    if (x[i] != 0.0f) {
+                        first = i;
+                        break;
+                    }
+                for (int64_t i = int64_t(frames) - 1; i > last; --i)
+                    if (x[i] != 0.0f) {
+                        last = i;
+                        break;
+                    }
+            }
+        }
+        m_outEvents = p.out_events;
+        uint32_t next = 0;
+        uint32_t position = 0; // the next frame to render
+        if (m_asleep) {
+            if (first == frames) {
+                renderSpan(p, frames, frames, next, silent); // transport events only
+                m_outEvents = nullptr;
+                zeroOutputs(p);
+                return SEGUE_PROCESS_SLEEP;
+            }
+            zeroRange(p, 0, first);
+            m_asleep = false;
+            m_silentFramesBeforeBlock = 0;
+            position = first;
+        } else {
+            const uint32_t tail = tailFrames();
+            if (p.input_channels > 0 && tail != SEGUE_TAIL_INFINITE &&
+                m_silentFramesBeforeBlock + first >= uint64_t(tail)) {
+                // The tail ends at frame `end` of this block, before any activity.
+                const uint32_t end = uint32_t(uint64_t(tail) > m_silentFramesBeforeBlock
+                                                  ? uint64_t(tail) - m_silentFramesBeforeBlock
+                                                  : 0);
+                renderSpan(p, 0, end, next, silent);
+                zeroRange(p, end, first);
+                reset();
+                if (first == frames) {
+                    renderSpan(p, frames, frames, next, silent);
+                    m_outEvents = nullptr;
+                    m_asleep = true;
+                    return SEGUE_PROCESS_SLEEP;
+                }
+                m_silentFramesBeforeBlock = 0;
+                position = first;
+            }
+        }
+        if (position > 0) renderSpan(p, position, position, next, silent); // events before the wake frame
+        renderSpan(p, position, frames, next, silent);
         m_outEvents = nullptr;
-        if (!(silent && !wakes)) return SEGUE_PROCESS_CONTINUE;
-        const bool sleep = quiet();
-        m_silentFramesBeforeBlock += p.frames_count;
-        if (!sleep) return SEGUE_PROCESS_CONTINUE;
-        // Past the tail: what is left is below -100 dBFS. Drop it so a wake-up starts from clean state.
-        zeroOutputs(p);
-        reset();
-        m_asleep = true;
-        return SEGUE_PROCESS_SLEEP;
+        m_silentFramesBeforeBlock =
+            last < 0 ? m_silentFramesBeforeBlock + frames : uint64_t(frames - 1 - uint32_t(last));
+        // A plug-in's own judgement (an instrument whose voices have all ended): asleep from the end of
+        // this block, whose output stands.
+        if (last < 0 && quiet()) {
+            reset();
+            m_asleep = true;
+            return SEGUE_PROCESS_SLEEP;
+        }
+        return SEGUE_PROCESS_CONTINUE;
     }
 
     // ---- the ABI ------------------------------------------------------------------------------------
@@ -548,7 +615,7 @@ private:
     bool m_active = false;
     // Audio thread.
     const segue_output_events* m_outEvents = nullptr;
-    uint64_t m_silentFramesBeforeBlock = 0; // frames of silent input (no event) before this block
+    uint64_t m_silentFramesBeforeBlock = 0; // frames of silent input (no event) before this block, exact
     bool m_asleep = false;
     bool m_faulted = false;
     bool m_offline = false; // SEGUE_PROCESS_OFFLINE of the current activation
