@@ -259,6 +259,11 @@ private:
         renderRange(p, position, to, silent);
     }
 
+    // An effect with a finite tail sleeps by the tail rule; an instrument by quiet().
+    bool sleepsAfterTail(const segue_process& p) const noexcept {
+        return p.input_channels > 0 && tailFrames() != SEGUE_TAIL_INFINITE;
+    }
+
     static void zeroRange(const segue_process& p, uint32_t from, uint32_t to) noexcept {
         for (uint32_t c = 0; c < p.output_channels; ++c)
             std::fill(p.outputs[c] + from, p.outputs[c] + to, 0.0f);
@@ -303,6 +308,7 @@ private:
         m_outEvents = p.out_events;
         uint32_t next = 0;
         uint32_t position = 0; // the next frame to render
+        const uint32_t tail = tailFrames();
         if (m_asleep) {
             if (first == frames) {
                 renderSpan(p, frames, frames, next, silent); // transport events only
@@ -315,8 +321,8 @@ private:
             m_silentFramesBeforeBlock = 0;
             position = first;
         } else {
-            const uint32_t tail = tailFrames();
-            if (p.input_channels > 0 && tail != SEGUE_TAIL_INFINITE &&
+            // The run of silence that ends this block's leading part (before `first`) reaches the tail.
+            if (sleepsAfterTail(p) && m_silentFramesBeforeBlock + first > 0 &&
                 m_silentFramesBeforeBlock + first >= uint64_t(tail)) {
                 // The tail ends at frame `end` of this block, before any activity.
                 const uint32_t end = uint32_t(uint64_t(tail) > m_silentFramesBeforeBlock
@@ -336,6 +342,17 @@ private:
             }
         }
         if (position > 0) renderSpan(p, position, position, next, silent); // events before the wake frame
+        // The run of silence after the last activity reaches the tail inside this block: asleep there.
+        if (sleepsAfterTail(p) && last >= 0 && uint64_t(last) + 1 + tail < frames) {
+            const uint32_t at = uint32_t(last) + 1 + tail;
+            renderSpan(p, position, at, next, silent);
+            zeroRange(p, at, frames);
+            renderSpan(p, frames, frames, next, silent); // transport events only
+            m_outEvents = nullptr;
+            reset();
+            m_asleep = true;
+            return SEGUE_PROCESS_SLEEP;
+        }
         renderSpan(p, position, frames, next, silent);
         m_outEvents = nullptr;
         m_silentFramesBeforeBlock =
