@@ -990,9 +990,10 @@ struct MusicEngine::Impl {
     void addAction(ScriptAction a) {
         if (a.frame < 0 && a.bar > 0) {
             // By position, then in the order given: an earlier bar never waits behind a later one.
-            const auto it = std::upper_bound(byBar.begin(), byBar.end(), a, [](const ScriptAction& x, const ScriptAction& y) {
-                return x.bar != y.bar ? x.bar < y.bar : x.beat < y.beat;
-            });
+            const auto it = std::upper_bound(byBar.begin(), byBar.end(), a,
+                                             [](const ScriptAction& x, const ScriptAction& y) {
+                                                 return x.bar != y.bar ? x.bar < y.bar : x.beat < y.beat;
+                                             });
             byBar.insert(it, std::move(a));
             return;
         }

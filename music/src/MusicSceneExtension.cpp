@@ -110,7 +110,8 @@ Result<void> stretchLoops(Engine& engine, const SceneDesc& scene, Score& score,
                 const std::string id = stem.sound + suffix;
                 if (!sounds.count(id)) {
                     const PreparedLoop& loop = **along;
-                    auto handle = engine.loadSoundFromMemory(*loop.audio, loop.channels, loop.sampleRate, loop.name);
+                    auto handle =
+                        engine.loadSoundFromMemory(*loop.audio, loop.channels, loop.sampleRate, loop.name);
                     if (!handle) return makeError(handle.error().code, where + ": " + handle.error().message);
                     sounds[id] = MusicSound{*handle, loop.sampleRate, loop.frames};
                 }

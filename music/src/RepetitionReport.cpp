@@ -25,10 +25,12 @@ double expectedRepeats(const std::vector<double>& p, int n, int64_t count) {
     std::vector<size_t> index(size_t(n), 0);
     for (;;) {
         double prob = 1.0;
-        for (size_t i : index) prob *= p[i];
+        for (size_t i : index)
+            prob *= p[i];
         if (prob > 0) distinct += 1.0 - std::exp(double(count) * std::log1p(-std::min(prob, 1.0 - 1e-16)));
         size_t d = 0;
-        while (d < index.size() && ++index[d] == k) index[d++] = 0;
+        while (d < index.size() && ++index[d] == k)
+            index[d++] = 0;
         if (d == index.size()) break;
     }
     return double(count) - distinct;
@@ -63,23 +65,29 @@ Result<RepetitionReport> simulateRepetition(const SceneDesc& scene, const Report
     uint32_t handle = 1;
     for (const SceneSound& s : scene.sounds) {
         auto info = probeAudioFile(s.path);
-        if (!info) return makeError(info.error().code, scene.path + ": /sounds: " + s.id + ": " + info.error().message);
+        if (!info)
+            return makeError(info.error().code,
+                             scene.path + ": /sounds: " + s.id + ": " + info.error().message);
         sounds[s.id] = MusicSound{SoundHandle{handle++}, info->sampleRate, info->frames};
     }
     std::map<std::string, BusHandle> buses{{"master", BusHandle{1}}};
-    for (const SceneBus& b : scene.buses) buses.emplace(b.id, BusHandle{uint32_t(buses.size() + 1)});
+    for (const SceneBus& b : scene.buses)
+        buses.emplace(b.id, BusHandle{uint32_t(buses.size() + 1)});
     RecordingMusicOutput output(false);
     const uint64_t seed = options.seedGiven ? options.seed : scene.seed;
-    auto created = MusicEngine::create(score, MusicEngineConfig{.sampleRate = scene.sampleRate, .seed = seed, .beatEvents = false},
-                                       sounds, buses, output);
+    auto created = MusicEngine::create(
+        score, MusicEngineConfig{.sampleRate = scene.sampleRate, .seed = seed, .beatEvents = false}, sounds,
+        buses, output);
     if (!created) return created.error();
     MusicEngine& engine = **created;
     engine.recordPicks(true);
 
     const int rate = scene.sampleRate;
     int64_t lastFrame = 0;
-    for (const auto& a : script) lastFrame = std::max(lastFrame, a.frame);
-    const int64_t period = duration > 0 ? int64_t(std::llround(duration * rate)) : lastFrame + int64_t(30) * rate;
+    for (const auto& a : script)
+        lastFrame = std::max(lastFrame, a.frame);
+    const int64_t period =
+        duration > 0 ? int64_t(std::llround(duration * rate)) : lastFrame + int64_t(30) * rate;
     const int64_t total = int64_t(std::llround(options.hours * 3600.0 * rate));
     const auto wallStart = std::chrono::steady_clock::now();
     engine.setScript(script);
@@ -126,21 +134,26 @@ Result<RepetitionReport> simulateRepetition(const SceneDesc& scene, const Report
         r.picks = int64_t(seq.size());
         const size_t k = container.children.size();
         double weightSum = 0;
-        for (const auto& ch : container.children) weightSum += ch.weight;
+        for (const auto& ch : container.children)
+            weightSum += ch.weight;
         std::vector<int64_t> plays(k, 0), lastIndex(k, -1), lastFrameOf(k, -1), minGap(k, -1), gapCount(k, 0);
         std::vector<double> gapSum(k, 0), gapSecondsSum(k, 0), minGapSeconds(k, -1);
         int64_t immediate = 0, run = 0, heard = 0;
         for (size_t i = 0; i < seq.size(); ++i) {
             const size_t item = size_t(seq[i]);
-            if (plays[item]++ == 0 && ++heard == int64_t(k)) r.secondsUntilAllHeard = double(frames[i]) / rate;
-            if (i > 0 && seq[i] == seq[i - 1]) ++immediate, ++run;
-            else run = 1;
+            if (plays[item]++ == 0 && ++heard == int64_t(k))
+                r.secondsUntilAllHeard = double(frames[i]) / rate;
+            if (i > 0 && seq[i] == seq[i - 1])
+                ++immediate, ++run;
+            else
+                run = 1;
             r.longestRun = std::max(r.longestRun, run);
             if (lastIndex[item] >= 0) {
                 const int64_t gap = int64_t(i) - lastIndex[item];
                 const double gapSeconds = double(frames[i] - lastFrameOf[item]) / rate;
                 minGap[item] = minGap[item] < 0 ? gap : std::min(minGap[item], gap);
-                minGapSeconds[item] = minGapSeconds[item] < 0 ? gapSeconds : std::min(minGapSeconds[item], gapSeconds);
+                minGapSeconds[item] =
+                    minGapSeconds[item] < 0 ? gapSeconds : std::min(minGapSeconds[item], gapSeconds);
                 gapSum[item] += double(gap);
                 gapSecondsSum[item] += gapSeconds;
                 ++gapCount[item];
@@ -152,7 +165,8 @@ Result<RepetitionReport> simulateRepetition(const SceneDesc& scene, const Report
         for (size_t i = 0; i < k; ++i) {
             const ContainerChild& ch = container.children[i];
             ItemReport item;
-            item.id = ch.isContainer ? score->containers[size_t(ch.index)].id : score->cues[size_t(ch.index)].id;
+            item.id =
+                ch.isContainer ? score->containers[size_t(ch.index)].id : score->cues[size_t(ch.index)].id;
             item.weight = ch.weight;
             item.plays = plays[i];
             item.share = r.picks ? double(plays[i]) / double(r.picks) : 0.0;
@@ -163,7 +177,8 @@ Result<RepetitionReport> simulateRepetition(const SceneDesc& scene, const Report
             item.minGapSeconds = minGapSeconds[i];
             item.meanGapSeconds = gapCount[i] ? gapSecondsSum[i] / double(gapCount[i]) : 0.0;
             if (item.share > 0) r.entropyBits -= item.share * std::log2(item.share);
-            if (item.share > 0 && item.targetShare > 0) r.klBits += item.share * std::log2(item.share / item.targetShare);
+            if (item.share > 0 && item.targetShare > 0)
+                r.klBits += item.share * std::log2(item.share / item.targetShare);
             r.independentRepeatRate += item.share * item.share;
             r.items.push_back(item);
         }

@@ -16,13 +16,16 @@ uint64_t splitmix64(uint64_t& state) noexcept {
     return z ^ (z >> 31);
 }
 
-uint64_t rotl(uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
+uint64_t rotl(uint64_t x, int k) noexcept {
+    return (x << k) | (x >> (64 - k));
+}
 
 } // namespace
 
 SeededRandom::SeededRandom(uint64_t seed) noexcept {
     uint64_t s = seed;
-    for (auto& word : m_state) word = splitmix64(s);
+    for (auto& word : m_state)
+        word = splitmix64(s);
 }
 
 uint64_t SeededRandom::nextBits() noexcept {
@@ -61,7 +64,8 @@ void RepetitionHistory::push(uint32_t key) noexcept {
 Selector::Selector(SelectorConfig config, std::vector<SelectorItem> items, RepetitionHistory* shared)
     : m_config(config), m_items(std::move(items)), m_history(shared ? shared : &m_own) {
     m_config.avoidLastN = std::clamp(m_config.avoidLastN, 0, 999);
-    for (const auto& item : m_items) m_copies.push_back(std::max(1, int(std::lround(item.weight))));
+    for (const auto& item : m_items)
+        m_copies.push_back(std::max(1, int(std::lround(item.weight))));
     m_remaining = m_copies;
     m_scratch.resize(m_items.size());
 }
@@ -72,7 +76,8 @@ void Selector::overrideNext(int index) noexcept {
 
 void Selector::noteExternal(int index, int64_t nowFrame) noexcept {
     if (index < 0 || index >= size()) return;
-    if (m_config.mode == SelectionMode::Shuffle && m_remaining[size_t(index)] > 0) --m_remaining[size_t(index)];
+    if (m_config.mode == SelectionMode::Shuffle && m_remaining[size_t(index)] > 0)
+        --m_remaining[size_t(index)];
     m_history->push(m_items[size_t(index)].key);
     m_lastPickFrame = nowFrame;
 }
@@ -84,11 +89,13 @@ void Selector::reset() noexcept {
 }
 
 void Selector::refill() noexcept {
-    for (size_t i = 0; i < m_items.size(); ++i) m_remaining[i] += m_copies[i];
+    for (size_t i = 0; i < m_items.size(); ++i)
+        m_remaining[i] += m_copies[i];
 }
 
 void Selector::commit(int index, int64_t nowFrame) {
-    if (m_config.mode == SelectionMode::Shuffle && m_remaining[size_t(index)] > 0) --m_remaining[size_t(index)];
+    if (m_config.mode == SelectionMode::Shuffle && m_remaining[size_t(index)] > 0)
+        --m_remaining[size_t(index)];
     m_history->push(m_items[size_t(index)].key);
     m_lastPickFrame = nowFrame;
     ++m_picks;
@@ -138,7 +145,8 @@ int Selector::chooseShuffle(SeededRandom& random, const std::vector<uint8_t>& ok
 
 int Selector::pick(SeededRandom& random, int64_t nowFrame, const std::vector<uint8_t>* eligible) {
     if (m_items.empty()) return -1;
-    if (m_config.resetTimeoutFrames >= 0 && m_lastPickFrame >= 0 && nowFrame - m_lastPickFrame > m_config.resetTimeoutFrames)
+    if (m_config.resetTimeoutFrames >= 0 && m_lastPickFrame >= 0 &&
+        nowFrame - m_lastPickFrame > m_config.resetTimeoutFrames)
         reset();
     std::vector<uint8_t>& ok = m_scratch;
     int eligibleCount = 0;
@@ -171,7 +179,8 @@ int Selector::pick(SeededRandom& random, int64_t nowFrame, const std::vector<uin
     const std::vector<uint8_t> eligibleFlags = ok;
     int candidates = 0;
     for (int i = 0; i < size(); ++i) {
-        if (ok[size_t(i)] && window > 0 && m_history->picksSince(m_items[size_t(i)].key, window) >= 0) ok[size_t(i)] = 0;
+        if (ok[size_t(i)] && window > 0 && m_history->picksSince(m_items[size_t(i)].key, window) >= 0)
+            ok[size_t(i)] = 0;
         candidates += ok[size_t(i)];
     }
     int index = -1;
@@ -180,7 +189,8 @@ int Selector::pick(SeededRandom& random, int64_t nowFrame, const std::vector<uin
             index = chooseRandom(random, ok);
         } else {
             bool bagEmpty = true;
-            for (int r : m_remaining) bagEmpty = bagEmpty && r == 0;
+            for (int r : m_remaining)
+                bagEmpty = bagEmpty && r == 0;
             if (bagEmpty) refill();
             index = chooseShuffle(random, ok);
             if (index < 0) { // nothing pickable left in the bag: add a fresh set and draw again

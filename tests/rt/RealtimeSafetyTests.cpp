@@ -33,9 +33,14 @@ TEST_CASE("The interposer sees allocations made inside a render", "[rt]") {
 }
 
 TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thread", "[rt]") {
-    EngineConfig config{.sampleRate = 48000, .blockFrames = 256, .outputChannels = 2, .voiceCapacity = 64,
-                        .streamCapacity = 4, .stealPolicy = StealPolicy::Quietest,
-                        .interpolation = InterpolationTier::Sinc, .renderMode = RenderMode::RealTime};
+    EngineConfig config{.sampleRate = 48000,
+                        .blockFrames = 256,
+                        .outputChannels = 2,
+                        .voiceCapacity = 64,
+                        .streamCapacity = 4,
+                        .stealPolicy = StealPolicy::Quietest,
+                        .interpolation = InterpolationTier::Sinc,
+                        .renderMode = RenderMode::RealTime};
     auto created = Engine::create(config);
     REQUIRE(created.ok());
     Engine& engine = **created;
@@ -50,7 +55,8 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
     auto music = engine.createBus({.name = "music", .gainDb = -3.0});
     REQUIRE((fx.ok() && music.ok()));
     auto filter = createBuiltinNode({"filter", {{"cutoff_hz", 2000.0}, {"q", 4.0}}}, "/buses/0/inserts/0");
-    auto delay = createBuiltinNode({"delay", {{"time_s", 0.25}, {"feedback", 0.6}, {"mix", 0.5}}}, "/buses/0/inserts/1");
+    auto delay = createBuiltinNode({"delay", {{"time_s", 0.25}, {"feedback", 0.6}, {"mix", 0.5}}},
+                                   "/buses/0/inserts/1");
     REQUIRE((filter.ok() && delay.ok()));
     REQUIRE(engine.setInserts(*fx, {*filter, *delay}).ok());
     REQUIRE(engine.setSend(*music, *fx, -6.0).ok());
@@ -76,14 +82,18 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
     std::vector<VoiceHandle> voices;
     for (int round = 0; round < 400; ++round) {
         const int64_t now = engine.renderedFrames();
-        PlayParams params{.bus = (random() & 1) ? *music : *fx, .gainDb = -12.0 - double(random() % 12),
+        PlayParams params{.bus = (random() & 1) ? *music : *fx,
+                          .gainDb = -12.0 - double(random() % 12),
                           .pan = double(int(random() % 200) - 100) / 100.0,
-                          .pitchSemitones = double(int(random() % 24) - 12), .loop = LoopMode::Loop,
-                          .startFrame = now + int64_t(random() % 2000), .fadeIn = {int64_t(random() % 500), FadeCurve::SCurve}};
+                          .pitchSemitones = double(int(random() % 24) - 12),
+                          .loop = LoopMode::Loop,
+                          .startFrame = now + int64_t(random() % 2000),
+                          .fadeIn = {int64_t(random() % 500), FadeCurve::SCurve}};
         voices.push_back(engine.play(*tone, params));
         if (round % 50 == 0) engine.play(*stem, {.bus = *music, .gainDb = -12.0});
         if (voices.size() > 8) {
-            engine.stop(voices[random() % voices.size()], {int64_t(random() % 300), FadeCurve::EqualPower}, now + 100);
+            engine.stop(voices[random() % voices.size()], {int64_t(random() % 300), FadeCurve::EqualPower},
+                        now + 100);
             engine.setVoicePitch(voices[random() % voices.size()], double(int(random() % 7) - 3), -1, 2000);
             engine.setVoicePan(voices[random() % voices.size()], -0.5, now + 50, 500);
         }
@@ -97,7 +107,8 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
         engine.update();
         std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
-    while (blocks.load() < 2000) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    while (blocks.load() < 2000)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
     running.store(false);
     audio.join();
     const auto after = RenderCallCounts::now();

@@ -27,16 +27,20 @@ std::string busLabel(const std::vector<BusRecord>& buses, uint32_t index) {
 
 Result<void> validate(const EngineConfig& c) {
     auto bad = [](const std::string& field, const std::string& expected, double found) {
-        return makeError(ErrorCode::InvalidArgument,
-                         "EngineConfig." + field + ": expected " + expected + ", found " + std::to_string(found));
+        return makeError(ErrorCode::InvalidArgument, "EngineConfig." + field + ": expected " + expected +
+                                                         ", found " + std::to_string(found));
     };
     if (c.sampleRate < 8000 || c.sampleRate > 192000) return bad("sampleRate", "8000..192000", c.sampleRate);
     if (c.blockFrames < 1 || c.blockFrames > 8192) return bad("blockFrames", "1..8192", c.blockFrames);
-    if (c.outputChannels < 1 || c.outputChannels > 2) return bad("outputChannels", "1 or 2", c.outputChannels);
-    if (c.voiceCapacity < 1 || c.voiceCapacity > 65536) return bad("voiceCapacity", "1..65536", c.voiceCapacity);
+    if (c.outputChannels < 1 || c.outputChannels > 2)
+        return bad("outputChannels", "1 or 2", c.outputChannels);
+    if (c.voiceCapacity < 1 || c.voiceCapacity > 65536)
+        return bad("voiceCapacity", "1..65536", c.voiceCapacity);
     if (c.busCapacity < 1 || c.busCapacity > 4096) return bad("busCapacity", "1..4096", c.busCapacity);
-    if (c.streamCapacity < 0 || c.streamCapacity > 256) return bad("streamCapacity", "0..256", c.streamCapacity);
-    const int64_t minRing = int64_t(c.blockFrames) * 4 + 2 * kStreamHistoryFrames + 2 * kMaxKernelExtent + 1024;
+    if (c.streamCapacity < 0 || c.streamCapacity > 256)
+        return bad("streamCapacity", "0..256", c.streamCapacity);
+    const int64_t minRing =
+        int64_t(c.blockFrames) * 4 + 2 * kStreamHistoryFrames + 2 * kMaxKernelExtent + 1024;
     if (c.streamRingFrames < minRing)
         return bad("streamRingFrames", ">= " + std::to_string(minRing) + " (4 blocks and history)",
                    double(c.streamRingFrames));
@@ -62,10 +66,12 @@ Engine::Impl::Impl(const EngineConfig& cfg)
         slot.capacityFrames = cfg.streamRingFrames;
         slot.ring.reset(new float[size_t(cfg.streamRingFrames) * 2]());
     }
-    for (int i = cfg.streamCapacity - 1; i >= 0; --i) freeStreamSlots.push_back(i);
+    for (int i = cfg.streamCapacity - 1; i >= 0; --i)
+        freeStreamSlots.push_back(i);
     streamGenerations.assign(size_t(cfg.streamCapacity), 0);
     freeVoiceSlots.reserve(size_t(physicalVoices));
-    for (int i = physicalVoices - 1; i >= 0; --i) freeVoiceSlots.push_back(i);
+    for (int i = physicalVoices - 1; i >= 0; --i)
+        freeVoiceSlots.push_back(i);
     activeList.reserve(size_t(physicalVoices));
     activeIndex.assign(size_t(physicalVoices), -1);
     frozenList.reserve(size_t(physicalVoices));
@@ -90,7 +96,8 @@ Engine::Impl::Impl(const EngineConfig& cfg)
     planParent.assign(size_t(cfg.busCapacity), kNoBus);
     meterWindowFrames = std::max<int64_t>(1, cfg.sampleRate / 20);
     virtualEnabled = std::isfinite(cfg.virtualThresholdDb) || cfg.realVoiceBudget > 0;
-    virtualThresholdLinear = std::isfinite(cfg.virtualThresholdDb) ? float(dbToLinear(cfg.virtualThresholdDb)) : 0.0f;
+    virtualThresholdLinear =
+        std::isfinite(cfg.virtualThresholdDb) ? float(dbToLinear(cfg.virtualThresholdDb)) : 0.0f;
     budgetRanking.reserve(size_t(physicalVoices));
     busAudibilityCache.assign(size_t(cfg.busCapacity), 1.0);
     loader = std::make_unique<Loader>(streamSlots, cfg.limits, cfg.streamThresholdFrames);
@@ -101,8 +108,10 @@ Engine::Impl::~Impl() {
     delete plan;
     delete pendingPlan.exchange(nullptr);
     RenderPlan* old = nullptr;
-    while (retired.pop(old)) delete old;
-    for (RenderPlan* p : unpublished) delete p;
+    while (retired.pop(old))
+        delete old;
+    for (RenderPlan* p : unpublished)
+        delete p;
 }
 
 Result<std::unique_ptr<Engine>> Engine::create(const EngineConfig& config) {
@@ -119,7 +128,9 @@ Result<std::unique_ptr<Engine>> Engine::create(const EngineConfig& config) {
 Engine::Engine(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
 Engine::~Engine() = default;
 
-const EngineConfig& Engine::config() const noexcept { return m_impl->config; }
+const EngineConfig& Engine::config() const noexcept {
+    return m_impl->config;
+}
 
 // ---- control helpers ---------------------------------------------------------------------------
 
@@ -144,11 +155,13 @@ void Engine::Impl::publishPlan() {
     auto targets = [&](size_t i) {
         std::vector<uint32_t> out;
         if (buses[i].parent != kNoBus) out.push_back(buses[i].parent);
-        for (const auto& s : buses[i].sends) out.push_back(s.target);
+        for (const auto& s : buses[i].sends)
+            out.push_back(s.target);
         return out;
     };
     for (size_t i = 0; i < n; ++i)
-        for (uint32_t t : targets(i)) ++feeders[t];
+        for (uint32_t t : targets(i))
+            ++feeders[t];
     std::set<uint32_t> ready;
     for (size_t i = 0; i < n; ++i)
         if (feeders[i] == 0 && !buses[i].destroyed) ready.insert(uint32_t(i));
@@ -214,7 +227,8 @@ void Engine::Impl::compensateLatency(RenderPlan& next) {
 
 void Engine::Impl::collectRetired() {
     RenderPlan* old = nullptr;
-    while (retired.pop(old)) delete old;
+    while (retired.pop(old))
+        delete old;
 }
 
 bool Engine::Impl::wouldCycle(uint32_t bus, uint32_t newParent,
@@ -222,7 +236,8 @@ bool Engine::Impl::wouldCycle(uint32_t bus, uint32_t newParent,
     // Is `bus` reachable from any bus it would feed?
     std::vector<uint32_t> stack;
     if (newParent != kNoBus) stack.push_back(newParent);
-    for (const auto& s : sends) stack.push_back(s.target);
+    for (const auto& s : sends)
+        stack.push_back(s.target);
     std::vector<uint8_t> seen(buses.size(), 0);
     while (!stack.empty()) {
         const uint32_t b = stack.back();
@@ -231,7 +246,8 @@ bool Engine::Impl::wouldCycle(uint32_t bus, uint32_t newParent,
         if (seen[b]) continue;
         seen[b] = 1;
         if (buses[b].parent != kNoBus) stack.push_back(buses[b].parent);
-        for (const auto& s : buses[b].sends) stack.push_back(s.target);
+        for (const auto& s : buses[b].sends)
+            stack.push_back(s.target);
     }
     return false;
 }
@@ -271,8 +287,10 @@ Result<void> Engine::waitForSound(SoundHandle sound) {
     if (record.loading) {
         auto result = m_impl->loader->waitSound(sound.id);
         record.loading = false;
-        if (!result) record.loadError = std::move(result).error();
-        else record.data = std::move(*result);
+        if (!result)
+            record.loadError = std::move(result).error();
+        else
+            record.data = std::move(*result);
     }
     if (record.loadError) return *record.loadError;
     if (record.data && record.data->streamed && m_impl->config.streamCapacity == 0)
@@ -307,19 +325,23 @@ void Engine::unloadSound(SoundHandle sound) {
 
 // ---- buses -------------------------------------------------------------------------------------
 
-BusHandle Engine::masterBus() const noexcept { return BusHandle{1}; }
+BusHandle Engine::masterBus() const noexcept {
+    return BusHandle{1};
+}
 
 Result<BusHandle> Engine::createBus(const BusDesc& desc) {
     SEGUE_ASSERT_THREAD(ThreadRole::Control);
     Impl& m = *m_impl;
     if (int(m.buses.size()) >= m.config.busCapacity)
-        return makeError(ErrorCode::CapacityExceeded,
-                         "bus '" + desc.name + "': all " + std::to_string(m.config.busCapacity) +
-                             " bus slots are used (EngineConfig.busCapacity)");
+        return makeError(ErrorCode::CapacityExceeded, "bus '" + desc.name + "': all " +
+                                                          std::to_string(m.config.busCapacity) +
+                                                          " bus slots are used (EngineConfig.busCapacity)");
     if (desc.name.empty()) return makeError(ErrorCode::InvalidArgument, "a bus needs a name");
-    if (findBus(desc.name)) return makeError(ErrorCode::InvalidArgument, "bus '" + desc.name + "' exists already");
+    if (findBus(desc.name))
+        return makeError(ErrorCode::InvalidArgument, "bus '" + desc.name + "' exists already");
     const uint32_t parent = desc.parent.valid() ? desc.parent.id - 1 : 0;
-    if (parent >= m.buses.size()) return makeError(ErrorCode::NotFound, "bus '" + desc.name + "': unknown parent");
+    if (parent >= m.buses.size())
+        return makeError(ErrorCode::NotFound, "bus '" + desc.name + "': unknown parent");
     BusRecord record;
     record.name = desc.name;
     record.parent = parent;
@@ -333,7 +355,9 @@ Result<BusHandle> Engine::createBus(const BusDesc& desc) {
     return handle;
 }
 
-int Engine::outputLatencyFrames() const noexcept { return m_impl->outputLatencyFrames; }
+int Engine::outputLatencyFrames() const noexcept {
+    return m_impl->outputLatencyFrames;
+}
 
 Result<BusHandle> Engine::findBus(const std::string& name) const {
     for (size_t i = 0; i < m_impl->buses.size(); ++i)
@@ -381,8 +405,10 @@ Result<void> Engine::setSend(BusHandle from, BusHandle to, double gainDb, SendTa
         return makeError(ErrorCode::NotFound, "setSend: unknown bus");
     auto sends = m.buses[f].sends;
     auto it = std::find_if(sends.begin(), sends.end(), [&](const auto& s) { return s.target == t; });
-    if (it != sends.end()) *it = {t, gainDb, tap};
-    else sends.push_back({t, gainDb, tap});
+    if (it != sends.end())
+        *it = {t, gainDb, tap};
+    else
+        sends.push_back({t, gainDb, tap});
     if (f == t || m.wouldCycle(f, m.buses[f].parent, sends))
         return makeError(ErrorCode::RoutingCycle, "a send from " + busLabel(m.buses, f) + " to " +
                                                       busLabel(m.buses, t) + " would close a cycle");
@@ -394,7 +420,8 @@ Result<void> Engine::setSend(BusHandle from, BusHandle to, double gainDb, SendTa
 Result<void> Engine::removeSend(BusHandle from, BusHandle to) {
     Impl& m = *m_impl;
     const uint32_t f = from.id - 1, t = to.id - 1;
-    if (!from.valid() || f >= m.buses.size()) return makeError(ErrorCode::NotFound, "removeSend: unknown bus");
+    if (!from.valid() || f >= m.buses.size())
+        return makeError(ErrorCode::NotFound, "removeSend: unknown bus");
     auto& sends = m.buses[f].sends;
     const auto before = sends.size();
     std::erase_if(sends, [&](const auto& s) { return s.target == t; });
@@ -408,8 +435,9 @@ Result<void> Engine::setInserts(BusHandle bus, std::vector<std::shared_ptr<Node>
     const uint32_t b = bus.id - 1;
     if (!bus.valid() || b >= m.buses.size()) return makeError(ErrorCode::NotFound, "setInserts: unknown bus");
     if (inserts.size() > size_t(kMaxInsertsPerBus))
-        return makeError(ErrorCode::CapacityExceeded,
-                         "bus " + busLabel(m.buses, b) + ": at most 16 inserts, found " + std::to_string(inserts.size()));
+        return makeError(ErrorCode::CapacityExceeded, "bus " + busLabel(m.buses, b) +
+                                                          ": at most 16 inserts, found " +
+                                                          std::to_string(inserts.size()));
     const NodePrepare prepare{m.config.sampleRate, m.config.blockFrames, m.channels, m.config.renderMode};
     for (size_t i = 0; i < inserts.size(); ++i) {
         if (!inserts[i]) return makeError(ErrorCode::InvalidArgument, "setInserts: null node");
@@ -589,14 +617,17 @@ void Engine::stopAll(const Fade& fadeOut, int64_t atFrame) {
 }
 
 void Engine::setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame, int64_t rampFrames) {
-    if (voice.valid()) m_impl->send(voiceCommand(CommandType::VoiceGain, voice, dbToLinear(gainDb), atFrame, rampFrames));
+    if (voice.valid())
+        m_impl->send(voiceCommand(CommandType::VoiceGain, voice, dbToLinear(gainDb), atFrame, rampFrames));
 }
 void Engine::setVoicePan(VoiceHandle voice, double pan, int64_t atFrame, int64_t rampFrames) {
     if (voice.valid())
-        m_impl->send(voiceCommand(CommandType::VoicePan, voice, std::clamp(pan, -1.0, 1.0), atFrame, rampFrames));
+        m_impl->send(
+            voiceCommand(CommandType::VoicePan, voice, std::clamp(pan, -1.0, 1.0), atFrame, rampFrames));
 }
 void Engine::setVoicePitch(VoiceHandle voice, double semitones, int64_t atFrame, int64_t rampFrames) {
-    if (voice.valid()) m_impl->send(voiceCommand(CommandType::VoicePitch, voice, semitones, atFrame, rampFrames));
+    if (voice.valid())
+        m_impl->send(voiceCommand(CommandType::VoicePitch, voice, semitones, atFrame, rampFrames));
 }
 
 // ---- housekeeping ------------------------------------------------------------------------------
@@ -605,7 +636,8 @@ void Engine::update() {
     SEGUE_ASSERT_THREAD(ThreadRole::Control);
     Impl& m = *m_impl;
     EngineEvent event;
-    while (m.events.pop(event)) m.handleEvent(event);
+    while (m.events.pop(event))
+        m.handleEvent(event);
     m.collectRetired();
     for (auto it = m.closingStreamSlots.begin(); it != m.closingStreamSlots.end();) {
         if (m.loader->slotClosed(*it)) {
@@ -651,15 +683,18 @@ MemoryFootprint Engine::memoryFootprint() const {
     MemoryFootprint f;
     f.voiceSlots = m.physicalVoices;
     // slot state + its share of the id map (two buckets of key and value) + free list + active list + index
-    f.bytesPerVoiceSlot = int64_t(sizeof(VoiceSlot)) + 2 * int64_t(sizeof(uint32_t) + sizeof(int)) +
-                          3 * int64_t(sizeof(int));
+    f.bytesPerVoiceSlot =
+        int64_t(sizeof(VoiceSlot)) + 2 * int64_t(sizeof(uint32_t) + sizeof(int)) + 3 * int64_t(sizeof(int));
     f.voiceBytes = f.bytesPerVoiceSlot * f.voiceSlots;
     for (const BusRuntime& bus : m.busState)
-        f.busBytes += int64_t(sizeof(BusRuntime) + bus.buffer.capacity() * sizeof(float) + bus.insertAwake.capacity());
-    for (const StreamSlot& slot : m.streamSlots) f.streamBytes += int64_t(sizeof(StreamSlot)) + slot.capacityFrames * 2 * 4;
+        f.busBytes +=
+            int64_t(sizeof(BusRuntime) + bus.buffer.capacity() * sizeof(float) + bus.insertAwake.capacity());
+    for (const StreamSlot& slot : m.streamSlots)
+        f.streamBytes += int64_t(sizeof(StreamSlot)) + slot.capacityFrames * 2 * 4;
     f.queueBytes = int64_t((m.commands.capacity() + m.pending.items.size()) * sizeof(Command) +
                            m.events.capacity() * sizeof(EngineEvent));
-    f.scratchBytes = int64_t((m.scratchLeft.size() + m.scratchRight.size() + m.envelope.size() + m.window.size() + m.edgeScratch.size()) *
+    f.scratchBytes = int64_t((m.scratchLeft.size() + m.scratchRight.size() + m.envelope.size() +
+                              m.window.size() + m.edgeScratch.size()) *
                              sizeof(float));
     for (const auto& [id, record] : m.sounds)
         if (record.data) f.soundBytes += int64_t(record.data->storage.capacity() * sizeof(float));

@@ -53,12 +53,12 @@ struct VoiceSlot {
     float audibility = 1.0f; // last envelope gain, for StealPolicy::Quietest
     // virtual voices
     bool isVirtual = false;
-    bool goingVirtual = false;  // fading out to turn virtual (budget)
+    bool goingVirtual = false;    // fading out to turn virtual (budget)
     bool virtualByBudget = false; // virtual because of the budget (returns with a fade), not inaudible
     Ramp virtualGain = Ramp::settled(1.0);
     VirtualMode whenVirtual = VirtualMode::KeepTime;
     int64_t startOffsetFrames = 0;
-    uint8_t wantReal = 1; // scratch of updateVirtualVoices
+    uint8_t wantReal = 1;    // scratch of updateVirtualVoices
     uint64_t startOrder = 0; // order of starting: the order voices are mixed in
     // A frozen voice is virtual and not visited at all: its state is that of frozenFrame, advanced in
     // closed form when it wakes (at the first grid point after frozenDeadline, or when a command or a
@@ -82,8 +82,7 @@ constexpr int64_t kPitchGridFrames = 16;
 // Output frames, starting at `pos`, whose position is below `end` (at least 0).
 inline int64_t framesBefore(SourcePosition pos, uint64_t step, int64_t end) noexcept {
     if (pos.frame >= end) return 0;
-    const Wide distance =
-        (static_cast<Wide>(uint64_t(end - pos.frame)) << kFixedShift) - pos.frac;
+    const Wide distance = (static_cast<Wide>(uint64_t(end - pos.frame)) << kFixedShift) - pos.frac;
     const Wide n = (distance + step - 1) / step;
     return n > (Wide)INT32_MAX ? INT32_MAX : int64_t(n);
 }
@@ -94,7 +93,6 @@ inline SourcePosition advanced(SourcePosition pos, uint64_t step, int64_t frames
     pos.frac = uint32_t(total & 0xFFFFFFFFu);
     return pos;
 }
-
 
 // Streamed voices are limited to this step: their rings hold four blocks at this step (EngineConfig check).
 constexpr uint64_t kMaxStreamStep = uint64_t{4} << kFixedShift;
@@ -121,7 +119,7 @@ struct BusRuntime {
     int64_t gainRampEndFrame = 0;
     double mutePreviousTarget = 1.0;
     int64_t muteRampEndFrame = 0;
-    uint64_t planGeneration = 0; // plan that last saw this slot: resets state of reused slots
+    uint64_t planGeneration = 0;      // plan that last saw this slot: resets state of reused slots
     std::vector<uint8_t> insertAwake; // per insert: 0 after it returned Sleep with silent input
     // metering window
     double meterSumSquares = 0.0;
@@ -215,9 +213,9 @@ struct Engine::Impl {
     const int physicalVoices; // voiceCapacity + a reserve for voices fading out after being stolen
 
     // ---- shared between threads ----
-    detail::SpscQueue<detail::Command> commands;      // control -> audio
-    detail::SpscQueue<EngineEvent> events;            // audio -> control
-    detail::SpscQueue<detail::RenderPlan*> retired;   // audio -> control
+    detail::SpscQueue<detail::Command> commands;    // control -> audio
+    detail::SpscQueue<EngineEvent> events;          // audio -> control
+    detail::SpscQueue<detail::RenderPlan*> retired; // audio -> control
     std::atomic<detail::RenderPlan*> pendingPlan{nullptr};
     std::vector<detail::StreamSlot> streamSlots;
     std::unique_ptr<detail::BusMeterAtomics[]> meters;
@@ -262,7 +260,7 @@ struct Engine::Impl {
     int64_t frameCursor = 0;         // first frame of the next block
     int currentBlockFrames = 0;
     detail::VoiceIdMap voiceIds;
-    int liveVoiceCount = 0;  // Playing voices (Stopping ones fade out on reserve slots)
+    int liveVoiceCount = 0; // Playing voices (Stopping ones fade out on reserve slots)
     int usedSlotCount = 0;
     std::vector<detail::BusRuntime> busState;
     detail::PendingHeap pending;
@@ -270,7 +268,8 @@ struct Engine::Impl {
     std::vector<detail::BlockNodeEvent> blockNodeEvents;
     std::vector<NodeEvent> nodeEventScratch;
     std::vector<float> scratchLeft, scratchRight, envelope, window;
-    std::vector<float> edgeScratch; // channels * blockFrames: a send's signal on its way through a latency line
+    std::vector<float>
+        edgeScratch; // channels * blockFrames: a send's signal on its way through a latency line
     int64_t windowFrames = 0;
     std::vector<uint8_t> soloPath, underSolo, soloBelow;
     std::vector<uint32_t> planParent; // by bus slot, from the current plan
@@ -280,7 +279,7 @@ struct Engine::Impl {
     bool virtualEnabled = false;
     bool virtualDirty = false; // a gain or mute went up: decide again at this frame, not at the next grid
     float virtualThresholdLinear = 0.0f;
-    std::vector<int> budgetRanking;        // slots competing for the real-voice budget
+    std::vector<int> budgetRanking;         // slots competing for the real-voice budget
     std::vector<double> busAudibilityCache; // by bus slot, at the last virtual-voice grid point
     int64_t virtualFramesThisBlock = 0;
     int virtualCount = 0;
@@ -295,7 +294,8 @@ struct Engine::Impl {
     void compensateLatency(detail::RenderPlan& next);
     void collectRetired();
     void handleEvent(const EngineEvent& event);
-    bool wouldCycle(uint32_t bus, uint32_t newParent, const std::vector<detail::BusRecord::Send>& sends) const;
+    bool wouldCycle(uint32_t bus, uint32_t newParent,
+                    const std::vector<detail::BusRecord::Send>& sends) const;
 
     // audio helpers (EngineRender.cpp / VoiceRender.cpp)
     void renderBlock(float* out, int frames) noexcept;
@@ -307,7 +307,8 @@ struct Engine::Impl {
     int stealVoice() noexcept;
     void renderVoices(int64_t segmentStart, int offset, int frames) noexcept;
     // Renders one voice; returns false when the voice ended inside the segment.
-    bool renderVoice(detail::VoiceSlot& voice, int slot, int64_t segmentStart, int offset, int frames) noexcept;
+    bool renderVoice(detail::VoiceSlot& voice, int slot, int64_t segmentStart, int offset,
+                     int frames) noexcept;
     void processBuses(float* out, int frames, int64_t blockStart) noexcept;
     // Adds `frames` of planar `src` times `gain` (and times env[k] when env is not null) into bus
     // `target`, through `delay` when the edge has one.

@@ -52,7 +52,8 @@ std::shared_ptr<const std::vector<float>> LoopCache::find(const Key& key) {
             if (file && std::memcmp(magic, kMagic, 8) == 0 && int(channels) == key.channels &&
                 frames == key.outputFrames) {
                 auto audio = std::make_shared<std::vector<float>>(size_t(frames) * channels);
-                file.read(reinterpret_cast<char*>(audio->data()), std::streamsize(audio->size() * sizeof(float)));
+                file.read(reinterpret_cast<char*>(audio->data()),
+                          std::streamsize(audio->size() * sizeof(float)));
                 if (file) {
                     ++m_stats.diskHits;
                     std::shared_ptr<const std::vector<float>> shared = std::move(audio);
@@ -80,7 +81,8 @@ void LoopCache::store(const Key& key, std::shared_ptr<const std::vector<float>> 
             file.write(reinterpret_cast<const char*>(&channels), 4);
             file.write(reinterpret_cast<const char*>(&reserved), 4);
             file.write(reinterpret_cast<const char*>(&frames), 8);
-            file.write(reinterpret_cast<const char*>(audio->data()), std::streamsize(audio->size() * sizeof(float)));
+            file.write(reinterpret_cast<const char*>(audio->data()),
+                       std::streamsize(audio->size() * sizeof(float)));
             if (!file) ++m_stats.diskErrors;
         }
         std::error_code ec;

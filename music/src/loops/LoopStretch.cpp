@@ -26,7 +26,9 @@ uint64_t fnv1a(uint64_t hash, const void* data, size_t bytes) {
     return hash;
 }
 
-template <class T> uint64_t fnv1aValue(uint64_t hash, T value) { return fnv1a(hash, &value, sizeof value); }
+template <class T> uint64_t fnv1aValue(uint64_t hash, T value) {
+    return fnv1a(hash, &value, sizeof value);
+}
 
 uint64_t foldMetadata(uint64_t hash, const LoopMetadata& m) {
     hash = fnv1aValue(hash, m.loopStartFrame);
@@ -49,9 +51,12 @@ std::string number(double value) {
 
 const char* toString(StretchQuality quality) noexcept {
     switch (quality) {
-    case StretchQuality::Fast: return "fast";
-    case StretchQuality::Finer: return "finer";
-    case StretchQuality::Short: return "short";
+    case StretchQuality::Fast:
+        return "fast";
+    case StretchQuality::Finer:
+        return "finer";
+    case StretchQuality::Short:
+        return "short";
     }
     return "?";
 }
@@ -60,7 +65,8 @@ Result<StretchQuality> parseStretchQuality(const std::string& text) {
     if (text == "fast") return StretchQuality::Fast;
     if (text == "finer") return StretchQuality::Finer;
     if (text == "short") return StretchQuality::Short;
-    return makeError(ErrorCode::InvalidArgument, "quality: expected fast, finer or short, found '" + text + "'");
+    return makeError(ErrorCode::InvalidArgument,
+                     "quality: expected fast, finer or short, found '" + text + "'");
 }
 
 Result<LoopSource> loadLoopSource(const std::string& path, const LoopOverrides& overrides) {
@@ -105,9 +111,12 @@ LoopSource makeLoopSource(std::vector<float> interleaved, LoopMetadata metadata)
 double transposeSemitones(const LoopMetadata& metadata, const Transpose& transpose) noexcept {
     if (metadata.kind == LoopKind::OneShot || !metadata.rootNote) return 0.0;
     switch (transpose.mode) {
-    case Transpose::Mode::None: return 0.0;
-    case Transpose::Mode::ToKey: return double(smallestInterval(*metadata.rootNote, transpose.targetNote));
-    case Transpose::Mode::Semitones: return transpose.semitones;
+    case Transpose::Mode::None:
+        return 0.0;
+    case Transpose::Mode::ToKey:
+        return double(smallestInterval(*metadata.rootNote, transpose.targetNote));
+    case Transpose::Mode::Semitones:
+        return transpose.semitones;
     }
     return 0.0;
 }
@@ -154,9 +163,9 @@ Result<std::shared_ptr<const PreparedLoop>> prepareLoop(const LoopSource& source
     if (!source.audio || source.frames() <= 0)
         return makeError(ErrorCode::InvalidArgument, m.path + ": the loop source holds no audio");
     if (!std::isfinite(targetBpm) || targetBpm < kMinLoopBpm || targetBpm > kMaxLoopBpm)
-        return makeError(ErrorCode::InvalidArgument, m.path + ": target tempo: expected " + number(kMinLoopBpm) +
-                                                         ".." + number(kMaxLoopBpm) + " bpm, found " +
-                                                         number(targetBpm));
+        return makeError(ErrorCode::InvalidArgument, m.path + ": target tempo: expected " +
+                                                         number(kMinLoopBpm) + ".." + number(kMaxLoopBpm) +
+                                                         " bpm, found " + number(targetBpm));
     const double semitones = transposeSemitones(m, transpose);
     if (!std::isfinite(semitones) || std::abs(semitones) > 24.0)
         return makeError(ErrorCode::InvalidArgument,
@@ -179,7 +188,8 @@ Result<std::shared_ptr<const PreparedLoop>> prepareLoop(const LoopSource& source
     loop->frames = std::llround(loop->exactFrames);
     loop->timeRatio = double(loop->frames) / double(inputFrames);
     char settings[160];
-    std::snprintf(settings, sizeof settings, " @ %.3f bpm %+.2f st %s", targetBpm, semitones, toString(quality));
+    std::snprintf(settings, sizeof settings, " @ %.3f bpm %+.2f st %s", targetBpm, semitones,
+                  toString(quality));
     loop->name = m.path + settings;
     if (loop->frames == inputFrames && semitones == 0.0) {
         loop->audio = source.audio; // native tempo and key: not processed at all
@@ -206,10 +216,10 @@ Result<std::shared_ptr<const PreparedLoop>> prepareLoop(const LoopSource& source
     return std::shared_ptr<const PreparedLoop>(std::move(loop));
 }
 
-Result<std::shared_ptr<const PreparedLoop>> prepareLoopAlongTempo(const LoopSource& source, const TempoMap& tempo,
-                                                                  double fromBeat, double toBeat,
-                                                                  const Transpose& transpose, StretchQuality quality,
-                                                                  LoopCache& cache) {
+Result<std::shared_ptr<const PreparedLoop>> prepareLoopAlongTempo(const LoopSource& source,
+                                                                  const TempoMap& tempo, double fromBeat,
+                                                                  double toBeat, const Transpose& transpose,
+                                                                  StretchQuality quality, LoopCache& cache) {
     const LoopMetadata& m = source.metadata;
     if (!source.audio || source.frames() <= 0)
         return makeError(ErrorCode::InvalidArgument, m.path + ": the loop source holds no audio");
@@ -227,9 +237,9 @@ Result<std::shared_ptr<const PreparedLoop>> prepareLoopAlongTempo(const LoopSour
         }
     for (double bpm : tempi)
         if (!std::isfinite(bpm) || bpm < kMinLoopBpm || bpm > kMaxLoopBpm)
-            return makeError(ErrorCode::InvalidArgument, m.path + ": tempo along the cue: expected " +
-                                                             number(kMinLoopBpm) + ".." + number(kMaxLoopBpm) +
-                                                             " bpm, found " + number(bpm));
+            return makeError(ErrorCode::InvalidArgument,
+                             m.path + ": tempo along the cue: expected " + number(kMinLoopBpm) + ".." +
+                                 number(kMaxLoopBpm) + " bpm, found " + number(bpm));
     const double semitones = transposeSemitones(m, transpose);
     if (!std::isfinite(semitones) || std::abs(semitones) > 24.0)
         return makeError(ErrorCode::InvalidArgument,
@@ -249,13 +259,14 @@ Result<std::shared_ptr<const PreparedLoop>> prepareLoopAlongTempo(const LoopSour
     const double inputFrames = beats * double(source.frames()) / m.quarterNotes();
     loop->timeRatio = double(outputFrames) / inputFrames;
     char settings[200];
-    std::snprintf(settings, sizeof settings, " along the tempo map, beats %.6g..%.6g %+.2f st %s", fromBeat, toBeat,
-                  semitones, toString(quality));
+    std::snprintf(settings, sizeof settings, " along the tempo map, beats %.6g..%.6g %+.2f st %s", fromBeat,
+                  toBeat, semitones, toString(quality));
     loop->name = m.path + settings;
 
     uint64_t tempoHash = fnv1aValue(fnv1aValue(kFnvOffset, fromBeat), toBeat);
     for (const TempoPoint& p : tempo.points())
-        tempoHash = fnv1aValue(fnv1aValue(fnv1aValue(fnv1aValue(tempoHash, p.beat), p.bpm), p.rampToBpm), p.rampBeats);
+        tempoHash = fnv1aValue(fnv1aValue(fnv1aValue(fnv1aValue(tempoHash, p.beat), p.bpm), p.rampToBpm),
+                               p.rampBeats);
     if (tempoHash == 0) tempoHash = 1;
     const LoopCache::Key key{.contentHash = source.contentHash,
                              .inputFrames = source.frames(),

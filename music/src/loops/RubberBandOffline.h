@@ -50,9 +50,9 @@ std::vector<float> stretchOffline(const float* interleaved, int64_t frames, int 
 // cut at round(P x ratio) with P x ratio == outputFrames exactly, continuation crossfaded into the head.
 // `seam` = false renders the loop alone in one pass and cuts it (the naive method; tests compare).
 enum class SeamMode : uint8_t { WrapAndCrossfade, Naive };
-std::vector<float> renderSeamlessLoop(const float* interleaved, int64_t loopFrames, int channels, int sampleRate,
-                                      int64_t outputFrames, double pitchScale, StretchQuality quality,
-                                      SeamMode seam = SeamMode::WrapAndCrossfade);
+std::vector<float> renderSeamlessLoop(const float* interleaved, int64_t loopFrames, int channels,
+                                      int sampleRate, int64_t outputFrames, double pitchScale,
+                                      StretchQuality quality, SeamMode seam = SeamMode::WrapAndCrossfade);
 
 // [control][loader] The loop repeated from its first frame and laid along a changing tempo: loop beat t
 // (t x loopFrames / loopBeats source frames after the loop's start) lands on output frame
@@ -60,8 +60,8 @@ std::vector<float> renderSeamlessLoop(const float* interleaved, int64_t loopFram
 // (3.1.2, both engines), so each 1/segmentsPerBeat beat is its own constant-ratio stretch with wrapped
 // context on both sides, cut to its exact frames and crossfaded into the next over 256 frames: exact at
 // every segment boundary, linear in between. The result is outputFrameOfBeat(beats) frames long.
-std::vector<float> renderLoopAlongTempo(const float* interleaved, int64_t loopFrames, double loopBeats, int channels,
-                                        int sampleRate, double beats,
+std::vector<float> renderLoopAlongTempo(const float* interleaved, int64_t loopFrames, double loopBeats,
+                                        int channels, int sampleRate, double beats,
                                         const std::function<int64_t(double)>& outputFrameOfBeat,
                                         int segmentsPerBeat, double pitchScale, StretchQuality quality);
 

@@ -47,9 +47,12 @@ private:
         design();
     }
     void paramChanged(uint32_t id, double value) noexcept override {
-        if (id == kCutoffHz) m_log2Cutoff.setTarget(std::log2(value));
-        else if (id == kQ) m_q.setTarget(value);
-        else if (id == kMode) m_shape = shapeOf(int(value));
+        if (id == kCutoffHz)
+            m_log2Cutoff.setTarget(std::log2(value));
+        else if (id == kQ)
+            m_q.setTarget(value);
+        else if (id == kMode)
+            m_shape = shapeOf(int(value));
         if (id == kMode) design();
     }
     uint32_t tailFrames() const noexcept override {
@@ -65,14 +68,19 @@ private:
 
     static SvfShape shapeOf(int mode) noexcept {
         switch (mode) {
-        case 1: return SvfShape::Highpass;
-        case 2: return SvfShape::Bandpass;
-        case 3: return SvfShape::Notch;
-        default: return SvfShape::Lowpass;
+        case 1:
+            return SvfShape::Highpass;
+        case 2:
+            return SvfShape::Bandpass;
+        case 3:
+            return SvfShape::Notch;
+        default:
+            return SvfShape::Lowpass;
         }
     }
     void design() noexcept {
-        m_design = dsp::svfDesign(m_shape, std::exp2(m_log2Cutoff.current()), m_q.current(), 0.0, sampleRate());
+        m_design =
+            dsp::svfDesign(m_shape, std::exp2(m_log2Cutoff.current()), m_q.current(), 0.0, sampleRate());
         m_coefficients = dsp::SvfCoefficients::make(m_design.g, m_design.k);
     }
 
@@ -101,11 +109,19 @@ private:
 };
 
 const segue_plugin_descriptor FilterPlugin::descriptor = {
-    SEGUE_PLUGIN_VERSION_INIT, "org.segue.filter", "Segue Filter", kVendor, kVersion,
-    "State-variable filter (TPT), stable under audio-rate modulation", SEGUE_PLUGIN_EFFECT, kFeatures};
+    SEGUE_PLUGIN_VERSION_INIT,
+    "org.segue.filter",
+    "Segue Filter",
+    kVendor,
+    kVersion,
+    "State-variable filter (TPT), stable under audio-rate modulation",
+    SEGUE_PLUGIN_EFFECT,
+    kFeatures};
 
 } // namespace
 
-const segue_plugin_factory* filterFactory() { return sdk::factoryOf<FilterPlugin>(); }
+const segue_plugin_factory* filterFactory() {
+    return sdk::factoryOf<FilterPlugin>();
+}
 
 } // namespace segue::builtin

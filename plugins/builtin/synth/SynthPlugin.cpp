@@ -22,9 +22,27 @@ using sdk::AudioBlock;
 using sdk::MidiMessage;
 
 enum : uint32_t {
-    kWaveform, kOsc2Waveform, kOsc2DetuneCents, kOscMix, kCutoffHz, kResonance, kFilterEnvOctaves,
-    kFilterAttackS, kFilterDecayS, kFilterSustain, kFilterReleaseS, kAmpAttackS, kAmpDecayS, kAmpSustain,
-    kAmpReleaseS, kLfoRateHz, kLfoToPitchCents, kLfoToCutoffOctaves, kVelocityToAmp, kGainDb, kPolyphony,
+    kWaveform,
+    kOsc2Waveform,
+    kOsc2DetuneCents,
+    kOscMix,
+    kCutoffHz,
+    kResonance,
+    kFilterEnvOctaves,
+    kFilterAttackS,
+    kFilterDecayS,
+    kFilterSustain,
+    kFilterReleaseS,
+    kAmpAttackS,
+    kAmpDecayS,
+    kAmpSustain,
+    kAmpReleaseS,
+    kLfoRateHz,
+    kLfoToPitchCents,
+    kLfoToCutoffOctaves,
+    kVelocityToAmp,
+    kGainDb,
+    kPolyphony,
 };
 
 const char* const kFeatures[] = {SEGUE_FEATURE_SYNTHESIZER, SEGUE_FEATURE_STEREO, nullptr};
@@ -45,12 +63,15 @@ inline double polyBlep(double t, double dt) noexcept {
 
 struct Oscillator {
     double phase = 0.0;
-    double triangle = -1.0; // integrator state of the triangle (starts at its trough, in phase with the square)
+    double triangle =
+        -1.0; // integrator state of the triangle (starts at its trough, in phase with the square)
 
     double next(int waveform, double dt) noexcept {
         double y;
         switch (waveform) {
-        case 0: y = 2.0 * phase - 1.0 - polyBlep(phase, dt); break; // saw
+        case 0:
+            y = 2.0 * phase - 1.0 - polyBlep(phase, dt);
+            break; // saw
         case 1:
         case 2: {
             double t2 = phase + 0.5;
@@ -62,7 +83,9 @@ struct Oscillator {
             }
             break;
         }
-        default: y = std::sin(2.0 * std::numbers::pi * phase); break;
+        default:
+            y = std::sin(2.0 * std::numbers::pi * phase);
+            break;
         }
         phase += dt;
         if (phase >= 1.0) phase -= 1.0;
@@ -77,10 +100,12 @@ struct Envelope {
     double level = 0.0;
     double attackStep = 1.0, decayCoefficient = 0.0, releaseCoefficient = 0.0, sustain = 1.0;
 
-    void set(double sampleRate, double attackS, double decayS, double sustainLevel, double releaseS) noexcept {
+    void set(double sampleRate, double attackS, double decayS, double sustainLevel,
+             double releaseS) noexcept {
         attackStep = 1.0 / std::max(1.0, attackS * sampleRate);
         decayCoefficient = std::exp(-1.0 / std::max(1.0, decayS * sampleRate / 4.6)); // -40 dB in decayS
-        releaseCoefficient = std::exp(-1.0 / std::max(1.0, releaseS * sampleRate / 9.2)); // -80 dB in releaseS
+        releaseCoefficient =
+            std::exp(-1.0 / std::max(1.0, releaseS * sampleRate / 9.2)); // -80 dB in releaseS
         sustain = sustainLevel;
     }
     void start() noexcept { stage = Stage::Attack; }
@@ -89,7 +114,8 @@ struct Envelope {
     }
     double next() noexcept {
         switch (stage) {
-        case Stage::Idle: return 0.0;
+        case Stage::Idle:
+            return 0.0;
         case Stage::Attack:
             level += attackStep;
             if (level >= 1.0) level = 1.0, stage = Stage::Decay;
@@ -98,7 +124,9 @@ struct Envelope {
             level = sustain + (level - sustain) * decayCoefficient;
             if (level - sustain < 1e-5) level = sustain, stage = Stage::Sustain;
             break;
-        case Stage::Sustain: level = sustain; break;
+        case Stage::Sustain:
+            level = sustain;
+            break;
         case Stage::Release:
             level *= releaseCoefficient;
             if (level < 1e-4) level = 0.0, stage = Stage::Idle;
@@ -149,7 +177,8 @@ void Voice::start(int n, int v, int) noexcept {
     velocity = double(v) / 127.0;
     const double* p = shared->values;
     amp.set(shared->sampleRate, p[kAmpAttackS], p[kAmpDecayS], p[kAmpSustain], p[kAmpReleaseS]);
-    filter.set(shared->sampleRate, p[kFilterAttackS], p[kFilterDecayS], p[kFilterSustain], p[kFilterReleaseS]);
+    filter.set(shared->sampleRate, p[kFilterAttackS], p[kFilterDecayS], p[kFilterSustain],
+               p[kFilterReleaseS]);
     amp.start();
     filter.start();
 }
@@ -182,7 +211,8 @@ public:
         addParam(sdk::numberParam(kGainDb, "gain_db", "dB", -60.0, 12.0, -12.0));
         addParam(sdk::steppedParam(kPolyphony, "polyphony", "voices", 1, kMaxVoices, kMaxVoices));
         setAudioPorts(0, 2, false);
-        for (int i = 0; i < kMaxVoices; ++i) m_voices.voice(i).shared = &m_shared;
+        for (int i = 0; i < kMaxVoices; ++i)
+            m_voices.voice(i).shared = &m_shared;
     }
 
 private:
@@ -214,8 +244,10 @@ private:
             if (m_voices.activeCount() >= limit) stealOne();
         }
         if (m_voices.handle(m)) return;
-        if (m.kind == MidiMessage::Kind::PitchBend) m_bendSemitones = 2.0 * double(m.pitchBend) / 8192.0;
-        else if (m.kind == MidiMessage::Kind::ControlChange && m.data1 == sdk::kCcModWheel) m_modWheel = m.data2 / 127.0;
+        if (m.kind == MidiMessage::Kind::PitchBend)
+            m_bendSemitones = 2.0 * double(m.pitchBend) / 8192.0;
+        else if (m.kind == MidiMessage::Kind::ControlChange && m.data1 == sdk::kCcModWheel)
+            m_modWheel = m.data2 / 127.0;
         else if (m.kind == MidiMessage::Kind::ControlChange && m.data1 == sdk::kCcResetControllers)
             m_bendSemitones = 0.0, m_modWheel = 0.0;
     }
@@ -225,7 +257,8 @@ private:
         m_voices.forEachActive([&](Voice& v) {
             const bool released = v.amp.stage == Envelope::Stage::Release;
             const bool victimReleased = victim && victim->amp.stage == Envelope::Stage::Release;
-            if (!victim || (released && !victimReleased) || (released == victimReleased && v.level() < victim->level()))
+            if (!victim || (released && !victimReleased) ||
+                (released == victimReleased && v.level() < victim->level()))
                 victim = &v;
         });
         if (victim) victim->kill();
@@ -259,7 +292,8 @@ private:
                 const double dt2 = std::min(f * detune / rate, 0.45);
                 const double osc = (1.0 - mix) * v.osc1.next(wave1, dt1) + mix * v.osc2.next(wave2, dt2);
                 const double fenv = v.filter.next();
-                const double cutoff = std::clamp(std::exp2(log2Cutoff + fenv * p[kFilterEnvOctaves]), 20.0, 0.45 * rate);
+                const double cutoff =
+                    std::clamp(std::exp2(log2Cutoff + fenv * p[kFilterEnvOctaves]), 20.0, 0.45 * rate);
                 const double g = std::tan(std::numbers::pi * cutoff / rate);
                 const dsp::SvfState::Outputs y = v.svf.step(dsp::SvfCoefficients::make(g, k), osc);
                 const double a = v.amp.next() * (1.0 - velocityAmount + velocityAmount * v.velocity);
@@ -279,12 +313,19 @@ private:
     double m_modWheel = 0.0;
 };
 
-const segue_plugin_descriptor SynthPlugin::descriptor = {
-    SEGUE_PLUGIN_VERSION_INIT, "org.segue.synth", "Segue Synth", kVendor, kVersion,
-    "Polyphonic subtractive synthesizer", SEGUE_PLUGIN_INSTRUMENT, kFeatures};
+const segue_plugin_descriptor SynthPlugin::descriptor = {SEGUE_PLUGIN_VERSION_INIT,
+                                                         "org.segue.synth",
+                                                         "Segue Synth",
+                                                         kVendor,
+                                                         kVersion,
+                                                         "Polyphonic subtractive synthesizer",
+                                                         SEGUE_PLUGIN_INSTRUMENT,
+                                                         kFeatures};
 
 } // namespace
 
-const segue_plugin_factory* synthFactory() { return sdk::factoryOf<SynthPlugin>(); }
+const segue_plugin_factory* synthFactory() {
+    return sdk::factoryOf<SynthPlugin>();
+}
 
 } // namespace segue::builtin

@@ -267,8 +267,8 @@ TEST_CASE("A loop laid along a tempo map has exactly the clock's length", "[loop
     for (const Case& c : cases) {
         auto tempo = TempoMap::create(c.points);
         REQUIRE(tempo.ok());
-        auto loop = prepareLoopAlongTempo(source, *tempo, c.from, c.to, Transpose::none(), StretchQuality::Fast,
-                                          cache);
+        auto loop = prepareLoopAlongTempo(source, *tempo, c.from, c.to, Transpose::none(),
+                                          StretchQuality::Fast, cache);
         REQUIRE(loop.ok());
         const MusicClock clock(*tempo, MeterMap{}, kRate, 0, c.from);
         CHECK((*loop)->followsTempo);
@@ -284,7 +284,8 @@ TEST_CASE("A loop laid along a tempo map has exactly the clock's length", "[loop
     }
     auto tempo = TempoMap::create({{0.0, 100.0, 900.0, 4.0}});
     REQUIRE(tempo.ok());
-    auto tooFast = prepareLoopAlongTempo(source, *tempo, 0.0, 8.0, Transpose::none(), StretchQuality::Fast, cache);
+    auto tooFast =
+        prepareLoopAlongTempo(source, *tempo, 0.0, 8.0, Transpose::none(), StretchQuality::Fast, cache);
     REQUIRE_FALSE(tooFast.ok());
     CHECK(tooFast.error().message.find("900") != std::string::npos);
 }

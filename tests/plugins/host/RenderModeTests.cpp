@@ -121,7 +121,7 @@ TEST_CASE("Plugin helper: param() inside activate() reads the values set before 
     REQUIRE(instance);
     PluginNode node(std::move(*instance));
     REQUIRE(node.prepare(NodePrepare{.sampleRate = 48000, .maxBlockFrames = 64, .channels = 1}));
-    CHECK(firstSample(node, 64) == 1.0f); // the default
+    CHECK(firstSample(node, 64) == 1.0f);    // the default
     REQUIRE(node.setParameter("size", 7.0)); // before the next activation (scene params, state)
     REQUIRE(node.prepare(NodePrepare{.sampleRate = 48000, .maxBlockFrames = 64, .channels = 1}));
     CHECK(firstSample(node, 64) == 7.0f); // was 1: the previous activation's value

@@ -56,11 +56,14 @@ std::string writeTone(const std::string& dir) {
     std::vector<float> samples(44100);
     for (size_t i = 0; i < samples.size(); ++i) {
         double v = 0.0;
-        for (int h = 1; h <= 6; ++h) v += std::sin(2.0 * std::numbers::pi * 441.0 * h * double(i) / 44100.0) / h;
+        for (int h = 1; h <= 6; ++h)
+            v += std::sin(2.0 * std::numbers::pi * 441.0 * h * double(i) / 44100.0) / h;
         samples[i] = float(0.25 * v);
     }
-    auto writer = AudioFileWriter::create(path, {.format = FileFormat::Wav, .sampleFormat = SampleFormat::Float32,
-                                                 .sampleRate = 44100, .channels = 1});
+    auto writer = AudioFileWriter::create(path, {.format = FileFormat::Wav,
+                                                 .sampleFormat = SampleFormat::Float32,
+                                                 .sampleRate = 44100,
+                                                 .channels = 1});
     if (writer) {
         (void)(*writer)->write(samples.data(), int64_t(samples.size()));
         (void)(*writer)->close();
@@ -97,7 +100,8 @@ Scenario run(const EngineConfig& config, const std::function<void(Engine&)>& set
             for (int b = 0; b < blocks; ++b)
                 engine->render(out.data() + size_t(b) * kBlock * size_t(config.outputChannels), kBlock);
         }
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (seconds / blocks < best.secondsPerBlock) best.secondsPerBlock = seconds / blocks;
         if (r == 0) {
             warm.insert(warm.end(), out.begin(), out.end());
@@ -122,18 +126,24 @@ Difference compare(const std::vector<float>& a, const std::vector<float>& b) {
 }
 
 int runBenchSkip(const SkipArgs& args) {
-    const std::string dir = (std::filesystem::temp_directory_path() / ("segue-bench-skip-" + std::to_string(::getpid()))).string();
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / ("segue-bench-skip-" + std::to_string(::getpid())))
+            .string();
     std::filesystem::create_directories(dir);
     const std::string tone = writeTone(dir);
     const int blocks = args.quick ? 40 : 200;
     const int repeats = args.quick ? 1 : 3;
     nlohmann::json report = {{"sample_rate", kRate}, {"block_frames", kBlock}, {"blocks", blocks}};
-    std::printf("segue bench skip: 48 kHz stereo, %d-frame blocks, %d blocks per run, fastest of %d\n\n", kBlock,
-                blocks, repeats);
+    std::printf("segue bench skip: 48 kHz stereo, %d-frame blocks, %d blocks per run, fastest of %d\n\n",
+                kBlock, blocks, repeats);
     std::printf("%-34s %14s %14s %10s   %s\n", "workload", "skipping", "reference", "ratio", "output check");
 
-    EngineConfig base{.sampleRate = kRate, .blockFrames = kBlock, .outputChannels = 2, .voiceCapacity = 10000,
-                      .commandQueueCapacity = 16384, .eventQueueCapacity = 16384};
+    EngineConfig base{.sampleRate = kRate,
+                      .blockFrames = kBlock,
+                      .outputChannels = 2,
+                      .voiceCapacity = 10000,
+                      .commandQueueCapacity = 16384,
+                      .eventQueueCapacity = 16384};
     auto pitch = [](int i) { return 0.5 + 1.5 * double((i * 7919) % 1000) / 1000.0; };
 
     // 1. 10,000 voices, 64 audible, against the 64 alone.
@@ -143,7 +153,9 @@ int runBenchSkip(const SkipArgs& args) {
             for (int i = 0; i < total; ++i) {
                 const bool audible = i % (total / 64) == 0;
                 if (onlyAudible && !audible) continue;
-                e.play(s, {.gainDb = audible ? -24.0 : -100.0, .pitchRatio = pitch(i), .loop = LoopMode::Loop,
+                e.play(s, {.gainDb = audible ? -24.0 : -100.0,
+                           .pitchRatio = pitch(i),
+                           .loop = LoopMode::Loop,
                            .startFrame = 0});
             }
         };
@@ -155,14 +167,16 @@ int runBenchSkip(const SkipArgs& args) {
         noSkip.virtualThresholdDb = -INFINITY;
         const Scenario mixedAll = run(noSkip, voices(10000, false), std::min(blocks, 20), 1);
         const Difference vsAlone = compare(skipping.output, alone.output);
-        std::vector<float> head(alone.output.begin(), alone.output.begin() + std::ptrdiff_t(mixedAll.output.size()));
+        std::vector<float> head(alone.output.begin(),
+                                alone.output.begin() + std::ptrdiff_t(mixedAll.output.size()));
         const Difference vsAll = compare(head, mixedAll.output);
         // Bound: 9,936 voices at -100 dB of a tone whose peak is 0.25 * H(6) = 0.61.
         const double bound = 9936.0 * std::pow(10.0, -100.0 / 20.0) * 0.61;
         const double ratio = skipping.secondsPerBlock / alone.secondsPerBlock;
-        std::printf("%-34s %11.1f us %11.1f us %9.2fx   %s vs 64 alone; max %.2e vs mixing all (bound %.2e)\n",
-                    "10,000 voices, 64 audible", skipping.secondsPerBlock * 1e6, alone.secondsPerBlock * 1e6, ratio,
-                    vsAlone.identical ? "bit-exact" : "DIFFERS", vsAll.maxAbs, bound);
+        std::printf(
+            "%-34s %11.1f us %11.1f us %9.2fx   %s vs 64 alone; max %.2e vs mixing all (bound %.2e)\n",
+            "10,000 voices, 64 audible", skipping.secondsPerBlock * 1e6, alone.secondsPerBlock * 1e6, ratio,
+            vsAlone.identical ? "bit-exact" : "DIFFERS", vsAll.maxAbs, bound);
         report["voices"] = {{"skipping_us_per_block", skipping.secondsPerBlock * 1e6},
                             {"alone_us_per_block", alone.secondsPerBlock * 1e6},
                             {"mix_all_us_per_block", mixedAll.secondsPerBlock * 1e6},
@@ -178,7 +192,8 @@ int runBenchSkip(const SkipArgs& args) {
         auto inaudible = [&](Engine& e) {
             const SoundHandle s = *e.loadSound(tone);
             for (int i = 0; i < 2000; ++i)
-                e.play(s, {.gainDb = -100.0, .pitchRatio = pitch(i), .loop = LoopMode::Loop, .startFrame = 0});
+                e.play(s,
+                       {.gainDb = -100.0, .pitchRatio = pitch(i), .loop = LoopMode::Loop, .startFrame = 0});
         };
         EngineConfig noSkip = base;
         noSkip.virtualThresholdDb = -INFINITY;
@@ -199,12 +214,15 @@ int runBenchSkip(const SkipArgs& args) {
             return [=](Engine& e) {
                 const SoundHandle s = *e.loadSound(tone);
                 for (int i = 0; i < 16; ++i)
-                    e.play(s, {.gainDb = -24.0, .pitchRatio = pitch(i), .loop = LoopMode::Loop, .startFrame = 0});
+                    e.play(
+                        s,
+                        {.gainDb = -24.0, .pitchRatio = pitch(i), .loop = LoopMode::Loop, .startFrame = 0});
                 if (!withBuses) return;
                 for (int b = 0; b < 32; ++b) {
                     auto bus = e.createBus({.name = "fx" + std::to_string(b)});
                     auto filter = createBuiltinNode({"filter", {{"cutoff_hz", 800.0}}, ""}, "/bench");
-                    auto delay = createBuiltinNode({"delay", {{"time_s", 0.3}, {"feedback", 0.5}}, ""}, "/bench");
+                    auto delay =
+                        createBuiltinNode({"delay", {{"time_s", 0.3}, {"feedback", 0.5}}, ""}, "/bench");
                     (void)e.setInserts(*bus, {*filter, *delay});
                 }
             };
@@ -213,8 +231,9 @@ int runBenchSkip(const SkipArgs& args) {
         const Scenario without = run(base, music(false), blocks, repeats);
         const Difference d = compare(with.output, without.output);
         const double ratio = with.secondsPerBlock / without.secondsPerBlock;
-        std::printf("%-34s %11.1f us %11.1f us %9.2fx   %s\n", "32 silent effect buses", with.secondsPerBlock * 1e6,
-                    without.secondsPerBlock * 1e6, ratio, d.identical ? "bit-exact" : "DIFFERS");
+        std::printf("%-34s %11.1f us %11.1f us %9.2fx   %s\n", "32 silent effect buses",
+                    with.secondsPerBlock * 1e6, without.secondsPerBlock * 1e6, ratio,
+                    d.identical ? "bit-exact" : "DIFFERS");
         report["silent_buses"] = {{"with_us_per_block", with.secondsPerBlock * 1e6},
                                   {"without_us_per_block", without.secondsPerBlock * 1e6},
                                   {"ratio", ratio},
@@ -233,7 +252,10 @@ int runBenchSkip(const SkipArgs& args) {
                     auto filter = createBuiltinNode({"filter", {{"cutoff_hz", 2000.0}}, ""}, "/bench");
                     (void)e.setInserts(*bus, {*filter});
                     if (withMuted)
-                        e.play(s, {.bus = *bus, .gainDb = -12.0, .pitchRatio = pitch(i), .loop = LoopMode::Loop,
+                        e.play(s, {.bus = *bus,
+                                   .gainDb = -12.0,
+                                   .pitchRatio = pitch(i),
+                                   .loop = LoopMode::Loop,
                                    .startFrame = 0});
                 }
             };
@@ -242,8 +264,9 @@ int runBenchSkip(const SkipArgs& args) {
         const Scenario without = run(base, stems(false), blocks, repeats);
         const Difference d = compare(with.output, without.output);
         const double ratio = with.secondsPerBlock / without.secondsPerBlock;
-        std::printf("%-34s %11.1f us %11.1f us %9.2fx   %s\n", "8 muted stems + 1 audible", with.secondsPerBlock * 1e6,
-                    without.secondsPerBlock * 1e6, ratio, d.identical ? "bit-exact" : "DIFFERS");
+        std::printf("%-34s %11.1f us %11.1f us %9.2fx   %s\n", "8 muted stems + 1 audible",
+                    with.secondsPerBlock * 1e6, without.secondsPerBlock * 1e6, ratio,
+                    d.identical ? "bit-exact" : "DIFFERS");
         report["muted_stems"] = {{"with_us_per_block", with.secondsPerBlock * 1e6},
                                  {"without_us_per_block", without.secondsPerBlock * 1e6},
                                  {"ratio", ratio},
@@ -263,7 +286,10 @@ int runBenchSkip(const SkipArgs& args) {
                             (void)e.setInserts(*bus, {*node});
                     }
                     for (int v = 0; v < 4; ++v)
-                        e.play(s, {.bus = *bus, .gainDb = -30.0, .pitchRatio = pitch(b * 4 + v), .loop = LoopMode::Loop,
+                        e.play(s, {.bus = *bus,
+                                   .gainDb = -30.0,
+                                   .pitchRatio = pitch(b * 4 + v),
+                                   .loop = LoopMode::Loop,
                                    .startFrame = 0});
                 }
             };

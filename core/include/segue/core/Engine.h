@@ -84,7 +84,7 @@ struct EngineEvent {
     VoiceHandle voice{};
     int64_t frame = 0; // engine frame it happened at
     int64_t count = 0;
-    BusHandle bus{};   // PluginFault
+    BusHandle bus{};     // PluginFault
     int32_t insert = -1; // PluginFault: index in the bus's insert chain
 };
 
@@ -96,7 +96,7 @@ struct BusMeter {
 struct EngineStats {
     int64_t renderedFrames = 0;
     int activeVoices = 0;
-    int peakVoices = 0;         // most voices playing at once
+    int peakVoices = 0; // most voices playing at once
     int64_t voicesStarted = 0;
     int64_t voicesStolen = 0;
     int64_t voicesRejected = 0;
@@ -104,8 +104,8 @@ struct EngineStats {
     int64_t eventsDropped = 0;   // event queue full
     int64_t streamStarvedFrames = 0;
     int64_t planSwaps = 0;
-    int64_t faultyNodes = 0;      // inserts that reported ProcessStatus::Faulted and are bypassed
-    int virtualVoices = 0;        // voices playing virtually now
+    int64_t faultyNodes = 0;        // inserts that reported ProcessStatus::Faulted and are bypassed
+    int virtualVoices = 0;          // voices playing virtually now
     int64_t virtualVoiceFrames = 0; // voice-frames advanced without mixing
 };
 
@@ -114,12 +114,14 @@ struct MemoryFootprint {
     int64_t bytesPerVoiceSlot = 0; // voice state, id-map share and list entries of one slot
     int64_t voiceSlots = 0;        // voiceCapacity plus the reserve for stolen voices fading out
     int64_t voiceBytes = 0;
-    int64_t busBytes = 0;          // buffers and state of every bus slot
-    int64_t streamBytes = 0;       // ring buffers of every stream slot
-    int64_t queueBytes = 0;        // command, pending and event queues
-    int64_t scratchBytes = 0;      // render scratch (windows, envelopes)
-    int64_t soundBytes = 0;        // decoded in-memory sounds currently loaded
-    int64_t total() const { return voiceBytes + busBytes + streamBytes + queueBytes + scratchBytes + soundBytes; }
+    int64_t busBytes = 0;     // buffers and state of every bus slot
+    int64_t streamBytes = 0;  // ring buffers of every stream slot
+    int64_t queueBytes = 0;   // command, pending and event queues
+    int64_t scratchBytes = 0; // render scratch (windows, envelopes)
+    int64_t soundBytes = 0;   // decoded in-memory sounds currently loaded
+    int64_t total() const {
+        return voiceBytes + busBytes + streamBytes + queueBytes + scratchBytes + soundBytes;
+    }
 };
 
 class Engine {
@@ -160,7 +162,8 @@ public:
     Result<void> setBusParent(BusHandle bus, BusHandle parent);
     Result<void> setSend(BusHandle from, BusHandle to, double gainDb, SendTap tap = SendTap::PostFader);
     Result<void> removeSend(BusHandle from, BusHandle to);
-    // Replaces the insert chain; each node is prepared here (allocation happens now, not on the audio thread).
+    // Replaces the insert chain; each node is prepared here (allocation happens now, not on the audio
+    // thread).
     Result<void> setInserts(BusHandle bus, std::vector<std::shared_ptr<Node>> inserts);
     // Smoothed over gainSmoothingSeconds, or applied exactly at atFrame (>= 0) with a ramp of rampFrames.
     void setBusGain(BusHandle bus, double gainDb, int64_t atFrame = -1, int64_t rampFrames = -1);

@@ -43,7 +43,7 @@ struct ProcessContext {
     int frames = 0;
     const NodeEvent* events = nullptr; // sorted by frameOffset
     int eventCount = 0;
-    int64_t engineFrame = 0; // engine frame of the block's first sample
+    int64_t engineFrame = 0;  // engine frame of the block's first sample
     bool inputSilent = false; // every input sample is exactly 0
 };
 
@@ -77,7 +77,10 @@ public:
     virtual int latencyFrames() const noexcept { return 0; }
     virtual int64_t tailFrames() const noexcept { return 0; }
     virtual int parameterCount() const noexcept { return 0; }
-    virtual ParameterInfo parameterInfo(int index) const { (void)index; return {}; }
+    virtual ParameterInfo parameterInfo(int index) const {
+        (void)index;
+        return {};
+    }
 };
 
 } // namespace segue

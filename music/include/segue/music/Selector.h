@@ -68,8 +68,8 @@ struct SelectorConfig {
 };
 
 struct SelectorItem {
-    uint32_t key = 0;     // identity in the history (e.g. a cue index)
-    double weight = 1.0;  // Random: relative weight; Shuffle: copies in the bag (rounded, at least 1)
+    uint32_t key = 0;    // identity in the history (e.g. a cue index)
+    double weight = 1.0; // Random: relative weight; Shuffle: copies in the bag (rounded, at least 1)
 };
 
 class Selector {

@@ -42,9 +42,9 @@ struct UniformRange {
 
 struct BankVariation {
     SoundRef sound;
-    double weight = 1.0;   // Random: relative weight; Shuffle: copies in the bag
-    double gainDb = 0.0;   // added to the bank's gain
-    int rootNote = -1;     // MIDI note of the sound's pitch; -1 = unpitched (never transposed)
+    double weight = 1.0; // Random: relative weight; Shuffle: copies in the bag
+    double gainDb = 0.0; // added to the bank's gain
+    int rootNote = -1;   // MIDI note of the sound's pitch; -1 = unpitched (never transposed)
 };
 
 enum class BankKind : uint8_t { OneShot, MultiPart, Scatter };
@@ -101,13 +101,13 @@ struct BankDesc {
     double baseGainDb = 0.0;
 
     // Routing and voices.
-    BusHandle bus{};       // empty = master
-    std::string busId;     // for messages and reports
-    int group = -1;        // index into BankSet::groups, or -1
-    int maxVoices = 0;     // 0 = no limit (multi-part banks: concurrent spins)
+    BusHandle bus{};   // empty = master
+    std::string busId; // for messages and reports
+    int group = -1;    // index into BankSet::groups, or -1
+    int maxVoices = 0; // 0 = no limit (multi-part banks: concurrent spins)
     StealPolicy steal = StealPolicy::Oldest;
-    int priority = 0;      // larger survives stealing longer
-    int64_t stealFadeFrames = 0; // fade of a stolen voice
+    int priority = 0;                  // larger survives stealing longer
+    int64_t stealFadeFrames = 0;       // fade of a stolen voice
     int64_t cooldownFrames = 0;        // between two accepted triggers of the bank
     int64_t emitterCooldownFrames = 0; // between two accepted triggers of the bank on one emitter
     RateLimit rateLimit{};
@@ -149,7 +149,7 @@ struct BankSet {
     std::vector<BankGroup> groups;
     std::vector<BankDesc> banks;
     std::vector<BankScriptEvent> events; // sorted by frame, stable
-    double scriptDurationSeconds = 0.0;   // length of the event list (for reports that repeat it)
+    double scriptDurationSeconds = 0.0;  // length of the event list (for reports that repeat it)
 
     int findBank(const std::string& id) const;
 };

@@ -82,26 +82,26 @@ int64_t repetitionStartFrame(double exactFrames, int64_t k) noexcept;
 int64_t repetitionFrames(double exactFrames, int64_t k) noexcept;
 
 struct PreparedLoop {
-    std::string name;               // source path + settings, for messages and Engine sound names
+    std::string name; // source path + settings, for messages and Engine sound names
     int channels = 0;
     int sampleRate = 0;
     // frames x channels, interleaved; plays seamlessly in a loop. Shared with the cache (and with the
     // source for a passthrough), never modified.
     std::shared_ptr<const std::vector<float>> audio;
-    int64_t frames = 0;             // round(exactFrames) for loops; the file's frames for one-shots
-    double exactFrames = 0.0;       // L (see above); == frames for one-shots
+    int64_t frames = 0;       // round(exactFrames) for loops; the file's frames for one-shots
+    double exactFrames = 0.0; // L (see above); == frames for one-shots
     LoopKind kind = LoopKind::Loop;
     int beats = 0;
     int meterNumerator = 4, meterDenominator = 4;
     double sourceBpm = 0.0;
     double targetBpm = 0.0;
-    double timeRatio = 1.0;         // output frames / input frames (frames / source loop frames)
-    double semitones = 0.0;         // applied pitch shift
-    std::optional<int> rootNote;    // after transposition
+    double timeRatio = 1.0;      // output frames / input frames (frames / source loop frames)
+    double semitones = 0.0;      // applied pitch shift
+    std::optional<int> rootNote; // after transposition
     StretchQuality quality = StretchQuality::Fast;
-    bool passthrough = false;       // the source's own frames: native tempo and key, or a one-shot
-    bool fromCache = false;         // this request found its audio in the cache
-    bool followsTempo = false;      // prepareLoopAlongTempo: one sound along a tempo map, not a loop
+    bool passthrough = false;  // the source's own frames: native tempo and key, or a one-shot
+    bool fromCache = false;    // this request found its audio in the cache
+    bool followsTempo = false; // prepareLoopAlongTempo: one sound along a tempo map, not a loop
 
     int64_t repetitionStartFrame(int64_t k) const { return music::repetitionStartFrame(exactFrames, k); }
     int64_t repetitionFrames(int64_t k) const { return music::repetitionFrames(exactFrames, k); }
@@ -133,7 +133,8 @@ public:
         int channels = 0;
         uint64_t tempoHash = 0; // prepareLoopAlongTempo: the tempo map and beat range; 0 = a constant tempo
         auto tie() const {
-            return std::tuple(contentHash, inputFrames, outputFrames, semitones, int(quality), channels, tempoHash);
+            return std::tuple(contentHash, inputFrames, outputFrames, semitones, int(quality), channels,
+                              tempoHash);
         }
         bool operator<(const Key& other) const { return tie() < other.tie(); }
     };
@@ -176,10 +177,10 @@ constexpr int kTempoSegmentsPerBeat = 2;
 // result is one sound, not a loop: PreparedLoop::frames == the frame of `toBeat`. Cached like prepareLoop
 // (the key holds a hash of the tempo map and the beat range). Errors: a tempo outside
 // kMinLoopBpm..kMaxLoopBpm anywhere in the range, toBeat <= fromBeat, more than 3600 s of output.
-Result<std::shared_ptr<const PreparedLoop>> prepareLoopAlongTempo(const LoopSource& source, const TempoMap& tempo,
-                                                                  double fromBeat, double toBeat,
-                                                                  const Transpose& transpose, StretchQuality quality,
-                                                                  LoopCache& cache);
+Result<std::shared_ptr<const PreparedLoop>> prepareLoopAlongTempo(const LoopSource& source,
+                                                                  const TempoMap& tempo, double fromBeat,
+                                                                  double toBeat, const Transpose& transpose,
+                                                                  StretchQuality quality, LoopCache& cache);
 
 // [control] Registers a prepared loop with an Engine (Engine::loadSoundFromMemory: a copy of its frames).
 // Play it with PlayParams{.loop = LoopMode::Loop}.
