@@ -299,32 +299,33 @@ TEST_CASE("PluginNode: a plug-in whose tail has ended is not called until an eve
 
     // Frames 0..999 sound (blocks 0..15), then silence. The tail is 100 frames, so the instance sleeps on
     // frame 1100 exactly: block 16 is processed (24 + 64 silent frames), block 17 (1088..1151) renders
-    // 12 frames and returns SLEEP. Then nothing.
+    // 12 frames and zeros, and block 18, silent, returns SLEEP (the promise of a silent block). Then
+    // nothing.
     REQUIRE(engine.play(*sound, PlayParams{.bus = *bus, .startFrame = 0}).valid());
     renderBlocks(40);
-    CHECK(callsSince(start) == 18);
+    CHECK(callsSince(start) == 19);
     renderBlocks(100);
-    CHECK(callsSince(start) == 18);
+    CHECK(callsSince(start) == 19);
 
-    // An event wakes it on its frame (5 into its block): that block, then the next one, where the tail
-    // (58 + 42 frames) ends and it sleeps again.
+    // An event wakes it on its frame (5 into its block): that block, the next one, where the tail
+    // (58 + 42 frames) ends, and the one that returns SLEEP.
     const uint8_t cc[3] = {0xB0, 1, 64};
     const int64_t eventFrame = engine.renderedFrames() + 10 * 64 + 5;
     engine.sendMidi(*bus, 0, cc, eventFrame);
     renderBlocks(9);
-    CHECK(callsSince(start) == 18);
+    CHECK(callsSince(start) == 19);
     renderBlocks(40);
-    CHECK(callsSince(start) == 18 + 2);
+    CHECK(callsSince(start) == 19 + 3);
 
     // Input that is not silent wakes it too: the sound again (1000 frames from a block start: 16 blocks,
-    // the last with 24 silent frames), one silent block, and the one in which the tail ends.
+    // the last with 24 silent frames), one silent block, the one in which the tail ends, and SLEEP.
     const long beforeSound = calls();
     REQUIRE(
         engine.play(*sound, PlayParams{.bus = *bus, .startFrame = engine.renderedFrames() + 64 * 5}).valid());
     renderBlocks(60);
-    CHECK(callsSince(beforeSound) == 16 + 2);
+    CHECK(callsSince(beforeSound) == 16 + 3);
     renderBlocks(20);
-    CHECK(callsSince(beforeSound) == 16 + 2);
+    CHECK(callsSince(beforeSound) == 16 + 3);
     dlclose(library);
 }
 

@@ -335,7 +335,8 @@ private:
                     renderSpan(p, frames, frames, next, silent);
                     m_outEvents = nullptr;
                     m_asleep = true;
-                    return SEGUE_PROCESS_SLEEP;
+                    // SLEEP promises a silent block: only when the tail ended before it began.
+                    return end == 0 ? SEGUE_PROCESS_SLEEP : SEGUE_PROCESS_CONTINUE;
                 }
                 m_silentFramesBeforeBlock = 0;
                 position = first;
@@ -350,19 +351,18 @@ private:
             renderSpan(p, frames, frames, next, silent); // transport events only
             m_outEvents = nullptr;
             reset();
-            m_asleep = true;
-            return SEGUE_PROCESS_SLEEP;
+            m_asleep = true; // SLEEP from the next silent block (this one is not silent)
+            return SEGUE_PROCESS_CONTINUE;
         }
         renderSpan(p, position, frames, next, silent);
         m_outEvents = nullptr;
         m_silentFramesBeforeBlock =
             last < 0 ? m_silentFramesBeforeBlock + frames : uint64_t(frames - 1 - uint32_t(last));
         // A plug-in's own judgement (an instrument whose voices have all ended): asleep from the end of
-        // this block, whose output stands.
+        // this block, whose output stands; SLEEP (a silent block) from the next one.
         if (last < 0 && quiet()) {
             reset();
             m_asleep = true;
-            return SEGUE_PROCESS_SLEEP;
         }
         return SEGUE_PROCESS_CONTINUE;
     }
