@@ -92,11 +92,42 @@ bool reportedWhenDecided(const music::MusicEventType type) {
 } // namespace
 
 void pushEvent(segue_engine& engine, const segue_event& event) {
-    if (engine.events.size() >= engine.eventCapacity) {
+    reportDroppedEvents(engine);
+    // One place stays free for the overflow event (a capacity of 1 keeps none).
+    const size_t room = engine.eventCapacity > 1 ? engine.eventCapacity - 1 : 1;
+    if (engine.events.size() >= room || engine.droppedUnreported > 0) {
         ++engine.eventsDropped;
+        ++engine.droppedUnreported;
         return;
     }
     engine.events.push_back(event);
+}
+
+void reportDroppedEvents(segue_engine& engine) {
+    if (engine.droppedUnreported == 0 || engine.events.size() >= engine.eventCapacity) return;
+    segue_event overflow = makeEvent(SEGUE_EVENT_OVERFLOW, engine.engine->renderedFrames());
+    overflow.count = engine.droppedUnreported;
+    engine.events.push_back(overflow);
+    engine.droppedUnreported = 0;
+}
+
+segue_end_reason toCReason(VoiceEndReason reason) {
+    switch (reason) {
+    case VoiceEndReason::None: return SEGUE_END_NONE;
+    case VoiceEndReason::Finished: return SEGUE_END_FINISHED;
+    case VoiceEndReason::Stopped: return SEGUE_END_STOPPED;
+    case VoiceEndReason::GroupStopped: return SEGUE_END_SCENE_UNLOADED;
+    case VoiceEndReason::Virtual: return SEGUE_END_VIRTUAL;
+    case VoiceEndReason::BusDestroyed: return SEGUE_END_BUS_DESTROYED;
+    case VoiceEndReason::NoSlot: return SEGUE_END_NO_SLOT;
+    case VoiceEndReason::LoadFailed: return SEGUE_END_LOAD_FAILED;
+    case VoiceEndReason::Late: return SEGUE_END_LATE;
+    case VoiceEndReason::Cancelled: return SEGUE_END_CANCELLED;
+    case VoiceEndReason::UnknownBus: return SEGUE_END_UNKNOWN_BUS;
+    case VoiceEndReason::TooManyVoices: return SEGUE_END_TOO_MANY_VOICES;
+    case VoiceEndReason::Dropped: return SEGUE_END_DROPPED;
+    }
+    return SEGUE_END_NONE;
 }
 
 void dispatchScenes(segue_engine& engine, int64_t untilFrame) {
@@ -115,7 +146,6 @@ void collectEvents(segue_engine& engine) {
         switch (in.type) {
         case EngineEventType::VoiceStarted:
             event = makeEvent(SEGUE_EVENT_VOICE_STARTED, in.frame);
-            engine.liveVoices.insert(in.voice.id);
             engine.highestVoiceId = std::max(engine.highestVoiceId, in.voice.id);
             break;
         case EngineEventType::VoiceEnded:
@@ -131,12 +161,18 @@ void collectEvents(segue_engine& engine) {
             event = makeEvent(SEGUE_EVENT_OVERFLOW, in.frame);
             event.count = in.count;
             break;
+        case EngineEventType::CommandsLate:
+            event = makeEvent(SEGUE_EVENT_COMMANDS_LATE, in.frame);
+            event.count = in.count;
+            break;
+        case EngineEventType::VoiceLate:
+            event = makeEvent(SEGUE_EVENT_VOICE_LATE, in.frame);
+            event.count = in.count;
+            break;
         default:
             continue; // stream starvation and plug-in faults are counted in the stats
         }
-        if (in.type == EngineEventType::VoiceEnded || in.type == EngineEventType::VoiceStolen ||
-            in.type == EngineEventType::VoiceRejected)
-            engine.liveVoices.erase(in.voice.id);
+        event.reason = toCReason(in.reason);
         event.voice.id = in.voice.id;
         batch.push_back(event);
     }
@@ -372,7 +408,36 @@ segue_result segue_engine_get_stats(segue_engine* engine, segue_engine_stats* ou
         s.commands_dropped = stats.commandsDropped;
         s.events_dropped = stats.eventsDropped + e.eventsDropped;
         s.underruns = e.device ? e.device->underruns() : 0;
+        s.commands_deferred = stats.commandsDeferred;
+        s.commands_late = stats.commandsLate;
+        s.voices_rejected = stats.voicesRejected;
         *out_stats = s;
+        return succeed();
+    });
+}
+
+segue_result segue_engine_get_usage(segue_engine* engine, segue_engine_usage* out_usage) {
+    static const char* const kFunction = "segue_engine_get_usage";
+    return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
+        if (out_usage == nullptr) return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": out_usage is NULL");
+        if (out_usage->struct_size != sizeof(segue_engine_usage))
+            return fail(SEGUE_ERROR_INVALID_ARGUMENT, std::string(kFunction) + ": out_usage->struct_size: expected " +
+                                                          std::to_string(sizeof(segue_engine_usage)) + ", found " +
+                                                          std::to_string(out_usage->struct_size));
+        const EngineUsage u = e.engine->usage();
+        segue_engine_usage out{};
+        out.struct_size = sizeof(segue_engine_usage);
+        out.voices = u.liveVoiceIds;
+        out.buses = u.buses;
+        out.bus_slots_free = u.busSlotsFree;
+        out.streams = u.streamsInUse;
+        out.sounds = u.sounds;
+        out.nodes = u.nodes;
+        out.scenes = int32_t(e.scenes.size());
+        out.scenes_unloading = int32_t(e.unloads.size());
+        out.commands_in_flight = u.commandsInFlight;
+        out.commands_waiting = u.commandsWaiting;
+        *out_usage = out;
         return succeed();
     });
 }
@@ -393,7 +458,9 @@ segue_result segue_engine_read_events(segue_engine* engine, segue_event* out, in
         while (count < capacity && !e.events.empty()) {
             out[count++] = e.events.front();
             e.events.pop_front();
+            if (e.events.empty()) reportDroppedEvents(e);
         }
+        reportDroppedEvents(e);
         *out_count = count;
         return succeed();
     });

@@ -55,12 +55,12 @@ struct segue_engine {
     uint32_t nextSceneId = 1;
     std::map<uint32_t, std::unique_ptr<segue::capi::LoadedScene>> scenes;
     std::vector<segue::capi::PendingUnload> unloads;
-    std::unordered_set<uint32_t> liveVoices; // started by segue_voice_play and not yet reported ended
-    uint32_t highestVoiceId = 0;             // ids above were never issued
+    uint32_t highestVoiceId = 0;             // ids above were never issued (liveness: Engine::voiceLive)
     std::unordered_set<uint32_t> ownSounds;  // loaded with segue_sound_load
     std::deque<segue_event> events;          // ready for segue_engine_read_events
     std::vector<segue_event> heldEvents;     // music events waiting for their frame to be rendered
     int64_t eventsDropped = 0;
+    int64_t droppedUnreported = 0; // dropped since the last SEGUE_EVENT_OVERFLOW was queued
     int64_t dispatchedUntil = 0; // the frame timelines and music have been sent up to
 };
 
@@ -93,8 +93,11 @@ void dispatchScenes(segue_engine& engine, int64_t untilFrame);
 // [control] Drains engine and music events into the C queue (music events held until heard) and destroys
 // the buses of unloaded scenes whose fades are over.
 void collectEvents(segue_engine& engine);
-// [control] Appends an event to the ready queue, counting it as dropped when the queue is full.
+// [control] Appends an event to the ready queue, counting it as dropped when the queue is full; the last
+// place is kept for the SEGUE_EVENT_OVERFLOW that reports the drops (queued as soon as there is room).
 void pushEvent(segue_engine& engine, const segue_event& event);
+// [control] Queues the SEGUE_EVENT_OVERFLOW of drops not yet reported, if there is room.
+void reportDroppedEvents(segue_engine& engine);
 
 // [any] Copies `text` into a fixed buffer, NUL-terminated, truncated.
 void copyName(char* out, size_t capacity, const std::string& text);

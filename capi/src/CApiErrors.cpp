@@ -226,6 +226,10 @@ const char* segue_event_type_name(segue_event_type type) {
         return "music-stopped";
     case SEGUE_EVENT_OVERFLOW:
         return "overflow";
+    case SEGUE_EVENT_COMMANDS_LATE:
+        return "commands-late";
+    case SEGUE_EVENT_VOICE_LATE:
+        return "voice-late";
     default:
         return "unknown";
     }

@@ -22,6 +22,13 @@ segue_result checkFrame(const char* function, const char* name, int64_t value, i
                                                   std::to_string(value));
 }
 
+// A command the engine dropped: its overflow list was full too (reported by SEGUE_EVENT_OVERFLOW).
+segue_result commandDropped(const char* function) {
+    return fail(SEGUE_ERROR_CAPACITY_EXCEEDED,
+                std::string(function) + ": dropped: the command queue and its overflow list are full "
+                                        "(call segue_engine_update more often)");
+}
+
 // The arguments of a gain change: gain_db in -300..24, at_frame and ramp_frames >= -1.
 segue_result checkGainChange(const char* function, double gainDb, int64_t atFrame, int64_t rampFrames) {
     if (!(gainDb >= -300.0 && gainDb <= 24.0))
@@ -45,12 +52,16 @@ segue_result segue_scene_load(segue_engine* engine, const char* path, segue_scen
         if (!desc) return fail(kFunction, desc.error());
         auto scene = std::make_unique<LoadedScene>();
         scene->desc = std::move(*desc);
-        // All or nothing: applyScene unloads what it loaded when a check fails.
-        auto instance = applyScene(*e.engine, scene->desc);
+        const uint32_t id = e.nextSceneId;
+        // All or nothing: applyScene unloads what it loaded when a check fails. Each instance's buses
+        // have engine names of their own, so scenes never clash over a bus id.
+        auto instance = applyScene(*e.engine, scene->desc,
+                                   ApplyOptions{.busNamePrefix = "scene" + std::to_string(id) + "/"});
         if (!instance) return fail(kFunction, instance.error());
         scene->instance = std::move(*instance);
         scene->timeline = std::make_unique<SceneTimeline>(scene->desc, scene->instance);
-        scene->id = e.nextSceneId++;
+        scene->id = id;
+        ++e.nextSceneId;
         // An engine that already played: the timeline catches up to the frame already dispatched.
         if (e.dispatchedUntil > 0) scene->timeline->dispatch(*e.engine, e.dispatchedUntil);
         out_scene->id = scene->id;
@@ -67,7 +78,11 @@ segue_result segue_scene_unload(segue_engine* engine, segue_scene scene, int64_t
             return found;
         if (const segue_result r = checkFrame(kFunction, "fade_frames", fade_frames, 0); r != SEGUE_OK)
             return r;
-        e.engine->stopAll(Fade{.frames = fade_frames, .curve = FadeCurve::Linear});
+        // Only this scene's voices fade, and its starts already sent ahead (the lookahead) are cancelled.
+        if (!e.engine->stopGroup(loaded->instance.group, Fade{.frames = fade_frames, .curve = FadeCurve::Linear}))
+            return fail(SEGUE_ERROR_CAPACITY_EXCEEDED,
+                        std::string(kFunction) + ": the command queue and its overflow list are full "
+                                                 "(call segue_engine_update more often); the scene stays loaded");
         PendingUnload pending;
         pending.freeAtFrame = std::max(e.engine->renderedFrames(), e.dispatchedUntil) + fade_frames +
                               2 * int64_t(e.engine->config().blockFrames);
@@ -127,6 +142,45 @@ segue_result segue_sound_load(segue_engine* engine, const char* path, segue_soun
     });
 }
 
+segue_result segue_sound_load_async(segue_engine* engine, const char* path, segue_sound* out_sound) {
+    static const char* const kFunction = "segue_sound_load_async";
+    return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
+        if (path == nullptr || out_sound == nullptr)
+            return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": path and out_sound must not be NULL");
+        const SoundHandle sound = e.engine->loadSoundAsync(path, LoadOptions{.stream = StreamMode::Auto});
+        e.ownSounds.insert(sound.id);
+        out_sound->id = sound.id;
+        return succeed();
+    });
+}
+
+segue_result segue_sound_state_get(segue_engine* engine, segue_sound sound, segue_sound_state* out_state) {
+    static const char* const kFunction = "segue_sound_state_get";
+    return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
+        if (out_state == nullptr) return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": out_state is NULL");
+        switch (e.engine->soundState(SoundHandle{sound.id})) {
+        case SoundState::Unknown:
+            return fail(SEGUE_ERROR_INVALID_HANDLE,
+                        std::string(kFunction) + ": sound " + std::to_string(sound.id) + " is not loaded");
+        case SoundState::Loading: *out_state = SEGUE_SOUND_LOADING; break;
+        case SoundState::Ready: *out_state = SEGUE_SOUND_READY; break;
+        case SoundState::Failed: *out_state = SEGUE_SOUND_FAILED; break;
+        }
+        return succeed();
+    });
+}
+
+segue_result segue_sound_wait(segue_engine* engine, segue_sound sound) {
+    static const char* const kFunction = "segue_sound_wait";
+    return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
+        if (e.engine->soundState(SoundHandle{sound.id}) == SoundState::Unknown)
+            return fail(SEGUE_ERROR_INVALID_HANDLE,
+                        std::string(kFunction) + ": sound " + std::to_string(sound.id) + " is not loaded");
+        if (auto done = e.engine->waitForSound(SoundHandle{sound.id}); !done) return fail(kFunction, done.error());
+        return succeed();
+    });
+}
+
 segue_result segue_sound_unload(segue_engine* engine, segue_sound sound) {
     static const char* const kFunction = "segue_sound_unload";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
@@ -159,15 +213,35 @@ segue_result segue_bus_find(segue_engine* engine, const char* bus_id, segue_bus*
             out_bus->id = e.engine->masterBus().id;
             return succeed();
         }
+        int found = 0;
         for (const auto& [sceneId, scene] : e.scenes) {
             const auto it = scene->instance.buses.find(id);
-            if (it != scene->instance.buses.end()) {
-                out_bus->id = it->second.id;
-                return succeed();
-            }
+            if (it == scene->instance.buses.end()) continue;
+            if (found++ == 0) out_bus->id = it->second.id;
         }
+        if (found == 1) return succeed();
+        if (found > 1)
+            return fail(SEGUE_ERROR_INVALID_ARGUMENT, std::string(kFunction) + ": " + std::to_string(found) +
+                                                          " loaded scenes have a bus with id \"" + id +
+                                                          "\" (use segue_scene_bus_find)");
         return fail(SEGUE_ERROR_NOT_FOUND,
                     std::string(kFunction) + ": no loaded scene has a bus with id \"" + id + "\"");
+    });
+}
+
+segue_result segue_scene_bus_find(segue_engine* engine, segue_scene scene, const char* bus_id, segue_bus* out_bus) {
+    static const char* const kFunction = "segue_scene_bus_find";
+    return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
+        if (bus_id == nullptr || out_bus == nullptr)
+            return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": bus_id and out_bus must not be NULL");
+        LoadedScene* loaded = nullptr;
+        if (const segue_result found = findScene(e, scene, kFunction, loaded); found != SEGUE_OK) return found;
+        const auto it = loaded->instance.buses.find(bus_id);
+        if (it == loaded->instance.buses.end())
+            return fail(SEGUE_ERROR_NOT_FOUND, std::string(kFunction) + ": " + loaded->desc.path +
+                                                   ": /buses: no bus with id \"" + bus_id + "\"");
+        out_bus->id = it->second.id;
+        return succeed();
     });
 }
 
@@ -178,7 +252,11 @@ segue_result segue_bus_set_gain(segue_engine* engine, segue_bus bus, double gain
         if (const segue_result r = checkGainChange(kFunction, gain_db, at_frame, ramp_frames); r != SEGUE_OK)
             return r;
         if (bus.id == 0) return fail(SEGUE_ERROR_INVALID_HANDLE, std::string(kFunction) + ": bus {0}");
-        e.engine->setBusGain(BusHandle{bus.id}, gain_db, at_frame, ramp_frames);
+        if (!e.engine->busExists(BusHandle{bus.id}))
+            return fail(SEGUE_ERROR_STALE_HANDLE, std::string(kFunction) + ": bus " + std::to_string(bus.id) +
+                                                      " does not exist (any more): nothing was done");
+        if (!e.engine->setBusGain(BusHandle{bus.id}, gain_db, at_frame, ramp_frames))
+            return commandDropped(kFunction);
         return succeed();
     });
 }
@@ -206,9 +284,14 @@ segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const seg
             return fail(SEGUE_ERROR_INVALID_ARGUMENT, std::string(kFunction) +
                                                           ": params.pan: expected -1..1, found " +
                                                           std::to_string(p.pan));
-        if (!std::isfinite(p.gain_db) || !std::isfinite(p.pitch_semitones))
-            return fail(SEGUE_ERROR_INVALID_ARGUMENT,
-                        std::string(kFunction) + ": params.gain_db and pitch_semitones must be finite");
+        if (!(p.gain_db >= -300.0 && p.gain_db <= 24.0))
+            return fail(SEGUE_ERROR_INVALID_ARGUMENT, std::string(kFunction) +
+                                                          ": params.gain_db: expected -300..24, found " +
+                                                          std::to_string(p.gain_db));
+        if (!(p.pitch_semitones >= -48.0 && p.pitch_semitones <= 48.0))
+            return fail(SEGUE_ERROR_INVALID_ARGUMENT, std::string(kFunction) +
+                                                          ": params.pitch_semitones: expected -48..48, found " +
+                                                          std::to_string(p.pitch_semitones));
         if (const segue_result r = checkFrame(kFunction, "params.start_frame", p.start_frame, -1);
             r != SEGUE_OK)
             return r;
@@ -216,9 +299,15 @@ segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const seg
             r != SEGUE_OK)
             return r;
         if (sound.id == 0) return fail(SEGUE_ERROR_INVALID_HANDLE, std::string(kFunction) + ": sound {0}");
-        if (!e.engine->soundInfo(SoundHandle{sound.id}))
+        const SoundState state = e.engine->soundState(SoundHandle{sound.id});
+        if (state == SoundState::Unknown)
             return fail(SEGUE_ERROR_INVALID_HANDLE,
                         std::string(kFunction) + ": sound " + std::to_string(sound.id) + " is not loaded");
+        if (state == SoundState::Failed) {
+            const auto error = e.engine->soundError(SoundHandle{sound.id});
+            return fail(SEGUE_ERROR_INVALID_HANDLE, std::string(kFunction) + ": sound " + std::to_string(sound.id) +
+                                                        " failed to load" + (error ? ": " + error->message : ""));
+        }
         PlayParams play;
         play.bus = BusHandle{p.bus.id};
         play.gainDb = p.gain_db;
@@ -228,12 +317,16 @@ segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const seg
         play.priority = p.priority;
         play.startFrame = p.start_frame;
         play.fadeIn = Fade{.frames = p.fade_in_frames, .curve = FadeCurve::Linear};
+        play.whenLate = p.reject_if_late ? LatePlay::Reject : LatePlay::Start;
+        if (play.bus.valid() && !e.engine->busExists(play.bus))
+            return fail(SEGUE_ERROR_STALE_HANDLE, std::string(kFunction) + ": params.bus " +
+                                                      std::to_string(p.bus.id) + " does not exist (any more)");
         const VoiceHandle voice = e.engine->play(SoundHandle{sound.id}, play);
         if (!voice.valid())
             return fail(SEGUE_ERROR_CAPACITY_EXCEEDED,
-                        std::string(kFunction) +
-                            ": the command queue is full (call segue_engine_update more often)");
-        e.liveVoices.insert(voice.id);
+                        std::string(kFunction) + ": no room: the command queue and its overflow list are full, "
+                                                 "every voice id the engine tracks is alive, or no stream slot is "
+                                                 "free (call segue_engine_update more often)");
         e.highestVoiceId = std::max(e.highestVoiceId, voice.id);
         out_voice->id = voice.id;
         return succeed();
@@ -250,11 +343,12 @@ segue_result segue_voice_stop(segue_engine* engine, segue_voice voice, int64_t f
         if (!validVoiceHandle(e, voice))
             return fail(SEGUE_ERROR_INVALID_HANDLE, std::string(kFunction) + ": voice " +
                                                         std::to_string(voice.id) + " was never started");
-        if (e.liveVoices.count(voice.id) == 0)
+        if (!e.engine->voiceLive(VoiceHandle{voice.id}))
             return fail(SEGUE_ERROR_STALE_HANDLE, std::string(kFunction) + ": voice " +
                                                       std::to_string(voice.id) + " has ended already");
-        e.engine->stop(VoiceHandle{voice.id}, Fade{.frames = fade_frames, .curve = FadeCurve::Linear},
-                       at_frame);
+        if (!e.engine->stop(VoiceHandle{voice.id}, Fade{.frames = fade_frames, .curve = FadeCurve::Linear},
+                            at_frame))
+            return commandDropped(kFunction);
         return succeed();
     });
 }
@@ -268,10 +362,11 @@ segue_result segue_voice_set_gain(segue_engine* engine, segue_voice voice, doubl
         if (!validVoiceHandle(e, voice))
             return fail(SEGUE_ERROR_INVALID_HANDLE, std::string(kFunction) + ": voice " +
                                                         std::to_string(voice.id) + " was never started");
-        if (e.liveVoices.count(voice.id) == 0)
+        if (!e.engine->voiceLive(VoiceHandle{voice.id}))
             return fail(SEGUE_ERROR_STALE_HANDLE, std::string(kFunction) + ": voice " +
                                                       std::to_string(voice.id) + " has ended already");
-        e.engine->setVoiceGain(VoiceHandle{voice.id}, gain_db, at_frame, ramp_frames);
+        if (!e.engine->setVoiceGain(VoiceHandle{voice.id}, gain_db, at_frame, ramp_frames))
+            return commandDropped(kFunction);
         return succeed();
     });
 }
@@ -284,7 +379,7 @@ segue_result segue_voice_playing(segue_engine* engine, segue_voice voice, int32_
         if (!validVoiceHandle(e, voice))
             return fail(SEGUE_ERROR_INVALID_HANDLE, std::string(kFunction) + ": voice " +
                                                         std::to_string(voice.id) + " was never started");
-        *out_playing = e.liveVoices.count(voice.id) ? 1 : 0;
+        *out_playing = e.engine->voiceLive(VoiceHandle{voice.id}) ? 1 : 0;
         return succeed();
     });
 }

@@ -184,13 +184,36 @@ typedef struct segue_engine_stats {
     int32_t peak_voices;
     int64_t voices_started;
     int64_t voices_stolen;
-    int64_t commands_dropped; /* command queue full (nothing blocks) */
-    int64_t events_dropped;   /* events not read before event_capacity filled up */
-    int64_t underruns;        /* device output: callbacks PortAudio flagged as late */
+    int64_t commands_dropped;  /* the command queue and its overflow list were full: each one returned
+                                  SEGUE_ERROR_CAPACITY_EXCEEDED and was reported by SEGUE_EVENT_OVERFLOW */
+    int64_t events_dropped;    /* events not read before event_capacity filled up (SEGUE_EVENT_OVERFLOW) */
+    int64_t underruns;         /* device output: callbacks PortAudio flagged as late */
+    int64_t commands_deferred; /* waited on the game thread for room in the command queue */
+    int64_t commands_late;     /* applied after their frame (SEGUE_EVENT_COMMANDS_LATE) */
+    int64_t voices_rejected;
 } segue_engine_stats;
 
 /* [control] Counters of the engine and its output. */
 SEGUE_API segue_result segue_engine_get_stats(segue_engine* engine, segue_engine_stats* out_stats);
+
+/* What is in use now. After a scene is unloaded and its fade has rendered, every figure is back where it
+ * was before the scene was loaded: a soak checks that, cycle after cycle. */
+typedef struct segue_engine_usage {
+    uint32_t struct_size;   /* set it to sizeof(segue_engine_usage) */
+    int32_t voices;         /* voices alive (waiting for a sound, playing or fading out) */
+    int32_t buses;          /* buses alive, master included */
+    int32_t bus_slots_free;
+    int32_t streams;        /* stream slots open or closing */
+    int32_t sounds;         /* sounds loaded or loading */
+    int32_t nodes;          /* insert nodes in bus chains */
+    int32_t scenes;         /* scenes loaded */
+    int32_t scenes_unloading; /* unloaded scenes whose buses wait for their fade to render */
+    int32_t commands_in_flight;
+    int32_t commands_waiting; /* in the overflow list on the game thread */
+} segue_engine_usage;
+
+/* [control] Fills `*out_usage` (its struct_size must be set). */
+SEGUE_API segue_result segue_engine_get_usage(segue_engine* engine, segue_engine_usage* out_usage);
 
 /* ---- scenes ------------------------------------------------------------------------------------- */
 
@@ -198,13 +221,16 @@ SEGUE_API segue_result segue_engine_get_stats(segue_engine* engine, segue_engine
  * plug-in inserts) into the engine, all or nothing: its sounds, buses and effects, its timeline, its music
  * and its banks. The scene is converted to the engine's sample rate. Its timeline counts engine frames from
  * 0: load a scene before rendering for exact timings (in a running engine the events already due are sent
- * at once). Several scenes may be loaded at once if their bus ids (other than "master") differ. Errors
- * name the file and the place in it (a JSON pointer): SEGUE_ERROR_FILE_NOT_FOUND, _SCENE_SYNTAX,
- * _SCENE_SCHEMA, ... and nothing of the scene stays loaded. */
+ * at once, and reported late). Each loaded scene is an instance of its own: its buses, voices and pending
+ * starts belong to it, so any number of scenes may be loaded at once, the same file twice included (bus
+ * ids are scoped per instance: segue_scene_bus_find). Errors name the file and the place in it (a JSON
+ * pointer): SEGUE_ERROR_FILE_NOT_FOUND, _SCENE_SYNTAX, _SCENE_SCHEMA, ... and nothing of the scene stays
+ * loaded. */
 SEGUE_API segue_result segue_scene_load(segue_engine* engine, const char* path, segue_scene* out_scene);
-/* [control] Unloads a scene: stops every voice of the engine with a fade of `fade_frames` (>= 0) and drops
- * the scene's timeline, music and banks now; its buses and sounds are freed once the fade has been
- * rendered. The handle is stale from now on. */
+/* [control] Unloads a scene: fades out that scene's voices over `fade_frames` (>= 0), cancels its starts
+ * already sent ahead for later frames, and drops its timeline, music and banks now; other scenes' voices
+ * play on. Its buses and sounds are freed once the fade has been rendered. The same file may be loaded
+ * again at once. The handle is stale from now on. */
 SEGUE_API segue_result segue_scene_unload(segue_engine* engine, segue_scene scene, int64_t fade_frames);
 /* [control] Whether the scene's timeline, music and banks have nothing more to start (1) or not (0). */
 SEGUE_API segue_result segue_scene_finished(segue_engine* engine, segue_scene scene, int32_t* out_finished);
@@ -216,14 +242,34 @@ SEGUE_API segue_result segue_sound_find(segue_engine* engine, segue_scene scene,
                                         segue_sound* out_sound);
 /* [control] Decodes an audio file (WAV, FLAC, AIFF, Ogg ...) and waits for it. */
 SEGUE_API segue_result segue_sound_load(segue_engine* engine, const char* path, segue_sound* out_sound);
+/* [control] Starts decoding an audio file and returns at once; the game thread never waits for it. A
+ * voice may be played from the sound at once: it starts when the sound arrives (on its start_frame if the
+ * sound arrives in time; else at once, reported by SEGUE_EVENT_VOICE_LATE, or not at all with
+ * params.reject_if_late), and is rejected (SEGUE_EVENT_VOICE_REJECTED) if the load fails. */
+SEGUE_API segue_result segue_sound_load_async(segue_engine* engine, const char* path, segue_sound* out_sound);
+
+typedef int32_t segue_sound_state;
+enum {
+    SEGUE_SOUND_LOADING = 1,
+    SEGUE_SOUND_READY = 2,
+    SEGUE_SOUND_FAILED = 3 /* segue_sound_wait() returns the error */
+};
+/* [control] Where a sound's load stands; never waits. */
+SEGUE_API segue_result segue_sound_state_get(segue_engine* engine, segue_sound sound, segue_sound_state* out_state);
+/* [control] Waits for a sound's load; returns its error (naming the file) when it failed. */
+SEGUE_API segue_result segue_sound_wait(segue_engine* engine, segue_sound sound);
 /* [control] Frees a sound from segue_sound_load() once no voice plays it. Scene sounds are freed with
  * their scene (SEGUE_ERROR_INVALID_ARGUMENT). */
 SEGUE_API segue_result segue_sound_unload(segue_engine* engine, segue_sound sound);
 
 /* [control] The master bus. */
 SEGUE_API segue_result segue_bus_master(segue_engine* engine, segue_bus* out_bus);
-/* [control] A bus of any loaded scene by its id ("master" included). */
+/* [control] A bus of any loaded scene by its id ("master" included). SEGUE_ERROR_INVALID_ARGUMENT when
+ * more than one loaded scene has a bus of that id: ask segue_scene_bus_find. */
 SEGUE_API segue_result segue_bus_find(segue_engine* engine, const char* bus_id, segue_bus* out_bus);
+/* [control] The bus that one loaded scene knows by `bus_id` ("master" included). */
+SEGUE_API segue_result segue_scene_bus_find(segue_engine* engine, segue_scene scene, const char* bus_id,
+                                            segue_bus* out_bus);
 /* [control] Sets a bus gain in dB (-300 .. +24), ramped over `ramp_frames` (-1 = the engine's 5 ms
  * smoothing) starting at `at_frame` (-1 = the next block). */
 SEGUE_API segue_result segue_bus_set_gain(segue_engine* engine, segue_bus bus, double gain_db,
@@ -241,26 +287,32 @@ typedef struct segue_play_params {
     int32_t priority;       /* larger survives voice stealing longer; default 0 */
     int64_t start_frame;    /* engine frame to start at; -1 = the next block */
     int64_t fade_in_frames; /* default 0 */
+    int32_t reject_if_late; /* the sound is still loading and arrives after start_frame: 1 = do not start
+                               (SEGUE_EVENT_VOICE_REJECTED), 0 = start at once (SEGUE_EVENT_VOICE_LATE) */
 } segue_play_params;
 
 /* [any] Play parameters with every default filled in. */
 SEGUE_API segue_play_params segue_play_params_default(void);
 
-/* [control] Starts a voice; `params` may be NULL for the defaults. SEGUE_ERROR_INVALID_HANDLE for a sound
- * that is not loaded, SEGUE_ERROR_CAPACITY_EXCEEDED when the command queue is full. Whether a voice slot
+/* [control] Starts a voice; `params` may be NULL for the defaults (gain_db -300..24). Never waits, not even
+ * for a sound that is still loading (see segue_sound_load_async). SEGUE_ERROR_INVALID_HANDLE for a sound
+ * that is unknown or failed to load, SEGUE_ERROR_CAPACITY_EXCEEDED when the command could not even wait on
+ * the game thread (its overflow list is full too; reported by SEGUE_EVENT_OVERFLOW). Whether a voice slot
  * is free is decided on the audio thread: a voice that finds none is reported by a
  * SEGUE_EVENT_VOICE_REJECTED or steals another (SEGUE_EVENT_VOICE_STOLEN). */
 SEGUE_API segue_result segue_voice_play(segue_engine* engine, segue_sound sound,
                                         const segue_play_params* params, segue_voice* out_voice);
 /* [control] Stops a voice with a linear fade of `fade_frames` (>= 0) at `at_frame` (-1 = the next block).
- * A voice that already ended gives SEGUE_ERROR_STALE_HANDLE (nothing to do). */
+ * A voice that already ended gives SEGUE_ERROR_STALE_HANDLE (nothing to do); a dropped command
+ * SEGUE_ERROR_CAPACITY_EXCEEDED, as for every command below. */
 SEGUE_API segue_result segue_voice_stop(segue_engine* engine, segue_voice voice, int64_t fade_frames,
                                         int64_t at_frame);
 /* [control] Sets a voice's gain in dB, ramped over `ramp_frames` (-1 = the engine's smoothing) from
  * `at_frame` (-1 = the next block). */
 SEGUE_API segue_result segue_voice_set_gain(segue_engine* engine, segue_voice voice, double gain_db,
                                             int64_t at_frame, int64_t ramp_frames);
-/* [control] Whether a voice is still playing as far as the events read so far tell (1) or has ended (0). */
+/* [control] Whether a voice is still alive (1: waiting for its sound, playing or fading out) or has ended
+ * (0), as far as segue_engine_update() has learnt. */
 SEGUE_API segue_result segue_voice_playing(segue_engine* engine, segue_voice voice, int32_t* out_playing);
 
 /* ---- events ------------------------------------------------------------------------------------- */
@@ -270,7 +322,8 @@ enum {
     SEGUE_EVENT_VOICE_STARTED = 1,
     SEGUE_EVENT_VOICE_ENDED = 2, /* played to its end or stopped; `frame` is its last frame + 1 */
     SEGUE_EVENT_VOICE_STOLEN = 3,
-    SEGUE_EVENT_VOICE_REJECTED = 4, /* no voice slot, or its sound was not ready */
+    SEGUE_EVENT_VOICE_REJECTED = 4, /* never started: `reason` says why */
+    SEGUE_EVENT_VOICE_LATE = 5,     /* its sound arrived late: it started `count` frames after start_frame */
     SEGUE_EVENT_BEAT = 10,          /* `bar`, `beat` */
     SEGUE_EVENT_BAR = 11,           /* `bar` (beat 1) */
     SEGUE_EVENT_CUE_START = 12,     /* `name` = the cue */
@@ -283,7 +336,26 @@ enum {
     SEGUE_EVENT_STINGER_REJECTED = 19,
     SEGUE_EVENT_STATE_CHANGED = 20, /* `name` = the new music state (category) */
     SEGUE_EVENT_MUSIC_STOPPED = 21,
-    SEGUE_EVENT_OVERFLOW = 30 /* `count` events or commands were dropped (a queue was full) */
+    SEGUE_EVENT_OVERFLOW = 30, /* `count` events or commands were dropped (a queue was full) */
+    SEGUE_EVENT_COMMANDS_LATE = 31 /* `count` commands were applied after their frame, at `frame` */
+};
+
+/* Why a voice ended (SEGUE_EVENT_VOICE_ENDED) or never started (SEGUE_EVENT_VOICE_REJECTED). */
+typedef int32_t segue_end_reason;
+enum {
+    SEGUE_END_NONE = 0,
+    SEGUE_END_FINISHED = 1,
+    SEGUE_END_STOPPED = 2,
+    SEGUE_END_SCENE_UNLOADED = 3,
+    SEGUE_END_VIRTUAL = 4,
+    SEGUE_END_BUS_DESTROYED = 5,
+    SEGUE_END_NO_SLOT = 6,
+    SEGUE_END_LOAD_FAILED = 7,
+    SEGUE_END_LATE = 8,
+    SEGUE_END_CANCELLED = 9,
+    SEGUE_END_UNKNOWN_BUS = 10,
+    SEGUE_END_TOO_MANY_VOICES = 11,
+    SEGUE_END_DROPPED = 12
 };
 
 #define SEGUE_EVENT_NAME_CAPACITY 64
@@ -295,7 +367,8 @@ typedef struct segue_event {
     segue_voice voice;                    /* voice events */
     int64_t bar;                          /* music events: 1-based bar since the music started */
     int32_t beat;                         /* music events: 1-based beat in the bar */
-    int64_t count;                        /* SEGUE_EVENT_OVERFLOW */
+    int64_t count;                        /* SEGUE_EVENT_OVERFLOW, _COMMANDS_LATE, _VOICE_LATE */
+    segue_end_reason reason;              /* SEGUE_EVENT_VOICE_ENDED, _VOICE_REJECTED */
     char name[SEGUE_EVENT_NAME_CAPACITY]; /* NUL-terminated, truncated; "" when unused */
     char from[SEGUE_EVENT_NAME_CAPACITY];
 } segue_event;

@@ -1,35 +1,26 @@
 #pragma once
-// Commands from the control thread to the audio thread. Plain data: the queue copies them.
+// The command protocol from the control thread to the audio thread: one plain struct per kind, in a
+// tagged union. Every field is in the unit its name says (dB is converted to linear on the control side),
+// so no field changes meaning with the kind. Plain data: the queue copies them.
 
 #include "segue/core/Interpolation.h"
 #include "segue/core/Node.h"
 #include "segue/core/Types.h"
 
 #include <cstdint>
+#include <variant>
 
 namespace segue::detail {
 
 struct SoundData;
 
-enum class CommandType : uint8_t {
-    StartVoice,
-    StopVoice,
-    StopAll,
-    VoiceGain,
-    VoicePan,
-    VoicePitch,
-    BusGain,
-    BusMute,
-    BusSolo,
-    NodeEvent,
-};
-
-struct StartVoiceArgs {
+struct StartVoice {
+    uint32_t voiceId;
     const SoundData* sound;
     int32_t streamSlot; // -1 for in-memory sounds
     uint32_t streamGeneration;
-    uint32_t busIndex;
-    float gainDb;
+    uint32_t bus; // BusHandle id (slot and generation)
+    double gainLinear;
     float pan;
     double pitchSemitones;
     double pitchRatio;
@@ -44,27 +35,72 @@ struct StartVoiceArgs {
     VirtualMode whenVirtual;
 };
 
-struct Command {
-    CommandType type;
-    int64_t frame;    // target engine frame; -1 = at the start of the next block
-    uint64_t sequence; // issue order, breaks ties between commands at one frame
+struct StopVoice {
     uint32_t voiceId;
-    // Only the member that matches `type` is meaningful (a struct, not a union: NodeEvent has defaults).
-    StartVoiceArgs start;
-    struct {
-        int64_t fadeFrames;
-        FadeCurve curve;
-    } stop;
-    struct {
-        double value;
-        int64_t rampFrames;
-    } param; // VoiceGain (linear), VoicePan, VoicePitch (semitones), BusGain (linear), BusMute/BusSolo (0/1)
-    struct {
-        uint32_t busIndex;
-        int32_t insertIndex;
-        segue::NodeEvent event;
-    } node;
-    uint32_t busIndex; // Bus* commands
+    int64_t fadeFrames;
+    FadeCurve curve;
+};
+
+struct StopAll {
+    int64_t fadeFrames;
+    FadeCurve curve;
+};
+
+// Stops the voices of one group and cancels the group's starts still waiting for their frame.
+struct StopGroup {
+    uint32_t group;
+    int64_t fadeFrames;
+    FadeCurve curve;
+};
+
+struct VoiceGain {
+    uint32_t voiceId;
+    double gainLinear;
+    int64_t rampFrames; // -1 = the engine's smoothing time
+};
+
+struct VoicePan {
+    uint32_t voiceId;
+    double pan; // -1 .. +1
+    int64_t rampFrames;
+};
+
+struct VoicePitch {
+    uint32_t voiceId;
+    double semitones;
+    int64_t rampFrames;
+};
+
+struct BusGain {
+    uint32_t bus; // BusHandle id: ignored when the slot now holds another bus
+    double gainLinear;
+    int64_t rampFrames;
+};
+
+struct BusMute {
+    uint32_t bus;
+    bool muted;
+};
+
+struct BusSolo {
+    uint32_t bus;
+    bool soloed;
+};
+
+struct InsertEvent {
+    uint32_t bus;
+    int32_t insertIndex;
+    segue::NodeEvent event;
+};
+
+using CommandBody = std::variant<StartVoice, StopVoice, StopAll, StopGroup, VoiceGain, VoicePan, VoicePitch,
+                                 BusGain, BusMute, BusSolo, InsertEvent>;
+
+struct Command {
+    int64_t frame = -1;    // target engine frame; -1 = at the start of the next block
+    uint64_t sequence = 0; // issue order, breaks ties between commands at one frame
+    uint32_t group = 0;    // the voice group of a StartVoice (0 = none)
+    CommandBody body;
 };
 
 } // namespace segue::detail

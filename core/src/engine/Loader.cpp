@@ -11,6 +11,7 @@ namespace segue::detail {
 
 namespace {
 constexpr int64_t kFillChunkFrames = 4096;
+constexpr int64_t kDecodeChunkFrames = 32768; // between two passes over the streams
 constexpr auto kPollInterval = std::chrono::milliseconds(2);
 } // namespace
 
@@ -43,6 +44,15 @@ Result<std::shared_ptr<SoundData>> Loader::waitSound(uint32_t soundId) {
     auto it = m_results.find(soundId);
     if (it == m_results.end()) return makeError(ErrorCode::NotFound, "no load pending for this sound");
     m_progress.wait(lock, [&] { return it->second.has_value(); });
+    Result<std::shared_ptr<SoundData>> result = std::move(*it->second);
+    m_results.erase(it);
+    return result;
+}
+
+std::optional<Result<std::shared_ptr<SoundData>>> Loader::tryTakeSound(uint32_t soundId) {
+    std::lock_guard lock(m_mutex);
+    auto it = m_results.find(soundId);
+    if (it == m_results.end() || !it->second.has_value()) return std::nullopt;
     Result<std::shared_ptr<SoundData>> result = std::move(*it->second);
     m_results.erase(it);
     return result;
@@ -97,13 +107,6 @@ void Loader::run() {
     setCurrentThreadRole(ThreadRole::Loader);
     std::unique_lock lock(m_mutex);
     while (!m_stop) {
-        while (!m_decodeJobs.empty()) {
-            DecodeJob job = std::move(m_decodeJobs.front());
-            m_decodeJobs.pop_front();
-            lock.unlock();
-            decode(job);
-            lock.lock();
-        }
         while (!m_closeJobs.empty()) {
             const int slot = m_closeJobs.front();
             m_closeJobs.pop_front();
@@ -128,48 +131,90 @@ void Loader::run() {
             if (!progressed) m_slotPrimed[size_t(slot)] = 1;
         }
         m_progress.notify_all();
-        if (!wrote && m_decodeJobs.empty() && m_openJobs.empty() && m_closeJobs.empty())
+        // Then one chunk of decoding: streams are visited again before the next chunk.
+        const bool decodesHeld = m_holdDecodes.load(std::memory_order_relaxed);
+        if (!m_decoding && !m_decodeJobs.empty() && !decodesHeld) {
+            DecodeJob job = std::move(m_decodeJobs.front());
+            m_decodeJobs.pop_front();
+            lock.unlock();
+            beginDecode(std::move(job));
+            lock.lock();
+        }
+        if (m_decoding) {
+            lock.unlock();
+            continueDecode();
+            lock.lock();
+            continue;
+        }
+        if (!wrote && (m_decodeJobs.empty() || decodesHeld) && m_openJobs.empty() && m_closeJobs.empty())
             m_wake.wait_for(lock, kPollInterval);
     }
 }
 
-void Loader::decode(const DecodeJob& job) {
-    Result<std::shared_ptr<SoundData>> result = makeError(ErrorCode::Internal, "not decoded");
-    auto probe = probeAudioFile(job.path, m_limits);
-    if (!probe) {
-        result = std::move(probe).error();
-    } else {
-        const bool stream = job.mode == StreamMode::Stream ||
-                            (job.mode == StreamMode::Auto && probe->frames > m_streamThresholdFrames);
-        auto sound = std::make_shared<SoundData>();
-        sound->path = job.path;
-        sound->sampleRate = probe->sampleRate;
-        sound->channels = probe->channels;
-        sound->frames = probe->frames;
-        sound->streamed = stream;
-        if (!stream) {
-            auto decoded = decodeAudioFile(job.path, m_limits);
-            if (!decoded) {
-                result = std::move(decoded).error();
-                sound.reset();
-            } else {
-                const int channels = decoded->info.channels;
-                sound->frames = decoded->info.frames;
-                sound->storage.assign(size_t(sound->frames + 2 * kGuardFrames) * size_t(channels), 0.0f);
-                std::memcpy(sound->storage.data() + kGuardFrames * channels, decoded->samples.data(),
-                            decoded->samples.size() * sizeof(float));
-                float peak = 0.0f;
-                for (float x : decoded->samples) peak = std::max(peak, std::fabs(x));
-                sound->peak = peak;
-            }
-        }
-        if (sound) result = std::shared_ptr<SoundData>(std::move(sound));
-    }
+void Loader::publish(uint32_t soundId, Result<std::shared_ptr<SoundData>> result) {
     {
         std::lock_guard lock(m_mutex);
-        m_results[job.soundId] = std::move(result);
+        m_results[soundId] = std::move(result);
     }
     m_progress.notify_all();
+}
+
+void Loader::beginDecode(DecodeJob job) {
+    auto probe = probeAudioFile(job.path, m_limits);
+    if (!probe) return publish(job.soundId, std::move(probe).error());
+    const bool stream = job.mode == StreamMode::Stream ||
+                        (job.mode == StreamMode::Auto && probe->frames > m_streamThresholdFrames);
+    auto sound = std::make_shared<SoundData>();
+    sound->path = job.path;
+    sound->sampleRate = probe->sampleRate;
+    sound->channels = probe->channels;
+    sound->frames = probe->frames;
+    sound->streamed = stream;
+    if (stream) return publish(job.soundId, std::shared_ptr<SoundData>(std::move(sound)));
+    auto reader = AudioFileReader::open(job.path, m_limits);
+    if (!reader) return publish(job.soundId, std::move(reader).error());
+    const int channels = (*reader)->info().channels;
+    sound->channels = channels;
+    sound->frames = (*reader)->info().frames;
+    try {
+        sound->storage.assign(size_t(sound->frames + 2 * kGuardFrames) * size_t(channels), 0.0f);
+    } catch (const std::bad_alloc&) {
+        return publish(job.soundId, makeError(ErrorCode::LimitExceeded,
+                                              job.path + ": cannot allocate " + std::to_string(sound->frames) +
+                                                  " frames of " + std::to_string(channels) + " channels"));
+    }
+    m_decoding = Decoding{std::move(job), std::move(*reader), std::move(sound), 0, 0.0f};
+}
+
+bool Loader::continueDecode() {
+    Decoding& d = *m_decoding;
+    SoundData& sound = *d.sound;
+    const int channels = sound.channels;
+    const int64_t wanted = std::min(kDecodeChunkFrames, sound.frames - d.doneFrames);
+    if (wanted > 0) {
+        float* dst = sound.storage.data() + size_t(kGuardFrames + d.doneFrames) * size_t(channels);
+        auto got = d.reader->read(dst, wanted);
+        if (!got || *got == 0) {
+            Error error = !got ? std::move(got).error()
+                               : makeError(ErrorCode::CorruptFile,
+                                           d.job.path + ": the body ends after frame " + std::to_string(d.doneFrames) +
+                                               ", the header declares " + std::to_string(sound.frames) + " frames");
+            const uint32_t id = d.job.soundId;
+            m_decoding.reset();
+            publish(id, std::move(error));
+            return true;
+        }
+        for (int64_t i = 0; i < *got * channels; ++i)
+            d.peak = std::max(d.peak, std::fabs(dst[i]));
+        d.doneFrames += *got;
+        if (d.doneFrames < sound.frames) return false;
+    }
+    sound.peak = d.peak;
+    const uint32_t id = d.job.soundId;
+    std::shared_ptr<SoundData> done = std::move(d.sound);
+    m_decoding.reset();
+    publish(id, std::move(done));
+    return true;
 }
 
 void Loader::open(const StreamRequest& request) {

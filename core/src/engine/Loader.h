@@ -1,6 +1,8 @@
 #pragma once
 // Loader: the background I/O thread. It decodes sounds for the control thread and keeps every open
 // stream's ring filled ahead of its voice. It is the only thread that touches files after start-up.
+// Streams come first: a decode runs in chunks of kDecodeChunkFrames between passes over the streams, so
+// a minute-long file decoding never starves a stream that plays.
 //
 // Threads: the public functions are [control]; run() and everything it calls are [loader].
 // The control thread and the loader share a mutex and condition variable; the audio thread never
@@ -13,6 +15,7 @@
 #include "segue/core/Error.h"
 #include "segue/core/Types.h"
 
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <map>
@@ -45,6 +48,8 @@ public:
     void requestSound(uint32_t soundId, const std::string& path, StreamMode mode);
     // [control] Waits for the result of requestSound and takes it.
     Result<std::shared_ptr<SoundData>> waitSound(uint32_t soundId);
+    // [control] Takes the result of requestSound if it is ready; never waits for the decode.
+    std::optional<Result<std::shared_ptr<SoundData>>> tryTakeSound(uint32_t soundId);
 
     // [control] Opens slot `request.slot` for a voice; the slot's generation is published once it is primed.
     void openStream(const StreamRequest& request);
@@ -54,6 +59,11 @@ public:
     bool slotClosed(int slot);
     // [control] Waits until every open stream has its ring full or has reached its end (offline rendering).
     void waitForStreams();
+    // [any] Tests: while held, no decode starts (a file that arrives late, on demand).
+    void holdDecodesForTesting(bool hold) {
+        m_holdDecodes.store(hold, std::memory_order_relaxed);
+        m_wake.notify_all();
+    }
 
 private:
     struct ActiveStream {
@@ -68,9 +78,21 @@ private:
         std::string path;
         StreamMode mode;
     };
+    // A decode in progress (loader thread only).
+    struct Decoding {
+        DecodeJob job;
+        std::unique_ptr<AudioFileReader> reader;
+        std::shared_ptr<SoundData> sound;
+        int64_t doneFrames = 0;
+        float peak = 0.0f;
+    };
 
     void run();
-    void decode(const DecodeJob& job);
+    // Starts a decode (probe, open, allocate); finishes it at once when it fails or streams.
+    void beginDecode(DecodeJob job);
+    // Decodes one chunk of the current decode; true when it finished (its result is published).
+    bool continueDecode();
+    void publish(uint32_t soundId, Result<std::shared_ptr<SoundData>> result);
     void open(const StreamRequest& request);
     // Fills one stream as far as its ring allows; returns true when it wrote anything.
     bool fill(ActiveStream& stream);
@@ -92,9 +114,11 @@ private:
     std::vector<uint8_t> m_slotClosed; // 1 when the loader released it
     std::vector<uint8_t> m_slotPrimed; // 1 when full or ended
     bool m_stop = false;
+    std::atomic<bool> m_holdDecodes{false};
 
     // ---- loader thread only ----
     std::map<int, ActiveStream> m_active;
+    std::optional<Decoding> m_decoding;
     std::vector<float> m_scratch;
 
     std::thread m_thread; // last: starts after everything above is built

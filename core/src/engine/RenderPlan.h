@@ -34,7 +34,10 @@ struct PlanSend {
 
 struct PlanBus {
     uint32_t index;  // bus slot
+    uint32_t id;     // BusHandle id: when the slot's runtime state belongs to another id, it is reset
     uint32_t parent; // kNoBus for master
+    double initialGainLinear = 1.0; // the state a new bus starts in (no command needed, so none can be late)
+    bool initialMuted = false;
     std::vector<PlanSend> sends;
     std::vector<std::shared_ptr<Node>> inserts;
     int inputLatencyFrames = 0;               // largest output latency of what feeds it
@@ -47,6 +50,7 @@ struct RenderPlan {
     uint64_t generation = 0;
     std::vector<PlanBus> order;  // every bus before its parent and before its send targets
     std::vector<uint8_t> inPlan; // by bus slot: 1 when the bus is in `order`
+    std::vector<uint32_t> busIds; // by bus slot: the BusHandle id of the bus in it, 0 when none
     int outputLatencyFrames = 0; // the master's: how late every path reaches the output
 };
 

@@ -22,41 +22,26 @@ double Engine::Impl::busAudibility(uint32_t bus, int64_t frame) const noexcept {
     return gain * mute;
 }
 
-double Engine::Impl::voiceAudibility(const VoiceSlot& v, int64_t) const noexcept {
-    double g = v.gainLinear.moving() ? std::max(v.gainLinear.from, v.gainLinear.to) : v.gainLinear.to;
-    if (v.fadeInPosition < v.fadeInFrames) // where the fade will be at the next grid point
-        g *= fadeGain(v.fadeInCurve, double(std::min(v.fadeInFrames, v.fadeInPosition + kVirtualGridFrames)) /
-                                         double(v.fadeInFrames));
-    if (v.state == VoiceState::Stopping)
-        g *= fadeGain(v.fadeOutCurve, 1.0 - double(v.fadeOutPosition) / double(v.fadeOutFrames));
-    return g * double(v.sound->peak) * busAudibilityCache[v.busIndex];
+namespace {
+// The audibility estimate of a voice whose gain ramp and fade positions are `gain`, `fadeIn`, `fadeOut`.
+double audibilityOf(const VoiceSlot& v, const Ramp& gain, int64_t fadeIn, int64_t fadeOut, double busAudibility) noexcept {
+    double g = gain.moving() ? std::max(gain.from, gain.to) : gain.to;
+    if (fadeIn < v.fadeInFrames) // where the fade will be at the next grid point
+        g *= fadeGain(v.fadeInCurve, double(std::min(v.fadeInFrames, fadeIn + kVirtualGridFrames)) / double(v.fadeInFrames));
+    if (v.state == VoiceState::Stopping) g *= fadeGain(v.fadeOutCurve, 1.0 - double(fadeOut) / double(v.fadeOutFrames));
+    return g * double(v.sound->peak) * busAudibility;
 }
+} // namespace
 
-void Engine::Impl::insertActive(int slot) noexcept {
-    const uint64_t order = voices[size_t(slot)].startOrder;
-    const auto at = std::lower_bound(activeList.begin(), activeList.end(), order,
-                                     [&](int s, uint64_t o) { return voices[size_t(s)].startOrder < o; });
-    const size_t index = size_t(at - activeList.begin());
-    activeList.insert(at, slot); // within the capacity reserved at creation: no allocation
-    for (size_t i = index; i < activeList.size(); ++i) activeIndex[size_t(activeList[i])] = int(i);
-}
-
-void Engine::Impl::removeActive(int slot) noexcept {
-    // Keep activeList in start order (it decides the summation order): shift the tail down.
-    const int index = activeIndex[size_t(slot)];
-    activeList.erase(activeList.begin() + index);
-    for (size_t i = size_t(index); i < activeList.size(); ++i) activeIndex[size_t(activeList[i])] = int(i);
-    activeIndex[size_t(slot)] = -1;
-}
-
-void Engine::Impl::removeFrozen(int slot) noexcept {
-    const int index = frozenIndex[size_t(slot)];
-    const int last = frozenList.back();
-    frozenList[size_t(index)] = last;
-    frozenIndex[size_t(last)] = index;
-    frozenList.pop_back();
-    frozenIndex[size_t(slot)] = -1;
-    voices[size_t(slot)].frozen = false;
+double Engine::Impl::voiceAudibility(const VoiceSlot& v, int64_t frame) const noexcept {
+    if (!v.frozen) return audibilityOf(v, v.gainLinear, v.fadeInPosition, v.fadeOutPosition, busAudibilityCache[v.busIndex]);
+    // A frozen voice as it would be at `frame` (what thawing it would give), without thawing it.
+    const int64_t elapsed = std::max<int64_t>(0, frame - v.frozenFrame);
+    Ramp gain = v.gainLinear;
+    gain.advance(elapsed);
+    const int64_t fadeIn = v.fadeInPosition < v.fadeInFrames ? v.fadeInPosition + elapsed : v.fadeInPosition;
+    const int64_t fadeOut = v.state == VoiceState::Stopping ? v.fadeOutPosition + elapsed : v.fadeOutPosition;
+    return audibilityOf(v, gain, fadeIn, fadeOut, busAudibilityCache[v.busIndex]);
 }
 
 void Engine::Impl::freezeVoice(int slot, int64_t frame) noexcept {
@@ -75,18 +60,22 @@ void Engine::Impl::freezeVoice(int slot, int64_t frame) noexcept {
     if (v.gainLinear.moving()) deadline = std::min(deadline, frame + v.gainLinear.remaining());
     v.frozenDeadline = deadline;
     nextFrozenDeadline = std::min(nextFrozenDeadline, deadline);
-    removeActive(slot);
+    removeActive(slot); // a hole, closed by the caller's compactActive()
     frozenIndex[size_t(slot)] = int(frozenList.size());
     frozenList.push_back(slot);
 }
 
-bool Engine::Impl::thawVoice(int slot, int64_t frame) noexcept {
+bool Engine::Impl::advanceFrozen(int slot, int64_t frame) noexcept {
     VoiceSlot& v = voices[size_t(slot)];
     if (v.frozenEndFrame >= 0 && v.frozenEndFrame <= frame) {
-        endVoice(slot, EngineEventType::VoiceEnded, v.frozenEndFrame); // removes it from frozenList
+        const VoiceEndReason why = v.state == VoiceState::Stopping ? v.stopReason : VoiceEndReason::Finished;
+        endVoice(slot, why, v.frozenEndFrame); // removes it from frozenList
         return false;
     }
-    const int64_t elapsed = frame - v.frozenFrame;
+    // Thawing is always forward in time: a command's frame is never before the grid point the voice froze
+    // at. A negative advance would make ramps extrapolate (0 x -inf = NaN gains): never let it through.
+    assert(frame >= v.frozenFrame && "a frozen voice thaws forward in time");
+    const int64_t elapsed = std::max<int64_t>(0, frame - v.frozenFrame);
     removeFrozen(slot);
     v.position = advanced(v.position, v.step, elapsed);
     if (v.loop == LoopMode::Loop && v.position.frame >= v.loopEnd) {
@@ -98,28 +87,51 @@ bool Engine::Impl::thawVoice(int slot, int64_t frame) noexcept {
     if (v.fadeInPosition < v.fadeInFrames) v.fadeInPosition += elapsed;
     if (v.state == VoiceState::Stopping) v.fadeOutPosition += elapsed;
     virtualFramesThisBlock += elapsed;
+    return true;
+}
+
+bool Engine::Impl::thawVoice(int slot, int64_t frame) noexcept {
+    if (!advanceFrozen(slot, frame)) return false;
     insertActive(slot);
     return true;
+}
+
+void Engine::Impl::thawVoices(int count, int64_t frame) noexcept {
+    if (count == 0) return;
+    int kept = 0;
+    for (int k = 0; k < count; ++k) {
+        const int slot = thawScratch[size_t(k)];
+        if (advanceFrozen(slot, frame)) thawScratch[size_t(kept++)] = slot;
+    }
+    if (kept == 0) return;
+    const auto byStart = [&](int a, int b) { return voices[size_t(a)].startOrder < voices[size_t(b)].startOrder; };
+    std::sort(thawScratch.begin(), thawScratch.begin() + kept, byStart);
+    // One merge of two lists sorted by start order, instead of one insertion (and shift) per voice.
+    compactActive();
+    const size_t total = activeList.size() + size_t(kept);
+    std::merge(activeList.begin(), activeList.end(), thawScratch.begin(), thawScratch.begin() + kept,
+               mergeScratch.begin(), byStart);
+    activeList.resize(total); // within the capacity reserved at creation
+    std::copy(mergeScratch.begin(), mergeScratch.begin() + std::ptrdiff_t(total), activeList.begin());
+    for (size_t i = 0; i < total; ++i)
+        activeIndex[size_t(activeList[i])] = int(i);
 }
 
 void Engine::Impl::wakeFrozenVoices(int64_t frame) noexcept {
     if (nextFrozenDeadline > frame) return;
     nextFrozenDeadline = INT64_MAX;
-    for (size_t i = 0; i < frozenList.size();) {
-        const int slot = frozenList[i];
+    int count = 0;
+    for (const int slot : frozenList) {
         const VoiceSlot& v = voices[size_t(slot)];
-        if (v.frozenDeadline <= frame) {
-            thawVoice(slot, frame); // swaps the last frozen voice into position i
-            continue;
-        }
-        nextFrozenDeadline = std::min(nextFrozenDeadline, v.frozenDeadline);
-        ++i;
+        if (v.frozenDeadline <= frame)
+            thawScratch[size_t(count++)] = slot;
+        else
+            nextFrozenDeadline = std::min(nextFrozenDeadline, v.frozenDeadline);
     }
+    thawVoices(count, frame);
 }
 
 void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
-    if (all)
-        while (!frozenList.empty()) thawVoice(frozenList.back(), frame);
     // Bus audibility: its own gain and mute times the loudest way out (parent, or a send). Plan order
     // has every bus before the buses it feeds, so walk it backwards.
     for (size_t i = plan->order.size(); i-- > 0;) {
@@ -133,14 +145,30 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
                                     busAudibilityCache[send.target]);
         busAudibilityCache[pb.index] = out;
     }
+    // A full decision also weighs the frozen voices, in place: only those that come back are thawed
+    // (in one merge), so a raised bus gain over ten thousand frozen voices costs O(N), not O(N^2).
+    if (all)
+        for (size_t i = frozenList.size(); i-- > 0;) {
+            const int slot = frozenList[i];
+            const VoiceSlot& v = voices[size_t(slot)];
+            if (v.frozenEndFrame >= 0 && v.frozenEndFrame <= frame)
+                endVoice(slot, v.state == VoiceState::Stopping ? v.stopReason : VoiceEndReason::Finished,
+                         v.frozenEndFrame);
+        }
     budgetRanking.clear();
-    for (const int slot : activeList) {
+    const auto rank = [&](int slot) {
         VoiceSlot& v = voices[size_t(slot)];
         const double a = voiceAudibility(v, frame);
         v.audibility = float(a);
+        v.wantReal = 0;
         if (a >= double(virtualThresholdLinear)) budgetRanking.push_back(slot);
-    }
-    // The budget keeps the highest priorities, then the loudest, then the earliest started.
+    };
+    for (const int slot : activeList)
+        if (slot >= 0) rank(slot);
+    if (all)
+        for (const int slot : frozenList) rank(slot);
+    // The budget keeps the highest priorities, then the loudest, then the earliest started (a strict
+    // order: the kept set does not depend on the order of the candidates).
     size_t keep = budgetRanking.size();
     if (config.realVoiceBudget > 0 && budgetRanking.size() > size_t(config.realVoiceBudget)) {
         keep = size_t(config.realVoiceBudget);
@@ -154,10 +182,16 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
                          });
     }
     // Mark: 1 = real, 2 = over budget, 0 = below the threshold.
-    for (const int slot : activeList) voices[size_t(slot)].wantReal = 0;
     for (size_t i = 0; i < budgetRanking.size(); ++i) voices[size_t(budgetRanking[i])].wantReal = i < keep ? 1 : 2;
-    for (size_t i = 0; i < activeList.size();) {
+    if (all) {
+        int count = 0;
+        for (const int slot : frozenList)
+            if (voices[size_t(slot)].wantReal == 1) thawScratch[size_t(count++)] = slot;
+        thawVoices(count, frame); // they join activeList, marked real, for the pass below
+    }
+    for (size_t i = 0; i < activeList.size(); ++i) {
         const int slot = activeList[i];
+        if (slot < 0) continue;
         VoiceSlot& v = voices[size_t(slot)];
         if (v.wantReal == 1) {
             if (v.isVirtual || v.goingVirtual) {
@@ -185,18 +219,16 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
                 v.virtualGain.retarget(0.0, kVirtualFadeFrames);
             }
             if (v.isVirtual && v.whenVirtual == VirtualMode::Stop) {
-                endVoice(slot, EngineEventType::VoiceEnded, frame);
+                endVoice(slot, VoiceEndReason::Virtual, frame);
                 continue;
             }
         }
         // A virtual voice whose step is steady and that reads no stream leaves the block loop.
         if (v.isVirtual && !v.goingVirtual && v.streamSlot < 0 && !v.stepStale && !v.pitchSemitones.moving() &&
-            !v.virtualGain.moving() && v.whenVirtual != VirtualMode::Restart) {
-            freezeVoice(slot, frame); // removes activeList[i]
-            continue;
-        }
-        ++i;
+            !v.virtualGain.moving() && v.whenVirtual != VirtualMode::Restart)
+            freezeVoice(slot, frame); // leaves a hole at activeList[i]
     }
+    compactActive();
     virtualCount = int(frozenList.size());
     for (const int slot : activeList) virtualCount += voices[size_t(slot)].isVirtual ? 1 : 0;
 }

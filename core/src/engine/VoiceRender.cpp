@@ -34,7 +34,8 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
     const bool stream = v.streamSlot >= 0;
     StreamSlot* ring = stream ? &streamSlots[size_t(v.streamSlot)] : nullptr;
     const size_t stride = size_t(config.blockFrames);
-    if (v.busIndex >= plan->inPlan.size() || !plan->inPlan[v.busIndex]) v.busIndex = 0; // bus destroyed
+    // Voices whose bus was destroyed ended when the plan without it arrived (swapPlan).
+    assert(plan->busIds[v.busIndex] == v.busId && "a voice plays only on its own bus");
     float* bus = touchBus(v.busIndex, currentBlockFrames);
     float* busRight = channels > 1 ? bus + stride + offset : nullptr;
 
@@ -68,7 +69,7 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
                 v.wrapped = true;
                 continue;
             }
-            endVoice(slot, EngineEventType::VoiceEnded, now);
+            endVoice(slot, VoiceEndReason::Finished, now);
             return false;
         }
         n = std::min(n, untilEnd);
@@ -202,7 +203,7 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
                 v.goingVirtual = false;
                 v.isVirtual = true;
                 if (v.whenVirtual == VirtualMode::Stop) {
-                    endVoice(slot, EngineEventType::VoiceEnded, segmentStart + done + n);
+                    endVoice(slot, VoiceEndReason::Virtual, segmentStart + done + n);
                     return false;
                 }
             }
@@ -218,7 +219,7 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
         if (v.state == VoiceState::Stopping) {
             v.fadeOutPosition += n;
             if (v.fadeOutPosition >= v.fadeOutFrames) {
-                endVoice(slot, EngineEventType::VoiceEnded, segmentStart + done);
+                endVoice(slot, v.stopReason, segmentStart + done);
                 return false;
             }
         }

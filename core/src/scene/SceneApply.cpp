@@ -32,7 +32,7 @@ Error prefixed(const SceneDesc& scene, const std::string& pointer, const Error& 
 
 } // namespace
 
-Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
+Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const ApplyOptions& options) {
     const EngineConfig& config = engine.config();
     if (config.sampleRate != scene.sampleRate)
         return makeError(
@@ -46,16 +46,19 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
     for (size_t i = 0; i < scene.buses.size(); ++i) {
         if (scene.buses[i].id == "master") continue;
         ++newBuses;
-        if (engine.findBus(scene.buses[i].id))
+        if (engine.findBus(options.busNamePrefix + scene.buses[i].id))
             return makeError(ErrorCode::InvalidArgument,
                              scene.path + ": " + busPointer(scene, i) +
                                  "/id: expected a bus name not used in the engine yet, found \"" +
-                                 scene.buses[i].id + "\" (it already exists)");
+                                 options.busNamePrefix + scene.buses[i].id +
+                                 "\" (it already exists; give each scene instance its own ApplyOptions::busNamePrefix)");
     }
-    if (int64_t(newBuses) + 1 > int64_t(config.busCapacity))
+    const EngineUsage usage = engine.usage();
+    if (int64_t(newBuses) > int64_t(usage.busSlotsFree))
         return makeError(ErrorCode::CapacityExceeded,
-                         scene.path + ": /buses: expected at most " + std::to_string(config.busCapacity - 1) +
-                             " buses (EngineConfig::busCapacity includes master), found " +
+                         scene.path + ": /buses: expected at most " + std::to_string(usage.busSlotsFree) +
+                             " buses (the free slots of EngineConfig::busCapacity, which includes master and the " +
+                             std::to_string(usage.buses - 1) + " buses of other scenes), found " +
                              std::to_string(newBuses));
 
     const NodePrepare prepare{.sampleRate = config.sampleRate,
@@ -91,6 +94,7 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
 
     // ---- 2. sounds ------------------------------------------------------------------------------------
     SceneInstance instance;
+    instance.group = engine.createVoiceGroup();
     const auto unloadAll = [&] {
         for (const auto& [id, handle] : instance.sounds)
             engine.unloadSound(handle);
@@ -132,7 +136,7 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
                 continue;
             }
             Result<BusHandle> handle = engine.createBus(
-                BusDesc{.name = bus.id, .parent = parent->second, .gainDb = bus.gainDb, .muted = bus.muted});
+                BusDesc{.name = options.busNamePrefix + bus.id, .parent = parent->second, .gainDb = bus.gainDb, .muted = bus.muted});
             if (!handle) return fail(busPointer(scene, *it), handle.error());
             instance.buses[bus.id] = *handle;
             created.push_back(*handle);

@@ -71,6 +71,12 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
         const auto it = m_voices.find(name);
         return it == m_voices.end() ? VoiceHandle{} : it->second; // an empty handle is a no-op
     };
+    // Every voice this scene's events, music and banks start belongs to the instance's group.
+    struct GroupScope {
+        Engine& engine;
+        VoiceGroup previous;
+        ~GroupScope() { engine.setDefaultVoiceGroup(previous); }
+    } scope{engine, engine.setDefaultVoiceGroup(m_instance->group)};
     int sent = 0;
     for (const auto& extension : m_instance->extensions) extension->dispatch(engine, untilFrame);
     while (true) {

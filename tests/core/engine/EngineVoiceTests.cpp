@@ -141,15 +141,17 @@ TEST_CASE("Reject policy refuses voices beyond capacity", "[engine]") {
     REQUIRE(engine->stats().peakVoices == 2);
 }
 
-TEST_CASE("A full command queue drops and counts, never blocks", "[engine]") {
+TEST_CASE("A full command queue defers, then drops and counts, never blocks", "[engine]") {
     auto engine = makeEngine({.sampleRate = 48000, .blockFrames = 64, .outputChannels = 1, .voiceCapacity = 8,
-                              .commandQueueCapacity = 16});
+                              .commandQueueCapacity = 16, .commandOverflowCapacity = 8});
     const std::vector<float> ones(480, 0.25f);
     const SoundHandle sound = loadSamples(*engine, ones, 1, 48000);
     int accepted = 0;
     for (int i = 0; i < 40; ++i) accepted += engine->play(sound, {.startFrame = 1000000}).valid() ? 1 : 0;
-    REQUIRE(accepted == 16);
-    REQUIRE(engine->stats().commandsDropped == 24);
+    REQUIRE(accepted == 16 + 8);
+    REQUIRE(engine->stats().commandsDeferred == 8);
+    REQUIRE(engine->stats().commandsDropped == 16);
+    REQUIRE(engine->usage().liveVoiceIds == 24); // a dropped play leaves nothing behind
 }
 
 TEST_CASE("Stale and unknown handles are harmless", "[engine]") {

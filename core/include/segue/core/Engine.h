@@ -18,6 +18,14 @@
 // Ownership: the Engine owns sounds, buses, nodes and plans. Plans are built and freed on the control
 // thread; the audio thread only swaps pointers. Sounds and nodes live as long as some plan or voice uses
 // them (freed on the control thread in update()).
+//
+// Backpressure (docs/architecture.md): nothing the control thread sends is lost without a word. At most
+// commandQueueCapacity commands are in flight to the audio thread; more wait, in order, in an overflow
+// list that update() drains. Only when that list is full too is a command dropped: the call returns
+// false, stats().commandsDropped counts it and a QueueOverflow event says so. A command applied after
+// its frame is counted (commandsLate) and reported (CommandsLate). The end of every voice reaches the
+// control thread through a queue that cannot overflow (it has room for every voice id that is alive),
+// so voices, streams and sounds are always released.
 
 #include "segue/core/EngineConfig.h"
 #include "segue/core/Error.h"
@@ -52,8 +60,15 @@ struct BusDesc {
 
 enum class SendTap : uint8_t { PostFader, PreFader };
 
+// What a play of a sound that is still loading does when the sound arrives after the frame asked for.
+enum class LatePlay : uint8_t {
+    Start,  // start when it arrives (a VoiceLate event says how late)
+    Reject, // do not start (VoiceRejected, reason Late)
+};
+
 struct PlayParams {
     BusHandle bus{}; // empty = master
+    VoiceGroup group{}; // empty = the engine's default group (setDefaultVoiceGroup), usually none
     double gainDb = 0.0;
     double pan = 0.0;            // -1 (left) .. +1 (right), equal power
     double pitchSemitones = 0.0; // combined with pitchRatio
@@ -67,17 +82,38 @@ struct PlayParams {
     int priority = 0; // larger survives stealing (and the real-voice budget) longer
     VirtualMode whenVirtual = VirtualMode::KeepTime;
     std::optional<InterpolationTier> interpolation; // default: EngineConfig::interpolation
+    LatePlay whenLate = LatePlay::Start; // the sound is still loading and arrives after startFrame
 };
 
 enum class EngineEventType : uint8_t {
     VoiceStarted,
-    VoiceEnded,    // played to its end or stopped
-    VoiceStolen,   // taken for another voice
-    VoiceRejected, // no slot (StealPolicy::Reject), or its sound was not ready
-    QueueOverflow, // `count` commands were dropped because the command queue was full
+    VoiceEnded,    // played to its end or stopped (`reason` says which)
+    VoiceStolen,   // taken for another voice (it fades out and then ends)
+    VoiceRejected, // never started (`reason` says why)
+    QueueOverflow, // `count` commands (or events) were dropped: the overflow list (or event backlog) was full
     StreamStarved, // `count` frames of a stream played as silence
     PluginFault,   // insert `insert` of `bus` returned ProcessStatus::Faulted and is bypassed from now on
+    CommandsLate,  // `count` commands were applied after their frame (at `frame`, the block they met)
+    VoiceLate,     // the voice's sound arrived after its start frame: it started `count` frames late
 };
+
+// Why a voice ended or was rejected.
+enum class VoiceEndReason : uint8_t {
+    None,
+    Finished,     // played to its end
+    Stopped,      // stop(), stopAll(), or a stolen voice's fade ended
+    GroupStopped, // stopGroup() (a scene unloaded)
+    Virtual,      // turned virtual with VirtualMode::Stop
+    BusDestroyed, // its bus was destroyed while it played
+    NoSlot,       // rejected: every slot plays (StealPolicy::Reject) or fades out
+    LoadFailed,   // rejected: its sound could not be loaded
+    Late,         // rejected: its sound arrived after its start frame (LatePlay::Reject)
+    Cancelled,    // rejected: stopped, or its group stopped, before it started
+    UnknownBus,   // rejected: its bus does not exist (destroyed before the voice started)
+    TooManyVoices, // rejected: every voice id the engine can track is alive (see EngineUsage)
+    Dropped,      // rejected: its start command was dropped (the overflow list was full)
+};
+const char* toString(VoiceEndReason reason) noexcept;
 
 struct EngineEvent {
     EngineEventType type;
@@ -86,7 +122,10 @@ struct EngineEvent {
     int64_t count = 0;
     BusHandle bus{};     // PluginFault
     int32_t insert = -1; // PluginFault: index in the bus's insert chain
+    VoiceEndReason reason = VoiceEndReason::None; // VoiceEnded, VoiceRejected
 };
+
+enum class SoundState : uint8_t { Unknown, Loading, Ready, Failed };
 
 struct BusMeter {
     float peak = 0.0f; // linear, largest |sample| of the last metered window (about 50 ms)
@@ -100,13 +139,31 @@ struct EngineStats {
     int64_t voicesStarted = 0;
     int64_t voicesStolen = 0;
     int64_t voicesRejected = 0;
-    int64_t commandsDropped = 0; // command queue full (never blocks)
-    int64_t eventsDropped = 0;   // event queue full
+    int64_t commandsDropped = 0;  // overflow list full too (never blocks): each one reported
+    int64_t commandsDeferred = 0; // waited in the overflow list (the command queue was full)
+    int64_t commandsLate = 0;     // applied after their frame
+    int64_t eventsDropped = 0;    // informational events lost (queue or backlog full); voice ends never are
     int64_t streamStarvedFrames = 0;
     int64_t planSwaps = 0;
     int64_t faultyNodes = 0;        // inserts that reported ProcessStatus::Faulted and are bypassed
     int virtualVoices = 0;          // voices playing virtually now
     int64_t virtualVoiceFrames = 0; // voice-frames advanced without mixing
+};
+
+// What is in use now, for soaks and leak checks: after a scene is unloaded and its fade has rendered,
+// every figure returns to what it was before the scene was loaded.
+struct EngineUsage {
+    int liveVoiceIds = 0;  // voices the control thread tracks (waiting, playing or fading out)
+    int maxLiveVoiceIds = 0; // the most it can track: voice slots plus command queue capacity
+    int deferredPlays = 0; // plays waiting for their sound to load
+    int buses = 0;         // buses alive, master included
+    int busSlotsFree = 0;  // slots a new bus may take
+    int streamsInUse = 0;  // stream slots open or closing
+    int sounds = 0;        // sounds loaded or loading
+    int nodes = 0;         // insert nodes in bus chains
+    int commandsInFlight = 0; // sent and not yet applied by the audio thread
+    int commandsWaiting = 0;  // in the overflow list
+    int voiceGroups = 0;      // groups with live voices
 };
 
 // What an Engine allocated at creation, by part (bytes). Nothing grows while rendering.
@@ -136,10 +193,17 @@ public:
     const EngineConfig& config() const noexcept;
 
     // ---- sounds [control] -------------------------------------------------------------------------
-    // Decodes (or opens for streaming) on the loader thread and waits for it.
+    // Decodes (or opens for streaming) on the loader thread and waits for it: a convenience for tools
+    // and scene loading; a game loop uses loadSoundAsync.
     Result<SoundHandle> loadSound(const std::string& path, const LoadOptions& options = {});
-    // Starts loading and returns at once; play() of a sound that is not ready yet is rejected.
+    // Starts loading and returns at once. play() of a sound still loading returns a handle at once too:
+    // the voice starts when the sound arrives (on its frame if it arrives in time; else as
+    // PlayParams::whenLate says), and is rejected if the load fails. Offline engines wait for the sound
+    // before the block that needs it, so renders stay deterministic.
     SoundHandle loadSoundAsync(const std::string& path, const LoadOptions& options = {});
+    // Never waits: Loading, Ready, Failed (the error in soundError), or Unknown.
+    SoundState soundState(SoundHandle sound);
+    std::optional<Error> soundError(SoundHandle sound) const;
     // Waits for one asynchronous load; returns its error if it failed.
     Result<void> waitForSound(SoundHandle sound);
     // Adopts frames made in memory (a stretched loop, a synthesised sound) as an in-memory sound, ready at
@@ -148,32 +212,38 @@ public:
     Result<SoundHandle> loadSoundFromMemory(std::vector<float> interleaved, int channels, int sampleRate,
                                             const std::string& name);
     Result<SoundInfo> soundInfo(SoundHandle sound) const;
-    // Frees the sound once no voice plays it.
+    // Frees the sound once no voice plays it (plays still waiting for it are rejected).
     void unloadSound(SoundHandle sound);
 
     // ---- buses [control] --------------------------------------------------------------------------
     BusHandle masterBus() const noexcept;
     Result<BusHandle> createBus(const BusDesc& desc);
     Result<BusHandle> findBus(const std::string& name) const;
-    // Removes a bus (not the master): its child buses move to its parent, sends to it are removed and
-    // voices still playing on it continue on the master. Its slot is not reused.
+    // False for a destroyed bus (its handle is stale) and for handles never issued.
+    bool busExists(BusHandle bus) const;
+    // Removes a bus (not the master): its child buses move to its parent, sends to it are removed, and
+    // voices still playing on it end (VoiceEnded, reason BusDestroyed): they never leak onto another bus.
+    // The slot is reused by a later createBus under a new generation, so the old handle stays stale.
     Result<void> destroyBus(BusHandle bus);
     // Rejects a parent or send that would close a routing cycle.
     Result<void> setBusParent(BusHandle bus, BusHandle parent);
     Result<void> setSend(BusHandle from, BusHandle to, double gainDb, SendTap tap = SendTap::PostFader);
     Result<void> removeSend(BusHandle from, BusHandle to);
-    // Replaces the insert chain; each node is prepared here (allocation happens now, not on the audio
-    // thread).
+    // Replaces the insert chain. Nodes new to the engine are prepared here (allocation happens now, not on
+    // the audio thread); a node already in some bus's chain is live on the audio thread and is kept as it
+    // is, never prepared again. A node reporting more latency than EngineConfig::maxLatencySeconds is
+    // refused. On any error the chain is unchanged.
     Result<void> setInserts(BusHandle bus, std::vector<std::shared_ptr<Node>> inserts);
+    // The commands below return false only when the command was dropped (see Backpressure above).
     // Smoothed over gainSmoothingSeconds, or applied exactly at atFrame (>= 0) with a ramp of rampFrames.
-    void setBusGain(BusHandle bus, double gainDb, int64_t atFrame = -1, int64_t rampFrames = -1);
-    void setBusMute(BusHandle bus, bool muted, int64_t atFrame = -1);
-    void setBusSolo(BusHandle bus, bool soloed, int64_t atFrame = -1);
+    bool setBusGain(BusHandle bus, double gainDb, int64_t atFrame = -1, int64_t rampFrames = -1);
+    bool setBusMute(BusHandle bus, bool muted, int64_t atFrame = -1);
+    bool setBusSolo(BusHandle bus, bool soloed, int64_t atFrame = -1);
     // Sets a parameter of insert `insertIndex` of `bus`, at a frame or at the next block.
-    void setInsertParameter(BusHandle bus, int insertIndex, uint32_t parameterId, double value,
+    bool setInsertParameter(BusHandle bus, int insertIndex, uint32_t parameterId, double value,
                             int64_t atFrame = -1);
     // Sends a MIDI message to insert `insertIndex` of `bus`.
-    void sendMidi(BusHandle bus, int insertIndex, const uint8_t (&message)[3], int64_t atFrame = -1);
+    bool sendMidi(BusHandle bus, int insertIndex, const uint8_t (&message)[3], int64_t atFrame = -1);
     BusMeter busMeter(BusHandle bus) const; // [any]
     // How many frames late every path reaches the output: the largest sum of insert latencies
     // (Node::latencyFrames()) along any path from a voice to the master, counting the master's own
@@ -182,13 +252,28 @@ public:
     int outputLatencyFrames() const noexcept;
 
     // ---- voices [control] -------------------------------------------------------------------------
-    // Returns an empty handle when the command queue is full or the sound is unknown (both counted).
+    // Returns an empty handle when the sound is unknown, unloading or failed, when the command is
+    // dropped, or when every trackable voice id is alive (each counted in voicesRejected or
+    // commandsDropped). Never waits, not even for a sound that is still loading.
     VoiceHandle play(SoundHandle sound, const PlayParams& params = {});
-    void stop(VoiceHandle voice, const Fade& fadeOut = {}, int64_t atFrame = -1);
-    void setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame = -1, int64_t rampFrames = -1);
-    void setVoicePan(VoiceHandle voice, double pan, int64_t atFrame = -1, int64_t rampFrames = -1);
-    void setVoicePitch(VoiceHandle voice, double semitones, int64_t atFrame = -1, int64_t rampFrames = -1);
-    void stopAll(const Fade& fadeOut = {}, int64_t atFrame = -1);
+    bool stop(VoiceHandle voice, const Fade& fadeOut = {}, int64_t atFrame = -1);
+    bool setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame = -1, int64_t rampFrames = -1);
+    bool setVoicePan(VoiceHandle voice, double pan, int64_t atFrame = -1, int64_t rampFrames = -1);
+    bool setVoicePitch(VoiceHandle voice, double semitones, int64_t atFrame = -1, int64_t rampFrames = -1);
+    bool stopAll(const Fade& fadeOut = {}, int64_t atFrame = -1);
+    // True from play() until the control thread learns that the voice ended (in update()).
+    bool voiceLive(VoiceHandle voice) const;
+
+    // ---- voice groups [control] -------------------------------------------------------------------
+    VoiceGroup createVoiceGroup();
+    // Stops the group's voices at atFrame (with the fade), cancels its starts that wait in the engine
+    // for a later frame and its plays that wait for a sound; other groups are untouched.
+    bool stopGroup(VoiceGroup group, const Fade& fadeOut = {}, int64_t atFrame = -1);
+    // Live voices of the group (waiting, playing or fading out).
+    int groupVoices(VoiceGroup group) const;
+    // The group play() uses when PlayParams::group is empty; returns the previous one. A scene's timeline
+    // sets its instance's group while it dispatches, so the music and bank modules need not know.
+    VoiceGroup setDefaultVoiceGroup(VoiceGroup group);
 
     // ---- housekeeping [control] -------------------------------------------------------------------
     // Drains audio-thread events, frees retired plans, finished streams and unloaded sounds. Call it
@@ -197,13 +282,15 @@ public:
     // Events since the last call (voice started/ended/stolen, overflows).
     std::vector<EngineEvent> takeEvents();
     EngineStats stats() const;
+    EngineUsage usage() const;
     MemoryFootprint memoryFootprint() const;
     // True when no voice plays and no command waits: a render "until silence" may stop after tails.
     bool idle();
     // Frames rendered so far ([any]).
     int64_t renderedFrames() const noexcept;
     // Offline mode: blocks until every stream holds enough decoded audio for the next `frames` output
-    // frames (or its end). The offline driver calls it before each block, so renders never starve.
+    // frames (or its end), and until the sounds of plays due in those frames have loaded. The offline
+    // driver calls it before each block, so renders never starve and never start a voice late.
     void waitForStreams(int frames);
 
     // ---- rendering [audio] ------------------------------------------------------------------------
@@ -212,6 +299,8 @@ public:
     void render(float* out, int frames) noexcept;
 
     struct Impl;
+    // Tests reach the internals through this (tests/core/engine).
+    Impl& implForTesting() noexcept { return *m_impl; }
 
 private:
     explicit Engine(std::unique_ptr<Impl> impl);

@@ -17,7 +17,8 @@ struct EngineConfig {
     int streamCapacity = 16;      // concurrent disk streams, each with its own ring buffer
     int streamRingFrames = 65536; // ring size per stream
     int64_t streamThresholdFrames = 48000 * 20; // StreamMode::Auto streams sounds longer than this
-    int commandQueueCapacity = 8192;
+    int commandQueueCapacity = 8192;     // commands in flight to the audio thread
+    int commandOverflowCapacity = 65536; // commands waiting on the control side when the queue is full
     int eventQueueCapacity = 8192;
     StealPolicy stealPolicy = StealPolicy::Oldest;
     int64_t stealFadeFrames = 96; // a stolen voice fades out over this many frames (2 ms at 48 kHz)
@@ -30,6 +31,8 @@ struct EngineConfig {
     // At most this many voices are mixed (by priority, then audibility); the rest play virtually. 0 = no
     // budget.
     int realVoiceBudget = 0;
+    // An insert that reports more latency is refused (latency compensation allocates a line per edge).
+    double maxLatencySeconds = 2.0;
     AudioLimits limits{};
 };
 

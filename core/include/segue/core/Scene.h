@@ -149,6 +149,9 @@ public:
 struct SceneInstance {
     std::map<std::string, SoundHandle> sounds;
     std::map<std::string, BusHandle> buses;
+    // The voices of this instance (its timeline, music and banks): Engine::stopGroup stops them and
+    // cancels their starts still waiting, without touching another scene's voices.
+    VoiceGroup group{};
     std::vector<std::shared_ptr<SceneExtension>> extensions; // in registration order
 };
 
@@ -159,10 +162,17 @@ using SceneExtensionFactory =
 // Also registers `section` as with registerSceneSection.
 void registerSceneExtension(const std::string& section, SceneExtensionFactory factory);
 
+struct ApplyOptions {
+    // Prefixed to the engine names of the scene's buses, so that two instances (two scenes that both
+    // have a bus "music", or one scene loaded again while its last instance fades out) never clash.
+    // SceneInstance::buses stays keyed by the scene's own ids.
+    std::string busNamePrefix;
+};
+
 // [control] Loads the sounds and builds the buses of `scene` in `engine`. The engine must run at
 // scene.sampleRate (InvalidArgument otherwise: parse with that rate as the override). The returned
-// buses map also holds "master".
-Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene);
+// buses map also holds "master". The instance gets a voice group of its own.
+Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const ApplyOptions& options = {});
 
 // Plays a scene's timeline into an engine: call before rendering each block, with the engine frame the
 // block ends at; every event whose frame is before it is sent, carrying its frame.

@@ -6,8 +6,10 @@
 
 namespace segue {
 
-// Handles are generation-free ids, unique for the lifetime of an Engine (0 is never issued). A stale or
-// unknown handle is a harmless no-op everywhere.
+// Handles are ids that are never reused while the thing they name is alive (0 is never issued). Sound
+// and voice ids count up (voice ids skip live ids when they wrap at 2^32); a bus id carries its slot and
+// the slot's generation, so a destroyed bus's handle never reaches the bus that takes the slot next. A
+// stale or unknown handle is a harmless no-op everywhere.
 struct SoundHandle {
     uint32_t id = 0;
     bool valid() const { return id != 0; }
@@ -19,9 +21,16 @@ struct VoiceHandle {
     friend bool operator==(VoiceHandle, VoiceHandle) = default;
 };
 struct BusHandle {
-    uint32_t id = 0; // the master bus is id 1
+    uint32_t id = 0; // (generation << 16) | (slot + 1); the master bus is id 1
     bool valid() const { return id != 0; }
     friend bool operator==(BusHandle, BusHandle) = default;
+};
+// A set of voices that end together: the voices of one scene instance. Stopping a group stops its
+// voices and cancels its starts that still wait for their frame, and nothing else.
+struct VoiceGroup {
+    uint32_t id = 0; // 0 = no group
+    bool valid() const { return id != 0; }
+    friend bool operator==(VoiceGroup, VoiceGroup) = default;
 };
 
 enum class FadeCurve : uint8_t {

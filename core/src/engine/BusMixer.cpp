@@ -1,0 +1,262 @@
+// Engine: the bus mixer, [audio] and noexcept. Each block walks the plan in order (every bus before
+// the buses it feeds): a bus's gain and mute automation split at its events, its insert chain (asleep
+// inserts skipped), its pre- and post-fader sends and its parent edge (each through its latency line),
+// and its meter. A bus that nothing reaches costs nothing but keeps its ramps in time.
+#include "EngineImpl.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace segue {
+
+using namespace detail;
+
+void Engine::Impl::recomputeSolo() noexcept {
+    anySolo = false;
+    if (!plan) return;
+    for (const PlanBus& pb : plan->order) {
+        anySolo = anySolo || busState[pb.index].soloed;
+        soloBelow[pb.index] = 0;
+    }
+    // Children come before parents in plan order: a forward pass marks buses with a soloed descendant,
+    // a backward pass marks buses under a soloed ancestor.
+    for (const PlanBus& pb : plan->order) {
+        if (pb.parent != kNoBus && (soloBelow[pb.index] || busState[pb.index].soloed))
+            soloBelow[pb.parent] = 1;
+    }
+    for (size_t i = plan->order.size(); i-- > 0;) {
+        const PlanBus& pb = plan->order[i];
+        underSolo[pb.index] = busState[pb.index].soloed || (pb.parent != kNoBus && underSolo[pb.parent]);
+        soloPath[pb.index] = underSolo[pb.index] || soloBelow[pb.index];
+    }
+}
+
+namespace {
+
+// Fills env[0, n) with the product of a gain ramp and a mute ramp, advancing both.
+void fillBusEnvelope(Ramp& gain, Ramp& mute, float* env, int n) noexcept {
+    for (int i = 0; i < n; ++i)
+        env[i] = float(gain.valueAt(i) * mute.valueAt(i));
+    gain.advance(n);
+    mute.advance(n);
+}
+
+} // namespace
+
+void Engine::Impl::addToBus(uint32_t target, const float* const* src, int frames, float gain,
+                            const float* env, LatencyLine* delay) noexcept {
+    const size_t stride = size_t(config.blockFrames);
+    float* dstBase = touchBus(target, frames);
+    if (delay == nullptr) {
+        for (int c = 0; c < channels; ++c) {
+            float* dst = dstBase + size_t(c) * stride;
+            if (env == nullptr)
+                for (int k = 0; k < frames; ++k)
+                    dst[k] += src[c][k] * gain;
+            else
+                for (int k = 0; k < frames; ++k)
+                    dst[k] += src[c][k] * (env[k] * gain);
+        }
+        return;
+    }
+    float* scratch[2] = {edgeScratch.data(), edgeScratch.data() + stride};
+    for (int c = 0; c < channels; ++c) {
+        if (src == nullptr)
+            std::memset(scratch[c], 0, sizeof(float) * size_t(frames));
+        else if (env == nullptr)
+            for (int k = 0; k < frames; ++k)
+                scratch[c][k] = src[c][k] * gain;
+        else
+            for (int k = 0; k < frames; ++k)
+                scratch[c][k] = src[c][k] * (env[k] * gain);
+    }
+    delay->process(scratch, frames);
+    for (int c = 0; c < channels; ++c) {
+        float* dst = dstBase + size_t(c) * stride;
+        for (int k = 0; k < frames; ++k)
+            dst[k] += scratch[c][k];
+    }
+}
+
+void Engine::Impl::flushEdgeDelays(const PlanBus& pb, int frames) noexcept {
+    if (pb.parentDelay && pb.parentDelay->holdsSignal())
+        addToBus(pb.parent, nullptr, frames, 1.0f, nullptr, pb.parentDelay.get());
+    for (const PlanSend& send : pb.sends)
+        if (send.delay && send.delay->holdsSignal())
+            addToBus(send.target, nullptr, frames, 1.0f, nullptr, send.delay.get());
+}
+
+void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noexcept {
+    const size_t stride = size_t(config.blockFrames);
+    float* env = envelope.data();
+    float* muteEnv = envelope.data() + stride;
+    // Latency compensation of the voices' direct input (children and sends add later, already delayed).
+    for (const PlanBus& pb : plan->order) {
+        if (!pb.voiceDelay || (!busState[pb.index].touched && !pb.voiceDelay->holdsSignal())) continue;
+        float* buffer = touchBus(pb.index, frames);
+        float* chans[2] = {buffer, buffer + stride};
+        pb.voiceDelay->process(chans, frames);
+    }
+    for (const PlanBus& pb : plan->order) {
+        BusRuntime& bus = busState[pb.index];
+        const bool hadInput = bus.touched;
+        bool anyAwake = false;
+        for (size_t i = 0; i < pb.inserts.size(); ++i)
+            anyAwake = anyAwake || bus.insertAwake[i];
+        // An event for an insert wakes it (a note for a sleeping instrument), input or not.
+        for (const BlockNodeEvent& e : blockNodeEvents)
+            anyAwake = anyAwake || e.busIndex == pb.index;
+
+        // Gain and mute automation of this block, split at its events.
+        bool hasEvents = false;
+        for (const BlockBusEvent& e : blockBusEvents)
+            hasEvents = hasEvents || e.busIndex == pb.index;
+        const bool steady = !hasEvents && !bus.gainLinear.moving() && !bus.muteGain.moving();
+
+        if (!hadInput && !(anyAwake && !pb.inserts.empty())) {
+            // Nothing reaches this bus: it costs nothing, but its ramps keep time.
+            if (!steady) {
+                int from = 0;
+                for (const BlockBusEvent& e : blockBusEvents) {
+                    if (e.busIndex != pb.index) continue;
+                    bus.gainLinear.advance(e.offset - from);
+                    bus.muteGain.advance(e.offset - from);
+                    from = e.offset;
+                    if (e.kind == BusEventKind::Gain)
+                        bus.gainLinear.retarget(e.value, e.rampFrames);
+                    else
+                        bus.muteGain.retarget(e.value, e.rampFrames);
+                }
+                bus.gainLinear.advance(frames - from);
+                bus.muteGain.advance(frames - from);
+            }
+            bus.meterFrames += frames;
+            if (bus.meterFrames >= meterWindowFrames) {
+                meters[pb.index].peak.store(0.0f, std::memory_order_relaxed);
+                meters[pb.index].rms.store(0.0f, std::memory_order_relaxed);
+                bus.meterFrames = 0;
+            }
+            if (pb.parent == kNoBus) std::memset(out, 0, sizeof(float) * size_t(frames) * size_t(channels));
+            flushEdgeDelays(pb, frames);
+            continue;
+        }
+        float* buffer = touchBus(pb.index, frames);
+        float* chans[2] = {buffer, buffer + stride};
+
+        // Insert chain. `silent`: the chain's signal at this point is exactly zero (no input reached the
+        // bus and every insert so far slept), so an instrument or a tail upstream wakes what follows it.
+        bool silent = !hadInput;
+        for (size_t i = 0; i < pb.inserts.size(); ++i) {
+            int count = 0;
+            for (const BlockNodeEvent& e : blockNodeEvents)
+                if (e.busIndex == pb.index && e.insertIndex == int32_t(i) &&
+                    count < int(nodeEventScratch.size()))
+                    nodeEventScratch[size_t(count++)] = e.event;
+            if (silent && !bus.insertAwake[i] && count == 0) continue;
+            ProcessContext context;
+            context.inputs = chans;
+            context.outputs = chans;
+            context.channels = channels;
+            context.frames = frames;
+            context.events = nodeEventScratch.data();
+            context.eventCount = count;
+            context.engineFrame = blockStart;
+            context.inputSilent = silent;
+            const ProcessStatus status = pb.inserts[i]->process(context);
+            bus.insertAwake[i] = !(status == ProcessStatus::Sleep);
+            if (status != ProcessStatus::Sleep) silent = false;
+            if (status == ProcessStatus::Faulted) {
+                faultyNodes.fetch_add(1, std::memory_order_relaxed);
+                EngineEvent fault{};
+                fault.type = EngineEventType::PluginFault;
+                fault.frame = blockStart;
+                fault.bus = BusHandle{pb.id};
+                fault.insert = int32_t(i);
+                emit(fault);
+            }
+        }
+
+        // Envelopes: gain * mute, and mute alone for pre-fader sends.
+        if (!steady) {
+            int from = 0;
+            for (const BlockBusEvent& e : blockBusEvents) {
+                if (e.busIndex != pb.index) continue;
+                for (int k = from; k < e.offset; ++k)
+                    muteEnv[k] = float(bus.muteGain.valueAt(k - from));
+                fillBusEnvelope(bus.gainLinear, bus.muteGain, env + from, e.offset - from);
+                from = e.offset;
+                if (e.kind == BusEventKind::Gain)
+                    bus.gainLinear.retarget(e.value, e.rampFrames);
+                else
+                    bus.muteGain.retarget(e.value, e.rampFrames);
+            }
+            for (int k = from; k < frames; ++k)
+                muteEnv[k] = float(bus.muteGain.valueAt(k - from));
+            fillBusEnvelope(bus.gainLinear, bus.muteGain, env + from, frames - from);
+        }
+        const float steadyMute = float(bus.muteGain.value());
+        const float steadyGain = float(bus.gainLinear.value() * bus.muteGain.value());
+
+        for (const PlanSend& send : pb.sends) {
+            if (send.tap != SendTap::PreFader) continue;
+            if (steady)
+                addToBus(send.target, chans, frames, steadyMute * send.gainLinear, nullptr, send.delay.get());
+            else
+                addToBus(send.target, chans, frames, send.gainLinear, muteEnv, send.delay.get());
+        }
+        for (int c = 0; c < channels; ++c) {
+            float* s = chans[c];
+            if (steady) {
+                if (steadyGain != 1.0f)
+                    for (int k = 0; k < frames; ++k)
+                        s[k] *= steadyGain;
+            } else {
+                for (int k = 0; k < frames; ++k)
+                    s[k] *= env[k];
+            }
+        }
+        for (const PlanSend& send : pb.sends)
+            if (send.tap == SendTap::PostFader)
+                addToBus(send.target, chans, frames, send.gainLinear, nullptr, send.delay.get());
+
+        // Meter.
+        float peak = bus.meterPeak;
+        double sum = 0.0;
+        for (int c = 0; c < channels; ++c)
+            for (int k = 0; k < frames; ++k) {
+                const float x = chans[c][k];
+                peak = std::max(peak, std::fabs(x));
+                sum += double(x) * double(x);
+            }
+        bus.meterPeak = peak;
+        bus.meterSumSquares += sum;
+        bus.meterFrames += frames;
+        if (bus.meterFrames >= meterWindowFrames) {
+            meters[pb.index].peak.store(bus.meterPeak, std::memory_order_relaxed);
+            meters[pb.index].rms.store(
+                float(std::sqrt(bus.meterSumSquares / double(bus.meterFrames * channels))),
+                std::memory_order_relaxed);
+            bus.meterPeak = 0.0f;
+            bus.meterSumSquares = 0.0;
+            bus.meterFrames = 0;
+        }
+
+        if (pb.parent != kNoBus) {
+            if (pb.parentDelay) pb.parentDelay->process(chans, frames); // the meter has seen it undelayed
+            float* parent = touchBus(pb.parent, frames);
+            for (int c = 0; c < channels; ++c) {
+                float* dst = parent + size_t(c) * stride;
+                const float* src = chans[c];
+                for (int k = 0; k < frames; ++k)
+                    dst[k] += src[k];
+            }
+        } else {
+            for (int k = 0; k < frames; ++k)
+                for (int c = 0; c < channels; ++c)
+                    out[size_t(k) * size_t(channels) + size_t(c)] = chans[c][k];
+        }
+    }
+}
+
+} // namespace segue

@@ -1,0 +1,258 @@
+// Engine: voices as the control thread knows them ([control]): ids, groups, plays and the commands
+// that reach a voice. A voice is tracked from play() until its one end record arrives from the audio
+// thread (VoiceEndRecord), or until it is rejected here before it ever reached the audio thread.
+#include "EngineImpl.h"
+
+#include "segue/core/Threading.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace segue {
+
+using namespace detail;
+
+uint32_t Engine::Impl::issueVoiceId() {
+    // Ids wrap at 2^32: skip 0 and every id still alive, so a handle never names two voices at once.
+    for (;;) {
+        const uint32_t id = nextVoiceId++;
+        if (nextVoiceId == 0) nextVoiceId = 1;
+        if (id != 0 && liveVoices.count(id) == 0) return id;
+    }
+}
+
+void Engine::Impl::trackVoice(uint32_t id, const VoiceRecord& record) {
+    liveVoices[id] = record;
+    if (record.group != 0) ++groupVoiceCounts[record.group];
+}
+
+void Engine::Impl::untrackVoice(uint32_t id) {
+    auto it = liveVoices.find(id);
+    if (it == liveVoices.end()) return;
+    if (it->second.group != 0) {
+        auto g = groupVoiceCounts.find(it->second.group);
+        if (g != groupVoiceCounts.end() && --g->second <= 0) groupVoiceCounts.erase(g);
+    }
+    liveVoices.erase(it);
+}
+
+void Engine::Impl::rejectOnControl(uint32_t voiceId, VoiceEndReason reason) {
+    auto it = liveVoices.find(voiceId);
+    if (it == liveVoices.end()) return;
+    auto sound = sounds.find(it->second.soundId);
+    if (sound != sounds.end()) --sound->second.activeVoices;
+    untrackVoice(voiceId);
+    voicesRejected.fetch_add(1, std::memory_order_relaxed);
+    EngineEvent event{};
+    event.type = EngineEventType::VoiceRejected;
+    event.voice = VoiceHandle{voiceId};
+    event.frame = renderedFrames.load(std::memory_order_acquire);
+    event.reason = reason;
+    backlog(event);
+}
+
+VoiceEndReason Engine::Impl::startPlay(uint32_t voiceId, uint32_t group, const SoundRecord& record,
+                                       const PlayParams& params) {
+    const SoundData& data = *record.data;
+    int64_t loopEnd = params.loopEndFrame < 0 ? data.frames : std::min(params.loopEndFrame, data.frames);
+    int64_t loopStart = std::clamp<int64_t>(params.loopStartFrame, 0, data.frames);
+    LoopMode loop = params.loop;
+    if (loop == LoopMode::Loop && loopEnd <= loopStart) loop = LoopMode::Once; // empty loop: play once
+    const int64_t offset = std::clamp<int64_t>(params.offsetFrames, 0, data.frames);
+
+    StartVoice a{};
+    a.voiceId = voiceId;
+    a.sound = &data;
+    a.streamSlot = -1;
+    a.bus = params.bus.valid() ? params.bus.id : busHandleId(0, 0);
+    a.gainLinear = dbToLinear(params.gainDb);
+    a.pan = float(std::clamp(params.pan, -1.0, 1.0));
+    a.pitchSemitones = params.pitchSemitones;
+    a.pitchRatio = params.pitchRatio > 0.0 && std::isfinite(params.pitchRatio) ? params.pitchRatio : 1.0;
+    a.loopStart = loopStart;
+    a.loopEnd = loopEnd;
+    a.offsetFrames = offset;
+    a.fadeInFrames = std::max<int64_t>(0, params.fadeIn.frames);
+    a.fadeInCurve = params.fadeIn.curve;
+    a.loop = loop;
+    a.tier = params.interpolation.value_or(config.interpolation);
+    a.priority = params.priority;
+    a.whenVirtual = params.whenVirtual;
+
+    if (data.streamed) {
+        for (auto it = closingStreamSlots.begin(); it != closingStreamSlots.end();) {
+            if (loader->slotClosed(*it)) {
+                freeStreamSlots.push_back(*it);
+                it = closingStreamSlots.erase(it);
+            } else {
+                ++it;
+            }
+        }
+        if (freeStreamSlots.empty()) return VoiceEndReason::NoSlot;
+        const int slot = freeStreamSlots.back();
+        freeStreamSlots.pop_back();
+        const uint32_t generation = ++streamGenerations[size_t(slot)];
+        a.streamSlot = slot;
+        a.streamGeneration = generation;
+        StreamRequest request;
+        request.slot = slot;
+        request.generation = generation;
+        request.path = data.path;
+        request.loop = loop;
+        request.offsetFrames = offset;
+        request.loopStart = loopStart;
+        request.loopEnd = loopEnd;
+        loader->openStream(request);
+    }
+    Command c{};
+    c.frame = params.startFrame;
+    c.group = group;
+    c.body = a;
+    if (!send(c)) {
+        if (a.streamSlot >= 0) {
+            loader->closeStream(a.streamSlot);
+            closingStreamSlots.push_back(a.streamSlot);
+        }
+        return VoiceEndReason::Dropped;
+    }
+    liveVoices[voiceId].streamSlot = a.streamSlot;
+    return VoiceEndReason::None;
+}
+
+VoiceHandle Engine::play(SoundHandle sound, const PlayParams& params) {
+    SEGUE_ASSERT_THREAD(ThreadRole::Control);
+    Impl& m = *m_impl;
+    auto it = m.sounds.find(sound.id);
+    const auto refuse = [&]() -> VoiceHandle {
+        m.voicesRejected.fetch_add(1, std::memory_order_relaxed);
+        return {};
+    };
+    if (it == m.sounds.end() || it->second.unloadRequested) return refuse();
+    SoundRecord& record = it->second;
+    if (record.loading) m.pollLoads(); // takes finished loads into their records, never waits
+    if (!record.loading && !record.data) return refuse();
+    if (int(m.liveVoices.size()) >= m.maxLiveVoiceIds) return refuse();
+
+    const uint32_t group = params.group.valid() ? params.group.id : m.defaultGroup;
+    const uint32_t id = m.issueVoiceId();
+    m.trackVoice(id, VoiceRecord{sound.id, -1, group, record.loading});
+    ++record.activeVoices;
+    if (record.loading) {
+        m.deferredPlays.push_back(DeferredPlay{id, sound.id, group, params});
+        return VoiceHandle{id};
+    }
+    if (const VoiceEndReason refused = m.startPlay(id, group, record, params); refused != VoiceEndReason::None) {
+        --record.activeVoices;
+        m.untrackVoice(id);
+        if (refused != VoiceEndReason::Dropped) m.voicesRejected.fetch_add(1, std::memory_order_relaxed);
+        return {};
+    }
+    return VoiceHandle{id};
+}
+
+namespace {
+Command voiceCommand(const CommandBody& body, int64_t atFrame) {
+    Command c{};
+    c.frame = atFrame;
+    c.body = body;
+    return c;
+}
+
+DeferredPlay* findDeferred(std::vector<DeferredPlay>& plays, uint32_t voiceId) {
+    for (DeferredPlay& p : plays)
+        if (p.voiceId == voiceId) return &p;
+    return nullptr;
+}
+} // namespace
+
+bool Engine::stop(VoiceHandle voice, const Fade& fadeOut, int64_t atFrame) {
+    Impl& m = *m_impl;
+    if (!voice.valid()) return true;
+    auto it = m.liveVoices.find(voice.id);
+    if (it != m.liveVoices.end() && it->second.waiting) {
+        std::erase_if(m.deferredPlays, [&](const DeferredPlay& p) { return p.voiceId == voice.id; });
+        m.rejectOnControl(voice.id, VoiceEndReason::Cancelled);
+        return true;
+    }
+    return m.send(voiceCommand(StopVoice{voice.id, std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
+}
+
+bool Engine::stopAll(const Fade& fadeOut, int64_t atFrame) {
+    Impl& m = *m_impl;
+    std::vector<DeferredPlay> cancelled;
+    cancelled.swap(m.deferredPlays);
+    for (const DeferredPlay& p : cancelled)
+        m.rejectOnControl(p.voiceId, VoiceEndReason::Cancelled);
+    return m.send(voiceCommand(StopAll{std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
+}
+
+bool Engine::setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame, int64_t rampFrames) {
+    Impl& m = *m_impl;
+    if (!voice.valid()) return true;
+    if (DeferredPlay* p = findDeferred(m.deferredPlays, voice.id)) {
+        p->params.gainDb = gainDb;
+        return true;
+    }
+    return m.send(voiceCommand(VoiceGain{voice.id, dbToLinear(gainDb), rampFrames}, atFrame));
+}
+bool Engine::setVoicePan(VoiceHandle voice, double pan, int64_t atFrame, int64_t rampFrames) {
+    Impl& m = *m_impl;
+    if (!voice.valid()) return true;
+    if (DeferredPlay* p = findDeferred(m.deferredPlays, voice.id)) {
+        p->params.pan = std::clamp(pan, -1.0, 1.0);
+        return true;
+    }
+    return m.send(voiceCommand(VoicePan{voice.id, std::clamp(pan, -1.0, 1.0), rampFrames}, atFrame));
+}
+bool Engine::setVoicePitch(VoiceHandle voice, double semitones, int64_t atFrame, int64_t rampFrames) {
+    Impl& m = *m_impl;
+    if (!voice.valid()) return true;
+    if (DeferredPlay* p = findDeferred(m.deferredPlays, voice.id)) {
+        p->params.pitchSemitones = semitones;
+        return true;
+    }
+    return m.send(voiceCommand(VoicePitch{voice.id, semitones, rampFrames}, atFrame));
+}
+
+bool Engine::voiceLive(VoiceHandle voice) const {
+    return voice.valid() && m_impl->liveVoices.count(voice.id) != 0;
+}
+
+// ---- groups ------------------------------------------------------------------------------------
+
+VoiceGroup Engine::createVoiceGroup() {
+    Impl& m = *m_impl;
+    uint32_t id = m.nextGroupId++;
+    if (m.nextGroupId == 0) m.nextGroupId = 1;
+    return VoiceGroup{id};
+}
+
+bool Engine::stopGroup(VoiceGroup group, const Fade& fadeOut, int64_t atFrame) {
+    Impl& m = *m_impl;
+    if (!group.valid()) return true;
+    std::vector<DeferredPlay> kept;
+    std::vector<uint32_t> cancelled;
+    for (DeferredPlay& p : m.deferredPlays) {
+        if (p.group == group.id)
+            cancelled.push_back(p.voiceId);
+        else
+            kept.push_back(std::move(p));
+    }
+    m.deferredPlays = std::move(kept);
+    for (uint32_t id : cancelled)
+        m.rejectOnControl(id, VoiceEndReason::Cancelled);
+    return m.send(voiceCommand(StopGroup{group.id, std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
+}
+
+int Engine::groupVoices(VoiceGroup group) const {
+    auto it = m_impl->groupVoiceCounts.find(group.id);
+    return it == m_impl->groupVoiceCounts.end() ? 0 : it->second;
+}
+
+VoiceGroup Engine::setDefaultVoiceGroup(VoiceGroup group) {
+    const VoiceGroup previous{m_impl->defaultGroup};
+    m_impl->defaultGroup = group.id;
+    return previous;
+}
+
+} // namespace segue
