@@ -146,9 +146,12 @@ if(TARGET segue_capi)
   add_test(NAME capi.api-doc COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/gen-api-doc.py
     ${PROJECT_SOURCE_DIR}/capi/include/segue/segue.h --check ${PROJECT_SOURCE_DIR}/docs/api.md)
   set_tests_properties(capi.c99 capi.exports capi.api-doc PROPERTIES LABELS "capi")
-  add_executable(segue_capi_tests ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiTests.cpp)
+  add_executable(segue_capi_tests ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiTests.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiSessionTests.cpp ${CMAKE_CURRENT_SOURCE_DIR}/capi/GameSessionSoakTests.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
+  target_include_directories(segue_capi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(segue_capi_tests PRIVATE segue::segue Catch2::Catch2WithMain)
-  target_compile_definitions(segue_capi_tests PRIVATE
+  target_compile_definitions(segue_capi_tests PRIVATE SEGUE_LONG_TESTS=$<BOOL:${SEGUE_LONG_TESTS}>
     SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   catch_discover_tests(segue_capi_tests PROPERTIES LABELS "unit;capi")
 endif()

@@ -55,15 +55,17 @@ segue_result segue_scene_load(segue_engine* engine, const char* path, segue_scen
         const uint32_t id = e.nextSceneId;
         // All or nothing: applyScene unloads what it loaded when a check fails. Each instance's buses
         // have engine names of their own, so scenes never clash over a bus id.
+        // Its time 0 is now: the first frame not yet sent ahead (real time) or rendered (offline).
+        const int64_t origin = std::max(e.engine->renderedFrames(), e.dispatchedUntil);
         auto instance = applyScene(*e.engine, scene->desc,
-                                   ApplyOptions{.busNamePrefix = "scene" + std::to_string(id) + "/"});
+                                   ApplyOptions{.busNamePrefix = "scene" + std::to_string(id) + "/", .originFrame = origin});
         if (!instance) return fail(kFunction, instance.error());
         scene->instance = std::move(*instance);
         scene->timeline = std::make_unique<SceneTimeline>(scene->desc, scene->instance);
         scene->id = id;
         ++e.nextSceneId;
-        // An engine that already played: the timeline catches up to the frame already dispatched.
-        if (e.dispatchedUntil > 0) scene->timeline->dispatch(*e.engine, e.dispatchedUntil);
+        // In a running engine the scene starts where dispatching stands: nothing of it is late.
+        if (e.dispatchedUntil > origin) scene->timeline->dispatch(*e.engine, e.dispatchedUntil);
         out_scene->id = scene->id;
         e.scenes.emplace(scene->id, std::move(scene));
         return succeed();

@@ -219,9 +219,9 @@ SEGUE_API segue_result segue_engine_get_usage(segue_engine* engine, segue_engine
 
 /* [control] Loads a scene file (docs/scene-format.md, with optional "music" and "banks" sections and
  * plug-in inserts) into the engine, all or nothing: its sounds, buses and effects, its timeline, its music
- * and its banks. The scene is converted to the engine's sample rate. Its timeline counts engine frames from
- * 0: load a scene before rendering for exact timings (in a running engine the events already due are sent
- * at once, and reported late). Each loaded scene is an instance of its own: its buses, voices and pending
+ * and its banks. The scene is converted to the engine's sample rate. Its timeline, music and banks count
+ * from the frame it is loaded at: the first frame not yet rendered (offline) or not yet sent ahead (real
+ * time, lookahead_frames later), so nothing of a level loaded mid-game is late. Each loaded scene is an instance of its own: its buses, voices and pending
  * starts belong to it, so any number of scenes may be loaded at once, the same file twice included (bus
  * ids are scoped per instance: segue_scene_bus_find). Errors name the file and the place in it (a JSON
  * pointer): SEGUE_ERROR_FILE_NOT_FOUND, _SCENE_SYNTAX, _SCENE_SCHEMA, ... and nothing of the scene stays

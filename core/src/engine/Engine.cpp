@@ -172,6 +172,7 @@ void Engine::Impl::reportDropped(int64_t count) {
 
 bool Engine::Impl::send(Command command) {
     command.sequence = nextSequence++;
+    if (command.frame >= 0) command.frame += frameOrigin;
     // In flight never exceeds the pending heap's room, so the audio thread drains the whole queue at every
     // block start and a command due now is never stuck behind a full heap.
     if (overflow.empty() && inFlight() < uint64_t(config.commandQueueCapacity)) {

@@ -305,6 +305,7 @@ struct Engine::Impl {
     uint32_t nextVoiceId = 1;
     uint32_t nextGroupId = 1;
     uint32_t defaultGroup = 0;
+    int64_t frameOrigin = 0; // added to explicit command frames (setFrameOrigin)
     // streams
     std::vector<int> freeStreamSlots;
     std::vector<int> closingStreamSlots;

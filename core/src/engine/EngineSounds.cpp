@@ -107,6 +107,12 @@ void Engine::unloadSound(SoundHandle sound) {
 
 void Engine::Impl::resolveDeferredPlays(int64_t untilFrame, bool wait) {
     if (deferredPlays.empty()) return;
+    struct OriginScope { // the waiting plays carry absolute frames
+        int64_t& origin;
+        int64_t saved;
+        ~OriginScope() { origin = saved; }
+    } scope{frameOrigin, frameOrigin};
+    frameOrigin = 0;
     const int64_t heard = renderedFrames.load(std::memory_order_acquire);
     std::vector<DeferredPlay> waiting;
     std::vector<DeferredPlay> queue;

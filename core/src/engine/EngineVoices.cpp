@@ -138,7 +138,9 @@ VoiceHandle Engine::play(SoundHandle sound, const PlayParams& params) {
     m.trackVoice(id, VoiceRecord{sound.id, -1, group, record.loading});
     ++record.activeVoices;
     if (record.loading) {
-        m.deferredPlays.push_back(DeferredPlay{id, sound.id, group, params});
+        PlayParams absolute = params; // waits with an absolute start frame (update() sends it at origin 0)
+        if (absolute.startFrame >= 0) absolute.startFrame += m.frameOrigin;
+        m.deferredPlays.push_back(DeferredPlay{id, sound.id, group, absolute});
         return VoiceHandle{id};
     }
     if (const VoiceEndReason refused = m.startPlay(id, group, record, params); refused != VoiceEndReason::None) {
@@ -247,6 +249,12 @@ bool Engine::stopGroup(VoiceGroup group, const Fade& fadeOut, int64_t atFrame) {
 int Engine::groupVoices(VoiceGroup group) const {
     auto it = m_impl->groupVoiceCounts.find(group.id);
     return it == m_impl->groupVoiceCounts.end() ? 0 : it->second;
+}
+
+int64_t Engine::setFrameOrigin(int64_t origin) {
+    const int64_t previous = m_impl->frameOrigin;
+    m_impl->frameOrigin = origin;
+    return previous;
 }
 
 VoiceGroup Engine::setDefaultVoiceGroup(VoiceGroup group) {

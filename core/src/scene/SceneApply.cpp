@@ -95,6 +95,7 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const A
     // ---- 2. sounds ------------------------------------------------------------------------------------
     SceneInstance instance;
     instance.group = engine.createVoiceGroup();
+    instance.originFrame = options.originFrame;
     const auto unloadAll = [&] {
         for (const auto& [id, handle] : instance.sounds)
             engine.unloadSound(handle);

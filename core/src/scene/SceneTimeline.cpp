@@ -72,11 +72,17 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
         return it == m_voices.end() ? VoiceHandle{} : it->second; // an empty handle is a no-op
     };
     // Every voice this scene's events, music and banks start belongs to the instance's group.
-    struct GroupScope {
+    // and counts its frames from the instance's origin.
+    struct Scope {
         Engine& engine;
-        VoiceGroup previous;
-        ~GroupScope() { engine.setDefaultVoiceGroup(previous); }
-    } scope{engine, engine.setDefaultVoiceGroup(m_instance->group)};
+        VoiceGroup group;
+        int64_t origin;
+        ~Scope() {
+            engine.setDefaultVoiceGroup(group);
+            engine.setFrameOrigin(origin);
+        }
+    } scope{engine, engine.setDefaultVoiceGroup(m_instance->group), engine.setFrameOrigin(m_instance->originFrame)};
+    untilFrame -= m_instance->originFrame;
     int sent = 0;
     for (const auto& extension : m_instance->extensions) extension->dispatch(engine, untilFrame);
     while (true) {

@@ -274,6 +274,10 @@ public:
     // The group play() uses when PlayParams::group is empty; returns the previous one. A scene's timeline
     // sets its instance's group while it dispatches, so the music and bank modules need not know.
     VoiceGroup setDefaultVoiceGroup(VoiceGroup group);
+    // While set, every explicit frame a command carries (atFrame, startFrame >= 0) counts from `origin`
+    // rather than from frame 0; returns the previous origin. A scene's timeline sets its instance's origin
+    // while it dispatches, so a level loaded at minute 10 starts its timeline, music and banks then.
+    int64_t setFrameOrigin(int64_t origin);
 
     // ---- housekeeping [control] -------------------------------------------------------------------
     // Drains audio-thread events, frees retired plans, finished streams and unloaded sounds. Call it

@@ -152,6 +152,7 @@ struct SceneInstance {
     // The voices of this instance (its timeline, music and banks): Engine::stopGroup stops them and
     // cancels their starts still waiting, without touching another scene's voices.
     VoiceGroup group{};
+    int64_t originFrame = 0; // ApplyOptions::originFrame
     std::vector<std::shared_ptr<SceneExtension>> extensions; // in registration order
 };
 
@@ -167,6 +168,9 @@ struct ApplyOptions {
     // have a bus "music", or one scene loaded again while its last instance fades out) never clash.
     // SceneInstance::buses stays keyed by the scene's own ids.
     std::string busNamePrefix;
+    // The engine frame of the scene's time 0: its timeline, music and banks count from here (0 on a fresh
+    // engine; a game loading a level later passes the frame it loads at).
+    int64_t originFrame = 0;
 };
 
 // [control] Loads the sounds and builds the buses of `scene` in `engine`. The engine must run at
