@@ -212,3 +212,29 @@ TEST_CASE("capi session: a sound loaded asynchronously plays without waiting", "
     REQUIRE(segue_sound_state_get(e.engine, missing, &state) == SEGUE_OK);
     CHECK(state == SEGUE_SOUND_FAILED);
 }
+
+TEST_CASE("capi session: two engines on two control threads load plug-in scenes at once", "[capi][session]") {
+    // The plug-in registry is process-wide: both threads instantiate through it at the same time.
+    const std::string dir = makeTempDir("capi-two-threads");
+    writeWav(dir + "/loop.wav", sine(220.0, 48000, 24000), 1, 48000);
+    std::ofstream(dir + "/fx.json") << R"({"segue_scene": 1, "sample_rate": 48000, "channels": 2,
+  "sounds": [{"id": "loop", "file": "loop.wav"}],
+  "buses": [{"id": "fx", "inserts": [{"type": "plugin", "id": "org.segue.filter"}, {"type": "plugin", "id": "org.segue.reverb"}]}],
+  "events": [{"time_s": 0.0, "play": "loop", "bus": "fx", "loop": true}]})";
+    const auto run = [&](int* loads) {
+        Engine e;
+        for (int i = 0; i < 20; ++i) {
+            segue_scene scene{};
+            if (segue_scene_load(e.engine, (dir + "/fx.json").c_str(), &scene) != SEGUE_OK) return;
+            e.render(2048);
+            if (segue_scene_unload(e.engine, scene, 0) != SEGUE_OK) return;
+            ++*loads;
+        }
+    };
+    int a = 0, b = 0;
+    std::thread first(run, &a), second(run, &b);
+    first.join();
+    second.join();
+    CHECK(a == 20);
+    CHECK(b == 20);
+}

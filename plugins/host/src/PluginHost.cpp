@@ -390,6 +390,7 @@ void PluginRegistry::addLibrary(const std::shared_ptr<PluginLibrary>& library) {
 }
 
 void PluginRegistry::scan() {
+    std::lock_guard lock(m_mutex);
     m_entries.resize(m_builtinCount);
     m_infos.resize(m_builtinCount);
     m_shadowed.clear();
@@ -415,19 +416,23 @@ void PluginRegistry::scan() {
 }
 
 const std::vector<PluginInfo>& PluginRegistry::plugins() {
+    std::lock_guard lock(m_mutex);
     if (!m_scanned) scan();
     return m_infos;
 }
 const std::vector<PluginInfo>& PluginRegistry::shadowed() {
+    std::lock_guard lock(m_mutex);
     if (!m_scanned) scan();
     return m_shadowed;
 }
 const std::vector<ScanProblem>& PluginRegistry::problems() {
+    std::lock_guard lock(m_mutex);
     if (!m_scanned) scan();
     return m_problems;
 }
 
 const PluginInfo* PluginRegistry::find(const std::string& id) {
+    std::lock_guard lock(m_mutex);
     for (int pass = 0; pass < 2; ++pass) {
         for (const Entry& e : m_entries)
             if (e.info.id == id) return &e.info;
@@ -438,6 +443,7 @@ const PluginInfo* PluginRegistry::find(const std::string& id) {
 }
 
 Result<std::unique_ptr<PluginInstance>> PluginRegistry::instantiate(const std::string& id) {
+    std::lock_guard lock(m_mutex);
     if (!find(id)) return makeError(ErrorCode::NotFound, "no plug-in with id '" + id + "'");
     for (const Entry& e : m_entries)
         if (e.info.id == id) return PluginInstance::create(e.library, id);
@@ -445,6 +451,7 @@ Result<std::unique_ptr<PluginInstance>> PluginRegistry::instantiate(const std::s
 }
 
 Result<std::vector<ParamDesc>> PluginRegistry::parameters(const std::string& id) {
+    std::lock_guard lock(m_mutex);
     for (const auto& [cached, params] : m_paramCache)
         if (cached == id) return params;
     Result<std::unique_ptr<PluginInstance>> instance = instantiate(id);

@@ -123,6 +123,11 @@ Result<void> PluginNode::prepare(const NodePrepare& prepare) {
         m_outputs[size_t(c)] = m_outputStorage.data() + size_t(c) * size_t(m_maxFrames);
     m_inputs.assign(size_t(std::max(m_pluginInputs, 1)), nullptr);
     m_latencyFrames = int(m_instance->latencyFrames());
+    m_bypassChannels = prepare.channels;
+    m_bypassRing.assign(m_instrument ? 0 : size_t(m_latencyFrames) * size_t(prepare.channels), 0.0f);
+    m_bypassPosition = 0;
+    m_framesSinceInput = m_latencyFrames;
+    m_nextEngineFrame = -1;
     const uint32_t tail = m_instance->tailFrames();
     m_tailFrames = tail == SEGUE_TAIL_INFINITE ? INT64_MAX : int64_t(tail);
     return {};
@@ -139,8 +144,58 @@ ProcessStatus PluginNode::fault(const ProcessContext& context, FaultReason reaso
     if (m_instrument)
         for (int c = 0; c < context.channels; ++c)
             std::fill(context.outputs[c], context.outputs[c] + context.frames, 0.0f);
-    // An effect leaves its input in the buffers: bypassed, as if it were not in the chain.
+    // An effect leaves its input in the buffers: bypassed, as if it were a delay of its latency.
+    if (!m_instrument) (void)bypass(context);
     return ProcessStatus::Faulted;
+}
+
+void PluginNode::catchUpSilence(const ProcessContext& context) noexcept {
+    const int64_t gap = m_nextEngineFrame < 0 ? 0 : context.engineFrame - m_nextEngineFrame;
+    m_nextEngineFrame = context.engineFrame + context.frames;
+    if (gap <= 0) return;
+    const int64_t length = m_latencyFrames;
+    for (int c = 0; c < m_bypassChannels; ++c) {
+        float* ring = m_bypassRing.data() + size_t(c) * size_t(length);
+        for (int64_t i = 0; i < std::min(gap, length); ++i) ring[(m_bypassPosition + i) % length] = 0.0f;
+    }
+    m_bypassPosition = (m_bypassPosition + gap) % length;
+    m_framesSinceInput += gap;
+}
+
+void PluginNode::recordInput(const ProcessContext& context) noexcept {
+    if (m_bypassRing.empty()) return;
+    catchUpSilence(context);
+    const int64_t length = m_latencyFrames;
+    const int channels = std::min(context.channels, m_bypassChannels);
+    for (int c = 0; c < channels; ++c) {
+        float* ring = m_bypassRing.data() + size_t(c) * size_t(length);
+        const float* x = context.inputs[c];
+        for (int i = 0; i < context.frames; ++i) ring[(m_bypassPosition + i) % length] = x[i];
+    }
+    m_bypassPosition = (m_bypassPosition + context.frames) % length;
+    m_framesSinceInput = context.inputSilent ? m_framesSinceInput + context.frames : 0;
+}
+
+ProcessStatus PluginNode::bypass(const ProcessContext& context) noexcept {
+    if (m_bypassRing.empty()) return context.inputSilent ? ProcessStatus::Sleep : ProcessStatus::Continue;
+    catchUpSilence(context);
+    if (context.inputSilent && m_framesSinceInput >= m_latencyFrames) return ProcessStatus::Sleep;
+    const int64_t length = m_latencyFrames;
+    const int channels = std::min(context.channels, m_bypassChannels);
+    for (int c = 0; c < channels; ++c) {
+        float* ring = m_bypassRing.data() + size_t(c) * size_t(length);
+        const float* x = context.inputs[c];
+        float* y = context.outputs[c];
+        for (int i = 0; i < context.frames; ++i) {
+            float& cell = ring[(m_bypassPosition + i) % length];
+            const float in = context.inputSilent ? 0.0f : x[i];
+            y[i] = cell;
+            cell = in;
+        }
+    }
+    m_bypassPosition = (m_bypassPosition + context.frames) % length;
+    m_framesSinceInput = context.inputSilent ? m_framesSinceInput + context.frames : 0;
+    return ProcessStatus::Continue;
 }
 
 ProcessStatus PluginNode::process(const ProcessContext& context) noexcept {
@@ -151,7 +206,7 @@ ProcessStatus PluginNode::process(const ProcessContext& context) noexcept {
                 std::fill(context.outputs[c], context.outputs[c] + frames, 0.0f);
             return ProcessStatus::Sleep;
         }
-        return context.inputSilent ? ProcessStatus::Sleep : ProcessStatus::Continue;
+        return bypass(context);
     }
 
     // Events: the transport first, then the engine's events in their order, mapped CCs as parameters.
@@ -246,6 +301,7 @@ ProcessStatus PluginNode::process(const ProcessContext& context) noexcept {
                 return fault(context, std::isfinite(y[i]) ? FaultReason::Runaway : FaultReason::NotFinite);
         }
     }
+    recordInput(context); // before the output overwrites the bus's input in place
     // Channels: the plug-in's channel c feeds the bus's channel c; a mono plug-in feeds every channel,
     // and a mono bus takes the mean of a stereo plug-in's first two.
     if (context.channels == 1 && m_pluginOutputs >= 2) {

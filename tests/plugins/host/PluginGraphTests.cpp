@@ -183,6 +183,29 @@ TEST_CASE("PluginNode: a latency-declaring plug-in reports it, and the engine de
     CHECK((*node)->tailFrames() == 48);
 }
 
+TEST_CASE("PluginNode: a faulted plug-in with latency is bypassed with its delay: the mix stays bit-identical",
+          "[plugins][graph]") {
+    const std::string dir = soundsDir();
+    // A tone through a dry bus and through the 48-frame delay; one delay faults at frame 6000. The engine
+    // compensated the dry path for 48 frames, so the bypass must keep delaying by 48.
+    const auto scene = [](const char* id) {
+        return std::string(R"({"segue_scene": 1,
+      "sounds": [{"id": "tone", "file": "tone.wav"}],
+      "buses": [{"id": "dry"}, {"id": "late", "inserts": [{"type": "plugin", "id": ")") + id + R"("}]}],
+      "events": [{"frame": 100, "play": "tone", "bus": "dry", "pan": -1},
+                 {"frame": 100, "play": "tone", "bus": "late", "pan": 1}]})";
+    };
+    const Render healthy = renderScene(dir, scene("org.segue.test.latency"), 24000, 256);
+    const Render faulty = renderScene(dir, scene("org.segue.test.latency-fault"), 24000, 256);
+    REQUIRE(countFaults(faulty) == 1);
+    REQUIRE(faulty.out.size() == healthy.out.size());
+    size_t differing = 0;
+    for (size_t i = 0; i < healthy.out.size(); ++i)
+        differing += std::memcmp(&healthy.out[i], &faulty.out[i], sizeof(float)) != 0;
+    CHECK(differing == 0); // without the delay, every frame from 5888 on differed
+    CHECK(healthy.at(7000, 1) != 0.0f);
+}
+
 namespace {
 
 // Two buses of music and a third bus with `badInsert` (or none): the mix of the other two must not change.

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <mutex>
 #include <vector>
 
 struct segue_plugin;
@@ -158,7 +159,9 @@ struct ScanProblem {
 
 class PluginRegistry {
 public:
-    // [control] The process-wide registry: built-ins at once, libraries scanned on first need.
+    // [any] The process-wide registry: built-ins at once, libraries scanned on first need. Its functions
+    // may be called from several control threads (two engines, each with its own game thread): they
+    // serialise on one lock. The references and pointers they return stay valid until the next scan().
     static PluginRegistry& global();
     // [any] SEGUE_PLUGIN_PATH's folders, then the default folders.
     static std::vector<std::string> searchPaths();
@@ -189,6 +192,7 @@ private:
     std::vector<std::pair<std::string, std::vector<ParamDesc>>> m_paramCache;
     size_t m_builtinCount = 0;
     bool m_scanned = false;
+    std::recursive_mutex m_mutex; // every member above; find() scans, instantiate() finds
 };
 
 // The built-in plug-ins' factories (plugins/builtin), linked into segue::plugins.

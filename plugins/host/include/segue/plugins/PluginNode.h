@@ -83,6 +83,13 @@ public:
 
 private:
     ProcessStatus fault(const ProcessContext& context, FaultReason reason) noexcept;
+    // A bypassed effect with latency still delays by its latency: the engine compensated every other path
+    // for it, so the rest of the mix stays sample-aligned (and bit-identical) after a fault.
+    ProcessStatus bypass(const ProcessContext& context) noexcept;
+    // Keeps the last m_latencyFrames input frames, so a bypass continues the signal seamlessly.
+    void recordInput(const ProcessContext& context) noexcept;
+    // Blocks the engine skipped (a sleeping insert on silent input) were silence: the ring forgets them.
+    void catchUpSilence(const ProcessContext& context) noexcept;
 
     // Immutable after prepare.
     std::unique_ptr<PluginInstance> m_instance;
@@ -103,6 +110,11 @@ private:
     // Audio thread (CC map also written by learn on the audio thread).
     std::array<int64_t, 16 * 128> m_ccMap{}; // (channel, cc) -> param id + 1, 0 = not mapped
     uint32_t m_eventCount = 0;
+    std::vector<float> m_bypassRing; // channels * m_latencyFrames, planar
+    int m_bypassChannels = 0;
+    int64_t m_bypassPosition = 0;
+    int64_t m_framesSinceInput = 0; // the ring holds signal while this is below m_latencyFrames
+    int64_t m_nextEngineFrame = -1; // the frame after the last block this node saw
     // Shared.
     std::atomic<int64_t> m_learnParam{-1};
     std::atomic<bool> m_faulted{false};
