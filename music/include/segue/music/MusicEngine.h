@@ -1,30 +1,19 @@
 #pragma once
-// MusicEngine: plays a Score through a segue::Engine, on the control thread, above the mixer.
+// MusicEngine: plays a Score through a segue::Engine, on the control thread, above the mixer. A discrete-
+// event simulation over engine frames: every command it issues carries its target frame (never one in the
+// past), so where a transition lands depends only on the score, the actions and the seed (one
+// SeededRandom per engine), never on when advance() is called or on the block size.
 //
-// Aims:
-//   - Frame-exact by construction. The engine is a discrete-event simulation over engine frames: game
-//     actions, cue boundaries, beats, markers and stem updates are processed in frame order, and every
-//     Engine command it issues (play with startFrame, stop with a fade at a frame, setVoiceGain ramps at
-//     frames) carries its target frame, never one in the past. The audio thread applies each at that frame
-//     whatever the block size, so where a transition lands depends only on the score, the actions and the
-//     seed, never on when advance() is called.
-//   - Deterministic: one SeededRandom per engine, seeded from the scene; no wall time anywhere.
-//   - A playing cue anchors a MusicClock at its entry frame (see MusicClock.h for the rounding rule).
-//     Transitions sync to that clock: "next bar" is the first bar line at or after the request (plus the
-//     destination's pickup), clamped to the current cue's exit marker, which is always a sync point.
-//   - Commit point: the next cue after a natural end is chosen `lookahead + longest pickup` before the
-//     exit marker. A request that arrives after a queued cue has started sounding (its pickup) transitions
-//     from that cue; otherwise the queued cue is cancelled.
-//   - MIDI stems: each playback keeps a cursor into its clip and sends every message when the simulation
-//     reaches its frame (the clip's beat through the playing cue's clock, closed form), so a transition
-//     decided later can still silence what comes after it. A playback ends at its natural end (the clip's
-//     end, or exit + tail), at the sync point of a transition without a fade (the end of the fade with
-//     one), or at a stop's fade end: there every note it holds gets its note-off at that exact frame, a
-//     held sustain pedal is lifted and a bent channel re-centred. No note-on is sent at or after it.
-//   - Stingers (policy): placed on the current cue's grid/beat/bar/marker, with their pickup before the sync
-//     point. If the current cue stops being current (its exit, or a scheduled transition) before that sync
-//     point, the stinger is moved to the boundary frame where the next cue enters. A trigger within
-//     `cooldown_s` of the previous sync point of the same stinger is rejected (StingerRejected event).
+// Map (music/src/, one room per concern; MusicEngine.cpp is the coordinator that owns the loop and script):
+//   MusicClock.cpp             the clock a playing cue anchors at its entry frame, and its sync points
+//   engine/CueTimeline.*       cue instances: stems turned into frame-stamped voices, what is queued next
+//   engine/Succession.*        the next cue: containers, selectors, `pick` overrides, the commit point
+//   engine/Transitions.*       transition rules, exit syncs, fades, entries, bridges, and the stop
+//   engine/Stingers.*          stinger sync points, the boundary policy, cooldowns
+//   engine/Stems.*             intensity ramps and the stem gains they drive
+//   engine/MidiPlayer.*        MIDI stems: clips sent to instruments, notes released where a cue ends
+//   engine/EventLog.*          MusicEvents, the bar/beat count, stats, RecordingMusicOutput
+//   engine/MusicSetup.*        the score resolved against the scene's sounds and buses (immutable)
 //
 // Threads: [control] only; the Engine it drives does the audio. MusicOutput calls happen inside advance().
 
