@@ -18,11 +18,15 @@
 
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 #include <utility>
@@ -345,4 +349,50 @@ TEST_CASE("lv2 worker: a scene rendered offline by the engine is the same on eve
         INFO("first difference at sample " << (diff.first - reference.begin()));
         CHECK(diff.first == reference.end());
     }
+}
+
+namespace {
+
+// What is written to stderr (file descriptor 2) while `body` runs: fd 2 goes to a temporary file meanwhile.
+template <class Body> std::string stderrDuring(Body body) {
+    std::fflush(stderr);
+    char path[] = "/tmp/segue-lv2-log-XXXXXX";
+    const int file = mkstemp(path);
+    REQUIRE(file >= 0);
+    const int saved = dup(2);
+    REQUIRE(saved >= 0);
+    dup2(file, 2);
+    body();
+    std::fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    close(file);
+    unlink(path);
+    return text;
+}
+
+} // namespace
+
+TEST_CASE("lv2 log: a worker response or inline work that logs after run() never writes from process() or "
+          "reset()",
+          "[plugins][lv2]") {
+    // Offline, the probe's work() runs inline and its work_response() after each run(), both inside the
+    // process() call, and both log a line through the host's log: the bridge drops them (no I/O on the
+    // audio thread) instead of printing "lv2: worker probe: ..." to stderr.
+    Rig rig(RenderMode::Offline, 512);
+    std::vector<float> first;
+    const std::string written = stderrDuring([&] {
+        (void)rig.block(512, {programChange(64)});  // work(load), then the response installs sample 64
+        (void)rig.block(512, {programChange(32)});  // ... and frees sample 64: work(free) from the response
+        rig.node->reset();                          // [audio]
+        first = rig.block(512, {noteOn()});
+    });
+    CHECK(written.size() == 0);
+    INFO("stderr: " << written);
+    // The work was done: the note plays sample 32 (peak 0.25, -12.04 dBFS) from the block's first frame.
+    REQUIRE(first.size() == 512);
+    CHECK(first[0] == 0.25f);
+    CHECK(rig.allocations == 1 + 1); // the two samples, allocated by work() inside process()
 }

@@ -10,10 +10,15 @@
  *                       installed yet).
  *   port 1 "gain"     control input 0..1 (default 1), multiplies the output.
  *   port 2 "out"      audio output.
+ *
+ * With the host's log (optional), work() and work_response() each log one line, so the tests can see that
+ * nothing reaches stderr from inside the host's process() call (a response is delivered there, and
+ * offline, work is done there).
  */
 #include <lv2/atom/atom.h>
 #include <lv2/atom/util.h>
 #include <lv2/core/lv2.h>
+#include <lv2/log/log.h>
 #include <lv2/midi/midi.h>
 #include <lv2/urid/urid.h>
 #include <lv2/worker/worker.h>
@@ -42,6 +47,8 @@ typedef struct Job {
 
 typedef struct Probe {
     LV2_Worker_Schedule* schedule;
+    LV2_Log_Log* log; /* may be NULL */
+    LV2_URID logNote;
     LV2_URID midiEvent;
     const LV2_Atom_Sequence* control;
     const float* gain;
@@ -56,7 +63,9 @@ static LV2_Handle instantiate(const LV2_Descriptor* descriptor, double rate, con
     (void)descriptor, (void)rate, (void)bundle;
     LV2_URID_Map* map = NULL;
     LV2_Worker_Schedule* schedule = NULL;
+    LV2_Log_Log* log = NULL;
     for (int i = 0; features && features[i]; ++i) {
+        if (!strcmp(features[i]->URI, LV2_LOG__log)) log = (LV2_Log_Log*)features[i]->data;
         if (!strcmp(features[i]->URI, LV2_URID__map)) map = (LV2_URID_Map*)features[i]->data;
         if (!strcmp(features[i]->URI, LV2_WORKER__schedule))
             schedule = (LV2_Worker_Schedule*)features[i]->data;
@@ -65,6 +74,8 @@ static LV2_Handle instantiate(const LV2_Descriptor* descriptor, double rate, con
     Probe* self = (Probe*)calloc(1, sizeof(Probe));
     if (!self) return NULL;
     self->schedule = schedule;
+    self->log = log;
+    self->logNote = map->map(map->handle, LV2_LOG__Note);
     self->midiEvent = map->map(map->handle, LV2_MIDI__MidiEvent);
     return (LV2_Handle)self;
 }
@@ -119,10 +130,11 @@ static void run(LV2_Handle instance, uint32_t frames) {
 
 static LV2_Worker_Status work(LV2_Handle instance, LV2_Worker_Respond_Function respond,
                               LV2_Worker_Respond_Handle handle, uint32_t size, const void* data) {
-    (void)instance;
+    Probe* self = (Probe*)instance;
     if (size != sizeof(Job) || !data) return LV2_WORKER_ERR_UNKNOWN;
     Job job;
     memcpy(&job, data, sizeof job);
+    if (self->log) self->log->printf(self->log->handle, self->logNote, "worker probe: work (job %u)\n", job.kind);
     if (job.kind == JOB_FREE) {
         free(job.sample);
         return LV2_WORKER_SUCCESS;
@@ -146,6 +158,7 @@ static LV2_Worker_Status workResponse(LV2_Handle instance, uint32_t size, const 
     if (size != sizeof(Sample*) || !data) return LV2_WORKER_ERR_UNKNOWN;
     Sample* old = self->sample;
     memcpy(&self->sample, data, sizeof self->sample);
+    if (self->log) self->log->printf(self->log->handle, self->logNote, "worker probe: sample installed\n");
     self->playing = false; /* a new sample waits for its note */
     if (old) {
         const Job job = {JOB_FREE, 0, old};
