@@ -8,9 +8,7 @@ add_library(segue_music STATIC ${SEGUE_MUSIC_SOURCES})
 add_library(segue::music ALIAS segue_music)
 target_include_directories(segue_music
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
-  # The scene parser's JSON walker (core/src/scene/SceneJson.h) is reused for the "music" section.
-          ${PROJECT_SOURCE_DIR}/core/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(segue_music
   PUBLIC segue::core
   PRIVATE PkgConfig::SNDFILE PkgConfig::RUBBERBAND nlohmann_json::nlohmann_json)

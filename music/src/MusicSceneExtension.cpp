@@ -171,9 +171,13 @@ Result<std::unique_ptr<SceneExtension>> createExtension(Engine& engine, const Sc
 
 } // namespace
 
+void registerSceneExtensions(SceneRegistry& registry) {
+    registry.registerExtension("music", createExtension);
+}
+
 void registerSceneExtensions() {
     static std::once_flag once;
-    std::call_once(once, [] { registerSceneExtension("music", createExtension); });
+    std::call_once(once, [] { registerSceneExtensions(SceneRegistry::global()); });
 }
 
 MusicEngine* findMusicEngine(const SceneInstance& instance) {

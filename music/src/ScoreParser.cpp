@@ -2,8 +2,9 @@
 // parser's JSON walker, so messages read "<file>: /music/cues/2/tempo_bpm: expected ..., found ...".
 #include "segue/music/MusicScene.h"
 
+#include "EventScript.h"
 #include "midi/MidiSceneClip.h"
-#include "scene/SceneJson.h"
+#include "segue/core/scene/SceneJson.h"
 #include "segue/music/banks/Bank.h"
 #include "segue/music/midi/MidiFile.h"
 
@@ -20,30 +21,12 @@
 
 namespace segue::music {
 
+namespace {
+
 using scene::Json;
 using scene::ObjectView;
 using scene::SceneContext;
 using scene::SceneFailure;
-
-int Score::findCue(const std::string& id) const {
-    for (size_t i = 0; i < cues.size(); ++i)
-        if (cues[i].id == id) return int(i);
-    return -1;
-}
-
-int Score::findStinger(const std::string& id) const {
-    for (size_t i = 0; i < stingers.size(); ++i)
-        if (stingers[i].id == id) return int(i);
-    return -1;
-}
-
-int Score::findCategory(const std::string& name) const {
-    for (const auto& entry : categories)
-        if (entry.first == name) return entry.second;
-    return -1;
-}
-
-namespace {
 
 const std::vector<std::string> kCurveNames = {"linear", "equal_power", "s_curve", "exponential"};
 const std::vector<std::string> kExitNames = {"immediate", "next_grid",   "next_beat",
@@ -782,40 +765,9 @@ Result<Score> parseScore(const SceneDesc& scene) {
     }
 }
 
-Result<std::vector<ScriptAction>> parseEventScript(const std::string& text, const std::string& path,
-                                                   const Score& score, int sampleRate,
-                                                   double* durationSeconds) {
-    const SceneContext context(path);
-    Json root;
-    try {
-        root = Json::parse(text);
-    } catch (const Json::exception& e) { // parse_error, or out_of_range for a number beyond double
-        return makeError(ErrorCode::SceneSyntax, path + ": malformed JSON: " + e.what());
-    }
-    try {
-        const ObjectView v(context, root, "", {"segue_music_script", "duration_s", "events"},
-                           "an event script");
-        const Json* version = v.find("segue_music_script");
-        if (!version || !version->is_number_integer() || version->get<int64_t>() != kMusicScriptVersion)
-            context.expected("/segue_music_script", "music script format version 1",
-                             version ? scene::describeJson(*version) : "nothing");
-        const double duration = v.number("duration_s", 0.0, 0.0, 1e7, "seconds");
-        if (durationSeconds) *durationSeconds = duration;
-        const Json* events = v.array("events", "script actions");
-        if (!events) return std::vector<ScriptAction>{};
-        return ScoreParser::parseActions(context, *events, "/events", score, sampleRate);
-    } catch (const SceneFailure& failure) {
-        return failure.error;
-    }
-}
-
-Result<std::vector<ScriptAction>> loadEventScript(const std::string& path, const Score& score, int sampleRate,
-                                                  double* durationSeconds) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return makeError(ErrorCode::FileNotFound, path + ": cannot open the event script");
-    std::stringstream text;
-    text << in.rdbuf();
-    return parseEventScript(text.str(), path, score, sampleRate, durationSeconds);
+std::vector<ScriptAction> parseScriptActions(const scene::SceneContext& context, const scene::Json& events,
+                                             const std::string& pointer, const Score& score, int sampleRate) {
+    return ScoreParser::parseActions(context, events, pointer, score, sampleRate);
 }
 
 } // namespace segue::music

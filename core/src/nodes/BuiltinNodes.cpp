@@ -79,7 +79,12 @@ Result<uint32_t> checkBuiltinParameter(const std::string& type, const std::strin
 namespace segue {
 
 Result<std::shared_ptr<Node>> createBuiltinNode(const SceneInsert& insert, const std::string& where) {
-    if (const NodeFactory* factory = findNodeFactory(insert.type)) return (*factory)(insert, where);
+    return createBuiltinNode(insert, where, SceneRegistry::global());
+}
+
+Result<std::shared_ptr<Node>> createBuiltinNode(const SceneInsert& insert, const std::string& where,
+                                                const SceneRegistry& registry) {
+    if (const NodeFactory* factory = registry.findNodeFactory(insert.type)) return (*factory)(insert, where);
     std::unique_ptr<nodes::BuiltinNode> node = nodes::makeBuiltinNode(insert.type);
     if (!node) {
         std::string types;

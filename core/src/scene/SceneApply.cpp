@@ -12,7 +12,6 @@
 
 #include "segue/core/Scene.h"
 
-#include "scene/SceneRegistry.h"
 
 #include <filesystem>
 #include <set>
@@ -33,6 +32,10 @@ Error prefixed(const SceneDesc& scene, const std::string& pointer, const Error& 
 } // namespace
 
 Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
+    return applyScene(engine, scene, SceneRegistry::global());
+}
+
+Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const SceneRegistry& registry) {
     const EngineConfig& config = engine.config();
     if (config.sampleRate != scene.sampleRate)
         return makeError(
@@ -66,7 +69,8 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
     for (size_t i = 0; i < scene.buses.size(); ++i) {
         for (size_t j = 0; j < scene.buses[i].inserts.size(); ++j) {
             const std::string where = busPointer(scene, i) + "/inserts/" + std::to_string(j);
-            Result<std::shared_ptr<Node>> node = createBuiltinNode(scene.buses[i].inserts[j], where);
+            Result<std::shared_ptr<Node>> node =
+                createBuiltinNode(scene.buses[i].inserts[j], where, registry);
             if (!node) return makeError(node.error().code, scene.path + ": " + node.error().message);
             if (Result<void> prepared = (*node)->prepare(prepare); !prepared)
                 return prefixed(scene, where, prepared.error());
@@ -168,7 +172,7 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene) {
         }
     }
     // ---- 4. modules' extensions (music, banks ...) -----------------------------------------------------
-    for (const auto& [section, factory] : registeredSceneExtensions()) {
+    for (const auto& [section, factory] : registry.extensions()) {
         if (!scene.sections.count(section)) continue;
         Result<std::unique_ptr<SceneExtension>> extension = factory(engine, scene, instance);
         if (!extension) {

@@ -1,91 +1,117 @@
-// The registry of scene sections and node types that modules add to the scene format.
+// The registry of scene sections and node types that modules add to the scene format: SceneRegistry
+// values, the process-wide one, and the free functions that register into that one.
 #include "segue/core/Scene.h"
-#include "scene/SceneRegistry.h"
 
 #include <algorithm>
 #include <mutex>
 
 namespace segue {
 
-namespace {
-
-struct Registry {
-    std::mutex mutex;
+struct SceneRegistry::State {
+    mutable std::mutex mutex;
     std::vector<std::string> sections;
     std::map<std::string, NodeFactory> nodeTypes;
     std::map<std::string, NodeParameterResolver> parameterResolvers;
     std::vector<std::pair<std::string, SceneExtensionFactory>> extensions;
 };
 
-Registry& registry() {
-    static Registry instance;
+SceneRegistry::SceneRegistry() : m_state(std::make_unique<State>()) {}
+SceneRegistry::~SceneRegistry() = default;
+
+SceneRegistry& SceneRegistry::global() {
+    static SceneRegistry instance;
     return instance;
 }
 
-} // namespace
-
-void registerSceneSection(const std::string& key) {
-    Registry& r = registry();
-    std::lock_guard lock(r.mutex);
-    if (std::find(r.sections.begin(), r.sections.end(), key) == r.sections.end()) r.sections.push_back(key);
+void SceneRegistry::registerSection(const std::string& key) {
+    std::lock_guard lock(m_state->mutex);
+    std::vector<std::string>& sections = m_state->sections;
+    if (std::find(sections.begin(), sections.end(), key) == sections.end()) sections.push_back(key);
 }
 
-void registerNodeType(const std::string& type, NodeFactory factory) {
-    Registry& r = registry();
-    std::lock_guard lock(r.mutex);
-    r.nodeTypes[type] = std::move(factory);
+void SceneRegistry::registerNodeType(const std::string& type, NodeFactory factory) {
+    std::lock_guard lock(m_state->mutex);
+    m_state->nodeTypes[type] = std::move(factory);
 }
 
-void registerNodeParameters(const std::string& type, NodeParameterResolver resolver) {
-    Registry& r = registry();
-    std::lock_guard lock(r.mutex);
-    r.parameterResolvers[type] = std::move(resolver);
+void SceneRegistry::registerNodeParameters(const std::string& type, NodeParameterResolver resolver) {
+    std::lock_guard lock(m_state->mutex);
+    m_state->parameterResolvers[type] = std::move(resolver);
 }
 
-const NodeParameterResolver* findNodeParameterResolver(const std::string& type) {
-    Registry& r = registry();
-    std::lock_guard lock(r.mutex);
-    const auto it = r.parameterResolvers.find(type);
-    return it == r.parameterResolvers.end() ? nullptr : &it->second;
-}
-
-void registerSceneExtension(const std::string& section, SceneExtensionFactory factory) {
-    registerSceneSection(section);
-    Registry& r = registry();
-    std::lock_guard lock(r.mutex);
-    for (auto& entry : r.extensions)
+void SceneRegistry::registerExtension(const std::string& section, SceneExtensionFactory factory) {
+    registerSection(section);
+    std::lock_guard lock(m_state->mutex);
+    for (auto& entry : m_state->extensions)
         if (entry.first == section) {
             entry.second = std::move(factory);
             return;
         }
-    r.extensions.emplace_back(section, std::move(factory));
+    m_state->extensions.emplace_back(section, std::move(factory));
 }
 
-std::vector<std::pair<std::string, SceneExtensionFactory>> registeredSceneExtensions() {
-    Registry& r = registry();
-    std::lock_guard lock(r.mutex);
-    return r.extensions;
+std::vector<std::string> SceneRegistry::sections() const {
+    std::lock_guard lock(m_state->mutex);
+    return m_state->sections;
 }
 
-std::vector<std::string> registeredSceneSections() {
-    Registry& r = registry();
-    std::lock_guard lock(r.mutex);
-    return r.sections;
-}
-
-std::vector<std::string> registeredNodeTypes() {
-    Registry& r = registry();
-    std::lock_guard lock(r.mutex);
+std::vector<std::string> SceneRegistry::nodeTypes() const {
+    std::lock_guard lock(m_state->mutex);
     std::vector<std::string> types;
-    for (const auto& entry : r.nodeTypes) types.push_back(entry.first);
+    for (const auto& entry : m_state->nodeTypes)
+        types.push_back(entry.first);
     return types;
 }
 
+const NodeFactory* SceneRegistry::findNodeFactory(const std::string& type) const {
+    std::lock_guard lock(m_state->mutex);
+    const auto it = m_state->nodeTypes.find(type);
+    return it == m_state->nodeTypes.end() ? nullptr : &it->second; // map nodes are stable
+}
+
+const NodeParameterResolver* SceneRegistry::findNodeParameterResolver(const std::string& type) const {
+    std::lock_guard lock(m_state->mutex);
+    const auto it = m_state->parameterResolvers.find(type);
+    return it == m_state->parameterResolvers.end() ? nullptr : &it->second;
+}
+
+std::vector<std::pair<std::string, SceneExtensionFactory>> SceneRegistry::extensions() const {
+    std::lock_guard lock(m_state->mutex);
+    return m_state->extensions;
+}
+
+// ---- the process-wide registry ---------------------------------------------------------------------
+
+void registerSceneSection(const std::string& key) {
+    SceneRegistry::global().registerSection(key);
+}
+
+void registerNodeType(const std::string& type, NodeFactory factory) {
+    SceneRegistry::global().registerNodeType(type, std::move(factory));
+}
+
+void registerNodeParameters(const std::string& type, NodeParameterResolver resolver) {
+    SceneRegistry::global().registerNodeParameters(type, std::move(resolver));
+}
+
+const NodeParameterResolver* findNodeParameterResolver(const std::string& type) {
+    return SceneRegistry::global().findNodeParameterResolver(type);
+}
+
+void registerSceneExtension(const std::string& section, SceneExtensionFactory factory) {
+    SceneRegistry::global().registerExtension(section, std::move(factory));
+}
+
+std::vector<std::string> registeredSceneSections() {
+    return SceneRegistry::global().sections();
+}
+
+std::vector<std::string> registeredNodeTypes() {
+    return SceneRegistry::global().nodeTypes();
+}
+
 const NodeFactory* findNodeFactory(const std::string& type) {
-    Registry& r = registry();
-    std::lock_guard lock(r.mutex);
-    const auto it = r.nodeTypes.find(type);
-    return it == r.nodeTypes.end() ? nullptr : &it->second; // map nodes are stable
+    return SceneRegistry::global().findNodeFactory(type);
 }
 
 } // namespace segue

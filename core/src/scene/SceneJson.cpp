@@ -1,4 +1,4 @@
-#include "scene/SceneJson.h"
+#include "segue/core/scene/SceneJson.h"
 
 #include "nodes/BuiltinNodes.h"
 

@@ -7,7 +7,7 @@
 // Threads: [control].
 
 #include "nodes/BuiltinNodes.h"
-#include "scene/SceneJson.h"
+#include "segue/core/scene/SceneJson.h"
 #include "segue/core/Scene.h"
 
 #include <algorithm>
@@ -253,7 +253,7 @@ struct BusPointers {
     std::vector<std::string> sendTargets;
 };
 
-std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
+std::vector<SceneInsert> parseInserts(const ObjectView& owner, const SceneRegistry& registry) {
     std::vector<SceneInsert> inserts;
     const Json* list = owner.array("inserts", "a list of inserts");
     if (!list) return inserts;
@@ -265,7 +265,8 @@ std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
         const Json& raw = (*list)[i];
         if (raw.is_object()) {
             const auto type = raw.find("type");
-            if (type != raw.end() && type->is_string() && findNodeFactory(type->get<std::string>())) {
+            if (type != raw.end() && type->is_string() &&
+                registry.findNodeFactory(type->get<std::string>())) {
                 // A module's node type: its factory checks the rest when the scene is applied.
                 SceneInsert insert;
                 insert.type = type->get<std::string>();
@@ -279,7 +280,7 @@ std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
         insert.type = item.requiredString("type", "a node type");
         insert.json = raw.dump();
         std::vector<std::string> types = nodes::builtinNodeTypes();
-        for (const std::string& t : registeredNodeTypes())
+        for (const std::string& t : registry.nodeTypes())
             types.push_back(t);
         if (std::find(types.begin(), types.end(), insert.type) == types.end())
             context.fail(item.child("type"), "unknown node type '" + insert.type + "'; expected one of " +
@@ -308,7 +309,7 @@ std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
     return inserts;
 }
 
-SceneBus parseBus(const ObjectView& bus, BusPointers& pointers) {
+SceneBus parseBus(const ObjectView& bus, BusPointers& pointers, const SceneRegistry& registry) {
     SceneBus out;
     out.id = bus.requiredString("id", "a bus id");
     if (out.id == "master")
@@ -338,7 +339,7 @@ SceneBus parseBus(const ObjectView& bus, BusPointers& pointers) {
             pointers.sendTargets.push_back(send.child("to"));
         }
     }
-    out.inserts = parseInserts(bus);
+    out.inserts = parseInserts(bus, registry);
     return out;
 }
 
@@ -424,8 +425,8 @@ struct EventSource {
 
 class EventParser {
 public:
-    EventParser(const SceneContext& context, const SceneDesc& desc, int rate)
-        : m_context(context), m_desc(desc), m_rate(rate) {
+    EventParser(const SceneContext& context, const SceneDesc& desc, int rate, const SceneRegistry& registry)
+        : m_context(context), m_desc(desc), m_registry(registry), m_rate(rate) {
         m_busIds.push_back("master");
         for (const SceneBus& b : desc.buses)
             if (b.id != "master") m_busIds.push_back(b.id);
@@ -641,7 +642,7 @@ private:
         const std::vector<nodes::BuiltinParameter> params = nodes::builtinParameters(target.type);
         NodeParameterRef ref;
         if (params.empty()) {
-            const NodeParameterResolver* resolver = findNodeParameterResolver(target.type);
+            const NodeParameterResolver* resolver = m_registry.findNodeParameterResolver(target.type);
             if (!resolver)
                 m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" +
                                                         target.type + "' (the node type has no parameters)");
@@ -690,6 +691,7 @@ public:
 private:
     const SceneContext& m_context;
     const SceneDesc& m_desc;
+    const SceneRegistry& m_registry;
     int m_rate;
     std::vector<std::string> m_busIds;
     std::vector<std::string> m_soundIds;
@@ -698,7 +700,8 @@ private:
 
 // ---- the whole scene ------------------------------------------------------------------------------------
 
-SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, int sampleRateOverride) {
+SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, int sampleRateOverride,
+                            const SceneRegistry& registry) {
     const SceneContext context(path);
     if (sampleRateOverride != 0 &&
         (sampleRateOverride < kMinSampleRate || sampleRateOverride > kMaxSampleRate))
@@ -721,7 +724,7 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
 
     std::vector<std::string> topKeys{"segue_scene",   "sample_rate", "channels", "duration_s", "seed",
                                      "interpolation", "sounds",      "buses",    "master",     "events"};
-    const std::vector<std::string> sectionKeys = registeredSceneSections();
+    const std::vector<std::string> sectionKeys = registry.sections();
     topKeys.insert(topKeys.end(), sectionKeys.begin(), sectionKeys.end());
     const ObjectView top(context, root, "", topKeys, "a scene");
     SceneDesc desc;
@@ -769,7 +772,7 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
             const ObjectView bus(context, (*buses)[i], pointer,
                                  {"id", "parent", "gain_db", "muted", "solo", "sends", "inserts"}, "a bus");
             BusPointers pointers;
-            SceneBus b = parseBus(bus, pointers);
+            SceneBus b = parseBus(bus, pointers, registry);
             for (size_t j = 0; j < desc.buses.size(); ++j)
                 if (desc.buses[j].id == b.id)
                     context.expected(bus.child("id"), "a unique bus id",
@@ -788,12 +791,12 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         m.parent.clear();
         m.gainDb = view.number("gain_db", 0.0, kMinGainDb, kMaxGainDb, "dB");
         m.muted = view.boolean("muted", false);
-        m.inserts = parseInserts(view);
+        m.inserts = parseInserts(view, registry);
         desc.buses.push_back(std::move(m));
     }
 
     if (const Json* events = top.array("events", "a list of events")) {
-        EventParser parser(context, desc, rate);
+        EventParser parser(context, desc, rate, registry);
         std::vector<std::string> voicePointers;
         for (size_t i = 0; i < events->size(); ++i) {
             std::string voicePointer;
@@ -851,8 +854,13 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
 } // namespace
 
 Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path, int sampleRateOverride) {
+    return parseScene(jsonText, path, sampleRateOverride, SceneRegistry::global());
+}
+
+Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path, int sampleRateOverride,
+                             const SceneRegistry& registry) {
     try {
-        return parseSceneOrThrow(jsonText, path, sampleRateOverride);
+        return parseSceneOrThrow(jsonText, path, sampleRateOverride, registry);
     } catch (SceneFailure& failure) {
         return std::move(failure.error);
     } catch (const std::exception& e) { // nlohmann type errors would be a bug of this parser
@@ -861,6 +869,11 @@ Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& pat
 }
 
 Result<SceneDesc> loadSceneFile(const std::string& path, int sampleRateOverride) {
+    return loadSceneFile(path, sampleRateOverride, SceneRegistry::global());
+}
+
+Result<SceneDesc> loadSceneFile(const std::string& path, int sampleRateOverride,
+                                const SceneRegistry& registry) {
     namespace fs = std::filesystem;
     std::error_code ec;
     const fs::file_status status = fs::status(path, ec);
@@ -877,7 +890,7 @@ Result<SceneDesc> loadSceneFile(const std::string& path, int sampleRateOverride)
     std::ostringstream text;
     text << file.rdbuf();
     if (file.bad()) return makeError(ErrorCode::FileUnreadable, path + ": cannot read the scene file");
-    return parseScene(text.str(), path, sampleRateOverride);
+    return parseScene(text.str(), path, sampleRateOverride, registry);
 }
 
 } // namespace segue

@@ -3,7 +3,7 @@
 // extension that plays it.
 #include "segue/music/banks/BankScene.h"
 
-#include "scene/SceneJson.h"
+#include "segue/core/scene/SceneJson.h"
 
 #include <algorithm>
 #include <cmath>
@@ -308,20 +308,21 @@ Result<BankSet> parseBanks(const SceneDesc& scene, const SceneInstance& instance
     }
 }
 
+void registerBankSceneExtension(SceneRegistry& registry) {
+    registry.registerExtension(
+        "banks", [](Engine& engine, const SceneDesc& scene,
+                    const SceneInstance& instance) -> Result<std::unique_ptr<SceneExtension>> {
+            auto set = parseBanks(scene, instance, engine);
+            if (!set) return std::move(set).error();
+            auto extension =
+                std::make_unique<BankSceneExtension>(engine, std::make_shared<const BankSet>(std::move(*set)));
+            if (auto ok = extension->init(); !ok) return std::move(ok).error();
+            return std::unique_ptr<SceneExtension>(std::move(extension));
+        });
+}
+
 void registerBankSceneExtension() {
-    static const bool registered = [] {
-        registerSceneExtension(
-            "banks", [](Engine& engine, const SceneDesc& scene,
-                        const SceneInstance& instance) -> Result<std::unique_ptr<SceneExtension>> {
-                auto set = parseBanks(scene, instance, engine);
-                if (!set) return std::move(set).error();
-                auto extension =
-                    std::make_unique<BankSceneExtension>(engine, std::make_shared<const BankSet>(std::move(*set)));
-                if (auto ok = extension->init(); !ok) return std::move(ok).error();
-                return std::unique_ptr<SceneExtension>(std::move(extension));
-            });
-        return true;
-    }();
+    static const bool registered = (registerBankSceneExtension(SceneRegistry::global()), true);
     (void)registered;
 }
 

@@ -3,7 +3,7 @@
 // core scene parser's JSON walker: failures throw SceneFailure with "<file>: <pointer>: expected ...".
 //
 // Threads: [control].
-#include "scene/SceneJson.h"
+#include "segue/core/scene/SceneJson.h"
 #include "segue/music/MusicClock.h"
 #include "segue/music/midi/MidiClip.h"
 

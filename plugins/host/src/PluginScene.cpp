@@ -192,12 +192,14 @@ const char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz01
 
 } // namespace
 
+void registerSceneTypes(SceneRegistry& registry) {
+    registry.registerNodeType("plugin", &createPluginNode);
+    registry.registerNodeParameters("plugin", &resolvePluginParameter);
+}
+
 void registerSceneTypes() {
     static std::once_flag once;
-    std::call_once(once, [] {
-        registerNodeType("plugin", &createPluginNode);
-        registerNodeParameters("plugin", &resolvePluginParameter);
-    });
+    std::call_once(once, [] { registerSceneTypes(SceneRegistry::global()); });
 }
 
 std::string encodeBase64(const std::string& bytes) {

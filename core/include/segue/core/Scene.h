@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace segue {
@@ -127,11 +128,18 @@ std::vector<std::string> registeredSceneSections();
 std::vector<std::string> registeredNodeTypes();
 const NodeFactory* findNodeFactory(const std::string& type);
 
+class SceneRegistry;
+
 // [control] Reads and validates a scene file. `sampleRate` > 0 overrides the scene's rate (times in
-// seconds are converted with the rate actually used).
+// seconds are converted with the rate actually used). Sections and node types are those of `registry`
+// (SceneRegistry::global() when not given).
 Result<SceneDesc> loadSceneFile(const std::string& path, int sampleRateOverride = 0);
+Result<SceneDesc> loadSceneFile(const std::string& path, int sampleRateOverride,
+                                const SceneRegistry& registry);
 // [control] Same, from text; `path` names the file in messages and is the base for relative paths.
 Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path, int sampleRateOverride = 0);
+Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path, int sampleRateOverride,
+                             const SceneRegistry& registry);
 
 // A module's part of a running scene (the music engine, banks ...): created by applyScene after the
 // core part when the scene has the module's section, and driven with the timeline.
@@ -159,10 +167,43 @@ using SceneExtensionFactory =
 // Also registers `section` as with registerSceneSection.
 void registerSceneExtension(const std::string& section, SceneExtensionFactory factory);
 
+// What modules add to the scene format: section keys, node types and their parameters, and the extensions
+// applyScene creates. A value the caller owns: a program (or a test) that wants its own set makes one,
+// has the modules register into it (music::registerSceneExtensions(registry), ...) and passes it to
+// parseScene / loadSceneFile / applyScene. The free functions above are the convenience for the
+// process-wide SceneRegistry::global(), which the overloads without a registry use.
+// Threads: [control]; a registry may be shared between threads (a mutex guards every call).
+class SceneRegistry {
+public:
+    SceneRegistry();
+    ~SceneRegistry();
+    SceneRegistry(const SceneRegistry&) = delete;
+    SceneRegistry& operator=(const SceneRegistry&) = delete;
+    static SceneRegistry& global();
+
+    void registerSection(const std::string& key);
+    void registerNodeType(const std::string& type, NodeFactory factory);
+    void registerNodeParameters(const std::string& type, NodeParameterResolver resolver);
+    void registerExtension(const std::string& section, SceneExtensionFactory factory); // + the section
+
+    std::vector<std::string> sections() const;
+    std::vector<std::string> nodeTypes() const;
+    // Stable pointers (valid while the registry lives; a type registered again replaces the value).
+    const NodeFactory* findNodeFactory(const std::string& type) const;
+    const NodeParameterResolver* findNodeParameterResolver(const std::string& type) const;
+    std::vector<std::pair<std::string, SceneExtensionFactory>> extensions() const; // registration order
+
+private:
+    struct State;
+    std::unique_ptr<State> m_state;
+};
+
 // [control] Loads the sounds and builds the buses of `scene` in `engine`. The engine must run at
 // scene.sampleRate (InvalidArgument otherwise: parse with that rate as the override). The returned
 // buses map also holds "master".
 Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene);
+// Same, with the node types and extensions of `registry`.
+Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const SceneRegistry& registry);
 
 // Plays a scene's timeline into an engine: call before rendering each block, with the engine frame the
 // block ends at; every event whose frame is before it is sent, carrying its frame.
@@ -198,5 +239,8 @@ private:
 // [control] Creates a built-in node by type name with parameters by name; the message names the
 // insert's JSON pointer when the type or a parameter is unknown.
 Result<std::shared_ptr<Node>> createBuiltinNode(const SceneInsert& insert, const std::string& where);
+// Same, with the module node types of `registry`.
+Result<std::shared_ptr<Node>> createBuiltinNode(const SceneInsert& insert, const std::string& where,
+                                                const SceneRegistry& registry);
 
 } // namespace segue

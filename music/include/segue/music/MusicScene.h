@@ -1,10 +1,12 @@
 #pragma once
 // The music module's part of scene files: the "music" section (docs/music.md) and event scripts.
 //
-//   registerSceneExtensions()  registers the "music" section with the core scene parser; the extension
-//                              it creates parses the section, builds a MusicEngine over the scene's
-//                              Engine and drives it before each block. Module code in a static library
-//                              is only linked when referenced: the CLI and the tests call this.
+//   registerSceneExtensions(registry)  registers the "music" section in a SceneRegistry the caller owns;
+//                              the extension it creates parses the section, builds a MusicEngine over
+//                              the scene's Engine and drives it before each block.
+//   registerSceneExtensions()  the same into SceneRegistry::global(), once (the convenience the CLI and
+//                              the tests call: module code in a static library is only linked when
+//                              referenced).
 //   parseScore                 the section into a Score, all or nothing; messages read
 //                              "<scene file>: /music/cues/3/tempo_bpm: expected ..., found ...".
 //   parseEventScript           a JSON timeline of game actions ({"segue_music_script": 1, "events": [...]}).
@@ -24,6 +26,7 @@ namespace segue::music {
 
 constexpr int kMusicScriptVersion = 1;
 
+void registerSceneExtensions(SceneRegistry& registry);
 void registerSceneExtensions();
 
 Result<Score> parseScore(const SceneDesc& scene);

@@ -10,10 +10,15 @@
 
 #include <string>
 
+namespace segue {
+class SceneRegistry; // segue/core/Scene.h
+} // namespace segue
+
 namespace segue::plugins {
 
 // [control] Idempotent.
-void registerSceneTypes();
+void registerSceneTypes(SceneRegistry& registry); // into a registry the caller owns
+void registerSceneTypes();                        // into SceneRegistry::global(), once
 
 // [any] RFC 4648 base64 (with padding), for the "state" key.
 std::string encodeBase64(const std::string& bytes);

@@ -3,8 +3,13 @@
 // its JSON pointer, objects reject keys they do not know (in file order, with a "did you mean"), and every
 // failure becomes "<file>: <pointer>: expected <what>, found <what>".
 //
-// Internal to the scene parser ([control] only). Failures are thrown as SceneFailure and caught at the
-// parser's entry point; no exception leaves parseScene.
+// The scene layer's JSON walker, for the core parser and for the modules that parse a section of their own
+// (music, banks, MIDI clips): [control] only. Failures are thrown as SceneFailure and caught at the
+// parser's (or the module's) entry point; no exception leaves parseScene or a module's parse function.
+//
+// The one public header that names a third-party type: the scene format is JSON read by nlohmann_json,
+// and a module extending the format walks the same values. Include it only from such a module, which
+// links nlohmann_json itself (segue::core links it privately); game code never needs it.
 
 #include "segue/core/Error.h"
 
