@@ -174,6 +174,17 @@ void MusicEngine::Impl::addAction(ScriptAction a) {
     timed.insert(it, std::move(a));
 }
 
+namespace {
+// A game action at `atFrame` (-1 = now).
+ScriptAction action(ActionType type, int64_t atFrame, std::string name = {}) {
+    ScriptAction a;
+    a.type = type;
+    a.name = std::move(name);
+    a.frame = atFrame;
+    return a;
+}
+} // namespace
+
 Result<std::unique_ptr<MusicEngine>> MusicEngine::create(std::shared_ptr<const Score> score,
                                                          const MusicEngineConfig& config,
                                                          std::map<std::string, MusicSound> sounds,
@@ -187,13 +198,9 @@ Result<std::unique_ptr<MusicEngine>> MusicEngine::create(std::shared_ptr<const S
     auto engine =
         std::unique_ptr<MusicEngine>(new MusicEngine(std::make_unique<Impl>(std::move(setup).value())));
     engine->setScript(score->script);
-    if (!score->initialCategory.empty()) {
-        ScriptAction a;
-        a.type = ActionType::SetCategory;
-        a.name = score->initialCategory;
-        a.frame = 0;
-        engine->m_impl->timed.insert(engine->m_impl->timed.begin(), a);
-    }
+    if (!score->initialCategory.empty())
+        engine->m_impl->timed.insert(engine->m_impl->timed.begin(),
+                                     action(ActionType::SetCategory, 0, score->initialCategory));
     return engine;
 }
 
@@ -201,45 +208,29 @@ MusicEngine::MusicEngine(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {
 MusicEngine::~MusicEngine() = default;
 
 void MusicEngine::setCategory(const std::string& category, int64_t atFrame) {
-    ScriptAction a;
-    a.type = ActionType::SetCategory;
-    a.name = category;
-    a.frame = atFrame;
-    m_impl->addAction(a);
+    m_impl->addAction(action(ActionType::SetCategory, atFrame, category));
 }
 
 void MusicEngine::setIntensity(double intensity, int64_t rampFrames, int64_t atFrame) {
-    ScriptAction a;
-    a.type = ActionType::SetIntensity;
+    ScriptAction a = action(ActionType::SetIntensity, atFrame);
     a.value = intensity;
     a.rampFrames = rampFrames;
-    a.frame = atFrame;
     m_impl->addAction(a);
 }
 
 void MusicEngine::triggerStinger(const std::string& stinger, int64_t atFrame) {
-    ScriptAction a;
-    a.type = ActionType::Stinger;
-    a.name = stinger;
-    a.frame = atFrame;
-    m_impl->addAction(a);
+    m_impl->addAction(action(ActionType::Stinger, atFrame, stinger));
 }
 
 void MusicEngine::stop(const MusicFade& fade, ExitSync sync, int64_t atFrame) {
-    ScriptAction a;
-    a.type = ActionType::Stop;
+    ScriptAction a = action(ActionType::Stop, atFrame);
     a.fade = fade;
     a.sync = sync;
-    a.frame = atFrame;
     m_impl->addAction(a);
 }
 
 void MusicEngine::overrideNextPick(const std::string& cue, int64_t atFrame) {
-    ScriptAction a;
-    a.type = ActionType::OverridePick;
-    a.name = cue;
-    a.frame = atFrame;
-    m_impl->addAction(a);
+    m_impl->addAction(action(ActionType::OverridePick, atFrame, cue));
 }
 
 void MusicEngine::setScript(std::vector<ScriptAction> script) {

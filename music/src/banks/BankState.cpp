@@ -70,36 +70,36 @@ std::string BankPlayer::saveStateText() const {
     return Json{{"segue_bank_state", kBankStateVersion}, {"banks", banks}}.dump(1) + "\n";
 }
 
-Result<void> BankPlayer::restoreStateText(const std::string& text, const std::string& name) {
-    Impl& m = *m_impl;
-    Json root;
-    try {
-        root = Json::parse(text);
-    } catch (const Json::exception& e) { // parse_error, or out_of_range for a number beyond double
-        return makeError(ErrorCode::CorruptFile, name + ": malformed JSON: " + e.what());
-    }
-    auto fail = [&](const std::string& pointer, const std::string& what) {
-        return makeError(ErrorCode::CorruptFile, name + ": " + pointer + ": expected " + what);
-    };
-    if (!root.is_object()) return fail("(root)", "a bank state object");
-    const auto version = root.find("segue_bank_state");
-    if (version == root.end() || !version->is_number_integer() ||
-        version->get<int64_t>() != kBankStateVersion)
-        return fail("/segue_bank_state", "bank state format version 1");
-    const auto banks = root.find("banks");
-    if (banks == root.end() || !banks->is_array()) return fail("/banks", "an array of banks");
+namespace {
 
-    // Check everything first, then apply: nothing changes on error.
-    struct Restore {
-        int bank;
-        std::string emitter;
-        bool global;
-        std::vector<int> picks;
-        std::vector<int> bag; // empty = not saved
-    };
-    std::vector<Restore> restores;
-    auto readPicks = [&](const Json& list, const std::string& pointer, size_t variations,
-                         std::vector<int>& out) -> Result<void> {
+// One selection stream's saved memory, checked against the bank set; applied only when all are valid.
+struct Restore {
+    int bank;
+    std::string emitter;
+    bool global;
+    std::vector<int> picks;
+    std::vector<int> bag; // empty = not saved
+};
+
+// Reads a state file's "banks" and checks every entry (nothing is applied here).
+class RestoreReader {
+public:
+    RestoreReader(const BankSet& set, const std::string& name) : m_set(set), m_name(name) {}
+
+    Error fail(const std::string& pointer, const std::string& what) const {
+        return makeError(ErrorCode::CorruptFile, m_name + ": " + pointer + ": expected " + what);
+    }
+
+    Result<std::vector<Restore>> read(const Json& banks) const {
+        std::vector<Restore> restores;
+        for (size_t b = 0; b < banks.size(); ++b)
+            if (auto ok = readBank(banks[b], "/banks/" + std::to_string(b), restores); !ok) return ok.error();
+        return restores;
+    }
+
+private:
+    Result<void> readPicks(const Json& list, const std::string& pointer, size_t variations,
+                           std::vector<int>& out) const {
         if (!list.is_array()) return fail(pointer, "an array of variation indices");
         for (size_t i = 0; i < list.size(); ++i) {
             const Json& v = list[i];
@@ -109,9 +109,10 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
             out.push_back(v.get<int>());
         }
         return {};
-    };
-    auto readBag = [&](const Json& list, const std::string& pointer, const BankDesc& desc,
-                       std::vector<int>& out) -> Result<void> {
+    }
+
+    Result<void> readBag(const Json& list, const std::string& pointer, const BankDesc& desc,
+                         std::vector<int>& out) const {
         if (!list.is_array() || list.size() != desc.variations.size())
             return fail(pointer, "an array of " + std::to_string(desc.variations.size()) + " copy counts");
         for (size_t i = 0; i < list.size(); ++i) {
@@ -121,22 +122,21 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
             out.push_back(list[i].get<int>());
         }
         return {};
-    };
-    for (size_t b = 0; b < banks->size(); ++b) {
-        const Json& entry = (*banks)[b];
-        const std::string at = "/banks/" + std::to_string(b);
+    }
+
+    Result<void> readBank(const Json& entry, const std::string& at, std::vector<Restore>& restores) const {
         if (!entry.is_object() || !entry.contains("id") || !entry["id"].is_string())
             return fail(at, "a bank with an id");
-        const int bank = m.set->findBank(entry["id"].get<std::string>());
-        if (bank < 0) continue; // a bank that no longer exists
-        const BankDesc& desc = m.set->banks[size_t(bank)];
+        const int bank = m_set.findBank(entry["id"].get<std::string>());
+        if (bank < 0) return {}; // a bank that no longer exists
+        const BankDesc& desc = m_set.banks[size_t(bank)];
         const auto names = entry.find("variations");
         if (names == entry.end() || !names->is_array())
             return fail(at + "/variations", "an array of sound ids");
         bool same = names->size() == desc.variations.size();
         for (size_t i = 0; same && i < names->size(); ++i)
             same = (*names)[i].is_string() && (*names)[i].get<std::string>() == desc.variations[i].sound.id;
-        if (!same) continue; // the content changed: its memory no longer applies
+        if (!same) return {}; // the content changed: its memory no longer applies
         if (const auto global = entry.find("global"); global != entry.end()) {
             Restore r{bank, "", true, {}};
             if (auto ok = readPicks(*global, at + "/global", desc.variations.size(), r.picks); !ok) return ok;
@@ -162,8 +162,36 @@ Result<void> BankPlayer::restoreStateText(const std::string& text, const std::st
                 if (desc.memory == BankMemory::PerEmitter) restores.push_back(std::move(r));
             }
         }
+        return {};
     }
-    for (Restore& r : restores) {
+
+    const BankSet& m_set;
+    const std::string& m_name;
+};
+
+} // namespace
+
+Result<void> BankPlayer::restoreStateText(const std::string& text, const std::string& name) {
+    Impl& m = *m_impl;
+    Json root;
+    try {
+        root = Json::parse(text);
+    } catch (const Json::exception& e) { // parse_error, or out_of_range for a number beyond double
+        return makeError(ErrorCode::CorruptFile, name + ": malformed JSON: " + e.what());
+    }
+    const RestoreReader reader(*m.set, name);
+    if (!root.is_object()) return reader.fail("(root)", "a bank state object");
+    const auto version = root.find("segue_bank_state");
+    if (version == root.end() || !version->is_number_integer() ||
+        version->get<int64_t>() != kBankStateVersion)
+        return reader.fail("/segue_bank_state", "bank state format version 1");
+    const auto banks = root.find("banks");
+    if (banks == root.end() || !banks->is_array()) return reader.fail("/banks", "an array of banks");
+
+    // Check everything first, then apply: nothing changes on error.
+    Result<std::vector<Restore>> restores = reader.read(*banks);
+    if (!restores) return std::move(restores).error();
+    for (Restore& r : *restores) {
         BankRuntime& runtime = m.banks[size_t(r.bank)];
         std::unique_ptr<SelectionStream>* slot = &runtime.stream;
         if (!r.global) slot = &runtime.emitters[emitter(r.emitter)].stream;
