@@ -605,6 +605,80 @@ private:
 
 // ---- the whole scene ------------------------------------------------------------------------------------
 
+void parseSounds(const SceneContext& context, const Json& sounds, const std::string& path, SceneDesc& desc) {
+    for (size_t i = 0; i < sounds.size(); ++i) {
+        const std::string pointer = "/sounds/" + std::to_string(i);
+        const ObjectView sound(context, sounds[i], pointer, {"id", "file", "stream"}, "a sound");
+        SceneSound s;
+        s.id = sound.requiredString("id", "a sound id");
+        for (size_t j = 0; j < desc.sounds.size(); ++j)
+            if (desc.sounds[j].id == s.id)
+                context.expected(sound.child("id"), "a unique sound id",
+                                 jsonQuoted(s.id) + " again (first at /sounds/" + std::to_string(j) +
+                                     "/id)");
+        s.path = resolveSoundPath(sound, sound.requiredString("file", "a path to an audio file"), path);
+        s.stream = StreamMode(sound.choice("stream", 0, kStreamNames));
+        desc.sounds.push_back(std::move(s));
+    }
+}
+
+// The events, sorted by frame (stable), with voice names checked in frame order and ramps starting from
+// the value in effect.
+void parseEvents(const SceneContext& context, const Json& events, SceneDesc& desc, int rate,
+                 const SceneRegistry& registry) {
+    EventParser parser(context, desc, rate, registry);
+    std::vector<std::string> voicePointers;
+    for (size_t i = 0; i < events.size(); ++i) {
+        std::string voicePointer;
+        desc.events.push_back(parser.parse(events[i], "/events/" + std::to_string(i), voicePointer));
+        voicePointers.push_back(voicePointer);
+        SceneEvent noteOff;
+        if (parser.takeNoteOff(noteOff)) {
+            desc.events.push_back(std::move(noteOff));
+            voicePointers.emplace_back();
+        }
+    }
+    std::vector<size_t> order(desc.events.size());
+    for (size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return desc.events[a].frame < desc.events[b].frame; });
+    // Voice names: a stop or set must come after (in frame order) a play that names the voice.
+    std::set<std::string> defined;
+    for (size_t index : order) {
+        const SceneEvent& e = desc.events[index];
+        if (e.action == SceneAction::Play) {
+            if (!e.voice.empty()) defined.insert(e.voice);
+            continue;
+        }
+        if (e.voice.empty() || defined.count(e.voice)) continue;
+        std::string later;
+        for (const SceneEvent& other : desc.events)
+            if (other.action == SceneAction::Play && other.voice == e.voice)
+                later = " (its play at " + other.pointer + " comes later, at frame " +
+                        std::to_string(other.frame) + ")";
+        context.expected(voicePointers[index],
+                         "the name of a voice started by a play at or before frame " +
+                             std::to_string(e.frame),
+                         jsonQuoted(e.voice) + (later.empty() ? " (no play names this voice)" : later));
+    }
+    std::vector<SceneEvent> sorted;
+    sorted.reserve(order.size());
+    for (size_t index : order)
+        sorted.push_back(std::move(desc.events[index]));
+    desc.events = std::move(sorted);
+    // Ramps start from the value in effect: the last `set param` of that parameter before, else the
+    // insert's starting value.
+    std::map<std::tuple<std::string, int, uint32_t>, double> current;
+    for (SceneEvent& e : desc.events) {
+        if (e.action != SceneAction::SetParam) continue;
+        const auto key = std::make_tuple(e.bus, e.insert, e.parameterId);
+        const auto it = current.find(key);
+        if (it != current.end()) e.rampFromValue = it->second;
+        current[key] = e.value;
+    }
+}
+
 SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, int sampleRateOverride,
                             const SceneRegistry& registry) {
     const SceneContext context(path);
@@ -653,22 +727,8 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
     }
     desc.interpolation = InterpolationTier(top.choice("interpolation", 1, kInterpolationNames));
 
-    if (const Json* sounds = top.array("sounds", "a list of sounds")) {
-        for (size_t i = 0; i < sounds->size(); ++i) {
-            const std::string pointer = "/sounds/" + std::to_string(i);
-            const ObjectView sound(context, (*sounds)[i], pointer, {"id", "file", "stream"}, "a sound");
-            SceneSound s;
-            s.id = sound.requiredString("id", "a sound id");
-            for (size_t j = 0; j < desc.sounds.size(); ++j)
-                if (desc.sounds[j].id == s.id)
-                    context.expected(sound.child("id"), "a unique sound id",
-                                     jsonQuoted(s.id) + " again (first at /sounds/" + std::to_string(j) +
-                                         "/id)");
-            s.path = resolveSoundPath(sound, sound.requiredString("file", "a path to an audio file"), path);
-            s.stream = StreamMode(sound.choice("stream", 0, kStreamNames));
-            desc.sounds.push_back(std::move(s));
-        }
-    }
+    if (const Json* sounds = top.array("sounds", "a list of sounds"))
+        parseSounds(context, *sounds, path, desc);
 
     std::vector<BusPointers> busPointers;
     if (const Json* buses = top.array("buses", "a list of buses")) {
@@ -700,59 +760,8 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         desc.buses.push_back(std::move(m));
     }
 
-    if (const Json* events = top.array("events", "a list of events")) {
-        EventParser parser(context, desc, rate, registry);
-        std::vector<std::string> voicePointers;
-        for (size_t i = 0; i < events->size(); ++i) {
-            std::string voicePointer;
-            desc.events.push_back(parser.parse((*events)[i], "/events/" + std::to_string(i), voicePointer));
-            voicePointers.push_back(voicePointer);
-            SceneEvent noteOff;
-            if (parser.takeNoteOff(noteOff)) {
-                desc.events.push_back(std::move(noteOff));
-                voicePointers.emplace_back();
-            }
-        }
-        std::vector<size_t> order(desc.events.size());
-        for (size_t i = 0; i < order.size(); ++i)
-            order[i] = i;
-        std::stable_sort(order.begin(), order.end(),
-                         [&](size_t a, size_t b) { return desc.events[a].frame < desc.events[b].frame; });
-        // Voice names: a stop or set must come after (in frame order) a play that names the voice.
-        std::set<std::string> defined;
-        for (size_t index : order) {
-            const SceneEvent& e = desc.events[index];
-            if (e.action == SceneAction::Play) {
-                if (!e.voice.empty()) defined.insert(e.voice);
-                continue;
-            }
-            if (e.voice.empty() || defined.count(e.voice)) continue;
-            std::string later;
-            for (const SceneEvent& other : desc.events)
-                if (other.action == SceneAction::Play && other.voice == e.voice)
-                    later = " (its play at " + other.pointer + " comes later, at frame " +
-                            std::to_string(other.frame) + ")";
-            context.expected(voicePointers[index],
-                             "the name of a voice started by a play at or before frame " +
-                                 std::to_string(e.frame),
-                             jsonQuoted(e.voice) + (later.empty() ? " (no play names this voice)" : later));
-        }
-        std::vector<SceneEvent> sorted;
-        sorted.reserve(order.size());
-        for (size_t index : order)
-            sorted.push_back(std::move(desc.events[index]));
-        desc.events = std::move(sorted);
-        // Ramps start from the value in effect: the last `set param` of that parameter before, else the
-        // insert's starting value.
-        std::map<std::tuple<std::string, int, uint32_t>, double> current;
-        for (SceneEvent& e : desc.events) {
-            if (e.action != SceneAction::SetParam) continue;
-            const auto key = std::make_tuple(e.bus, e.insert, e.parameterId);
-            const auto it = current.find(key);
-            if (it != current.end()) e.rampFromValue = it->second;
-            current[key] = e.value;
-        }
-    }
+    if (const Json* events = top.array("events", "a list of events"))
+        parseEvents(context, *events, desc, rate, registry);
     return desc;
 }
 
