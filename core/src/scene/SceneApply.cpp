@@ -12,7 +12,6 @@
 
 #include "segue/core/Scene.h"
 
-#include "scene/SceneRegistry.h"
 
 #include <filesystem>
 #include <set>
@@ -32,7 +31,12 @@ Error prefixed(const SceneDesc& scene, const std::string& pointer, const Error& 
 
 } // namespace
 
+Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const SceneRegistry& registry) {
+    return applyScene(engine, scene, ApplyOptions{.registry = &registry});
+}
+
 Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const ApplyOptions& options) {
+    const SceneRegistry& registry = options.registry ? *options.registry : SceneRegistry::global();
     const EngineConfig& config = engine.config();
     if (config.sampleRate != scene.sampleRate)
         return makeError(
@@ -69,7 +73,8 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const A
     for (size_t i = 0; i < scene.buses.size(); ++i) {
         for (size_t j = 0; j < scene.buses[i].inserts.size(); ++j) {
             const std::string where = busPointer(scene, i) + "/inserts/" + std::to_string(j);
-            Result<std::shared_ptr<Node>> node = createBuiltinNode(scene.buses[i].inserts[j], where);
+            Result<std::shared_ptr<Node>> node =
+                createBuiltinNode(scene.buses[i].inserts[j], where, registry);
             if (!node) return makeError(node.error().code, scene.path + ": " + node.error().message);
             if (Result<void> prepared = (*node)->prepare(prepare); !prepared)
                 return prefixed(scene, where, prepared.error());
@@ -173,7 +178,7 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const A
         }
     }
     // ---- 4. modules' extensions (music, banks ...) -----------------------------------------------------
-    for (const auto& [section, factory] : registeredSceneExtensions()) {
+    for (const auto& [section, factory] : registry.extensions()) {
         if (!scene.sections.count(section)) continue;
         Result<std::unique_ptr<SceneExtension>> extension = factory(engine, scene, instance);
         if (!extension) {

@@ -1,4 +1,5 @@
-// parseScene / loadSceneFile: JSON text -> a validated SceneDesc (format: docs/scene-format.md).
+// parseScene: JSON text -> a validated SceneDesc (format: docs/scene-format.md); the file and its JSON
+// are read by SceneText.cpp.
 //
 // The walk is strict: every object lists its keys, every value is type- and range-checked, every
 // reference (sound, bus, parent, send target, voice, insert, parameter) is resolved before the scene is
@@ -7,18 +8,17 @@
 // Threads: [control].
 
 #include "nodes/BuiltinNodes.h"
-#include "scene/SceneJson.h"
+#include "scene/SceneText.h"
+#include "segue/core/scene/SceneJson.h"
 #include "segue/core/Scene.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <tuple>
 
 namespace segue {
@@ -40,7 +40,6 @@ constexpr double kMaxPitchSemitones = 48.0;
 constexpr double kMinPitchRatio = 1.0 / 16.0;
 constexpr double kMaxPitchRatio = 16.0;
 constexpr int64_t kMaxFrame = int64_t{1} << 53; // beyond this a frame count stops being exact in a double
-constexpr int64_t kMaxSceneFileBytes = int64_t{64} << 20;
 constexpr int kMaxInsertsPerBus = 16; // the Engine's limit (Engine::setInserts)
 
 const std::vector<std::string> kInterpolationNames{"linear", "cubic", "sinc"};
@@ -89,100 +88,6 @@ std::string jsonQuoted(const std::string& text) {
 std::string didYouMean(const std::string& name, const std::vector<std::string>& candidates) {
     const std::string s = scene::closestName(name, candidates);
     return s.empty() ? "" : " (did you mean '" + s + "'?)";
-}
-
-// ---- duplicate keys -------------------------------------------------------------------------------------
-// nlohmann keeps the last of two equal keys; a scene file with `"gain_db"` twice is almost always a
-// mistake, so the parser callback tracks the pointer of every value and notes the first duplicate.
-class DuplicateKeyFinder {
-public:
-    bool onEvent(nlohmann::detail::parse_event_t event, const Json& parsed) {
-        using Event = nlohmann::detail::parse_event_t;
-        switch (event) {
-        case Event::object_start:
-            m_stack.push_back({false, -1, newValuePointer(), {}, {}});
-            break;
-        case Event::array_start:
-            m_stack.push_back({true, -1, newValuePointer(), {}, {}});
-            break;
-        case Event::object_end:
-        case Event::array_end:
-            if (!m_stack.empty()) m_stack.pop_back();
-            break;
-        case Event::key:
-            if (!m_stack.empty() && parsed.is_string()) {
-                Frame& top = m_stack.back();
-                top.currentKey = parsed.get<std::string>();
-                if (!top.keys.insert(top.currentKey).second && m_duplicatePointer.empty()) {
-                    m_duplicatePointer = top.pointer + "/" + nodes::escapePointerToken(top.currentKey);
-                    m_duplicateKey = top.currentKey;
-                }
-            }
-            break;
-        case Event::value:
-            newValuePointer();
-            break;
-        }
-        return true;
-    }
-    const std::string& duplicatePointer() const { return m_duplicatePointer; }
-    const std::string& duplicateKey() const { return m_duplicateKey; }
-
-private:
-    struct Frame {
-        bool isArray;
-        int64_t index;
-        std::string pointer;
-        std::set<std::string> keys;
-        std::string currentKey;
-    };
-    std::string newValuePointer() {
-        if (m_stack.empty()) return "";
-        Frame& top = m_stack.back();
-        if (top.isArray) return top.pointer + "/" + std::to_string(++top.index);
-        return top.pointer + "/" + nodes::escapePointerToken(top.currentKey);
-    }
-    std::vector<Frame> m_stack;
-    std::string m_duplicatePointer;
-    std::string m_duplicateKey;
-};
-
-Json parseJson(const std::string& text, const std::string& file) {
-    DuplicateKeyFinder duplicates;
-    Json root;
-    try {
-        root = Json::parse(text, [&](int, nlohmann::detail::parse_event_t event, Json& parsed) {
-            return duplicates.onEvent(event, parsed);
-        });
-    } catch (const Json::parse_error& e) {
-        // e.byte is 1-based: the position of the last character read.
-        const size_t offset = std::min(e.byte == 0 ? size_t{0} : e.byte - 1, text.size());
-        size_t line = 1;
-        size_t lineStart = 0;
-        for (size_t i = 0; i < offset; ++i)
-            if (text[i] == '\n') ++line, lineStart = i + 1;
-        const size_t column = offset - lineStart + 1;
-        std::string detail = e.what();
-        const size_t at = detail.find("column ");
-        const size_t colon = at == std::string::npos ? std::string::npos : detail.find(": ", at);
-        if (colon != std::string::npos) detail = detail.substr(colon + 2);
-        throw SceneFailure{makeError(ErrorCode::SceneSyntax, file + ":" + std::to_string(line) + ":" +
-                                                                 std::to_string(column) +
-                                                                 ": malformed JSON: " + detail)};
-    } catch (const Json::out_of_range& e) {
-        // A number beyond the range of a double (1e400): the parser gives no position for it.
-        std::string detail = e.what();
-        const size_t quote = detail.find('\'');
-        const std::string number = quote == std::string::npos ? detail : detail.substr(quote);
-        throw SceneFailure{
-            makeError(ErrorCode::SceneSyntax,
-                      file + ": malformed JSON: a number beyond the range of a double: " + number)};
-    }
-    if (!duplicates.duplicatePointer().empty())
-        throw SceneFailure{makeError(ErrorCode::SceneSchema, file + ": " + duplicates.duplicatePointer() +
-                                                                 ": expected each key once, found key '" +
-                                                                 duplicates.duplicateKey() + "' again")};
-    return root;
 }
 
 // ---- values ---------------------------------------------------------------------------------------------
@@ -253,7 +158,7 @@ struct BusPointers {
     std::vector<std::string> sendTargets;
 };
 
-std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
+std::vector<SceneInsert> parseInserts(const ObjectView& owner, const SceneRegistry& registry) {
     std::vector<SceneInsert> inserts;
     const Json* list = owner.array("inserts", "a list of inserts");
     if (!list) return inserts;
@@ -265,7 +170,8 @@ std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
         const Json& raw = (*list)[i];
         if (raw.is_object()) {
             const auto type = raw.find("type");
-            if (type != raw.end() && type->is_string() && findNodeFactory(type->get<std::string>())) {
+            if (type != raw.end() && type->is_string() &&
+                registry.findNodeFactory(type->get<std::string>())) {
                 // A module's node type: its factory checks the rest when the scene is applied.
                 SceneInsert insert;
                 insert.type = type->get<std::string>();
@@ -279,7 +185,7 @@ std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
         insert.type = item.requiredString("type", "a node type");
         insert.json = raw.dump();
         std::vector<std::string> types = nodes::builtinNodeTypes();
-        for (const std::string& t : registeredNodeTypes())
+        for (const std::string& t : registry.nodeTypes())
             types.push_back(t);
         if (std::find(types.begin(), types.end(), insert.type) == types.end())
             context.fail(item.child("type"), "unknown node type '" + insert.type + "'; expected one of " +
@@ -308,7 +214,7 @@ std::vector<SceneInsert> parseInserts(const ObjectView& owner) {
     return inserts;
 }
 
-SceneBus parseBus(const ObjectView& bus, BusPointers& pointers) {
+SceneBus parseBus(const ObjectView& bus, BusPointers& pointers, const SceneRegistry& registry) {
     SceneBus out;
     out.id = bus.requiredString("id", "a bus id");
     if (out.id == "master")
@@ -338,7 +244,7 @@ SceneBus parseBus(const ObjectView& bus, BusPointers& pointers) {
             pointers.sendTargets.push_back(send.child("to"));
         }
     }
-    out.inserts = parseInserts(bus);
+    out.inserts = parseInserts(bus, registry);
     return out;
 }
 
@@ -424,8 +330,8 @@ struct EventSource {
 
 class EventParser {
 public:
-    EventParser(const SceneContext& context, const SceneDesc& desc, int rate)
-        : m_context(context), m_desc(desc), m_rate(rate) {
+    EventParser(const SceneContext& context, const SceneDesc& desc, int rate, const SceneRegistry& registry)
+        : m_context(context), m_desc(desc), m_registry(registry), m_rate(rate) {
         m_busIds.push_back("master");
         for (const SceneBus& b : desc.buses)
             if (b.id != "master") m_busIds.push_back(b.id);
@@ -641,7 +547,7 @@ private:
         const std::vector<nodes::BuiltinParameter> params = nodes::builtinParameters(target.type);
         NodeParameterRef ref;
         if (params.empty()) {
-            const NodeParameterResolver* resolver = findNodeParameterResolver(target.type);
+            const NodeParameterResolver* resolver = m_registry.findNodeParameterResolver(target.type);
             if (!resolver)
                 m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" +
                                                         target.type + "' (the node type has no parameters)");
@@ -690,6 +596,7 @@ public:
 private:
     const SceneContext& m_context;
     const SceneDesc& m_desc;
+    const SceneRegistry& m_registry;
     int m_rate;
     std::vector<std::string> m_busIds;
     std::vector<std::string> m_soundIds;
@@ -698,14 +605,89 @@ private:
 
 // ---- the whole scene ------------------------------------------------------------------------------------
 
-SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, int sampleRateOverride) {
+void parseSounds(const SceneContext& context, const Json& sounds, const std::string& path, SceneDesc& desc) {
+    for (size_t i = 0; i < sounds.size(); ++i) {
+        const std::string pointer = "/sounds/" + std::to_string(i);
+        const ObjectView sound(context, sounds[i], pointer, {"id", "file", "stream"}, "a sound");
+        SceneSound s;
+        s.id = sound.requiredString("id", "a sound id");
+        for (size_t j = 0; j < desc.sounds.size(); ++j)
+            if (desc.sounds[j].id == s.id)
+                context.expected(sound.child("id"), "a unique sound id",
+                                 jsonQuoted(s.id) + " again (first at /sounds/" + std::to_string(j) +
+                                     "/id)");
+        s.path = resolveSoundPath(sound, sound.requiredString("file", "a path to an audio file"), path);
+        s.stream = StreamMode(sound.choice("stream", 0, kStreamNames));
+        desc.sounds.push_back(std::move(s));
+    }
+}
+
+// The events, sorted by frame (stable), with voice names checked in frame order and ramps starting from
+// the value in effect.
+void parseEvents(const SceneContext& context, const Json& events, SceneDesc& desc, int rate,
+                 const SceneRegistry& registry) {
+    EventParser parser(context, desc, rate, registry);
+    std::vector<std::string> voicePointers;
+    for (size_t i = 0; i < events.size(); ++i) {
+        std::string voicePointer;
+        desc.events.push_back(parser.parse(events[i], "/events/" + std::to_string(i), voicePointer));
+        voicePointers.push_back(voicePointer);
+        SceneEvent noteOff;
+        if (parser.takeNoteOff(noteOff)) {
+            desc.events.push_back(std::move(noteOff));
+            voicePointers.emplace_back();
+        }
+    }
+    std::vector<size_t> order(desc.events.size());
+    for (size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return desc.events[a].frame < desc.events[b].frame; });
+    // Voice names: a stop or set must come after (in frame order) a play that names the voice.
+    std::set<std::string> defined;
+    for (size_t index : order) {
+        const SceneEvent& e = desc.events[index];
+        if (e.action == SceneAction::Play) {
+            if (!e.voice.empty()) defined.insert(e.voice);
+            continue;
+        }
+        if (e.voice.empty() || defined.count(e.voice)) continue;
+        std::string later;
+        for (const SceneEvent& other : desc.events)
+            if (other.action == SceneAction::Play && other.voice == e.voice)
+                later = " (its play at " + other.pointer + " comes later, at frame " +
+                        std::to_string(other.frame) + ")";
+        context.expected(voicePointers[index],
+                         "the name of a voice started by a play at or before frame " +
+                             std::to_string(e.frame),
+                         jsonQuoted(e.voice) + (later.empty() ? " (no play names this voice)" : later));
+    }
+    std::vector<SceneEvent> sorted;
+    sorted.reserve(order.size());
+    for (size_t index : order)
+        sorted.push_back(std::move(desc.events[index]));
+    desc.events = std::move(sorted);
+    // Ramps start from the value in effect: the last `set param` of that parameter before, else the
+    // insert's starting value.
+    std::map<std::tuple<std::string, int, uint32_t>, double> current;
+    for (SceneEvent& e : desc.events) {
+        if (e.action != SceneAction::SetParam) continue;
+        const auto key = std::make_tuple(e.bus, e.insert, e.parameterId);
+        const auto it = current.find(key);
+        if (it != current.end()) e.rampFromValue = it->second;
+        current[key] = e.value;
+    }
+}
+
+SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, int sampleRateOverride,
+                            const SceneRegistry& registry) {
     const SceneContext context(path);
     if (sampleRateOverride != 0 &&
         (sampleRateOverride < kMinSampleRate || sampleRateOverride > kMaxSampleRate))
         throw SceneFailure{makeError(ErrorCode::InvalidArgument,
                                      path + ": sample rate override: expected 8000 to 192000 Hz, found " +
                                          std::to_string(sampleRateOverride))};
-    const Json root = parseJson(text, path);
+    const Json root = scene::parseJsonText(text, path);
     if (!root.is_object()) context.expected("", "a scene (object)", describeJson(root));
 
     // The version first: a file of another version may use keys this one does not know.
@@ -721,7 +703,7 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
 
     std::vector<std::string> topKeys{"segue_scene",   "sample_rate", "channels", "duration_s", "seed",
                                      "interpolation", "sounds",      "buses",    "master",     "events"};
-    const std::vector<std::string> sectionKeys = registeredSceneSections();
+    const std::vector<std::string> sectionKeys = registry.sections();
     topKeys.insert(topKeys.end(), sectionKeys.begin(), sectionKeys.end());
     const ObjectView top(context, root, "", topKeys, "a scene");
     SceneDesc desc;
@@ -745,22 +727,8 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
     }
     desc.interpolation = InterpolationTier(top.choice("interpolation", 1, kInterpolationNames));
 
-    if (const Json* sounds = top.array("sounds", "a list of sounds")) {
-        for (size_t i = 0; i < sounds->size(); ++i) {
-            const std::string pointer = "/sounds/" + std::to_string(i);
-            const ObjectView sound(context, (*sounds)[i], pointer, {"id", "file", "stream"}, "a sound");
-            SceneSound s;
-            s.id = sound.requiredString("id", "a sound id");
-            for (size_t j = 0; j < desc.sounds.size(); ++j)
-                if (desc.sounds[j].id == s.id)
-                    context.expected(sound.child("id"), "a unique sound id",
-                                     jsonQuoted(s.id) + " again (first at /sounds/" + std::to_string(j) +
-                                         "/id)");
-            s.path = resolveSoundPath(sound, sound.requiredString("file", "a path to an audio file"), path);
-            s.stream = StreamMode(sound.choice("stream", 0, kStreamNames));
-            desc.sounds.push_back(std::move(s));
-        }
-    }
+    if (const Json* sounds = top.array("sounds", "a list of sounds"))
+        parseSounds(context, *sounds, path, desc);
 
     std::vector<BusPointers> busPointers;
     if (const Json* buses = top.array("buses", "a list of buses")) {
@@ -769,7 +737,7 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
             const ObjectView bus(context, (*buses)[i], pointer,
                                  {"id", "parent", "gain_db", "muted", "solo", "sends", "inserts"}, "a bus");
             BusPointers pointers;
-            SceneBus b = parseBus(bus, pointers);
+            SceneBus b = parseBus(bus, pointers, registry);
             for (size_t j = 0; j < desc.buses.size(); ++j)
                 if (desc.buses[j].id == b.id)
                     context.expected(bus.child("id"), "a unique bus id",
@@ -788,96 +756,30 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         m.parent.clear();
         m.gainDb = view.number("gain_db", 0.0, kMinGainDb, kMaxGainDb, "dB");
         m.muted = view.boolean("muted", false);
-        m.inserts = parseInserts(view);
+        m.inserts = parseInserts(view, registry);
         desc.buses.push_back(std::move(m));
     }
 
-    if (const Json* events = top.array("events", "a list of events")) {
-        EventParser parser(context, desc, rate);
-        std::vector<std::string> voicePointers;
-        for (size_t i = 0; i < events->size(); ++i) {
-            std::string voicePointer;
-            desc.events.push_back(parser.parse((*events)[i], "/events/" + std::to_string(i), voicePointer));
-            voicePointers.push_back(voicePointer);
-            SceneEvent noteOff;
-            if (parser.takeNoteOff(noteOff)) {
-                desc.events.push_back(std::move(noteOff));
-                voicePointers.emplace_back();
-            }
-        }
-        std::vector<size_t> order(desc.events.size());
-        for (size_t i = 0; i < order.size(); ++i)
-            order[i] = i;
-        std::stable_sort(order.begin(), order.end(),
-                         [&](size_t a, size_t b) { return desc.events[a].frame < desc.events[b].frame; });
-        // Voice names: a stop or set must come after (in frame order) a play that names the voice.
-        std::set<std::string> defined;
-        for (size_t index : order) {
-            const SceneEvent& e = desc.events[index];
-            if (e.action == SceneAction::Play) {
-                if (!e.voice.empty()) defined.insert(e.voice);
-                continue;
-            }
-            if (e.voice.empty() || defined.count(e.voice)) continue;
-            std::string later;
-            for (const SceneEvent& other : desc.events)
-                if (other.action == SceneAction::Play && other.voice == e.voice)
-                    later = " (its play at " + other.pointer + " comes later, at frame " +
-                            std::to_string(other.frame) + ")";
-            context.expected(voicePointers[index],
-                             "the name of a voice started by a play at or before frame " +
-                                 std::to_string(e.frame),
-                             jsonQuoted(e.voice) + (later.empty() ? " (no play names this voice)" : later));
-        }
-        std::vector<SceneEvent> sorted;
-        sorted.reserve(order.size());
-        for (size_t index : order)
-            sorted.push_back(std::move(desc.events[index]));
-        desc.events = std::move(sorted);
-        // Ramps start from the value in effect: the last `set param` of that parameter before, else the
-        // insert's starting value.
-        std::map<std::tuple<std::string, int, uint32_t>, double> current;
-        for (SceneEvent& e : desc.events) {
-            if (e.action != SceneAction::SetParam) continue;
-            const auto key = std::make_tuple(e.bus, e.insert, e.parameterId);
-            const auto it = current.find(key);
-            if (it != current.end()) e.rampFromValue = it->second;
-            current[key] = e.value;
-        }
-    }
+    if (const Json* events = top.array("events", "a list of events"))
+        parseEvents(context, *events, desc, rate, registry);
     return desc;
 }
 
 } // namespace
 
 Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path, int sampleRateOverride) {
+    return parseScene(jsonText, path, sampleRateOverride, SceneRegistry::global());
+}
+
+Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path, int sampleRateOverride,
+                             const SceneRegistry& registry) {
     try {
-        return parseSceneOrThrow(jsonText, path, sampleRateOverride);
+        return parseSceneOrThrow(jsonText, path, sampleRateOverride, registry);
     } catch (SceneFailure& failure) {
         return std::move(failure.error);
     } catch (const std::exception& e) { // nlohmann type errors would be a bug of this parser
         return makeError(ErrorCode::Internal, path + ": scene parser: " + e.what());
     }
-}
-
-Result<SceneDesc> loadSceneFile(const std::string& path, int sampleRateOverride) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::file_status status = fs::status(path, ec);
-    if (!fs::exists(status)) return makeError(ErrorCode::FileNotFound, path + ": scene file not found");
-    if (fs::is_directory(status))
-        return makeError(ErrorCode::FileUnreadable, path + ": expected a scene file, found a folder");
-    const auto size = fs::file_size(path, ec);
-    if (!ec && int64_t(size) > kMaxSceneFileBytes)
-        return makeError(ErrorCode::LimitExceeded, path +
-                                                       ": expected a scene file of at most 64 MiB, found " +
-                                                       std::to_string(size) + " bytes");
-    std::ifstream file(path, std::ios::binary);
-    if (!file) return makeError(ErrorCode::FileUnreadable, path + ": cannot open the scene file");
-    std::ostringstream text;
-    text << file.rdbuf();
-    if (file.bad()) return makeError(ErrorCode::FileUnreadable, path + ": cannot read the scene file");
-    return parseScene(text.str(), path, sampleRateOverride);
 }
 
 } // namespace segue
