@@ -156,3 +156,23 @@ endif()
 add_test(NAME cli.compare-diff COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_diff_test.py
   $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/compare-diff-scratch)
 set_tests_properties(cli.compare-diff PROPERTIES LABELS "cli")
+
+# Every `segue bench` in a quick form checks its own workload (voices really mixed, output at the expected
+# level, plug-ins really processed, the stretcher really ran) and fails loudly otherwise; these tests assert
+# those checks, never times (label "bench"). bench.mixer-virtual reproduces the workload that measured
+# nothing (4096 voices under the -80 dB virtual threshold) and expects the checks to catch it.
+function(segue_add_bench_test name min_checks status pattern)
+  add_test(NAME bench.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_test.sh $<TARGET_FILE:segue>
+    ${min_checks} ${status} "${pattern}" -- bench ${ARGN})
+  set_tests_properties(bench.${name} PROPERTIES LABELS "bench" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+segue_add_bench_test(mixer 13 0 "all [0-9]+ checks passed"
+  mixer --quick --voices 1 64 4096 --no-openal)
+segue_add_bench_test(mixer-virtual 0 3 "4096 voices: real voices mixed = 0"
+  mixer --quick --voices 4096 --no-openal --virtual-threshold-db -80)
+segue_add_bench_test(skip 12 0 "all [0-9]+ checks passed" skip --quick)
+segue_add_bench_test(plugins 15 0 "all [0-9]+ checks passed" plugins --quick)
+segue_add_bench_test(stretch 18 0 "all [0-9]+ checks passed" stretch --quick)
+segue_add_bench_test(banks 7 0 "all checks passed" banks --quick)
+segue_add_bench_test(music 4 0 "all checks passed" music --quick)
+segue_add_bench_test(lv2 5 0 "all [0-9]+ checks passed" lv2 --blocks 100)

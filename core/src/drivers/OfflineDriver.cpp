@@ -1,16 +1,30 @@
 // renderOffline: the offline driver. Runs on the calling thread, which plays the role of the audio thread
-// for render() calls and of the control thread between them.
+// for render() calls and of the control thread between them. The loudness and true peak of the summary
+// are measured on a second thread (drivers/BackgroundLoudness.h), fed in batches of 16,384 frames.
 #include "segue/core/Drivers.h"
 #include "segue/core/Scene.h"
 #include "segue/core/Threading.h"
 
+#include "drivers/BackgroundLoudness.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sys/resource.h>
 #include <vector>
 
 namespace segue {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsBetween(Clock::time_point from, Clock::time_point to) {
+    return std::chrono::duration<double>(to - from).count();
+}
+
+} // namespace
 
 Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline, const OfflineRenderOptions& options) {
     const EngineConfig& config = engine.config();
@@ -21,6 +35,7 @@ Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline, con
     const int64_t silenceFrames = std::max<int64_t>(1, int64_t(std::llround(options.silenceSeconds * config.sampleRate)));
     constexpr float kSilence = 1e-6f; // -120 dBFS
 
+    const auto started = Clock::now();
     std::unique_ptr<AudioFileWriter> writer;
     if (!options.outputPath.empty()) {
         AudioWriterConfig wc = options.writer;
@@ -31,15 +46,17 @@ Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline, con
         writer = std::move(*created);
     }
 
-    LoudnessMeter loudness(channels, config.sampleRate);
+    std::optional<BackgroundLoudness> loudness;
+    if (options.loudness == LoudnessMeasurement::Background) loudness.emplace(channels, config.sampleRate);
     std::vector<float> buffer(size_t(block) * size_t(channels));
     RenderSummary summary;
     summary.sampleRate = config.sampleRate;
     summary.channels = channels;
+    summary.loudnessMeasured = loudness.has_value();
     int64_t quietRun = 0;
-    const auto started = std::chrono::steady_clock::now();
     int64_t frame = engine.renderedFrames();
     const int64_t first = frame;
+    double renderSeconds = 0.0, streamWaitSeconds = 0.0, writeSeconds = 0.0;
 
     for (;;) {
         const int64_t done = frame - first;
@@ -54,37 +71,53 @@ Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline, con
         }
         if (timeline) timeline->dispatch(engine, frame + n);
         engine.update();
+        const auto waitStarted = Clock::now();
         engine.waitForStreams(int(n));
+        const auto renderStarted = Clock::now();
         {
             ScopedAudioThread audio;
             engine.render(buffer.data(), int(n));
         }
+        const auto rendered = Clock::now();
+        streamWaitSeconds += secondsBetween(waitStarted, renderStarted);
+        renderSeconds += secondsBetween(renderStarted, rendered);
         // Trailing silence is measured so "until silence" can stop; the file keeps it.
+        float peak = summary.peak;
         bool quiet = true;
         for (int64_t i = 0; i < n * channels; ++i) {
             const float x = std::fabs(buffer[size_t(i)]);
-            summary.peak = std::max(summary.peak, x);
+            peak = std::max(peak, x);
             quiet = quiet && x < kSilence;
         }
+        summary.peak = peak;
         quietRun = quiet ? quietRun + n : 0;
-        loudness.add(buffer.data(), n);
+        if (loudness) loudness->add(buffer.data(), n);
         if (writer) {
+            const auto writeStarted = Clock::now();
             if (auto ok = writer->write(buffer.data(), n); !ok) return std::move(ok).error();
+            writeSeconds += secondsBetween(writeStarted, Clock::now());
         }
         frame += n;
         if (options.progress) options.progress(frame - first, fixedFrames);
     }
     if (writer) {
+        const auto closeStarted = Clock::now();
         if (auto ok = writer->close(); !ok) return std::move(ok).error();
+        writeSeconds += secondsBetween(closeStarted, Clock::now());
     }
-    const auto wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const auto loopEnded = Clock::now();
+    if (loudness) {
+        loudness->finish();
+        summary.integratedLufs = loudness->integratedLufs();
+        summary.truePeakDbtp = loudness->truePeakDbtp();
+    }
+    const auto ended = Clock::now();
+    const double wall = secondsBetween(started, ended);
     engine.update();
     const EngineStats stats = engine.stats();
     summary.frames = frame - first;
     summary.durationSeconds = double(summary.frames) / config.sampleRate;
     summary.peakDbfs = summary.peak > 0.0f ? 20.0 * std::log10(double(summary.peak)) : -300.0;
-    summary.integratedLufs = loudness.integratedLufs();
-    summary.truePeakDbtp = loudness.truePeakDbtp();
     summary.peakVoices = stats.peakVoices;
     summary.voicesStarted = stats.voicesStarted;
     summary.voicesStolen = stats.voicesStolen;
@@ -93,6 +126,10 @@ Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline, con
     summary.faultyNodes = stats.faultyNodes;
     summary.wallSeconds = wall;
     summary.realTimeFactor = wall > 0.0 ? summary.durationSeconds / wall : 0.0;
+    summary.renderSeconds = renderSeconds;
+    summary.streamWaitSeconds = streamWaitSeconds;
+    summary.writeSeconds = writeSeconds;
+    summary.loudnessWaitSeconds = secondsBetween(loopEnded, ended);
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     summary.peakResidentBytes = int64_t(usage.ru_maxrss) * 1024;

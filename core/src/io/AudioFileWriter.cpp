@@ -3,12 +3,14 @@
 // libsndfile is only handed integers that are already final: 16-bit output is dithered (seeded TPDF,
 // see TpdfDither.h), rounded and clipped here; 24-bit output is rounded and clipped here and passed as the
 // top 24 bits of an int. Float output is written as is. So the bytes of a render depend only on its
-// samples and the dither seed.
+// samples and the dither seed. The conversion runs in AVX2 vectors where the CPU has them, bit-identical
+// to the scalar reference (io/SampleConversion.h); the dither is drawn for a whole chunk first.
 //
 // Threads: [control]. One writer is used by one thread.
 
 #include "segue/core/AudioFile.h"
 
+#include "io/SampleConversion.h"
 #include "io/SndfileSupport.h"
 #include "io/TpdfDither.h"
 
@@ -50,23 +52,16 @@ int sfSubFormat(SampleFormat format) {
     return 0;
 }
 
-// Rounds to the nearest integer, ties to even (no DC bias), without depending on the thread's rounding
-// mode. value - floor(value) is exact for the magnitudes used here (|value| < 2^31).
-double roundToLsb(double value) {
-    const double below = std::floor(value);
-    const double fraction = value - below;
-    if (fraction > 0.5) return below + 1.0;
-    if (fraction < 0.5) return below;
-    return std::fmod(below, 2.0) == 0.0 ? below : below + 1.0;
-}
-
 class SndfileWriter final : public AudioFileWriter {
 public:
     SndfileWriter(std::string path, const AudioWriterConfig& config, io::SndfileHandle handle)
         : m_path(std::move(path)), m_config(config), m_handle(std::move(handle)),
           m_dither(config.ditherSeed) {
         const size_t scratchSamples = size_t(chunkFramesMax) * size_t(config.channels);
-        if (config.sampleFormat == SampleFormat::Int16) m_shorts.resize(scratchSamples);
+        if (config.sampleFormat == SampleFormat::Int16) {
+            m_shorts.resize(scratchSamples);
+            m_ditherLsb.resize(scratchSamples);
+        }
         if (config.sampleFormat == SampleFormat::Int24) m_ints.resize(scratchSamples);
     }
 
@@ -81,13 +76,11 @@ public:
                                  (interleaved == nullptr ? "a null buffer" : "a buffer"));
         const int channels = m_config.channels;
         // Refuse the whole block before writing any of it: a file with NaN in it would not decode.
-        for (int64_t i = 0; i < frames * channels; ++i) {
-            if (!std::isfinite(interleaved[i]))
-                return makeError(ErrorCode::InvalidArgument,
-                                 m_path + ": non-finite sample at frame " +
-                                     std::to_string(m_framesWritten + i / channels) + ", channel " +
-                                     std::to_string(i % channels) + " (expected finite samples)");
-        }
+        if (const int64_t i = io::firstNonFinite(interleaved, frames * channels); i >= 0)
+            return makeError(ErrorCode::InvalidArgument,
+                             m_path + ": non-finite sample at frame " +
+                                 std::to_string(m_framesWritten + i / channels) + ", channel " +
+                                 std::to_string(i % channels) + " (expected finite samples)");
 
         for (int64_t doneFrames = 0; doneFrames < frames;) {
             const int64_t chunkFrames = std::min(chunkFramesMax, frames - doneFrames);
@@ -96,18 +89,12 @@ public:
             sf_count_t wroteFrames = 0;
             switch (m_config.sampleFormat) {
             case SampleFormat::Int16:
-                for (int64_t i = 0; i < chunkSamples; ++i) {
-                    const double lsb = roundToLsb(double(source[i]) * 32768.0 + m_dither.nextLsb());
-                    m_shorts[size_t(i)] = int16_t(std::clamp(lsb, -32768.0, 32767.0));
-                }
+                m_dither.fill(m_ditherLsb.data(), chunkSamples);
+                io::convertToInt16(source, m_ditherLsb.data(), m_shorts.data(), chunkSamples);
                 wroteFrames = sf_writef_short(m_handle.get(), m_shorts.data(), chunkFrames);
                 break;
             case SampleFormat::Int24:
-                for (int64_t i = 0; i < chunkSamples; ++i) {
-                    const double lsb = roundToLsb(double(source[i]) * 8388608.0);
-                    // libsndfile writes the 24 most significant bits of a 32-bit int.
-                    m_ints[size_t(i)] = int32_t(std::clamp(lsb, -8388608.0, 8388607.0)) * 256;
-                }
+                io::convertToInt24(source, m_ints.data(), chunkSamples); // the top 24 bits of an int
                 wroteFrames = sf_writef_int(m_handle.get(), m_ints.data(), chunkFrames);
                 break;
             case SampleFormat::Float32:
@@ -142,6 +129,7 @@ private:
     // [control] Owned by the writing thread.
     io::SndfileHandle m_handle;
     io::TpdfDither m_dither;
+    std::vector<double> m_ditherLsb;
     std::vector<int16_t> m_shorts;
     std::vector<int32_t> m_ints;
     int64_t m_framesWritten = 0;

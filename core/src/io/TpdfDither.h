@@ -28,6 +28,18 @@ public:
         return first - nextUniform();
     }
 
+    // The next `count` values, in order: out[i] is what the i-th nextLsb() call would return. The
+    // generator is one serial chain (each state depends on the last); the writer converts the values in
+    // vectors afterwards (io/SampleConversion.h).
+    void fill(double* out, int64_t count) noexcept {
+        uint64_t state = m_state;
+        for (int64_t i = 0; i < count; ++i) {
+            const double first = uniform(step(state));
+            out[i] = first - uniform(step(state));
+        }
+        m_state = state;
+    }
+
 private:
     static uint64_t splitMix64(uint64_t value) noexcept {
         value += 0x9E3779B97F4A7C15ull;
@@ -36,15 +48,16 @@ private:
         return value ^ (value >> 31);
     }
 
-    uint64_t nextBits() noexcept {
-        m_state ^= m_state >> 12;
-        m_state ^= m_state << 25;
-        m_state ^= m_state >> 27;
-        return m_state * 0x2545F4914F6CDD1Dull;
+    static uint64_t step(uint64_t& state) noexcept {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        return state * 0x2545F4914F6CDD1Dull;
     }
 
     // Uniform on [0, 1) with 53 random bits.
-    double nextUniform() noexcept { return double(nextBits() >> 11) * 0x1.0p-53; }
+    static double uniform(uint64_t bits) noexcept { return double(bits >> 11) * 0x1.0p-53; }
+    double nextUniform() noexcept { return uniform(step(m_state)); }
 
     uint64_t m_state;
 };

@@ -9,6 +9,7 @@
 //   per voice    the render cost of held bank voices (32 .. 512) against an idle engine
 //   report       `segue music bank-report` speed on the slot-machine demo (simulated hours per second)
 #include "BenchClock.h"
+#include "BenchCheck.h"
 #include "Commands.h"
 #include "commands/SceneSetup.h"
 
@@ -277,6 +278,7 @@ int runBenchBanks(const BanksArgs& args) {
                 engine.render(out.data(), kBlock); // warm-up: starts applied
             engine.update();
             const int active = engine.stats().activeVoices;
+            const int virtualVoices = engine.stats().virtualVoices;
             const auto t0 = Clock::now();
             {
                 ScopedAudioThread audio;
@@ -286,11 +288,12 @@ int runBenchBanks(const BanksArgs& args) {
             const double perBlock = since(t0) / blocks;
             if (voices == 0) idle = perBlock;
             const double perVoiceFrame = voices ? (perBlock - idle) / voices / kBlock * 1e9 : 0.0;
-            const bool ok = active == voices;
+            const bool ok = active == voices && virtualVoices == 0; // every one mixed, none virtual
             status |= ok ? 0 : 1;
             char name[64], check[128];
             std::snprintf(name, sizeof name, "%d held bank voices", voices);
-            std::snprintf(check, sizeof check, "%s: %d voices active", ok ? "ok" : "FAILED", active);
+            std::snprintf(check, sizeof check, "%s: %d voices active, %d virtual", ok ? "ok" : "FAILED", active,
+                          virtualVoices);
             std::printf("%-40s %11.2f us/b %11.2f ns/vf   %s\n", name, perBlock * 1e6, perVoiceFrame, check);
             rows.push_back({{"voices", voices},
                             {"us_per_block", perBlock * 1e6},
@@ -343,7 +346,13 @@ int runBenchBanks(const BanksArgs& args) {
         if (!out)
             return std::fprintf(stderr, "segue bench banks: --json: cannot write %s\n", args.json.c_str()), 2;
     }
-    return status;
+    if (status != 0) {
+        std::fprintf(stderr, "segue bench banks: a check FAILED (see the check column): the figures above "
+                             "measure the wrong work\n");
+        return BenchChecks::kFailedStatus;
+    }
+    std::printf("segue bench banks: all checks passed\n");
+    return 0;
 }
 
 void addBenchBanksCommand(CLI::App& bench, int& exitCode) {

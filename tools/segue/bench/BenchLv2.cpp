@@ -4,6 +4,7 @@
 // 48 kHz, 128-frame blocks, stereo noise at -12 dBFS in, default parameters. Beside the cost, the
 // largest difference between the two outputs (the error column: 0 when the host adds nothing to the
 // signal).
+#include "BenchCheck.h"
 #include "Commands.h"
 
 #include "segue/core/Threading.h"
@@ -46,6 +47,9 @@ struct Figures {
     std::string uri;
     double directUs = 0.0, segueUs = 0.0, maxAbs = 0.0;
     std::string problem;
+    int64_t segueBlocks = 0;  // process() calls of the hosted plug-in that did not fault (last run)
+    double outputRms = 0.0;   // of lilv's output, left channel
+    bool outputFinite = true;
 };
 
 std::vector<float> noise(int frames, uint32_t seed) {
@@ -109,6 +113,7 @@ Figures measure(const std::string& uri, int blocks) {
         context.channels = 2;
         context.frames = kBlock;
         const auto start = std::chrono::steady_clock::now();
+        f.segueBlocks = 0;
         {
             ScopedAudioThread audio;
             for (int b = 0; b < blocks; ++b) {
@@ -116,7 +121,7 @@ Figures measure(const std::string& uri, int blocks) {
                 std::copy_n(left.data() + at, kBlock, l.data());
                 std::copy_n(right.data() + at, kBlock, rr.data());
                 context.engineFrame = int64_t(at);
-                (void)node.process(context);
+                f.segueBlocks += node.process(context) != ProcessStatus::Faulted;
                 std::copy_n(l.data(), kBlock, outSegue.data() + at);
             }
         }
@@ -124,8 +129,13 @@ Figures measure(const std::string& uri, int blocks) {
             std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
         f.segueUs = std::min(f.segueUs, us / blocks);
     }
-    for (int i = 0; i < total; ++i)
+    double sum = 0.0;
+    for (int i = 0; i < total; ++i) {
         f.maxAbs = std::max(f.maxAbs, double(std::fabs(outDirect[size_t(i)] - outSegue[size_t(i)])));
+        f.outputFinite = f.outputFinite && std::isfinite(outDirect[size_t(i)]);
+        sum += double(outDirect[size_t(i)]) * double(outDirect[size_t(i)]);
+    }
+    f.outputRms = total > 0 ? std::sqrt(sum / total) : 0.0;
     return f;
 }
 
@@ -136,16 +146,32 @@ int runBenchLv2(const Lv2BenchArgs& args) {
     std::printf("%-44s %12s %12s %12s %10s %12s\n", "plug-in", "lilv us/blk", "segue us/blk", "overhead us",
                 "overhead", "max |diff|");
     nlohmann::json results = nlohmann::json::array();
+    // The checks: every plug-in installed (tools/bootstrap.sh installs swh-lv2 and mda-lv2), run for every
+    // block through both paths with the same finite output, and audible where it is an effect.
+    BenchChecks checks("lv2");
+    std::vector<std::pair<bool, std::string>> lines; // reported after the table
     for (const char* uri : kPlugins) {
         if (!plugins::lv2::findPlugin(uri)) {
             std::printf("%-44s not installed\n", uri);
+            checks.expect(false, std::string(uri) + ": installed (swh-lv2 and mda-lv2, tools/bootstrap.sh)");
             continue;
         }
         const Figures f = measure(uri, args.blocks);
         if (!f.problem.empty()) {
             std::printf("%-44s %s\n", uri, f.problem.c_str());
+            checks.expect(false, std::string(uri) + ": measured (" + f.problem + ")");
             continue;
         }
+        const bool instrument = std::string(uri).find("JX10") != std::string::npos; // no notes: silence
+        char text[240];
+        std::snprintf(text, sizeof text,
+                      "%s: %lld of %d blocks processed by the host, max |diff| %.3g (expected 0), output %s "
+                      "(RMS %.1f dBFS)",
+                      uri, (long long)f.segueBlocks, args.blocks, f.maxAbs,
+                      instrument ? "silent without notes" : "audible",
+                      f.outputRms > 0.0 ? 20.0 * std::log10(f.outputRms) : -300.0);
+        const bool level = instrument ? f.outputRms == 0.0 : f.outputRms > 1e-3;
+        lines.emplace_back(f.segueBlocks == args.blocks && f.maxAbs == 0.0 && f.outputFinite && level, text);
         const double overhead = f.segueUs - f.directUs;
         std::printf("%-44s %12.3f %12.3f %12.3f %9.1f%% %12.3g\n", uri, f.directUs, f.segueUs, overhead,
                     100.0 * overhead / f.directUs, f.maxAbs);
@@ -156,16 +182,19 @@ int runBenchLv2(const Lv2BenchArgs& args) {
                            {"overhead_percent", 100.0 * overhead / f.directUs},
                            {"max_abs_difference", f.maxAbs}});
     }
+    for (const auto& [ok, line] : lines)
+        checks.expect(ok, line);
     if (!args.json.empty()) {
         std::ofstream(args.json) << nlohmann::json{{"bench", "lv2"},
                                                    {"sample_rate", kRate},
                                                    {"block_frames", kBlock},
                                                    {"blocks", args.blocks},
-                                                   {"results", results}}
+                                                   {"results", results},
+                                                   {"checks", checks.json()}}
                                         .dump(2)
                                  << "\n";
     }
-    return 0;
+    return checks.finish();
 }
 
 void addBenchLv2(CLI::App& bench, int& exitCode) {

@@ -6,8 +6,15 @@
 // (seeded), mixed to 48 kHz stereo in 512-frame blocks. Timing is wall clock (steady_clock) and the
 // time-stamp counter (__rdtsc; it ticks at the nominal TSC rate, not the core's current clock).
 //
+// Virtual voices are off (virtualThresholdDb = -inf): at 4096 voices the bench's gain of
+// -20 log10(N) - 6 dB puts every voice below the default -80 dB threshold, and nothing would be mixed.
+// Before a row is reported the bench checks its workload (BenchCheck.h): every voice real and playing,
+// none virtual, and the output RMS within 1 % of N uncorrelated voices' (sqrt(N g^2 ms / 2), equal-power
+// pan, ms the sound's mean square), measured over kCheckBlocks blocks after the timed ones.
+//
 // Threads: runs on the CLI's [control] thread, which renders inside a ScopedAudioThread.
 
+#include "BenchCheck.h"
 #include "Commands.h"
 
 // Private to core (the [dsp] tests share it); included by path, the segue target sees public headers only.
@@ -48,6 +55,7 @@ constexpr int kOutputRate = 48000;
 constexpr int kSourceRate = 44100;
 constexpr int kBlockFrames = 512;
 constexpr int kVoiceCounts[] = {1, 64, 1024, 4096};
+constexpr int kCheckBlocks = 40; // blocks rendered after the timed ones to check the output level
 constexpr InterpolationTier kTiers[] = {InterpolationTier::Linear, InterpolationTier::Cubic,
                                         InterpolationTier::Sinc};
 
@@ -55,11 +63,18 @@ struct BenchArgs {
     std::string json;
     bool quick = false;
     uint64_t seed = 1;
+    std::vector<int> voices{std::begin(kVoiceCounts), std::end(kVoiceCounts)};
+    double virtualThresholdDb = -INFINITY; // -80 reproduces the workload that measured nothing
+    bool openal = true;
 };
 
 struct Timing {
     int voices = 0;
-    int activeVoices = 0; // voices that actually played (sources for OpenAL)
+    int activeVoices = 0;  // voices that actually played (sources for OpenAL)
+    int virtualVoices = 0; // Segue: voices playing virtually (not mixed) after the timed blocks
+    int64_t virtualVoiceFrames = 0; // Segue: voice-frames advanced without mixing, over the whole run
+    double outputRms = 0.0;         // over kCheckBlocks blocks after the timed ones, both channels
+    double expectedRms = 0.0;       // N uncorrelated voices at the bench's gain and equal-power pan
     int64_t frames = 0;   // output frames rendered while timed
     double seconds = 0.0;
     double nsPerVoiceFrame = 0.0;
@@ -201,20 +216,39 @@ double kernelNsPerVoiceFrame(InterpolationTier tier, uint64_t seed, bool quick) 
 
 // ---- Segue through the public Engine API ----------------------------------------------------------------
 
+double meanSquare(const std::vector<float>& samples) {
+    double sum = 0.0;
+    for (float x : samples)
+        sum += double(x) * double(x);
+    return samples.empty() ? 0.0 : sum / double(samples.size());
+}
+
+// The bench's voice gain: the sum of N voices peaks near -6 dBFS.
+double voiceGainDb(int voices) {
+    return -20.0 * std::log10(double(voices)) - 6.0;
+}
+
+// RMS of N uncorrelated voices of the loop sound at the bench's gain, equal-power pan, over both channels.
+double expectedRms(int voices) {
+    const double gain = std::pow(10.0, voiceGainDb(voices) / 20.0);
+    return std::sqrt(double(voices) * gain * gain * meanSquare(loopSound()) / 2.0);
+}
+
 Result<Timing> benchSegue(InterpolationTier tier, int voices, const std::string& wavPath, uint64_t seed,
-                          bool quick) {
+                          bool quick, double virtualThresholdDb) {
     auto created = Engine::create(EngineConfig{.sampleRate = kOutputRate,
                                                .blockFrames = kBlockFrames,
                                                .outputChannels = 2,
                                                .voiceCapacity = 4096,
                                                .interpolation = tier,
-                                               .renderMode = RenderMode::Offline});
+                                               .renderMode = RenderMode::Offline,
+                                               .virtualThresholdDb = virtualThresholdDb});
     if (!created) return created.error();
     Engine& engine = **created;
     auto sound = engine.loadSound(wavPath, LoadOptions{.stream = StreamMode::Memory});
     if (!sound) return sound.error();
     const std::vector<double> pitches = randomPitches(voices, seed);
-    const double gainDb = -20.0 * std::log10(double(voices)) - 6.0;
+    const double gainDb = voiceGainDb(voices);
     for (int v = 0; v < voices; ++v) {
         PlayParams params{.gainDb = gainDb,
                           .pan = std::sin(double(v)) * 0.8,
@@ -237,8 +271,33 @@ Result<Timing> benchSegue(InterpolationTier tier, int voices, const std::string&
                     cycles);
     }
     engine.update();
-    const int active = engine.stats().activeVoices;
-    return finishTiming(voices, active, blocks * kBlockFrames, seconds, cycles);
+    const EngineStats timed = engine.stats();
+    // The check: what the timed blocks mixed, heard over the next kCheckBlocks.
+    double sumSquares = 0.0;
+    {
+        ScopedAudioThread audio;
+        for (int b = 0; b < kCheckBlocks; ++b) {
+            engine.render(out.data(), kBlockFrames);
+            sumSquares += meanSquare(out);
+        }
+    }
+    Timing t = finishTiming(voices, timed.activeVoices, blocks * kBlockFrames, seconds, cycles);
+    t.virtualVoices = timed.virtualVoices;
+    t.virtualVoiceFrames = timed.virtualVoiceFrames;
+    t.outputRms = std::sqrt(sumSquares / kCheckBlocks);
+    t.expectedRms = expectedRms(voices);
+    return t;
+}
+
+// Every voice real and mixed, none virtual, and the output at N voices' level.
+void checkSegue(BenchChecks& checks, InterpolationTier tier, const Timing& t) {
+    char what[160];
+    std::snprintf(what, sizeof what, "%s, %d voices: real voices mixed = %d (expected %d, %d virtual, %lld "
+                  "virtual voice-frames)", toString(tier), t.voices, t.activeVoices - t.virtualVoices, t.voices,
+                  t.virtualVoices, (long long)t.virtualVoiceFrames);
+    checks.expect(t.activeVoices == t.voices && t.virtualVoices == 0 && t.virtualVoiceFrames == 0, what);
+    std::snprintf(what, sizeof what, "%s, %d voices: output RMS", toString(tier), t.voices);
+    checks.expectNear(t.outputRms, t.expectedRms, 0.01, what);
 }
 
 // ---- OpenAL Soft through its loopback device ------------------------------------------------------------
@@ -346,7 +405,7 @@ Timing benchOpenAl(OpenAl& al, int resampler, int voices, uint64_t seed, bool qu
     OpenAl::Voices v;
     const ALuint buffer = al.makeBuffer(v, loopSound());
     const std::vector<double> pitches = randomPitches(voices, seed);
-    const double gain = std::pow(10.0, (-20.0 * std::log10(double(voices)) - 6.0) / 20.0);
+    const double gain = std::pow(10.0, voiceGainDb(voices) / 20.0);
     int active = 0;
     for (int i = 0; i < voices; ++i) {
         if (!al.addSource(v, buffer, resampler, pitches[size_t(i)], gain, true,
@@ -443,7 +502,10 @@ nlohmann::json toJson(const Timing& t) {
             {"seconds", t.seconds},
             {"nsPerVoiceFrame", t.nsPerVoiceFrame},
             {"cyclesPerVoiceFrame", t.cyclesPerVoiceFrame},
-            {"realTimeMultiple", t.realTimeMultiple}};
+            {"realTimeMultiple", t.realTimeMultiple},
+            {"virtualVoices", t.virtualVoices},
+            {"outputRms", t.outputRms},
+            {"expectedRms", t.expectedRms}};
 }
 
 nlohmann::json toJson(const Accuracy& a) {
@@ -555,6 +617,7 @@ int runBenchMixer(const BenchArgs& args) {
     std::fflush(stdout);
 
     std::vector<TierResult> results;
+    BenchChecks checks("mixer");
     int status = 0;
     for (InterpolationTier tier : kTiers) {
         TierResult r;
@@ -562,23 +625,29 @@ int runBenchMixer(const BenchArgs& args) {
         r.accuracy = kernelAccuracy(tier);
         r.accuracy.pitchErrorCents = worstPitchErrorCents(tier);
         r.kernelNsPerVoiceFrame = kernelNsPerVoiceFrame(tier, args.seed, args.quick);
-        for (int voices : kVoiceCounts) {
-            auto t = benchSegue(tier, voices, wav.string(), args.seed, args.quick);
+        for (int voices : args.voices) {
+            auto t = benchSegue(tier, voices, wav.string(), args.seed, args.quick, args.virtualThresholdDb);
             if (!t) {
                 std::fprintf(stderr, "segue bench mixer: %s, %d voices: %s\n", toString(tier), voices,
                              t.error().describe().c_str());
                 status = 2;
                 break;
             }
+            checkSegue(checks, tier, *t);
             r.segue.push_back(*t);
         }
 #ifdef SEGUE_HAVE_OPENAL
-        if (haveAl) {
+        if (haveAl && args.openal) {
             const int resampler = al.resamplerFor(tier, r.openalResampler);
             if (resampler >= 0) {
                 r.openalAccuracy = openAlAccuracy(al, resampler);
-                for (int voices : kVoiceCounts)
+                for (int voices : args.voices) {
                     r.openal.push_back(benchOpenAl(al, resampler, voices, args.seed, args.quick));
+                    const Timing& a = r.openal.back();
+                    checks.expect(a.activeVoices == a.voices,
+                                  std::string("OpenAL ") + toString(tier) + ", " + std::to_string(a.voices) +
+                                      " voices: sources playing = " + std::to_string(a.activeVoices));
+                }
             } else {
                 r.openalResampler.clear();
             }
@@ -603,6 +672,7 @@ int runBenchMixer(const BenchArgs& args) {
             return std::string(text);
         }();
         doc["quick"] = args.quick;
+        doc["checks"] = checks.json();
         doc["seed"] = args.seed;
         doc["workload"] = {{"sourceRate", kSourceRate},   {"outputRate", kOutputRate}, {"outputChannels", 2},
                            {"blockFrames", kBlockFrames}, {"pitchMin", 0.5},           {"pitchMax", 2.0}};
@@ -630,7 +700,8 @@ int runBenchMixer(const BenchArgs& args) {
             return 2;
         }
     }
-    return status;
+    const int checked = checks.finish();
+    return status != 0 ? status : checked;
 }
 
 } // namespace
@@ -644,6 +715,12 @@ void addBenchMixerCommand(CLI::App& bench, int& exitCode) {
     mixer->add_option("--json", args->json, "Write every number to this JSON file");
     mixer->add_flag("--quick", args->quick, "Fewer frames per measurement");
     mixer->add_option("--seed", args->seed, "Seed of the random pitches");
+    mixer->add_option("--voices", args->voices, "Voice counts to measure (default 1 64 1024 4096)")
+        ->check(CLI::Range(1, 4096));
+    mixer->add_option("--virtual-threshold-db", args->virtualThresholdDb,
+                      "Engine's virtual-voice threshold (default -inf: every voice mixed; -80 is the "
+                      "engine's default, under which the checks fail at 4096 voices)");
+    mixer->add_flag("!--no-openal", args->openal, "Skip OpenAL Soft");
     mixer->callback([args, &exitCode] { exitCode = runBenchMixer(*args); });
 }
 

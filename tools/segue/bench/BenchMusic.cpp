@@ -11,6 +11,7 @@
 //   report           `segue music report` on the synthetic score and on content/score.json with its
 //                    session script
 #include "BenchClock.h"
+#include "BenchCheck.h"
 #include "Commands.h"
 
 #include "segue/core/AudioFile.h"
@@ -318,7 +319,14 @@ int runBenchMusic(const MusicArgs& args) {
         if (!out)
             return std::fprintf(stderr, "segue bench music: --json: cannot write %s\n", args.json.c_str()), 2;
     }
-    return status;
+    if ((status & 2) != 0) return 2;
+    if (status != 0) {
+        std::fprintf(stderr, "segue bench music: a check FAILED (see the check column): the figures above "
+                             "measure the wrong work\n");
+        return BenchChecks::kFailedStatus;
+    }
+    std::printf("segue bench music: all checks passed\n");
+    return 0;
 }
 
 void addBenchMusicCommand(CLI::App& bench, int& exitCode) {

@@ -9,6 +9,7 @@
 // cost is the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), fastest of 3 runs of 4000 blocks: on a shared
 // machine wall-clock time also counts the time other processes held the core (it is in the JSON too).
 #include "BenchClock.h"
+#include "BenchCheck.h"
 #include "Commands.h"
 
 #include "../../../plugins/builtin/common/OfflineRunner.h"
@@ -80,6 +81,9 @@ double threadCpuNs() {
 struct Cost {
     double cpuNs = 0.0;  // thread CPU time per block (what the table shows: robust on a loaded machine)
     double wallNs = 0.0; // wall-clock time per block
+    int64_t blocksProcessed = 0; // process() calls, warm-up included
+    double outputRms = 0.0;      // over the last timed run, every output channel
+    bool outputFinite = true;
 };
 
 // Per block: the fastest of `repeats` runs of `blocks` blocks after a warm-up.
@@ -98,6 +102,10 @@ std::optional<Cost> costPerBlock(const std::string& id, const Settings& settings
             v = noise(random);
     ScopedAudioThread audio;
     int64_t frame = 0;
+    int64_t processed = 0;
+    double sumSquares = 0.0;
+    int64_t samples = 0;
+    bool finite = true;
     auto block = [&] {
         const size_t at = size_t(frame % 47872); // a multiple of 128 below 48000
         for (uint32_t c = 0; c < runner.inputChannels(); ++c)
@@ -105,7 +113,19 @@ std::optional<Cost> costPerBlock(const std::string& id, const Settings& settings
                       runner.in(c).begin());
         runner.transport(0, 120.0, double(frame) / kRate * 2.0);
         runner.process(kBlock);
+        ++processed;
         frame += kBlock;
+    };
+    // The check: the plug-in really processed, and produced finite, audible output (not part of the timing).
+    auto listen = [&] {
+        for (uint32_t c = 0; c < runner.outputChannels(); ++c) {
+            for (uint32_t n = 0; n < kBlock; ++n) {
+                const float y = runner.out(c)[size_t(n)];
+                finite = finite && std::isfinite(y);
+                sumSquares += double(y) * double(y);
+            }
+            samples += kBlock;
+        }
     };
     if (instrument)
         for (int note : {48, 60, 64, 67})
@@ -123,6 +143,13 @@ std::optional<Cost> costPerBlock(const std::string& id, const Settings& settings
         best.cpuNs = std::min(best.cpuNs, (threadCpuNs() - cpuStart) / blocks);
         best.wallNs = std::min(best.wallNs, wall / blocks);
     }
+    for (int i = 0; i < 50; ++i) {
+        block();
+        listen();
+    }
+    best.blocksProcessed = processed;
+    best.outputRms = samples > 0 ? std::sqrt(sumSquares / double(samples)) : 0.0;
+    best.outputFinite = finite;
     return best;
 }
 
@@ -214,6 +241,8 @@ int runBenchPlugins(const PluginsArgs& args) {
     std::printf("%-22s %-11s %12s %9s   %s\n", "plug-in", "kind", "cpu ns/block", "% budget",
                 "response error (max 20 Hz-20 kHz)");
     int status = 0;
+    BenchChecks checks("plugins");
+    int builtins = 0;
     for (const plugins::PluginInfo& info : plugins::PluginRegistry::global().plugins()) {
         if (!info.path.empty()) continue; // built-ins only
         // The EQ with all five bands in use (its defaults are flat, and flat bands are skipped).
@@ -225,6 +254,16 @@ int runBenchPlugins(const PluginsArgs& args) {
             status = 2;
             continue;
         }
+        ++builtins;
+        const int64_t expectedBlocks = 200 + int64_t(blocks) * repeats + 50;
+        char text[200];
+        std::snprintf(text, sizeof text,
+                      "%s: %lld blocks processed (expected %lld), output finite and audible (RMS %.1f dBFS, "
+                      "expected > -60)",
+                      info.id.c_str(), (long long)cost->blocksProcessed, (long long)expectedBlocks,
+                      cost->outputRms > 0.0 ? 20.0 * std::log10(cost->outputRms) : -300.0);
+        checks.expect(cost->blocksProcessed == expectedBlocks && cost->outputFinite && cost->outputRms > 1e-3,
+                      text);
         const double ns = cost->cpuNs;
         nlohmann::json row = {{"id", info.id},
                               {"kind", plugins::toString(info.kind)},
@@ -240,6 +279,8 @@ int runBenchPlugins(const PluginsArgs& args) {
                 continue;
             }
             row["response_error_db"].push_back({{"setting", c.label}, {"max_error_db", *e}});
+            checks.expect(*e < 0.01, info.id + " " + c.label + ": response within 0.01 dB of the analytic one (" +
+                                         std::to_string(*e) + " dB)");
             char text[96];
             std::snprintf(text, sizeof text, "%s%.2e dB (%s)", errors.empty() ? "" : ", ", *e,
                           c.label.c_str());
@@ -249,8 +290,11 @@ int runBenchPlugins(const PluginsArgs& args) {
                     100.0 * ns / budgetNs, errors.empty() ? "-" : errors.c_str());
         report["plugins"].push_back(row);
     }
+    checks.expect(builtins >= 9, "built-in plug-ins measured: " + std::to_string(builtins) + " (expected 9)");
+    report["checks"] = checks.json();
     if (!args.json.empty()) std::ofstream(args.json) << report.dump(2) << "\n";
-    return status;
+    const int checked = checks.finish();
+    return status != 0 ? status : checked;
 }
 
 void addBenchPluginsCommand(CLI::App& bench, int& exitCode) {

@@ -9,6 +9,9 @@
 //   latency      8 buses of 4 voices, one through org.segue.compressor with 5 ms of lookahead (240 frames,
 //                ratio 1: a pure delay): the 7 others through latency lines, against a lookahead of 0 (no
 //                lines); the check is the output 240 frames late, bit-exact
+// Each output check is also a BenchChecks check (BenchCheck.h), with the outputs audible and the voices
+// really virtual or really mixed: a failed one makes the bench exit with status 3.
+#include "BenchCheck.h"
 #include "Commands.h"
 
 #include "segue/core/AudioFile.h"
@@ -125,7 +128,29 @@ Difference compare(const std::vector<float>& a, const std::vector<float>& b) {
     return d;
 }
 
+double rms(const std::vector<float>& samples) {
+    double sum = 0.0;
+    for (float x : samples)
+        sum += double(x) * double(x);
+    return samples.empty() ? 0.0 : std::sqrt(sum / double(samples.size()));
+}
+
+// A bit-exact comparison of two silent outputs proves nothing: the output must be audible (> -60 dBFS RMS).
+void expectAudible(BenchChecks& checks, const std::vector<float>& output, const std::string& workload) {
+    const double level = rms(output);
+    char text[128];
+    std::snprintf(text, sizeof text, "%s: output audible, RMS %.1f dBFS (expected > -60)", workload.c_str(),
+                  level > 0.0 ? 20.0 * std::log10(level) : -300.0);
+    checks.expect(level > 1e-3, text);
+}
+
+EngineStats statsOf(Engine& engine) {
+    engine.update();
+    return engine.stats();
+}
+
 int runBenchSkip(const SkipArgs& args) {
+    BenchChecks checks("skip");
     const std::string dir =
         (std::filesystem::temp_directory_path() / ("segue-bench-skip-" + std::to_string(::getpid())))
             .string();
@@ -185,6 +210,15 @@ int runBenchSkip(const SkipArgs& args) {
                             {"max_abs_vs_mix_all", vsAll.maxAbs},
                             {"bound_vs_mix_all", bound},
                             {"virtual_voices", skipping.engine->stats().virtualVoices}};
+        expectAudible(checks, alone.output, "10,000 voices");
+        checks.expect(vsAlone.identical, "10,000 voices: output bit-exact against the 64 audible alone");
+        checks.expect(vsAll.maxAbs <= bound, "10,000 voices: against mixing all, max difference " +
+                                                 std::to_string(vsAll.maxAbs) + " within the bound " +
+                                                 std::to_string(bound));
+        const EngineStats st = statsOf(*skipping.engine);
+        checks.expect(st.activeVoices == 10000 && st.virtualVoices == 9936,
+                      "10,000 voices: 10,000 playing of which 9,936 virtual (found " +
+                          std::to_string(st.activeVoices) + " and " + std::to_string(st.virtualVoices) + ")");
     }
 
     // 2. A virtual voice against a real one: 2,000 voices, all inaudible, with and without skipping.
@@ -206,6 +240,14 @@ int runBenchSkip(const SkipArgs& args) {
         report["virtual"] = {{"virtual_ns_per_voice_frame", perVirtual},
                              {"real_ns_per_voice_frame", perReal},
                              {"percent", 100.0 * perVirtual / perReal}};
+        const EngineStats v = statsOf(*virt.engine);
+        const EngineStats r = statsOf(*real.engine);
+        checks.expect(v.activeVoices == 2000 && v.virtualVoices == 2000,
+                      "virtual voices: 2,000 playing, all virtual (found " + std::to_string(v.activeVoices) +
+                          ", " + std::to_string(v.virtualVoices) + " virtual)");
+        checks.expect(r.activeVoices == 2000 && r.virtualVoices == 0 && r.virtualVoiceFrames == 0,
+                      "real voices: 2,000 playing, none virtual (found " + std::to_string(r.activeVoices) +
+                          ", " + std::to_string(r.virtualVoices) + " virtual)");
     }
 
     // 3. 32 silent effect buses against none, next to 16 audible voices.
@@ -238,6 +280,9 @@ int runBenchSkip(const SkipArgs& args) {
                                   {"without_us_per_block", without.secondsPerBlock * 1e6},
                                   {"ratio", ratio},
                                   {"bit_exact", d.identical}};
+        expectAudible(checks, without.output, "32 silent effect buses");
+        checks.expect(d.identical, "32 silent effect buses: output bit-exact against none");
+        checks.expect(statsOf(*with.engine).activeVoices == 16, "32 silent effect buses: 16 voices playing");
     }
 
     // 4. 8 muted stems beside one audible stem, against the audible stem alone.
@@ -271,6 +316,9 @@ int runBenchSkip(const SkipArgs& args) {
                                  {"without_us_per_block", without.secondsPerBlock * 1e6},
                                  {"ratio", ratio},
                                  {"bit_exact", d.identical}};
+        expectAudible(checks, without.output, "8 muted stems");
+        checks.expect(d.identical, "8 muted stems: output bit-exact against the audible stem alone");
+        checks.expect(statsOf(*with.engine).activeVoices == 9, "8 muted stems: 9 voices playing");
     }
     // 5. Latency compensation: 7 latency lines against none.
     {
@@ -310,10 +358,14 @@ int runBenchSkip(const SkipArgs& args) {
                                    {"ratio", ratio},
                                    {"latency_frames", latency},
                                    {"bit_exact_shifted", aligned}};
+        expectAudible(checks, without.output, "latency lines");
+        checks.expect(aligned, "latency lines: output bit-exact and 240 frames late (latency " +
+                                   std::to_string(latency) + " frames)");
     }
     std::filesystem::remove_all(dir);
+    report["checks"] = checks.json();
     if (!args.json.empty()) std::ofstream(args.json) << report.dump(2) << "\n";
-    return 0;
+    return checks.finish();
 }
 
 void addBenchSkipCommand(CLI::App& bench, int& exitCode) {

@@ -14,6 +14,7 @@
 //
 // Threads: runs on the CLI's [control] thread.
 
+#include "BenchCheck.h"
 #include "Commands.h"
 
 #include "dsp/SignalAnalysis.h"
@@ -176,6 +177,8 @@ struct QualityResult {
     double onsetMeanFrames = 0.0, onsetMaxFrames = 0.0;
     double spectralDistanceDb = 0.0;
     double seamScore = 0.0;
+    int stretched = 0;         // targets the stretcher produced all three loops for
+    double minOutputRms = 1.0; // quietest stretched tonal loop
 };
 
 QualityResult measure(StretchQuality quality, bool quick) {
@@ -202,6 +205,14 @@ QualityResult measure(StretchQuality quality, bool quick) {
             if (prepared) loop = *prepared;
         }
         if (!loop) continue;
+        {
+            double sum = 0.0;
+            for (float x : *loop->audio)
+                sum += double(x) * double(x);
+            r.minOutputRms = std::min(
+                r.minOutputRms, loop->audio->empty() ? 0.0 : std::sqrt(sum / double(loop->audio->size())));
+        }
+        int produced = 1;
         outputSeconds += double(loop->frames) / kRate;
         wallSeconds += best;
         r.lengthErrorFrames = std::max<int64_t>(
@@ -211,6 +222,7 @@ QualityResult measure(StretchQuality quality, bool quick) {
 
         LoopCache cache;
         if (auto shifted = prepareLoop(sineSource, target, Transpose::bySemitones(3.0), quality, cache)) {
+            ++produced;
             const auto& y = *(*shifted)->audio;
             const double expected = 441.0 * std::exp2(3.0 / 12.0) / kRate;
             const int64_t skip = int64_t(y.size()) / 8;
@@ -219,6 +231,7 @@ QualityResult measure(StretchQuality quality, bool quick) {
             r.pitchErrorCents = std::max(r.pitchErrorCents, std::abs(1200.0 * std::log2(f / expected)));
         }
         if (auto stretched = prepareLoop(clicks, target, Transpose::none(), quality, cache)) {
+            ++produced;
             const auto& y = *(*stretched)->audio;
             const double exact = exactLoopFrames(kBeats, target, kRate);
             double sum = 0.0, worst = 0.0;
@@ -235,6 +248,7 @@ QualityResult measure(StretchQuality quality, bool quick) {
             r.onsetMaxFrames = std::max(r.onsetMaxFrames, worst);
             r.spectralDistanceDb = std::max(r.spectralDistanceDb, spectralDistanceDb(y, clickLoop(target)));
         }
+        if (produced == 3) ++r.stretched;
     }
     r.realTimePerChannel = wallSeconds > 0.0 ? outputSeconds / wallSeconds : 0.0;
     return r;
@@ -245,6 +259,7 @@ struct RampResult {
     double realTimePerChannel = 0.0;
     int64_t lengthErrorFrames = 0;
     double onsetMeanFrames = 0.0, onsetMaxFrames = 0.0;
+    int64_t frames = 0; // 0: the stretcher produced nothing
 };
 
 RampResult measureRamp(StretchQuality quality) {
@@ -261,6 +276,7 @@ RampResult measureRamp(StretchQuality quality) {
     if (!laid) return r;
     const auto& y = *(*laid)->audio;
     const MusicClock clock(*tempo, MeterMap{}, kRate, 0, 0.0);
+    r.frames = int64_t(y.size());
     r.realTimePerChannel = wall > 0.0 ? double(y.size()) / kRate / wall : 0.0;
     r.lengthErrorFrames = std::abs(int64_t(y.size()) - clock.frameOfBeat(kRampBeats));
     double sum = 0.0;
@@ -314,11 +330,31 @@ int runBench(const BenchArgs& args) {
         std::printf("%-7s | %13.1f | %10lld | %8.1f / %6.0f\n", toString(r.quality), r.realTimePerChannel,
                     static_cast<long long>(r.lengthErrorFrames), r.onsetMeanFrames, r.onsetMaxFrames);
     std::printf("SoundTouch: not installed (libsoundtouch-dev), not compared\n");
-    bool ok = true;
-    for (const QualityResult& r : results)
-        ok = ok && r.lengthErrorFrames == 0;
-    for (const RampResult& r : ramps)
-        ok = ok && r.lengthErrorFrames == 0;
+    // The checks: the stretcher ran for every target and produced loops of the right length, at the right
+    // pitch and level, with onsets near the beats.
+    BenchChecks checks("stretch");
+    for (const QualityResult& r : results) {
+        const std::string q = toString(r.quality);
+        checks.expect(r.stretched == int(std::size(kTargets)),
+                      q + ": the stretcher produced every loop for " + std::to_string(r.stretched) + " of " +
+                          std::to_string(std::size(kTargets)) + " tempi");
+        checks.expect(r.lengthErrorFrames == 0,
+                      q + ": length error " + std::to_string(r.lengthErrorFrames) + " frames (expected 0)");
+        checks.expect(r.pitchErrorCents < 20.0,
+                      q + ": pitch error " + std::to_string(r.pitchErrorCents) + " cents (expected < 20)");
+        checks.expect(r.minOutputRms > 0.05, q + ": stretched loop RMS " + std::to_string(r.minOutputRms) +
+                                                 " (expected > 0.05, not silence)");
+        checks.expect(r.onsetMaxFrames < double(beatFrames(140.0)) / 4.0,
+                      q + ": every onset found within a quarter beat (max " + std::to_string(r.onsetMaxFrames) +
+                          " frames)");
+    }
+    for (const RampResult& r : ramps) {
+        const std::string q = toString(r.quality);
+        checks.expect(r.frames > 0 && r.lengthErrorFrames == 0,
+                      q + " along the ramp: " + std::to_string(r.frames) + " frames, length error " +
+                          std::to_string(r.lengthErrorFrames) + " (expected 0)");
+    }
+
     if (!args.json.empty()) {
         nlohmann::json doc;
         doc["benchmark"] = "stretch";
@@ -347,9 +383,10 @@ int runBench(const BenchArgs& args) {
                                              {"onsetErrorMeanFrames", r.onsetMeanFrames},
                                              {"onsetErrorMaxFrames", r.onsetMaxFrames}});
         doc["soundtouch"] = nullptr;
+        doc["checks"] = checks.json();
         std::ofstream(args.json) << doc.dump(2) << "\n";
     }
-    return ok ? 0 : 1;
+    return checks.finish();
 }
 
 void addBenchStretchCommand(CLI::App& app, int& exitCode) {

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <unistd.h>
@@ -31,6 +32,7 @@ struct RenderArgs {
     std::string summaryJson;
     bool quiet = false;
     bool noStreaming = false;
+    bool noSummary = false;
     std::string events;
 };
 
@@ -46,6 +48,7 @@ std::string extensionFormat(const std::string& path) {
 }
 
 int runRender(const RenderArgs& args) {
+    const auto commandStarted = std::chrono::steady_clock::now();
     auto format = parseFileFormat(args.format.empty() ? extensionFormat(args.output) : args.format);
     if (!format) {
         std::fprintf(stderr, "segue render: --format: %s\n", format.error().message.c_str());
@@ -75,6 +78,7 @@ int runRender(const RenderArgs& args) {
     options.writer.sampleFormat = *sampleFormat;
     options.writer.ditherSeed = args.seedGiven ? args.seed : scene->desc.seed + 1;
     options.seconds = args.seconds > 0.0 ? args.seconds : scene->desc.durationSeconds;
+    options.loudness = args.noSummary ? LoudnessMeasurement::Off : LoudnessMeasurement::Background;
     const bool terminal = !args.quiet && ::isatty(STDERR_FILENO);
     int lastPercent = -1;
     const int rate = scene->desc.sampleRate;
@@ -99,20 +103,31 @@ int runRender(const RenderArgs& args) {
         return 2;
     }
     const RenderSummary& s = *summary;
+    // End to end: from reading the scene to the last figure (what a user waits for, less process start).
+    const double endToEndSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - commandStarted).count();
     std::printf("rendered   %s\n", args.output.c_str());
     std::printf("scene      %s\n", args.scene.c_str());
     std::printf("format     %s %s, %d Hz, %d ch\n", toString(*format), toString(*sampleFormat), s.sampleRate,
                 s.channels);
     std::printf("duration   %.3f s (%lld frames)\n", s.durationSeconds, (long long)s.frames);
-    std::printf("peak       %.2f dBFS (true peak %.2f dBTP)\n", s.peakDbfs, s.truePeakDbtp);
-    std::printf("loudness   %.2f LUFS integrated\n", s.integratedLufs);
+    if (s.loudnessMeasured) {
+        std::printf("peak       %.2f dBFS (true peak %.2f dBTP)\n", s.peakDbfs, s.truePeakDbtp);
+        std::printf("loudness   %.2f LUFS integrated\n", s.integratedLufs);
+    } else {
+        std::printf("peak       %.2f dBFS (true peak not measured: --no-summary)\n", s.peakDbfs);
+        std::printf("loudness   not measured (--no-summary)\n");
+    }
     std::printf("voices     %lld started, %d at most at once, %lld stolen\n", (long long)s.voicesStarted,
                 s.peakVoices, (long long)s.voicesStolen);
     const int latencyFrames = scene->engine->outputLatencyFrames();
     if (latencyFrames > 0)
         std::printf("latency    %d frames (%.2f ms): inserts' latency, every path aligned to it\n",
                     latencyFrames, 1000.0 * latencyFrames / s.sampleRate);
-    std::printf("speed      %.1fx real time (%.3f s)\n", s.realTimeFactor, s.wallSeconds);
+    std::printf("speed      %.1fx real time (%.3f s; engine render %.3f s, stream waits %.3f s, file %.3f s, "
+                "end to end with the scene %.3f s)\n",
+                s.realTimeFactor, s.wallSeconds, s.renderSeconds, s.streamWaitSeconds, s.writeSeconds,
+                endToEndSeconds);
     const MemoryFootprint memory = scene->engine->memoryFootprint();
     std::printf(
         "memory     engine %.2f MB (%lld voice slots of %lld B, sounds %.2f MB), peak resident %.1f MB\n",
@@ -162,6 +177,7 @@ int runRender(const RenderArgs& args) {
                             {"frames", s.frames},
                             {"duration_s", s.durationSeconds},
                             {"peak_dbfs", s.peakDbfs},
+                            {"loudness_measured", s.loudnessMeasured},
                             {"true_peak_dbtp", s.truePeakDbtp},
                             {"integrated_lufs", s.integratedLufs},
                             {"voices_started", s.voicesStarted},
@@ -172,6 +188,11 @@ int runRender(const RenderArgs& args) {
                             {"output_latency_frames", latencyFrames},
                             {"real_time_factor", s.realTimeFactor},
                             {"wall_s", s.wallSeconds},
+                            {"end_to_end_s", endToEndSeconds},
+                            {"engine_render_s", s.renderSeconds},
+                            {"stream_wait_s", s.streamWaitSeconds},
+                            {"write_s", s.writeSeconds},
+                            {"loudness_wait_s", s.loudnessWaitSeconds},
                             {"peak_resident_bytes", s.peakResidentBytes},
                             {"engine_bytes", memory.total()},
                             {"sound_bytes", memory.soundBytes},
@@ -200,6 +221,8 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--events", args->events, "Music event script (JSON) replacing the scene's own");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->add_flag("--no-stream", args->noStreaming, "Decode every sound into memory (no disk streaming)");
+    cmd->add_flag("--no-summary", args->noSummary,
+                  "Skip the loudness and true peak of the summary (measured on a second thread otherwise)");
     auto* seed = cmd->add_option("--seed", args->seed, "Seed (dither); default: the scene's seed");
     cmd->callback([args, seed, &exitCode] {
         args->seedGiven = seed->count() > 0;

@@ -22,6 +22,10 @@ namespace segue {
 
 class SceneTimeline;
 
+// What renderOffline measures besides the peak: integrated loudness and true peak (libebur128) on a second
+// thread fed in batches, or nothing (both stay at -300).
+enum class LoudnessMeasurement { Background, Off };
+
 struct OfflineRenderOptions {
     std::string outputPath; // empty: render and measure only
     AudioWriterConfig writer{};
@@ -29,6 +33,7 @@ struct OfflineRenderOptions {
     double maxSeconds = 3600.0;     // cap for "until silence"
     double silenceSeconds = 0.25;   // "until silence" ends after this much output below -120 dBFS...
     // ...once the timeline has finished and no voice plays.
+    LoudnessMeasurement loudness = LoudnessMeasurement::Background;
     std::function<void(int64_t framesDone, int64_t framesTotal)> progress; // total is -1 until silence
 };
 
@@ -47,8 +52,13 @@ struct RenderSummary {
     int64_t streamStarvedFrames = 0;
     int64_t commandsDropped = 0;
     int64_t faultyNodes = 0; // plug-in inserts found faulty and bypassed (EngineStats::faultyNodes)
-    double wallSeconds = 0.0;
-    double realTimeFactor = 0.0; // durationSeconds / wallSeconds
+    bool loudnessMeasured = false; // false: integratedLufs and truePeakDbtp were not measured (-300)
+    double wallSeconds = 0.0;      // end to end: opening the file to the last figure
+    double realTimeFactor = 0.0;   // durationSeconds / wallSeconds
+    double renderSeconds = 0.0;    // of which inside Engine::render(): the engine's own time
+    double streamWaitSeconds = 0.0;   // of which in Engine::waitForStreams() (the loader's hand-off)
+    double writeSeconds = 0.0;        // of which converting and writing the file
+    double loudnessWaitSeconds = 0.0; // of which waiting for the loudness thread after the last block
     int64_t peakResidentBytes = 0;
 };
 
