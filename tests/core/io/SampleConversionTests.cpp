@@ -25,7 +25,7 @@ std::vector<float> randomSamples(int64_t count, uint64_t seed, double scale) {
     std::mt19937_64 random(seed);
     std::uniform_real_distribution<double> uniform(-1.2, 1.2);
     std::uniform_int_distribution<int> pick(0, 15);
-    std::vector<float> samples(size_t(count));
+    std::vector<float> samples(static_cast<size_t>(count));
     for (float& s : samples) {
         const int kind = pick(random);
         if (kind == 0) {
@@ -43,7 +43,7 @@ std::vector<float> randomSamples(int64_t count, uint64_t seed, double scale) {
 
 std::vector<double> ditherFor(int64_t count, uint64_t seed) {
     io::TpdfDither dither(seed);
-    std::vector<double> lsb(size_t(count));
+    std::vector<double> lsb(static_cast<size_t>(count));
     dither.fill(lsb.data(), count);
     return lsb;
 }
