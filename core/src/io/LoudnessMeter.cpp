@@ -5,9 +5,14 @@
 // a stereo signal reads 20 log10(A) LUFS (EBU Tech 3341 case 1: -23 dBFS stereo reads -23.0 LUFS); the
 // same sine in a mono signal reads 3.01 LU less.
 //
+// True peak: io/TruePeak.h, the interpolator libebur128 uses in vectors (libebur128 itself measures only
+// the loudness: its true-peak mode cost 4x its loudness mode).
+//
 // Threads: [control][loader]; a meter is used by one thread at a time.
 
 #include "segue/core/AudioFile.h"
+
+#include "io/TruePeak.h"
 
 #include <ebur128.h>
 
@@ -30,6 +35,7 @@ double linearToDb(double linear) {
 struct LoudnessMeter::Impl {
     ebur128_state* state = nullptr;
     int channels = 0;
+    std::unique_ptr<io::TruePeakMeter> truePeak;
     std::vector<float> sanitized; // non-finite samples replaced by zero, allocated on first need
 
     ~Impl() {
@@ -40,8 +46,8 @@ struct LoudnessMeter::Impl {
 LoudnessMeter::LoudnessMeter(int channels, int sampleRate) : m_impl(std::make_unique<Impl>()) {
     if (channels < 1 || sampleRate < 1) return; // an unusable meter measures nothing: -300
     m_impl->channels = channels;
-    m_impl->state = ebur128_init(unsigned(channels), static_cast<unsigned long>(sampleRate),
-                                 EBUR128_MODE_I | EBUR128_MODE_TRUE_PEAK);
+    m_impl->state = ebur128_init(unsigned(channels), static_cast<unsigned long>(sampleRate), EBUR128_MODE_I);
+    m_impl->truePeak = std::make_unique<io::TruePeakMeter>(channels, sampleRate);
 }
 
 LoudnessMeter::~LoudnessMeter() = default;
@@ -54,6 +60,7 @@ void LoudnessMeter::add(const float* interleaved, int64_t frames) {
         std::all_of(interleaved, interleaved + sampleCount, [](float s) { return std::isfinite(s); });
     if (allFinite) {
         ebur128_add_frames_float(m_impl->state, interleaved, size_t(frames));
+        m_impl->truePeak->add(interleaved, frames);
         return;
     }
     // A NaN would poison every later block; measure it as silence instead.
@@ -65,6 +72,7 @@ void LoudnessMeter::add(const float* interleaved, int64_t frames) {
         std::transform(source, source + count * channels, m_impl->sanitized.begin(),
                        [](float s) { return std::isfinite(s) ? s : 0.0f; });
         ebur128_add_frames_float(m_impl->state, m_impl->sanitized.data(), size_t(count));
+        m_impl->truePeak->add(m_impl->sanitized.data(), count);
     }
 }
 
@@ -79,11 +87,8 @@ double LoudnessMeter::integratedLufs() const {
 double LoudnessMeter::truePeakDbtp() const {
     if (m_impl->state == nullptr) return silenceDb;
     double peak = 0.0;
-    for (int channel = 0; channel < m_impl->channels; ++channel) {
-        double channelPeak = 0.0;
-        if (ebur128_true_peak(m_impl->state, unsigned(channel), &channelPeak) == EBUR128_SUCCESS)
-            peak = std::max(peak, channelPeak);
-    }
+    for (int channel = 0; channel < m_impl->channels; ++channel)
+        peak = std::max(peak, m_impl->truePeak->peak(channel));
     return linearToDb(peak);
 }
 
