@@ -56,7 +56,7 @@ Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline, con
     int64_t quietRun = 0;
     int64_t frame = engine.renderedFrames();
     const int64_t first = frame;
-    double renderSeconds = 0.0, streamWaitSeconds = 0.0, writeSeconds = 0.0;
+    double renderSeconds = 0.0, streamWaitSeconds = 0.0, writeSeconds = 0.0, handOffSeconds = 0.0;
 
     for (;;) {
         const int64_t done = frame - first;
@@ -91,7 +91,11 @@ Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline, con
         }
         summary.peak = peak;
         quietRun = quiet ? quietRun + n : 0;
-        if (loudness) loudness->add(buffer.data(), n);
+        if (loudness) {
+            loudness->add(buffer.data(), n);
+            const auto handedOff = Clock::now();
+            handOffSeconds += secondsBetween(rendered, handedOff); // the peak scan above included
+        }
         if (writer) {
             const auto writeStarted = Clock::now();
             if (auto ok = writer->write(buffer.data(), n); !ok) return std::move(ok).error();
@@ -129,6 +133,7 @@ Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline, con
     summary.renderSeconds = renderSeconds;
     summary.streamWaitSeconds = streamWaitSeconds;
     summary.writeSeconds = writeSeconds;
+    summary.loudnessHandOffSeconds = handOffSeconds;
     summary.loudnessWaitSeconds = secondsBetween(loopEnded, ended);
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);

@@ -192,6 +192,7 @@ int runRender(const RenderArgs& args) {
                             {"engine_render_s", s.renderSeconds},
                             {"stream_wait_s", s.streamWaitSeconds},
                             {"write_s", s.writeSeconds},
+                            {"loudness_hand_off_s", s.loudnessHandOffSeconds},
                             {"loudness_wait_s", s.loudnessWaitSeconds},
                             {"peak_resident_bytes", s.peakResidentBytes},
                             {"engine_bytes", memory.total()},

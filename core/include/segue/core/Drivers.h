@@ -58,6 +58,7 @@ struct RenderSummary {
     double renderSeconds = 0.0;    // of which inside Engine::render(): the engine's own time
     double streamWaitSeconds = 0.0;   // of which in Engine::waitForStreams() (the loader's hand-off)
     double writeSeconds = 0.0;        // of which converting and writing the file
+    double loudnessHandOffSeconds = 0.0; // of which the peak scan and the hand-off to the loudness thread
     double loudnessWaitSeconds = 0.0; // of which waiting for the loudness thread after the last block
     int64_t peakResidentBytes = 0;
 };
