@@ -9,8 +9,9 @@
 // Virtual voices are off (virtualThresholdDb = -inf): at 4096 voices the bench's gain of
 // -20 log10(N) - 6 dB puts every voice below the default -80 dB threshold, and nothing would be mixed.
 // Before a row is reported the bench checks its workload (BenchCheck.h): every voice real and playing,
-// none virtual, and the output RMS within 1 % of N uncorrelated voices' (sqrt(N g^2 ms / 2), equal-power
-// pan, ms the sound's mean square), measured over kCheckBlocks blocks after the timed ones.
+// none virtual, and the output RMS over kCheckBlocks blocks after the timed ones within 1 % of the same
+// mix computed from the sound's formula (referenceRms: each voice's harmonics at its exact 32.32
+// position, its gain and equal-power pan, summed in double).
 //
 // Threads: runs on the CLI's [control] thread, which renders inside a ScopedAudioThread.
 
@@ -34,9 +35,11 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <random>
 #include <string>
+#include <tuple>
 #include <unistd.h>
 #include <vector>
 #include <x86intrin.h>
@@ -55,7 +58,7 @@ constexpr int kOutputRate = 48000;
 constexpr int kSourceRate = 44100;
 constexpr int kBlockFrames = 512;
 constexpr int kVoiceCounts[] = {1, 64, 1024, 4096};
-constexpr int kCheckBlocks = 40; // blocks rendered after the timed ones to check the output level
+constexpr int kCheckBlocks = 8; // blocks rendered after the timed ones to check the output level
 constexpr InterpolationTier kTiers[] = {InterpolationTier::Linear, InterpolationTier::Cubic,
                                         InterpolationTier::Sinc};
 
@@ -74,7 +77,7 @@ struct Timing {
     int virtualVoices = 0; // Segue: voices playing virtually (not mixed) after the timed blocks
     int64_t virtualVoiceFrames = 0; // Segue: voice-frames advanced without mixing, over the whole run
     double outputRms = 0.0;         // over kCheckBlocks blocks after the timed ones, both channels
-    double expectedRms = 0.0;       // N uncorrelated voices at the bench's gain and equal-power pan
+    double expectedRms = 0.0;       // the same mix from the sound's formula (referenceRms)
     int64_t frames = 0;   // output frames rendered while timed
     double seconds = 0.0;
     double nsPerVoiceFrame = 0.0;
@@ -113,15 +116,18 @@ std::vector<double> randomPitches(int voices, uint64_t seed) {
     return pitches;
 }
 
+constexpr int kHarmonics = 8;
+constexpr double kLoopAmplitude = 0.3;
+
 // One second of a 441 Hz tone with harmonics: a whole number of cycles, so the loop is seamless.
 std::vector<float> loopSound() {
     std::vector<float> samples(kSourceRate);
     for (int i = 0; i < kSourceRate; ++i) {
         const double t = double(i) / kSourceRate;
         double v = 0.0;
-        for (int h = 1; h <= 8; ++h)
+        for (int h = 1; h <= kHarmonics; ++h)
             v += std::sin(2.0 * std::numbers::pi * 441.0 * h * t) / h;
-        samples[size_t(i)] = float(0.3 * v);
+        samples[size_t(i)] = float(kLoopAmplitude * v);
     }
     return samples;
 }
@@ -228,10 +234,48 @@ double voiceGainDb(int voices) {
     return -20.0 * std::log10(double(voices)) - 6.0;
 }
 
-// RMS of N uncorrelated voices of the loop sound at the bench's gain, equal-power pan, over both channels.
-double expectedRms(int voices) {
+double voicePan(int v) {
+    return std::sin(double(v)) * 0.8;
+}
+
+// The bench's mix over `frames` output frames from engine frame `first`, computed from the sound's formula:
+// voice v reads source frame offset_v + frame x step_v (32.32, as the engine steps), where the sound is
+// 0.3 sum_h sin(2 pi h x / 100) / h (441 Hz at 44.1 kHz: a 100-frame period); its gain and equal-power pan
+// as in the engine. Returns the RMS over both channels.
+double referenceRms(int voices, uint64_t seed, int64_t first, int64_t frames) {
+    const std::vector<double> pitches = randomPitches(voices, seed);
     const double gain = std::pow(10.0, voiceGainDb(voices) / 20.0);
-    return std::sqrt(double(voices) * gain * gain * meanSquare(loopSound()) / 2.0);
+    std::vector<double> left(size_t(frames), 0.0), right(size_t(frames), 0.0);
+    for (int v = 0; v < voices; ++v) {
+        const uint64_t step = stepFromRatio(pitches[size_t(v)] * kSourceRate / kOutputRate);
+        const uint64_t advanced = uint64_t(first) * step; // 32.32 source frames since the start
+        const double position = double((int64_t(v) * 7919) % kSourceRate) + double(advanced >> 32) +
+                                double(advanced & 0xffffffffu) / 4294967296.0;
+        const double phase = 2.0 * std::numbers::pi * std::fmod(position, 100.0) / 100.0;
+        const double delta = 2.0 * std::numbers::pi * (double(step) / 4294967296.0) / 100.0;
+        const double theta = (voicePan(v) + 1.0) * std::numbers::pi / 4.0;
+        const double gainLeft = gain * double(float(std::cos(theta)));
+        const double gainRight = gain * double(float(std::sin(theta)));
+        for (int64_t n = 0; n < frames; ++n) {
+            const double x = phase + delta * double(n);
+            const double c = std::cos(x), s1 = std::sin(x);
+            // sin(h x) by the Chebyshev recurrence sin((h + 1) x) = 2 cos x sin(h x) - sin((h - 1) x).
+            double previous = 0.0, current = s1, sum = 0.0;
+            for (int h = 1; h <= kHarmonics; ++h) {
+                sum += current / h;
+                const double next = 2.0 * c * current - previous;
+                previous = current;
+                current = next;
+            }
+            const double sample = kLoopAmplitude * sum;
+            left[size_t(n)] += gainLeft * sample;
+            right[size_t(n)] += gainRight * sample;
+        }
+    }
+    double sumSquares = 0.0;
+    for (int64_t n = 0; n < frames; ++n)
+        sumSquares += left[size_t(n)] * left[size_t(n)] + right[size_t(n)] * right[size_t(n)];
+    return std::sqrt(sumSquares / (2.0 * double(frames)));
 }
 
 Result<Timing> benchSegue(InterpolationTier tier, int voices, const std::string& wavPath, uint64_t seed,
@@ -251,7 +295,7 @@ Result<Timing> benchSegue(InterpolationTier tier, int voices, const std::string&
     const double gainDb = voiceGainDb(voices);
     for (int v = 0; v < voices; ++v) {
         PlayParams params{.gainDb = gainDb,
-                          .pan = std::sin(double(v)) * 0.8,
+                          .pan = voicePan(v),
                           .pitchRatio = pitches[size_t(v)],
                           .loop = LoopMode::Loop,
                           .offsetFrames = (int64_t(v) * 7919) % kSourceRate,
@@ -274,6 +318,7 @@ Result<Timing> benchSegue(InterpolationTier tier, int voices, const std::string&
     const EngineStats timed = engine.stats();
     // The check: what the timed blocks mixed, heard over the next kCheckBlocks.
     double sumSquares = 0.0;
+    const int64_t checkFirst = engine.renderedFrames();
     {
         ScopedAudioThread audio;
         for (int b = 0; b < kCheckBlocks; ++b) {
@@ -285,7 +330,11 @@ Result<Timing> benchSegue(InterpolationTier tier, int voices, const std::string&
     t.virtualVoices = timed.virtualVoices;
     t.virtualVoiceFrames = timed.virtualVoiceFrames;
     t.outputRms = std::sqrt(sumSquares / kCheckBlocks);
-    t.expectedRms = expectedRms(voices);
+    // Every tier renders the same voices over the same frames: one reference serves them all.
+    static std::map<std::tuple<int, uint64_t, int64_t>, double> references;
+    auto [at, added] = references.try_emplace({voices, seed, checkFirst}, 0.0);
+    if (added) at->second = referenceRms(voices, seed, checkFirst, int64_t(kCheckBlocks) * kBlockFrames);
+    t.expectedRms = at->second;
     return t;
 }
 
