@@ -216,9 +216,11 @@ int runBenchSkip(const SkipArgs& args) {
                                                  std::to_string(vsAll.maxAbs) + " within the bound " +
                                                  std::to_string(bound));
         const EngineStats st = statsOf(*skipping.engine);
-        checks.expect(st.activeVoices == 10000 && st.virtualVoices == 9936,
-                      "10,000 voices: 10,000 playing of which 9,936 virtual (found " +
-                          std::to_string(st.activeVoices) + " and " + std::to_string(st.virtualVoices) + ")");
+        const int inaudible = 10000 - (10000 + 155) / 156; // voices i with i % 156 != 0: 9,935
+        checks.expect(st.activeVoices == 10000 && st.virtualVoices == inaudible,
+                      "10,000 voices: 10,000 playing of which " + std::to_string(inaudible) +
+                          " virtual (found " + std::to_string(st.activeVoices) + " and " +
+                          std::to_string(st.virtualVoices) + ")");
     }
 
     // 2. A virtual voice against a real one: 2,000 voices, all inaudible, with and without skipping.

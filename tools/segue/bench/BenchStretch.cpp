@@ -306,11 +306,18 @@ std::string cpuModel() {
 struct BenchArgs {
     std::string json;
     bool quick = false;
+    std::vector<std::string> qualities{"fast", "finer", "short"};
 };
 
 int runBench(const BenchArgs& args) {
+    std::vector<StretchQuality> qualities;
+    for (const std::string& name : args.qualities) {
+        auto q = parseStretchQuality(name);
+        if (!q) return std::fprintf(stderr, "segue bench stretch: --quality: %s\n", q.error().message.c_str()), 2;
+        qualities.push_back(*q);
+    }
     std::vector<QualityResult> results;
-    for (StretchQuality q : {StretchQuality::Fast, StretchQuality::Finer, StretchQuality::Short})
+    for (StretchQuality q : qualities)
         results.push_back(measure(q, args.quick));
     std::printf(
         "loop stretch: 8 beats 4/4 at 120 bpm, 44.1 kHz mono -> 100 and 140 bpm (worst of the two)\n");
@@ -322,7 +329,7 @@ int runBench(const BenchArgs& args) {
                     r.pitchErrorCents, r.onsetMeanFrames, r.onsetMaxFrames, r.spectralDistanceDb,
                     r.seamScore);
     std::vector<RampResult> ramps;
-    for (StretchQuality q : {StretchQuality::Fast, StretchQuality::Finer, StretchQuality::Short})
+    for (StretchQuality q : qualities)
         ramps.push_back(measureRamp(q));
     std::printf("\nalong a tempo ramp: the click loop laid along 100 -> 140 bpm over 8 beats, then 8 held\n");
     std::printf("%-7s | %12s | %10s | %17s\n", "quality", "x realtime/ch", "length err", "onset mean/max fr");
@@ -395,6 +402,7 @@ void addBenchStretchCommand(CLI::App& app, int& exitCode) {
                                                   "onset, spectral and seam errors");
     cmd->add_option("--json", args->json, "Also write the results as JSON");
     cmd->add_flag("--quick", args->quick, "One timing run instead of three");
+    cmd->add_option("--quality", args->qualities, "Qualities to measure (default: fast finer short)");
     cmd->callback([args, &exitCode] { exitCode = runBench(*args); });
 }
 
