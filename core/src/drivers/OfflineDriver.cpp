@@ -14,6 +14,10 @@
 #include <sys/resource.h>
 #include <vector>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 namespace segue {
 
 namespace {
@@ -22,6 +26,25 @@ using Clock = std::chrono::steady_clock;
 
 double secondsBetween(Clock::time_point from, Clock::time_point to) {
     return std::chrono::duration<double>(to - from).count();
+}
+
+// The largest |x| of a block, 4 samples per SSE2 step (the same value as a scalar std::max over the block
+// for finite samples).
+float blockPeak(const float* x, int64_t count) {
+    int64_t i = 0;
+    float peak = 0.0f;
+#ifdef __SSE2__
+    const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+    __m128 peak4 = _mm_setzero_ps();
+    for (; i + 4 <= count; i += 4)
+        peak4 = _mm_max_ps(peak4, _mm_and_ps(_mm_loadu_ps(x + i), absMask));
+    alignas(16) float lanes[4];
+    _mm_store_ps(lanes, peak4);
+    peak = std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3]));
+#endif
+    for (; i < count; ++i)
+        peak = std::max(peak, std::fabs(x[i]));
+    return peak;
 }
 
 } // namespace
@@ -82,15 +105,9 @@ Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline, con
         streamWaitSeconds += secondsBetween(waitStarted, renderStarted);
         renderSeconds += secondsBetween(renderStarted, rendered);
         // Trailing silence is measured so "until silence" can stop; the file keeps it.
-        float peak = summary.peak;
-        bool quiet = true;
-        for (int64_t i = 0; i < n * channels; ++i) {
-            const float x = std::fabs(buffer[size_t(i)]);
-            peak = std::max(peak, x);
-            quiet = quiet && x < kSilence;
-        }
-        summary.peak = peak;
-        quietRun = quiet ? quietRun + n : 0;
+        const float peak = blockPeak(buffer.data(), n * channels);
+        summary.peak = std::max(summary.peak, peak);
+        quietRun = peak < kSilence ? quietRun + n : 0;
         if (loudness) {
             loudness->add(buffer.data(), n);
             const auto handedOff = Clock::now();
