@@ -16,8 +16,8 @@ if ! grep -qE -- "$pattern" <<<"$out"; then
 fi
 if [ "$want" -eq 0 ]; then
   if grep -q "check FAILED" <<<"$out"; then printf 'FAIL: a check failed\n'; exit 1; fi
-  n=$(grep -cE '^  check (ok|FAILED)' <<<"$out")
-  if grep -qE "all checks passed" <<<"$out"; then n=$(grep -cE ': ok' <<<"$out"); fi
+  # Checks are "  check ok ..." lines, or (banks, music) "ok: ..." in a table's check column.
+  n=$(grep -cE '^  check ok|   ok: ' <<<"$out")
   if [ "$n" -lt "$min_checks" ]; then
     printf 'FAIL: %s checks, expected at least %s\n' "$n" "$min_checks"; exit 1
   fi
