@@ -1,6 +1,7 @@
 // The true-peak interpolator (see io/TruePeak.h). The inner loop runs over output positions with the taps
-// outermost, so each tap is one vector multiply-add over 4 (SSE2) positions; the compiler keeps it
-// simple, the max is taken in SSE2 registers.
+// outermost, so each tap is one vector multiply and add over 8 (AVX, chosen at run time) or 4 (SSE2)
+// positions. Each position's sum runs over the taps in the same order on every path, without fused
+// multiply-add, so the paths give identical peaks.
 #include "io/TruePeak.h"
 
 #include <algorithm>
@@ -10,15 +11,18 @@
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define SEGUE_HAVE_AVX_TRUE_PEAK 1
+#endif
 
 namespace segue::io {
 
 namespace {
 
-// Largest |y| over y[n] = sum_k h[k] x[n - k], n = 0 .. count - 1 (x[-length + 1 .. count - 1] readable).
-float branchPeak(const float* x, int64_t count, const float* h, int length) {
-    int64_t n = 0;
-    float peak = 0.0f;
+// Largest |y| over y[n] = sum_k h[k] x[n - k], n = 0 .. count - 1 (x[-length + 1 .. count - 1] readable),
+// from position `n` on; the positions before `n` are already in `peak`.
+float branchPeakFrom(const float* x, int64_t n, int64_t count, const float* h, int length, float peak) {
 #ifdef __SSE2__
     const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
     __m128 peak4 = _mm_setzero_ps();
@@ -30,7 +34,7 @@ float branchPeak(const float* x, int64_t count, const float* h, int length) {
     }
     alignas(16) float lanes[4];
     _mm_store_ps(lanes, peak4);
-    peak = std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3]));
+    peak = std::max(peak, std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3])));
 #endif
     for (; n < count; ++n) {
         float acc = 0.0f;
@@ -39,6 +43,34 @@ float branchPeak(const float* x, int64_t count, const float* h, int length) {
         peak = std::max(peak, std::fabs(acc));
     }
     return peak;
+}
+
+#ifdef SEGUE_HAVE_AVX_TRUE_PEAK
+__attribute__((target("avx"))) float branchPeakAvx(const float* x, int64_t count, const float* h, int length) {
+    const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+    __m256 peak8 = _mm256_setzero_ps();
+    int64_t n = 0;
+    for (; n + 8 <= count; n += 8) {
+        __m256 acc = _mm256_setzero_ps();
+        for (int k = 0; k < length; ++k)
+            acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_set1_ps(h[k]), _mm256_loadu_ps(x + n - k)));
+        peak8 = _mm256_max_ps(peak8, _mm256_and_ps(acc, absMask));
+    }
+    alignas(32) float lanes[8];
+    _mm256_store_ps(lanes, peak8);
+    float peak = 0.0f;
+    for (float lane : lanes)
+        peak = std::max(peak, lane);
+    return branchPeakFrom(x, n, count, h, length, peak);
+}
+#endif
+
+float branchPeak(const float* x, int64_t count, const float* h, int length) {
+#ifdef SEGUE_HAVE_AVX_TRUE_PEAK
+    static const bool avx = __builtin_cpu_supports("avx");
+    if (avx) return branchPeakAvx(x, count, h, length);
+#endif
+    return branchPeakFrom(x, 0, count, h, length, 0.0f);
 }
 
 } // namespace
