@@ -104,7 +104,8 @@ struct SignalStats {
 // [control][loader]
 SignalStats measureSignal(const float* interleaved, int64_t frames, int channels, int sampleRate);
 
-// EBU R128 integrated loudness, accumulated block by block (offline renders measure as they go).
+// EBU R128 integrated loudness (libebur128) and true peak (BS.1770 Annex 2, libebur128's interpolator in
+// SIMD vectors), accumulated block by block (offline renders measure as they go, on a thread of their own).
 class LoudnessMeter {
 public:
     LoudnessMeter(int channels, int sampleRate);

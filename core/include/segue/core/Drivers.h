@@ -1,7 +1,8 @@
 #pragma once
 // Drivers run Engine::render() on some clock:
 //   renderOffline   as fast as the CPU allows, into a file (WAV, FLAC, AIFF), waiting for streams
-//                   before each block so the result is deterministic.
+//                   before each block so the result is deterministic; the summary's loudness and true
+//                   peak are measured on a second thread it starts and joins.
 //   PortAudioOutput real-time output to a named or the default device; the PortAudio callback is the
 //                   audio thread.
 //   NullOutput      a real-time thread paced by the system clock that discards what it renders.
