@@ -6,8 +6,16 @@
 // (seeded), mixed to 48 kHz stereo in 512-frame blocks. Timing is wall clock (steady_clock) and the
 // time-stamp counter (__rdtsc; it ticks at the nominal TSC rate, not the core's current clock).
 //
+// Virtual voices are off (virtualThresholdDb = -inf): at 4096 voices the bench's gain of
+// -20 log10(N) - 6 dB puts every voice below the default -80 dB threshold, and nothing would be mixed.
+// Before a row is reported the bench checks its workload (BenchCheck.h): every voice real and playing,
+// none virtual, and the output RMS over kCheckBlocks blocks after the timed ones within 1 % of the same
+// mix computed from the sound's formula (referenceRms: each voice's harmonics at its exact 32.32
+// position, its gain and equal-power pan, summed in double).
+//
 // Threads: runs on the CLI's [control] thread, which renders inside a ScopedAudioThread.
 
+#include "BenchCheck.h"
 #include "Commands.h"
 
 // Private to core (the [dsp] tests share it); included by path, the segue target sees public headers only.
@@ -27,9 +35,11 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <random>
 #include <string>
+#include <tuple>
 #include <unistd.h>
 #include <vector>
 #include <x86intrin.h>
@@ -48,6 +58,7 @@ constexpr int kOutputRate = 48000;
 constexpr int kSourceRate = 44100;
 constexpr int kBlockFrames = 512;
 constexpr int kVoiceCounts[] = {1, 64, 1024, 4096};
+constexpr int kCheckBlocks = 8; // blocks rendered after the timed ones to check the output level
 constexpr InterpolationTier kTiers[] = {InterpolationTier::Linear, InterpolationTier::Cubic,
                                         InterpolationTier::Sinc};
 
@@ -55,11 +66,18 @@ struct BenchArgs {
     std::string json;
     bool quick = false;
     uint64_t seed = 1;
+    std::vector<int> voices{std::begin(kVoiceCounts), std::end(kVoiceCounts)};
+    double virtualThresholdDb = -INFINITY; // -80 reproduces the workload that measured nothing
+    bool openal = true;
 };
 
 struct Timing {
     int voices = 0;
-    int activeVoices = 0; // voices that actually played (sources for OpenAL)
+    int activeVoices = 0;  // voices that actually played (sources for OpenAL)
+    int virtualVoices = 0; // Segue: voices playing virtually (not mixed) after the timed blocks
+    int64_t virtualVoiceFrames = 0; // Segue: voice-frames advanced without mixing, over the whole run
+    double outputRms = 0.0;         // over kCheckBlocks blocks after the timed ones, both channels
+    double expectedRms = 0.0;       // the same mix from the sound's formula (referenceRms)
     int64_t frames = 0;   // output frames rendered while timed
     double seconds = 0.0;
     double nsPerVoiceFrame = 0.0;
@@ -98,15 +116,18 @@ std::vector<double> randomPitches(int voices, uint64_t seed) {
     return pitches;
 }
 
+constexpr int kHarmonics = 8;
+constexpr double kLoopAmplitude = 0.3;
+
 // One second of a 441 Hz tone with harmonics: a whole number of cycles, so the loop is seamless.
 std::vector<float> loopSound() {
     std::vector<float> samples(kSourceRate);
     for (int i = 0; i < kSourceRate; ++i) {
         const double t = double(i) / kSourceRate;
         double v = 0.0;
-        for (int h = 1; h <= 8; ++h)
+        for (int h = 1; h <= kHarmonics; ++h)
             v += std::sin(2.0 * std::numbers::pi * 441.0 * h * t) / h;
-        samples[size_t(i)] = float(0.3 * v);
+        samples[size_t(i)] = float(kLoopAmplitude * v);
     }
     return samples;
 }
@@ -201,23 +222,80 @@ double kernelNsPerVoiceFrame(InterpolationTier tier, uint64_t seed, bool quick) 
 
 // ---- Segue through the public Engine API ----------------------------------------------------------------
 
+double meanSquare(const std::vector<float>& samples) {
+    double sum = 0.0;
+    for (float x : samples)
+        sum += double(x) * double(x);
+    return samples.empty() ? 0.0 : sum / double(samples.size());
+}
+
+// The bench's voice gain: the sum of N voices peaks near -6 dBFS.
+double voiceGainDb(int voices) {
+    return -20.0 * std::log10(double(voices)) - 6.0;
+}
+
+double voicePan(int v) {
+    return std::sin(double(v)) * 0.8;
+}
+
+// The bench's mix over `frames` output frames from engine frame `first`, computed from the sound's formula:
+// voice v reads source frame offset_v + frame x step_v (32.32, as the engine steps), where the sound is
+// 0.3 sum_h sin(2 pi h x / 100) / h (441 Hz at 44.1 kHz: a 100-frame period); its gain and equal-power pan
+// as in the engine. Returns the RMS over both channels.
+double referenceRms(int voices, uint64_t seed, int64_t first, int64_t frames) {
+    const std::vector<double> pitches = randomPitches(voices, seed);
+    const double gain = std::pow(10.0, voiceGainDb(voices) / 20.0);
+    std::vector<double> left(size_t(frames), 0.0), right(size_t(frames), 0.0);
+    for (int v = 0; v < voices; ++v) {
+        const uint64_t step = stepFromRatio(pitches[size_t(v)] * kSourceRate / kOutputRate);
+        const uint64_t advanced = uint64_t(first) * step; // 32.32 source frames since the start
+        const double position = double((int64_t(v) * 7919) % kSourceRate) + double(advanced >> 32) +
+                                double(advanced & 0xffffffffu) / 4294967296.0;
+        const double phase = 2.0 * std::numbers::pi * std::fmod(position, 100.0) / 100.0;
+        const double delta = 2.0 * std::numbers::pi * (double(step) / 4294967296.0) / 100.0;
+        const double theta = (voicePan(v) + 1.0) * std::numbers::pi / 4.0;
+        const double gainLeft = gain * double(float(std::cos(theta)));
+        const double gainRight = gain * double(float(std::sin(theta)));
+        for (int64_t n = 0; n < frames; ++n) {
+            const double x = phase + delta * double(n);
+            const double c = std::cos(x), s1 = std::sin(x);
+            // sin(h x) by the Chebyshev recurrence sin((h + 1) x) = 2 cos x sin(h x) - sin((h - 1) x).
+            double previous = 0.0, current = s1, sum = 0.0;
+            for (int h = 1; h <= kHarmonics; ++h) {
+                sum += current / h;
+                const double next = 2.0 * c * current - previous;
+                previous = current;
+                current = next;
+            }
+            const double sample = kLoopAmplitude * sum;
+            left[size_t(n)] += gainLeft * sample;
+            right[size_t(n)] += gainRight * sample;
+        }
+    }
+    double sumSquares = 0.0;
+    for (int64_t n = 0; n < frames; ++n)
+        sumSquares += left[size_t(n)] * left[size_t(n)] + right[size_t(n)] * right[size_t(n)];
+    return std::sqrt(sumSquares / (2.0 * double(frames)));
+}
+
 Result<Timing> benchSegue(InterpolationTier tier, int voices, const std::string& wavPath, uint64_t seed,
-                          bool quick) {
+                          bool quick, double virtualThresholdDb) {
     auto created = Engine::create(EngineConfig{.sampleRate = kOutputRate,
                                                .blockFrames = kBlockFrames,
                                                .outputChannels = 2,
                                                .voiceCapacity = 4096,
                                                .interpolation = tier,
-                                               .renderMode = RenderMode::Offline});
+                                               .renderMode = RenderMode::Offline,
+                                               .virtualThresholdDb = virtualThresholdDb});
     if (!created) return created.error();
     Engine& engine = **created;
     auto sound = engine.loadSound(wavPath, LoadOptions{.stream = StreamMode::Memory});
     if (!sound) return sound.error();
     const std::vector<double> pitches = randomPitches(voices, seed);
-    const double gainDb = -20.0 * std::log10(double(voices)) - 6.0;
+    const double gainDb = voiceGainDb(voices);
     for (int v = 0; v < voices; ++v) {
         PlayParams params{.gainDb = gainDb,
-                          .pan = std::sin(double(v)) * 0.8,
+                          .pan = voicePan(v),
                           .pitchRatio = pitches[size_t(v)],
                           .loop = LoopMode::Loop,
                           .offsetFrames = (int64_t(v) * 7919) % kSourceRate,
@@ -237,8 +315,38 @@ Result<Timing> benchSegue(InterpolationTier tier, int voices, const std::string&
                     cycles);
     }
     engine.update();
-    const int active = engine.stats().activeVoices;
-    return finishTiming(voices, active, blocks * kBlockFrames, seconds, cycles);
+    const EngineStats timed = engine.stats();
+    // The check: what the timed blocks mixed, heard over the next kCheckBlocks.
+    double sumSquares = 0.0;
+    const int64_t checkFirst = engine.renderedFrames();
+    {
+        ScopedAudioThread audio;
+        for (int b = 0; b < kCheckBlocks; ++b) {
+            engine.render(out.data(), kBlockFrames);
+            sumSquares += meanSquare(out);
+        }
+    }
+    Timing t = finishTiming(voices, timed.activeVoices, blocks * kBlockFrames, seconds, cycles);
+    t.virtualVoices = timed.virtualVoices;
+    t.virtualVoiceFrames = timed.virtualVoiceFrames;
+    t.outputRms = std::sqrt(sumSquares / kCheckBlocks);
+    // Every tier renders the same voices over the same frames: one reference serves them all.
+    static std::map<std::tuple<int, uint64_t, int64_t>, double> references;
+    auto [at, added] = references.try_emplace({voices, seed, checkFirst}, 0.0);
+    if (added) at->second = referenceRms(voices, seed, checkFirst, int64_t(kCheckBlocks) * kBlockFrames);
+    t.expectedRms = at->second;
+    return t;
+}
+
+// Every voice real and mixed, none virtual, and the output at N voices' level.
+void checkSegue(BenchChecks& checks, InterpolationTier tier, const Timing& t) {
+    char what[160];
+    std::snprintf(what, sizeof what, "%s, %d voices: real voices mixed = %d (expected %d, %d virtual, %lld "
+                  "virtual voice-frames)", toString(tier), t.voices, t.activeVoices - t.virtualVoices, t.voices,
+                  t.virtualVoices, (long long)t.virtualVoiceFrames);
+    checks.expect(t.activeVoices == t.voices && t.virtualVoices == 0 && t.virtualVoiceFrames == 0, what);
+    std::snprintf(what, sizeof what, "%s, %d voices: output RMS", toString(tier), t.voices);
+    checks.expectNear(t.outputRms, t.expectedRms, 0.01, what);
 }
 
 // ---- OpenAL Soft through its loopback device ------------------------------------------------------------
@@ -346,7 +454,7 @@ Timing benchOpenAl(OpenAl& al, int resampler, int voices, uint64_t seed, bool qu
     OpenAl::Voices v;
     const ALuint buffer = al.makeBuffer(v, loopSound());
     const std::vector<double> pitches = randomPitches(voices, seed);
-    const double gain = std::pow(10.0, (-20.0 * std::log10(double(voices)) - 6.0) / 20.0);
+    const double gain = std::pow(10.0, voiceGainDb(voices) / 20.0);
     int active = 0;
     for (int i = 0; i < voices; ++i) {
         if (!al.addSource(v, buffer, resampler, pitches[size_t(i)], gain, true,
@@ -443,7 +551,10 @@ nlohmann::json toJson(const Timing& t) {
             {"seconds", t.seconds},
             {"nsPerVoiceFrame", t.nsPerVoiceFrame},
             {"cyclesPerVoiceFrame", t.cyclesPerVoiceFrame},
-            {"realTimeMultiple", t.realTimeMultiple}};
+            {"realTimeMultiple", t.realTimeMultiple},
+            {"virtualVoices", t.virtualVoices},
+            {"outputRms", t.outputRms},
+            {"expectedRms", t.expectedRms}};
 }
 
 nlohmann::json toJson(const Accuracy& a) {
@@ -555,6 +666,7 @@ int runBenchMixer(const BenchArgs& args) {
     std::fflush(stdout);
 
     std::vector<TierResult> results;
+    BenchChecks checks("mixer");
     int status = 0;
     for (InterpolationTier tier : kTiers) {
         TierResult r;
@@ -562,23 +674,29 @@ int runBenchMixer(const BenchArgs& args) {
         r.accuracy = kernelAccuracy(tier);
         r.accuracy.pitchErrorCents = worstPitchErrorCents(tier);
         r.kernelNsPerVoiceFrame = kernelNsPerVoiceFrame(tier, args.seed, args.quick);
-        for (int voices : kVoiceCounts) {
-            auto t = benchSegue(tier, voices, wav.string(), args.seed, args.quick);
+        for (int voices : args.voices) {
+            auto t = benchSegue(tier, voices, wav.string(), args.seed, args.quick, args.virtualThresholdDb);
             if (!t) {
                 std::fprintf(stderr, "segue bench mixer: %s, %d voices: %s\n", toString(tier), voices,
                              t.error().describe().c_str());
                 status = 2;
                 break;
             }
+            checkSegue(checks, tier, *t);
             r.segue.push_back(*t);
         }
 #ifdef SEGUE_HAVE_OPENAL
-        if (haveAl) {
+        if (haveAl && args.openal) {
             const int resampler = al.resamplerFor(tier, r.openalResampler);
             if (resampler >= 0) {
                 r.openalAccuracy = openAlAccuracy(al, resampler);
-                for (int voices : kVoiceCounts)
+                for (int voices : args.voices) {
                     r.openal.push_back(benchOpenAl(al, resampler, voices, args.seed, args.quick));
+                    const Timing& a = r.openal.back();
+                    checks.expect(a.activeVoices == a.voices,
+                                  std::string("OpenAL ") + toString(tier) + ", " + std::to_string(a.voices) +
+                                      " voices: sources playing = " + std::to_string(a.activeVoices));
+                }
             } else {
                 r.openalResampler.clear();
             }
@@ -603,6 +721,7 @@ int runBenchMixer(const BenchArgs& args) {
             return std::string(text);
         }();
         doc["quick"] = args.quick;
+        doc["checks"] = checks.json();
         doc["seed"] = args.seed;
         doc["workload"] = {{"sourceRate", kSourceRate},   {"outputRate", kOutputRate}, {"outputChannels", 2},
                            {"blockFrames", kBlockFrames}, {"pitchMin", 0.5},           {"pitchMax", 2.0}};
@@ -630,7 +749,8 @@ int runBenchMixer(const BenchArgs& args) {
             return 2;
         }
     }
-    return status;
+    const int checked = checks.finish();
+    return status != 0 ? status : checked;
 }
 
 } // namespace
@@ -644,6 +764,12 @@ void addBenchMixerCommand(CLI::App& bench, int& exitCode) {
     mixer->add_option("--json", args->json, "Write every number to this JSON file");
     mixer->add_flag("--quick", args->quick, "Fewer frames per measurement");
     mixer->add_option("--seed", args->seed, "Seed of the random pitches");
+    mixer->add_option("--voices", args->voices, "Voice counts to measure (default 1 64 1024 4096)")
+        ->check(CLI::Range(1, 4096));
+    mixer->add_option("--virtual-threshold-db", args->virtualThresholdDb,
+                      "Engine's virtual-voice threshold (default -inf: every voice mixed; -80 is the "
+                      "engine's default, under which the checks fail at 4096 voices)");
+    mixer->add_flag("!--no-openal", args->openal, "Skip OpenAL Soft");
     mixer->callback([args, &exitCode] { exitCode = runBenchMixer(*args); });
 }
 

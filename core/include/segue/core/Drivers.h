@@ -1,7 +1,8 @@
 #pragma once
 // Drivers run Engine::render() on some clock:
 //   renderOffline   as fast as the CPU allows, into a file (WAV, FLAC, AIFF), waiting for streams
-//                   before each block so the result is deterministic.
+//                   before each block so the result is deterministic; the summary's loudness and true
+//                   peak are measured on a second thread it starts and joins.
 //   PortAudioOutput real-time output to a named or the default device; the PortAudio callback is the
 //                   audio thread.
 //   NullOutput      a real-time thread paced by the system clock that discards what it renders.
@@ -22,6 +23,10 @@ namespace segue {
 
 class SceneTimeline;
 
+// What renderOffline measures besides the peak: integrated loudness and true peak (libebur128) on a second
+// thread fed in batches, or nothing (both stay at -300).
+enum class LoudnessMeasurement { Background, Off };
+
 struct OfflineRenderOptions {
     std::string outputPath; // empty: render and measure only
     AudioWriterConfig writer{};
@@ -29,6 +34,7 @@ struct OfflineRenderOptions {
     double maxSeconds = 3600.0;     // cap for "until silence"
     double silenceSeconds = 0.25;   // "until silence" ends after this much output below -120 dBFS...
     // ...once the timeline has finished and no voice plays.
+    LoudnessMeasurement loudness = LoudnessMeasurement::Background;
     std::function<void(int64_t framesDone, int64_t framesTotal)> progress; // total is -1 until silence
 };
 
@@ -47,8 +53,14 @@ struct RenderSummary {
     int64_t streamStarvedFrames = 0;
     int64_t commandsDropped = 0;
     int64_t faultyNodes = 0; // plug-in inserts found faulty and bypassed (EngineStats::faultyNodes)
-    double wallSeconds = 0.0;
-    double realTimeFactor = 0.0; // durationSeconds / wallSeconds
+    bool loudnessMeasured = false; // false: integratedLufs and truePeakDbtp were not measured (-300)
+    double wallSeconds = 0.0;      // end to end: opening the file to the last figure
+    double realTimeFactor = 0.0;   // durationSeconds / wallSeconds
+    double renderSeconds = 0.0;    // of which inside Engine::render(): the engine's own time
+    double streamWaitSeconds = 0.0;   // of which in Engine::waitForStreams() (the loader's hand-off)
+    double writeSeconds = 0.0;        // of which converting and writing the file
+    double loudnessHandOffSeconds = 0.0; // of which the peak scan and the hand-off to the loudness thread
+    double loudnessWaitSeconds = 0.0; // of which waiting for the loudness thread after the last block
     int64_t peakResidentBytes = 0;
 };
 
