@@ -11,6 +11,13 @@ pkg_check_modules(EBUR128 REQUIRED IMPORTED_TARGET libebur128)
 # LV2 hosting (plugins/lv2): lilv (Debian liblilv-dev) and the LV2 headers (lv2-dev).
 pkg_check_modules(LILV REQUIRED IMPORTED_TARGET lilv-0)
 
+# The CLI quiets ALSA's and JACK's messages on machines without sound hardware (PortAudio's back ends;
+# Debian libasound2-dev and libjack-jackd2-dev, both pulled in by portaudio19-dev). PNG pictures of
+# `segue compare --diff-png` are written through libpng (libpng-dev).
+pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
+pkg_check_modules(JACK REQUIRED IMPORTED_TARGET jack)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
 

@@ -74,6 +74,11 @@ segue_add_golden_test(NAME demo SCENE ${PROJECT_SOURCE_DIR}/content/demo.json
 add_test(NAME cli.bad-input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:segue>
   ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.bad-input PROPERTIES LABELS "cli")
+# The conventions of docs/cli.md: output formats, --json FILE|-, snake_case keys, messages, exit statuses,
+# unknown commands, quiet audio back ends, play --null, plugin list widths.
+add_test(NAME cli.conventions COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/conventions_test.py
+  $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-conventions-scratch ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.conventions PROPERTIES LABELS "cli")
 
 # Numerical stress (label "stress"): a short form here; -DSEGUE_LONG_TESTS=ON for 10 minutes per pattern.
 file(GLOB SEGUE_STRESS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stress/*.cpp)

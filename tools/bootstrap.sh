@@ -16,6 +16,8 @@ packages=(
   liblilv-dev lv2-dev            # LV2 hosting
   mda-lv2 swh-lv2                # LV2 plug-ins for the LV2 tests and the golden LV2 scene
   libasound2-plugins alsa-utils
+  libasound2-dev libjack-jackd2-dev  # the CLI quiets ALSA's and JACK's messages (segue devices/play)
+  libpng-dev                     # PNG pictures (segue compare --diff-png)
   libopenal-dev   # optional: OpenAL Soft as the reference point of `segue bench mixer`
 )
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `segue plugin validate` and `segue plugin list` on the command line: one row per test, exit status 0 only
-# when every test passes (1 when one fails, 2 for bad options).
+# when every test passes (1 when one fails, 2 for bad options, 3 for a library that cannot be loaded).
 # Usage: plugin_validate_test.sh SEGUE BUILTIN_PLUGIN_DIR TEST_PLUGIN_DIR
 set -u
 segue="$1"; builtins="$2"; fixtures="$3"
@@ -32,7 +32,7 @@ expect 1 "^FAIL +org.segue.test.alloc +realtime .*allocations"  -- "$segue" plug
 # Bad options and paths.
 expect 2 "strictness"                                            -- "$segue" plugin validate "$fixtures/segue-test-nan.so" --strictness 11
 expect 2 "unknown test 'nope'"                                   -- "$segue" plugin validate "$fixtures/segue-test-nan.so" --test nope
-expect 2 "no-such.so"                                            -- "$segue" plugin validate "$fixtures/no-such.so"
+expect 3 "no-such.so"                                            -- "$segue" plugin validate "$fixtures/no-such.so"
 expect 1 "no plug-in with id 'org.segue.nope'"                   -- "$segue" plugin validate "$fixtures/segue-test-nan.so" --id org.segue.nope
 # list: the test plug-ins appear from SEGUE_PLUGIN_PATH.
 expect 0 "org.segue.test.probe +instrument"                      -- env SEGUE_PLUGIN_PATH="$fixtures" "$segue" plugin list

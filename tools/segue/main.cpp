@@ -1,4 +1,5 @@
 // segue: the command line of the Segue audio engine.
+#include "CliSupport.h"
 #include "Commands.h"
 
 #include "segue/core/Threading.h"
@@ -6,7 +7,9 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
+#include <string>
 
 namespace segue::cli {
 
@@ -29,6 +32,40 @@ const std::map<std::string, std::string> kGroups = {
     {"music", "The interactive music engine"},
     {"loop", "Acid-style loops: inspect and tag"},
 };
+
+// "render" for `segue render`, "music report" for `segue music report`: the deepest command parsed.
+std::string commandPath(CLI::App& app) {
+    std::string path;
+    for (CLI::App* at = &app;;) {
+        const auto parsed = at->get_subcommands();
+        if (parsed.empty()) return path;
+        at = parsed.front();
+        path += (path.empty() ? "" : " ") + at->get_name();
+    }
+}
+
+// An unknown command or group member ("segue frobnicate", "segue loop info") is named as such before
+// CLI11 parses (which would say "A subcommand is required" or that the word was not expected).
+int checkCommandNames(CLI::App& app, int argc, char** argv) {
+    CLI::App* at = &app;
+    std::string path;
+    for (int i = 1; i < argc; ++i) {
+        const std::string word = argv[i];
+        if (word.empty() || word[0] == '-' || at->get_subcommands({}).empty()) return 0;
+        CLI::App* next = at->get_subcommand_no_throw(word);
+        if (!next) {
+            std::string known;
+            for (const CLI::App* sub : at->get_subcommands({}))
+                known += (known.empty() ? "" : ", ") + sub->get_name();
+            return segue::cli::fail(segue::cli::kExitUsage, path.empty() ? "" : path.c_str(),
+                                    "unknown command '%s' (expected one of: %s; see segue %s%s--help)",
+                                    word.c_str(), known.c_str(), path.c_str(), path.empty() ? "" : " ");
+        }
+        at = next;
+        path += (path.empty() ? "" : " ") + word;
+    }
+    return 0;
+}
 
 } // namespace
 
@@ -56,11 +93,19 @@ int main(int argc, char** argv) {
         }
         command.add(*parent, exitCode);
     }
+    if (const int status = checkCommandNames(app, argc, argv); status != 0) return status;
     try {
         app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        const int code = app.exit(e);
-        return code == 0 ? 0 : 2;
+        const std::string path = commandPath(app);
+        return segue::cli::fail(segue::cli::kExitUsage, path.c_str(), "%s (see segue %s%s--help)", e.what(),
+                                path.c_str(), path.empty() ? "" : " ");
     }
     return exitCode;
 }

@@ -1,9 +1,10 @@
-// Writing WAV, FLAC and AIFF through libsndfile, with Segue's own float-to-integer conversion.
+// Writing PCM (WAV, FLAC, AIFF, CAF, Wave64, RF64, AU) and lossy (Ogg Vorbis, Ogg Opus, MP3) files through
+// libsndfile, with Segue's own float-to-integer conversion.
 //
 // libsndfile is only handed integers that are already final: 16-bit output is dithered (seeded TPDF,
 // see TpdfDither.h), rounded and clipped here; 24-bit output is rounded and clipped here and passed as the
 // top 24 bits of an int. Float output is written as is. So the bytes of a render depend only on its
-// samples and the dither seed.
+// samples and the dither seed. Lossy formats are handed float samples and encoded by libsndfile's codecs.
 //
 // Threads: [control]. One writer is used by one thread.
 
@@ -26,16 +27,51 @@ namespace {
 constexpr int64_t chunkFramesMax = 4096;
 constexpr int flacMaxChannels = 8;
 
-int sfMajorFormat(FileFormat format) {
-    switch (format) {
-    case FileFormat::Wav:
-        return SF_FORMAT_WAV;
-    case FileFormat::Flac:
-        return SF_FORMAT_FLAC;
-    case FileFormat::Aiff:
-        return SF_FORMAT_AIFF;
-    }
-    return 0;
+struct FormatEntry {
+    FileFormat format;
+    const char* name;
+    int sfMajor;
+    int sfLossySub;  // the codec of a lossy format; 0 for PCM
+    const char* label; // in messages
+};
+
+constexpr FormatEntry kFormats[] = {
+    {FileFormat::Wav, "wav", SF_FORMAT_WAV, 0, "WAV"},
+    {FileFormat::Flac, "flac", SF_FORMAT_FLAC, 0, "FLAC"},
+    {FileFormat::Aiff, "aiff", SF_FORMAT_AIFF, 0, "AIFF"},
+    {FileFormat::Caf, "caf", SF_FORMAT_CAF, 0, "CAF"},
+    {FileFormat::W64, "w64", SF_FORMAT_W64, 0, "Wave64"},
+    {FileFormat::Rf64, "rf64", SF_FORMAT_RF64, 0, "RF64"},
+    {FileFormat::Au, "au", SF_FORMAT_AU, 0, "AU"},
+    {FileFormat::OggVorbis, "ogg", SF_FORMAT_OGG, SF_FORMAT_VORBIS, "Ogg Vorbis"},
+    {FileFormat::OggOpus, "opus", SF_FORMAT_OGG, SF_FORMAT_OPUS, "Ogg Opus"},
+    {FileFormat::Mp3, "mp3", SF_FORMAT_MPEG, SF_FORMAT_MPEG_LAYER_III, "MP3"},
+};
+
+const FormatEntry& entry(FileFormat format) {
+    for (const FormatEntry& e : kFormats)
+        if (e.format == format) return e;
+    return kFormats[0];
+}
+
+std::string formatNames() {
+    std::string names;
+    for (const FormatEntry& e : kFormats) names += (names.empty() ? "" : ", ") + std::string(e.name);
+    return names;
+}
+
+// The rates the Opus and MP3 encoders take (libopus; MPEG-1, -2 and -2.5 layer III).
+constexpr int kOpusRates[] = {8000, 12000, 16000, 24000, 48000};
+constexpr int kMp3Rates[] = {8000, 11025, 12000, 16000, 22050, 24000, 32000, 44100, 48000};
+
+template <size_t N> bool contains(const int (&rates)[N], int rate) {
+    return std::find(std::begin(rates), std::end(rates), rate) != std::end(rates);
+}
+
+template <size_t N> std::string rateList(const int (&rates)[N]) {
+    std::string list;
+    for (const int r : rates) list += (list.empty() ? "" : ", ") + std::to_string(r);
+    return list;
 }
 
 int sfSubFormat(SampleFormat format) {
@@ -153,36 +189,61 @@ std::string lowerCase(std::string text) {
     return text;
 }
 
+int sfFormat(const AudioWriterConfig& config) {
+    const FormatEntry& e = entry(config.format);
+    return e.sfMajor | (e.sfLossySub != 0 ? e.sfLossySub : sfSubFormat(config.sampleFormat));
+}
+
 } // namespace
 
-Result<std::unique_ptr<AudioFileWriter>> AudioFileWriter::create(const std::string& path,
-                                                                 const AudioWriterConfig& config) {
-    const std::string combination =
-        std::string(toString(config.format)) + " " + toString(config.sampleFormat);
-    if (path.empty()) return makeError(ErrorCode::InvalidArgument, "audio writer: empty output path");
+Result<void> checkWriterConfig(const AudioWriterConfig& config) {
+    const FormatEntry& e = entry(config.format);
+    const std::string combination = std::string(e.name) + " " + toString(config.sampleFormat);
     if (config.channels < 1)
         return makeError(ErrorCode::InvalidArgument,
-                         path + ": " + std::to_string(config.channels) + " channels, expected at least 1");
+                         std::to_string(config.channels) + " channels, expected at least 1");
     if (config.sampleRate < 1)
         return makeError(ErrorCode::InvalidArgument,
-                         path + ": sample rate " + std::to_string(config.sampleRate) + " Hz, expected > 0");
+                         "sample rate " + std::to_string(config.sampleRate) + " Hz, expected > 0");
+    if (e.sfLossySub != 0 && config.sampleFormat != SampleFormat::Float32)
+        return makeError(ErrorCode::InvalidArgument,
+                         std::string(e.label) + " is lossy: it is encoded from 32f samples, not " +
+                             toString(config.sampleFormat) + "-bit integers");
     if (config.format == FileFormat::Flac && config.sampleFormat == SampleFormat::Float32)
         return makeError(ErrorCode::InvalidArgument,
-                         path + ": " + combination + " is not possible: FLAC stores 16 or 24-bit integers");
+                         combination + " is not possible: FLAC stores 16 or 24-bit integers");
     if (config.format == FileFormat::Flac && config.channels > flacMaxChannels)
-        return makeError(ErrorCode::InvalidArgument, path + ": FLAC stores at most " +
-                                                         std::to_string(flacMaxChannels) + " channels, got " +
-                                                         std::to_string(config.channels));
-
+        return makeError(ErrorCode::InvalidArgument, "FLAC stores at most " + std::to_string(flacMaxChannels) +
+                                                         " channels, got " + std::to_string(config.channels));
+    if (config.format == FileFormat::OggOpus && !contains(kOpusRates, config.sampleRate))
+        return makeError(ErrorCode::InvalidArgument, "Ogg Opus stores " + rateList(kOpusRates) + " Hz, not " +
+                                                         std::to_string(config.sampleRate) + " Hz");
+    if (config.format == FileFormat::Mp3 && !contains(kMp3Rates, config.sampleRate))
+        return makeError(ErrorCode::InvalidArgument, "MP3 stores " + rateList(kMp3Rates) + " Hz, not " +
+                                                         std::to_string(config.sampleRate) + " Hz");
+    if (config.format == FileFormat::Mp3 && config.channels > 2)
+        return makeError(ErrorCode::InvalidArgument,
+                         "MP3 stores 1 or 2 channels, got " + std::to_string(config.channels));
     SF_INFO sfInfo{};
     sfInfo.samplerate = config.sampleRate;
     sfInfo.channels = config.channels;
-    sfInfo.format = sfMajorFormat(config.format) | sfSubFormat(config.sampleFormat);
+    sfInfo.format = sfFormat(config);
     if (!sf_format_check(&sfInfo))
-        return makeError(ErrorCode::InvalidArgument, path + ": libsndfile cannot write " + combination +
-                                                         " with " + std::to_string(config.channels) +
-                                                         " channels at " + std::to_string(config.sampleRate) +
-                                                         " Hz");
+        return makeError(ErrorCode::InvalidArgument, "libsndfile cannot write " + combination + " with " +
+                                                         std::to_string(config.channels) + " channels at " +
+                                                         std::to_string(config.sampleRate) + " Hz");
+    return {};
+}
+
+Result<std::unique_ptr<AudioFileWriter>> AudioFileWriter::create(const std::string& path,
+                                                                 const AudioWriterConfig& config) {
+    if (path.empty()) return makeError(ErrorCode::InvalidArgument, "audio writer: empty output path");
+    if (auto ok = checkWriterConfig(config); !ok)
+        return makeError(ok.error().code, path + ": " + ok.error().message);
+    SF_INFO sfInfo{};
+    sfInfo.samplerate = config.sampleRate;
+    sfInfo.channels = config.channels;
+    sfInfo.format = sfFormat(config);
 
     io::SndfileHandle handle(sf_open(path.c_str(), SFM_WRITE, &sfInfo));
     if (!handle) return makeError(ErrorCode::WriteFailed, path + ": cannot create: " + sf_strerror(nullptr));
@@ -195,11 +256,30 @@ Result<std::unique_ptr<AudioFileWriter>> AudioFileWriter::create(const std::stri
 
 Result<FileFormat> parseFileFormat(const std::string& text) {
     const std::string lower = lowerCase(text);
-    if (lower == "wav") return FileFormat::Wav;
-    if (lower == "flac") return FileFormat::Flac;
-    if (lower == "aiff") return FileFormat::Aiff;
-    return makeError(ErrorCode::InvalidArgument, "file format '" + text + "': expected wav, flac or aiff");
+    if (lower == "vorbis") return FileFormat::OggVorbis;
+    for (const FormatEntry& e : kFormats)
+        if (lower == e.name) return e.format;
+    return makeError(ErrorCode::InvalidArgument,
+                     "file format '" + text + "': Segue writes " + formatNames());
 }
+
+Result<FileFormat> fileFormatForPath(const std::string& path) {
+    const auto slash = path.find_last_of('/');
+    const auto dot = path.rfind('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+        return makeError(ErrorCode::InvalidArgument,
+                         path + ": no extension to tell the format by (Segue writes " + formatNames() + ")");
+    const std::string ext = lowerCase(path.substr(dot + 1));
+    if (ext == "aif") return FileFormat::Aiff;
+    if (ext == "snd") return FileFormat::Au;
+    if (ext == "oga") return FileFormat::OggVorbis;
+    for (const FormatEntry& e : kFormats)
+        if (ext == e.name) return e.format;
+    return makeError(ErrorCode::InvalidArgument,
+                     path + ": Segue does not write ." + ext + " files (it writes " + formatNames() + ")");
+}
+
+bool isLossy(FileFormat format) noexcept { return entry(format).sfLossySub != 0; }
 
 Result<SampleFormat> parseSampleFormat(const std::string& text) {
     const std::string lower = lowerCase(text);
@@ -209,17 +289,7 @@ Result<SampleFormat> parseSampleFormat(const std::string& text) {
     return makeError(ErrorCode::InvalidArgument, "sample format '" + text + "': expected 16, 24 or 32f");
 }
 
-const char* toString(FileFormat format) noexcept {
-    switch (format) {
-    case FileFormat::Wav:
-        return "wav";
-    case FileFormat::Flac:
-        return "flac";
-    case FileFormat::Aiff:
-        return "aiff";
-    }
-    return "unknown";
-}
+const char* toString(FileFormat format) noexcept { return entry(format).name; }
 
 const char* toString(SampleFormat format) noexcept {
     switch (format) {

@@ -119,7 +119,8 @@ TEST_CASE("24-bit round trip is within half an LSB (rounding, no dither)", "[io]
     // a float above 0.5 has only 24 significant bits, so it sits on a 0.5-LSB grid.)
     const std::string dir = test::makeTempDir("io-writer-24");
     const std::vector<float> samples = test::sine(1234.5, 96000, 20000, 2, 0.9);
-    for (const FileFormat format : {FileFormat::Wav, FileFormat::Flac, FileFormat::Aiff}) {
+    for (const FileFormat format : {FileFormat::Wav, FileFormat::Flac, FileFormat::Aiff, FileFormat::Caf,
+                                    FileFormat::W64, FileFormat::Rf64, FileFormat::Au}) {
         const std::string path = dir + "/sine24." + toString(format);
         writeFile(path, {.format = format, .sampleFormat = SampleFormat::Int24, .sampleRate = 96000},
                   samples);
@@ -247,6 +248,51 @@ TEST_CASE("writer refuses what it cannot write", "[io][writer]") {
     CHECK(afterClose.error().code == ErrorCode::WriteFailed);
 }
 
+TEST_CASE("lossy formats encode a sine that decodes to the same level and length", "[io][writer]") {
+    // Ogg Vorbis, Ogg Opus and MP3 through libsndfile's codecs: a 1 kHz sine at -6 dBFS (RMS -9.03 dBFS)
+    // comes back within 0.5 dB, and the decoded length is the written one (MP3 within one frame of 1152).
+    const std::string dir = test::makeTempDir("io-writer-lossy");
+    const std::vector<float> samples = test::sine(1000.0, 48000, 48000, 2, 0.5);
+    for (const FileFormat format : {FileFormat::OggVorbis, FileFormat::OggOpus, FileFormat::Mp3}) {
+        const std::string path = dir + "/sine." + toString(format);
+        INFO(path);
+        writeFile(path, {.format = format, .sampleFormat = SampleFormat::Float32, .sampleRate = 48000},
+                  samples);
+        const DecodedAudio decoded = decode(path);
+        CHECK(decoded.info.channels == 2);
+        CHECK(std::llabs(decoded.info.frames - 48000) <= (format == FileFormat::Mp3 ? 1152 : 0));
+        const SignalStats stats =
+            measureSignal(decoded.samples.data(), decoded.info.frames, 2, decoded.info.sampleRate);
+        CHECK(std::fabs(stats.rmsDbfs - (-9.0309)) < 0.5);
+    }
+}
+
+TEST_CASE("writer configurations a format cannot store are refused before any file exists", "[io][writer]") {
+    auto lossyInt = checkWriterConfig({.format = FileFormat::OggVorbis, .sampleFormat = SampleFormat::Int16});
+    REQUIRE_FALSE(lossyInt.ok());
+    CHECK_THAT(lossyInt.error().message, Catch::Contains("lossy"));
+    auto opusRate = checkWriterConfig(
+        {.format = FileFormat::OggOpus, .sampleFormat = SampleFormat::Float32, .sampleRate = 44100});
+    REQUIRE_FALSE(opusRate.ok());
+    CHECK_THAT(opusRate.error().message, Catch::Contains("44100"));
+    auto mp3Channels = checkWriterConfig(
+        {.format = FileFormat::Mp3, .sampleFormat = SampleFormat::Float32, .channels = 6});
+    REQUIRE_FALSE(mp3Channels.ok());
+    CHECK(checkWriterConfig({.format = FileFormat::Caf, .sampleFormat = SampleFormat::Float32}).ok());
+}
+
+TEST_CASE("a file name's extension names its format, and no other is guessed", "[io][writer]") {
+    CHECK(*fileFormatForPath("a/b.WAV") == FileFormat::Wav);
+    CHECK(*fileFormatForPath("x.aif") == FileFormat::Aiff);
+    CHECK(*fileFormatForPath("x.oga") == FileFormat::OggVorbis);
+    CHECK(*fileFormatForPath("x.ogg") == FileFormat::OggVorbis);
+    CHECK(*fileFormatForPath("x.opus") == FileFormat::OggOpus);
+    CHECK(*fileFormatForPath("x.mp3") == FileFormat::Mp3);
+    CHECK(*fileFormatForPath("x.rf64") == FileFormat::Rf64);
+    CHECK_THAT(fileFormatForPath("x.voc").error().message, Catch::Contains(".voc"));
+    CHECK_THAT(fileFormatForPath("dir.d/out").error().message, Catch::Contains("no extension"));
+}
+
 TEST_CASE("format names parse and print", "[io][writer]") {
     CHECK(*parseFileFormat("wav") == FileFormat::Wav);
     CHECK(*parseFileFormat("FLAC") == FileFormat::Flac);
@@ -254,10 +300,16 @@ TEST_CASE("format names parse and print", "[io][writer]") {
     CHECK(*parseSampleFormat("16") == SampleFormat::Int16);
     CHECK(*parseSampleFormat("24") == SampleFormat::Int24);
     CHECK(*parseSampleFormat("32f") == SampleFormat::Float32);
-    CHECK(parseFileFormat("mp3").error().code == ErrorCode::InvalidArgument);
+    CHECK(*parseFileFormat("mp3") == FileFormat::Mp3);
+    CHECK(*parseFileFormat("vorbis") == FileFormat::OggVorbis);
+    CHECK(parseFileFormat("voc").error().code == ErrorCode::InvalidArgument);
     CHECK_THAT(parseSampleFormat("32").error().message, Catch::Contains("'32'"));
-    for (const FileFormat format : {FileFormat::Wav, FileFormat::Flac, FileFormat::Aiff})
+    for (const FileFormat format : {FileFormat::Wav, FileFormat::Flac, FileFormat::Aiff, FileFormat::Caf,
+                                    FileFormat::W64, FileFormat::Rf64, FileFormat::Au, FileFormat::OggVorbis,
+                                    FileFormat::OggOpus, FileFormat::Mp3}) {
         CHECK(*parseFileFormat(toString(format)) == format);
+        CHECK(*fileFormatForPath(std::string("x.") + toString(format)) == format);
+    }
     for (const SampleFormat format : {SampleFormat::Int16, SampleFormat::Int24, SampleFormat::Float32})
         CHECK(*parseSampleFormat(toString(format)) == format);
 }

@@ -1,6 +1,7 @@
 // segue music bank-report SCENE.json [--hours H] [--seed N] [--json OUT]: the scene's short-cue banks run
 // for hours of simulated time (its trigger list repeated), with repetition and voice measures per bank.
 // This file also registers the "banks" scene section, so every command that loads scenes plays banks.
+#include "CliSupport.h"
 #include "Commands.h"
 #include "SceneSetup.h"
 
@@ -10,7 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <fstream>
+#include <nlohmann/json.hpp>
 
 namespace segue::cli {
 
@@ -24,31 +25,22 @@ struct BankReportArgs {
 };
 
 int runBankReport(const BankReportArgs& args, bool seedGiven) {
-    SceneOverrides overrides{.mode = RenderMode::Offline, .noStreaming = true};
+    SceneOverrides overrides{.mode = RenderMode::Offline, .noStreaming = true, .command = "music bank-report"};
     auto scene = loadScene(args.scene, overrides);
-    if (!scene) return 2;
+    if (!scene) return kExitRuntime;
     auto set = music::parseBanks(scene->desc, scene->instance, *scene->engine);
-    if (!set) {
-        std::fprintf(stderr, "segue music bank-report: %s\n", set.error().describe().c_str());
-        return 2;
-    }
+    if (!set)
+        return fail(kExitRuntime, "music bank-report", "%s", set.error().describe().c_str());
     auto report = music::simulateBanks(std::make_shared<const music::BankSet>(std::move(*set)),
                                        music::BankReportOptions{.hours = args.hours, .seed = args.seed,
                                                                 .overrideSeed = seedGiven});
-    if (!report) {
-        std::fprintf(stderr, "segue music bank-report: %s\n", report.error().describe().c_str());
-        return 2;
-    }
+    if (!report)
+        return fail(kExitRuntime, "music bank-report", "%s", report.error().describe().c_str());
+    JsonOutput json("music bank-report", args.json);
     std::printf("scene      %s\n%s", args.scene.c_str(), music::formatBankReport(*report).c_str());
-    if (!args.json.empty()) {
-        std::ofstream out(args.json, std::ios::binary | std::ios::trunc);
-        out << music::bankReportJson(*report);
-        if (!out) {
-            std::fprintf(stderr, "segue music bank-report: --json: cannot write %s\n", args.json.c_str());
-            return 2;
-        }
-    }
-    return 0;
+    if (json.wanted() && !json.write(nlohmann::json::parse(music::bankReportJson(*report))))
+        return kExitRuntime;
+    return kExitOk;
 }
 
 void addBankReportCommand(CLI::App& music, int& exitCode) {
@@ -58,7 +50,7 @@ void addBankReportCommand(CLI::App& music, int& exitCode) {
     cmd->add_option("scene", args->scene, "Scene file with a \"banks\" section")->required();
     cmd->add_option("--hours", args->hours, "Simulated hours (the scene's bank triggers repeat)");
     auto* seed = cmd->add_option("--seed", args->seed, "Seed; default: the banks' seed");
-    cmd->add_option("--json", args->json, "Also write the report as JSON");
+    cmd->add_option("--json", args->json, "Also write the report as JSON to FILE ('-': stdout)");
     cmd->callback([args, seed, &exitCode] { exitCode = runBankReport(*args, seed->count() > 0); });
 }
 

@@ -1,4 +1,4 @@
-// segue compare A B [--max-abs X] [--min-snr-db Y] [--json]: golden-audio comparison of two files.
+// segue compare A B [--max-abs X] [--min-snr-db Y] [--json FILE|-]: golden-audio comparison of two files.
 //
 // Prints where and by how much B differs from A: the largest absolute difference and its frame, the
 // first differing frame and channel, the SNR of A against the difference, the RMS of the difference, and
@@ -13,6 +13,7 @@
 //
 // Threads: [control] (the CLI's main thread).
 
+#include "CliSupport.h"
 #include "Commands.h"
 #include "DiffPicture.h"
 
@@ -38,7 +39,7 @@ struct CompareArgs {
     std::string pathB;
     double maxAbs = 0.0;
     double minSnrDb = 0.0;
-    bool json = false;
+    std::string json; // a file, "-" for stdout; empty: none
     std::string diffWav; // written on a failure only
     std::string diffPng;
     // Set after parsing: which tolerances the user gave.
@@ -59,7 +60,7 @@ std::string describeFile(const AudioFileInfo& info) {
 
 nlohmann::json fileJson(const AudioFileInfo& info) {
     return {{"path", info.path},         {"container", info.container},
-            {"encoding", info.encoding}, {"sampleRate", info.sampleRate},
+            {"encoding", info.encoding}, {"sample_rate", info.sampleRate},
             {"channels", info.channels}, {"frames", info.frames}};
 }
 
@@ -70,15 +71,10 @@ nlohmann::json finiteOrNull(double value) {
 
 int runCompare(const CompareArgs& args) {
     auto a = decodeAudioFile(args.pathA);
-    if (!a) {
-        std::fprintf(stderr, "segue compare: %s\n", a.error().describe().c_str());
-        return 2;
-    }
+    if (!a) return fail(kExitRuntime, "compare", "%s", a.error().describe().c_str());
     auto b = decodeAudioFile(args.pathB);
-    if (!b) {
-        std::fprintf(stderr, "segue compare: %s\n", b.error().describe().c_str());
-        return 2;
-    }
+    if (!b) return fail(kExitRuntime, "compare", "%s", b.error().describe().c_str());
+    JsonOutput json("compare", args.json);
     const CompareResult result = compareAudio(*a, *b);
 
     // Tolerances: bit-identical unless the user chose some.
@@ -107,42 +103,38 @@ int runCompare(const CompareArgs& args) {
     const bool identical = result.firstDiffFrame < 0;
     if (!pass) {
         if (!args.diffWav.empty()) {
-            if (auto ok = writeDifferenceWav(args.diffWav, *a, *b); !ok) {
-                std::fprintf(stderr, "segue compare: --diff-wav: %s\n", ok.error().describe().c_str());
-                return 2;
-            }
+            if (auto ok = writeDifferenceWav(args.diffWav, *a, *b); !ok)
+                return fail(kExitRuntime, "compare", "--diff-wav: %s", ok.error().describe().c_str());
         }
         if (!args.diffPng.empty()) {
-            if (auto ok = writeDifferencePicture(args.diffPng, *a, *b); !ok) {
-                std::fprintf(stderr, "segue compare: --diff-png: %s\n", ok.error().describe().c_str());
-                return 2;
-            }
+            if (auto ok = writeDifferencePicture(args.diffPng, *a, *b); !ok)
+                return fail(kExitRuntime, "compare", "--diff-png: %s", ok.error().describe().c_str());
         }
     }
 
-    if (args.json) {
-        nlohmann::json tolerance = {{"maxAbs", finiteOrNull(maxAbs)}};
-        tolerance["minSnrDb"] = args.minSnrGiven ? nlohmann::json(args.minSnrDb) : nlohmann::json();
+    if (json.wanted()) {
+        nlohmann::json tolerance = {{"max_abs", finiteOrNull(maxAbs)}};
+        tolerance["min_snr_db"] = args.minSnrGiven ? nlohmann::json(args.minSnrDb) : nlohmann::json();
         const nlohmann::json out = {
             {"a", fileJson(a->info)},
             {"b", fileJson(b->info)},
             {"identical", identical && !result.lengthMismatch() && !result.formatMismatch()},
-            {"maxAbsDiff", result.maxAbsDiff},
-            {"maxAbsFrame", result.maxAbsFrame},
-            {"firstDiffFrame", result.firstDiffFrame},
-            {"firstDiffChannel", result.firstDiffChannel},
-            {"snrDb", finiteOrNull(result.snrDb)}, // null: no difference at all (+infinity)
-            {"diffRmsDbfs", result.diffRmsDbfs},
-            {"lengthMismatch", result.lengthMismatch()},
-            {"formatMismatch", result.formatMismatch()},
+            {"max_abs_diff", result.maxAbsDiff},
+            {"max_abs_frame", result.maxAbsFrame},
+            {"first_diff_frame", result.firstDiffFrame},
+            {"first_diff_channel", result.firstDiffChannel},
+            {"snr_db", finiteOrNull(result.snrDb)}, // null: no difference at all (+infinity)
+            {"diff_rms_dbfs", result.diffRmsDbfs},
+            {"length_mismatch", result.lengthMismatch()},
+            {"format_mismatch", result.formatMismatch()},
             {"tolerance", tolerance},
             {"pass", pass},
             {"failures", failures},
-            {"diffWav", !pass && !args.diffWav.empty() ? nlohmann::json(args.diffWav) : nlohmann::json()},
-            {"diffPng", !pass && !args.diffPng.empty() ? nlohmann::json(args.diffPng) : nlohmann::json()},
+            {"diff_wav", !pass && !args.diffWav.empty() ? nlohmann::json(args.diffWav) : nlohmann::json()},
+            {"diff_png", !pass && !args.diffPng.empty() ? nlohmann::json(args.diffPng) : nlohmann::json()},
         };
-        std::printf("%s\n", out.dump(2).c_str());
-        return pass ? 0 : 1;
+        if (!json.write(out)) return kExitRuntime;
+        if (args.json == "-") return pass ? kExitOk : kExitCheckFailed;
     }
 
     std::printf("%-13s %s\n", "A", describeFile(a->info).c_str());
@@ -182,7 +174,7 @@ int runCompare(const CompareArgs& args) {
                         static_cast<long long>(differenceFrames(*a, *b)));
         if (!args.diffPng.empty()) std::printf("%-13s %s (A, B, B - A)\n", "picture", args.diffPng.c_str());
     }
-    return pass ? 0 : 1;
+    return pass ? kExitOk : kExitCheckFailed;
 }
 
 } // namespace
@@ -208,7 +200,7 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
             ->check(nonNegative);
     CLI::Option* minSnr =
         cmd->add_option("--min-snr-db", args->minSnrDb, "Smallest allowed SNR of A against A - B, dB");
-    cmd->add_flag("--json", args->json, "Print one JSON object instead of a report");
+    cmd->add_option("--json", args->json, "Also write the result as JSON to FILE ('-': stdout, instead of the report)");
     cmd->add_option("--diff-wav", args->diffWav, "On a failure, write B - A to this WAV (32-bit float)");
     cmd->add_option("--diff-png", args->diffPng,
                     "On a failure, write a PNG of A, B and B - A (waveforms and spectrograms)");

@@ -1,10 +1,11 @@
-// segue info FILE [--json]: what a file is (container, encoding, rate, channels, length), how loud
+// segue info FILE [--json FILE|-]: what a file is (container, encoding, rate, channels, length), how loud
 // (sample peak, RMS, EBU R128 integrated loudness) and, for acid / basc / smpl files, its loop metadata
 // (tempo derived from beats and length, stored tempo, meter, root, flags). Exit 0, or 2 when the file
 // cannot be decoded; a malformed loop chunk is reported (stderr and "loop.error") with exit 0.
 //
 // Threads: [control] (the CLI's main thread).
 
+#include "CliSupport.h"
 #include "Commands.h"
 
 #include "segue/core/AudioFile.h"
@@ -23,7 +24,7 @@ namespace {
 
 struct InfoArgs {
     std::string path;
-    bool json = false;
+    std::string json; // a file, "-" for stdout; empty: none
 };
 
 constexpr double silenceDb = -300.0;
@@ -47,20 +48,20 @@ nlohmann::json loopJson(const Result<music::LoopMetadata>& loop) {
         {"beats", m.beats},
         {"meter", std::to_string(m.meterNumerator) + "/" + std::to_string(m.meterDenominator)},
         {"bpm", m.bpm},
-        {"storedBpm", m.storedBpm},
-        {"rootNote", m.rootNote ? nlohmann::json(*m.rootNote) : nlohmann::json(nullptr)},
-        {"rootName", m.rootNote ? nlohmann::json(music::noteName(*m.rootNote)) : nlohmann::json(nullptr)},
-        {"loopStartFrame", m.loopStartFrame},
-        {"loopEndFrame", m.loopEndFrame},
+        {"stored_bpm", m.storedBpm},
+        {"root_note", m.rootNote ? nlohmann::json(*m.rootNote) : nlohmann::json(nullptr)},
+        {"root_name", m.rootNote ? nlohmann::json(music::noteName(*m.rootNote)) : nlohmann::json(nullptr)},
+        {"loop_start_frame", m.loopStartFrame},
+        {"loop_end_frame", m.loopEndFrame},
     };
     if (m.chunk == music::LoopChunk::Acid)
-        j["flags"] = {{"oneShot", m.flags.oneShot},       {"rootNoteSet", m.flags.rootNoteSet},
-                      {"stretch", m.flags.stretch},       {"diskBased", m.flags.diskBased},
-                      {"highOctave", m.flags.highOctave}, {"raw", m.flags.raw}};
+        j["flags"] = {{"one_shot", m.flags.oneShot},       {"root_note_set", m.flags.rootNoteSet},
+                      {"stretch", m.flags.stretch},       {"disk_based", m.flags.diskBased},
+                      {"high_octave", m.flags.highOctave}, {"raw", m.flags.raw}};
     nlohmann::json loops = nlohmann::json::array();
     for (const music::SampleLoop& l : m.sampleLoops)
-        loops.push_back({{"startFrame", l.startFrame}, {"endFrame", l.endFrame}, {"mode", l.mode}});
-    j["sampleLoops"] = loops;
+        loops.push_back({{"start_frame", l.startFrame}, {"end_frame", l.endFrame}, {"mode", l.mode}});
+    j["sample_loops"] = loops;
     return j;
 }
 
@@ -93,34 +94,32 @@ void printLoop(const Result<music::LoopMetadata>& loop) {
 
 int runInfo(const InfoArgs& args) {
     auto decoded = decodeAudioFile(args.path);
-    if (!decoded) {
-        std::fprintf(stderr, "segue info: %s\n", decoded.error().describe().c_str());
-        return 2;
-    }
+    if (!decoded) return fail(kExitRuntime, "info", "%s", decoded.error().describe().c_str());
+    JsonOutput json("info", args.json);
     const AudioFileInfo& info = decoded->info;
     const SignalStats stats =
         measureSignal(decoded->samples.data(), info.frames, info.channels, info.sampleRate);
     const Result<music::LoopMetadata> loop = music::readLoopMetadata(args.path);
-    if (!loop) std::fprintf(stderr, "segue info: %s\n", loop.error().describe().c_str());
+    if (!loop) fail(kExitRuntime, "info", "%s", loop.error().describe().c_str());
 
-    if (args.json) {
+    if (json.wanted()) {
         // Levels keep the library's -300 for silence, so that the field is always a number.
         nlohmann::json out = {
             {"path", info.path},
             {"container", info.container},
             {"encoding", info.encoding},
-            {"sampleRate", info.sampleRate},
+            {"sample_rate", info.sampleRate},
             {"channels", info.channels},
             {"frames", info.frames},
-            {"durationSeconds", info.durationSeconds()},
+            {"duration_s", info.durationSeconds()},
             {"peak", stats.peak},
-            {"peakDbfs", stats.peakDbfs},
-            {"rmsDbfs", stats.rmsDbfs},
-            {"integratedLufs", stats.integratedLufs},
+            {"peak_dbfs", stats.peakDbfs},
+            {"rms_dbfs", stats.rmsDbfs},
+            {"integrated_lufs", stats.integratedLufs},
         };
         out["loop"] = loopJson(loop);
-        std::printf("%s\n", out.dump(2).c_str());
-        return 0;
+        if (!json.write(out)) return kExitRuntime;
+        if (args.json == "-") return kExitOk;
     }
 
     std::printf("%-12s %s\n", "file", info.path.c_str());
@@ -137,7 +136,7 @@ int runInfo(const InfoArgs& args) {
         "%-12s %s\n", "loudness",
         levelText(stats.integratedLufs, "LUFS integrated", "none (everything below the R128 gate)").c_str());
     printLoop(loop);
-    return 0;
+    return kExitOk;
 }
 
 } // namespace
@@ -146,7 +145,7 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
     auto args = std::make_shared<InfoArgs>();
     CLI::App* cmd = app.add_subcommand("info", "Show an audio file's format, length, peak, RMS and loudness");
     cmd->add_option("file", args->path, "Audio file (WAV, AIFF, FLAC, Ogg ...)")->required();
-    cmd->add_flag("--json", args->json, "Print one JSON object instead of a table");
+    cmd->add_option("--json", args->json, "Also write the facts as JSON to FILE ('-': stdout, instead of the table)");
     cmd->callback([args, &exitCode] { exitCode = runInfo(*args); });
 }
 

@@ -5,6 +5,7 @@
 //
 // Threads: [control] (the CLI's main thread).
 
+#include "CliSupport.h"
 #include "Commands.h"
 
 #include "segue/music/loops/LoopMetadata.h"
@@ -47,33 +48,27 @@ struct TagArgs {
 int runTag(const TagArgs& args) {
     AcidTag tag{.beats = args.beats, .kind = args.oneShot ? LoopKind::OneShot : LoopKind::Loop};
     auto meter = parseMeter(args.meter);
-    if (!meter) {
-        std::fprintf(stderr, "segue loop tag: %s\n", meter.error().message.c_str());
-        return 2;
-    }
+    if (!meter)
+        return fail(kExitUsage, "loop tag", "%s", meter.error().message.c_str());
     tag.meterNumerator = meter->first;
     tag.meterDenominator = meter->second;
     if (!args.root.empty()) {
         auto note = parseNoteName(args.root);
-        if (!note) {
-            std::fprintf(stderr, "segue loop tag: --root: %s\n", note.error().message.c_str());
-            return 2;
-        }
+        if (!note)
+            return fail(kExitUsage, "loop tag", "--root: %s", note.error().message.c_str());
         tag.rootNote = *note;
     }
     if (args.bpm != 0.0) tag.bpm = args.bpm;
     auto tagged = tagLoopFile(args.input, args.output, tag);
-    if (!tagged) {
-        std::fprintf(stderr, "segue loop tag: %s\n", tagged.error().describe().c_str());
-        return 2;
-    }
+    if (!tagged)
+        return fail(kExitRuntime, "loop tag", "%s", tagged.error().describe().c_str());
     const LoopMetadata& m = *tagged;
     std::printf("tagged     %s\n", args.output.c_str());
     std::printf("kind       %s\n", m.kind == LoopKind::Loop ? "loop" : "one-shot");
     std::printf("beats      %d (%d/%d)\n", m.beats, m.meterNumerator, m.meterDenominator);
     std::printf("tempo      %.3f bpm stored, %.3f bpm from beats and length\n", m.storedBpm, m.bpm);
     std::printf("root       %s\n", m.rootNote ? noteName(*m.rootNote).c_str() : "none (not transposed)");
-    return 0;
+    return kExitOk;
 }
 
 void addLoopTagCommand(CLI::App& app, int& exitCode) {
@@ -100,32 +95,22 @@ struct StretchArgs {
 
 int runStretch(const StretchArgs& args) {
     auto quality = parseStretchQuality(args.quality);
-    if (!quality) {
-        std::fprintf(stderr, "segue stretch: --quality: %s\n", quality.error().message.c_str());
-        return 2;
-    }
-    if (!args.key.empty() && args.semitonesGiven) {
-        std::fprintf(stderr, "segue stretch: give --key or --semitones, not both\n");
-        return 2;
-    }
+    if (!quality)
+        return fail(kExitUsage, "stretch", "--quality: %s", quality.error().message.c_str());
+    if (!args.key.empty() && args.semitonesGiven)
+        return fail(kExitUsage, "stretch", "give --key or --semitones, not both");
     const LoopSampleFormat format = args.bits == "24"    ? LoopSampleFormat::Int24
                                     : args.bits == "32f" ? LoopSampleFormat::Float32
                                                          : LoopSampleFormat::Int16;
-    if (args.bits != "16" && args.bits != "24" && args.bits != "32f") {
-        std::fprintf(stderr, "segue stretch: --bits: expected 16, 24 or 32f, found '%s'\n", args.bits.c_str());
-        return 2;
-    }
-    if (args.repeats < 1 || args.repeats > 1000) {
-        std::fprintf(stderr, "segue stretch: --repeats: expected 1..1000, found %d\n", args.repeats);
-        return 2;
-    }
+    if (args.bits != "16" && args.bits != "24" && args.bits != "32f")
+        return fail(kExitUsage, "stretch", "--bits: expected 16, 24 or 32f, found '%s'", args.bits.c_str());
+    if (args.repeats < 1 || args.repeats > 1000)
+        return fail(kExitUsage, "stretch", "--repeats: expected 1..1000, found %d", args.repeats);
     Transpose transpose = Transpose::none();
     if (!args.key.empty()) {
         auto note = parseNoteName(args.key);
-        if (!note) {
-            std::fprintf(stderr, "segue stretch: --key: %s\n", note.error().message.c_str());
-            return 2;
-        }
+        if (!note)
+            return fail(kExitUsage, "stretch", "--key: %s", note.error().message.c_str());
         transpose = Transpose::toKey(*note);
     } else if (args.semitonesGiven) {
         transpose = Transpose::bySemitones(args.semitones);
@@ -136,22 +121,16 @@ int runStretch(const StretchArgs& args) {
         overrides.kind = LoopKind::Loop;
     }
     auto source = loadLoopSource(args.input, overrides);
-    if (!source) {
-        std::fprintf(stderr, "segue stretch: %s\n", source.error().describe().c_str());
-        return 2;
-    }
-    if (!source->metadata.hasLoopMetadata() && args.beats <= 0) {
-        std::fprintf(stderr, "segue stretch: %s: no acid/basc chunk: give --beats\n", args.input.c_str());
-        return 2;
-    }
+    if (!source)
+        return fail(kExitRuntime, "stretch", "%s", source.error().describe().c_str());
+    if (!source->metadata.hasLoopMetadata() && args.beats <= 0)
+        return fail(kExitUsage, "stretch", "%s: no acid/basc chunk: give --beats", args.input.c_str());
     LoopCache cache;
     const auto t0 = std::chrono::steady_clock::now();
     auto prepared = prepareLoop(*source, args.bpm, transpose, *quality, cache);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!prepared) {
-        std::fprintf(stderr, "segue stretch: %s\n", prepared.error().describe().c_str());
-        return 2;
-    }
+    if (!prepared)
+        return fail(kExitRuntime, "stretch", "%s", prepared.error().describe().c_str());
     const PreparedLoop& loop = **prepared;
     // N repetitions in a row: lengths from the cumulative rounding, wrapping the seamless buffer.
     const int channels = loop.channels;
@@ -168,14 +147,12 @@ int runStretch(const StretchArgs& args) {
                 .bpm = loop.kind == LoopKind::Loop ? std::optional<double>(loop.targetBpm) : std::nullopt,
                 .kind = loop.kind};
     if (auto written = writeLoopWav(args.output, out.data(), totalFrames, channels, loop.sampleRate, format, tag);
-        !written) {
-        std::fprintf(stderr, "segue stretch: %s\n", written.error().describe().c_str());
-        return 2;
-    }
+        !written)
+        return fail(kExitRuntime, "stretch", "%s", written.error().describe().c_str());
     std::printf("wrote      %s\n", args.output.c_str());
     if (loop.kind == LoopKind::OneShot) {
         std::printf("one-shot   copied unchanged (one-shots are never stretched)\n");
-        return 0;
+        return kExitOk;
     }
     std::printf("tempo      %.3f -> %.3f bpm (time ratio %.6f)\n", loop.sourceBpm, loop.targetBpm, loop.timeRatio);
     std::printf("pitch      %+.3f semitones%s\n", loop.semitones,
@@ -186,7 +163,7 @@ int runStretch(const StretchArgs& args) {
     std::printf("processing %s, %s, %.3f s (%.1fx real time)\n", loop.passthrough ? "passthrough (bit-exact)" : "stretched",
                 toString(loop.quality), seconds,
                 seconds > 0 ? double(loop.frames) / loop.sampleRate / seconds : 0.0);
-    return 0;
+    return kExitOk;
 }
 
 void addStretchCommand(CLI::App& app, int& exitCode) {

@@ -3,6 +3,7 @@
 //
 // Threads: [control] (the CLI's main thread).
 
+#include "CliSupport.h"
 #include "Commands.h"
 
 #include "segue/core/Scene.h"
@@ -13,7 +14,6 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <memory>
 
 namespace segue::cli {
@@ -40,22 +40,17 @@ std::string gapText(int64_t plays, double seconds) {
 }
 
 int runReport(const ReportArgs& args) {
-    if (!(args.hours > 0.0 && args.hours <= 10000.0)) {
-        std::fprintf(stderr, "segue music report: --hours: expected 0 < H <= 10000, found %g\n", args.hours);
-        return 2;
-    }
+    if (!(args.hours > 0.0 && args.hours <= 10000.0))
+        return fail(kExitUsage, "music report", "--hours: expected 0 < H <= 10000, found %g", args.hours);
     auto scene = loadSceneFile(args.scene);
-    if (!scene) {
-        std::fprintf(stderr, "segue music report: %s\n", scene.error().describe().c_str());
-        return 2;
-    }
+    if (!scene)
+        return fail(kExitRuntime, "music report", "%s", scene.error().describe().c_str());
     music::ReportOptions options{.hours = args.hours, .seed = args.seed, .seedGiven = args.seedGiven, .eventsPath = args.events};
     auto report = music::simulateRepetition(*scene, options);
-    if (!report) {
-        std::fprintf(stderr, "segue music report: %s\n", report.error().describe().c_str());
-        return 2;
-    }
+    if (!report)
+        return fail(kExitRuntime, "music report", "%s", report.error().describe().c_str());
     const music::RepetitionReport& r = *report;
+    JsonOutput json("music report", args.json);
     std::printf("scene      %s\nsimulated  %.1f h (seed %llu) in %.2f s: %.0f simulated hours per second\n", r.scene.c_str(),
                 r.simulatedSeconds / 3600.0, (unsigned long long)r.seed, r.wallSeconds,
                 r.simulatedSeconds / 3600.0 / std::max(1e-9, r.wallSeconds));
@@ -112,14 +107,9 @@ int runReport(const ReportArgs& args) {
                                        {"kl_bits", c.klBits},
                                        {"seconds_until_all_heard", c.secondsUntilAllHeard}});
         }
-        std::ofstream out(args.json);
-        out << j.dump(2) << "\n";
-        if (!out) {
-            std::fprintf(stderr, "segue music report: --json: cannot write %s\n", args.json.c_str());
-            return 2;
-        }
+        if (!json.write(j)) return kExitRuntime;
     }
-    return 0;
+    return kExitOk;
 }
 
 void addMusicReportCommand(CLI::App& parent, int& exitCode) {
@@ -129,7 +119,7 @@ void addMusicReportCommand(CLI::App& parent, int& exitCode) {
     cmd->add_option("--events", args->events, "Event script (default: the scene's own), repeated over the hours");
     cmd->add_option("--hours", args->hours, "Simulated hours (default 10)");
     auto* seed = cmd->add_option("--seed", args->seed, "Seed (default: the scene's)");
-    cmd->add_option("--json", args->json, "Also write the report as JSON");
+    cmd->add_option("--json", args->json, "Also write the report as JSON to FILE ('-': stdout)");
     cmd->callback([args, seed, &exitCode] {
         args->seedGiven = seed->count() > 0;
         exitCode = runReport(*args);

@@ -1,4 +1,5 @@
 // segue play SCENE.json: real-time playback through PortAudio (or the null driver); segue devices.
+#include "CliSupport.h"
 #include "Commands.h"
 #include "SceneSetup.h"
 
@@ -23,14 +24,20 @@ struct PlayArgs {
     int blockFrames = 512;
     int framesPerBuffer = 0;
     bool null = false;
+    bool verbose = false;
     std::string events;
 };
 
 int runPlay(const PlayArgs& args) {
-    SceneOverrides overrides{
-        .blockFrames = args.blockFrames, .mode = RenderMode::RealTime, .eventsPath = args.events};
+    if (args.blockFrames < 1 || args.blockFrames > 8192)
+        return fail(kExitUsage, "play", "--block-size: expected 1..8192, found %d", args.blockFrames);
+    configureAudioBackendMessages(args.verbose);
+    SceneOverrides overrides{.blockFrames = args.blockFrames,
+                             .mode = RenderMode::RealTime,
+                             .eventsPath = args.events,
+                             .command = "play"};
     auto scene = loadScene(args.scene, overrides);
-    if (!scene) return 2;
+    if (!scene) return kExitRuntime;
     Engine& engine = *scene->engine;
     const int rate = engine.config().sampleRate;
     // Events are sent ahead of the play position with their frames, so they land sample-exactly.
@@ -38,12 +45,17 @@ int runPlay(const PlayArgs& args) {
     const double seconds = args.seconds > 0.0 ? args.seconds : scene->desc.durationSeconds;
     const int64_t endFrame = seconds > 0.0 ? int64_t(std::llround(seconds * rate)) : -1;
     scene->timeline->dispatch(engine, lookaheadFrames);
+    // The voices of the first events are queued; their streams are primed on the loader thread. Nothing
+    // renders yet, so wait for that: otherwise a streamed sound that starts at frame 0 plays its first
+    // block as silence (the null output renders its first block at once, before the loader has read).
+    engine.update();
+    engine.waitForStreams(args.blockFrames);
 
     std::unique_ptr<PortAudioOutput> output;
     std::unique_ptr<NullOutput> nullOutput;
     if (args.null) {
         auto started = NullOutput::start(engine);
-        if (!started) return std::fprintf(stderr, "segue play: %s\n", started.error().describe().c_str()), 2;
+        if (!started) return fail(kExitRuntime, "play", "%s", started.error().describe().c_str());
         nullOutput = std::move(*started);
         std::printf("playing %s on the null output\n", args.scene.c_str());
     } else {
@@ -51,7 +63,11 @@ int runPlay(const PlayArgs& args) {
                                  .latencySeconds = args.latencySeconds,
                                  .framesPerBuffer = args.framesPerBuffer};
         auto started = PortAudioOutput::start(engine, options);
-        if (!started) return std::fprintf(stderr, "segue play: %s\n", started.error().describe().c_str()), 2;
+        if (!started)
+            return fail(kExitRuntime, "play",
+                        "%s\n  (no sound hardware? `segue play --null` renders in real time to no device; "
+                        "--verbose shows the audio back ends' own messages)",
+                        started.error().describe().c_str());
         output = std::move(*started);
         std::printf("playing %s on '%s' (latency %.1f ms)\n", args.scene.c_str(),
                     output->deviceName().c_str(), output->outputLatencySeconds() * 1000.0);
@@ -76,21 +92,19 @@ int runPlay(const PlayArgs& args) {
     std::printf("played %.3f s, %lld voices, %lld underruns, %lld starved stream frames\n",
                 double(stats.renderedFrames) / rate, (long long)stats.voicesStarted, (long long)underruns,
                 (long long)stats.streamStarvedFrames);
-    return 0;
+    return kExitOk;
 }
 
-int runDevices() {
+int runDevices(bool verbose) {
+    configureAudioBackendMessages(verbose);
     auto devices = listOutputDevices();
-    if (!devices) {
-        std::fprintf(stderr, "segue devices: %s\n", devices.error().describe().c_str());
-        return 2;
-    }
-    if (devices->empty()) std::printf("no output devices\n");
+    if (!devices) return fail(kExitRuntime, "devices", "%s", devices.error().describe().c_str());
+    if (devices->empty()) std::printf("no output devices (`segue play --null` renders without one)\n");
     for (const OutputDevice& d : *devices)
         std::printf("%c %3d  %-40s %-10s %2d ch  %6.0f Hz  %.1f ms\n", d.isDefault ? '*' : ' ', d.index,
                     d.name.c_str(), d.hostApi.c_str(), d.maxOutputChannels, d.defaultSampleRate,
                     d.defaultLowLatencySeconds * 1000.0);
-    return 0;
+    return kExitOk;
 }
 
 } // namespace
@@ -99,20 +113,29 @@ void addPlayCommand(CLI::App& app, int& exitCode) {
     auto args = std::make_shared<PlayArgs>();
     CLI::App* cmd = app.add_subcommand("play", "Play a scene in real time");
     cmd->add_option("scene", args->scene, "Scene file (JSON)")->required();
-    cmd->add_option("--device", args->device, "Output device (a part of its name; see `segue devices`)");
-    cmd->add_option("--seconds", args->seconds, "Stop after this long (default: the scene's duration)");
-    cmd->add_option("--latency", args->latencySeconds, "Suggested output latency in seconds");
+    CLI::Option* device =
+        cmd->add_option("--device", args->device, "Output device (a part of its name; see `segue devices`)");
+    cmd->add_option("--seconds", args->seconds, "Stop after this long (> 0; default: the scene's duration)")
+        ->check(CLI::PositiveNumber);
+    CLI::Option* latency =
+        cmd->add_option("--latency", args->latencySeconds, "Suggested output latency in seconds");
     cmd->add_option("--block-size", args->blockFrames, "Engine block size (1..8192)");
-    cmd->add_option("--buffer-frames", args->framesPerBuffer,
-                    "PortAudio frames per buffer (0: driver's choice)");
-    cmd->add_flag("--null", args->null, "Render in real time to no device");
+    CLI::Option* bufferFrames = cmd->add_option("--buffer-frames", args->framesPerBuffer,
+                                                "PortAudio frames per buffer (0: driver's choice)");
+    cmd->add_flag("--null", args->null, "Render in real time to no device")
+        ->excludes(device)
+        ->excludes(latency)
+        ->excludes(bufferFrames);
+    cmd->add_flag("-v,--verbose", args->verbose, "Show ALSA's and JACK's own messages");
     cmd->add_option("--events", args->events, "Music event script (JSON) replacing the scene's own");
     cmd->callback([args, &exitCode] { exitCode = runPlay(*args); });
 }
 
 void addDevicesCommand(CLI::App& app, int& exitCode) {
+    auto verbose = std::make_shared<bool>(false);
     CLI::App* cmd = app.add_subcommand("devices", "List audio output devices");
-    cmd->callback([&exitCode] { exitCode = runDevices(); });
+    cmd->add_flag("-v,--verbose", *verbose, "Show ALSA's and JACK's own messages");
+    cmd->callback([verbose, &exitCode] { exitCode = runDevices(*verbose); });
 }
 
 

@@ -1,9 +1,10 @@
 // segue plugin list | validate | probe: the plug-in host's command line.
-//   segue plugin list [--json FILE]
+//   segue plugin list [--json FILE] [--details] [--wide]
 //   segue plugin validate PATH [--id ID] [--seed N] [--strictness 1..10] [--timeout S] [--test NAME]...
 //   [--json FILE]
 // Also registers the "plugin" scene insert type, so `segue render` and `segue play` handle scenes with
 // plug-ins.
+#include "CliSupport.h"
 #include "Commands.h"
 
 #include "segue/plugins/Lv2Host.h"
@@ -16,7 +17,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 
 namespace segue::cli {
@@ -31,23 +31,34 @@ struct RegisterPluginScenes {
 struct ListArgs {
     std::string json;
     bool details = false;
+    bool wide = false;
 };
 
+// Long LV2 URIs keep the table readable: cut in the middle (the host and the plug-in's own name stay),
+// unless --wide.
+constexpr size_t kUriColumnMax = 44;
+
+std::string fitUri(const std::string& uri, bool wide) {
+    if (wide || uri.size() <= kUriColumnMax) return uri;
+    const size_t keepEnd = kUriColumnMax / 2;
+    const size_t keepStart = kUriColumnMax - keepEnd - 3;
+    return uri.substr(0, keepStart) + "..." + uri.substr(uri.size() - keepEnd);
+}
+
 // The LV2 plug-ins lilv finds: kind, ports, parameters, latency, and why Segue refuses some.
-nlohmann::json listLv2(bool details) {
+nlohmann::json listLv2(bool details, bool wide) {
     namespace lv2 = plugins::lv2;
     nlohmann::json out = nlohmann::json::array();
     const auto& infos = lv2::scanPlugins();
     std::printf("\nLV2 plug-ins (lilv, LV2_PATH honoured): %zu\n", infos.size());
-    std::printf("%-11s %-7s %-5s %-6s %-8s %-30s %s\n", "kind", "audio", "midi", "params", "latency", "name",
-                "uri / status");
+    std::printf("%-11s %-7s %-5s %-6s %-8s %-24s %s\n", "kind", "audio", "midi", "params", "latency", "name",
+                "uri");
     for (const lv2::Lv2PluginInfo& p : infos) {
         const std::string audio = std::to_string(p.ports.audioIn) + "/" + std::to_string(p.ports.audioOut);
-        std::printf("%-11s %-7s %-5s %-6zu %-8s %-30.30s %s%s%s\n",
-                    p.generator ? "generator" : lv2::toString(p.kind), audio.c_str(),
-                    p.ports.midiIn ? "in" : "-", p.params.size(), p.latencyPort >= 0 ? "reported" : "-",
-                    p.name.c_str(), p.id.c_str(),
-                    p.supported ? "" : "  UNSUPPORTED: ", p.unsupportedReason.c_str());
+        std::printf("%-11s %-7s %-5s %-6zu %-8s %-24.24s %s\n", p.generator ? "generator" : lv2::toString(p.kind),
+                    audio.c_str(), p.ports.midiIn ? "in" : "-", p.params.size(),
+                    p.latencyPort >= 0 ? "reported" : "-", p.name.c_str(), fitUri(p.id, wide).c_str());
+        if (!p.supported) std::printf("%12sunsupported: %s\n", "", p.unsupportedReason.c_str());
         nlohmann::json params = nlohmann::json::array();
         for (const lv2::Lv2Param& q : p.params) {
             params.push_back({{"id", q.portIndex},
@@ -93,6 +104,7 @@ nlohmann::json listLv2(bool details) {
 }
 
 int runList(const ListArgs& args) {
+    JsonOutput json("plugin list", args.json);
     plugins::PluginRegistry& registry = plugins::PluginRegistry::global();
     const auto& list = registry.plugins();
     std::printf("%-22s %-12s %-8s %-20s %s\n", "id", "kind", "version", "name", "from");
@@ -108,8 +120,8 @@ int runList(const ListArgs& args) {
     for (const std::string& folder : plugins::PluginRegistry::searchPaths())
         std::printf(" %s", folder.c_str());
     std::printf("\n");
-    const nlohmann::json lv2 = listLv2(args.details);
-    if (!args.json.empty()) {
+    const nlohmann::json lv2 = listLv2(args.details, args.wide);
+    if (json.wanted()) {
         nlohmann::json j = nlohmann::json::array();
         for (const plugins::PluginInfo& p : list)
             j.push_back({{"id", p.id},
@@ -128,9 +140,9 @@ int runList(const ListArgs& args) {
             else
                 j.push_back({{"id", l["id"]}, {"name", l["name"]}, {"kind", l["kind"]}, {"lv2", l}});
         }
-        std::ofstream(args.json) << j.dump(2) << "\n";
+        if (!json.write(j)) return kExitRuntime;
     }
-    return 0;
+    return kExitOk;
 }
 
 struct ValidateArgs {
@@ -139,14 +151,15 @@ struct ValidateArgs {
 };
 
 int runValidate(const ValidateArgs& args) {
+    JsonOutput json("plugin validate", args.json);
     std::printf("validating %s (seed %llu, strictness %d)\n", args.options.path.c_str(),
                 (unsigned long long)args.options.seed, args.options.strictness);
     std::fflush(stdout);
     Result<plugins::ValidateReport> report = plugins::validatePlugins(args.options);
-    if (!report) {
-        std::fprintf(stderr, "segue plugin validate: %s\n", report.error().describe().c_str());
-        return 2;
-    }
+    if (!report)
+        // --strictness out of range or an unknown --test is the command line's mistake; the rest is not.
+        return fail(report.error().code == ErrorCode::InvalidArgument ? kExitUsage : kExitRuntime,
+                    "plugin validate", "%s", report.error().describe().c_str());
     int failed = 0;
     for (const plugins::TestResult& r : report->results) {
         failed += r.passed ? 0 : 1;
@@ -154,7 +167,7 @@ int runValidate(const ValidateArgs& args) {
                     r.test.c_str(), r.seconds, r.reason.c_str());
     }
     std::printf("%d of %zu tests passed\n", int(report->results.size()) - failed, report->results.size());
-    if (!args.json.empty()) {
+    if (json.wanted()) {
         nlohmann::json j = {{"path", args.options.path},
                             {"seed", args.options.seed},
                             {"strictness", args.options.strictness},
@@ -165,16 +178,17 @@ int runValidate(const ValidateArgs& args) {
                                     {"passed", r.passed},
                                     {"reason", r.reason},
                                     {"seconds", r.seconds}});
-        std::ofstream(args.json) << j.dump(2) << "\n";
+        if (!json.write(j)) return kExitRuntime;
     }
-    return report->allPassed() ? 0 : 1;
+    return report->allPassed() ? kExitOk : kExitCheckFailed;
 }
 
 void addPluginCommands(CLI::App& plugin, int& exitCode) {
     auto list = std::make_shared<ListArgs>();
     CLI::App* listCmd = plugin.add_subcommand(
         "list", "List the plug-ins: built in, then SEGUE_PLUGIN_PATH and the default folder");
-    listCmd->add_option("--json", list->json, "Also write the list as JSON");
+    listCmd->add_option("--json", list->json, "Also write the list as JSON to FILE ('-': stdout)");
+    listCmd->add_flag("--wide", list->wide, "Print LV2 URIs whole (default: long ones cut in the middle)");
     listCmd->add_flag("--details", list->details, "Also print every LV2 plug-in's parameters");
     listCmd->callback([list, &exitCode] { exitCode = runList(*list); });
 
@@ -189,7 +203,7 @@ void addPluginCommands(CLI::App& plugin, int& exitCode) {
                   "1 (quick) .. 10 (every rate, longest runs; default 5)");
     v->add_option("--timeout", validate->options.timeoutSeconds, "Seconds per test (default 60)");
     v->add_option("--test", validate->options.only, "Run only this test (repeatable)");
-    v->add_option("--json", validate->json, "Also write the results as JSON");
+    v->add_option("--json", validate->json, "Also write the results as JSON to FILE ('-': stdout)");
     v->callback([validate, &exitCode] { exitCode = runValidate(*validate); });
 }
 

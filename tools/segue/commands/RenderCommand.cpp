@@ -1,5 +1,7 @@
 // segue render SCENE.json -o OUT.wav: offline render with a summary.
+#include "CliSupport.h"
 #include "Commands.h"
+#include "OutputFormat.h"
 #include "SceneSetup.h"
 
 #include "segue/core/Drivers.h"
@@ -10,7 +12,6 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <unistd.h>
 
 namespace segue::cli {
@@ -24,7 +25,7 @@ struct RenderArgs {
     int sampleRate = 0;
     int blockFrames = 512;
     std::string format;
-    std::string bits = "16";
+    std::string bits; // empty: 16 for PCM formats
     uint64_t seed = 0;
     bool seedGiven = false;
     std::string interpolation;
@@ -34,40 +35,25 @@ struct RenderArgs {
     std::string events;
 };
 
-std::string extensionFormat(const std::string& path) {
-    const auto dot = path.rfind('.');
-    if (dot == std::string::npos) return "wav";
-    std::string ext = path.substr(dot + 1);
-    for (auto& ch : ext)
-        ch = char(std::tolower(static_cast<unsigned char>(ch)));
-    if (ext == "aif" || ext == "aiff") return "aiff";
-    if (ext == "flac") return "flac";
-    return "wav";
-}
-
 int runRender(const RenderArgs& args) {
-    auto format = parseFileFormat(args.format.empty() ? extensionFormat(args.output) : args.format);
-    if (!format) {
-        std::fprintf(stderr, "segue render: --format: %s\n", format.error().message.c_str());
-        return 2;
-    }
-    auto sampleFormat = parseSampleFormat(args.bits);
-    if (!sampleFormat) {
-        std::fprintf(stderr, "segue render: --bits: %s\n", sampleFormat.error().message.c_str());
-        return 2;
-    }
-    if (args.blockFrames < 1 || args.blockFrames > 8192) {
-        std::fprintf(stderr, "segue render: --block-size: expected 1..8192, found %d\n", args.blockFrames);
-        return 2;
-    }
+    const std::optional<OutputFormat> chosen = chooseOutputFormat("render", args.output, args.format, args.bits);
+    if (!chosen) return kExitUsage;
+    const std::optional<FileFormat> format = chosen->format;
+    const std::optional<SampleFormat> sampleFormat = chosen->sampleFormat;
+    if (args.blockFrames < 1 || args.blockFrames > 8192)
+        return fail(kExitUsage, "render", "--block-size: expected 1..8192, found %d", args.blockFrames);
     SceneOverrides overrides{.sampleRate = args.sampleRate,
                              .blockFrames = args.blockFrames,
                              .interpolation = args.interpolation,
                              .mode = RenderMode::Offline,
                              .noStreaming = args.noStreaming,
-                             .eventsPath = args.events};
+                             .eventsPath = args.events,
+                             .command = "render"};
     auto scene = loadScene(args.scene, overrides);
-    if (!scene) return 2;
+    if (!scene) return kExitRuntime;
+    if (!checkOutputFormat("render", args.output, *chosen, scene->desc.sampleRate, scene->desc.outputChannels))
+        return kExitUsage;
+    JsonOutput json("render", args.summaryJson);
 
     OfflineRenderOptions options;
     options.outputPath = args.output;
@@ -94,10 +80,7 @@ int runRender(const RenderArgs& args) {
     }
     auto summary = renderOffline(*scene->engine, scene->timeline.get(), options);
     if (terminal) std::fprintf(stderr, "\r%60s\r", "");
-    if (!summary) {
-        std::fprintf(stderr, "segue render: %s\n", summary.error().describe().c_str());
-        return 2;
-    }
+    if (!summary) return fail(kExitRuntime, "render", "%s", summary.error().describe().c_str());
     const RenderSummary& s = *summary;
     std::printf("rendered   %s\n", args.output.c_str());
     std::printf("scene      %s\n", args.scene.c_str());
@@ -177,9 +160,9 @@ int runRender(const RenderArgs& args) {
                             {"sound_bytes", memory.soundBytes},
                             {"bytes_per_voice_slot", memory.bytesPerVoiceSlot}};
         if (!modules.empty()) j["modules"] = modules;
-        std::ofstream(args.summaryJson) << j.dump(2) << "\n";
+        if (!json.write(j)) return kExitRuntime;
     }
-    return 0;
+    return kExitOk;
 }
 
 } // namespace
@@ -188,15 +171,19 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     auto args = std::make_shared<RenderArgs>();
     CLI::App* cmd = app.add_subcommand("render", "Render a scene to an audio file, faster than real time");
     cmd->add_option("scene", args->scene, "Scene file (JSON)")->required();
-    cmd->add_option("-o,--output", args->output, "Output file (.wav, .flac, .aiff)")->required();
-    cmd->add_option("--seconds", args->seconds,
-                    "Length; default: the scene's duration_s, else until silence");
+    cmd->add_option("-o,--output", args->output,
+                    "Output file: .wav .flac .aiff .caf .w64 .rf64 .au .ogg .opus .mp3")
+        ->required();
+    cmd->add_option("--seconds", args->seconds, "Length (> 0); default: the scene's duration_s, else until silence")
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--sample-rate", args->sampleRate, "Override the scene's sample rate (8000..192000)");
     cmd->add_option("--block-size", args->blockFrames, "Frames per render block (1..8192)");
-    cmd->add_option("--format", args->format, "wav | flac | aiff (default: from the extension)");
-    cmd->add_option("--bits", args->bits, "16 | 24 | 32f (16-bit is TPDF-dithered)");
-    cmd->add_option("--interpolation", args->interpolation, "linear | cubic | sinc (default: the scene's)");
-    cmd->add_option("--json", args->summaryJson, "Also write the summary as JSON");
+    cmd->add_option("--format", args->format,
+                    "wav | flac | aiff | caf | w64 | rf64 | au | ogg | opus | mp3 (default: from the extension)");
+    cmd->add_option("--bits", args->bits, "16 | 24 | 32f for PCM formats (default 16, TPDF-dithered)");
+    cmd->add_option("--interpolation", args->interpolation, "linear | cubic | sinc (default: the scene's)")
+        ->check(CLI::IsMember({"linear", "cubic", "sinc"}));
+    cmd->add_option("--json", args->summaryJson, "Also write the summary as JSON to FILE ('-': stdout)");
     cmd->add_option("--events", args->events, "Music event script (JSON) replacing the scene's own");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->add_flag("--no-stream", args->noStreaming, "Decode every sound into memory (no disk streaming)");

@@ -1,5 +1,7 @@
 #include "SceneSetup.h"
 
+#include "CliSupport.h"
+
 #include "segue/music/MusicScene.h"
 
 #include <cstdint>
@@ -12,7 +14,7 @@ std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverr
     auto scene = std::make_unique<LoadedScene>();
     auto desc = loadSceneFile(path, overrides.sampleRate);
     if (!desc) {
-        std::fprintf(stderr, "segue: %s\n", desc.error().describe().c_str());
+        fail(kExitRuntime, overrides.command.c_str(), "%s", desc.error().describe().c_str());
         return nullptr;
     }
     scene->desc = std::move(*desc);
@@ -28,25 +30,25 @@ std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverr
     if (overrides.noStreaming) config.streamThresholdFrames = INT64_MAX;
     if (!overrides.interpolation.empty() &&
         !parseInterpolationTier(overrides.interpolation.c_str(), config.interpolation)) {
-        std::fprintf(stderr, "segue: --interpolation: expected linear, cubic or sinc, found '%s'\n",
-                     overrides.interpolation.c_str());
+        fail(kExitUsage, overrides.command.c_str(), "--interpolation: expected linear, cubic or sinc, found '%s'",
+             overrides.interpolation.c_str());
         return nullptr;
     }
     auto engine = Engine::create(config);
     if (!engine) {
-        std::fprintf(stderr, "segue: %s\n", engine.error().describe().c_str());
+        fail(kExitRuntime, overrides.command.c_str(), "%s", engine.error().describe().c_str());
         return nullptr;
     }
     scene->engine = std::move(*engine);
     auto instance = applyScene(*scene->engine, scene->desc);
     if (!instance) {
-        std::fprintf(stderr, "segue: %s\n", instance.error().describe().c_str());
+        fail(kExitRuntime, overrides.command.c_str(), "%s", instance.error().describe().c_str());
         return nullptr;
     }
     scene->instance = std::move(*instance);
     if (!overrides.eventsPath.empty()) {
         if (auto attached = music::attachEventScript(scene->instance, overrides.eventsPath); !attached) {
-            std::fprintf(stderr, "segue: --events: %s\n", attached.error().describe().c_str());
+            fail(kExitRuntime, overrides.command.c_str(), "--events: %s", attached.error().describe().c_str());
             return nullptr;
         }
     }

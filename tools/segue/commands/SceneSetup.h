@@ -16,6 +16,7 @@ struct SceneOverrides {
     RenderMode mode = RenderMode::Offline;
     bool noStreaming = false; // decode every sound into memory, even those the scene streams
     std::string eventsPath;   // a music event script (--events) replacing the scene's own; empty: none
+    std::string command;      // "render", "play": the prefix of error messages ("segue render: ...")
 };
 
 struct LoadedScene {
@@ -25,7 +26,8 @@ struct LoadedScene {
     std::unique_ptr<SceneTimeline> timeline;
 };
 
-// [control] Prints the error (naming the file and place) to stderr and returns nullptr on failure.
+// [control] Prints the error (naming the file and place) to stderr and returns nullptr on failure (a
+// runtime error, exit status 3: the commands check their options, --interpolation included, before).
 std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverrides& overrides);
 
 } // namespace segue::cli

@@ -60,14 +60,24 @@ public:
     virtual Result<void> seek(int64_t frame) = 0;
 };
 
-enum class FileFormat { Wav, Flac, Aiff };
+// The containers Segue writes, all through libsndfile: PCM (WAV, FLAC, AIFF, CAF, Wave64, RF64, AU) and
+// lossy (Ogg Vorbis, Ogg Opus, MP3). Lossy formats are encoded from 32-bit float samples.
+enum class FileFormat { Wav, Flac, Aiff, Caf, W64, Rf64, Au, OggVorbis, OggOpus, Mp3 };
 enum class SampleFormat { Int16, Int24, Float32 };
 
-// [any] "wav" | "flac" | "aiff"; "16" | "24" | "32f".
+// [any] A format's name: "wav" | "flac" | "aiff" | "caf" | "w64" | "rf64" | "au" | "ogg" (also "vorbis") |
+// "opus" | "mp3"; a sample format's: "16" | "24" | "32f". Anything else is an InvalidArgument error that
+// lists the names.
 Result<FileFormat> parseFileFormat(const std::string& text);
 Result<SampleFormat> parseSampleFormat(const std::string& text);
+// [any] The format a file name's extension says (.wav, .flac, .aif/.aiff, .caf, .w64, .rf64, .au/.snd,
+// .ogg/.oga, .opus, .mp3; any case); an InvalidArgument error for no extension or another one.
+Result<FileFormat> fileFormatForPath(const std::string& path);
+// [any] The name parseFileFormat accepts ("ogg" for OggVorbis), also the usual file extension.
 const char* toString(FileFormat format) noexcept;
 const char* toString(SampleFormat format) noexcept;
+// [any] Ogg Vorbis, Ogg Opus and MP3: encoded from float samples, no --bits.
+bool isLossy(FileFormat format) noexcept;
 
 struct AudioWriterConfig {
     FileFormat format = FileFormat::Wav;
@@ -78,6 +88,10 @@ struct AudioWriterConfig {
     // that renders stay bit-identical. 24-bit and float are written without dither.
     uint64_t ditherSeed = 1;
 };
+
+// [any] Whether AudioFileWriter::create would accept `config` (format and sample format together, the
+// channel count and the sample rate the format stores); the error says why not, without a path.
+Result<void> checkWriterConfig(const AudioWriterConfig& config);
 
 // [control] Writes interleaved float frames, clipping to full scale for integer formats.
 class AudioFileWriter {
