@@ -76,13 +76,35 @@ endif()
 install(DIRECTORY ${header_dirs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev FILES_MATCHING PATTERN "*.h")
 
 # The pkg-config modules the static libraries link privately; SegueConfig.cmake finds them again.
-set(SEGUE_PACKAGE_PKG_MODULES SNDFILE:sndfile PORTAUDIO:portaudio-2.0 RUBBERBAND:rubberband EBUR128:libebur128)
+set(SEGUE_PACKAGE_PKG_MODULES SNDFILE:sndfile PORTAUDIO:portaudio-2.0 EBUR128:libebur128)
+if(SEGUE_HAVE_RUBBERBAND)
+  list(APPEND SEGUE_PACKAGE_PKG_MODULES RUBBERBAND:rubberband)
+endif()
 if(TARGET PkgConfig::LILV)
   list(APPEND SEGUE_PACKAGE_PKG_MODULES LILV:lilv-0)
 endif()
 
+# The Debian packages behind those modules, named in SegueConfig.cmake for the static libraries.
+set(SEGUE_PACKAGE_DEV_PACKAGES "libsndfile1-dev, portaudio19-dev, libebur128-dev")
+if(SEGUE_HAVE_RUBBERBAND)
+  string(APPEND SEGUE_PACKAGE_DEV_PACKAGES ", librubberband-dev")
+endif()
+if(TARGET PkgConfig::LILV)
+  string(APPEND SEGUE_PACKAGE_DEV_PACKAGES ", liblilv-dev")
+endif()
+
+# The bundled content (scenes, the score, sounds, loops) and the game-loop example, in share/segue: the
+# example builds and runs from there, or from a copy anywhere (it finds the content through
+# SEGUE_DATA_DIR, set by SegueConfig.cmake).
+set(SEGUE_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/segue)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/content/ DESTINATION ${SEGUE_DATA_INSTALL_DIR}/content COMPONENT data
+  PATTERN "*.py" EXCLUDE PATTERN "make-assets" EXCLUDE)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/game-loop/ DESTINATION ${SEGUE_DATA_INSTALL_DIR}/examples/game-loop
+  COMPONENT data PATTERN "*.py" EXCLUDE)
+
 configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/SegueConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/SegueConfig.cmake INSTALL_DESTINATION ${SEGUE_CMAKE_INSTALL_DIR}
+  PATH_VARS SEGUE_DATA_INSTALL_DIR
 )
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/SegueConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
@@ -90,5 +112,11 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/SegueConfig.cmake ${CMAKE_CURRENT_BINA
   ${PROJECT_SOURCE_DIR}/cmake/SegueGolden.cmake ${PROJECT_SOURCE_DIR}/cmake/SegueGoldenRun.cmake
   DESTINATION ${SEGUE_CMAKE_INSTALL_DIR} COMPONENT dev)
 
+set(SEGUE_PC_REQUIRES_PRIVATE)
+foreach(module ${SEGUE_PACKAGE_PKG_MODULES})
+  string(REGEX REPLACE "^[A-Z0-9_]+:" "" name ${module})
+  string(APPEND SEGUE_PC_REQUIRES_PRIVATE " ${name}")
+endforeach()
+string(STRIP "${SEGUE_PC_REQUIRES_PRIVATE}" SEGUE_PC_REQUIRES_PRIVATE)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/segue.pc.in ${CMAKE_CURRENT_BINARY_DIR}/segue.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/segue.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT dev)

@@ -6,7 +6,12 @@ find_package(Threads REQUIRED)
 # libsndfile, PortAudio, Rubber Band and libebur128 ship pkg-config files only.
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(PORTAUDIO REQUIRED IMPORTED_TARGET portaudio-2.0)
-pkg_check_modules(RUBBERBAND REQUIRED IMPORTED_TARGET rubberband)
+set(SEGUE_HAVE_RUBBERBAND OFF)
+if(SEGUE_WITH_RUBBERBAND)
+  pkg_check_modules(RUBBERBAND REQUIRED IMPORTED_TARGET rubberband)
+  set(SEGUE_HAVE_RUBBERBAND ON)
+endif()
+message(STATUS "Segue: loops stretched by Rubber Band: ${SEGUE_HAVE_RUBBERBAND} (OFF: varispeed)")
 pkg_check_modules(EBUR128 REQUIRED IMPORTED_TARGET libebur128)
 # LV2 hosting (plugins/lv2): lilv (Debian liblilv-dev) and the LV2 headers (lv2-dev).
 pkg_check_modules(LILV REQUIRED IMPORTED_TARGET lilv-0)

@@ -1,6 +1,9 @@
 # segue::music: the music clock, cues, containers, transitions, layers and stingers, short-cue banks and
 # acid-style loops. Depends on segue::core; Rubber Band stretches loops.
 file(GLOB_RECURSE SEGUE_MUSIC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(NOT SEGUE_HAVE_RUBBERBAND) # loops through VarispeedStretch.cpp; no real-time stretcher
+  list(FILTER SEGUE_MUSIC_SOURCES EXCLUDE REGEX "/src/loops/(RubberBandStretch|RealtimeLoopStretcher)\\.cpp$")
+endif()
 if(NOT SEGUE_MUSIC_SOURCES)
   return()
 endif()
@@ -13,4 +16,8 @@ target_include_directories(segue_music
           ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(segue_music
   PUBLIC segue::core
-  PRIVATE PkgConfig::SNDFILE PkgConfig::RUBBERBAND nlohmann_json::nlohmann_json)
+  PRIVATE PkgConfig::SNDFILE nlohmann_json::nlohmann_json)
+if(SEGUE_HAVE_RUBBERBAND)
+  target_link_libraries(segue_music PRIVATE PkgConfig::RUBBERBAND)
+endif()
+target_compile_definitions(segue_music PRIVATE SEGUE_HAVE_RUBBERBAND=$<BOOL:${SEGUE_HAVE_RUBBERBAND}>)

@@ -12,6 +12,11 @@ catch_discover_tests(segue_core_tests PROPERTIES LABELS "unit")
 # The other modules' tests, each in a binary of its own (tests/<module>/...).
 foreach(module music plugins)
   file(GLOB_RECURSE module_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(module STREQUAL "music" AND NOT SEGUE_HAVE_RUBBERBAND)
+    # Built without Rubber Band: the tests that pin its behaviour (and loop cues' stretched audio) are left
+    # out; VarispeedStretchTests.cpp covers the stretcher that replaces it.
+    list(FILTER module_tests EXCLUDE REGEX "/loops/(LoopStretch|RealtimeLoopStretcher|LoopCue)Tests\\.cpp$")
+  endif()
   if(module_tests AND TARGET segue_${module})
     add_executable(segue_${module}_tests ${module_tests} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
     target_include_directories(segue_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
@@ -60,6 +65,9 @@ catch_discover_tests(segue_rt_tests PROPERTIES LABELS "rt" ENVIRONMENT "HOME=${S
 # Golden-audio tests: the bundled scenes against committed renders (tests/golden/expected/).
 include(SegueGolden)
 file(GLOB SEGUE_GOLDEN_SCENES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/golden/scenes/*.json)
+if(NOT SEGUE_HAVE_RUBBERBAND) # its golden is Rubber Band's stretch
+  list(FILTER SEGUE_GOLDEN_SCENES EXCLUDE REGEX "/acid-loops\\.json$")
+endif()
 foreach(scene ${SEGUE_GOLDEN_SCENES})
   get_filename_component(name ${scene} NAME_WE)
   segue_add_golden_test(NAME ${name} SCENE ${scene}

@@ -38,13 +38,24 @@ struct OfflineStretchSettings {
     BlockPolicy blockPolicy = BlockPolicy::Clamp;
 };
 
-// [any] Rubber Band option flags for a quality (offline or real time).
+// [any] Rubber Band option flags for a quality (offline or real time). Only with Rubber Band.
 int rubberBandOptions(StretchQuality quality, int channels, bool realTime) noexcept;
 
 // [control][loader] Stretches `frames` interleaved frames; returns everything Rubber Band produced
-// (interleaved), not padded or cut. Counts one stretch (loopStretchCount).
+// (interleaved), not padded or cut. Counts one stretch (loopStretchCount). Built without Rubber Band
+// (SEGUE_WITH_RUBBERBAND=OFF), it is varispeedOffline: the pitch follows the tempo, pitchScale is ignored.
 std::vector<float> stretchOffline(const float* interleaved, int64_t frames, int channels, int sampleRate,
                                   const OfflineStretchSettings& settings);
+
+// [control][loader] The stretcher of builds without Rubber Band, in every build (tests run it): resamples
+// `frames` interleaved frames (1 or 2 channels) to exactly round(frames x timeRatio) frames through the
+// engine's band-limited sinc kernel, like a tape or a turntable: tempo and pitch change together, so a loop
+// still lands on the beat grid but plays 12 x log2(1 / timeRatio) semitones off. Counts one stretch.
+std::vector<float> varispeedOffline(const float* interleaved, int64_t frames, int channels,
+                                    const OfflineStretchSettings& settings);
+
+// [any] Adds one to loopStretchCount.
+void countStretch() noexcept;
 
 // [control][loader] Renders one seamless repetition of a loop (see LoopStretch.h): wrapped context,
 // cut at round(P x ratio) with P x ratio == outputFrames exactly, continuation crossfaded into the head.
