@@ -22,6 +22,10 @@ pkg_check_modules(LILV REQUIRED IMPORTED_TARGET lilv-0)
 pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
 pkg_check_modules(JACK REQUIRED IMPORTED_TARGET jack)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# Its labels through FreeType (libfreetype-dev) in DejaVu Sans (fonts-dejavu-core, read at run time), its
+# spectrograms through kissfft (libkissfft-dev).
+pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
+pkg_check_modules(KISSFFT REQUIRED IMPORTED_TARGET kissfft-float)
 
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)

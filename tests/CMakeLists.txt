@@ -165,6 +165,16 @@ if(TARGET segue_capi)
     SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   catch_discover_tests(segue_capi_tests PROPERTIES LABELS "unit;capi")
 endif()
+# The CLI's pictures (tools/segue/commands/DiffPicture.cpp), read back through libpng (label "cli").
+if(TARGET segue_cli_pictures)
+  add_executable(segue_tools_tests ${CMAKE_CURRENT_SOURCE_DIR}/tools/segue/commands/DiffPictureTests.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
+  target_include_directories(segue_tools_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(segue_tools_tests PRIVATE segue_cli_pictures Catch2::Catch2WithMain)
+  target_compile_definitions(segue_tools_tests PRIVATE
+    SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  catch_discover_tests(segue_tools_tests PROPERTIES LABELS "unit;cli")
+endif()
 # `segue compare --diff-wav/--diff-png` on a failing comparison: a valid PNG and a WAV of the right length.
 add_test(NAME cli.compare-diff COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_diff_test.py
   $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/compare-diff-scratch)

@@ -1,10 +1,19 @@
 # The `segue` command line.
 file(GLOB_RECURSE SEGUE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/segue/*.cpp)
+# The pictures (`segue compare --diff-png`): libpng, FreeType and kissfft, in a library of their own that
+# the CLI and tests/tools link (their flags stay off the other sources).
+set(picture_sources ${CMAKE_CURRENT_SOURCE_DIR}/segue/commands/DiffPicture.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/segue/commands/PngWriter.cpp ${CMAKE_CURRENT_SOURCE_DIR}/segue/commands/TextRenderer.cpp)
+list(REMOVE_ITEM SEGUE_CLI_SOURCES ${picture_sources})
+add_library(segue_cli_pictures STATIC ${picture_sources})
+target_include_directories(segue_cli_pictures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/segue/commands)
+target_link_libraries(segue_cli_pictures PUBLIC segue::core PRIVATE PkgConfig::PNG PkgConfig::FREETYPE
+  PkgConfig::KISSFFT)
 add_executable(segue ${SEGUE_CLI_SOURCES})
 # core/src: the benchmarks reuse the signal analysis of the accuracy tests (core/src/dsp/SignalAnalysis.h).
 target_include_directories(segue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/segue ${PROJECT_SOURCE_DIR}/core/src)
-target_link_libraries(segue PRIVATE segue::core CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::ALSA
-  PkgConfig::JACK PkgConfig::PNG)
+target_link_libraries(segue PRIVATE segue::core segue_cli_pictures CLI11::CLI11 nlohmann_json::nlohmann_json
+  PkgConfig::ALSA PkgConfig::JACK)
 foreach(module music plugins)
   if(TARGET segue_${module})
     target_link_libraries(segue PRIVATE segue::${module})

@@ -17,7 +17,7 @@ packages=(
   mda-lv2 swh-lv2                # LV2 plug-ins for the LV2 tests and the golden LV2 scene
   libasound2-plugins alsa-utils
   libasound2-dev libjack-jackd2-dev  # the CLI quiets ALSA's and JACK's messages (segue devices/play)
-  libpng-dev                     # PNG pictures (segue compare --diff-png)
+  libpng-dev libfreetype-dev fonts-dejavu-core libkissfft-dev  # segue compare --diff-png: PNG, labels, FFT
   libopenal-dev   # optional: OpenAL Soft as the reference point of `segue bench mixer`
 )
 

@@ -6,7 +6,9 @@ length; a passing one writes neither.
 
 The inputs are made here (python's wave module): A is 1000 frames of a 16-bit stereo sine at 48 kHz, B the
 same plus 200 frames and a click at frame 500. The PNG is checked with an independent decoder (zlib): its
-signature, the IHDR size and format, every chunk's CRC and the length of the decompressed scanlines.
+signature, the IHDR size and format, every chunk's CRC, the length of the decompressed scanlines and that it
+is compressed. Its pixels are checked by tests/tools/segue/commands/DiffPictureTests.cpp (read back through
+libpng).
 """
 import math
 import os
@@ -103,13 +105,16 @@ while pos + 12 <= len(png):
     chunks.append((ctype, body))
     pos += 12 + length
 check(pos == len(png), "diff PNG: chunks fill the file exactly")
-check([c for c, _ in chunks] == [b"IHDR", b"IDAT", b"IEND"], f"diff PNG: chunks {[c for c, _ in chunks]}")
+names = [c for c, _ in chunks]
+check(names[0] == b"IHDR" and names[-1] == b"IEND" and b"IDAT" in names, f"diff PNG: chunks {names}")
 width, height, depth, colour, comp, filt, interlace = struct.unpack(">IIBBBBB", chunks[0][1])
-check((width, height) == (800, 3 * (96 + 128) + 2 * 4), f"diff PNG: IHDR 800 x 680 (got {width} x {height})")
+# DiffPictureLayout for 2 channels: header 46, waveform 18 + 80, two level bands of 18 + 121, three
+# spectrograms of 18 + 128, time axis 28.
+check((width, height) == (1000, 46 + 98 + 2 * 139 + 3 * 146 - 18 + 28), f"diff PNG: IHDR 1000 x 888 (got {width} x {height})")
 check((depth, colour, comp, filt, interlace) == (8, 2, 0, 0, 0), "diff PNG: 8-bit RGB, no interlace")
 raw = zlib.decompress(b"".join(body for c, body in chunks if c == b"IDAT"))
 check(len(raw) == height * (1 + 3 * width), f"diff PNG: {height} scanlines of {1 + 3 * width} bytes (got {len(raw)})")
-check(all(raw[y * (1 + 3 * width)] == 0 for y in range(height)), "diff PNG: filter byte 0 on every row")
-check(len(set(raw)) > 16, "diff PNG: not a blank picture")
+check(all(raw[y * (1 + 3 * width)] <= 4 for y in range(height)), "diff PNG: a PNG filter byte on every row")
+check(len(png) < height * width * 3 // 4, f"diff PNG: compressed ({len(png)} bytes)")
 
 sys.exit(1 if failures else 0)

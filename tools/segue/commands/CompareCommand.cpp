@@ -107,7 +107,8 @@ int runCompare(const CompareArgs& args) {
                 return fail(kExitRuntime, "compare", "--diff-wav: %s", ok.error().describe().c_str());
         }
         if (!args.diffPng.empty()) {
-            if (auto ok = writeDifferencePicture(args.diffPng, *a, *b); !ok)
+            const DiffPictureInfo info{.nameA = args.pathA, .nameB = args.pathB, .maxAbsTolerance = maxAbs};
+            if (auto ok = writeDifferencePicture(args.diffPng, *a, *b, info); !ok)
                 return fail(kExitRuntime, "compare", "--diff-png: %s", ok.error().describe().c_str());
         }
     }
@@ -172,7 +173,9 @@ int runCompare(const CompareArgs& args) {
         if (!args.diffWav.empty())
             std::printf("%-13s %s (B - A, %lld frames)\n", "difference", args.diffWav.c_str(),
                         static_cast<long long>(differenceFrames(*a, *b)));
-        if (!args.diffPng.empty()) std::printf("%-13s %s (A, B, B - A)\n", "picture", args.diffPng.c_str());
+        if (!args.diffPng.empty())
+            std::printf("%-13s %s (A and B, |B - A| in dBFS per channel, spectrograms)\n", "picture",
+                        args.diffPng.c_str());
     }
     return pass ? kExitOk : kExitCheckFailed;
 }
@@ -203,7 +206,8 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--json", args->json, "Also write the result as JSON to FILE ('-': stdout, instead of the report)");
     cmd->add_option("--diff-wav", args->diffWav, "On a failure, write B - A to this WAV (32-bit float)");
     cmd->add_option("--diff-png", args->diffPng,
-                    "On a failure, write a PNG of A, B and B - A (waveforms and spectrograms)");
+                    "On a failure, write a labelled PNG: A and B, |B - A| in dBFS per channel with the "
+                    "tolerance and the worst frame, spectrograms");
     cmd->callback([args, maxAbs, minSnr, &exitCode] {
         args->maxAbsGiven = maxAbs->count() > 0;
         args->minSnrGiven = minSnr->count() > 0;

@@ -2,18 +2,47 @@
 #include "DiffPicture.h"
 
 #include "PngWriter.h"
+#include "TextRenderer.h"
+
+#include <kiss_fftr.h>
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <type_traits>
 #include <vector>
 
 namespace segue::cli {
 
+const Rgb DiffPictureColours::kBackground{16, 16, 22};
+const Rgb DiffPictureColours::kLevel{235, 80, 80};
+const Rgb DiffPictureColours::kTolerance{255, 160, 0};
+const Rgb DiffPictureColours::kMarker{255, 255, 0};
+const Rgb DiffPictureColours::kGrid{54, 54, 66};
+
+int DiffPictureLayout::levelRow(int channel, double db) const {
+    const double clamped = std::clamp(db, kLevelFloorDb, 0.0);
+    return levelTop(channel) + int(std::lround(-clamped));
+}
+
+int DiffPictureLayout::column(int64_t frame, int64_t frames) {
+    if (frames <= 0) return kPlotLeft;
+    return kPlotLeft + int(std::clamp<int64_t>(frame, 0, frames - 1) * kPlotWidth / frames);
+}
+
 namespace {
+
+using Layout = DiffPictureLayout;
+using Colours = DiffPictureColours;
 
 constexpr int kFftSize = 256;
 constexpr double kPi = 3.14159265358979323846;
+constexpr Rgb kText{220, 220, 230};
+constexpr Rgb kDimText{150, 150, 165};
+constexpr Rgb kColourA{110, 200, 255};
+constexpr Rgb kColourB{140, 240, 140};
 
 // Sample (frame, channel) of `audio`, 0 outside it.
 float sampleAt(const DecodedAudio& audio, int64_t frame, int channel) {
@@ -27,14 +56,11 @@ struct Signal {
     std::vector<float> samples;
     int channels = 1;
     int64_t frames = 0;
-    float at(int64_t frame, int channel) const {
-        return samples[size_t(frame) * size_t(channels) + size_t(channel)];
-    }
+    float at(int64_t frame, int channel) const { return samples[size_t(frame) * size_t(channels) + size_t(channel)]; }
     float mono(int64_t frame) const {
         if (frame < 0 || frame >= frames) return 0.0f;
         float sum = 0.0f;
-        for (int c = 0; c < channels; ++c)
-            sum += at(frame, c);
+        for (int c = 0; c < channels; ++c) sum += at(frame, c);
         return sum / float(channels);
     }
 };
@@ -45,89 +71,186 @@ Signal resized(const DecodedAudio& audio, int64_t frames, int channels) {
     s.frames = frames;
     s.samples.resize(size_t(frames) * size_t(channels));
     for (int64_t f = 0; f < frames; ++f)
-        for (int c = 0; c < channels; ++c)
-            s.samples[size_t(f) * size_t(channels) + size_t(c)] = sampleAt(audio, f, c);
+        for (int c = 0; c < channels; ++c) s.samples[size_t(f) * size_t(channels) + size_t(c)] = sampleAt(audio, f, c);
     return s;
 }
 
-void fft(std::vector<std::complex<double>>& x) { // iterative radix-2, in place, size a power of two
-    const size_t n = x.size();
-    for (size_t i = 1, j = 0; i < n; ++i) {
-        size_t bit = n >> 1;
-        for (; j & bit; bit >>= 1)
-            j ^= bit;
-        j ^= bit;
-        if (i < j) std::swap(x[i], x[j]);
-    }
-    for (size_t len = 2; len <= n; len <<= 1) {
-        const double angle = -2.0 * kPi / double(len);
-        const std::complex<double> step(std::cos(angle), std::sin(angle));
-        for (size_t i = 0; i < n; i += len) {
-            std::complex<double> w(1.0);
-            for (size_t k = 0; k < len / 2; ++k) {
-                const std::complex<double> u = x[i + k], v = x[i + k + len / 2] * w;
-                x[i + k] = u + v;
-                x[i + k + len / 2] = u - v;
-                w *= step;
-            }
-        }
-    }
+// The frames pixel column x (0-based inside the plot) covers.
+std::pair<int64_t, int64_t> columnFrames(int x, int64_t frames) {
+    const int64_t begin = frames * x / Layout::kPlotWidth;
+    const int64_t end = std::max(begin + 1, frames * (x + 1) / Layout::kPlotWidth);
+    return {begin, std::min(end, frames)};
 }
 
 // Dark blue -> magenta -> orange -> pale yellow, for t in [0, 1].
-void heat(double t, uint8_t& r, uint8_t& g, uint8_t& b) {
+Rgb heat(double t) {
     t = std::clamp(t, 0.0, 1.0);
     const double blue = t < 1.0 / 3.0 ? 0.3 + 1.5 * t
                                       : std::clamp(0.8 - 1.5 * (t - 1.0 / 3.0), 0.0, 1.0) +
                                             std::clamp(3.0 * (t - 0.8), 0.0, 1.0);
-    r = uint8_t(std::lround(255.0 * std::clamp(1.5 * t, 0.0, 1.0)));
-    g = uint8_t(std::lround(255.0 * std::clamp(1.5 * t - 0.5, 0.0, 1.0)));
-    b = uint8_t(std::lround(255.0 * std::clamp(blue, 0.0, 1.0)));
+    return {uint8_t(std::lround(255.0 * std::clamp(1.5 * t, 0.0, 1.0))),
+            uint8_t(std::lround(255.0 * std::clamp(1.5 * t - 0.5, 0.0, 1.0))),
+            uint8_t(std::lround(255.0 * std::clamp(blue, 0.0, 1.0)))};
 }
 
-void drawWave(RgbImage& image, int top, const Signal& s, double scale, uint8_t r, uint8_t g, uint8_t b) {
-    const int width = image.width;
-    const int mid = top + kDiffWaveHeight / 2;
-    for (int x = 0; x < width; ++x)
-        image.set(x, mid, 60, 60, 70);
-    if (s.frames == 0 || scale <= 0.0) return;
-    for (int x = 0; x < width; ++x) {
-        const int64_t begin = s.frames * x / width;
-        const int64_t end = std::max(begin + 1, s.frames * (x + 1) / width);
-        float lo = 0.0f, hi = 0.0f;
-        for (int64_t f = begin; f < end && f < s.frames; ++f)
-            for (int c = 0; c < s.channels; ++c) {
-                lo = std::min(lo, s.at(f, c));
-                hi = std::max(hi, s.at(f, c));
-            }
-        const double half = kDiffWaveHeight / 2 - 1;
-        const int y0 = mid - int(std::lround(std::clamp(hi / scale, -1.0, 1.0) * half));
-        const int y1 = mid - int(std::lround(std::clamp(lo / scale, -1.0, 1.0) * half));
-        for (int y = y0; y <= y1; ++y)
-            image.set(x, y, r, g, b);
+std::string formatted(const char* pattern, double value) {
+    char text[64];
+    std::snprintf(text, sizeof text, pattern, value);
+    return text;
+}
+
+std::string dbText(double linear) {
+    return linear > 0.0 ? formatted("%.1f dBFS", 20.0 * std::log10(linear)) : std::string("-inf dBFS");
+}
+
+class Painter {
+public:
+    Painter(const Layout& layout, int64_t frames, int sampleRate)
+        : image(Layout::kWidth, layout.height(), Colours::kBackground), layout(layout), frames(frames),
+          sampleRate(sampleRate), text(11) {}
+
+    RgbImage image;
+    const Layout& layout;
+    int64_t frames;
+    int sampleRate;
+    TextRenderer text;
+
+    void title(int bandTop, const std::string& label) {
+        text.draw(image, Layout::kPlotLeft, bandTop - 5, label, kText);
     }
-}
 
-void drawSpectrum(RgbImage& image, int top, const Signal& s) {
-    std::vector<double> window(kFftSize);
-    for (int i = 0; i < kFftSize; ++i)
-        window[size_t(i)] = 0.5 - 0.5 * std::cos(2.0 * kPi * i / (kFftSize - 1));
-    const double windowSum = kFftSize * 0.5; // a full-scale sine's peak bin: amplitude * sum / 2
-    std::vector<std::complex<double>> bins(kFftSize);
-    for (int x = 0; x < image.width; ++x) {
-        const int64_t centre = s.frames * (2 * int64_t(x) + 1) / (2 * int64_t(image.width));
-        for (int i = 0; i < kFftSize; ++i)
-            bins[size_t(i)] = window[size_t(i)] * double(s.mono(centre - kFftSize / 2 + i));
-        fft(bins);
-        for (int k = 0; k < kDiffSpectrumHeight; ++k) {
-            const double magnitude = std::abs(bins[size_t(k)]) / (windowSum / 2.0);
-            const double db = magnitude > 1e-12 ? 20.0 * std::log10(magnitude) : -240.0;
-            uint8_t r, g, b;
-            heat((db + 120.0) / 120.0, r, g, b);
-            image.set(x, top + kDiffSpectrumHeight - 1 - k, r, g, b);
+    void waves(const Signal& a, const Signal& b) {
+        const int top = layout.waveTop();
+        title(top, "A (blue) and B (green), every channel");
+        double peak = 1e-9;
+        for (const float x : a.samples) peak = std::max(peak, double(std::fabs(x)));
+        for (const float x : b.samples) peak = std::max(peak, double(std::fabs(x)));
+        const int mid = top + Layout::kWaveHeight / 2;
+        image.fillRect(Layout::kPlotLeft, mid, Layout::kPlotWidth, 1, Colours::kGrid);
+        text.draw(image, Layout::kPlotLeft - 6, top + 10, dbText(peak), kDimText, TextAlign::Right);
+        const Signal* signals[2] = {&a, &b};
+        const Rgb colours[2] = {kColourA, kColourB};
+        for (int s = 0; s < 2; ++s) {
+            for (int x = 0; x < Layout::kPlotWidth && frames > 0; ++x) {
+                const auto [begin, end] = columnFrames(x, frames);
+                float lo = 0.0f, hi = 0.0f;
+                for (int64_t f = begin; f < end; ++f)
+                    for (int c = 0; c < signals[s]->channels; ++c) {
+                        lo = std::min(lo, signals[s]->at(f, c));
+                        hi = std::max(hi, signals[s]->at(f, c));
+                    }
+                const double half = Layout::kWaveHeight / 2 - 1;
+                const int y0 = mid - int(std::lround(std::clamp(hi / peak, -1.0, 1.0) * half));
+                const int y1 = mid - int(std::lround(std::clamp(lo / peak, -1.0, 1.0) * half));
+                for (int y = y0; y <= y1; ++y) {
+                    if (s == 1 && image.at(Layout::kPlotLeft + x, y) == kColourA)
+                        image.set(Layout::kPlotLeft + x, y, {200, 230, 220}); // both: pale
+                    else
+                        image.set(Layout::kPlotLeft + x, y, colours[s]);
+                }
+            }
         }
     }
-}
+
+    void level(int channel, const Signal& diff, double tolerance) {
+        const int top = layout.levelTop(channel);
+        title(top, "|B - A|, channel " + std::to_string(channel + 1) + ", dBFS (largest per column)");
+        for (int db = 0; db >= int(Layout::kLevelFloorDb); db -= 20) {
+            const int y = layout.levelRow(channel, db);
+            image.fillRect(Layout::kPlotLeft, y, Layout::kPlotWidth, 1, Colours::kGrid);
+            text.draw(image, Layout::kPlotLeft - 6, y + 4, std::to_string(db), kDimText, TextAlign::Right);
+        }
+        const int bottom = layout.levelRow(channel, Layout::kLevelFloorDb);
+        for (int x = 0; x < Layout::kPlotWidth && frames > 0; ++x) {
+            const auto [begin, end] = columnFrames(x, frames);
+            float peak = 0.0f;
+            for (int64_t f = begin; f < end; ++f) peak = std::max(peak, std::fabs(diff.at(f, channel)));
+            if (peak <= 0.0f) continue;
+            const int y0 = layout.levelRow(channel, 20.0 * std::log10(double(peak)));
+            for (int y = y0; y <= bottom; ++y) image.set(Layout::kPlotLeft + x, y, Colours::kLevel);
+        }
+        if (tolerance > 0.0 && std::isfinite(tolerance)) {
+            const double db = 20.0 * std::log10(tolerance);
+            if (db >= Layout::kLevelFloorDb && db <= 0.0) {
+                const int y = layout.levelRow(channel, db);
+                image.fillRect(Layout::kPlotLeft, y, Layout::kPlotWidth, 1, Colours::kTolerance);
+                text.draw(image, Layout::kPlotLeft + Layout::kPlotWidth + 4, y + 4,
+                          formatted("tol %.0f", db), Colours::kTolerance);
+            }
+        }
+    }
+
+    void spectrum(int band, const Signal& s, const std::string& label) {
+        const int top = layout.spectrumTop(band);
+        title(top, label);
+        std::unique_ptr<std::remove_pointer_t<kiss_fftr_cfg>, void (*)(void*)> cfg(
+            kiss_fftr_alloc(kFftSize, 0, nullptr, nullptr), kiss_fftr_free);
+        std::vector<float> window(kFftSize), input(kFftSize);
+        std::vector<kiss_fft_cpx> bins(kFftSize / 2 + 1);
+        for (int i = 0; i < kFftSize; ++i) window[size_t(i)] = float(0.5 - 0.5 * std::cos(2.0 * kPi * i / (kFftSize - 1)));
+        const double windowSum = kFftSize * 0.5; // a full-scale sine's peak bin: amplitude * sum / 2
+        for (int x = 0; x < Layout::kPlotWidth; ++x) {
+            const int64_t centre = s.frames * (2 * int64_t(x) + 1) / (2 * int64_t(Layout::kPlotWidth));
+            for (int i = 0; i < kFftSize; ++i) input[size_t(i)] = window[size_t(i)] * s.mono(centre - kFftSize / 2 + i);
+            kiss_fftr(cfg.get(), input.data(), bins.data());
+            for (int k = 0; k < Layout::kSpectrumHeight; ++k) {
+                const double magnitude =
+                    std::hypot(double(bins[size_t(k)].r), double(bins[size_t(k)].i)) / (windowSum / 2.0);
+                const double db = magnitude > 1e-12 ? 20.0 * std::log10(magnitude) : -240.0;
+                image.set(Layout::kPlotLeft + x, top + Layout::kSpectrumHeight - 1 - k, heat((db + 120.0) / 120.0));
+            }
+        }
+        // Frequency axis: 0, Nyquist / 2, Nyquist.
+        const double nyquistKhz = sampleRate / 2000.0;
+        const double marks[3] = {0.0, 0.5, 1.0};
+        for (const double m : marks) {
+            const int y = top + Layout::kSpectrumHeight - 1 - int(std::lround(m * (Layout::kSpectrumHeight - 1)));
+            image.fillRect(Layout::kPlotLeft - 4, y, 4, 1, kDimText);
+            text.draw(image, Layout::kPlotLeft - 6, y + 4, formatted("%.3g kHz", m * nyquistKhz), kDimText,
+                      TextAlign::Right);
+        }
+        // The colour scale, -120 .. 0 dBFS.
+        const int barLeft = Layout::kPlotLeft + Layout::kPlotWidth + 8;
+        for (int y = 0; y < Layout::kSpectrumHeight; ++y)
+            image.fillRect(barLeft, top + y, 10, 1, heat(1.0 - double(y) / (Layout::kSpectrumHeight - 1)));
+        text.draw(image, barLeft + 13, top + 9, "0", kDimText);
+        text.draw(image, barLeft + 13, top + Layout::kSpectrumHeight / 2 + 4, "-60", kDimText);
+        text.draw(image, barLeft + 13, top + Layout::kSpectrumHeight, "-120", kDimText);
+    }
+
+    void marker(int64_t worstFrame) {
+        if (worstFrame < 0) return;
+        const int x = Layout::column(worstFrame, frames);
+        const int top = layout.waveTop(), bottom = layout.levelTop(layout.channels) - Layout::kLabelHeight;
+        // Solid over the waveforms; in the level bands only where nothing is drawn, so the bars stay.
+        const int waveBottom = layout.waveTop() + Layout::kWaveHeight;
+        for (int y = top; y < bottom; ++y)
+            if (y < waveBottom || image.at(x, y) == Colours::kBackground || image.at(x, y) == Colours::kGrid)
+                image.set(x, y, Colours::kMarker);
+        text.draw(image, x + 3, top + 10, "worst: frame " + std::to_string(worstFrame), Colours::kMarker,
+                  x > Layout::kPlotLeft + Layout::kPlotWidth - 140 ? TextAlign::Right : TextAlign::Left);
+    }
+
+    void timeAxis() {
+        const int y = image.height - Layout::kAxisHeight;
+        image.fillRect(Layout::kPlotLeft, y + 2, Layout::kPlotWidth, 1, kDimText);
+        const double seconds = double(frames) / sampleRate;
+        double step = 1e-4;
+        for (const double s : {1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0,
+                               10.0, 20.0, 30.0, 60.0, 120.0, 300.0, 600.0, 1200.0, 3600.0})
+            if (seconds / s <= 10.0) {
+                step = s;
+                break;
+            }
+        for (int k = 0; k * step <= seconds + 1e-12 && frames > 0; ++k) {
+            const int x = Layout::kPlotLeft + int(std::lround(k * step * sampleRate * Layout::kPlotWidth / double(frames)));
+            if (x >= Layout::kPlotLeft + Layout::kPlotWidth) break;
+            image.fillRect(x, y + 2, 1, 5, kDimText);
+            text.draw(image, x, y + 18, formatted("%g", k * step), kDimText, TextAlign::Centre);
+        }
+        text.draw(image, Layout::kPlotLeft + Layout::kPlotWidth, y + 18, "s", kDimText, TextAlign::Left);
+    }
+};
 
 } // namespace
 
@@ -152,44 +275,52 @@ Result<void> writeDifferenceWav(const std::string& path, const DecodedAudio& a, 
         block.resize(size_t(n) * size_t(channels));
         for (int64_t f = 0; f < n; ++f)
             for (int c = 0; c < channels; ++c)
-                block[size_t(f) * size_t(channels) + size_t(c)] =
-                    sampleAt(b, start + f, c) - sampleAt(a, start + f, c);
+                block[size_t(f) * size_t(channels) + size_t(c)] = sampleAt(b, start + f, c) - sampleAt(a, start + f, c);
         if (auto ok = (*writer)->write(block.data(), n); !ok) return ok;
     }
     return (*writer)->close();
 }
 
-Result<void> writeDifferencePicture(const std::string& path, const DecodedAudio& a, const DecodedAudio& b) {
+Result<void> writeDifferencePicture(const std::string& path, const DecodedAudio& a, const DecodedAudio& b,
+                                    const DiffPictureInfo& info) {
     const int channels = std::max(a.info.channels, b.info.channels);
     const int64_t frames = differenceFrames(a, b);
-    Signal sa = resized(a, frames, channels);
-    Signal sb = resized(b, frames, channels);
+    const Signal sa = resized(a, frames, channels);
+    const Signal sb = resized(b, frames, channels);
     Signal diff = sb;
-    for (size_t i = 0; i < diff.samples.size(); ++i)
+    int64_t worstFrame = -1;
+    float worst = 0.0f;
+    for (size_t i = 0; i < diff.samples.size(); ++i) {
         diff.samples[i] = sb.samples[i] - sa.samples[i];
-    auto peakOf = [](const Signal& s) {
-        float peak = 0.0f;
-        for (float x : s.samples)
-            peak = std::max(peak, std::fabs(x));
-        return double(peak);
-    };
-    const double shared = std::max({peakOf(sa), peakOf(sb), 1e-9});
-    const double diffPeak = std::max(peakOf(diff), 1e-12);
-
-    RgbImage image(kDiffPictureWidth, kDiffPictureHeight, 16, 16, 22);
-    const Signal* signals[3] = {&sa, &sb, &diff};
-    const uint8_t colours[3][3] = {{110, 200, 255}, {140, 240, 140}, {255, 90, 90}};
-    for (int band = 0; band < 3; ++band) {
-        const int top = band * (kDiffWaveHeight + kDiffSpectrumHeight + kDiffBandGap);
-        drawWave(image, top, *signals[band], band == 2 ? diffPeak : shared, colours[band][0],
-                 colours[band][1], colours[band][2]);
-        drawSpectrum(image, top + kDiffWaveHeight, *signals[band]);
-        if (band < 2)
-            for (int y = 0; y < kDiffBandGap; ++y)
-                for (int x = 0; x < image.width; ++x)
-                    image.set(x, top + kDiffWaveHeight + kDiffSpectrumHeight + y, 200, 200, 200);
+        if (std::fabs(diff.samples[i]) > worst) {
+            worst = std::fabs(diff.samples[i]);
+            worstFrame = int64_t(i) / channels;
+        }
     }
-    return writePng(path, image);
+    const Layout layout{.channels = channels};
+    Painter painter(layout, frames, a.info.sampleRate);
+    TextRenderer& text = painter.text;
+    text.draw(painter.image, 10, 17, "A  " + info.nameA, kColourA);
+    text.draw(painter.image, 10, 35, "B  " + info.nameB, kColourB);
+    std::string summary = "max |B - A| " + dbText(worst);
+    if (worstFrame >= 0)
+        summary += " at frame " + std::to_string(worstFrame) +
+                   formatted(" (%.3f s)", double(worstFrame) / a.info.sampleRate);
+    text.draw(painter.image, Layout::kWidth - 10, 17, summary, kText, TextAlign::Right);
+    const std::string tolerance =
+        info.maxAbsTolerance == 0.0 ? std::string("tolerance: bit-identical")
+        : std::isfinite(info.maxAbsTolerance) ? "tolerance " + dbText(info.maxAbsTolerance) + " (orange)"
+                                              : std::string("no max-abs tolerance");
+    text.draw(painter.image, Layout::kWidth - 10, 35, tolerance, Colours::kTolerance, TextAlign::Right);
+
+    painter.waves(sa, sb);
+    for (int c = 0; c < channels; ++c) painter.level(c, diff, info.maxAbsTolerance);
+    painter.spectrum(0, sa, "A: spectrogram of the mono mix");
+    painter.spectrum(1, sb, "B: spectrogram of the mono mix");
+    painter.spectrum(2, diff, "B - A: spectrogram of the mono mix");
+    painter.marker(worstFrame);
+    painter.timeAxis();
+    return writePng(path, painter.image);
 }
 
 } // namespace segue::cli

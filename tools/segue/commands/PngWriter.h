@@ -1,7 +1,6 @@
 #pragma once
-// A minimal PNG encoder for the pictures of `segue compare --diff-png`: 8-bit RGB, no interlace, the image
-// data in zlib "stored" (uncompressed) deflate blocks, with the CRC-32 of every chunk and the Adler-32 of
-// the zlib stream. No dependency beyond the C++ library; readable by every PNG decoder.
+// The pictures of `segue compare --diff-png`: an 8-bit RGB image in memory, written and read through
+// libpng (Debian libpng-dev), zlib-compressed.
 //
 // Threads: [any] (no shared state).
 
@@ -13,22 +12,28 @@
 
 namespace segue::cli {
 
+struct Rgb {
+    uint8_t r = 0, g = 0, b = 0;
+    friend bool operator==(Rgb, Rgb) = default;
+};
+
 struct RgbImage {
     int width = 0;
     int height = 0;
     std::vector<uint8_t> pixels; // width * height * 3 bytes, rows top to bottom
 
-    RgbImage(int w, int h, uint8_t r = 0, uint8_t g = 0, uint8_t b = 0);
-    void set(int x, int y, uint8_t r, uint8_t g, uint8_t b);
+    RgbImage() = default;
+    RgbImage(int w, int h, Rgb fill = {});
+    void set(int x, int y, Rgb colour);   // ignores points outside the image
+    Rgb at(int x, int y) const;           // {0,0,0} outside
+    // Mixes `colour` into (x, y) with coverage 0..255 (anti-aliased text).
+    void blend(int x, int y, Rgb colour, int coverage);
+    void fillRect(int x, int y, int w, int h, Rgb colour);
 };
 
-// [any] CRC-32 (ISO 3309, as PNG uses it) and Adler-32 (RFC 1950) of `size` bytes.
-uint32_t crc32(const uint8_t* data, size_t size, uint32_t crc = 0);
-uint32_t adler32(const uint8_t* data, size_t size);
-
-// [any] The PNG file's bytes.
-std::vector<uint8_t> encodePng(const RgbImage& image);
-// [control] Writes encodePng(image) to `path`; WriteFailed names the file.
+// [control] Writes `image` as a PNG through libpng; WriteFailed names the file and libpng's message.
 Result<void> writePng(const std::string& path, const RgbImage& image);
+// [control] Reads a PNG (any format libpng reads) as 8-bit RGB; tests read the pictures back with it.
+Result<RgbImage> readPng(const std::string& path);
 
 } // namespace segue::cli

@@ -1,6 +1,7 @@
 // segue render SCENE.json -o OUT.wav: offline render with a summary.
 #include "CliSupport.h"
 #include "Commands.h"
+#include "EventLog.h"
 #include "OutputFormat.h"
 #include "SceneSetup.h"
 
@@ -33,6 +34,7 @@ struct RenderArgs {
     bool quiet = false;
     bool noStreaming = false;
     std::string events;
+    std::string log; // --log FILE.jsonl
 };
 
 int runRender(const RenderArgs& args) {
@@ -78,9 +80,19 @@ int runRender(const RenderArgs& args) {
             }
         };
     }
+    std::unique_ptr<EventLog> log;
+    if (!args.log.empty()) {
+        if (!(log = EventLog::open(args.log, *scene))) return kExitRuntime;
+        options.progress = [&log, previous = options.progress](int64_t done, int64_t total) {
+            log->drain();
+            if (previous) previous(done, total);
+        };
+    }
     auto summary = renderOffline(*scene->engine, scene->timeline.get(), options);
     if (terminal) std::fprintf(stderr, "\r%60s\r", "");
     if (!summary) return fail(kExitRuntime, "render", "%s", summary.error().describe().c_str());
+    if (log && !log->close()) return kExitRuntime;
+    if (log) std::printf("log        %s (%lld events)\n", args.log.c_str(), (long long)log->linesWritten());
     const RenderSummary& s = *summary;
     std::printf("rendered   %s\n", args.output.c_str());
     std::printf("scene      %s\n", args.scene.c_str());
@@ -185,6 +197,8 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
         ->check(CLI::IsMember({"linear", "cubic", "sinc"}));
     cmd->add_option("--json", args->summaryJson, "Also write the summary as JSON to FILE ('-': stdout)");
     cmd->add_option("--events", args->events, "Music event script (JSON) replacing the scene's own");
+    cmd->add_option("--log", args->log,
+                    "Write every engine, music and bank event with its frame and time to FILE (JSON lines)");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->add_flag("--no-stream", args->noStreaming, "Decode every sound into memory (no disk streaming)");
     auto* seed = cmd->add_option("--seed", args->seed, "Seed (dither); default: the scene's seed");
