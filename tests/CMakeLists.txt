@@ -87,6 +87,10 @@ set_tests_properties(cli.bad-input PROPERTIES LABELS "cli")
 add_test(NAME cli.conventions COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/conventions_test.py
   $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-conventions-scratch ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.conventions PROPERTIES LABELS "cli")
+# `segue render --log FILE.jsonl`: the event log against the summary, and at two block sizes.
+add_test(NAME cli.render-log COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_log_test.py
+  $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-render-log-scratch ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.render-log PROPERTIES LABELS "cli")
 
 # Numerical stress (label "stress"): a short form here; -DSEGUE_LONG_TESTS=ON for 10 minutes per pattern.
 file(GLOB SEGUE_STRESS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stress/*.cpp)

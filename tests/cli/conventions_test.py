@@ -109,10 +109,12 @@ expect(2, r"x\.flac is a \.flac file but --format says wav", "render", "ok.json"
 expect(2, r"--bits 24: ogg is lossy", "render", "ok.json", "-o", "x.ogg", "--bits", "24")
 expect(2, r"Opus stores .* not 44100 Hz", "render", "ok.json", "-o", "x.opus", "--sample-rate", "44100")
 expect(2, r"flac 32f is not possible", "render", "ok.json", "-o", "x.flac", "--bits", "32f")
-expect(2, r"--seconds", "render", "ok.json", "-o", "x.wav", "--seconds", "-1")
+expect(2, r"^segue render: --seconds: expected seconds > 0, found .-1.", "render", "ok.json", "-o", "x.wav", "--seconds", "-1", where="stderr")
 expect(2, r"--seconds", "render", "ok.json", "-o", "x.wav", "--seconds", "0")
 expect(2, r"--interpolation", "render", "ok.json", "-o", "x.wav", "--interpolation", "best")
-for left in ("x.xyz", "x.flac", "x.ogg", "x.opus", "x.wav"):
+expect(2, r"^segue stretch: -o x\.mp3: stretch writes tagged WAV", "stretch",
+       os.path.join(src, "content", "loops", "drums-100bpm.wav"), "--bpm", "120", "-o", "x.mp3", where="stderr")
+for left in ("x.xyz", "x.flac", "x.ogg", "x.opus", "x.wav", "x.mp3"):
     check(f"a refused render leaves no {left}", not os.path.exists(left))
 
 # --- --json FILE and --json -, snake_case everywhere ----------------------------------------------------
@@ -125,7 +127,7 @@ rc, out, err = run("render", "ok.json", "-o", "j2.wav", "--json", "-")
 check("render --json -: JSON on stdout, report on stderr",
       rc == 0 and json.loads(out)["frames"] == 24000 and "rendered" in err and "rendered" not in out,
       f"  exit {rc}\n  stdout: {out[:500]}\n  stderr: {err[:500]}")
-expect(0, r"\"frames\": 24000", "info", "ok.wav", "--json", "info.json")
+expect(0, r"frames +24000", "info", "ok.wav", "--json", "info.json")
 check("info --json FILE writes the file", os.path.exists("info.json") and json.load(open("info.json"))["frames"] == 24000)
 expect(0, r"^A ", "compare", "ok.wav", "j.wav", "--json", "compare.json", where="stdout")
 compare = json.load(open("compare.json"))
@@ -149,7 +151,7 @@ expect(3, r"^segue compare: .*absent\.wav", "compare", "ok.wav", "absent.wav", w
 expect(1, r"FAIL", "compare", "ok.wav", "loud.wav")
 expect(2, r"^segue render: .*--block-size", "render", "ok.json", "-o", "x.wav", "--block-size", "0", where="stderr")
 expect(2, r"^segue render: .*--no-such-option", "render", "ok.json", "-o", "x.wav", "--no-such-option", where="stderr")
-expect(2, r"^segue: unknown command 'frobnicate' \(expected one of: render, ", "frobnicate", where="stderr")
+expect(2, r"^segue: unknown command 'frobnicate' \(expected one of: .*render, play, ", "frobnicate", where="stderr")
 expect(2, r"^segue loop: unknown command 'info' \(expected one of: tag", "loop", "info", where="stderr")
 expect(2, r"^segue: A subcommand is required", where="stderr")
 expect(2, r"^segue music: A subcommand is required", "music", where="stderr")
@@ -165,7 +167,7 @@ check("devices: exit 0 and no ALSA/JACK lines on stderr", p.returncode == 0 and 
       f"  exit {p.returncode}, stderr {len(p.stderr.splitlines())} lines: {p.stderr[:600]}")
 p = subprocess.run([segue, "devices", "--verbose"], capture_output=True, text=True, env=dict(os.environ, HOME=home))
 check("devices --verbose: exit 0", p.returncode == 0, f"  exit {p.returncode}")
-expect(3, r"^segue play: .*no-such-device.*segue play --null", "play", "ok.json", "--device", "no-such-device",
+expect(3, r"(?s)^segue play: .*no-such-device.*segue play --null", "play", "ok.json", "--device", "no-such-device",
        where="stderr")
 expect(2, r"--null.*excludes|excludes.*--null|--device", "play", "ok.json", "--null", "--device", "x")
 demo = os.path.join(src, "content", "demo.json")
@@ -174,8 +176,10 @@ expect(0, r"played [0-9.]+ s, [0-9]+ voices, 0 underruns, 0 starved stream frame
 
 # --- plugin list: readable rows, whole URIs with --wide -------------------------------------------------
 rc, out, err = run("plugin", "list")
-rows = [line for line in out.splitlines() if re.match(r"^(effect|generator|instrument|analyzer|unknown) ", line)]
-check("plugin list: LV2 rows fit in 120 columns", rc == 0 and rows and all(len(r) <= 120 for r in rows),
+rows = out.splitlines()
+lv2_rows = [line for line in rows if re.match(r"^(effect|generator|instrument|analyzer|unknown) ", line)]
+check("plugin list: every row fits in 120 columns, LV2 rows included",
+      rc == 0 and lv2_rows and all(len(r) <= 120 for r in rows),
       "  " + "\n  ".join(r for r in rows if len(r) > 120)[:1000])
 rc_w, wide, _ = run("plugin", "list", "--wide")
 long_uris = [u for u in re.findall(r"(\S+://\S+)", wide) if len(u) > 44]

@@ -1,9 +1,11 @@
 #include "CliSupport.h"
 
+#include <CLI/CLI.hpp>
 #include <alsa/asoundlib.h>
 #include <jack/jack.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
@@ -59,6 +61,19 @@ bool JsonOutput::write(const nlohmann::json& json) {
         return false;
     }
     return true;
+}
+
+const CLI::Validator& positiveSeconds() {
+    static const CLI::Validator validator(
+        [](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double value = std::strtod(text.c_str(), &end);
+            if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || !(value > 0.0))
+                return "expected seconds > 0, found '" + text + "'";
+            return {};
+        },
+        "SECONDS>0");
+    return validator;
 }
 
 namespace {

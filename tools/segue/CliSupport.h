@@ -14,6 +14,10 @@
 #include <memory>
 #include <string>
 
+namespace CLI {
+class Validator;
+}
+
 namespace segue::cli {
 
 enum ExitStatus : int { kExitOk = 0, kExitCheckFailed = 1, kExitUsage = 2, kExitRuntime = 3 };
@@ -40,6 +44,9 @@ private:
     std::string m_path;
     int m_savedStdout = -1; // the real stdout while the text report goes to stderr
 };
+
+// [control] `--seconds`: a finite number > 0 ("expected seconds > 0, found '-1'").
+const CLI::Validator& positiveSeconds();
 
 // [control] Quiets the audio back ends on a machine without sound hardware: ALSA's error handler and
 // JACK's error and info callbacks print nothing, and JACK does not try to start a server. With

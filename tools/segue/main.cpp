@@ -49,19 +49,21 @@ std::string commandPath(CLI::App& app) {
 int checkCommandNames(CLI::App& app, int argc, char** argv) {
     CLI::App* at = &app;
     std::string path;
+    const auto all = [](CLI::App*) { return true; };
     for (int i = 1; i < argc; ++i) {
         const std::string word = argv[i];
-        if (word.empty() || word[0] == '-' || at->get_subcommands({}).empty()) return 0;
-        CLI::App* next = at->get_subcommand_no_throw(word);
-        if (!next) {
+        const std::vector<CLI::App*> subcommands = at->get_subcommands(all);
+        if (word.empty() || word[0] == '-' || subcommands.empty()) return 0;
+        const auto next = std::find_if(subcommands.begin(), subcommands.end(),
+                                       [&](CLI::App* sub) { return sub->check_name(word); });
+        if (next == subcommands.end()) {
             std::string known;
-            for (const CLI::App* sub : at->get_subcommands({}))
-                known += (known.empty() ? "" : ", ") + sub->get_name();
-            return segue::cli::fail(segue::cli::kExitUsage, path.empty() ? "" : path.c_str(),
+            for (const CLI::App* sub : subcommands) known += (known.empty() ? "" : ", ") + sub->get_name();
+            return segue::cli::fail(segue::cli::kExitUsage, path.c_str(),
                                     "unknown command '%s' (expected one of: %s; see segue %s%s--help)",
                                     word.c_str(), known.c_str(), path.c_str(), path.empty() ? "" : " ");
         }
-        at = next;
+        at = *next;
         path += (path.empty() ? "" : " ") + word;
     }
     return 0;

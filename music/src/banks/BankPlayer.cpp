@@ -176,6 +176,9 @@ const std::vector<BankPlay>& BankPlayer::plays() const noexcept {
 void BankPlayer::clearPlays() {
     m_impl->plays.clear();
 }
+void BankPlayer::setRecordPlays(bool enabled) {
+    m_impl->config.recordPlays = enabled;
+}
 int64_t BankPlayer::playsNotLogged() const noexcept {
     return m_impl->playsNotLogged;
 }

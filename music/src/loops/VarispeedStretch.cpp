@@ -21,7 +21,7 @@ std::vector<float> varispeedOffline(const float* interleaved, int64_t frames, in
     const int64_t guardBefore = extent.before + 1, guardAfter = extent.after + 2;
     // One channel at a time, with silent guard frames around the audio.
     std::vector<float> mono(size_t(guardBefore + frames + guardAfter), 0.0f);
-    std::vector<float> channelOut(size_t(outputFrames));
+    std::vector<float> channelOut(static_cast<size_t>(outputFrames));
     for (int c = 0; c < channels; ++c) {
         for (int64_t i = 0; i < frames; ++i)
             mono[size_t(guardBefore + i)] = interleaved[size_t(i * channels + c)];

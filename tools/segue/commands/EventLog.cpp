@@ -3,6 +3,8 @@
 #include "CliSupport.h"
 
 #include "segue/music/MusicScene.h"
+#include "segue/music/banks/Bank.h"
+#include "segue/music/banks/BankPlayer.h"
 #include "segue/music/banks/BankScene.h"
 
 #include <nlohmann/json.hpp>
@@ -93,6 +95,7 @@ std::unique_ptr<EventLog> EventLog::open(const std::string& path, const LoadedSc
 
 EventLog::EventLog(std::string path, std::FILE* file, const LoadedScene& scene)
     : m_path(std::move(path)), m_file(file), m_scene(scene), m_sampleRate(scene.desc.sampleRate) {
+    if (music::BankPlayer* banks = music::findBankPlayer(scene.instance)) banks->setRecordPlays(true);
     for (const auto& [name, handle] : scene.instance.buses) {
         if (handle.id >= m_busNames.size()) m_busNames.resize(handle.id + 1);
         m_busNames[handle.id] = name;

@@ -8,6 +8,7 @@
 #include "CliSupport.h"
 #include "Commands.h"
 
+#include "segue/core/AudioFile.h"
 #include "segue/music/loops/LoopMetadata.h"
 #include "segue/music/loops/LoopStretch.h"
 
@@ -97,6 +98,10 @@ int runStretch(const StretchArgs& args) {
     auto quality = parseStretchQuality(args.quality);
     if (!quality)
         return fail(kExitUsage, "stretch", "--quality: %s", quality.error().message.c_str());
+    // The output carries an acid chunk, which only WAV has: no other extension is taken for WAV.
+    if (const auto format = fileFormatForPath(args.output); !format || *format != FileFormat::Wav)
+        return fail(kExitUsage, "stretch", "-o %s: stretch writes tagged WAV files; give a .wav name",
+                    args.output.c_str());
     if (!args.key.empty() && args.semitonesGiven)
         return fail(kExitUsage, "stretch", "give --key or --semitones, not both");
     const LoopSampleFormat format = args.bits == "24"    ? LoopSampleFormat::Int24

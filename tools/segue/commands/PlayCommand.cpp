@@ -116,7 +116,7 @@ void addPlayCommand(CLI::App& app, int& exitCode) {
     CLI::Option* device =
         cmd->add_option("--device", args->device, "Output device (a part of its name; see `segue devices`)");
     cmd->add_option("--seconds", args->seconds, "Stop after this long (> 0; default: the scene's duration)")
-        ->check(CLI::PositiveNumber);
+        ->check(positiveSeconds());
     CLI::Option* latency =
         cmd->add_option("--latency", args->latencySeconds, "Suggested output latency in seconds");
     cmd->add_option("--block-size", args->blockFrames, "Engine block size (1..8192)");

@@ -36,13 +36,22 @@ struct ListArgs {
 
 // Long LV2 URIs keep the table readable: cut in the middle (the host and the plug-in's own name stay),
 // unless --wide.
-constexpr size_t kUriColumnMax = 44;
+constexpr size_t kUriColumnMax = 44; // the LV2 table's last column
+constexpr size_t kIdColumnMax = 36;  // the plug-in table's first column
 
-std::string fitUri(const std::string& uri, bool wide) {
-    if (wide || uri.size() <= kUriColumnMax) return uri;
-    const size_t keepEnd = kUriColumnMax / 2;
-    const size_t keepStart = kUriColumnMax - keepEnd - 3;
+std::string fitUri(const std::string& uri, bool wide, size_t columns = kUriColumnMax) {
+    if (wide || uri.size() <= columns) return uri;
+    const size_t keepEnd = columns / 2;
+    const size_t keepStart = columns - keepEnd - 3;
     return uri.substr(0, keepStart) + "..." + uri.substr(uri.size() - keepEnd);
+}
+
+// Where a plug-in comes from: its library's file name (the whole path with --wide).
+std::string fromText(const std::string& path, bool wide) {
+    if (path.empty()) return "(built in)";
+    if (wide) return path;
+    const auto slash = path.rfind('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
 // The LV2 plug-ins lilv finds: kind, ports, parameters, latency, and why Segue refuses some.
@@ -107,13 +116,14 @@ int runList(const ListArgs& args) {
     JsonOutput json("plugin list", args.json);
     plugins::PluginRegistry& registry = plugins::PluginRegistry::global();
     const auto& list = registry.plugins();
-    std::printf("%-22s %-12s %-8s %-20s %s\n", "id", "kind", "version", "name", "from");
+    const int idWidth = int(kIdColumnMax);
+    std::printf("%-*s %-12s %-8s %-20s %s\n", idWidth, "id", "kind", "version", "name", "from");
     for (const plugins::PluginInfo& p : list)
-        std::printf("%-22s %-12s %-8s %-20s %s\n", p.id.c_str(), plugins::toString(p.kind), p.version.c_str(),
-                    p.name.c_str(), p.path.empty() ? "(built in)" : p.path.c_str());
+        std::printf("%-*s %-12s %-8s %-20.20s %s\n", idWidth, fitUri(p.id, args.wide, kIdColumnMax).c_str(),
+                    plugins::toString(p.kind), p.version.c_str(), p.name.c_str(), fromText(p.path, args.wide).c_str());
     for (const plugins::PluginInfo& p : registry.shadowed())
-        std::printf("%-22s %-12s %-8s %-20s %s (shadowed)\n", p.id.c_str(), plugins::toString(p.kind),
-                    p.version.c_str(), p.name.c_str(), p.path.c_str());
+        std::printf("%-*s %-12s %-8s %-20.20s %s (shadowed)\n", idWidth, fitUri(p.id, args.wide, kIdColumnMax).c_str(),
+                    plugins::toString(p.kind), p.version.c_str(), p.name.c_str(), fromText(p.path, args.wide).c_str());
     for (const plugins::ScanProblem& problem : registry.problems())
         std::fprintf(stderr, "segue plugin list: %s\n", problem.message.c_str());
     std::printf("search path:");
@@ -188,7 +198,8 @@ void addPluginCommands(CLI::App& plugin, int& exitCode) {
     CLI::App* listCmd = plugin.add_subcommand(
         "list", "List the plug-ins: built in, then SEGUE_PLUGIN_PATH and the default folder");
     listCmd->add_option("--json", list->json, "Also write the list as JSON to FILE ('-': stdout)");
-    listCmd->add_flag("--wide", list->wide, "Print LV2 URIs whole (default: long ones cut in the middle)");
+    listCmd->add_flag("--wide", list->wide,
+                      "Print ids, LV2 URIs and library paths whole (default: long ones cut in the middle)");
     listCmd->add_flag("--details", list->details, "Also print every LV2 plug-in's parameters");
     listCmd->callback([list, &exitCode] { exitCode = runList(*list); });
 

@@ -187,14 +187,14 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
                     "Output file: .wav .flac .aiff .caf .w64 .rf64 .au .ogg .opus .mp3")
         ->required();
     cmd->add_option("--seconds", args->seconds, "Length (> 0); default: the scene's duration_s, else until silence")
-        ->check(CLI::PositiveNumber);
+        ->check(positiveSeconds());
     cmd->add_option("--sample-rate", args->sampleRate, "Override the scene's sample rate (8000..192000)");
     cmd->add_option("--block-size", args->blockFrames, "Frames per render block (1..8192)");
     cmd->add_option("--format", args->format,
                     "wav | flac | aiff | caf | w64 | rf64 | au | ogg | opus | mp3 (default: from the extension)");
     cmd->add_option("--bits", args->bits, "16 | 24 | 32f for PCM formats (default 16, TPDF-dithered)");
     cmd->add_option("--interpolation", args->interpolation, "linear | cubic | sinc (default: the scene's)")
-        ->check(CLI::IsMember({"linear", "cubic", "sinc"}));
+        ->check(CLI::IsMember(std::vector<std::string>{"linear", "cubic", "sinc"}));
     cmd->add_option("--json", args->summaryJson, "Also write the summary as JSON to FILE ('-': stdout)");
     cmd->add_option("--events", args->events, "Music event script (JSON) replacing the scene's own");
     cmd->add_option("--log", args->log,

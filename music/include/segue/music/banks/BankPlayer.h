@@ -151,6 +151,9 @@ public:
     // ---- observation [control] ---------------------------------------------------------------------
     const std::vector<BankPlay>& plays() const noexcept;
     void clearPlays();
+    // Starts (or stops) keeping BankPlay records, whatever BankPlayerConfig::recordPlays said: the scene's
+    // player keeps none until asked (`segue render --log` asks, and clears them block by block).
+    void setRecordPlays(bool enabled);
     int64_t playsNotLogged() const noexcept;
     const BankStats& stats(int bank) const;
     int64_t unknownTriggers() const noexcept;
