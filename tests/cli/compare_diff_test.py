@@ -110,7 +110,7 @@ check(names[0] == b"IHDR" and names[-1] == b"IEND" and b"IDAT" in names, f"diff 
 width, height, depth, colour, comp, filt, interlace = struct.unpack(">IIBBBBB", chunks[0][1])
 # DiffPictureLayout for 2 channels: header 46, waveform 18 + 80, two level bands of 18 + 121, three
 # spectrograms of 18 + 128, time axis 28.
-check((width, height) == (1000, 46 + 98 + 2 * 139 + 3 * 146 - 18 + 28), f"diff PNG: IHDR 1000 x 888 (got {width} x {height})")
+check((width, height) == (1000, 46 + 98 + 2 * 139 + 3 * 146 + 28), f"diff PNG: IHDR 1000 x 888 (got {width} x {height})")
 check((depth, colour, comp, filt, interlace) == (8, 2, 0, 0, 0), "diff PNG: 8-bit RGB, no interlace")
 raw = zlib.decompress(b"".join(body for c, body in chunks if c == b"IDAT"))
 check(len(raw) == height * (1 + 3 * width), f"diff PNG: {height} scanlines of {1 + 3 * width} bytes (got {len(raw)})")

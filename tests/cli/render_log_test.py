@@ -75,9 +75,14 @@ if events:
     check("score: transitions scheduled = the summary's transitions", len(scheduled) == summary["modules"]["music"]["transitions"],
           f"{len(scheduled)} vs {summary['modules']['music']}")
     check("score: some transitions", len(scheduled) >= 2, str(len(scheduled)))
-    for t in performed:
-        match = [s for s in scheduled if s["frame"] == t["frame"] and s["to"] == t["to"] and s["from"] == t["from"]]
-        check(f"score: transition to {t['to']} at {t['frame']} was scheduled for that frame", match, str(t))
+    # Each scheduled transition is performed at the frame it was scheduled for, leaving the cue it named
+    # (through a bridge, a second transition_performed follows from the bridge to the destination).
+    for t in scheduled:
+        match = [p for p in performed if p["frame"] == t["frame"] and p["from"] == t["from"]]
+        check(f"score: transition from {t['from']} scheduled for {t['frame']} is performed there", match, str(t))
+    check("score: every performed transition was scheduled, or leaves a bridge",
+          all(any(s["frame"] == p["frame"] for s in scheduled) or p["from"].startswith("bridge") for p in performed),
+          str(performed[:4]))
     check("score: every transition has its sync and rule, and lands at or after its request",
           all(t.get("sync") and t.get("rule", "").startswith("/music/transitions/") and t["frame"] >= t["request_frame"]
               for t in scheduled), str(scheduled[:2]))
@@ -101,8 +106,12 @@ events, summary = render("slots", os.path.join(src, "content", "slots.json"), "-
 if events:
     common_checks("slots", events, summary)
     plays = [e for e in events if e["type"] == "bank_play"]
-    check(f"slots: bank_play lines = the summary's bank plays ({summary['modules']['banks']['plays']})",
-          len(plays) == summary["modules"]["banks"]["plays"], f"got {len(plays)}")
+    # The summary counts one-shots and spins started; a multi-part spin logs its start, loop and stop parts.
+    started = [p for p in plays if p["part"] in ("one_shot", "start")]
+    check(f"slots: one-shot and start lines = the summary's bank plays ({summary['modules']['banks']['plays']})",
+          len(started) == summary["modules"]["banks"]["plays"], f"got {len(started)}")
+    check("slots: every spin logs its start, loop and stop parts",
+          sum(p["part"] == "start" for p in plays) == sum(p["part"] == "stop" for p in plays) > 0, "")
     check("slots: bank plays name their bank, part and request frame, and start at or after it",
           plays and all(p["bank"] and p["part"] and p["frame"] >= p["request_frame"] for p in plays), str(plays[:2]))
     drops = sum(e["count"] for e in events if e["type"] == "bank_drop")

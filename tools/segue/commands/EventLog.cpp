@@ -137,10 +137,12 @@ void EventLog::drainMusic(std::vector<Line>& lines) {
             j["from"] = e.from;
             j["to"] = e.cue;
             j["request_frame"] = e.requestFrame;
-            j["rule"] = e.name;
-            // The rule's exit sync: where the request was made to land.
-            for (const music::TransitionRule& rule : score.transitions)
-                if (rule.pointer == e.name) j["sync"] = exitSyncName(rule.exit);
+            if (!e.name.empty()) {
+                j["rule"] = e.name;
+                // The rule's exit sync: where the request was made to land.
+                for (const music::TransitionRule& rule : score.transitions)
+                    if (rule.pointer == e.name) j["sync"] = exitSyncName(rule.exit);
+            }
             break;
         }
         case music::MusicEventType::StingerRejected: {
