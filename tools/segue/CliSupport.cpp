@@ -33,7 +33,9 @@ JsonOutput::JsonOutput(std::string command, std::string path)
     if (m_savedStdout >= 0) ::dup2(STDERR_FILENO, STDOUT_FILENO);
 }
 
-JsonOutput::~JsonOutput() { restoreStdout(); }
+JsonOutput::~JsonOutput() {
+    restoreStdout();
+}
 
 void JsonOutput::restoreStdout() {
     if (m_savedStdout < 0) return;

@@ -58,7 +58,8 @@ int checkCommandNames(CLI::App& app, int argc, char** argv) {
                                        [&](CLI::App* sub) { return sub->check_name(word); });
         if (next == subcommands.end()) {
             std::string known;
-            for (const CLI::App* sub : subcommands) known += (known.empty() ? "" : ", ") + sub->get_name();
+            for (const CLI::App* sub : subcommands)
+                known += (known.empty() ? "" : ", ") + sub->get_name();
             return segue::cli::fail(segue::cli::kExitUsage, path.c_str(),
                                     "unknown command '%s' (expected one of: %s; see segue %s%s--help)",
                                     word.c_str(), known.c_str(), path.c_str(), path.empty() ? "" : " ");

@@ -31,7 +31,7 @@ struct FormatEntry {
     FileFormat format;
     const char* name;
     int sfMajor;
-    int sfLossySub;  // the codec of a lossy format; 0 for PCM
+    int sfLossySub;    // the codec of a lossy format; 0 for PCM
     const char* label; // in messages
 };
 
@@ -56,7 +56,8 @@ const FormatEntry& entry(FileFormat format) {
 
 std::string formatNames() {
     std::string names;
-    for (const FormatEntry& e : kFormats) names += (names.empty() ? "" : ", ") + std::string(e.name);
+    for (const FormatEntry& e : kFormats)
+        names += (names.empty() ? "" : ", ") + std::string(e.name);
     return names;
 }
 
@@ -70,7 +71,8 @@ template <size_t N> bool contains(const int (&rates)[N], int rate) {
 
 template <size_t N> std::string rateList(const int (&rates)[N]) {
     std::string list;
-    for (const int r : rates) list += (list.empty() ? "" : ", ") + std::to_string(r);
+    for (const int r : rates)
+        list += (list.empty() ? "" : ", ") + std::to_string(r);
     return list;
 }
 
@@ -206,15 +208,16 @@ Result<void> checkWriterConfig(const AudioWriterConfig& config) {
         return makeError(ErrorCode::InvalidArgument,
                          "sample rate " + std::to_string(config.sampleRate) + " Hz, expected > 0");
     if (e.sfLossySub != 0 && config.sampleFormat != SampleFormat::Float32)
-        return makeError(ErrorCode::InvalidArgument,
-                         std::string(e.label) + " is lossy: it is encoded from 32f samples, not " +
-                             toString(config.sampleFormat) + "-bit integers");
+        return makeError(ErrorCode::InvalidArgument, std::string(e.label) +
+                                                         " is lossy: it is encoded from 32f samples, not " +
+                                                         toString(config.sampleFormat) + "-bit integers");
     if (config.format == FileFormat::Flac && config.sampleFormat == SampleFormat::Float32)
         return makeError(ErrorCode::InvalidArgument,
                          combination + " is not possible: FLAC stores 16 or 24-bit integers");
     if (config.format == FileFormat::Flac && config.channels > flacMaxChannels)
-        return makeError(ErrorCode::InvalidArgument, "FLAC stores at most " + std::to_string(flacMaxChannels) +
-                                                         " channels, got " + std::to_string(config.channels));
+        return makeError(ErrorCode::InvalidArgument, "FLAC stores at most " +
+                                                         std::to_string(flacMaxChannels) + " channels, got " +
+                                                         std::to_string(config.channels));
     if (config.format == FileFormat::OggOpus && !contains(kOpusRates, config.sampleRate))
         return makeError(ErrorCode::InvalidArgument, "Ogg Opus stores " + rateList(kOpusRates) + " Hz, not " +
                                                          std::to_string(config.sampleRate) + " Hz");
@@ -259,8 +262,7 @@ Result<FileFormat> parseFileFormat(const std::string& text) {
     if (lower == "vorbis") return FileFormat::OggVorbis;
     for (const FormatEntry& e : kFormats)
         if (lower == e.name) return e.format;
-    return makeError(ErrorCode::InvalidArgument,
-                     "file format '" + text + "': Segue writes " + formatNames());
+    return makeError(ErrorCode::InvalidArgument, "file format '" + text + "': Segue writes " + formatNames());
 }
 
 Result<FileFormat> fileFormatForPath(const std::string& path) {
@@ -279,7 +281,9 @@ Result<FileFormat> fileFormatForPath(const std::string& path) {
                      path + ": Segue does not write ." + ext + " files (it writes " + formatNames() + ")");
 }
 
-bool isLossy(FileFormat format) noexcept { return entry(format).sfLossySub != 0; }
+bool isLossy(FileFormat format) noexcept {
+    return entry(format).sfLossySub != 0;
+}
 
 Result<SampleFormat> parseSampleFormat(const std::string& text) {
     const std::string lower = lowerCase(text);
@@ -289,7 +293,9 @@ Result<SampleFormat> parseSampleFormat(const std::string& text) {
     return makeError(ErrorCode::InvalidArgument, "sample format '" + text + "': expected 16, 24 or 32f");
 }
 
-const char* toString(FileFormat format) noexcept { return entry(format).name; }
+const char* toString(FileFormat format) noexcept {
+    return entry(format).name;
+}
 
 const char* toString(SampleFormat format) noexcept {
     switch (format) {

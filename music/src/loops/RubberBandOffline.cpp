@@ -19,7 +19,9 @@ int64_t loopStretchCount() noexcept {
 
 namespace detail {
 
-void countStretch() noexcept { g_stretchCount.fetch_add(1, std::memory_order_relaxed); }
+void countStretch() noexcept {
+    g_stretchCount.fetch_add(1, std::memory_order_relaxed);
+}
 
 std::vector<float> renderSeamlessLoop(const float* interleaved, int64_t loopFrames, int channels,
                                       int sampleRate, int64_t outputFrames, double pitchScale,

@@ -29,8 +29,8 @@ std::vector<float> varispeedOffline(const float* interleaved, int64_t frames, in
         // In chunks: resample() takes an int count.
         for (int64_t done = 0; done < outputFrames;) {
             const int count = int(std::min<int64_t>(outputFrames - done, 1 << 20));
-            resample(InterpolationTier::Sinc, mono.data(), 1, position, step, channelOut.data() + done, nullptr,
-                     count);
+            resample(InterpolationTier::Sinc, mono.data(), 1, position, step, channelOut.data() + done,
+                     nullptr, count);
             done += count;
         }
         for (int64_t i = 0; i < outputFrames; ++i)

@@ -275,8 +275,8 @@ TEST_CASE("writer configurations a format cannot store are refused before any fi
         {.format = FileFormat::OggOpus, .sampleFormat = SampleFormat::Float32, .sampleRate = 44100});
     REQUIRE_FALSE(opusRate.ok());
     CHECK_THAT(opusRate.error().message, Catch::Contains("44100"));
-    auto mp3Channels = checkWriterConfig(
-        {.format = FileFormat::Mp3, .sampleFormat = SampleFormat::Float32, .channels = 6});
+    auto mp3Channels =
+        checkWriterConfig({.format = FileFormat::Mp3, .sampleFormat = SampleFormat::Float32, .channels = 6});
     REQUIRE_FALSE(mp3Channels.ok());
     CHECK(checkWriterConfig({.format = FileFormat::Caf, .sampleFormat = SampleFormat::Float32}).ok());
 }
@@ -304,9 +304,9 @@ TEST_CASE("format names parse and print", "[io][writer]") {
     CHECK(*parseFileFormat("vorbis") == FileFormat::OggVorbis);
     CHECK(parseFileFormat("voc").error().code == ErrorCode::InvalidArgument);
     CHECK_THAT(parseSampleFormat("32").error().message, Catch::Contains("'32'"));
-    for (const FileFormat format : {FileFormat::Wav, FileFormat::Flac, FileFormat::Aiff, FileFormat::Caf,
-                                    FileFormat::W64, FileFormat::Rf64, FileFormat::Au, FileFormat::OggVorbis,
-                                    FileFormat::OggOpus, FileFormat::Mp3}) {
+    for (const FileFormat format :
+         {FileFormat::Wav, FileFormat::Flac, FileFormat::Aiff, FileFormat::Caf, FileFormat::W64,
+          FileFormat::Rf64, FileFormat::Au, FileFormat::OggVorbis, FileFormat::OggOpus, FileFormat::Mp3}) {
         CHECK(*parseFileFormat(toString(format)) == format);
         CHECK(*fileFormatForPath(std::string("x.") + toString(format)) == format);
     }

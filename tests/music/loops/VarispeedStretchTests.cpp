@@ -21,7 +21,8 @@ double crossingsPerSecond(const std::vector<float>& interleaved, int channels, i
     const int64_t begin = frames / 10, end = frames - frames / 10;
     int64_t first = -1, last = -1, count = 0;
     for (int64_t i = begin + 1; i < end; ++i) {
-        if (interleaved[size_t((i - 1) * channels + c)] < 0.0f && interleaved[size_t(i * channels + c)] >= 0.0f) {
+        if (interleaved[size_t((i - 1) * channels + c)] < 0.0f &&
+            interleaved[size_t(i * channels + c)] >= 0.0f) {
             if (first < 0) first = i;
             last = i;
             ++count;
@@ -38,8 +39,8 @@ TEST_CASE("varispeed: the output is round(frames x ratio) long and the pitch fol
     for (const double ratio : {0.5, 0.8, 1.25, 2.0, 1.0 / 3.0}) {
         INFO("time ratio " << ratio);
         const int64_t before = loopStretchCount();
-        const std::vector<float> out =
-            detail::varispeedOffline(input.data(), 48000, 2, detail::OfflineStretchSettings{.timeRatio = ratio});
+        const std::vector<float> out = detail::varispeedOffline(
+            input.data(), 48000, 2, detail::OfflineStretchSettings{.timeRatio = ratio});
         CHECK(loopStretchCount() == before + 1);
         REQUIRE(int64_t(out.size()) == 2 * std::llround(48000 * ratio));
         // Twice as long is an octave down: 1000 Hz / ratio, within 0.2 %.
@@ -47,7 +48,8 @@ TEST_CASE("varispeed: the output is round(frames x ratio) long and the pitch fol
             CHECK(crossingsPerSecond(out, 2, c, rate) == Approx(1000.0 / ratio).epsilon(0.002));
         // The level stays: the sine's peak within 0.2 dB in the middle (the kernel passes 1..3 kHz flat).
         float peak = 0.0f;
-        for (size_t i = out.size() / 4; i < 3 * out.size() / 4; ++i) peak = std::max(peak, std::fabs(out[i]));
+        for (size_t i = out.size() / 4; i < 3 * out.size() / 4; ++i)
+            peak = std::max(peak, std::fabs(out[i]));
         CHECK(20.0 * std::log10(peak / 0.5) == Approx(0.0).margin(0.2));
     }
 }

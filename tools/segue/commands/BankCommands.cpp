@@ -25,17 +25,16 @@ struct BankReportArgs {
 };
 
 int runBankReport(const BankReportArgs& args, bool seedGiven) {
-    SceneOverrides overrides{.mode = RenderMode::Offline, .noStreaming = true, .command = "music bank-report"};
+    SceneOverrides overrides{
+        .mode = RenderMode::Offline, .noStreaming = true, .command = "music bank-report"};
     auto scene = loadScene(args.scene, overrides);
     if (!scene) return kExitRuntime;
     auto set = music::parseBanks(scene->desc, scene->instance, *scene->engine);
-    if (!set)
-        return fail(kExitRuntime, "music bank-report", "%s", set.error().describe().c_str());
+    if (!set) return fail(kExitRuntime, "music bank-report", "%s", set.error().describe().c_str());
     auto report = music::simulateBanks(std::make_shared<const music::BankSet>(std::move(*set)),
                                        music::BankReportOptions{.hours = args.hours, .seed = args.seed,
                                                                 .overrideSeed = seedGiven});
-    if (!report)
-        return fail(kExitRuntime, "music bank-report", "%s", report.error().describe().c_str());
+    if (!report) return fail(kExitRuntime, "music bank-report", "%s", report.error().describe().c_str());
     JsonOutput json("music bank-report", args.json);
     std::printf("scene      %s\n%s", args.scene.c_str(), music::formatBankReport(*report).c_str());
     if (json.wanted() && !json.write(nlohmann::json::parse(music::bankReportJson(*report))))

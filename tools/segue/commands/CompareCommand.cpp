@@ -39,7 +39,7 @@ struct CompareArgs {
     std::string pathB;
     double maxAbs = 0.0;
     double minSnrDb = 0.0;
-    std::string json; // a file, "-" for stdout; empty: none
+    std::string json;    // a file, "-" for stdout; empty: none
     std::string diffWav; // written on a failure only
     std::string diffPng;
     // Set after parsing: which tolerances the user gave.
@@ -203,7 +203,8 @@ void addCompareCommand(CLI::App& app, int& exitCode) {
             ->check(nonNegative);
     CLI::Option* minSnr =
         cmd->add_option("--min-snr-db", args->minSnrDb, "Smallest allowed SNR of A against A - B, dB");
-    cmd->add_option("--json", args->json, "Also write the result as JSON to FILE ('-': stdout, instead of the report)");
+    cmd->add_option("--json", args->json,
+                    "Also write the result as JSON to FILE ('-': stdout, instead of the report)");
     cmd->add_option("--diff-wav", args->diffWav, "On a failure, write B - A to this WAV (32-bit float)");
     cmd->add_option("--diff-png", args->diffPng,
                     "On a failure, write a labelled PNG: A and B, |B - A| in dBFS per channel with the "

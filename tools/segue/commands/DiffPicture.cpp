@@ -56,11 +56,14 @@ struct Signal {
     std::vector<float> samples;
     int channels = 1;
     int64_t frames = 0;
-    float at(int64_t frame, int channel) const { return samples[size_t(frame) * size_t(channels) + size_t(channel)]; }
+    float at(int64_t frame, int channel) const {
+        return samples[size_t(frame) * size_t(channels) + size_t(channel)];
+    }
     float mono(int64_t frame) const {
         if (frame < 0 || frame >= frames) return 0.0f;
         float sum = 0.0f;
-        for (int c = 0; c < channels; ++c) sum += at(frame, c);
+        for (int c = 0; c < channels; ++c)
+            sum += at(frame, c);
         return sum / float(channels);
     }
 };
@@ -71,7 +74,8 @@ Signal resized(const DecodedAudio& audio, int64_t frames, int channels) {
     s.frames = frames;
     s.samples.resize(size_t(frames) * size_t(channels));
     for (int64_t f = 0; f < frames; ++f)
-        for (int c = 0; c < channels; ++c) s.samples[size_t(f) * size_t(channels) + size_t(c)] = sampleAt(audio, f, c);
+        for (int c = 0; c < channels; ++c)
+            s.samples[size_t(f) * size_t(channels) + size_t(c)] = sampleAt(audio, f, c);
     return s;
 }
 
@@ -123,8 +127,10 @@ public:
         const int top = layout.waveTop();
         title(top, "A (blue) and B (green), every channel");
         double peak = 1e-9;
-        for (const float x : a.samples) peak = std::max(peak, double(std::fabs(x)));
-        for (const float x : b.samples) peak = std::max(peak, double(std::fabs(x)));
+        for (const float x : a.samples)
+            peak = std::max(peak, double(std::fabs(x)));
+        for (const float x : b.samples)
+            peak = std::max(peak, double(std::fabs(x)));
         const int mid = top + Layout::kWaveHeight / 2;
         image.fillRect(Layout::kPlotLeft, mid, Layout::kPlotWidth, 1, Colours::kGrid);
         text.draw(image, Layout::kPlotLeft - 6, top + 10, dbText(peak), kDimText, TextAlign::Right);
@@ -164,18 +170,20 @@ public:
         for (int x = 0; x < Layout::kPlotWidth && frames > 0; ++x) {
             const auto [begin, end] = columnFrames(x, frames);
             float peak = 0.0f;
-            for (int64_t f = begin; f < end; ++f) peak = std::max(peak, std::fabs(diff.at(f, channel)));
+            for (int64_t f = begin; f < end; ++f)
+                peak = std::max(peak, std::fabs(diff.at(f, channel)));
             if (peak <= 0.0f) continue;
             const int y0 = layout.levelRow(channel, 20.0 * std::log10(double(peak)));
-            for (int y = y0; y <= bottom; ++y) image.set(Layout::kPlotLeft + x, y, Colours::kLevel);
+            for (int y = y0; y <= bottom; ++y)
+                image.set(Layout::kPlotLeft + x, y, Colours::kLevel);
         }
         if (tolerance > 0.0 && std::isfinite(tolerance)) {
             const double db = 20.0 * std::log10(tolerance);
             if (db >= Layout::kLevelFloorDb && db <= 0.0) {
                 const int y = layout.levelRow(channel, db);
                 image.fillRect(Layout::kPlotLeft, y, Layout::kPlotWidth, 1, Colours::kTolerance);
-                text.draw(image, Layout::kPlotLeft + Layout::kPlotWidth + 4, y + 4,
-                          formatted("tol %.0f", db), Colours::kTolerance);
+                text.draw(image, Layout::kPlotLeft + Layout::kPlotWidth + 4, y + 4, formatted("tol %.0f", db),
+                          Colours::kTolerance);
             }
         }
     }
@@ -187,24 +195,28 @@ public:
             kiss_fftr_alloc(kFftSize, 0, nullptr, nullptr), kiss_fftr_free);
         std::vector<float> window(kFftSize), input(kFftSize);
         std::vector<kiss_fft_cpx> bins(kFftSize / 2 + 1);
-        for (int i = 0; i < kFftSize; ++i) window[size_t(i)] = float(0.5 - 0.5 * std::cos(2.0 * kPi * i / (kFftSize - 1)));
+        for (int i = 0; i < kFftSize; ++i)
+            window[size_t(i)] = float(0.5 - 0.5 * std::cos(2.0 * kPi * i / (kFftSize - 1)));
         const double windowSum = kFftSize * 0.5; // a full-scale sine's peak bin: amplitude * sum / 2
         for (int x = 0; x < Layout::kPlotWidth; ++x) {
             const int64_t centre = s.frames * (2 * int64_t(x) + 1) / (2 * int64_t(Layout::kPlotWidth));
-            for (int i = 0; i < kFftSize; ++i) input[size_t(i)] = window[size_t(i)] * s.mono(centre - kFftSize / 2 + i);
+            for (int i = 0; i < kFftSize; ++i)
+                input[size_t(i)] = window[size_t(i)] * s.mono(centre - kFftSize / 2 + i);
             kiss_fftr(cfg.get(), input.data(), bins.data());
             for (int k = 0; k < Layout::kSpectrumHeight; ++k) {
                 const double magnitude =
                     std::hypot(double(bins[size_t(k)].r), double(bins[size_t(k)].i)) / (windowSum / 2.0);
                 const double db = magnitude > 1e-12 ? 20.0 * std::log10(magnitude) : -240.0;
-                image.set(Layout::kPlotLeft + x, top + Layout::kSpectrumHeight - 1 - k, heat((db + 120.0) / 120.0));
+                image.set(Layout::kPlotLeft + x, top + Layout::kSpectrumHeight - 1 - k,
+                          heat((db + 120.0) / 120.0));
             }
         }
         // Frequency axis: 0, Nyquist / 2, Nyquist.
         const double nyquistKhz = sampleRate / 2000.0;
         const double marks[3] = {0.0, 0.5, 1.0};
         for (const double m : marks) {
-            const int y = top + Layout::kSpectrumHeight - 1 - int(std::lround(m * (Layout::kSpectrumHeight - 1)));
+            const int y =
+                top + Layout::kSpectrumHeight - 1 - int(std::lround(m * (Layout::kSpectrumHeight - 1)));
             image.fillRect(Layout::kPlotLeft - 4, y, 4, 1, kDimText);
             text.draw(image, Layout::kPlotLeft - 6, y + 4, formatted("%.3g kHz", m * nyquistKhz), kDimText,
                       TextAlign::Right);
@@ -236,14 +248,15 @@ public:
         image.fillRect(Layout::kPlotLeft, y + 2, Layout::kPlotWidth, 1, kDimText);
         const double seconds = double(frames) / sampleRate;
         double step = 1e-4;
-        for (const double s : {1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0,
-                               10.0, 20.0, 30.0, 60.0, 120.0, 300.0, 600.0, 1200.0, 3600.0})
+        for (const double s : {1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 0.01, 0.02,  0.05,  0.1,   0.2,    0.5,
+                               1.0,  2.0,  5.0,  10.0, 20.0, 30.0, 60.0, 120.0, 300.0, 600.0, 1200.0, 3600.0})
             if (seconds / s <= 10.0) {
                 step = s;
                 break;
             }
         for (int k = 0; k * step <= seconds + 1e-12 && frames > 0; ++k) {
-            const int x = Layout::kPlotLeft + int(std::lround(k * step * sampleRate * Layout::kPlotWidth / double(frames)));
+            const int x = Layout::kPlotLeft +
+                          int(std::lround(k * step * sampleRate * Layout::kPlotWidth / double(frames)));
             if (x >= Layout::kPlotLeft + Layout::kPlotWidth) break;
             image.fillRect(x, y + 2, 1, 5, kDimText);
             text.draw(image, x, y + 18, formatted("%g", k * step), kDimText, TextAlign::Centre);
@@ -275,7 +288,8 @@ Result<void> writeDifferenceWav(const std::string& path, const DecodedAudio& a, 
         block.resize(size_t(n) * size_t(channels));
         for (int64_t f = 0; f < n; ++f)
             for (int c = 0; c < channels; ++c)
-                block[size_t(f) * size_t(channels) + size_t(c)] = sampleAt(b, start + f, c) - sampleAt(a, start + f, c);
+                block[size_t(f) * size_t(channels) + size_t(c)] =
+                    sampleAt(b, start + f, c) - sampleAt(a, start + f, c);
         if (auto ok = (*writer)->write(block.data(), n); !ok) return ok;
     }
     return (*writer)->close();
@@ -307,14 +321,15 @@ Result<void> writeDifferencePicture(const std::string& path, const DecodedAudio&
         summary += " at frame " + std::to_string(worstFrame) +
                    formatted(" (%.3f s)", double(worstFrame) / a.info.sampleRate);
     text.draw(painter.image, Layout::kWidth - 10, 17, summary, kText, TextAlign::Right);
-    const std::string tolerance =
-        info.maxAbsTolerance == 0.0 ? std::string("tolerance: bit-identical")
-        : std::isfinite(info.maxAbsTolerance) ? "tolerance " + dbText(info.maxAbsTolerance) + " (orange)"
-                                              : std::string("no max-abs tolerance");
+    const std::string tolerance = info.maxAbsTolerance == 0.0 ? std::string("tolerance: bit-identical")
+                                  : std::isfinite(info.maxAbsTolerance)
+                                      ? "tolerance " + dbText(info.maxAbsTolerance) + " (orange)"
+                                      : std::string("no max-abs tolerance");
     text.draw(painter.image, Layout::kWidth - 10, 35, tolerance, Colours::kTolerance, TextAlign::Right);
 
     painter.waves(sa, sb);
-    for (int c = 0; c < channels; ++c) painter.level(c, diff, info.maxAbsTolerance);
+    for (int c = 0; c < channels; ++c)
+        painter.level(c, diff, info.maxAbsTolerance);
     painter.spectrum(0, sa, "A: spectrogram of the mono mix");
     painter.spectrum(1, sb, "B: spectrogram of the mono mix");
     painter.spectrum(2, diff, "B - A: spectrogram of the mono mix");

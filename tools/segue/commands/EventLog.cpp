@@ -206,8 +206,11 @@ void EventLog::drainBanks(std::vector<Line>& lines) {
             const int64_t added = counts[r] - m_bankDrops[b][size_t(r)];
             if (added <= 0) continue;
             m_bankDrops[b][size_t(r)] = counts[r];
-            const nlohmann::json j = {{"source", "banks"}, {"type", "bank_drop"}, {"bank", set.banks[b].id},
-                                      {"reason", reasons[r]}, {"count", added}};
+            const nlohmann::json j = {{"source", "banks"},
+                                      {"type", "bank_drop"},
+                                      {"bank", set.banks[b].id},
+                                      {"reason", reasons[r]},
+                                      {"count", added}};
             lines.push_back({now, members(j)});
         }
     }
@@ -219,7 +222,8 @@ void EventLog::drain() {
     drainEngine(lines);
     drainMusic(lines);
     drainBanks(lines);
-    std::stable_sort(lines.begin(), lines.end(), [](const Line& a, const Line& b) { return a.frame < b.frame; });
+    std::stable_sort(lines.begin(), lines.end(),
+                     [](const Line& a, const Line& b) { return a.frame < b.frame; });
     for (const Line& line : lines) {
         std::fprintf(m_file, "{\"frame\":%lld,\"time_s\":%.6f,%s}\n", (long long)line.frame,
                      double(line.frame) / m_sampleRate, line.json.c_str());

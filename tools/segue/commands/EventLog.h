@@ -55,7 +55,7 @@ private:
     std::FILE* m_file;
     const LoadedScene& m_scene;
     int m_sampleRate;
-    std::vector<std::string> m_busNames; // by BusHandle value
+    std::vector<std::string> m_busNames;           // by BusHandle value
     std::vector<std::vector<int64_t>> m_bankDrops; // per bank: cooldown, rate, rejected so far
     int64_t m_lines = 0;
 };

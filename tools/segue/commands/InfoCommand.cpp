@@ -43,7 +43,9 @@ nlohmann::json loopJson(const Result<music::LoopMetadata>& loop) {
     const music::LoopMetadata& m = *loop;
     if (!m.hasLoopMetadata() && m.sampleLoops.empty()) return nullptr;
     nlohmann::json j = {
-        {"chunk", m.chunk == music::LoopChunk::Acid ? "acid" : m.chunk == music::LoopChunk::Basc ? "basc" : "none"},
+        {"chunk", m.chunk == music::LoopChunk::Acid   ? "acid"
+                  : m.chunk == music::LoopChunk::Basc ? "basc"
+                                                      : "none"},
         {"kind", m.kind == music::LoopKind::Loop ? "loop" : "one-shot"},
         {"beats", m.beats},
         {"meter", std::to_string(m.meterNumerator) + "/" + std::to_string(m.meterDenominator)},
@@ -56,7 +58,7 @@ nlohmann::json loopJson(const Result<music::LoopMetadata>& loop) {
     };
     if (m.chunk == music::LoopChunk::Acid)
         j["flags"] = {{"one_shot", m.flags.oneShot},       {"root_note_set", m.flags.rootNoteSet},
-                      {"stretch", m.flags.stretch},       {"disk_based", m.flags.diskBased},
+                      {"stretch", m.flags.stretch},        {"disk_based", m.flags.diskBased},
                       {"high_octave", m.flags.highOctave}, {"raw", m.flags.raw}};
     nlohmann::json loops = nlohmann::json::array();
     for (const music::SampleLoop& l : m.sampleLoops)
@@ -145,7 +147,8 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
     auto args = std::make_shared<InfoArgs>();
     CLI::App* cmd = app.add_subcommand("info", "Show an audio file's format, length, peak, RMS and loudness");
     cmd->add_option("file", args->path, "Audio file (WAV, AIFF, FLAC, Ogg ...)")->required();
-    cmd->add_option("--json", args->json, "Also write the facts as JSON to FILE ('-': stdout, instead of the table)");
+    cmd->add_option("--json", args->json,
+                    "Also write the facts as JSON to FILE ('-': stdout, instead of the table)");
     cmd->callback([args, &exitCode] { exitCode = runInfo(*args); });
 }
 

@@ -49,20 +49,17 @@ struct TagArgs {
 int runTag(const TagArgs& args) {
     AcidTag tag{.beats = args.beats, .kind = args.oneShot ? LoopKind::OneShot : LoopKind::Loop};
     auto meter = parseMeter(args.meter);
-    if (!meter)
-        return fail(kExitUsage, "loop tag", "%s", meter.error().message.c_str());
+    if (!meter) return fail(kExitUsage, "loop tag", "%s", meter.error().message.c_str());
     tag.meterNumerator = meter->first;
     tag.meterDenominator = meter->second;
     if (!args.root.empty()) {
         auto note = parseNoteName(args.root);
-        if (!note)
-            return fail(kExitUsage, "loop tag", "--root: %s", note.error().message.c_str());
+        if (!note) return fail(kExitUsage, "loop tag", "--root: %s", note.error().message.c_str());
         tag.rootNote = *note;
     }
     if (args.bpm != 0.0) tag.bpm = args.bpm;
     auto tagged = tagLoopFile(args.input, args.output, tag);
-    if (!tagged)
-        return fail(kExitRuntime, "loop tag", "%s", tagged.error().describe().c_str());
+    if (!tagged) return fail(kExitRuntime, "loop tag", "%s", tagged.error().describe().c_str());
     const LoopMetadata& m = *tagged;
     std::printf("tagged     %s\n", args.output.c_str());
     std::printf("kind       %s\n", m.kind == LoopKind::Loop ? "loop" : "one-shot");
@@ -96,8 +93,7 @@ struct StretchArgs {
 
 int runStretch(const StretchArgs& args) {
     auto quality = parseStretchQuality(args.quality);
-    if (!quality)
-        return fail(kExitUsage, "stretch", "--quality: %s", quality.error().message.c_str());
+    if (!quality) return fail(kExitUsage, "stretch", "--quality: %s", quality.error().message.c_str());
     // The output carries an acid chunk, which only WAV has: no other extension is taken for WAV.
     if (const auto format = fileFormatForPath(args.output); !format || *format != FileFormat::Wav)
         return fail(kExitUsage, "stretch", "-o %s: stretch writes tagged WAV files; give a .wav name",
@@ -114,8 +110,7 @@ int runStretch(const StretchArgs& args) {
     Transpose transpose = Transpose::none();
     if (!args.key.empty()) {
         auto note = parseNoteName(args.key);
-        if (!note)
-            return fail(kExitUsage, "stretch", "--key: %s", note.error().message.c_str());
+        if (!note) return fail(kExitUsage, "stretch", "--key: %s", note.error().message.c_str());
         transpose = Transpose::toKey(*note);
     } else if (args.semitonesGiven) {
         transpose = Transpose::bySemitones(args.semitones);
@@ -126,16 +121,14 @@ int runStretch(const StretchArgs& args) {
         overrides.kind = LoopKind::Loop;
     }
     auto source = loadLoopSource(args.input, overrides);
-    if (!source)
-        return fail(kExitRuntime, "stretch", "%s", source.error().describe().c_str());
+    if (!source) return fail(kExitRuntime, "stretch", "%s", source.error().describe().c_str());
     if (!source->metadata.hasLoopMetadata() && args.beats <= 0)
         return fail(kExitUsage, "stretch", "%s: no acid/basc chunk: give --beats", args.input.c_str());
     LoopCache cache;
     const auto t0 = std::chrono::steady_clock::now();
     auto prepared = prepareLoop(*source, args.bpm, transpose, *quality, cache);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!prepared)
-        return fail(kExitRuntime, "stretch", "%s", prepared.error().describe().c_str());
+    if (!prepared) return fail(kExitRuntime, "stretch", "%s", prepared.error().describe().c_str());
     const PreparedLoop& loop = **prepared;
     // N repetitions in a row: lengths from the cumulative rounding, wrapping the seamless buffer.
     const int channels = loop.channels;
@@ -151,7 +144,8 @@ int runStretch(const StretchArgs& args) {
                 .rootNote = loop.rootNote,
                 .bpm = loop.kind == LoopKind::Loop ? std::optional<double>(loop.targetBpm) : std::nullopt,
                 .kind = loop.kind};
-    if (auto written = writeLoopWav(args.output, out.data(), totalFrames, channels, loop.sampleRate, format, tag);
+    if (auto written =
+            writeLoopWav(args.output, out.data(), totalFrames, channels, loop.sampleRate, format, tag);
         !written)
         return fail(kExitRuntime, "stretch", "%s", written.error().describe().c_str());
     std::printf("wrote      %s\n", args.output.c_str());

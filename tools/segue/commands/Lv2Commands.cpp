@@ -5,7 +5,6 @@
 // pass, with the reason of each failure. Every test runs in a child process (the validator's), so a
 // plug-in that crashes or hangs fails its tests and the report goes on.
 #include "CliSupport.h"
-#include "CliSupport.h"
 #include "Commands.h"
 
 #include "segue/plugins/Lv2Host.h"
@@ -56,7 +55,8 @@ int runReport(const ReportArgs& args) {
             std::find(args.uris.begin(), args.uris.end(), info.id) != args.uris.end())
             chosen.push_back(&info);
     if (chosen.empty())
-        return fail(kExitRuntime, "plugin lv2-report", "no LV2 plug-in found (LV2_PATH or lilv's default folders)");
+        return fail(kExitRuntime, "plugin lv2-report",
+                    "no LV2 plug-in found (LV2_PATH or lilv's default folders)");
     struct Row {
         const lv2::Lv2PluginInfo* info;
         std::string load; // "yes", "no", "refused"
@@ -162,7 +162,9 @@ int runReport(const ReportArgs& args) {
     } else {
         std::ofstream out(args.output);
         out << md.str();
-        if (!out) return fail(kExitRuntime, "plugin lv2-report", "%s: cannot write the report", args.output.c_str());
+        if (!out)
+            return fail(kExitRuntime, "plugin lv2-report", "%s: cannot write the report",
+                        args.output.c_str());
         std::printf("wrote %s: %zu plug-ins, %d refused, %d do not load, %d pass every test\n",
                     args.output.c_str(), rows.size(), refused, loadFailed, allPass);
     }

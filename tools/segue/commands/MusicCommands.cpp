@@ -43,12 +43,10 @@ int runReport(const ReportArgs& args) {
     if (!(args.hours > 0.0 && args.hours <= 10000.0))
         return fail(kExitUsage, "music report", "--hours: expected 0 < H <= 10000, found %g", args.hours);
     auto scene = loadSceneFile(args.scene);
-    if (!scene)
-        return fail(kExitRuntime, "music report", "%s", scene.error().describe().c_str());
+    if (!scene) return fail(kExitRuntime, "music report", "%s", scene.error().describe().c_str());
     music::ReportOptions options{.hours = args.hours, .seed = args.seed, .seedGiven = args.seedGiven, .eventsPath = args.events};
     auto report = music::simulateRepetition(*scene, options);
-    if (!report)
-        return fail(kExitRuntime, "music report", "%s", report.error().describe().c_str());
+    if (!report) return fail(kExitRuntime, "music report", "%s", report.error().describe().c_str());
     const music::RepetitionReport& r = *report;
     JsonOutput json("music report", args.json);
     std::printf("scene      %s\nsimulated  %.1f h (seed %llu) in %.2f s: %.0f simulated hours per second\n", r.scene.c_str(),

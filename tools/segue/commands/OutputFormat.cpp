@@ -22,8 +22,9 @@ std::optional<OutputFormat> chooseOutputFormat(const char* command, const std::s
             return std::nullopt;
         }
         if (fromExtension && *fromExtension != *named) {
-            fail(kExitUsage, command, "-o %s is a .%s file but --format says %s: give one, or make them agree",
-                 output.c_str(), toString(*fromExtension), toString(*named));
+            fail(kExitUsage, command,
+                 "-o %s is a .%s file but --format says %s: give one, or make them agree", output.c_str(),
+                 toString(*fromExtension), toString(*named));
             return std::nullopt;
         }
         chosen.format = *named;
@@ -48,9 +49,10 @@ std::optional<OutputFormat> chooseOutputFormat(const char* command, const std::s
 
 bool checkOutputFormat(const char* command, const std::string& output, const OutputFormat& chosen,
                        int sampleRate, int channels) {
-    const Result<void> ok = checkWriterConfig(
-        {.format = chosen.format, .sampleFormat = chosen.sampleFormat, .sampleRate = sampleRate,
-         .channels = channels});
+    const Result<void> ok = checkWriterConfig({.format = chosen.format,
+                                               .sampleFormat = chosen.sampleFormat,
+                                               .sampleRate = sampleRate,
+                                               .channels = channels});
     if (ok) return true;
     fail(kExitUsage, command, "-o %s: %s", output.c_str(), ok.error().message.c_str());
     return false;

@@ -64,9 +64,10 @@ nlohmann::json listLv2(bool details, bool wide) {
                 "uri");
     for (const lv2::Lv2PluginInfo& p : infos) {
         const std::string audio = std::to_string(p.ports.audioIn) + "/" + std::to_string(p.ports.audioOut);
-        std::printf("%-11s %-7s %-5s %-6zu %-8s %-24.24s %s\n", p.generator ? "generator" : lv2::toString(p.kind),
-                    audio.c_str(), p.ports.midiIn ? "in" : "-", p.params.size(),
-                    p.latencyPort >= 0 ? "reported" : "-", p.name.c_str(), fitUri(p.id, wide).c_str());
+        std::printf("%-11s %-7s %-5s %-6zu %-8s %-24.24s %s\n",
+                    p.generator ? "generator" : lv2::toString(p.kind), audio.c_str(),
+                    p.ports.midiIn ? "in" : "-", p.params.size(), p.latencyPort >= 0 ? "reported" : "-",
+                    p.name.c_str(), fitUri(p.id, wide).c_str());
         if (!p.supported) std::printf("%12sunsupported: %s\n", "", p.unsupportedReason.c_str());
         nlohmann::json params = nlohmann::json::array();
         for (const lv2::Lv2Param& q : p.params) {
@@ -120,10 +121,12 @@ int runList(const ListArgs& args) {
     std::printf("%-*s %-12s %-8s %-20s %s\n", idWidth, "id", "kind", "version", "name", "from");
     for (const plugins::PluginInfo& p : list)
         std::printf("%-*s %-12s %-8s %-20.20s %s\n", idWidth, fitUri(p.id, args.wide, kIdColumnMax).c_str(),
-                    plugins::toString(p.kind), p.version.c_str(), p.name.c_str(), fromText(p.path, args.wide).c_str());
+                    plugins::toString(p.kind), p.version.c_str(), p.name.c_str(),
+                    fromText(p.path, args.wide).c_str());
     for (const plugins::PluginInfo& p : registry.shadowed())
-        std::printf("%-*s %-12s %-8s %-20.20s %s (shadowed)\n", idWidth, fitUri(p.id, args.wide, kIdColumnMax).c_str(),
-                    plugins::toString(p.kind), p.version.c_str(), p.name.c_str(), fromText(p.path, args.wide).c_str());
+        std::printf("%-*s %-12s %-8s %-20.20s %s (shadowed)\n", idWidth,
+                    fitUri(p.id, args.wide, kIdColumnMax).c_str(), plugins::toString(p.kind),
+                    p.version.c_str(), p.name.c_str(), fromText(p.path, args.wide).c_str());
     for (const plugins::ScanProblem& problem : registry.problems())
         std::fprintf(stderr, "segue plugin list: %s\n", problem.message.c_str());
     std::printf("search path:");

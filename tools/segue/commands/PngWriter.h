@@ -24,8 +24,8 @@ struct RgbImage {
 
     RgbImage() = default;
     RgbImage(int w, int h, Rgb fill = {});
-    void set(int x, int y, Rgb colour);   // ignores points outside the image
-    Rgb at(int x, int y) const;           // {0,0,0} outside
+    void set(int x, int y, Rgb colour); // ignores points outside the image
+    Rgb at(int x, int y) const;         // {0,0,0} outside
     // Mixes `colour` into (x, y) with coverage 0..255 (anti-aliased text).
     void blend(int x, int y, Rgb colour, int coverage);
     void fillRect(int x, int y, int w, int h, Rgb colour);

@@ -38,7 +38,8 @@ struct RenderArgs {
 };
 
 int runRender(const RenderArgs& args) {
-    const std::optional<OutputFormat> chosen = chooseOutputFormat("render", args.output, args.format, args.bits);
+    const std::optional<OutputFormat> chosen =
+        chooseOutputFormat("render", args.output, args.format, args.bits);
     if (!chosen) return kExitUsage;
     const std::optional<FileFormat> format = chosen->format;
     const std::optional<SampleFormat> sampleFormat = chosen->sampleFormat;
@@ -53,7 +54,8 @@ int runRender(const RenderArgs& args) {
                              .command = "render"};
     auto scene = loadScene(args.scene, overrides);
     if (!scene) return kExitRuntime;
-    if (!checkOutputFormat("render", args.output, *chosen, scene->desc.sampleRate, scene->desc.outputChannels))
+    if (!checkOutputFormat("render", args.output, *chosen, scene->desc.sampleRate,
+                           scene->desc.outputChannels))
         return kExitUsage;
     JsonOutput json("render", args.summaryJson);
 
@@ -186,12 +188,14 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("-o,--output", args->output,
                     "Output file: .wav .flac .aiff .caf .w64 .rf64 .au .ogg .opus .mp3")
         ->required();
-    cmd->add_option("--seconds", args->seconds, "Length (> 0); default: the scene's duration_s, else until silence")
+    cmd->add_option("--seconds", args->seconds,
+                    "Length (> 0); default: the scene's duration_s, else until silence")
         ->check(positiveSeconds());
     cmd->add_option("--sample-rate", args->sampleRate, "Override the scene's sample rate (8000..192000)");
     cmd->add_option("--block-size", args->blockFrames, "Frames per render block (1..8192)");
-    cmd->add_option("--format", args->format,
-                    "wav | flac | aiff | caf | w64 | rf64 | au | ogg | opus | mp3 (default: from the extension)");
+    cmd->add_option(
+        "--format", args->format,
+        "wav | flac | aiff | caf | w64 | rf64 | au | ogg | opus | mp3 (default: from the extension)");
     cmd->add_option("--bits", args->bits, "16 | 24 | 32f for PCM formats (default 16, TPDF-dithered)");
     cmd->add_option("--interpolation", args->interpolation, "linear | cubic | sinc (default: the scene's)")
         ->check(CLI::IsMember(std::vector<std::string>{"linear", "cubic", "sinc"}));

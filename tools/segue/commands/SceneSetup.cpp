@@ -30,8 +30,8 @@ std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverr
     if (overrides.noStreaming) config.streamThresholdFrames = INT64_MAX;
     if (!overrides.interpolation.empty() &&
         !parseInterpolationTier(overrides.interpolation.c_str(), config.interpolation)) {
-        fail(kExitUsage, overrides.command.c_str(), "--interpolation: expected linear, cubic or sinc, found '%s'",
-             overrides.interpolation.c_str());
+        fail(kExitUsage, overrides.command.c_str(),
+             "--interpolation: expected linear, cubic or sinc, found '%s'", overrides.interpolation.c_str());
         return nullptr;
     }
     auto engine = Engine::create(config);
@@ -48,7 +48,8 @@ std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverr
     scene->instance = std::move(*instance);
     if (!overrides.eventsPath.empty()) {
         if (auto attached = music::attachEventScript(scene->instance, overrides.eventsPath); !attached) {
-            fail(kExitRuntime, overrides.command.c_str(), "--events: %s", attached.error().describe().c_str());
+            fail(kExitRuntime, overrides.command.c_str(), "--events: %s",
+                 attached.error().describe().c_str());
             return nullptr;
         }
     }

@@ -23,7 +23,8 @@ std::vector<unsigned> codePoints(const std::string& text) {
             continue;
         }
         unsigned cp = extra == 0 ? c : c & (0x3F >> extra);
-        for (int k = 1; k <= extra; ++k) cp = (cp << 6) | (static_cast<unsigned char>(text[i + size_t(k)]) & 0x3F);
+        for (int k = 1; k <= extra; ++k)
+            cp = (cp << 6) | (static_cast<unsigned char>(text[i + size_t(k)]) & 0x3F);
         out.push_back(cp);
         i += size_t(extra) + 1;
     }
@@ -52,7 +53,9 @@ TextRenderer::~TextRenderer() {
     if (m_impl->library) FT_Done_FreeType(m_impl->library);
 }
 
-bool TextRenderer::available() const { return m_impl->face != nullptr; }
+bool TextRenderer::available() const {
+    return m_impl->face != nullptr;
+}
 
 int TextRenderer::width(const std::string& text) {
     if (!available()) return 0;

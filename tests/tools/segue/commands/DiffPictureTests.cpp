@@ -42,10 +42,12 @@ TEST_CASE("diff picture: dBFS rows, the tolerance line and the worst frame, one 
     DecodedAudio b = a;
     // Channel 1: B - A = 1e-4 (-80 dBFS) everywhere. Channel 2: a 0.1 (-20 dBFS) click at frame 30000,
     // the worst frame.
-    for (int64_t f = 0; f < frames; ++f) b.samples[size_t(f * 2)] += 1e-4f;
+    for (int64_t f = 0; f < frames; ++f)
+        b.samples[size_t(f * 2)] += 1e-4f;
     b.samples[size_t(30000 * 2 + 1)] += 0.1f;
     const std::string path = dir + "/diff.png";
-    REQUIRE(writeDifferencePicture(path, a, b, {.nameA = "a.wav", .nameB = "b.wav", .maxAbsTolerance = 1e-3}).ok());
+    REQUIRE(writeDifferencePicture(path, a, b, {.nameA = "a.wav", .nameB = "b.wav", .maxAbsTolerance = 1e-3})
+                .ok());
 
     const Result<RgbImage> read = readPng(path);
     REQUIRE(read.ok());
@@ -85,7 +87,8 @@ TEST_CASE("diff picture: dBFS rows, the tolerance line and the worst frame, one 
     for (const int x : {markerX - 3, markerX + 3})
         CHECK(image.at(x, layout.levelTop(1) + 5) != DiffPictureColours::kMarker);
     int markerColumns = 0;
-    for (int x = DiffPictureLayout::kPlotLeft; x < DiffPictureLayout::kPlotLeft + DiffPictureLayout::kPlotWidth; ++x)
+    for (int x = DiffPictureLayout::kPlotLeft;
+         x < DiffPictureLayout::kPlotLeft + DiffPictureLayout::kPlotWidth; ++x)
         markerColumns += image.at(x, layout.levelTop(1) + 5) == DiffPictureColours::kMarker ? 1 : 0;
     CHECK(markerColumns == 1);
 
