@@ -16,7 +16,8 @@
 #
 # On a failed comparison the test also writes, next to its output (golden-out/<name>.flac):
 #   <name>.diff.wav  the difference (output - golden), 32-bit float
-#   <name>.diff.png  waveform and spectrogram of the golden, the output and their difference
+#   <name>.diff.png  the golden and the output, |output - golden| in dBFS per channel with the tolerance
+#                    line and the worst frame, spectrograms (docs/cli.md)
 #
 # Works in Segue's own build (the `segue` target) and from the installed package (find_package(Segue):
 # the imported Segue::cli). Set SEGUE_EXECUTABLE to use another `segue` program.
