@@ -102,6 +102,9 @@ for ext in ("ogg", "opus", "mp3"):
     rms = json.loads(run("info", "--json", "-", f"ok.{ext}")[1])["rms_dbfs"]
     check(f"ok.{ext} RMS within 1 dB of the WAV's ({wav_rms:.2f} dBFS)", abs(rms - wav_rms) < 1.0, f"  got {rms}")
 
+for ext in ("ogg", "opus", "mp3"):
+    run("render", "ok.json", "-o", f"again.{ext}")
+    check(f"ok.{ext} is bit-identical from run to run", open(f"ok.{ext}", "rb").read() == open(f"again.{ext}", "rb").read())
 expect(2, r"^segue render: .*does not write \.xyz", "render", "ok.json", "-o", "x.xyz", where="stderr")
 expect(2, r"no extension", "render", "ok.json", "-o", "noext")
 expect(0, r"rendered +noext", "render", "ok.json", "-o", "noext", "--format", "wav")

@@ -4,12 +4,14 @@
 // libsndfile is only handed integers that are already final: 16-bit output is dithered (seeded TPDF,
 // see TpdfDither.h), rounded and clipped here; 24-bit output is rounded and clipped here and passed as the
 // top 24 bits of an int. Float output is written as is. So the bytes of a render depend only on its
-// samples and the dither seed. Lossy formats are handed float samples and encoded by libsndfile's codecs.
+// samples and the dither seed. Lossy formats are handed float samples and encoded by libsndfile's codecs;
+// Ogg files get a fixed stream serial number (OggSerial.h), so they too are bit-identical from run to run.
 //
 // Threads: [control]. One writer is used by one thread.
 
 #include "segue/core/AudioFile.h"
 
+#include "io/OggSerial.h"
 #include "io/SndfileSupport.h"
 #include "io/TpdfDither.h"
 
@@ -26,6 +28,7 @@ namespace {
 
 constexpr int64_t chunkFramesMax = 4096;
 constexpr int flacMaxChannels = 8;
+constexpr uint32_t kOggSerial = 0x75676553; // "Segu", little-endian
 
 struct FormatEntry {
     FileFormat format;
@@ -168,6 +171,9 @@ public:
         const int result = m_handle.close();
         if (result != SF_ERR_NO_ERROR)
             return makeError(ErrorCode::WriteFailed, m_path + ": closing failed: " + sf_error_number(result));
+        // libsndfile picks a random Ogg serial number: a fixed one keeps renders bit-identical.
+        if (m_config.format == FileFormat::OggVorbis || m_config.format == FileFormat::OggOpus)
+            return io::setOggSerial(m_path, kOggSerial);
         return {};
     }
 

@@ -264,6 +264,11 @@ TEST_CASE("lossy formats encode a sine that decodes to the same level and length
         const SignalStats stats =
             measureSignal(decoded.samples.data(), decoded.info.frames, 2, decoded.info.sampleRate);
         CHECK(std::fabs(stats.rmsDbfs - (-9.0309)) < 0.5);
+        // Bit-identical from run to run (Ogg: the writer fixes libsndfile's random stream serial number).
+        const std::string again = dir + "/again." + toString(format);
+        writeFile(again, {.format = format, .sampleFormat = SampleFormat::Float32, .sampleRate = 48000},
+                  samples);
+        CHECK(readAllBytes(path) == readAllBytes(again));
     }
 }
 
