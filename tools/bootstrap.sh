@@ -18,6 +18,7 @@ packages=(
   libasound2-plugins alsa-utils
   libasound2-dev libjack-jackd2-dev  # the CLI quiets ALSA's and JACK's messages (segue devices/play)
   libpng-dev libfreetype-dev fonts-dejavu-core libkissfft-dev  # segue compare --diff-png: PNG, labels, FFT
+  libmp3lame-dev                 # pkg-config --static segue: libsndfile's sndfile.pc lists -lmp3lame
   libopenal-dev   # optional: OpenAL Soft as the reference point of `segue bench mixer`
 )
 
