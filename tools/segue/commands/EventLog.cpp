@@ -77,7 +77,7 @@ const char* partName(music::BankPart part) {
 }
 
 // The object's members without its braces, to follow "frame" and "time_s" on the line.
-std::string members(const nlohmann::json& object) {
+std::string members(const nlohmann::ordered_json& object) {
     const std::string text = object.dump();
     return text.size() > 2 ? text.substr(1, text.size() - 2) : std::string();
 }
@@ -108,7 +108,7 @@ EventLog::~EventLog() {
 
 void EventLog::drainEngine(std::vector<Line>& lines) {
     for (const EngineEvent& e : m_scene.engine->takeEvents()) {
-        nlohmann::json j = {{"source", "engine"}, {"type", engineEventName(e.type)}};
+        nlohmann::ordered_json j = {{"source", "engine"}, {"type", engineEventName(e.type)}};
         if (e.voice.valid()) j["voice"] = e.voice.id;
         if (e.type == EngineEventType::QueueOverflow) j["commands"] = e.count;
         if (e.type == EngineEventType::StreamStarved) j["frames"] = e.count;
@@ -125,7 +125,7 @@ void EventLog::drainMusic(std::vector<Line>& lines) {
     if (!engine) return;
     const music::Score& score = engine->score();
     for (const music::MusicEvent& e : engine->takeEvents()) {
-        nlohmann::json j = {{"source", "music"}, {"type", music::toString(e.type)}};
+        nlohmann::ordered_json j = {{"source", "music"}, {"type", music::toString(e.type)}};
         switch (e.type) {
         case music::MusicEventType::Beat:
         case music::MusicEventType::Bar:
@@ -182,7 +182,7 @@ void EventLog::drainBanks(std::vector<Line>& lines) {
     const music::BankSet& set = banks->set();
     for (const music::BankPlay& p : banks->plays()) {
         const music::BankDesc& bank = set.banks[size_t(p.bank)];
-        nlohmann::json j = {{"source", "banks"},        {"type", "bank_play"},
+        nlohmann::ordered_json j = {{"source", "banks"},        {"type", "bank_play"},
                             {"bank", bank.id},          {"emitter", p.emitter},
                             {"part", partName(p.part)}, {"request_frame", p.requestFrame}};
         if (p.variation >= 0) {
@@ -206,7 +206,7 @@ void EventLog::drainBanks(std::vector<Line>& lines) {
             const int64_t added = counts[r] - m_bankDrops[b][size_t(r)];
             if (added <= 0) continue;
             m_bankDrops[b][size_t(r)] = counts[r];
-            const nlohmann::json j = {{"source", "banks"},
+            const nlohmann::ordered_json j = {{"source", "banks"},
                                       {"type", "bank_drop"},
                                       {"bank", set.banks[b].id},
                                       {"reason", reasons[r]},
