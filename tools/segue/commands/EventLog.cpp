@@ -183,8 +183,8 @@ void EventLog::drainBanks(std::vector<Line>& lines) {
     for (const music::BankPlay& p : banks->plays()) {
         const music::BankDesc& bank = set.banks[size_t(p.bank)];
         nlohmann::ordered_json j = {{"source", "banks"},        {"type", "bank_play"},
-                            {"bank", bank.id},          {"emitter", p.emitter},
-                            {"part", partName(p.part)}, {"request_frame", p.requestFrame}};
+                                    {"bank", bank.id},          {"emitter", p.emitter},
+                                    {"part", partName(p.part)}, {"request_frame", p.requestFrame}};
         if (p.variation >= 0) {
             j["variation"] = p.variation;
             j["sound"] = bank.variations[size_t(p.variation)].sound.id;
@@ -207,10 +207,10 @@ void EventLog::drainBanks(std::vector<Line>& lines) {
             if (added <= 0) continue;
             m_bankDrops[b][size_t(r)] = counts[r];
             const nlohmann::ordered_json j = {{"source", "banks"},
-                                      {"type", "bank_drop"},
-                                      {"bank", set.banks[b].id},
-                                      {"reason", reasons[r]},
-                                      {"count", added}};
+                                              {"type", "bank_drop"},
+                                              {"bank", set.banks[b].id},
+                                              {"reason", reasons[r]},
+                                              {"count", added}};
             lines.push_back({now, members(j)});
         }
     }
