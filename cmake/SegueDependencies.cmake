@@ -6,10 +6,26 @@ find_package(Threads REQUIRED)
 # libsndfile, PortAudio, Rubber Band and libebur128 ship pkg-config files only.
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(PORTAUDIO REQUIRED IMPORTED_TARGET portaudio-2.0)
-pkg_check_modules(RUBBERBAND REQUIRED IMPORTED_TARGET rubberband)
+set(SEGUE_HAVE_RUBBERBAND OFF)
+if(SEGUE_WITH_RUBBERBAND)
+  pkg_check_modules(RUBBERBAND REQUIRED IMPORTED_TARGET rubberband)
+  set(SEGUE_HAVE_RUBBERBAND ON)
+endif()
+message(STATUS "Segue: loops stretched by Rubber Band: ${SEGUE_HAVE_RUBBERBAND} (OFF: varispeed)")
 pkg_check_modules(EBUR128 REQUIRED IMPORTED_TARGET libebur128)
 # LV2 hosting (plugins/lv2): lilv (Debian liblilv-dev) and the LV2 headers (lv2-dev).
 pkg_check_modules(LILV REQUIRED IMPORTED_TARGET lilv-0)
+
+# The CLI quiets ALSA's and JACK's messages on machines without sound hardware (PortAudio's back ends;
+# Debian libasound2-dev and libjack-jackd2-dev, both pulled in by portaudio19-dev). PNG pictures of
+# `segue compare --diff-png` are written through libpng (libpng-dev).
+pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
+pkg_check_modules(JACK REQUIRED IMPORTED_TARGET jack)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# Its labels through FreeType (libfreetype-dev) in DejaVu Sans (fonts-dejavu-core, read at run time), its
+# spectrograms through kissfft (libkissfft-dev).
+pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
+pkg_check_modules(KISSFFT REQUIRED IMPORTED_TARGET kissfft-float)
 
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)

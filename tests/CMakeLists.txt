@@ -12,6 +12,11 @@ catch_discover_tests(segue_core_tests PROPERTIES LABELS "unit")
 # The other modules' tests, each in a binary of its own (tests/<module>/...).
 foreach(module music plugins)
   file(GLOB_RECURSE module_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(module STREQUAL "music" AND NOT SEGUE_HAVE_RUBBERBAND)
+    # Built without Rubber Band: the tests that pin its behaviour (and loop cues' stretched audio) are left
+    # out; VarispeedStretchTests.cpp covers the stretcher that replaces it.
+    list(FILTER module_tests EXCLUDE REGEX "/loops/(LoopStretch|RealtimeLoopStretcher|LoopCue)Tests\\.cpp$")
+  endif()
   if(module_tests AND TARGET segue_${module})
     add_executable(segue_${module}_tests ${module_tests} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
     target_include_directories(segue_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
@@ -60,6 +65,9 @@ catch_discover_tests(segue_rt_tests PROPERTIES LABELS "rt" ENVIRONMENT "HOME=${S
 # Golden-audio tests: the bundled scenes against committed renders (tests/golden/expected/).
 include(SegueGolden)
 file(GLOB SEGUE_GOLDEN_SCENES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/golden/scenes/*.json)
+if(NOT SEGUE_HAVE_RUBBERBAND) # its golden is Rubber Band's stretch
+  list(FILTER SEGUE_GOLDEN_SCENES EXCLUDE REGEX "/acid-loops\\.json$")
+endif()
 foreach(scene ${SEGUE_GOLDEN_SCENES})
   get_filename_component(name ${scene} NAME_WE)
   segue_add_golden_test(NAME ${name} SCENE ${scene}
@@ -74,6 +82,15 @@ segue_add_golden_test(NAME demo SCENE ${PROJECT_SOURCE_DIR}/content/demo.json
 add_test(NAME cli.bad-input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:segue>
   ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.bad-input PROPERTIES LABELS "cli")
+# The conventions of docs/cli.md: output formats, --json FILE|-, snake_case keys, messages, exit statuses,
+# unknown commands, quiet audio back ends, play --null, plugin list widths.
+add_test(NAME cli.conventions COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/conventions_test.py
+  $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-conventions-scratch ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.conventions PROPERTIES LABELS "cli")
+# `segue render --log FILE.jsonl`: the event log against the summary, and at two block sizes.
+add_test(NAME cli.render-log COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_log_test.py
+  $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-render-log-scratch ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.render-log PROPERTIES LABELS "cli")
 
 # Numerical stress (label "stress"): a short form here; -DSEGUE_LONG_TESTS=ON for 10 minutes per pattern.
 file(GLOB SEGUE_STRESS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stress/*.cpp)
@@ -154,6 +171,16 @@ if(TARGET segue_capi)
   target_compile_definitions(segue_capi_tests PRIVATE SEGUE_LONG_TESTS=$<BOOL:${SEGUE_LONG_TESTS}>
     SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   catch_discover_tests(segue_capi_tests PROPERTIES LABELS "unit;capi")
+endif()
+# The CLI's pictures (tools/segue/commands/DiffPicture.cpp), read back through libpng (label "cli").
+if(TARGET segue_cli_pictures)
+  add_executable(segue_tools_tests ${CMAKE_CURRENT_SOURCE_DIR}/tools/segue/commands/DiffPictureTests.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
+  target_include_directories(segue_tools_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(segue_tools_tests PRIVATE segue_cli_pictures Catch2::Catch2WithMain)
+  target_compile_definitions(segue_tools_tests PRIVATE
+    SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  catch_discover_tests(segue_tools_tests PROPERTIES LABELS "unit;cli")
 endif()
 # `segue compare --diff-wav/--diff-png` on a failing comparison: a valid PNG and a WAV of the right length.
 add_test(NAME cli.compare-diff COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_diff_test.py
