@@ -112,8 +112,8 @@ TEST_CASE("PluginRegistry and factories: unknown ids give null", "[plugins][host
     Result<std::shared_ptr<PluginLibrary>> library = PluginLibrary::open(test::testPlugin("latency"));
     REQUIRE(library.ok());
     const segue_plugin_factory* f = (*library)->factory();
-    CHECK(f->get_plugin_count(f) == 2);
-    CHECK(f->get_plugin_descriptor(f, 2) == nullptr);
+    CHECK(f->get_plugin_count(f) == 3); // latency, latency-wrong, latency-fault
+    CHECK(f->get_plugin_descriptor(f, 3) == nullptr);
     CHECK_FALSE(PluginInstance::create(*library, "org.segue.test.nope").ok());
     Result<std::unique_ptr<PluginInstance>> instance =
         PluginInstance::create(*library, "org.segue.test.latency");
