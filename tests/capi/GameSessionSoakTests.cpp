@@ -14,6 +14,7 @@
 #include <malloc.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -301,10 +302,17 @@ void runSession(segue_output output, int cycles, const std::string& label) {
 
 } // namespace
 
+// SEGUE_SOAK_CYCLES=N overrides the count (odd, so the last cycle is a quiet point), for a long run
+// without a rebuild.
+int cycles(int fallback) {
+    const char* text = std::getenv("SEGUE_SOAK_CYCLES");
+    return text ? std::max(7, std::atoi(text) | 1) : fallback;
+}
+
 TEST_CASE("Game session soak: one engine, offline, levels loaded and unloaded", "[capi][soak]") {
-    runSession(SEGUE_OUTPUT_OFFLINE, kOfflineCycles, "offline");
+    runSession(SEGUE_OUTPUT_OFFLINE, cycles(kOfflineCycles), "offline");
 }
 
 TEST_CASE("Game session soak: one engine on the null output (real time)", "[capi][soak]") {
-    runSession(SEGUE_OUTPUT_NULL, kNullCycles, "null");
+    runSession(SEGUE_OUTPUT_NULL, cycles(kNullCycles), "null");
 }

@@ -64,6 +64,10 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
     // latency lines too.
     REQUIRE(engine.setInserts(*music, {std::make_shared<LatencyNode>(37)}).ok());
     REQUIRE(engine.outputLatencyFrames() == 37);
+    auto far = engine.createBus({.name = "far", .gainDb = -140.0});
+    REQUIRE(far.ok());
+    const VoiceGroup groups[2] = {engine.createVoiceGroup(), engine.createVoiceGroup()};
+    BusHandle tempBus{};
 
     std::atomic<bool> running{true};
     std::atomic<long> blocks{0};
@@ -89,7 +93,22 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
                           .loop = LoopMode::Loop,
                           .startFrame = now + int64_t(random() % 2000),
                           .fadeIn = {int64_t(random() % 500), FadeCurve::SCurve}};
+        // Two voice groups (two scene instances): one of them stopped now and then, cancelling its starts
+        // still waiting in the pending heap.
+        params.group = groups[size_t(round % 2)];
         voices.push_back(engine.play(*tone, params));
+        if (round % 70 == 69) engine.stopGroup(groups[0], {64, FadeCurve::Linear});
+        // Voices frozen on a far bus, woken by a full re-decision (one merge) when its gain rises.
+        engine.play(*tone, {.bus = *far, .group = groups[1], .gainDb = -20.0, .loop = LoopMode::Loop});
+        engine.setBusGain(*far, -140.0 + 0.01 * double(round % 50), -1, 0);
+        // A bus created and destroyed: its slot is reused and its voices end when it goes.
+        if (round % 90 == 10) {
+            auto temp = engine.createBus({.name = "temp"});
+            REQUIRE(temp.ok());
+            engine.play(*tone, {.bus = *temp, .loop = LoopMode::Loop});
+            tempBus = *temp;
+        }
+        if (round % 90 == 40) REQUIRE(engine.destroyBus(tempBus).ok());
         if (round % 50 == 0) engine.play(*stem, {.bus = *music, .gainDb = -12.0});
         if (voices.size() > 8) {
             engine.stop(voices[random() % voices.size()], {int64_t(random() % 300), FadeCurve::EqualPower},
