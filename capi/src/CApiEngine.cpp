@@ -113,19 +113,32 @@ void reportDroppedEvents(segue_engine& engine) {
 
 segue_end_reason toCReason(VoiceEndReason reason) {
     switch (reason) {
-    case VoiceEndReason::None: return SEGUE_END_NONE;
-    case VoiceEndReason::Finished: return SEGUE_END_FINISHED;
-    case VoiceEndReason::Stopped: return SEGUE_END_STOPPED;
-    case VoiceEndReason::GroupStopped: return SEGUE_END_SCENE_UNLOADED;
-    case VoiceEndReason::Virtual: return SEGUE_END_VIRTUAL;
-    case VoiceEndReason::BusDestroyed: return SEGUE_END_BUS_DESTROYED;
-    case VoiceEndReason::NoSlot: return SEGUE_END_NO_SLOT;
-    case VoiceEndReason::LoadFailed: return SEGUE_END_LOAD_FAILED;
-    case VoiceEndReason::Late: return SEGUE_END_LATE;
-    case VoiceEndReason::Cancelled: return SEGUE_END_CANCELLED;
-    case VoiceEndReason::UnknownBus: return SEGUE_END_UNKNOWN_BUS;
-    case VoiceEndReason::TooManyVoices: return SEGUE_END_TOO_MANY_VOICES;
-    case VoiceEndReason::Dropped: return SEGUE_END_DROPPED;
+    case VoiceEndReason::None:
+        return SEGUE_END_NONE;
+    case VoiceEndReason::Finished:
+        return SEGUE_END_FINISHED;
+    case VoiceEndReason::Stopped:
+        return SEGUE_END_STOPPED;
+    case VoiceEndReason::GroupStopped:
+        return SEGUE_END_SCENE_UNLOADED;
+    case VoiceEndReason::Virtual:
+        return SEGUE_END_VIRTUAL;
+    case VoiceEndReason::BusDestroyed:
+        return SEGUE_END_BUS_DESTROYED;
+    case VoiceEndReason::NoSlot:
+        return SEGUE_END_NO_SLOT;
+    case VoiceEndReason::LoadFailed:
+        return SEGUE_END_LOAD_FAILED;
+    case VoiceEndReason::Late:
+        return SEGUE_END_LATE;
+    case VoiceEndReason::Cancelled:
+        return SEGUE_END_CANCELLED;
+    case VoiceEndReason::UnknownBus:
+        return SEGUE_END_UNKNOWN_BUS;
+    case VoiceEndReason::TooManyVoices:
+        return SEGUE_END_TOO_MANY_VOICES;
+    case VoiceEndReason::Dropped:
+        return SEGUE_END_DROPPED;
     }
     return SEGUE_END_NONE;
 }
@@ -419,11 +432,13 @@ segue_result segue_engine_get_stats(segue_engine* engine, segue_engine_stats* ou
 segue_result segue_engine_get_usage(segue_engine* engine, segue_engine_usage* out_usage) {
     static const char* const kFunction = "segue_engine_get_usage";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
-        if (out_usage == nullptr) return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": out_usage is NULL");
+        if (out_usage == nullptr)
+            return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": out_usage is NULL");
         if (out_usage->struct_size != sizeof(segue_engine_usage))
-            return fail(SEGUE_ERROR_INVALID_ARGUMENT, std::string(kFunction) + ": out_usage->struct_size: expected " +
-                                                          std::to_string(sizeof(segue_engine_usage)) + ", found " +
-                                                          std::to_string(out_usage->struct_size));
+            return fail(SEGUE_ERROR_INVALID_ARGUMENT,
+                        std::string(kFunction) + ": out_usage->struct_size: expected " +
+                            std::to_string(sizeof(segue_engine_usage)) + ", found " +
+                            std::to_string(out_usage->struct_size));
         const EngineUsage u = e.engine->usage();
         segue_engine_usage out{};
         out.struct_size = sizeof(segue_engine_usage);

@@ -55,13 +55,13 @@ struct segue_engine {
     uint32_t nextSceneId = 1;
     std::map<uint32_t, std::unique_ptr<segue::capi::LoadedScene>> scenes;
     std::vector<segue::capi::PendingUnload> unloads;
-    uint32_t highestVoiceId = 0;             // ids above were never issued (liveness: Engine::voiceLive)
-    std::unordered_set<uint32_t> ownSounds;  // loaded with segue_sound_load
-    std::deque<segue_event> events;          // ready for segue_engine_read_events
-    std::vector<segue_event> heldEvents;     // music events waiting for their frame to be rendered
+    uint32_t highestVoiceId = 0;            // ids above were never issued (liveness: Engine::voiceLive)
+    std::unordered_set<uint32_t> ownSounds; // loaded with segue_sound_load
+    std::deque<segue_event> events;         // ready for segue_engine_read_events
+    std::vector<segue_event> heldEvents;    // music events waiting for their frame to be rendered
     int64_t eventsDropped = 0;
     int64_t droppedUnreported = 0; // dropped since the last SEGUE_EVENT_OVERFLOW was queued
-    int64_t dispatchedUntil = 0; // the frame timelines and music have been sent up to
+    int64_t dispatchedUntil = 0;   // the frame timelines and music have been sent up to
 };
 
 namespace segue::capi {

@@ -57,8 +57,9 @@ segue_result segue_scene_load(segue_engine* engine, const char* path, segue_scen
         // have engine names of their own, so scenes never clash over a bus id.
         // Its time 0 is now: the first frame not yet sent ahead (real time) or rendered (offline).
         const int64_t origin = std::max(e.engine->renderedFrames(), e.dispatchedUntil);
-        auto instance = applyScene(*e.engine, scene->desc,
-                                   ApplyOptions{.busNamePrefix = "scene" + std::to_string(id) + "/", .originFrame = origin});
+        auto instance = applyScene(
+            *e.engine, scene->desc,
+            ApplyOptions{.busNamePrefix = "scene" + std::to_string(id) + "/", .originFrame = origin});
         if (!instance) return fail(kFunction, instance.error());
         scene->instance = std::move(*instance);
         scene->timeline = std::make_unique<SceneTimeline>(scene->desc, scene->instance);
@@ -81,10 +82,12 @@ segue_result segue_scene_unload(segue_engine* engine, segue_scene scene, int64_t
         if (const segue_result r = checkFrame(kFunction, "fade_frames", fade_frames, 0); r != SEGUE_OK)
             return r;
         // Only this scene's voices fade, and its starts already sent ahead (the lookahead) are cancelled.
-        if (!e.engine->stopGroup(loaded->instance.group, Fade{.frames = fade_frames, .curve = FadeCurve::Linear}))
+        if (!e.engine->stopGroup(loaded->instance.group,
+                                 Fade{.frames = fade_frames, .curve = FadeCurve::Linear}))
             return fail(SEGUE_ERROR_CAPACITY_EXCEEDED,
-                        std::string(kFunction) + ": the command queue and its overflow list are full "
-                                                 "(call segue_engine_update more often); the scene stays loaded");
+                        std::string(kFunction) +
+                            ": the command queue and its overflow list are full "
+                            "(call segue_engine_update more often); the scene stays loaded");
         PendingUnload pending;
         pending.freeAtFrame = std::max(e.engine->renderedFrames(), e.dispatchedUntil) + fade_frames +
                               2 * int64_t(e.engine->config().blockFrames);
@@ -148,7 +151,8 @@ segue_result segue_sound_load_async(segue_engine* engine, const char* path, segu
     static const char* const kFunction = "segue_sound_load_async";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
         if (path == nullptr || out_sound == nullptr)
-            return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": path and out_sound must not be NULL");
+            return fail(SEGUE_ERROR_NULL_POINTER,
+                        std::string(kFunction) + ": path and out_sound must not be NULL");
         const SoundHandle sound = e.engine->loadSoundAsync(path, LoadOptions{.stream = StreamMode::Auto});
         e.ownSounds.insert(sound.id);
         out_sound->id = sound.id;
@@ -159,14 +163,21 @@ segue_result segue_sound_load_async(segue_engine* engine, const char* path, segu
 segue_result segue_sound_state_get(segue_engine* engine, segue_sound sound, segue_sound_state* out_state) {
     static const char* const kFunction = "segue_sound_state_get";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
-        if (out_state == nullptr) return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": out_state is NULL");
+        if (out_state == nullptr)
+            return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": out_state is NULL");
         switch (e.engine->soundState(SoundHandle{sound.id})) {
         case SoundState::Unknown:
             return fail(SEGUE_ERROR_INVALID_HANDLE,
                         std::string(kFunction) + ": sound " + std::to_string(sound.id) + " is not loaded");
-        case SoundState::Loading: *out_state = SEGUE_SOUND_LOADING; break;
-        case SoundState::Ready: *out_state = SEGUE_SOUND_READY; break;
-        case SoundState::Failed: *out_state = SEGUE_SOUND_FAILED; break;
+        case SoundState::Loading:
+            *out_state = SEGUE_SOUND_LOADING;
+            break;
+        case SoundState::Ready:
+            *out_state = SEGUE_SOUND_READY;
+            break;
+        case SoundState::Failed:
+            *out_state = SEGUE_SOUND_FAILED;
+            break;
         }
         return succeed();
     });
@@ -178,7 +189,8 @@ segue_result segue_sound_wait(segue_engine* engine, segue_sound sound) {
         if (e.engine->soundState(SoundHandle{sound.id}) == SoundState::Unknown)
             return fail(SEGUE_ERROR_INVALID_HANDLE,
                         std::string(kFunction) + ": sound " + std::to_string(sound.id) + " is not loaded");
-        if (auto done = e.engine->waitForSound(SoundHandle{sound.id}); !done) return fail(kFunction, done.error());
+        if (auto done = e.engine->waitForSound(SoundHandle{sound.id}); !done)
+            return fail(kFunction, done.error());
         return succeed();
     });
 }
@@ -231,13 +243,16 @@ segue_result segue_bus_find(segue_engine* engine, const char* bus_id, segue_bus*
     });
 }
 
-segue_result segue_scene_bus_find(segue_engine* engine, segue_scene scene, const char* bus_id, segue_bus* out_bus) {
+segue_result segue_scene_bus_find(segue_engine* engine, segue_scene scene, const char* bus_id,
+                                  segue_bus* out_bus) {
     static const char* const kFunction = "segue_scene_bus_find";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
         if (bus_id == nullptr || out_bus == nullptr)
-            return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": bus_id and out_bus must not be NULL");
+            return fail(SEGUE_ERROR_NULL_POINTER,
+                        std::string(kFunction) + ": bus_id and out_bus must not be NULL");
         LoadedScene* loaded = nullptr;
-        if (const segue_result found = findScene(e, scene, kFunction, loaded); found != SEGUE_OK) return found;
+        if (const segue_result found = findScene(e, scene, kFunction, loaded); found != SEGUE_OK)
+            return found;
         const auto it = loaded->instance.buses.find(bus_id);
         if (it == loaded->instance.buses.end())
             return fail(SEGUE_ERROR_NOT_FOUND, std::string(kFunction) + ": " + loaded->desc.path +
@@ -291,9 +306,9 @@ segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const seg
                                                           ": params.gain_db: expected -300..24, found " +
                                                           std::to_string(p.gain_db));
         if (!(p.pitch_semitones >= -48.0 && p.pitch_semitones <= 48.0))
-            return fail(SEGUE_ERROR_INVALID_ARGUMENT, std::string(kFunction) +
-                                                          ": params.pitch_semitones: expected -48..48, found " +
-                                                          std::to_string(p.pitch_semitones));
+            return fail(SEGUE_ERROR_INVALID_ARGUMENT,
+                        std::string(kFunction) + ": params.pitch_semitones: expected -48..48, found " +
+                            std::to_string(p.pitch_semitones));
         if (const segue_result r = checkFrame(kFunction, "params.start_frame", p.start_frame, -1);
             r != SEGUE_OK)
             return r;
@@ -307,8 +322,9 @@ segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const seg
                         std::string(kFunction) + ": sound " + std::to_string(sound.id) + " is not loaded");
         if (state == SoundState::Failed) {
             const auto error = e.engine->soundError(SoundHandle{sound.id});
-            return fail(SEGUE_ERROR_INVALID_HANDLE, std::string(kFunction) + ": sound " + std::to_string(sound.id) +
-                                                        " failed to load" + (error ? ": " + error->message : ""));
+            return fail(SEGUE_ERROR_INVALID_HANDLE, std::string(kFunction) + ": sound " +
+                                                        std::to_string(sound.id) + " failed to load" +
+                                                        (error ? ": " + error->message : ""));
         }
         PlayParams play;
         play.bus = BusHandle{p.bus.id};
@@ -322,13 +338,15 @@ segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const seg
         play.whenLate = p.reject_if_late ? LatePlay::Reject : LatePlay::Start;
         if (play.bus.valid() && !e.engine->busExists(play.bus))
             return fail(SEGUE_ERROR_STALE_HANDLE, std::string(kFunction) + ": params.bus " +
-                                                      std::to_string(p.bus.id) + " does not exist (any more)");
+                                                      std::to_string(p.bus.id) +
+                                                      " does not exist (any more)");
         const VoiceHandle voice = e.engine->play(SoundHandle{sound.id}, play);
         if (!voice.valid())
             return fail(SEGUE_ERROR_CAPACITY_EXCEEDED,
-                        std::string(kFunction) + ": no room: the command queue and its overflow list are full, "
-                                                 "every voice id the engine tracks is alive, or no stream slot is "
-                                                 "free (call segue_engine_update more often)");
+                        std::string(kFunction) +
+                            ": no room: the command queue and its overflow list are full, "
+                            "every voice id the engine tracks is alive, or no stream slot is "
+                            "free (call segue_engine_update more often)");
         e.highestVoiceId = std::max(e.highestVoiceId, voice.id);
         out_voice->id = voice.id;
         return succeed();

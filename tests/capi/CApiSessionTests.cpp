@@ -50,7 +50,8 @@ std::string writeLevel(const std::string& tag, int buses = 2) {
     writeWav(dir + "/click.wav", sine(2000.0, 48000, 480), 1, 48000);
     std::string busList = R"({"id": "music", "gain_db": -6.0})";
     for (int i = 1; i < buses; ++i)
-        busList += R"(, {"id": "bus)" + std::to_string(i) + R"(", "inserts": [{"type": "gain", "params": {"gain_db": -3.0}}]})";
+        busList += R"(, {"id": "bus)" + std::to_string(i) +
+                   R"(", "inserts": [{"type": "gain", "params": {"gain_db": -3.0}}]})";
     std::ofstream(dir + "/level.json") << R"({"segue_scene": 1, "sample_rate": 48000, "channels": 2,
   "sounds": [{"id": "loop", "file": "loop.wav"}, {"id": "click", "file": "click.wav"}],
   "buses": [)" << busList << R"(],
@@ -60,7 +61,8 @@ std::string writeLevel(const std::string& tag, int buses = 2) {
 
 int count(const std::vector<segue_event>& events, segue_event_type type, segue_end_reason reason = -1) {
     int n = 0;
-    for (const segue_event& e : events) n += e.type == type && (reason < 0 || e.reason == reason) ? 1 : 0;
+    for (const segue_event& e : events)
+        n += e.type == type && (reason < 0 || e.reason == reason) ? 1 : 0;
     return n;
 }
 
@@ -92,7 +94,8 @@ TEST_CASE("capi session: an 8-bus scene loads and unloads 200 times on one engin
     }
 }
 
-TEST_CASE("capi session: an unload right after load leaves no voice, even with plays sent ahead", "[capi][session]") {
+TEST_CASE("capi session: an unload right after load leaves no voice, even with plays sent ahead",
+          "[capi][session]") {
     // Real time: the null output renders on its own thread and the timeline is sent 200 ms ahead.
     Engine e(SEGUE_OUTPUT_NULL);
     const std::string level = writeLevel("capi-unload");
@@ -155,13 +158,15 @@ TEST_CASE("capi session: voice arguments out of range are refused", "[capi][sess
     segue_voice voice{};
     params.gain_db = 1000.0; // used to play at +inf
     CHECK(segue_voice_play(e.engine, sound, &params, &voice) == SEGUE_ERROR_INVALID_ARGUMENT);
-    CHECK(std::string(segue_last_error()).find("gain_db: expected -300..24, found 1000") != std::string::npos);
+    CHECK(std::string(segue_last_error()).find("gain_db: expected -300..24, found 1000") !=
+          std::string::npos);
     params.gain_db = 0.0;
     params.pitch_semitones = 100.0;
     CHECK(segue_voice_play(e.engine, sound, &params, &voice) == SEGUE_ERROR_INVALID_ARGUMENT);
 }
 
-TEST_CASE("capi session: events beyond event_capacity are reported by SEGUE_EVENT_OVERFLOW", "[capi][session]") {
+TEST_CASE("capi session: events beyond event_capacity are reported by SEGUE_EVENT_OVERFLOW",
+          "[capi][session]") {
     Engine e(SEGUE_OUTPUT_OFFLINE, 8);
     const std::string dir = makeTempDir("capi-overflow");
     writeWav(dir + "/click.wav", sine(2000.0, 48000, 64), 1, 48000);
@@ -174,7 +179,8 @@ TEST_CASE("capi session: events beyond event_capacity are reported by SEGUE_EVEN
     e.render(4096); // 20 starts and 20 ends into a queue of 8
     const auto events = readAll(e.engine);
     int64_t reported = 0;
-    for (const segue_event& ev : events) reported += ev.type == SEGUE_EVENT_OVERFLOW ? ev.count : 0;
+    for (const segue_event& ev : events)
+        reported += ev.type == SEGUE_EVENT_OVERFLOW ? ev.count : 0;
     segue_engine_stats stats{};
     REQUIRE(segue_engine_get_stats(e.engine, &stats) == SEGUE_OK);
     CHECK(stats.events_dropped == 40 - 7);

@@ -88,8 +88,8 @@ int main(int argc, char** argv) {
             auto& group = groups[command.group];
             if (!group) {
                 const auto description = kGroups.find(command.group);
-                group = app.add_subcommand(command.group,
-                                           description != kGroups.end() ? description->second : command.group);
+                group = app.add_subcommand(command.group, description != kGroups.end() ? description->second
+                                                                                       : command.group);
                 group->require_subcommand(1);
             }
             parent = group;

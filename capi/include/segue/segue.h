@@ -199,14 +199,14 @@ SEGUE_API segue_result segue_engine_get_stats(segue_engine* engine, segue_engine
 /* What is in use now. After a scene is unloaded and its fade has rendered, every figure is back where it
  * was before the scene was loaded: a soak checks that, cycle after cycle. */
 typedef struct segue_engine_usage {
-    uint32_t struct_size;   /* set it to sizeof(segue_engine_usage) */
-    int32_t voices;         /* voices alive (waiting for a sound, playing or fading out) */
-    int32_t buses;          /* buses alive, master included */
+    uint32_t struct_size; /* set it to sizeof(segue_engine_usage) */
+    int32_t voices;       /* voices alive (waiting for a sound, playing or fading out) */
+    int32_t buses;        /* buses alive, master included */
     int32_t bus_slots_free;
-    int32_t streams;        /* stream slots open or closing */
-    int32_t sounds;         /* sounds loaded or loading */
-    int32_t nodes;          /* insert nodes in bus chains */
-    int32_t scenes;         /* scenes loaded */
+    int32_t streams;          /* stream slots open or closing */
+    int32_t sounds;           /* sounds loaded or loading */
+    int32_t nodes;            /* insert nodes in bus chains */
+    int32_t scenes;           /* scenes loaded */
     int32_t scenes_unloading; /* unloaded scenes whose buses wait for their fade to render */
     int32_t commands_in_flight;
     int32_t commands_waiting; /* in the overflow list on the game thread */
@@ -221,11 +221,11 @@ SEGUE_API segue_result segue_engine_get_usage(segue_engine* engine, segue_engine
  * plug-in inserts) into the engine, all or nothing: its sounds, buses and effects, its timeline, its music
  * and its banks. The scene is converted to the engine's sample rate. Its timeline, music and banks count
  * from the frame it is loaded at: the first frame not yet rendered (offline) or not yet sent ahead (real
- * time, lookahead_frames later), so nothing of a level loaded mid-game is late. Each loaded scene is an instance of its own: its buses, voices and pending
- * starts belong to it, so any number of scenes may be loaded at once, the same file twice included (bus
- * ids are scoped per instance: segue_scene_bus_find). Errors name the file and the place in it (a JSON
- * pointer): SEGUE_ERROR_FILE_NOT_FOUND, _SCENE_SYNTAX, _SCENE_SCHEMA, ... and nothing of the scene stays
- * loaded. */
+ * time, lookahead_frames later), so nothing of a level loaded mid-game is late. Each loaded scene is an
+ * instance of its own: its buses, voices and pending starts belong to it, so any number of scenes may be
+ * loaded at once, the same file twice included (bus ids are scoped per instance: segue_scene_bus_find).
+ * Errors name the file and the place in it (a JSON pointer): SEGUE_ERROR_FILE_NOT_FOUND, _SCENE_SYNTAX,
+ * _SCENE_SCHEMA, ... and nothing of the scene stays loaded. */
 SEGUE_API segue_result segue_scene_load(segue_engine* engine, const char* path, segue_scene* out_scene);
 /* [control] Unloads a scene: fades out that scene's voices over `fade_frames` (>= 0), cancels its starts
  * already sent ahead for later frames, and drops its timeline, music and banks now; other scenes' voices
@@ -255,7 +255,8 @@ enum {
     SEGUE_SOUND_FAILED = 3 /* segue_sound_wait() returns the error */
 };
 /* [control] Where a sound's load stands; never waits. */
-SEGUE_API segue_result segue_sound_state_get(segue_engine* engine, segue_sound sound, segue_sound_state* out_state);
+SEGUE_API segue_result segue_sound_state_get(segue_engine* engine, segue_sound sound,
+                                             segue_sound_state* out_state);
 /* [control] Waits for a sound's load; returns its error (naming the file) when it failed. */
 SEGUE_API segue_result segue_sound_wait(segue_engine* engine, segue_sound sound);
 /* [control] Frees a sound from segue_sound_load() once no voice plays it. Scene sounds are freed with
@@ -336,7 +337,7 @@ enum {
     SEGUE_EVENT_STINGER_REJECTED = 19,
     SEGUE_EVENT_STATE_CHANGED = 20, /* `name` = the new music state (category) */
     SEGUE_EVENT_MUSIC_STOPPED = 21,
-    SEGUE_EVENT_OVERFLOW = 30, /* `count` events or commands were dropped (a queue was full) */
+    SEGUE_EVENT_OVERFLOW = 30,     /* `count` events or commands were dropped (a queue was full) */
     SEGUE_EVENT_COMMANDS_LATE = 31 /* `count` commands were applied after their frame, at `frame` */
 };
 

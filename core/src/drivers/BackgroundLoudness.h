@@ -24,7 +24,8 @@ namespace segue {
 class BackgroundLoudness {
 public:
     static constexpr int64_t kBatchFrames = 16384;
-    static constexpr uint32_t kBatches = 16; // 2 MB of stereo float: absorbs the meter thread being descheduled
+    static constexpr uint32_t kBatches =
+        16; // 2 MB of stereo float: absorbs the meter thread being descheduled
 
     BackgroundLoudness(int channels, int sampleRate);
     ~BackgroundLoudness(); // finishes if finish() was not called

@@ -49,13 +49,16 @@ float blockPeak(const float* x, int64_t count) {
 
 } // namespace
 
-Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline, const OfflineRenderOptions& options) {
+Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline,
+                                    const OfflineRenderOptions& options) {
     const EngineConfig& config = engine.config();
     const int channels = config.outputChannels;
     const int block = config.blockFrames;
-    const int64_t fixedFrames = options.seconds > 0.0 ? int64_t(std::llround(options.seconds * config.sampleRate)) : -1;
+    const int64_t fixedFrames =
+        options.seconds > 0.0 ? int64_t(std::llround(options.seconds * config.sampleRate)) : -1;
     const int64_t maxFrames = int64_t(std::llround(options.maxSeconds * config.sampleRate));
-    const int64_t silenceFrames = std::max<int64_t>(1, int64_t(std::llround(options.silenceSeconds * config.sampleRate)));
+    const int64_t silenceFrames =
+        std::max<int64_t>(1, int64_t(std::llround(options.silenceSeconds * config.sampleRate)));
     constexpr float kSilence = 1e-6f; // -120 dBFS
 
     const auto started = Clock::now();

@@ -19,19 +19,32 @@ constexpr int kMaxInsertsPerBus = 16;
 
 const char* toString(VoiceEndReason reason) noexcept {
     switch (reason) {
-    case VoiceEndReason::None: return "none";
-    case VoiceEndReason::Finished: return "finished";
-    case VoiceEndReason::Stopped: return "stopped";
-    case VoiceEndReason::GroupStopped: return "group stopped";
-    case VoiceEndReason::Virtual: return "turned virtual";
-    case VoiceEndReason::BusDestroyed: return "bus destroyed";
-    case VoiceEndReason::NoSlot: return "no voice slot";
-    case VoiceEndReason::LoadFailed: return "sound failed to load";
-    case VoiceEndReason::Late: return "sound arrived late";
-    case VoiceEndReason::Cancelled: return "cancelled before it started";
-    case VoiceEndReason::UnknownBus: return "unknown bus";
-    case VoiceEndReason::TooManyVoices: return "too many live voices";
-    case VoiceEndReason::Dropped: return "start command dropped";
+    case VoiceEndReason::None:
+        return "none";
+    case VoiceEndReason::Finished:
+        return "finished";
+    case VoiceEndReason::Stopped:
+        return "stopped";
+    case VoiceEndReason::GroupStopped:
+        return "group stopped";
+    case VoiceEndReason::Virtual:
+        return "turned virtual";
+    case VoiceEndReason::BusDestroyed:
+        return "bus destroyed";
+    case VoiceEndReason::NoSlot:
+        return "no voice slot";
+    case VoiceEndReason::LoadFailed:
+        return "sound failed to load";
+    case VoiceEndReason::Late:
+        return "sound arrived late";
+    case VoiceEndReason::Cancelled:
+        return "cancelled before it started";
+    case VoiceEndReason::UnknownBus:
+        return "unknown bus";
+    case VoiceEndReason::TooManyVoices:
+        return "too many live voices";
+    case VoiceEndReason::Dropped:
+        return "start command dropped";
     }
     return "?";
 }
@@ -340,9 +353,9 @@ MemoryFootprint Engine::memoryFootprint() const {
             int64_t(sizeof(BusRuntime) + bus.buffer.capacity() * sizeof(float) + bus.insertAwake.capacity());
     for (const StreamSlot& slot : m.streamSlots)
         f.streamBytes += int64_t(sizeof(StreamSlot)) + slot.capacityFrames * 2 * 4;
-    f.queueBytes = int64_t((m.commands.capacity() + m.pending.items.size()) * sizeof(Command) +
-                           m.events.capacity() * sizeof(EngineEvent) +
-                           m.endings.capacity() * sizeof(VoiceEndRecord));
+    f.queueBytes =
+        int64_t((m.commands.capacity() + m.pending.items.size()) * sizeof(Command) +
+                m.events.capacity() * sizeof(EngineEvent) + m.endings.capacity() * sizeof(VoiceEndRecord));
     f.scratchBytes = int64_t((m.scratchLeft.size() + m.scratchRight.size() + m.envelope.size() +
                               m.window.size() + m.edgeScratch.size()) *
                              sizeof(float));

@@ -31,7 +31,8 @@ int Engine::Impl::busSlot(BusHandle bus) const noexcept {
 }
 
 std::string Engine::Impl::busLabel(uint32_t slot) const {
-    return slot < buses.size() && buses[slot].live ? "'" + buses[slot].name + "'" : "#" + std::to_string(slot);
+    return slot < buses.size() && buses[slot].live ? "'" + buses[slot].name + "'"
+                                                   : "#" + std::to_string(slot);
 }
 
 BusHandle Engine::masterBus() const noexcept {
@@ -45,7 +46,8 @@ Result<BusHandle> Engine::createBus(const BusDesc& desc) {
     if (findBus(desc.name))
         return makeError(ErrorCode::InvalidArgument, "bus '" + desc.name + "' exists already");
     if (!std::isfinite(desc.gainDb) || desc.gainDb > 24.0)
-        return makeError(ErrorCode::InvalidArgument, "bus '" + desc.name + "': gainDb: expected -inf..24, found " +
+        return makeError(ErrorCode::InvalidArgument, "bus '" + desc.name +
+                                                         "': gainDb: expected -inf..24, found " +
                                                          std::to_string(desc.gainDb));
     const int parent = desc.parent.valid() ? m.busSlot(desc.parent) : 0;
     if (parent < 0) return makeError(ErrorCode::NotFound, "bus '" + desc.name + "': unknown parent");
@@ -142,7 +144,8 @@ Result<void> Engine::setSend(BusHandle from, BusHandle to, double gainDb, SendTa
         return makeError(ErrorCode::InvalidArgument,
                          "setSend: gainDb: expected -inf..24, found " + std::to_string(gainDb));
     auto sends = m.buses[size_t(f)].sends;
-    auto it = std::find_if(sends.begin(), sends.end(), [&](const auto& s) { return s.target == uint32_t(t); });
+    auto it =
+        std::find_if(sends.begin(), sends.end(), [&](const auto& s) { return s.target == uint32_t(t); });
     if (it != sends.end())
         *it = {uint32_t(t), gainDb, tap};
     else
@@ -208,10 +211,10 @@ Result<void> Engine::setInserts(BusHandle bus, std::vector<std::shared_ptr<Node>
                 return makeError(ok.error().code, where + ": " + ok.error().message);
         const int latency = inserts[i]->latencyFrames();
         if (latency < 0 || int64_t(latency) > m.maxLatencyFrames)
-            return makeError(ErrorCode::LimitExceeded,
-                             where + ": reports " + std::to_string(latency) +
-                                 " frames of latency, expected 0.." + std::to_string(m.maxLatencyFrames) +
-                                 " (EngineConfig.maxLatencySeconds)");
+            return makeError(ErrorCode::LimitExceeded, where + ": reports " + std::to_string(latency) +
+                                                           " frames of latency, expected 0.." +
+                                                           std::to_string(m.maxLatencyFrames) +
+                                                           " (EngineConfig.maxLatencySeconds)");
     }
     std::swap(m.buses[size_t(b)].inserts, inserts);
     if (auto published = m.publishPlan(); !published) {

@@ -21,8 +21,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <deque>
 #include <cmath>
+#include <deque>
 #include <map>
 #include <memory>
 #include <string>
@@ -119,7 +119,9 @@ inline uint64_t voiceStep(const VoiceSlot& v) noexcept {
 constexpr uint32_t busHandleId(uint32_t slot, uint32_t generation) noexcept {
     return (generation << 16) | (slot + 1);
 }
-constexpr uint32_t busSlotOf(uint32_t handleId) noexcept { return (handleId & 0xFFFFu) - 1; }
+constexpr uint32_t busSlotOf(uint32_t handleId) noexcept {
+    return (handleId & 0xFFFFu) - 1;
+}
 
 // One bus slot's runtime state, audio thread only (buffers allocated at creation).
 struct BusRuntime {
@@ -221,7 +223,8 @@ template <class F> void PendingHeap::removeIf(F&& drop) noexcept {
         if (!drop(items[i])) items[kept++] = items[i];
     const size_t n = kept;
     size = 0;
-    for (size_t i = 0; i < n; ++i) push(items[i]); // re-heapify in place: items[i] is never overwritten first
+    for (size_t i = 0; i < n; ++i)
+        push(items[i]); // re-heapify in place: items[i] is never overwritten first
 }
 
 enum class BusEventKind : uint8_t { Gain, Mute };
@@ -261,27 +264,29 @@ struct Engine::Impl {
     const EngineConfig config;
     const int channels;
     const int64_t smoothingFrames;
-    const int physicalVoices; // voiceCapacity + a reserve for voices fading out after being stolen
+    const int physicalVoices;  // voiceCapacity + a reserve for voices fading out after being stolen
     const int maxLiveVoiceIds; // physicalVoices + commandQueueCapacity: the room of the end queue
     const int64_t maxLatencyFrames;
 
     // ---- shared between threads ----
-    detail::SpscQueue<detail::Command> commands;        // control -> audio
-    detail::SpscQueue<EngineEvent> events;              // audio -> control, informational (may drop)
-    detail::SpscQueue<detail::VoiceEndRecord> endings;  // audio -> control, never full (see VoiceEndRecord)
-    detail::SpscQueue<detail::RenderPlan*> retired;     // audio -> control
+    detail::SpscQueue<detail::Command> commands;       // control -> audio
+    detail::SpscQueue<EngineEvent> events;             // audio -> control, informational (may drop)
+    detail::SpscQueue<detail::VoiceEndRecord> endings; // audio -> control, never full (see VoiceEndRecord)
+    detail::SpscQueue<detail::RenderPlan*> retired;    // audio -> control
     std::atomic<detail::RenderPlan*> pendingPlan{nullptr};
     std::vector<detail::StreamSlot> streamSlots;
     std::unique_ptr<detail::BusMeterAtomics[]> meters;
     std::atomic<int64_t> renderedFrames{0};
-    std::atomic<uint64_t> appliedCommands{0}; // audio: commands taken off the pending heap (applied or cancelled)
+    std::atomic<uint64_t> appliedCommands{
+        0}; // audio: commands taken off the pending heap (applied or cancelled)
     std::atomic<int> activeVoices{0};
     std::atomic<int> peakVoices{0};
     std::atomic<int64_t> voicesStarted{0}, voicesStolen{0}, voicesRejected{0};
     std::atomic<int64_t> eventsDropped{0}, streamStarvedFrames{0}, planSwaps{0};
     std::atomic<int64_t> faultyNodes{0};
     std::atomic<int64_t> commandsLate{0};
-    std::atomic<int64_t> commandsDropped{0}, commandsDeferred{0}; // control only writes; atomic so stats() is [any]
+    std::atomic<int64_t> commandsDropped{0},
+        commandsDeferred{0}; // control only writes; atomic so stats() is [any]
     std::atomic<int> virtualVoicesNow{0};
     std::atomic<int64_t> virtualVoiceFrames{0};
 
@@ -334,7 +339,7 @@ struct Engine::Impl {
     detail::VoiceIdMap voiceIds;
     int liveVoiceCount = 0; // Playing voices (Stopping ones fade out on reserve slots)
     // block loop (EngineRender.cpp)
-    int64_t frameCursor = 0;         // first frame of the next block
+    int64_t frameCursor = 0; // first frame of the next block
     int currentBlockFrames = 0;
     detail::PendingHeap pending;
     bool blockEventsFull = false; // no room for a mute's fan-out: the rest of the block's commands wait
@@ -363,13 +368,14 @@ struct Engine::Impl {
     std::unique_ptr<detail::Loader> loader; // last: its thread starts when everything else exists
 
     // control helpers
-    bool send(detail::Command command);     // Engine.cpp: false only when dropped (reported)
+    bool send(detail::Command command); // Engine.cpp: false only when dropped (reported)
     void flushOverflow();
     uint64_t inFlight() const noexcept;
     void reportDropped(int64_t count);
     Result<void> publishPlan(); // PlanBuilder.cpp: builds and publishes; on failure nothing changed
     // Sets the plan's latencies and latency lines (RenderPlan.h), reusing the last plan's lines.
-    void compensateLatency(detail::RenderPlan& next, std::map<detail::LatencyKey, std::shared_ptr<detail::LatencyLine>>& lines);
+    void compensateLatency(detail::RenderPlan& next,
+                           std::map<detail::LatencyKey, std::shared_ptr<detail::LatencyLine>>& lines);
     void collectRetired();
     void drainAudioEvents();
     void handleEvent(const EngineEvent& event);

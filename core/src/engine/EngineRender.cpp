@@ -111,7 +111,8 @@ void Engine::Impl::swapPlan() noexcept {
     // Voices whose bus is gone end here: they never leak onto the master or onto the slot's next bus.
     for (size_t i = frozenList.size(); i-- > 0;) {
         const int slot = frozenList[i];
-        if (planBusSlot(voices[size_t(slot)].busId) < 0) endVoice(slot, VoiceEndReason::BusDestroyed, frameCursor);
+        if (planBusSlot(voices[size_t(slot)].busId) < 0)
+            endVoice(slot, VoiceEndReason::BusDestroyed, frameCursor);
     }
     for (size_t i = 0; i < activeList.size(); ++i) {
         const int slot = activeList[i];
@@ -209,9 +210,7 @@ void Engine::Impl::renderBlock(float* out, int frames) noexcept {
 }
 
 namespace {
-template <class... F> struct Overloaded : F... {
-    using F::operator()...;
-};
+template <class... F> struct Overloaded : F... { using F::operator()...; };
 template <class... F> Overloaded(F...) -> Overloaded<F...>;
 } // namespace
 
@@ -273,7 +272,8 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
                     return;
                 }
                 const int64_t rampFrames = ramp(s.rampFrames);
-                blockBusEvents.push_back({offset, uint32_t(slot), BusEventKind::Gain, s.gainLinear, rampFrames});
+                blockBusEvents.push_back(
+                    {offset, uint32_t(slot), BusEventKind::Gain, s.gainLinear, rampFrames});
                 BusRuntime& b = busState[size_t(slot)];
                 b.gainPreviousTarget =
                     now < b.gainRampEndFrame ? std::max(b.gainPreviousTarget, b.gainTarget) : b.gainTarget;
@@ -327,7 +327,8 @@ void Engine::Impl::fanOutMute(int32_t offset, int64_t now) noexcept {
         const double target = silent ? 0.0 : 1.0;
         if (b.muteTarget == target) continue;
         blockBusEvents.push_back({offset, pb.index, BusEventKind::Mute, target, smoothingFrames});
-        b.mutePreviousTarget = now < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
+        b.mutePreviousTarget =
+            now < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
         virtualDirty = virtualDirty || target > b.muteTarget;
         b.muteTarget = target;
         b.muteRampEndFrame = now + smoothingFrames;

@@ -31,8 +31,9 @@ void settle(SoundRecord& record, Result<std::shared_ptr<SoundData>> result, cons
     }
     record.data = std::move(*result);
     if (record.data->streamed && config.streamCapacity == 0) {
-        record.loadError = makeError(ErrorCode::CapacityExceeded,
-                                     record.data->path + ": needs streaming, but EngineConfig.streamCapacity is 0");
+        record.loadError =
+            makeError(ErrorCode::CapacityExceeded,
+                      record.data->path + ": needs streaming, but EngineConfig.streamCapacity is 0");
         record.data.reset();
     }
 }
@@ -49,7 +50,8 @@ SoundState Engine::soundState(SoundHandle sound) {
     auto it = m_impl->sounds.find(sound.id);
     if (it == m_impl->sounds.end()) return SoundState::Unknown;
     if (it->second.loading)
-        if (auto done = m_impl->loader->tryTakeSound(sound.id)) settle(it->second, std::move(*done), m_impl->config);
+        if (auto done = m_impl->loader->tryTakeSound(sound.id))
+            settle(it->second, std::move(*done), m_impl->config);
     if (it->second.loading) return SoundState::Loading;
     return it->second.data ? SoundState::Ready : SoundState::Failed;
 }

@@ -143,7 +143,8 @@ VoiceHandle Engine::play(SoundHandle sound, const PlayParams& params) {
         m.deferredPlays.push_back(DeferredPlay{id, sound.id, group, absolute});
         return VoiceHandle{id};
     }
-    if (const VoiceEndReason refused = m.startPlay(id, group, record, params); refused != VoiceEndReason::None) {
+    if (const VoiceEndReason refused = m.startPlay(id, group, record, params);
+        refused != VoiceEndReason::None) {
         --record.activeVoices;
         m.untrackVoice(id);
         if (refused != VoiceEndReason::Dropped) m.voicesRejected.fetch_add(1, std::memory_order_relaxed);
@@ -176,7 +177,8 @@ bool Engine::stop(VoiceHandle voice, const Fade& fadeOut, int64_t atFrame) {
         m.rejectOnControl(voice.id, VoiceEndReason::Cancelled);
         return true;
     }
-    return m.send(voiceCommand(StopVoice{voice.id, std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
+    return m.send(
+        voiceCommand(StopVoice{voice.id, std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
 }
 
 bool Engine::stopAll(const Fade& fadeOut, int64_t atFrame) {
@@ -243,7 +245,8 @@ bool Engine::stopGroup(VoiceGroup group, const Fade& fadeOut, int64_t atFrame) {
     m.deferredPlays = std::move(kept);
     for (uint32_t id : cancelled)
         m.rejectOnControl(id, VoiceEndReason::Cancelled);
-    return m.send(voiceCommand(StopGroup{group.id, std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
+    return m.send(
+        voiceCommand(StopGroup{group.id, std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
 }
 
 int Engine::groupVoices(VoiceGroup group) const {

@@ -179,9 +179,10 @@ void Loader::beginDecode(DecodeJob job) {
     try {
         sound->storage.assign(size_t(sound->frames + 2 * kGuardFrames) * size_t(channels), 0.0f);
     } catch (const std::bad_alloc&) {
-        return publish(job.soundId, makeError(ErrorCode::LimitExceeded,
-                                              job.path + ": cannot allocate " + std::to_string(sound->frames) +
-                                                  " frames of " + std::to_string(channels) + " channels"));
+        return publish(job.soundId,
+                       makeError(ErrorCode::LimitExceeded, job.path + ": cannot allocate " +
+                                                               std::to_string(sound->frames) + " frames of " +
+                                                               std::to_string(channels) + " channels"));
     }
     m_decoding = Decoding{std::move(job), std::move(*reader), std::move(sound), 0, 0.0f};
 }
@@ -195,10 +196,11 @@ bool Loader::continueDecode() {
         float* dst = sound.storage.data() + size_t(kGuardFrames + d.doneFrames) * size_t(channels);
         auto got = d.reader->read(dst, wanted);
         if (!got || *got == 0) {
-            Error error = !got ? std::move(got).error()
-                               : makeError(ErrorCode::CorruptFile,
-                                           d.job.path + ": the body ends after frame " + std::to_string(d.doneFrames) +
-                                               ", the header declares " + std::to_string(sound.frames) + " frames");
+            Error error =
+                !got ? std::move(got).error()
+                     : makeError(ErrorCode::CorruptFile,
+                                 d.job.path + ": the body ends after frame " + std::to_string(d.doneFrames) +
+                                     ", the header declares " + std::to_string(sound.frames) + " frames");
             const uint32_t id = d.job.soundId;
             m_decoding.reset();
             publish(id, std::move(error));
@@ -256,7 +258,10 @@ bool Loader::fill(ActiveStream& stream) {
             // The voice ran ahead of us (a starved real-time stream): skip to where it plays now.
             stream.written = readFrame;
             stream.filePosition = fileFrameOf(stream.request, readFrame);
-            if (!stream.reader->seek(stream.filePosition)) { stream.ended = true; return wrote; }
+            if (!stream.reader->seek(stream.filePosition)) {
+                stream.ended = true;
+                return wrote;
+            }
         }
         const int64_t space = readFrame + slot.capacityFrames - kStreamHistoryFrames - stream.written;
         if (space <= 0) return wrote;
@@ -265,10 +270,14 @@ bool Loader::fill(ActiveStream& stream) {
             want = std::min(want, stream.request.loopEnd - stream.filePosition);
         auto got = stream.reader->read(m_scratch.data(), want);
         if (!got || *got <= 0) {
-            if (stream.request.loop == LoopMode::Loop && got && stream.filePosition > stream.request.loopStart) {
+            if (stream.request.loop == LoopMode::Loop && got &&
+                stream.filePosition > stream.request.loopStart) {
                 // A loop end past the real end of the file: wrap here.
                 stream.filePosition = stream.request.loopStart;
-                if (!stream.reader->seek(stream.filePosition)) { stream.ended = true; return wrote; }
+                if (!stream.reader->seek(stream.filePosition)) {
+                    stream.ended = true;
+                    return wrote;
+                }
                 continue;
             }
             if (!got) slot.failed.store(true, std::memory_order_relaxed);
@@ -288,7 +297,10 @@ bool Loader::fill(ActiveStream& stream) {
         wrote = true;
         if (stream.request.loop == LoopMode::Loop && stream.filePosition >= stream.request.loopEnd) {
             stream.filePosition = stream.request.loopStart;
-            if (!stream.reader->seek(stream.filePosition)) { stream.ended = true; return wrote; }
+            if (!stream.reader->seek(stream.filePosition)) {
+                stream.ended = true;
+                return wrote;
+            }
         }
     }
 }

@@ -73,7 +73,8 @@ Result<void> Engine::Impl::publishPlan() {
     return {};
 }
 
-void Engine::Impl::compensateLatency(RenderPlan& next, std::map<LatencyKey, std::shared_ptr<LatencyLine>>& lines) {
+void Engine::Impl::compensateLatency(RenderPlan& next,
+                                     std::map<LatencyKey, std::shared_ptr<LatencyLine>>& lines) {
     // Feeders come first in plan order, so a bus's input latency is final when the pass reaches it.
     std::vector<int> inputLatency(buses.size(), 0);
     for (PlanBus& bus : next.order) {
@@ -98,7 +99,8 @@ void Engine::Impl::compensateLatency(RenderPlan& next, std::map<LatencyKey, std:
         return l;
     };
     for (PlanBus& bus : next.order) {
-        bus.voiceDelay = line({LatencyEdge::VoiceInput, bus.id, bus.id, SendTap::PostFader}, bus.inputLatencyFrames);
+        bus.voiceDelay =
+            line({LatencyEdge::VoiceInput, bus.id, bus.id, SendTap::PostFader}, bus.inputLatencyFrames);
         if (bus.parent != kNoBus)
             bus.parentDelay = line({LatencyEdge::Parent, bus.id, id(bus.parent), SendTap::PostFader},
                                    inputLatency[bus.parent] - bus.outputLatencyFrames);
@@ -115,7 +117,8 @@ void Engine::Impl::collectRetired() {
         delete old;
 }
 
-bool Engine::Impl::wouldCycle(uint32_t bus, uint32_t newParent, const std::vector<BusRecord::Send>& sends) const {
+bool Engine::Impl::wouldCycle(uint32_t bus, uint32_t newParent,
+                              const std::vector<BusRecord::Send>& sends) const {
     // Is `bus` reachable from any bus it would feed?
     std::vector<uint32_t> stack;
     if (newParent != kNoBus) stack.push_back(newParent);

@@ -48,10 +48,10 @@ struct PlanBus {
 
 struct RenderPlan {
     uint64_t generation = 0;
-    std::vector<PlanBus> order;  // every bus before its parent and before its send targets
-    std::vector<uint8_t> inPlan; // by bus slot: 1 when the bus is in `order`
+    std::vector<PlanBus> order;   // every bus before its parent and before its send targets
+    std::vector<uint8_t> inPlan;  // by bus slot: 1 when the bus is in `order`
     std::vector<uint32_t> busIds; // by bus slot: the BusHandle id of the bus in it, 0 when none
-    int outputLatencyFrames = 0; // the master's: how late every path reaches the output
+    int outputLatencyFrames = 0;  // the master's: how late every path reaches the output
 };
 
 } // namespace segue::detail

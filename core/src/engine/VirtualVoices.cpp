@@ -17,24 +17,31 @@ using namespace detail;
 
 double Engine::Impl::busAudibility(uint32_t bus, int64_t frame) const noexcept {
     const BusRuntime& b = busState[bus];
-    const double gain = frame < b.gainRampEndFrame ? std::max(b.gainPreviousTarget, b.gainTarget) : b.gainTarget;
-    const double mute = frame < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
+    const double gain =
+        frame < b.gainRampEndFrame ? std::max(b.gainPreviousTarget, b.gainTarget) : b.gainTarget;
+    const double mute =
+        frame < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
     return gain * mute;
 }
 
 namespace {
 // The audibility estimate of a voice whose gain ramp and fade positions are `gain`, `fadeIn`, `fadeOut`.
-double audibilityOf(const VoiceSlot& v, const Ramp& gain, int64_t fadeIn, int64_t fadeOut, double busAudibility) noexcept {
+double audibilityOf(const VoiceSlot& v, const Ramp& gain, int64_t fadeIn, int64_t fadeOut,
+                    double busAudibility) noexcept {
     double g = gain.moving() ? std::max(gain.from, gain.to) : gain.to;
     if (fadeIn < v.fadeInFrames) // where the fade will be at the next grid point
-        g *= fadeGain(v.fadeInCurve, double(std::min(v.fadeInFrames, fadeIn + kVirtualGridFrames)) / double(v.fadeInFrames));
-    if (v.state == VoiceState::Stopping) g *= fadeGain(v.fadeOutCurve, 1.0 - double(fadeOut) / double(v.fadeOutFrames));
+        g *= fadeGain(v.fadeInCurve,
+                      double(std::min(v.fadeInFrames, fadeIn + kVirtualGridFrames)) / double(v.fadeInFrames));
+    if (v.state == VoiceState::Stopping)
+        g *= fadeGain(v.fadeOutCurve, 1.0 - double(fadeOut) / double(v.fadeOutFrames));
     return g * double(v.sound->peak) * busAudibility;
 }
 } // namespace
 
 double Engine::Impl::voiceAudibility(const VoiceSlot& v, int64_t frame) const noexcept {
-    if (!v.frozen) return audibilityOf(v, v.gainLinear, v.fadeInPosition, v.fadeOutPosition, busAudibilityCache[v.busIndex]);
+    if (!v.frozen)
+        return audibilityOf(v, v.gainLinear, v.fadeInPosition, v.fadeOutPosition,
+                            busAudibilityCache[v.busIndex]);
     // A frozen voice as it would be at `frame` (what thawing it would give), without thawing it.
     const int64_t elapsed = std::max<int64_t>(0, frame - v.frozenFrame);
     Ramp gain = v.gainLinear;
@@ -56,7 +63,8 @@ void Engine::Impl::freezeVoice(int slot, int64_t frame) noexcept {
     }
     v.frozenEndFrame = end;
     int64_t deadline = end < 0 ? INT64_MAX : end;
-    if (v.fadeInPosition < v.fadeInFrames) deadline = std::min(deadline, frame + v.fadeInFrames - v.fadeInPosition);
+    if (v.fadeInPosition < v.fadeInFrames)
+        deadline = std::min(deadline, frame + v.fadeInFrames - v.fadeInPosition);
     if (v.gainLinear.moving()) deadline = std::min(deadline, frame + v.gainLinear.remaining());
     v.frozenDeadline = deadline;
     nextFrozenDeadline = std::min(nextFrozenDeadline, deadline);
@@ -104,7 +112,9 @@ void Engine::Impl::thawVoices(int count, int64_t frame) noexcept {
         if (advanceFrozen(slot, frame)) thawScratch[size_t(kept++)] = slot;
     }
     if (kept == 0) return;
-    const auto byStart = [&](int a, int b) { return voices[size_t(a)].startOrder < voices[size_t(b)].startOrder; };
+    const auto byStart = [&](int a, int b) {
+        return voices[size_t(a)].startOrder < voices[size_t(b)].startOrder;
+    };
     std::sort(thawScratch.begin(), thawScratch.begin() + kept, byStart);
     // One merge of two lists sorted by start order, instead of one insertion (and shift) per voice.
     compactActive();
@@ -137,7 +147,8 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
     for (size_t i = plan->order.size(); i-- > 0;) {
         const PlanBus& pb = plan->order[i];
         const BusRuntime& b = busState[pb.index];
-        const double mute = frame < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
+        const double mute =
+            frame < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
         const double own = busAudibility(pb.index, frame);
         double out = pb.parent == kNoBus ? own : own * busAudibilityCache[pb.parent];
         for (const PlanSend& send : pb.sends)
@@ -166,14 +177,15 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
     for (const int slot : activeList)
         if (slot >= 0) rank(slot);
     if (all)
-        for (const int slot : frozenList) rank(slot);
+        for (const int slot : frozenList)
+            rank(slot);
     // The budget keeps the highest priorities, then the loudest, then the earliest started (a strict
     // order: the kept set does not depend on the order of the candidates).
     size_t keep = budgetRanking.size();
     if (config.realVoiceBudget > 0 && budgetRanking.size() > size_t(config.realVoiceBudget)) {
         keep = size_t(config.realVoiceBudget);
-        std::nth_element(budgetRanking.begin(), budgetRanking.begin() + std::ptrdiff_t(keep), budgetRanking.end(),
-                         [&](int x, int y) {
+        std::nth_element(budgetRanking.begin(), budgetRanking.begin() + std::ptrdiff_t(keep),
+                         budgetRanking.end(), [&](int x, int y) {
                              const VoiceSlot& a = voices[size_t(x)];
                              const VoiceSlot& b = voices[size_t(y)];
                              if (a.priority != b.priority) return a.priority > b.priority;
@@ -182,7 +194,8 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
                          });
     }
     // Mark: 1 = real, 2 = over budget, 0 = below the threshold.
-    for (size_t i = 0; i < budgetRanking.size(); ++i) voices[size_t(budgetRanking[i])].wantReal = i < keep ? 1 : 2;
+    for (size_t i = 0; i < budgetRanking.size(); ++i)
+        voices[size_t(budgetRanking[i])].wantReal = i < keep ? 1 : 2;
     if (all) {
         int count = 0;
         for (const int slot : frozenList)
@@ -201,8 +214,10 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
                 }
                 // Back from the budget: fade in. Back from inaudible: the gain or mute ramp that made it
                 // audible again starts at this frame and is the fade.
-                if (v.virtualByBudget || v.goingVirtual) v.virtualGain.retarget(1.0, kVirtualFadeFrames);
-                else v.virtualGain = Ramp::settled(1.0);
+                if (v.virtualByBudget || v.goingVirtual)
+                    v.virtualGain.retarget(1.0, kVirtualFadeFrames);
+                else
+                    v.virtualGain = Ramp::settled(1.0);
                 v.isVirtual = false;
                 v.goingVirtual = false;
                 v.virtualByBudget = false;
@@ -224,13 +239,14 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
             }
         }
         // A virtual voice whose step is steady and that reads no stream leaves the block loop.
-        if (v.isVirtual && !v.goingVirtual && v.streamSlot < 0 && !v.stepStale && !v.pitchSemitones.moving() &&
-            !v.virtualGain.moving() && v.whenVirtual != VirtualMode::Restart)
+        if (v.isVirtual && !v.goingVirtual && v.streamSlot < 0 && !v.stepStale &&
+            !v.pitchSemitones.moving() && !v.virtualGain.moving() && v.whenVirtual != VirtualMode::Restart)
             freezeVoice(slot, frame); // leaves a hole at activeList[i]
     }
     compactActive();
     virtualCount = int(frozenList.size());
-    for (const int slot : activeList) virtualCount += voices[size_t(slot)].isVirtual ? 1 : 0;
+    for (const int slot : activeList)
+        virtualCount += voices[size_t(slot)].isVirtual ? 1 : 0;
 }
 
 } // namespace segue

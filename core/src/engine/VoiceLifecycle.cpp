@@ -11,7 +11,8 @@ namespace segue {
 
 using namespace detail;
 
-void Engine::Impl::reportEnd(uint32_t voiceId, EngineEventType type, VoiceEndReason why, int64_t frame) noexcept {
+void Engine::Impl::reportEnd(uint32_t voiceId, EngineEventType type, VoiceEndReason why,
+                             int64_t frame) noexcept {
     // The queue has room for every voice id the control thread tracks: this push cannot fail.
     const bool pushed = endings.push(VoiceEndRecord{voiceId, type, why, frame});
     assert(pushed && "the end queue holds every live voice id");
@@ -52,7 +53,8 @@ int Engine::Impl::stealVoice(int64_t frame) noexcept {
         for (const int slot : frozenList)
             consider(slot);
         // A frozen victim is brought to the command's frame (not the block's start) before it fades out.
-        if (victim >= 0 && voices[size_t(victim)].frozen && !thawVoice(victim, frame)) continue; // it ended by then
+        if (victim >= 0 && voices[size_t(victim)].frozen && !thawVoice(victim, frame))
+            continue; // it ended by then
         return victim;
     }
 }

@@ -28,7 +28,8 @@ void panGains(double pan, bool stereoSource, float& left, float& right) noexcept
 
 } // namespace
 
-bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int offset, int frames) noexcept {
+bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int offset,
+                               int frames) noexcept {
     const SoundData& sound = *v.sound;
     const int srcChannels = sound.channels;
     const bool stream = v.streamSlot >= 0;
@@ -78,8 +79,8 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
 
         // Source window for the chunk.
         const KernelExtent extent = kernelExtent(v.tier, step);
-        const int64_t maxChunk = int64_t((Wide)(windowFrames - extent.before - extent.after - 4)
-                                         * kFixedOne / step);
+        const int64_t maxChunk =
+            int64_t((Wide)(windowFrames - extent.before - extent.after - 4) * kFixedOne / step);
         n = std::max<int64_t>(1, std::min(n, maxChunk));
         if (v.virtualGain.moving()) n = std::min(n, v.virtualGain.remaining());
         if (v.isVirtual) {
@@ -116,11 +117,13 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
                         float* dst = w + i * srcChannels;
                         if (t < 0 || t >= streamEnd || t >= available) {
                             if (t >= 0 && t < streamEnd && t >= available) starved = true;
-                            for (int ch = 0; ch < srcChannels; ++ch) dst[ch] = 0.0f;
+                            for (int ch = 0; ch < srcChannels; ++ch)
+                                dst[ch] = 0.0f;
                             continue;
                         }
                         const float* frame = ring->frameAt(t);
-                        for (int ch = 0; ch < srcChannels; ++ch) dst[ch] = frame[ch];
+                        for (int ch = 0; ch < srcChannels; ++ch)
+                            dst[ch] = frame[ch];
                     }
                     if (starved) streamStarvedFrames.fetch_add(n, std::memory_order_relaxed);
                 } else {
@@ -133,7 +136,8 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
                             f = v.loopStart + (r < 0 ? r + length : r);
                         }
                         const float* frame = base + f * srcChannels; // guard zeros cover -kGuardFrames..-1
-                        for (int ch = 0; ch < srcChannels; ++ch) w[i * srcChannels + ch] = frame[ch];
+                        for (int ch = 0; ch < srcChannels; ++ch)
+                            w[i * srcChannels + ch] = frame[ch];
                     }
                 }
                 src = w;
@@ -158,7 +162,8 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
                     if (v.fadeInPosition < v.fadeInFrames)
                         e *= fadeGain(v.fadeInCurve, double(v.fadeInPosition + i) / double(v.fadeInFrames));
                     if (v.state == VoiceState::Stopping)
-                        e *= fadeGain(v.fadeOutCurve, 1.0 - double(v.fadeOutPosition + i + 1) / double(v.fadeOutFrames));
+                        e *= fadeGain(v.fadeOutCurve,
+                                      1.0 - double(v.fadeOutPosition + i + 1) / double(v.fadeOutFrames));
                     if (v.virtualGain.moving()) e *= v.virtualGain.valueAt(i + 1);
                     env[i] = float(e);
                 }
@@ -193,7 +198,6 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
                     dr[i] += sr[i] * (e * panRight);
                 }
             }
-
         }
         v.gainLinear.advance(n);
         v.pan.advance(n);

@@ -119,10 +119,10 @@ public:
         const int channels = m_config.channels;
         // Refuse the whole block before writing any of it: a file with NaN in it would not decode.
         if (const int64_t i = io::firstNonFinite(interleaved, frames * channels); i >= 0)
-            return makeError(ErrorCode::InvalidArgument,
-                             m_path + ": non-finite sample at frame " +
-                                 std::to_string(m_framesWritten + i / channels) + ", channel " +
-                                 std::to_string(i % channels) + " (expected finite samples)");
+            return makeError(ErrorCode::InvalidArgument, m_path + ": non-finite sample at frame " +
+                                                             std::to_string(m_framesWritten + i / channels) +
+                                                             ", channel " + std::to_string(i % channels) +
+                                                             " (expected finite samples)");
 
         for (int64_t doneFrames = 0; doneFrames < frames;) {
             const int64_t chunkFrames = std::min(chunkFramesMax, frames - doneFrames);

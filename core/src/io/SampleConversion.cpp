@@ -47,7 +47,7 @@ void toInt24Scalar(const float* in, int32_t* out, int64_t count) noexcept {
 constexpr int kRoundEven = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;
 
 __attribute__((target("avx2"))) void toInt16Avx2(const float* in, const double* ditherLsb, int16_t* out,
-                                                  int64_t count) noexcept {
+                                                 int64_t count) noexcept {
     const __m256d scale = _mm256_set1_pd(32768.0);
     const __m256d low = _mm256_set1_pd(-32768.0);
     const __m256d high = _mm256_set1_pd(32767.0);

@@ -46,7 +46,8 @@ float branchPeakFrom(const float* x, int64_t n, int64_t count, const float* h, i
 }
 
 #ifdef SEGUE_HAVE_AVX_TRUE_PEAK
-__attribute__((target("avx"))) float branchPeakAvx(const float* x, int64_t count, const float* h, int length) {
+__attribute__((target("avx"))) float branchPeakAvx(const float* x, int64_t count, const float* h,
+                                                   int length) {
     const __m256 absMask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
     __m256 peak8 = _mm256_setzero_ps();
     int64_t n = 0;
@@ -84,7 +85,8 @@ TruePeakMeter::TruePeakMeter(int channels, int sampleRate)
     for (int j = 0; j < kTaps; ++j) {
         const double m = double(j) - double(kTaps - 1) / 2.0;
         double c = 1.0;
-        if (std::fabs(m) > 1e-6) c = std::sin(m * std::numbers::pi / m_factor) / (m * std::numbers::pi / m_factor);
+        if (std::fabs(m) > 1e-6)
+            c = std::sin(m * std::numbers::pi / m_factor) / (m * std::numbers::pi / m_factor);
         c *= 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * j / (kTaps - 1)));
         if (std::fabs(c) <= 1e-6) continue;
         const int branch = j % m_factor;
@@ -111,8 +113,9 @@ void TruePeakMeter::add(const float* interleaved, int64_t frames) {
             }
             float peak = samplePeak;
             for (int f : m_activeBranches)
-                peak = std::max(peak, branchPeak(x, count, m_coefficients.data() + size_t(f) * size_t(m_length),
-                                                 m_length));
+                peak =
+                    std::max(peak, branchPeak(x, count, m_coefficients.data() + size_t(f) * size_t(m_length),
+                                              m_length));
             m_peaks[size_t(c)] = peak;
             std::copy(x + count - past, x + count, h.begin()); // the newest samples become the past
         }

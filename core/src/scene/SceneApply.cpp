@@ -12,7 +12,6 @@
 
 #include "segue/core/Scene.h"
 
-
 #include <filesystem>
 #include <set>
 
@@ -51,19 +50,21 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const A
         if (scene.buses[i].id == "master") continue;
         ++newBuses;
         if (engine.findBus(options.busNamePrefix + scene.buses[i].id))
-            return makeError(ErrorCode::InvalidArgument,
-                             scene.path + ": " + busPointer(scene, i) +
-                                 "/id: expected a bus name not used in the engine yet, found \"" +
-                                 options.busNamePrefix + scene.buses[i].id +
-                                 "\" (it already exists; give each scene instance its own ApplyOptions::busNamePrefix)");
+            return makeError(
+                ErrorCode::InvalidArgument,
+                scene.path + ": " + busPointer(scene, i) +
+                    "/id: expected a bus name not used in the engine yet, found \"" + options.busNamePrefix +
+                    scene.buses[i].id +
+                    "\" (it already exists; give each scene instance its own ApplyOptions::busNamePrefix)");
     }
     const EngineUsage usage = engine.usage();
     if (int64_t(newBuses) > int64_t(usage.busSlotsFree))
-        return makeError(ErrorCode::CapacityExceeded,
-                         scene.path + ": /buses: expected at most " + std::to_string(usage.busSlotsFree) +
-                             " buses (the free slots of EngineConfig::busCapacity, which includes master and the " +
-                             std::to_string(usage.buses - 1) + " buses of other scenes), found " +
-                             std::to_string(newBuses));
+        return makeError(
+            ErrorCode::CapacityExceeded,
+            scene.path + ": /buses: expected at most " + std::to_string(usage.busSlotsFree) +
+                " buses (the free slots of EngineConfig::busCapacity, which includes master and the " +
+                std::to_string(usage.buses - 1) + " buses of other scenes), found " +
+                std::to_string(newBuses));
 
     const NodePrepare prepare{.sampleRate = config.sampleRate,
                               .maxBlockFrames = config.blockFrames,
@@ -141,8 +142,10 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const A
                 ++it;
                 continue;
             }
-            Result<BusHandle> handle = engine.createBus(
-                BusDesc{.name = options.busNamePrefix + bus.id, .parent = parent->second, .gainDb = bus.gainDb, .muted = bus.muted});
+            Result<BusHandle> handle = engine.createBus(BusDesc{.name = options.busNamePrefix + bus.id,
+                                                                .parent = parent->second,
+                                                                .gainDb = bus.gainDb,
+                                                                .muted = bus.muted});
             if (!handle) return fail(busPointer(scene, *it), handle.error());
             instance.buses[bus.id] = *handle;
             created.push_back(*handle);

@@ -9,8 +9,8 @@
 
 #include "nodes/BuiltinNodes.h"
 #include "scene/SceneText.h"
-#include "segue/core/scene/SceneJson.h"
 #include "segue/core/Scene.h"
+#include "segue/core/scene/SceneJson.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,7 +40,7 @@ constexpr double kMaxPitchSemitones = 48.0;
 constexpr double kMinPitchRatio = 1.0 / 16.0;
 constexpr double kMaxPitchRatio = 16.0;
 constexpr int64_t kMaxFrame = int64_t{1} << 53; // beyond this a frame count stops being exact in a double
-constexpr int kMaxInsertsPerBus = 16; // the Engine's limit (Engine::setInserts)
+constexpr int kMaxInsertsPerBus = 16;           // the Engine's limit (Engine::setInserts)
 
 const std::vector<std::string> kInterpolationNames{"linear", "cubic", "sinc"};
 const std::vector<std::string> kStreamNames{"auto", "memory", "stream"};
@@ -614,8 +614,7 @@ void parseSounds(const SceneContext& context, const Json& sounds, const std::str
         for (size_t j = 0; j < desc.sounds.size(); ++j)
             if (desc.sounds[j].id == s.id)
                 context.expected(sound.child("id"), "a unique sound id",
-                                 jsonQuoted(s.id) + " again (first at /sounds/" + std::to_string(j) +
-                                     "/id)");
+                                 jsonQuoted(s.id) + " again (first at /sounds/" + std::to_string(j) + "/id)");
         s.path = resolveSoundPath(sound, sound.requiredString("file", "a path to an audio file"), path);
         s.stream = StreamMode(sound.choice("stream", 0, kStreamNames));
         desc.sounds.push_back(std::move(s));

@@ -53,7 +53,8 @@ void SceneTimeline::sendRampPoints(Engine& engine, int64_t beforeFrame) {
         const int64_t end = ramp.startFrame + ramp.frames;
         while (ramp.nextFrame <= end && ramp.nextFrame < beforeFrame) {
             const double x = double(ramp.nextFrame - ramp.startFrame) / double(ramp.frames);
-            const double value = ramp.nextFrame == end ? ramp.to : rampValue(ramp.curve, ramp.from, ramp.to, x);
+            const double value =
+                ramp.nextFrame == end ? ramp.to : rampValue(ramp.curve, ramp.from, ramp.to, x);
             engine.setInsertParameter(handle, ramp.insert, ramp.parameterId, value, ramp.nextFrame);
             const int64_t grid = (ramp.nextFrame / kParamRampGridFrames + 1) * kParamRampGridFrames;
             ramp.nextFrame = ramp.nextFrame == end ? end + 1 : std::min(grid, end);
@@ -81,10 +82,12 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
             engine.setDefaultVoiceGroup(group);
             engine.setFrameOrigin(origin);
         }
-    } scope{engine, engine.setDefaultVoiceGroup(m_instance->group), engine.setFrameOrigin(m_instance->originFrame)};
+    } scope{engine, engine.setDefaultVoiceGroup(m_instance->group),
+            engine.setFrameOrigin(m_instance->originFrame)};
     untilFrame -= m_instance->originFrame;
     int sent = 0;
-    for (const auto& extension : m_instance->extensions) extension->dispatch(engine, untilFrame);
+    for (const auto& extension : m_instance->extensions)
+        extension->dispatch(engine, untilFrame);
     while (true) {
         const int64_t nextEvent =
             m_next < m_events->size() ? (*m_events)[m_next].frame : std::numeric_limits<int64_t>::max();

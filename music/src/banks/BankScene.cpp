@@ -28,10 +28,12 @@ class BankParser {
 public:
     BankParser(const SceneDesc& scene, const SceneInstance& instance, const Engine& engine,
                const SceneContext& context)
-        : m_scene(scene), m_instance(instance), m_engine(engine), m_context(context), m_rate(scene.sampleRate) {}
+        : m_scene(scene), m_instance(instance), m_engine(engine), m_context(context),
+          m_rate(scene.sampleRate) {}
 
     BankSet parse(const Json& root) {
-        const ObjectView view(m_context, root, "/banks", {"seed", "clock", "groups", "banks", "events", "duration_s"},
+        const ObjectView view(m_context, root, "/banks",
+                              {"seed", "clock", "groups", "banks", "events", "duration_s"},
                               "the banks section");
         BankSet set;
         set.sampleRate = m_rate;
@@ -41,11 +43,13 @@ public:
         if (const Json* groups = view.array("groups", "voice groups")) {
             for (size_t i = 0; i < groups->size(); ++i) {
                 const std::string at = view.child("groups") + "/" + std::to_string(i);
-                const ObjectView g(m_context, (*groups)[i], at, {"id", "max_voices", "steal"}, "a voice group");
+                const ObjectView g(m_context, (*groups)[i], at, {"id", "max_voices", "steal"},
+                                   "a voice group");
                 BankGroup group;
                 group.id = g.requiredString("id", "a group id");
                 for (const auto& other : set.groups)
-                    if (other.id == group.id) m_context.expected(g.child("id"), "a unique group id", "\"" + group.id + "\" again");
+                    if (other.id == group.id)
+                        m_context.expected(g.child("id"), "a unique group id", "\"" + group.id + "\" again");
                 group.maxVoices = int(g.integer("max_voices", 0, 0, 4096));
                 group.steal = StealPolicy(g.choice("steal", 0, kStealNames));
                 set.groups.push_back(group);
@@ -58,16 +62,18 @@ public:
             BankDesc bank = parseBank((*banks)[i], view.child("banks") + "/" + std::to_string(i), set);
             for (const auto& other : set.banks)
                 if (other.id == bank.id)
-                    m_context.expected(view.child("banks") + "/" + std::to_string(i) + "/id", "a unique bank id",
-                                       "\"" + bank.id + "\" again");
+                    m_context.expected(view.child("banks") + "/" + std::to_string(i) + "/id",
+                                       "a unique bank id", "\"" + bank.id + "\" again");
             set.banks.push_back(std::move(bank));
         }
         set.scriptDurationSeconds = view.number("duration_s", 0.0, 0.0, 1e7, "seconds");
         if (const Json* events = view.array("events", "bank triggers")) {
             for (size_t i = 0; i < events->size(); ++i)
-                set.events.push_back(parseEvent((*events)[i], view.child("events") + "/" + std::to_string(i), set));
-            std::stable_sort(set.events.begin(), set.events.end(),
-                             [](const BankScriptEvent& a, const BankScriptEvent& b) { return a.frame < b.frame; });
+                set.events.push_back(
+                    parseEvent((*events)[i], view.child("events") + "/" + std::to_string(i), set));
+            std::stable_sort(
+                set.events.begin(), set.events.end(),
+                [](const BankScriptEvent& a, const BankScriptEvent& b) { return a.frame < b.frame; });
         }
         return set;
     }
@@ -88,14 +94,17 @@ private:
         clock.tempoBpm = v.number("tempo_bpm", 120.0, 1.0, 1000.0, "bpm");
         if (const Json* meter = v.find("meter")) {
             if (!meter->is_array() || meter->size() != 2)
-                m_context.expected(v.child("meter"), "[beats per bar, beat unit]", scene::describeJson(*meter));
-            clock.beatsPerBar = int(scene::integerValue(m_context, (*meter)[0], v.child("meter") + "/0", 1, 64));
+                m_context.expected(v.child("meter"), "[beats per bar, beat unit]",
+                                   scene::describeJson(*meter));
+            clock.beatsPerBar =
+                int(scene::integerValue(m_context, (*meter)[0], v.child("meter") + "/0", 1, 64));
             clock.beatUnit = int(scene::integerValue(m_context, (*meter)[1], v.child("meter") + "/1", 1, 64));
         }
         clock.gridBeats = v.number("grid_beats", 1.0, 1.0 / 64.0, 256.0, "beats");
         clock.key = v.string("key", "", "a key name");
         if (!clock.key.empty() && keyTonicPitchClass(clock.key) < 0)
-            m_context.expected(v.child("key"), "a key such as \"A minor\" or \"F# major\"", "\"" + clock.key + "\"");
+            m_context.expected(v.child("key"), "a key such as \"A minor\" or \"F# major\"",
+                               "\"" + clock.key + "\"");
         clock.anchorFrame = secondsToFrames(v.number("anchor_s", 0.0, 0.0, 1e7, "seconds"));
         return clock;
     }
@@ -108,11 +117,13 @@ private:
             m_context.expected(at, "the id of one of the scene's sounds", "string \"" + id + "\"");
         auto info = m_engine.soundInfo(found->second);
         if (!info) m_context.fail(at, "sound \"" + id + "\" is not loaded: " + info.error().message);
-        return SoundRef{.id = id, .handle = found->second, .frames = info->frames, .sampleRate = info->sampleRate};
+        return SoundRef{
+            .id = id, .handle = found->second, .frames = info->frames, .sampleRate = info->sampleRate};
     }
 
     // A number (a constant) or [min, max].
-    UniformRange range(const ObjectView& v, const std::string& key, double lo, double hi, const std::string& unit) {
+    UniformRange range(const ObjectView& v, const std::string& key, double lo, double hi,
+                       const std::string& unit) {
         const Json* value = v.find(key);
         if (!value) return {};
         const std::string at = v.child(key);
@@ -136,7 +147,8 @@ private:
         }
         const ObjectView o(m_context, value, at, {"sound", "weight", "gain_db", "root_note"},
                            "a variation (a sound id or an object)");
-        if (!o.has("sound")) m_context.expected(o.child("sound"), "a sound id (required key 'sound')", "nothing");
+        if (!o.has("sound"))
+            m_context.expected(o.child("sound"), "a sound id (required key 'sound')", "nothing");
         v.sound = sound(*o.find("sound"), o.child("sound"));
         v.weight = o.number("weight", 1.0, 0.0, 1000.0, "");
         v.gainDb = o.number("gain_db", 0.0, -144.0, 24.0, "dB");
@@ -146,24 +158,49 @@ private:
 
     BankDesc parseBank(const Json& value, const std::string& at, const BankSet& set) {
         const ObjectView v(m_context, value, at,
-                           {"id", "variations", "parts", "scatter", "selection", "avoid_last", "memory",
-                            "reset_timeout_s", "pitch_semitones", "gain_db", "offset_s", "pan", "base_gain_db", "bus",
-                            "group", "max_voices", "steal", "priority", "steal_fade_ms", "cooldown_s",
-                            "emitter_cooldown_s", "rate_limit", "quantize", "transpose"},
+                           {"id",
+                            "variations",
+                            "parts",
+                            "scatter",
+                            "selection",
+                            "avoid_last",
+                            "memory",
+                            "reset_timeout_s",
+                            "pitch_semitones",
+                            "gain_db",
+                            "offset_s",
+                            "pan",
+                            "base_gain_db",
+                            "bus",
+                            "group",
+                            "max_voices",
+                            "steal",
+                            "priority",
+                            "steal_fade_ms",
+                            "cooldown_s",
+                            "emitter_cooldown_s",
+                            "rate_limit",
+                            "quantize",
+                            "transpose"},
                            "a bank");
         BankDesc bank;
         bank.id = v.requiredString("id", "a bank id");
         if (v.has("parts") && v.has("scatter"))
             m_context.expected(v.child("scatter"), "either 'parts' or 'scatter' in one bank", "both");
-        bank.kind = v.has("parts") ? BankKind::MultiPart : v.has("scatter") ? BankKind::Scatter : BankKind::OneShot;
+        bank.kind = v.has("parts")     ? BankKind::MultiPart
+                    : v.has("scatter") ? BankKind::Scatter
+                                       : BankKind::OneShot;
         if (bank.kind == BankKind::MultiPart) {
-            const ObjectView p(m_context, *v.find("parts"), v.child("parts"), {"start", "loop", "stop"}, "parts");
-            if (!p.has("loop")) m_context.expected(p.child("loop"), "a sound id (required key 'loop')", "nothing");
+            const ObjectView p(m_context, *v.find("parts"), v.child("parts"), {"start", "loop", "stop"},
+                               "parts");
+            if (!p.has("loop"))
+                m_context.expected(p.child("loop"), "a sound id (required key 'loop')", "nothing");
             bank.parts.loop = sound(*p.find("loop"), p.child("loop"));
             if (p.has("start")) bank.parts.start = sound(*p.find("start"), p.child("start"));
             if (p.has("stop")) bank.parts.stop = sound(*p.find("stop"), p.child("stop"));
             if (v.has("variations"))
-                m_context.expected(v.child("variations"), "no variations in a multi-part bank (its sounds are 'parts')",
+                m_context.expected(v.child("variations"),
+                                   "no variations in a multi-part bank (its sounds are 'parts')",
                                    "variations");
         } else {
             const Json* variations = v.array("variations", "variations");
@@ -175,13 +212,15 @@ private:
                     variation((*variations)[i], v.child("variations") + "/" + std::to_string(i)));
         }
         if (bank.kind == BankKind::Scatter) {
-            const ObjectView s(m_context, *v.find("scatter"), v.child("scatter"), {"interval_s", "density", "count"},
-                               "a scatterer");
+            const ObjectView s(m_context, *v.find("scatter"), v.child("scatter"),
+                               {"interval_s", "density", "count"}, "a scatterer");
             const UniformRange interval = range(s, "interval_s", 0.001, 3600.0, "seconds");
             if (!s.has("interval_s"))
-                m_context.expected(s.child("interval_s"), "[min, max] seconds (required key 'interval_s')", "nothing");
+                m_context.expected(s.child("interval_s"), "[min, max] seconds (required key 'interval_s')",
+                                   "nothing");
             bank.scatter.minIntervalFrames = std::max<int64_t>(1, secondsToFrames(interval.minValue));
-            bank.scatter.maxIntervalFrames = std::max(bank.scatter.minIntervalFrames, secondsToFrames(interval.maxValue));
+            bank.scatter.maxIntervalFrames =
+                std::max(bank.scatter.minIntervalFrames, secondsToFrames(interval.maxValue));
             bank.scatter.density = s.number("density", 1.0, 0.0, 1.0, "");
             bank.scatter.count = int(s.integer("count", 0, 0, 1000000));
         }
@@ -198,26 +237,30 @@ private:
         bank.busId = v.string("bus", "master", "a bus id");
         const auto bus = m_instance.buses.find(bank.busId);
         if (bus == m_instance.buses.end())
-            m_context.expected(v.child("bus"), "a bus id of the scene or \"master\"", "string \"" + bank.busId + "\"");
+            m_context.expected(v.child("bus"), "a bus id of the scene or \"master\"",
+                               "string \"" + bank.busId + "\"");
         bank.bus = bus->second;
         if (v.has("group")) {
             const std::string group = v.requiredString("group", "a group id");
             for (size_t g = 0; g < set.groups.size(); ++g)
                 if (set.groups[g].id == group) bank.group = int(g);
             if (bank.group < 0)
-                m_context.expected(v.child("group"), "the id of a group in /banks/groups", "string \"" + group + "\"");
+                m_context.expected(v.child("group"), "the id of a group in /banks/groups",
+                                   "string \"" + group + "\"");
         }
         bank.maxVoices = int(v.integer("max_voices", 0, 0, 4096));
         bank.steal = StealPolicy(v.choice("steal", 0, kStealNames));
         bank.priority = int(v.integer("priority", 0, -1000, 1000));
         bank.stealFadeFrames = secondsToFrames(v.number("steal_fade_ms", 5.0, 0.0, 1000.0, "ms") / 1000.0);
         bank.cooldownFrames = secondsToFrames(v.number("cooldown_s", 0.0, 0.0, 3600.0, "seconds"));
-        bank.emitterCooldownFrames = secondsToFrames(v.number("emitter_cooldown_s", 0.0, 0.0, 3600.0, "seconds"));
+        bank.emitterCooldownFrames =
+            secondsToFrames(v.number("emitter_cooldown_s", 0.0, 0.0, 3600.0, "seconds"));
         if (const Json* rate = v.find("rate_limit")) {
-            const ObjectView r(m_context, *rate, v.child("rate_limit"), {"max", "window_s", "overflow", "queue"},
-                               "a rate limit");
+            const ObjectView r(m_context, *rate, v.child("rate_limit"),
+                               {"max", "window_s", "overflow", "queue"}, "a rate limit");
             bank.rateLimit.maxTriggers = int(r.integer("max", 0, 1, 100000));
-            if (!r.has("max")) m_context.expected(r.child("max"), "an integer >= 1 (required key 'max')", "nothing");
+            if (!r.has("max"))
+                m_context.expected(r.child("max"), "an integer >= 1 (required key 'max')", "nothing");
             bank.rateLimit.windowFrames =
                 std::max<int64_t>(1, secondsToFrames(r.number("window_s", 1.0, 0.001, 3600.0, "seconds")));
             bank.rateLimit.overflow = RateOverflow(r.choice("overflow", 0, kOverflowNames));
@@ -234,19 +277,23 @@ private:
         BankScriptEvent event;
         event.pointer = at;
         if (v.has("time_s") == v.has("frame"))
-            m_context.expected(at, "exactly one of 'time_s' and 'frame'", v.has("time_s") ? "both" : "neither");
+            m_context.expected(at, "exactly one of 'time_s' and 'frame'",
+                               v.has("time_s") ? "both" : "neither");
         event.frame = v.has("frame") ? v.integer("frame", 0, 0, std::numeric_limits<int64_t>::max() / 4)
                                      : secondsToFrames(v.number("time_s", 0.0, 0.0, 1e7, "seconds"));
         if (v.has("trigger") == v.has("release"))
-            m_context.expected(at, "exactly one of 'trigger' and 'release'", v.has("trigger") ? "both" : "neither");
+            m_context.expected(at, "exactly one of 'trigger' and 'release'",
+                               v.has("trigger") ? "both" : "neither");
         event.release = v.has("release");
         const std::string key = event.release ? "release" : "trigger";
         const std::string id = v.requiredString(key, "a bank id");
         event.bank = set.findBank(id);
         if (event.bank < 0) {
             std::vector<std::string> names;
-            for (const auto& b : set.banks) names.push_back(b.id);
-            m_context.expected(v.child(key), "the id of a bank (" + scene::joinNames(names) + ")", "string \"" + id + "\"");
+            for (const auto& b : set.banks)
+                names.push_back(b.id);
+            m_context.expected(v.child(key), "the id of a bank (" + scene::joinNames(names) + ")",
+                               "string \"" + id + "\"");
         }
         event.emitter = v.string("emitter", "", "an emitter name");
         return event;
@@ -256,13 +303,15 @@ private:
 // The banks' part of a running scene.
 class BankSceneExtension final : public SceneExtension {
 public:
-    BankSceneExtension(Engine& engine, std::shared_ptr<const BankSet> set) : m_output(engine), m_set(std::move(set)) {}
+    BankSceneExtension(Engine& engine, std::shared_ptr<const BankSet> set)
+        : m_output(engine), m_set(std::move(set)) {}
 
     Result<void> init() {
         auto player = BankPlayer::create(m_set, m_output, BankPlayerConfig{.recordPlays = false});
         if (!player) return std::move(player).error();
         m_player = std::move(*player);
-        for (const auto& event : m_set->events) m_emitters.push_back(m_player->emitter(event.emitter));
+        for (const auto& event : m_set->events)
+            m_emitters.push_back(m_player->emitter(event.emitter));
         return {};
     }
 
@@ -295,7 +344,8 @@ private:
 Result<BankSet> parseBanks(const SceneDesc& scene, const SceneInstance& instance, const Engine& engine) {
     const auto it = scene.sections.find("banks");
     if (it == scene.sections.end())
-        return makeError(ErrorCode::SceneSchema, scene.path + ": /banks: expected a banks section, found nothing");
+        return makeError(ErrorCode::SceneSchema,
+                         scene.path + ": /banks: expected a banks section, found nothing");
     const SceneContext context(scene.path);
     try {
         const Json root = Json::parse(it->second);
@@ -309,16 +359,16 @@ Result<BankSet> parseBanks(const SceneDesc& scene, const SceneInstance& instance
 }
 
 void registerBankSceneExtension(SceneRegistry& registry) {
-    registry.registerExtension(
-        "banks", [](Engine& engine, const SceneDesc& scene,
-                    const SceneInstance& instance) -> Result<std::unique_ptr<SceneExtension>> {
-            auto set = parseBanks(scene, instance, engine);
-            if (!set) return std::move(set).error();
-            auto extension =
-                std::make_unique<BankSceneExtension>(engine, std::make_shared<const BankSet>(std::move(*set)));
-            if (auto ok = extension->init(); !ok) return std::move(ok).error();
-            return std::unique_ptr<SceneExtension>(std::move(extension));
-        });
+    registry.registerExtension("banks",
+                               [](Engine& engine, const SceneDesc& scene,
+                                  const SceneInstance& instance) -> Result<std::unique_ptr<SceneExtension>> {
+                                   auto set = parseBanks(scene, instance, engine);
+                                   if (!set) return std::move(set).error();
+                                   auto extension = std::make_unique<BankSceneExtension>(
+                                       engine, std::make_shared<const BankSet>(std::move(*set)));
+                                   if (auto ok = extension->init(); !ok) return std::move(ok).error();
+                                   return std::unique_ptr<SceneExtension>(std::move(extension));
+                               });
 }
 
 void registerBankSceneExtension() {

@@ -21,9 +21,12 @@ namespace segue::plugins {
 
 const char* toString(PluginKind kind) noexcept {
     switch (kind) {
-    case PluginKind::Instrument: return "instrument";
-    case PluginKind::Effect: return "effect";
-    case PluginKind::Transformer: return "transformer";
+    case PluginKind::Instrument:
+        return "instrument";
+    case PluginKind::Effect:
+        return "effect";
+    case PluginKind::Transformer:
+        return "transformer";
     }
     return "unknown";
 }
@@ -31,7 +34,9 @@ const char* toString(PluginKind kind) noexcept {
 bool ParamDesc::stepped() const noexcept {
     return (flags & (SEGUE_PARAM_STEPPED | SEGUE_PARAM_ENUM | SEGUE_PARAM_BYPASS)) != 0;
 }
-bool ParamDesc::isEnum() const noexcept { return (flags & SEGUE_PARAM_ENUM) != 0; }
+bool ParamDesc::isEnum() const noexcept {
+    return (flags & SEGUE_PARAM_ENUM) != 0;
+}
 
 // ---- PluginLibrary -------------------------------------------------------------------------------------
 
@@ -40,26 +45,33 @@ Result<std::shared_ptr<PluginLibrary>> PluginLibrary::open(const std::string& pa
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
         const char* why = dlerror();
-        return makeError(ErrorCode::FileUnreadable, path + ": cannot load the plug-in library: " + (why ? why : "?"));
+        return makeError(ErrorCode::FileUnreadable,
+                         path + ": cannot load the plug-in library: " + (why ? why : "?"));
     }
     const auto* entry = static_cast<const segue_plugin_entry_t*>(dlsym(handle, SEGUE_PLUGIN_ENTRY_SYMBOL));
-    const auto fail = [&](ErrorCode code, const std::string& message) -> Result<std::shared_ptr<PluginLibrary>> {
+    const auto fail = [&](ErrorCode code,
+                          const std::string& message) -> Result<std::shared_ptr<PluginLibrary>> {
         dlclose(handle);
         return makeError(code, path + ": " + message);
     };
-    if (!entry) return fail(ErrorCode::UnsupportedFormat, "expected the symbol segue_plugin_entry, found none");
+    if (!entry)
+        return fail(ErrorCode::UnsupportedFormat, "expected the symbol segue_plugin_entry, found none");
     if (!segue_version_is_compatible(entry->abi))
         return fail(ErrorCode::UnsupportedFormat,
                     "expected plug-in ABI " + std::to_string(SEGUE_PLUGIN_VERSION_MAJOR) + ".0 to " +
-                        std::to_string(SEGUE_PLUGIN_VERSION_MAJOR) + "." + std::to_string(SEGUE_PLUGIN_VERSION_MINOR) +
-                        ", found " + std::to_string(entry->abi.major) + "." + std::to_string(entry->abi.minor));
+                        std::to_string(SEGUE_PLUGIN_VERSION_MAJOR) + "." +
+                        std::to_string(SEGUE_PLUGIN_VERSION_MINOR) + ", found " +
+                        std::to_string(entry->abi.major) + "." + std::to_string(entry->abi.minor));
     if (!entry->init || !entry->deinit || !entry->get_factory)
         return fail(ErrorCode::UnsupportedFormat, "segue_plugin_entry has a NULL function");
     if (!entry->init(path.c_str())) return fail(ErrorCode::Internal, "the library's init() failed");
-    const auto* factory = static_cast<const segue_plugin_factory*>(entry->get_factory(SEGUE_PLUGIN_FACTORY_ID));
-    if (!factory || !factory->get_plugin_count || !factory->get_plugin_descriptor || !factory->create_plugin) {
+    const auto* factory =
+        static_cast<const segue_plugin_factory*>(entry->get_factory(SEGUE_PLUGIN_FACTORY_ID));
+    if (!factory || !factory->get_plugin_count || !factory->get_plugin_descriptor ||
+        !factory->create_plugin) {
         entry->deinit();
-        return fail(ErrorCode::UnsupportedFormat, "expected a factory for " SEGUE_PLUGIN_FACTORY_ID ", found none");
+        return fail(ErrorCode::UnsupportedFormat,
+                    "expected a factory for " SEGUE_PLUGIN_FACTORY_ID ", found none");
     }
     std::shared_ptr<PluginLibrary> library(new PluginLibrary());
     library->m_handle = handle;
@@ -92,10 +104,11 @@ std::vector<PluginInfo> PluginLibrary::describe() const {
         info.vendor = d->vendor ? d->vendor : "";
         info.version = d->version ? d->version : "";
         info.description = d->description ? d->description : "";
-        info.kind = d->kind == SEGUE_PLUGIN_INSTRUMENT     ? PluginKind::Instrument
+        info.kind = d->kind == SEGUE_PLUGIN_INSTRUMENT    ? PluginKind::Instrument
                     : d->kind == SEGUE_PLUGIN_TRANSFORMER ? PluginKind::Transformer
                                                           : PluginKind::Effect;
-        for (const char* const* f = d->features; f && *f; ++f) info.features.emplace_back(*f);
+        for (const char* const* f = d->features; f && *f; ++f)
+            info.features.emplace_back(*f);
         info.path = m_path;
         out.push_back(std::move(info));
     }
@@ -172,7 +185,9 @@ const segue_event_header* flushGet(const segue_input_events* list, uint32_t inde
     auto* l = static_cast<FlushList*>(list->ctx);
     return index < l->events.size() ? &l->events[index].header : nullptr;
 }
-bool flushPush(const segue_output_events*, const segue_event_header*) { return false; }
+bool flushPush(const segue_output_events*, const segue_event_header*) {
+    return false;
+}
 
 } // namespace
 
@@ -199,8 +214,8 @@ Result<std::unique_ptr<PluginInstance>> PluginInstance::create(std::shared_ptr<P
         delete static_cast<HostData*>(host.host_data);
         return makeError(ErrorCode::NotFound, "plug-in '" + id + "': the library does not create it");
     }
-    if (!plugin->init || !plugin->destroy || !plugin->activate || !plugin->process || !plugin->get_extension ||
-        !plugin->init(plugin)) {
+    if (!plugin->init || !plugin->destroy || !plugin->activate || !plugin->process ||
+        !plugin->get_extension || !plugin->init(plugin)) {
         if (plugin->destroy) plugin->destroy(plugin);
         delete static_cast<HostData*>(host.host_data);
         return makeError(ErrorCode::Internal, "plug-in '" + id + "': init failed");
@@ -273,8 +288,9 @@ Result<void> PluginInstance::activate(double sampleRate, uint32_t minFrames, uin
     if (m_active) deactivate();
     if (!m_plugin->activate(m_plugin, sampleRate, minFrames, maxFrames))
         return makeError(ErrorCode::Internal, "plug-in '" + m_info.id + "': activate(" +
-                                                  std::to_string(int(sampleRate)) + " Hz, " + std::to_string(minFrames) +
-                                                  ".." + std::to_string(maxFrames) + " frames) failed");
+                                                  std::to_string(int(sampleRate)) + " Hz, " +
+                                                  std::to_string(minFrames) + ".." +
+                                                  std::to_string(maxFrames) + " frames) failed");
     m_active = true;
     return {};
 }
@@ -310,13 +326,15 @@ void PluginInstance::setParams(const std::vector<std::pair<uint32_t, double>>& v
 Result<double> PluginInstance::paramValue(uint32_t id) const {
     double value = 0.0;
     if (!m_paramsExt || !m_paramsExt->get_value || !m_paramsExt->get_value(m_plugin, id, &value))
-        return makeError(ErrorCode::NotFound, "plug-in '" + m_info.id + "': no parameter " + std::to_string(id));
+        return makeError(ErrorCode::NotFound,
+                         "plug-in '" + m_info.id + "': no parameter " + std::to_string(id));
     return value;
 }
 
 std::string PluginInstance::valueToText(uint32_t id, double value) const {
     char text[256] = {0};
-    if (!m_paramsExt || !m_paramsExt->value_to_text || !m_paramsExt->value_to_text(m_plugin, id, value, text, sizeof text))
+    if (!m_paramsExt || !m_paramsExt->value_to_text ||
+        !m_paramsExt->value_to_text(m_plugin, id, value, text, sizeof text))
         return {};
     text[sizeof text - 1] = '\0';
     return text;
@@ -324,8 +342,10 @@ std::string PluginInstance::valueToText(uint32_t id, double value) const {
 
 Result<double> PluginInstance::textToValue(uint32_t id, const std::string& text) const {
     double value = 0.0;
-    if (!m_paramsExt || !m_paramsExt->text_to_value || !m_paramsExt->text_to_value(m_plugin, id, text.c_str(), &value))
-        return makeError(ErrorCode::InvalidArgument, "plug-in '" + m_info.id + "': cannot read '" + text + "'");
+    if (!m_paramsExt || !m_paramsExt->text_to_value ||
+        !m_paramsExt->text_to_value(m_plugin, id, text.c_str(), &value))
+        return makeError(ErrorCode::InvalidArgument,
+                         "plug-in '" + m_info.id + "': cannot read '" + text + "'");
     return value;
 }
 
@@ -357,7 +377,8 @@ PluginRegistry& PluginRegistry::global() {
 }
 
 PluginRegistry::PluginRegistry() {
-    for (const segue_plugin_factory* factory : builtinFactories()) addLibrary(PluginLibrary::fromFactory(factory));
+    for (const segue_plugin_factory* factory : builtinFactories())
+        addLibrary(PluginLibrary::fromFactory(factory));
     m_builtinCount = m_entries.size();
 }
 

@@ -156,7 +156,8 @@ void PluginNode::catchUpSilence(const ProcessContext& context) noexcept {
     const int64_t length = m_latencyFrames;
     for (int c = 0; c < m_bypassChannels; ++c) {
         float* ring = m_bypassRing.data() + size_t(c) * size_t(length);
-        for (int64_t i = 0; i < std::min(gap, length); ++i) ring[(m_bypassPosition + i) % length] = 0.0f;
+        for (int64_t i = 0; i < std::min(gap, length); ++i)
+            ring[(m_bypassPosition + i) % length] = 0.0f;
     }
     m_bypassPosition = (m_bypassPosition + gap) % length;
     m_framesSinceInput += gap;
@@ -170,7 +171,8 @@ void PluginNode::recordInput(const ProcessContext& context) noexcept {
     for (int c = 0; c < channels; ++c) {
         float* ring = m_bypassRing.data() + size_t(c) * size_t(length);
         const float* x = context.inputs[c];
-        for (int i = 0; i < context.frames; ++i) ring[(m_bypassPosition + i) % length] = x[i];
+        for (int i = 0; i < context.frames; ++i)
+            ring[(m_bypassPosition + i) % length] = x[i];
     }
     m_bypassPosition = (m_bypassPosition + context.frames) % length;
     m_framesSinceInput = context.inputSilent ? m_framesSinceInput + context.frames : 0;

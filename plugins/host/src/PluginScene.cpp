@@ -18,7 +18,8 @@ namespace {
 
 using Json = nlohmann::json;
 
-const std::vector<std::string> kInsertKeys{"type", "id", "params", "state", "state_text", "cc_map", "tempo_bpm"};
+const std::vector<std::string> kInsertKeys{"type",       "id",     "params",   "state",
+                                           "state_text", "cc_map", "tempo_bpm"};
 
 std::string number(double v) {
     char buffer[64];
@@ -38,13 +39,15 @@ std::string describe(const Json& v) {
 
 std::string escape(const std::string& token) {
     std::string out;
-    for (char c : token) out += c == '~' ? "~0" : (c == '/' ? "~1" : std::string(1, c));
+    for (char c : token)
+        out += c == '~' ? "~0" : (c == '/' ? "~1" : std::string(1, c));
     return out;
 }
 
 std::string joined(const std::vector<std::string>& names) {
     std::string out;
-    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+    for (const std::string& n : names)
+        out += (out.empty() ? "" : ", ") + n;
     return out;
 }
 
@@ -53,8 +56,10 @@ Error schema(const std::string& pointer, const std::string& message) {
 }
 
 // The value of a parameter written in a scene: a number, or for an enum the name of a value.
-Result<double> paramValue(const PluginInstance& instance, const ParamDesc& p, const Json& v, const std::string& pointer) {
-    const std::string range = number(p.minValue) + " to " + number(p.maxValue) + (p.unit.empty() ? "" : " (" + p.unit + ")");
+Result<double> paramValue(const PluginInstance& instance, const ParamDesc& p, const Json& v,
+                          const std::string& pointer) {
+    const std::string range =
+        number(p.minValue) + " to " + number(p.maxValue) + (p.unit.empty() ? "" : " (" + p.unit + ")");
     if (v.is_string() && p.isEnum()) {
         std::vector<std::string> names;
         for (double x = p.minValue; x <= p.maxValue; x += 1.0) {
@@ -62,15 +67,16 @@ Result<double> paramValue(const PluginInstance& instance, const ParamDesc& p, co
             if (name == v.get<std::string>()) return x;
             names.push_back(name);
         }
-        return schema(pointer, "expected one of " + joined(names) + " for '" + p.name + "', found " + describe(v));
+        return schema(pointer,
+                      "expected one of " + joined(names) + " for '" + p.name + "', found " + describe(v));
     }
     if (!v.is_number())
-        return schema(pointer, "expected " + std::string(p.stepped() ? "integer" : "number") + " from " + range + " for '" +
-                                   p.name + "', found " + describe(v));
+        return schema(pointer, "expected " + std::string(p.stepped() ? "integer" : "number") + " from " +
+                                   range + " for '" + p.name + "', found " + describe(v));
     const double x = v.get<double>();
     if (!std::isfinite(x) || x < p.minValue || x > p.maxValue || (p.stepped() && x != std::floor(x)))
-        return schema(pointer, "expected " + std::string(p.stepped() ? "integer" : "number") + " from " + range + " for '" +
-                                   p.name + "', found " + describe(v));
+        return schema(pointer, "expected " + std::string(p.stepped() ? "integer" : "number") + " from " +
+                                   range + " for '" + p.name + "', found " + describe(v));
     return x;
 }
 
@@ -79,16 +85,20 @@ Result<Json> parseInsertJson(const SceneInsert& insert, const std::string& where
     try {
         root = Json::parse(insert.json);
     } catch (const std::exception& e) {
-        return schema(where, std::string("expected a plug-in insert object, found malformed JSON: ") + e.what());
+        return schema(where,
+                      std::string("expected a plug-in insert object, found malformed JSON: ") + e.what());
     }
-    if (!root.is_object()) return schema(where, "expected a plug-in insert (object), found " + describe(root));
+    if (!root.is_object())
+        return schema(where, "expected a plug-in insert (object), found " + describe(root));
     for (const auto& item : root.items())
         if (std::find(kInsertKeys.begin(), kInsertKeys.end(), item.key()) == kInsertKeys.end())
             return schema(where + "/" + escape(item.key()),
                           "unknown key '" + item.key() + "'; expected one of " + joined(kInsertKeys));
     const auto id = root.find("id");
-    if (id == root.end()) return schema(where + "/id", "expected the id of a plug-in (required key 'id'), found nothing");
-    if (!id->is_string()) return schema(where + "/id", "expected the id of a plug-in (string), found " + describe(*id));
+    if (id == root.end())
+        return schema(where + "/id", "expected the id of a plug-in (required key 'id'), found nothing");
+    if (!id->is_string())
+        return schema(where + "/id", "expected the id of a plug-in (string), found " + describe(*id));
     return root;
 }
 
@@ -96,9 +106,10 @@ Result<std::string> pluginIdOf(const Json& root, const std::string& where) {
     const std::string id = root["id"].get<std::string>();
     if (PluginRegistry::global().find(id)) return id;
     std::vector<std::string> ids;
-    for (const PluginInfo& info : PluginRegistry::global().plugins()) ids.push_back(info.id);
-    return schema(where + "/id", "expected the id of an installed plug-in (one of " + joined(ids) + "), found string \"" + id +
-                                     "\"");
+    for (const PluginInfo& info : PluginRegistry::global().plugins())
+        ids.push_back(info.id);
+    return schema(where + "/id", "expected the id of an installed plug-in (one of " + joined(ids) +
+                                     "), found string \"" + id + "\"");
 }
 
 Result<std::shared_ptr<Node>> createPluginNode(const SceneInsert& insert, const std::string& where) {
@@ -122,18 +133,25 @@ Result<std::shared_ptr<Node>> createPluginNode(const SceneInsert& insert, const 
         if (Result<void> r = node.loadState(bytes); !r) return schema(where + "/state", r.error().message);
     }
     if (const auto s = root.find("state_text"); s != root.end()) {
-        if (!s->is_string()) return schema(where + "/state_text", "expected the plug-in's state as text (string), found " + describe(*s));
-        if (Result<void> r = node.loadState(s->get<std::string>()); !r) return schema(where + "/state_text", r.error().message);
+        if (!s->is_string())
+            return schema(where + "/state_text",
+                          "expected the plug-in's state as text (string), found " + describe(*s));
+        if (Result<void> r = node.loadState(s->get<std::string>()); !r)
+            return schema(where + "/state_text", r.error().message);
     }
     if (const auto params = root.find("params"); params != root.end()) {
-        if (!params->is_object()) return schema(where + "/params", "expected an object of parameter values, found " + describe(*params));
+        if (!params->is_object())
+            return schema(where + "/params",
+                          "expected an object of parameter values, found " + describe(*params));
         std::vector<std::string> names;
-        for (const ParamDesc& p : instance.params()) names.push_back(p.name);
+        for (const ParamDesc& p : instance.params())
+            names.push_back(p.name);
         for (const auto& item : params->items()) {
             const std::string pointer = where + "/params/" + escape(item.key());
             const ParamDesc* p = instance.findParam(item.key());
             if (!p)
-                return schema(pointer, "unknown parameter '" + item.key() + "' of '" + *id + "'; expected one of " + joined(names));
+                return schema(pointer, "unknown parameter '" + item.key() + "' of '" + *id +
+                                           "'; expected one of " + joined(names));
             Result<double> value = paramValue(instance, *p, item.value(), pointer);
             if (!value) return std::move(value).error();
             (void)node.setParameter(p->name, *value);
@@ -141,7 +159,8 @@ Result<std::shared_ptr<Node>> createPluginNode(const SceneInsert& insert, const 
     }
     if (const auto map = root.find("cc_map"); map != root.end()) {
         if (!map->is_object())
-            return schema(where + "/cc_map", "expected an object of CC number -> parameter name, found " + describe(*map));
+            return schema(where + "/cc_map",
+                          "expected an object of CC number -> parameter name, found " + describe(*map));
         for (const auto& item : map->items()) {
             const std::string pointer = where + "/cc_map/" + escape(item.key());
             int cc = -1;
@@ -149,23 +168,28 @@ Result<std::shared_ptr<Node>> createPluginNode(const SceneInsert& insert, const 
             if (r.ec != std::errc() || r.ptr != item.key().data() + item.key().size() || cc < 0 || cc > 119)
                 return schema(pointer, "expected a CC number 0..119 as the key, found '" + item.key() + "'");
             if (!item.value().is_string() || !instance.findParam(item.value().get<std::string>()))
-                return schema(pointer, "expected the name of a parameter of '" + *id + "', found " + describe(item.value()));
+                return schema(pointer, "expected the name of a parameter of '" + *id + "', found " +
+                                           describe(item.value()));
             (void)node.mapCc(-1, cc, item.value().get<std::string>());
         }
     }
     if (const auto tempo = root.find("tempo_bpm"); tempo != root.end()) {
         if (!tempo->is_number() || !(tempo->get<double>() >= 20.0 && tempo->get<double>() <= 999.0))
-            return schema(where + "/tempo_bpm", "expected number from 20 to 999 (bpm), found " + describe(*tempo));
+            return schema(where + "/tempo_bpm",
+                          "expected number from 20 to 999 (bpm), found " + describe(*tempo));
         node.setTempo(tempo->get<double>());
     }
     return std::shared_ptr<Node>(std::move(*created));
 }
 
-Result<NodeParameterRef> resolvePluginParameter(const SceneInsert& insert, const std::string& name, const std::string& where) {
+Result<NodeParameterRef> resolvePluginParameter(const SceneInsert& insert, const std::string& name,
+                                                const std::string& where) {
     Result<Json> parsed = parseInsertJson(insert, where);
     if (!parsed) return std::move(parsed).error();
     Result<std::string> id = pluginIdOf(*parsed, where);
-    if (!id) return schema(where, "the insert names no installed plug-in ('" + (*parsed)["id"].get<std::string>() + "')");
+    if (!id)
+        return schema(where,
+                      "the insert names no installed plug-in ('" + (*parsed)["id"].get<std::string>() + "')");
     Result<std::vector<ParamDesc>> params = PluginRegistry::global().parameters(*id);
     if (!params) return schema(where, params.error().message);
     std::vector<std::string> names;
@@ -185,7 +209,8 @@ Result<NodeParameterRef> resolvePluginParameter(const SceneInsert& insert, const
             ref.initialValue = root["params"][name].get<double>();
         return ref;
     }
-    return schema(where, "unknown parameter '" + name + "' of '" + *id + "'; expected one of " + joined(names));
+    return schema(where,
+                  "unknown parameter '" + name + "' of '" + *id + "'; expected one of " + joined(names));
 }
 
 const char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

@@ -15,10 +15,12 @@ namespace {
 
 int64_t sumCounts(const std::vector<EngineEvent>& events, EngineEventType type) {
     int64_t n = 0;
-    for (const EngineEvent& e : events) n += e.type == type ? e.count : 0;
+    for (const EngineEvent& e : events)
+        n += e.type == type ? e.count : 0;
     return n;
 }
-const EngineEvent* findEvent(const std::vector<EngineEvent>& events, EngineEventType type, VoiceHandle voice) {
+const EngineEvent* findEvent(const std::vector<EngineEvent>& events, EngineEventType type,
+                             VoiceHandle voice) {
     for (const EngineEvent& e : events)
         if (e.type == type && e.voice == voice) return &e;
     return nullptr;
@@ -26,14 +28,16 @@ const EngineEvent* findEvent(const std::vector<EngineEvent>& events, EngineEvent
 
 } // namespace
 
-TEST_CASE("Commands beyond the queue wait in order, and drops beyond the overflow are reported", "[engine][backpressure]") {
-    auto engine = makeEngine({.sampleRate = 48000, .blockFrames = 256, .commandQueueCapacity = 16,
-                              .commandOverflowCapacity = 32});
+TEST_CASE("Commands beyond the queue wait in order, and drops beyond the overflow are reported",
+          "[engine][backpressure]") {
+    auto engine = makeEngine(
+        {.sampleRate = 48000, .blockFrames = 256, .commandQueueCapacity = 16, .commandOverflowCapacity = 32});
     const SoundHandle tone = loadSamples(*engine, sine(440.0, 48000, 4800), 1, 48000);
     const VoiceHandle v = engine->play(tone, {.loop = LoopMode::Loop});
     REQUIRE(v.valid());
     int accepted = 0, refused = 0;
-    for (int i = 0; i < 60; ++i) (engine->setVoiceGain(v, -0.1 * i, 100 + i, 0) ? accepted : refused)++;
+    for (int i = 0; i < 60; ++i)
+        (engine->setVoiceGain(v, -0.1 * i, 100 + i, 0) ? accepted : refused)++;
     CHECK(accepted == 15 + 32); // 16 in flight (the play is one of them), 32 waiting
     CHECK(refused == 13);
     CHECK(engine->stats().commandsDeferred == 32);
@@ -52,7 +56,8 @@ TEST_CASE("A command due now behind a full window of far-future commands is defe
     const SoundHandle tone = loadSamples(*engine, sine(440.0, 48000, 4800), 1, 48000);
     const VoiceHandle v = engine->play(tone, {.loop = LoopMode::Loop, .startFrame = 0});
     renderFrames(*engine, 256);
-    for (int i = 0; i < 16; ++i) REQUIRE(engine->setVoicePan(v, 0.0, 4096 + i, 0));
+    for (int i = 0; i < 16; ++i)
+        REQUIRE(engine->setVoicePan(v, 0.0, 4096 + i, 0));
     REQUIRE(engine->stop(v, {}, 512)); // waits on the control side: the window is full
     CHECK(engine->usage().commandsWaiting == 1);
     renderFrames(*engine, 768);
@@ -67,9 +72,14 @@ TEST_CASE("A command due now behind a full window of far-future commands is defe
     CHECK(ended->frame == 4352); // applied at the block after the window drained, not at 512
 }
 
-TEST_CASE("Voice ends are never lost: streams and voice ids come back with a tiny event queue", "[engine][backpressure]") {
-    auto engine = makeEngine({.sampleRate = 48000, .blockFrames = 256, .voiceCapacity = 64, .streamCapacity = 2,
-                              .streamRingFrames = 16384, .eventQueueCapacity = 16});
+TEST_CASE("Voice ends are never lost: streams and voice ids come back with a tiny event queue",
+          "[engine][backpressure]") {
+    auto engine = makeEngine({.sampleRate = 48000,
+                              .blockFrames = 256,
+                              .voiceCapacity = 64,
+                              .streamCapacity = 2,
+                              .streamRingFrames = 16384,
+                              .eventQueueCapacity = 16});
     const std::string dir = makeTempDir("engine-backpressure");
     writeWav(dir + "/long.wav", sine(220.0, 48000, 48000), 1, 48000);
     auto streamed = engine->loadSound(dir + "/long.wav", {.stream = StreamMode::Stream});
@@ -77,7 +87,8 @@ TEST_CASE("Voice ends are never lost: streams and voice ids come back with a tin
     const SoundHandle click = loadSamples(*engine, std::vector<float>(64, 0.25f), 1, 48000);
     for (int round = 0; round < 40; ++round) {
         // 40 starts and ends per round overflow the 16-event queue every round.
-        for (int i = 0; i < 40; ++i) engine->play(click, {.startFrame = -1});
+        for (int i = 0; i < 40; ++i)
+            engine->play(click, {.startFrame = -1});
         const VoiceHandle s = engine->play(*streamed, {});
         REQUIRE(s.valid()); // the old engine leaked a stream slot per lost end: round 2 was refused
         renderFrames(*engine, 512);
@@ -90,7 +101,8 @@ TEST_CASE("Voice ends are never lost: streams and voice ids come back with a tin
     CHECK(engine->usage().streamsInUse == 0);
 }
 
-TEST_CASE("play() of a sound still loading never waits: on time, late, or rejected as asked", "[engine][backpressure]") {
+TEST_CASE("play() of a sound still loading never waits: on time, late, or rejected as asked",
+          "[engine][backpressure]") {
     auto engine = makeEngine({.sampleRate = 48000, .blockFrames = 256});
     const std::string dir = makeTempDir("engine-async");
     writeWav(dir + "/tone.wav", sine(440.0, 48000, 4800), 1, 48000);
@@ -103,7 +115,8 @@ TEST_CASE("play() of a sound still loading never waits: on time, late, or reject
         }
     };
     const auto waitReady = [&](SoundHandle s) {
-        while (engine->soundState(s) == SoundState::Loading) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        while (engine->soundState(s) == SoundState::Loading)
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
     };
 
     SECTION("it arrives in time: the voice starts on its frame") {
@@ -187,7 +200,8 @@ TEST_CASE("play() of a sound still loading never waits: on time, late, or reject
     }
 }
 
-TEST_CASE("Offline, a play waiting for its sound starts on its frame whatever the loader's speed", "[engine][backpressure]") {
+TEST_CASE("Offline, a play waiting for its sound starts on its frame whatever the loader's speed",
+          "[engine][backpressure]") {
     auto engine = makeEngine({.sampleRate = 48000, .blockFrames = 256, .renderMode = RenderMode::Offline});
     const std::string dir = makeTempDir("engine-async-offline");
     writeWav(dir + "/tone.wav", sine(440.0, 48000, 4800), 1, 48000);
@@ -200,15 +214,20 @@ TEST_CASE("Offline, a play waiting for its sound starts on its frame whatever th
     CHECK(started->frame == 300);
 }
 
-TEST_CASE("A block with no room for a mute's fan-out applies the rest of its commands at the next block, reported late",
+TEST_CASE("A block with no room for a mute's fan-out applies the rest of its commands at the next block, "
+          "reported late",
           "[engine][backpressure]") {
-    auto engine = makeEngine({.sampleRate = 48000, .blockFrames = 256, .busCapacity = 8, .commandQueueCapacity = 8192,
+    auto engine = makeEngine({.sampleRate = 48000,
+                              .blockFrames = 256,
+                              .busCapacity = 8,
+                              .commandQueueCapacity = 8192,
                               .gainSmoothingSeconds = 0.0});
     const SoundHandle dc = loadSamples(*engine, std::vector<float>(48000, 0.5f), 1, 48000);
     auto bus = engine->createBus({.name = "toggled"});
     REQUIRE(bus.ok());
     engine->play(dc, {.bus = *bus, .loop = LoopMode::Loop});
-    for (int i = 0; i < 5001; ++i) REQUIRE(engine->setBusMute(*bus, i % 2 == 0, 100)); // ends muted
+    for (int i = 0; i < 5001; ++i)
+        REQUIRE(engine->setBusMute(*bus, i % 2 == 0, 100)); // ends muted
     const auto out = renderFrames(*engine, 4096);
     CHECK(engine->stats().commandsDropped == 0);
     CHECK(engine->stats().commandsLate > 0);

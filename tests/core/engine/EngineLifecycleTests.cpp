@@ -13,19 +13,22 @@ namespace {
 
 float peakOf(const std::vector<float>& v, size_t from = 0, size_t to = SIZE_MAX) {
     float p = 0.0f;
-    for (size_t i = from; i < std::min(to, v.size()); ++i) p = std::max(p, std::fabs(v[i]));
+    for (size_t i = from; i < std::min(to, v.size()); ++i)
+        p = std::max(p, std::fabs(v[i]));
     return p;
 }
 
 int countEvents(const std::vector<EngineEvent>& events, EngineEventType type, VoiceEndReason reason) {
     int n = 0;
-    for (const EngineEvent& e : events) n += e.type == type && e.reason == reason ? 1 : 0;
+    for (const EngineEvent& e : events)
+        n += e.type == type && e.reason == reason ? 1 : 0;
     return n;
 }
 
 } // namespace
 
-TEST_CASE("Bus slots are reused: 8 buses created and destroyed 500 times on one engine", "[engine][lifecycle]") {
+TEST_CASE("Bus slots are reused: 8 buses created and destroyed 500 times on one engine",
+          "[engine][lifecycle]") {
     auto engine = makeEngine({.sampleRate = 48000, .blockFrames = 256, .busCapacity = 16});
     std::vector<float> block(512);
     BusHandle first{};
@@ -38,7 +41,8 @@ TEST_CASE("Bus slots are reused: 8 buses created and destroyed 500 times on one 
         }
         if (cycle == 0) first = buses[0];
         engine->render(block.data(), 256);
-        for (BusHandle b : buses) REQUIRE(engine->destroyBus(b).ok());
+        for (BusHandle b : buses)
+            REQUIRE(engine->destroyBus(b).ok());
         engine->update();
         REQUIRE(engine->usage().buses == 1);
         REQUIRE(engine->usage().busSlotsFree == 15);
@@ -49,8 +53,10 @@ TEST_CASE("Bus slots are reused: 8 buses created and destroyed 500 times on one 
     CHECK(engine->setBusGain(first, 0.0)); // a harmless no-op, not a drop
 }
 
-TEST_CASE("A bus in a reused slot starts fresh: no gain, mute or meter of the slot's last bus", "[engine][lifecycle]") {
-    auto engine = makeEngine({.sampleRate = 48000, .blockFrames = 128, .busCapacity = 4, .gainSmoothingSeconds = 0.0});
+TEST_CASE("A bus in a reused slot starts fresh: no gain, mute or meter of the slot's last bus",
+          "[engine][lifecycle]") {
+    auto engine =
+        makeEngine({.sampleRate = 48000, .blockFrames = 128, .busCapacity = 4, .gainSmoothingSeconds = 0.0});
     const SoundHandle dc = loadSamples(*engine, std::vector<float>(48000, 0.5f), 1, 48000);
     auto quiet = engine->createBus({.name = "quiet", .gainDb = -40.0, .muted = true});
     REQUIRE(quiet.ok());
@@ -60,7 +66,7 @@ TEST_CASE("A bus in a reused slot starts fresh: no gain, mute or meter of the sl
     auto loud = engine->createBus({.name = "loud"});
     REQUIRE(loud.ok());
     CHECK(detail::busSlotOf(loud->id) == detail::busSlotOf(quiet->id)); // the same slot ...
-    CHECK_FALSE(*loud == *quiet);                       // ... under a new generation
+    CHECK_FALSE(*loud == *quiet);                                       // ... under a new generation
     REQUIRE(engine->play(dc, {.bus = *loud}).valid());
     const auto out = renderFrames(*engine, 1024);
     // Mono DC 0.5 through the centre pan law (cos 45 deg) on an unmuted 0 dB bus.
@@ -90,7 +96,8 @@ TEST_CASE("stopGroup stops one group's voices and cancels its starts sent ahead"
     const SoundHandle tone = loadSamples(*engine, sine(440.0, 48000, 4800), 1, 48000);
     const VoiceGroup a = engine->createVoiceGroup(), b = engine->createVoiceGroup();
     const VoiceHandle a1 = engine->play(tone, {.group = a, .loop = LoopMode::Loop, .startFrame = 0});
-    const VoiceHandle a2 = engine->play(tone, {.group = a, .loop = LoopMode::Loop, .startFrame = 9600}); // sent ahead
+    const VoiceHandle a2 =
+        engine->play(tone, {.group = a, .loop = LoopMode::Loop, .startFrame = 9600}); // sent ahead
     const VoiceHandle b1 = engine->play(tone, {.group = b, .loop = LoopMode::Loop, .startFrame = 0});
     REQUIRE((a1.valid() && a2.valid() && b1.valid()));
     renderFrames(*engine, 2048);
@@ -132,14 +139,18 @@ TEST_CASE("Voice ids that wrap at 2^32 skip ids still alive", "[engine][lifecycl
     CHECK(engine->stats().activeVoices == 3);
 }
 
-TEST_CASE("Stealing a frozen voice thaws it at the command's frame: finite and bit-identical at every block size",
-          "[engine][lifecycle][virtual]") {
+TEST_CASE(
+    "Stealing a frozen voice thaws it at the command's frame: finite and bit-identical at every block size",
+    "[engine][lifecycle][virtual]") {
     // The issue's scene: capacity 2, Oldest, a 480-frame steal fade; A on a bus at -120 dB from frame 10
     // (so A freezes), B at 200 and C at 300 on the master (C steals A while A is frozen), the quiet bus set
     // to 0 dB at frame 310 with no ramp; 24,000 frames.
     const auto render = [](int block) {
-        auto engine = makeEngine({.sampleRate = 48000, .blockFrames = 512, .voiceCapacity = 2,
-                                  .stealPolicy = StealPolicy::Oldest, .stealFadeFrames = 480});
+        auto engine = makeEngine({.sampleRate = 48000,
+                                  .blockFrames = 512,
+                                  .voiceCapacity = 2,
+                                  .stealPolicy = StealPolicy::Oldest,
+                                  .stealFadeFrames = 480});
         const SoundHandle tone = loadSamples(*engine, sine(1000.0, 48000, 4800), 1, 48000);
         auto quiet = engine->createBus({.name = "quiet", .gainDb = -120.0});
         REQUIRE(quiet.ok());
@@ -150,12 +161,14 @@ TEST_CASE("Stealing a frozen voice thaws it at the command's frame: finite and b
         return renderFrames(*engine, 24000, block);
     };
     const auto reference = render(1);
-    for (float x : reference) REQUIRE(std::isfinite(x));
+    for (float x : reference)
+        REQUIRE(std::isfinite(x));
     for (int block : {512, 479, 128, 64}) {
         INFO("block size " << block);
         const auto out = render(block);
         size_t nonFinite = 0;
-        for (float x : out) nonFinite += std::isfinite(x) ? 0 : 1;
+        for (float x : out)
+            nonFinite += std::isfinite(x) ? 0 : 1;
         CHECK(nonFinite == 0);
         CHECK(out == reference);
     }

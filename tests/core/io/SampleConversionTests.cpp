@@ -31,8 +31,16 @@ std::vector<float> randomSamples(int64_t count, uint64_t seed, double scale) {
         if (kind == 0) {
             s = float((std::floor(uniform(random) * 1000.0) + 0.5) / scale);
         } else if (kind == 1) {
-            const float edges[] = {1.0f, -1.0f, 0.0f, -0.0f, 2.5f, -7.0f, 32767.5f / 32768.0f,
-                                   -32768.5f / 32768.0f, 1e-30f, std::numeric_limits<float>::denorm_min()};
+            const float edges[] = {1.0f,
+                                   -1.0f,
+                                   0.0f,
+                                   -0.0f,
+                                   2.5f,
+                                   -7.0f,
+                                   32767.5f / 32768.0f,
+                                   -32768.5f / 32768.0f,
+                                   1e-30f,
+                                   std::numeric_limits<float>::denorm_min()};
             s = edges[size_t(random() % std::size(edges))];
         } else {
             s = float(uniform(random));
@@ -97,7 +105,8 @@ TEST_CASE("the scalar reference rounds half to even and clips", "[io][conversion
     const std::vector<double> dither = ditherFor(20000, 3);
     std::vector<int16_t> out16(in.size());
     std::vector<int32_t> out24(in.size());
-    io::convertToInt16(io::ConversionPath::Scalar, in.data(), dither.data(), out16.data(), int64_t(in.size()));
+    io::convertToInt16(io::ConversionPath::Scalar, in.data(), dither.data(), out16.data(),
+                       int64_t(in.size()));
     io::convertToInt24(io::ConversionPath::Scalar, in.data(), out24.data(), int64_t(in.size()));
     REQUIRE(std::fegetround() == FE_TONEAREST); // nearbyint rounds half to even in this mode
     int ties = 0;

@@ -56,7 +56,8 @@ std::vector<float> signal(int kind, int channels, int rate, int64_t frames, uint
             double v = 0.0;
             if (kind == 0) v = noise(random);
             // A sine at a quarter of the rate, 45 degrees off the samples: its peak is between them (+3 dB).
-            if (kind == 1) v = 0.5 * std::sin(2.0 * std::numbers::pi * 0.25 * double(n) + std::numbers::pi / 4 + c);
+            if (kind == 1)
+                v = 0.5 * std::sin(2.0 * std::numbers::pi * 0.25 * double(n) + std::numbers::pi / 4 + c);
             if (kind == 2) v = 0.7 * std::sin(2.0 * std::numbers::pi * 11025.0 / rate * double(n) + p0 + c);
             if (kind == 3) v = (random() % 997 == 0) ? ((random() & 1) ? 0.9 : -0.9) : 0.01 * noise(random);
             x[size_t(n * channels + c)] = float(v);
@@ -81,7 +82,8 @@ TEST_CASE("true peak: within 1e-4 dB of libebur128's at 44.1 to 192 kHz", "[io][
                 const double reference = libebur128TruePeak(x, channels, rate, 512);
                 for (int64_t block : {int64_t(1), int64_t(37), int64_t(4096)}) {
                     const double measured = meterTruePeak(x, channels, rate, block);
-                    INFO(rate << " Hz, signal " << kind << ", " << channels << " channels, blocks of " << block);
+                    INFO(rate << " Hz, signal " << kind << ", " << channels << " channels, blocks of "
+                              << block);
                     REQUIRE(reference > 0.0);
                     CHECK(std::fabs(db(measured) - db(reference)) < 1e-4);
                     worstDb = std::max(worstDb, std::fabs(db(measured) - db(reference)));

@@ -183,15 +183,17 @@ TEST_CASE("PluginNode: a latency-declaring plug-in reports it, and the engine de
     CHECK((*node)->tailFrames() == 48);
 }
 
-TEST_CASE("PluginNode: a faulted plug-in with latency is bypassed with its delay: the mix stays bit-identical",
-          "[plugins][graph]") {
+TEST_CASE(
+    "PluginNode: a faulted plug-in with latency is bypassed with its delay: the mix stays bit-identical",
+    "[plugins][graph]") {
     const std::string dir = soundsDir();
     // A tone through a dry bus and through the 48-frame delay; one delay faults at frame 6000. The engine
     // compensated the dry path for 48 frames, so the bypass must keep delaying by 48.
     const auto scene = [](const char* id) {
         return std::string(R"({"segue_scene": 1,
       "sounds": [{"id": "tone", "file": "tone.wav"}],
-      "buses": [{"id": "dry"}, {"id": "late", "inserts": [{"type": "plugin", "id": ")") + id + R"("}]}],
+      "buses": [{"id": "dry"}, {"id": "late", "inserts": [{"type": "plugin", "id": ")") +
+               id + R"("}]}],
       "events": [{"frame": 100, "play": "tone", "bus": "dry", "pan": -1},
                  {"frame": 100, "play": "tone", "bus": "late", "pan": 1}]})";
     };

@@ -384,9 +384,9 @@ TEST_CASE("lv2 log: a worker response or inline work that logs after run() never
     Rig rig(RenderMode::Offline, 512);
     std::vector<float> first;
     const std::string written = stderrDuring([&] {
-        (void)rig.block(512, {programChange(64)});  // work(load), then the response installs sample 64
-        (void)rig.block(512, {programChange(32)});  // ... and frees sample 64: work(free) from the response
-        rig.node->reset();                          // [audio]
+        (void)rig.block(512, {programChange(64)}); // work(load), then the response installs sample 64
+        (void)rig.block(512, {programChange(32)}); // ... and frees sample 64: work(free) from the response
+        rig.node->reset();                         // [audio]
         first = rig.block(512, {noteOn()});
     });
     CHECK(written.size() == 0);

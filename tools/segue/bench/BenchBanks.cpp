@@ -8,8 +8,8 @@
 //   sustained    10,000 triggers per second into the engine, rendered: control and render time
 //   per voice    the render cost of held bank voices (32 .. 512) against an idle engine
 //   report       `segue music bank-report` speed on the slot-machine demo (simulated hours per second)
-#include "BenchClock.h"
 #include "BenchCheck.h"
+#include "BenchClock.h"
 #include "Commands.h"
 #include "commands/SceneSetup.h"
 
@@ -292,8 +292,8 @@ int runBenchBanks(const BanksArgs& args) {
             status |= ok ? 0 : 1;
             char name[64], check[128];
             std::snprintf(name, sizeof name, "%d held bank voices", voices);
-            std::snprintf(check, sizeof check, "%s: %d voices active, %d virtual", ok ? "ok" : "FAILED", active,
-                          virtualVoices);
+            std::snprintf(check, sizeof check, "%s: %d voices active, %d virtual", ok ? "ok" : "FAILED",
+                          active, virtualVoices);
             std::printf("%-40s %11.2f us/b %11.2f ns/vf   %s\n", name, perBlock * 1e6, perVoiceFrame, check);
             rows.push_back({{"voices", voices},
                             {"us_per_block", perBlock * 1e6},

@@ -48,7 +48,8 @@ public:
             std::printf("segue bench %s: all %d checks passed\n", m_bench.c_str(), m_count);
             return 0;
         }
-        std::fprintf(stderr, "segue bench %s: %d of %d checks FAILED: the figures above measure the wrong work\n",
+        std::fprintf(stderr,
+                     "segue bench %s: %d of %d checks FAILED: the figures above measure the wrong work\n",
                      m_bench.c_str(), m_failed, m_count);
         return kFailedStatus;
     }

@@ -47,8 +47,8 @@ struct Figures {
     std::string uri;
     double directUs = 0.0, segueUs = 0.0, maxAbs = 0.0;
     std::string problem;
-    int64_t segueBlocks = 0;  // process() calls of the hosted plug-in that did not fault (last run)
-    double outputRms = 0.0;   // of lilv's output, left channel
+    int64_t segueBlocks = 0; // process() calls of the hosted plug-in that did not fault (last run)
+    double outputRms = 0.0;  // of lilv's output, left channel
     bool outputFinite = true;
 };
 
@@ -185,12 +185,9 @@ int runBenchLv2(const Lv2BenchArgs& args) {
     for (const auto& [ok, line] : lines)
         checks.expect(ok, line);
     if (!args.json.empty()) {
-        std::ofstream(args.json) << nlohmann::json{{"bench", "lv2"},
-                                                   {"sample_rate", kRate},
-                                                   {"block_frames", kBlock},
-                                                   {"blocks", args.blocks},
-                                                   {"results", results},
-                                                   {"checks", checks.json()}}
+        std::ofstream(args.json) << nlohmann::json{{"bench", "lv2"},         {"sample_rate", kRate},
+                                                   {"block_frames", kBlock}, {"blocks", args.blocks},
+                                                   {"results", results},     {"checks", checks.json()}}
                                         .dump(2)
                                  << "\n";
     }

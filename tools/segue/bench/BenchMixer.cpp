@@ -73,12 +73,12 @@ struct BenchArgs {
 
 struct Timing {
     int voices = 0;
-    int activeVoices = 0;  // voices that actually played (sources for OpenAL)
-    int virtualVoices = 0; // Segue: voices playing virtually (not mixed) after the timed blocks
+    int activeVoices = 0;           // voices that actually played (sources for OpenAL)
+    int virtualVoices = 0;          // Segue: voices playing virtually (not mixed) after the timed blocks
     int64_t virtualVoiceFrames = 0; // Segue: voice-frames advanced without mixing, over the whole run
     double outputRms = 0.0;         // over kCheckBlocks blocks after the timed ones, both channels
     double expectedRms = 0.0;       // the same mix from the sound's formula (referenceRms)
-    int64_t frames = 0;   // output frames rendered while timed
+    int64_t frames = 0;             // output frames rendered while timed
     double seconds = 0.0;
     double nsPerVoiceFrame = 0.0;
     double cyclesPerVoiceFrame = 0.0;
@@ -341,9 +341,11 @@ Result<Timing> benchSegue(InterpolationTier tier, int voices, const std::string&
 // Every voice real and mixed, none virtual, and the output at N voices' level.
 void checkSegue(BenchChecks& checks, InterpolationTier tier, const Timing& t) {
     char what[160];
-    std::snprintf(what, sizeof what, "%s, %d voices: real voices mixed = %d (expected %d, %d virtual, %lld "
-                  "virtual voice-frames)", toString(tier), t.voices, t.activeVoices - t.virtualVoices, t.voices,
-                  t.virtualVoices, (long long)t.virtualVoiceFrames);
+    std::snprintf(what, sizeof what,
+                  "%s, %d voices: real voices mixed = %d (expected %d, %d virtual, %lld "
+                  "virtual voice-frames)",
+                  toString(tier), t.voices, t.activeVoices - t.virtualVoices, t.voices, t.virtualVoices,
+                  (long long)t.virtualVoiceFrames);
     checks.expect(t.activeVoices == t.voices && t.virtualVoices == 0 && t.virtualVoiceFrames == 0, what);
     std::snprintf(what, sizeof what, "%s, %d voices: output RMS", toString(tier), t.voices);
     checks.expectNear(t.outputRms, t.expectedRms, 0.01, what);

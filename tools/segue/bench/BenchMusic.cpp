@@ -10,8 +10,8 @@
 //                    timeline. Control (music engine + timeline) and render are timed apart.
 //   report           `segue music report` on the synthetic score and on content/score.json with its
 //                    session script
-#include "BenchClock.h"
 #include "BenchCheck.h"
+#include "BenchClock.h"
 #include "Commands.h"
 
 #include "segue/core/AudioFile.h"

@@ -8,8 +8,8 @@
 // The plug-ins run through their C ABI, as a host runs them (plugins/builtin/common/OfflineRunner.h). The
 // cost is the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), fastest of 3 runs of 4000 blocks: on a shared
 // machine wall-clock time also counts the time other processes held the core (it is in the JSON too).
-#include "BenchClock.h"
 #include "BenchCheck.h"
+#include "BenchClock.h"
 #include "Commands.h"
 
 #include "../../../plugins/builtin/common/OfflineRunner.h"
@@ -279,7 +279,8 @@ int runBenchPlugins(const PluginsArgs& args) {
                 continue;
             }
             row["response_error_db"].push_back({{"setting", c.label}, {"max_error_db", *e}});
-            checks.expect(*e < 0.01, info.id + " " + c.label + ": response within 0.01 dB of the analytic one (" +
+            checks.expect(*e < 0.01, info.id + " " + c.label +
+                                         ": response within 0.01 dB of the analytic one (" +
                                          std::to_string(*e) + " dB)");
             char text[96];
             std::snprintf(text, sizeof text, "%s%.2e dB (%s)", errors.empty() ? "" : ", ", *e,

@@ -376,21 +376,26 @@ int runBenchSkip(const SkipArgs& args) {
             const SoundHandle s = *engine->loadSound(tone);
             auto bus = engine->createBus({.name = "far", .gainDb = -140.0});
             for (int v = 0; v < voices; ++v)
-                engine->play(s, {.bus = *bus, .pitchRatio = pitch(v), .loop = LoopMode::Loop, .startFrame = 0});
+                engine->play(s,
+                             {.bus = *bus, .pitchRatio = pitch(v), .loop = LoopMode::Loop, .startFrame = 0});
             std::vector<float> out(size_t(kBlock) * 2);
             const auto block = [&](int k) {
                 if (raise) engine->setBusGain(*bus, -140.0 + 0.01 * (k % 100), -1, 0);
                 engine->update();
                 ScopedAudioThread audio;
                 engine->render(out.data(), kBlock);
-                for (float x : out) peak = std::max(peak, std::fabs(x));
+                for (float x : out)
+                    peak = std::max(peak, std::fabs(x));
             };
-            for (int k = 0; k < kWarmupBlocks; ++k) block(k);
+            for (int k = 0; k < kWarmupBlocks; ++k)
+                block(k);
             peak = 0.0f;
             const int timed = args.quick ? 20 : 100;
             const auto start = std::chrono::steady_clock::now();
-            for (int k = 0; k < timed; ++k) block(kWarmupBlocks + k);
-            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            for (int k = 0; k < timed; ++k)
+                block(kWarmupBlocks + k);
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             virtualVoices = engine->stats().virtualVoices;
             return seconds / timed;
         };
@@ -399,19 +404,21 @@ int runBenchSkip(const SkipArgs& args) {
         const double raised = measure(true, virtualRaised, peakRaised);
         const double steady = measure(false, virtualSteady, peakSteady);
         // The workload: every voice alive and virtual, nothing audible (a -140 dB bus mixes to 0).
-        const bool ok = virtualRaised == voices && virtualSteady == voices && peakRaised == 0.0f && peakSteady == 0.0f;
+        const bool ok =
+            virtualRaised == voices && virtualSteady == voices && peakRaised == 0.0f && peakSteady == 0.0f;
         checks.expect(ok, std::to_string(voices) + " frozen voices: " + std::to_string(virtualRaised) +
                               " virtual with the gain raised, " + std::to_string(virtualSteady) +
-                              " without, output peak " + std::to_string(peakRaised) + " (expected all, and 0)");
+                              " without, output peak " + std::to_string(peakRaised) +
+                              " (expected all, and 0)");
         char label[64];
         std::snprintf(label, sizeof label, "%d frozen voices, gain raised", voices);
-        std::printf("%-34s %11.1f us %11.1f us %9.2fx   %s\n", label, raised * 1e6, steady * 1e6, raised / steady,
-                    ok ? "all virtual, silent" : "WORKLOAD WRONG");
+        std::printf("%-34s %11.1f us %11.1f us %9.2fx   %s\n", label, raised * 1e6, steady * 1e6,
+                    raised / steady, ok ? "all virtual, silent" : "WORKLOAD WRONG");
         report["redecide_" + std::to_string(voices)] = {{"raised_us_per_block", raised * 1e6},
-                                                       {"steady_us_per_block", steady * 1e6},
-                                                       {"block_us", 1e6 * kBlock / kRate},
-                                                       {"virtual_voices", virtualRaised},
-                                                       {"workload_ok", ok}};
+                                                        {"steady_us_per_block", steady * 1e6},
+                                                        {"block_us", 1e6 * kBlock / kRate},
+                                                        {"virtual_voices", virtualRaised},
+                                                        {"workload_ok", ok}};
     }
     std::filesystem::remove_all(dir);
     report["checks"] = checks.json();

@@ -313,7 +313,8 @@ int runBench(const BenchArgs& args) {
     std::vector<StretchQuality> qualities;
     for (const std::string& name : args.qualities) {
         auto q = parseStretchQuality(name);
-        if (!q) return std::fprintf(stderr, "segue bench stretch: --quality: %s\n", q.error().message.c_str()), 2;
+        if (!q)
+            return std::fprintf(stderr, "segue bench stretch: --quality: %s\n", q.error().message.c_str()), 2;
         qualities.push_back(*q);
     }
     std::vector<QualityResult> results;
@@ -352,8 +353,8 @@ int runBench(const BenchArgs& args) {
         checks.expect(r.minOutputRms > 0.05, q + ": stretched loop RMS " + std::to_string(r.minOutputRms) +
                                                  " (expected > 0.05, not silence)");
         checks.expect(r.onsetMaxFrames < double(beatFrames(140.0)) / 4.0,
-                      q + ": every onset found within a quarter beat (max " + std::to_string(r.onsetMaxFrames) +
-                          " frames)");
+                      q + ": every onset found within a quarter beat (max " +
+                          std::to_string(r.onsetMaxFrames) + " frames)");
     }
     for (const RampResult& r : ramps) {
         const std::string q = toString(r.quality);

@@ -31,9 +31,9 @@ int runBankReport(const BankReportArgs& args, bool seedGiven) {
     if (!scene) return kExitRuntime;
     auto set = music::parseBanks(scene->desc, scene->instance, *scene->engine);
     if (!set) return fail(kExitRuntime, "music bank-report", "%s", set.error().describe().c_str());
-    auto report = music::simulateBanks(std::make_shared<const music::BankSet>(std::move(*set)),
-                                       music::BankReportOptions{.hours = args.hours, .seed = args.seed,
-                                                                .overrideSeed = seedGiven});
+    auto report = music::simulateBanks(
+        std::make_shared<const music::BankSet>(std::move(*set)),
+        music::BankReportOptions{.hours = args.hours, .seed = args.seed, .overrideSeed = seedGiven});
     if (!report) return fail(kExitRuntime, "music bank-report", "%s", report.error().describe().c_str());
     JsonOutput json("music bank-report", args.json);
     std::printf("scene      %s\n%s", args.scene.c_str(), music::formatBankReport(*report).c_str());
@@ -45,7 +45,8 @@ int runBankReport(const BankReportArgs& args, bool seedGiven) {
 void addBankReportCommand(CLI::App& music, int& exitCode) {
     auto args = std::make_shared<BankReportArgs>();
     CLI::App* cmd = music.add_subcommand(
-        "bank-report", "Simulate a scene's short-cue banks for hours: repeats, gaps, plays per variation, drops");
+        "bank-report",
+        "Simulate a scene's short-cue banks for hours: repeats, gaps, plays per variation, drops");
     cmd->add_option("scene", args->scene, "Scene file with a \"banks\" section")->required();
     cmd->add_option("--hours", args->hours, "Simulated hours (the scene's bank triggers repeat)");
     auto* seed = cmd->add_option("--seed", args->seed, "Seed; default: the banks' seed");

@@ -83,15 +83,20 @@ void printLoop(const Result<music::LoopMetadata>& loop) {
         else
             std::printf("%-12s not stretched (one-shot)", "tempo");
         if (m.chunk == music::LoopChunk::Acid) std::printf(", %.3f bpm stored", m.storedBpm);
-        std::printf("\n%-12s %s\n", "root", m.rootNote ? music::noteName(*m.rootNote).c_str() : "none (not transposed)");
+        std::printf("\n%-12s %s\n", "root",
+                    m.rootNote ? music::noteName(*m.rootNote).c_str() : "none (not transposed)");
         if (m.chunk == music::LoopChunk::Acid)
-            std::printf("%-12s 0x%02x%s%s%s%s%s\n", "acid flags", m.flags.raw, m.flags.oneShot ? " one-shot" : "",
-                        m.flags.rootNoteSet ? " root-set" : "", m.flags.stretch ? " stretch" : "",
-                        m.flags.diskBased ? " disk-based" : "", m.flags.highOctave ? " high-octave" : "");
+            std::printf("%-12s 0x%02x%s%s%s%s%s\n", "acid flags", m.flags.raw,
+                        m.flags.oneShot ? " one-shot" : "", m.flags.rootNoteSet ? " root-set" : "",
+                        m.flags.stretch ? " stretch" : "", m.flags.diskBased ? " disk-based" : "",
+                        m.flags.highOctave ? " high-octave" : "");
     }
     for (const music::SampleLoop& l : m.sampleLoops)
         std::printf("%-12s %lld..%lld (%s)\n", "smpl loop", static_cast<long long>(l.startFrame),
-                    static_cast<long long>(l.endFrame), l.mode == 0 ? "forward" : l.mode == 1 ? "ping-pong" : "backward");
+                    static_cast<long long>(l.endFrame),
+                    l.mode == 0   ? "forward"
+                    : l.mode == 1 ? "ping-pong"
+                                  : "backward");
 }
 
 int runInfo(const InfoArgs& args) {
@@ -151,7 +156,6 @@ void addInfoCommand(CLI::App& app, int& exitCode) {
                     "Also write the facts as JSON to FILE ('-': stdout, instead of the table)");
     cmd->callback([args, &exitCode] { exitCode = runInfo(*args); });
 }
-
 
 namespace {
 const CommandRegistration kInfoCommandRegistration{"", 40, addInfoCommand};

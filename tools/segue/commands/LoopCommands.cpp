@@ -36,7 +36,8 @@ Result<std::pair<int, int>> parseMeter(const std::string& text) {
         }
     } catch (...) {
     }
-    return makeError(ErrorCode::InvalidArgument, "--meter: expected n/d such as 4/4 or 7/8, found '" + text + "'");
+    return makeError(ErrorCode::InvalidArgument,
+                     "--meter: expected n/d such as 4/4 or 7/8, found '" + text + "'");
 }
 
 struct TagArgs {
@@ -71,7 +72,8 @@ int runTag(const TagArgs& args) {
 
 void addLoopTagCommand(CLI::App& app, int& exitCode) {
     auto args = std::make_shared<TagArgs>();
-    CLI::App* cmd = app.add_subcommand("tag", "Write an acid chunk (tempo, key, loop/one-shot); audio copied bit-exact");
+    CLI::App* cmd =
+        app.add_subcommand("tag", "Write an acid chunk (tempo, key, loop/one-shot); audio copied bit-exact");
     cmd->add_option("input", args->input, "WAV (or AIFF) file, PCM or float")->required();
     cmd->add_option("-o,--output", args->output, "Output WAV")->required();
     cmd->add_option("--beats", args->beats, "Beats in the file (in meter-denominator units)")->required();
@@ -153,14 +155,15 @@ int runStretch(const StretchArgs& args) {
         std::printf("one-shot   copied unchanged (one-shots are never stretched)\n");
         return kExitOk;
     }
-    std::printf("tempo      %.3f -> %.3f bpm (time ratio %.6f)\n", loop.sourceBpm, loop.targetBpm, loop.timeRatio);
+    std::printf("tempo      %.3f -> %.3f bpm (time ratio %.6f)\n", loop.sourceBpm, loop.targetBpm,
+                loop.timeRatio);
     std::printf("pitch      %+.3f semitones%s\n", loop.semitones,
                 source->metadata.rootNote ? "" : " (no root note: not transposed)");
     if (loop.rootNote) std::printf("root       %s\n", noteName(*loop.rootNote).c_str());
-    std::printf("length     %lld frames per loop (exact %.3f), %lld in all\n", (long long)loop.frames, loop.exactFrames,
-                (long long)totalFrames);
-    std::printf("processing %s, %s, %.3f s (%.1fx real time)\n", loop.passthrough ? "passthrough (bit-exact)" : "stretched",
-                toString(loop.quality), seconds,
+    std::printf("length     %lld frames per loop (exact %.3f), %lld in all\n", (long long)loop.frames,
+                loop.exactFrames, (long long)totalFrames);
+    std::printf("processing %s, %s, %.3f s (%.1fx real time)\n",
+                loop.passthrough ? "passthrough (bit-exact)" : "stretched", toString(loop.quality), seconds,
                 seconds > 0 ? double(loop.frames) / loop.sampleRate / seconds : 0.0);
     return kExitOk;
 }
@@ -175,7 +178,8 @@ void addStretchCommand(CLI::App& app, int& exitCode) {
     auto* semitones = cmd->add_option("--semitones", args->semitones, "Explicit transposition (-24..24)");
     cmd->add_option("--quality", args->quality, "fast (R2) | finer (R3, default) | short (R3 short window)");
     cmd->add_option("--beats", args->beats, "Override (or supply) the beat count");
-    cmd->add_option("--repeats", args->repeats, "Write N repetitions in a row (cumulative rounding, no drift)");
+    cmd->add_option("--repeats", args->repeats,
+                    "Write N repetitions in a row (cumulative rounding, no drift)");
     cmd->add_option("--bits", args->bits, "16 | 24 | 32f");
     cmd->callback([args, semitones, &exitCode] {
         args->semitonesGiven = semitones->count() > 0;

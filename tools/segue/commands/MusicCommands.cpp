@@ -44,37 +44,48 @@ int runReport(const ReportArgs& args) {
         return fail(kExitUsage, "music report", "--hours: expected 0 < H <= 10000, found %g", args.hours);
     auto scene = loadSceneFile(args.scene);
     if (!scene) return fail(kExitRuntime, "music report", "%s", scene.error().describe().c_str());
-    music::ReportOptions options{.hours = args.hours, .seed = args.seed, .seedGiven = args.seedGiven, .eventsPath = args.events};
+    music::ReportOptions options{
+        .hours = args.hours, .seed = args.seed, .seedGiven = args.seedGiven, .eventsPath = args.events};
     auto report = music::simulateRepetition(*scene, options);
     if (!report) return fail(kExitRuntime, "music report", "%s", report.error().describe().c_str());
     const music::RepetitionReport& r = *report;
     JsonOutput json("music report", args.json);
-    std::printf("scene      %s\nsimulated  %.1f h (seed %llu) in %.2f s: %.0f simulated hours per second\n", r.scene.c_str(),
-                r.simulatedSeconds / 3600.0, (unsigned long long)r.seed, r.wallSeconds,
+    std::printf("scene      %s\nsimulated  %.1f h (seed %llu) in %.2f s: %.0f simulated hours per second\n",
+                r.scene.c_str(), r.simulatedSeconds / 3600.0, (unsigned long long)r.seed, r.wallSeconds,
                 r.simulatedSeconds / 3600.0 / std::max(1e-9, r.wallSeconds));
-    std::printf("cues       %lld started, %lld transitions\n", (long long)r.cuesStarted, (long long)r.transitions);
+    std::printf("cues       %lld started, %lld transitions\n", (long long)r.cuesStarted,
+                (long long)r.transitions);
     for (const auto& c : r.containers) {
         if (c.picks == 0) continue;
-        std::printf("\ncontainer %s (%s, avoid last %d): %lld picks\n", c.id.c_str(), c.mode.c_str(), c.avoidLastN,
-                    (long long)c.picks);
-        std::printf("  %-18s %8s %7s %7s %18s %18s\n", "item", "plays", "share", "target", "min gap", "mean gap");
+        std::printf("\ncontainer %s (%s, avoid last %d): %lld picks\n", c.id.c_str(), c.mode.c_str(),
+                    c.avoidLastN, (long long)c.picks);
+        std::printf("  %-18s %8s %7s %7s %18s %18s\n", "item", "plays", "share", "target", "min gap",
+                    "mean gap");
         for (const auto& it : c.items) {
             char mean[64];
             std::snprintf(mean, sizeof mean, "%.2f / %.0f s", it.meanGapPlays, it.meanGapSeconds);
-            std::printf("  %-18s %8lld %6.1f%% %6.1f%% %18s %18s\n", it.id.c_str(), (long long)it.plays, 100 * it.share,
-                        100 * it.targetShare, gapText(it.minGapPlays, it.minGapSeconds).c_str(), it.plays > 1 ? mean : "-");
+            std::printf("  %-18s %8lld %6.1f%% %6.1f%% %18s %18s\n", it.id.c_str(), (long long)it.plays,
+                        100 * it.share, 100 * it.targetShare,
+                        gapText(it.minGapPlays, it.minGapSeconds).c_str(), it.plays > 1 ? mean : "-");
         }
-        std::printf("  immediate repeats %.2f%% (independent draws %.2f%%), longest run %lld\n", 100 * c.immediateRepeatRate,
-                    100 * c.independentRepeatRate, (long long)c.longestRun);
-        std::printf("  repeated 2-grams %lld (independent %.0f), 3-grams %lld (independent %.0f)\n", (long long)c.repeated2Grams,
-                    c.independent2Grams, (long long)c.repeated3Grams, c.independent3Grams);
-        std::printf("  entropy %.3f of %.3f bits, KL from weights %.5f bits, every item heard after %s\n", c.entropyBits,
-                    c.maxEntropyBits, c.klBits,
-                    c.secondsUntilAllHeard < 0 ? "never" : (std::to_string(int64_t(c.secondsUntilAllHeard)) + " s").c_str());
+        std::printf("  immediate repeats %.2f%% (independent draws %.2f%%), longest run %lld\n",
+                    100 * c.immediateRepeatRate, 100 * c.independentRepeatRate, (long long)c.longestRun);
+        std::printf("  repeated 2-grams %lld (independent %.0f), 3-grams %lld (independent %.0f)\n",
+                    (long long)c.repeated2Grams, c.independent2Grams, (long long)c.repeated3Grams,
+                    c.independent3Grams);
+        std::printf("  entropy %.3f of %.3f bits, KL from weights %.5f bits, every item heard after %s\n",
+                    c.entropyBits, c.maxEntropyBits, c.klBits,
+                    c.secondsUntilAllHeard < 0
+                        ? "never"
+                        : (std::to_string(int64_t(c.secondsUntilAllHeard)) + " s").c_str());
     }
     if (!args.json.empty()) {
-        nlohmann::json j = {{"scene", r.scene},       {"simulated_s", r.simulatedSeconds}, {"wall_s", r.wallSeconds},
-                            {"seed", r.seed},         {"cues_started", r.cuesStarted},     {"transitions", r.transitions},
+        nlohmann::json j = {{"scene", r.scene},
+                            {"simulated_s", r.simulatedSeconds},
+                            {"wall_s", r.wallSeconds},
+                            {"seed", r.seed},
+                            {"cues_started", r.cuesStarted},
+                            {"transitions", r.transitions},
                             {"containers", nlohmann::json::array()}};
         for (const auto& c : r.containers) {
             nlohmann::json items = nlohmann::json::array();
@@ -112,9 +123,11 @@ int runReport(const ReportArgs& args) {
 
 void addMusicReportCommand(CLI::App& parent, int& exitCode) {
     auto args = std::make_shared<ReportArgs>();
-    CLI::App* cmd = parent.add_subcommand("report", "Simulate a scene's music for hours and report repetition per container");
+    CLI::App* cmd = parent.add_subcommand(
+        "report", "Simulate a scene's music for hours and report repetition per container");
     cmd->add_option("scene", args->scene, "Scene file with a \"music\" section")->required();
-    cmd->add_option("--events", args->events, "Event script (default: the scene's own), repeated over the hours");
+    cmd->add_option("--events", args->events,
+                    "Event script (default: the scene's own), repeated over the hours");
     cmd->add_option("--hours", args->hours, "Simulated hours (default 10)");
     auto* seed = cmd->add_option("--seed", args->seed, "Seed (default: the scene's)");
     cmd->add_option("--json", args->json, "Also write the report as JSON to FILE ('-': stdout)");

@@ -138,7 +138,6 @@ void addDevicesCommand(CLI::App& app, int& exitCode) {
     cmd->callback([verbose, &exitCode] { exitCode = runDevices(*verbose); });
 }
 
-
 namespace {
 const CommandRegistration kPlayCommandRegistration{"", 20, addPlayCommand};
 const CommandRegistration kDevicesCommandRegistration{"", 30, addDevicesCommand};

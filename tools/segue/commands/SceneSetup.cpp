@@ -19,7 +19,8 @@ std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverr
     }
     scene->desc = std::move(*desc);
     if (overrides.noStreaming)
-        for (SceneSound& sound : scene->desc.sounds) sound.stream = StreamMode::Memory;
+        for (SceneSound& sound : scene->desc.sounds)
+            sound.stream = StreamMode::Memory;
     EngineConfig config;
     config.sampleRate = scene->desc.sampleRate;
     config.outputChannels = scene->desc.outputChannels;

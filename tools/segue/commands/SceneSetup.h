@@ -10,7 +10,7 @@
 namespace segue::cli {
 
 struct SceneOverrides {
-    int sampleRate = 0;  // 0: the scene's
+    int sampleRate = 0; // 0: the scene's
     int blockFrames = 512;
     std::string interpolation; // empty: the scene's
     RenderMode mode = RenderMode::Offline;

@@ -51,7 +51,8 @@ Result<DecodedAudio> decodeAudioFile(const std::string& path, const AudioLimits&
 class AudioFileReader {
 public:
     // [control][loader]
-    static Result<std::unique_ptr<AudioFileReader>> open(const std::string& path, const AudioLimits& limits = {});
+    static Result<std::unique_ptr<AudioFileReader>> open(const std::string& path,
+                                                         const AudioLimits& limits = {});
     virtual ~AudioFileReader() = default;
     virtual const AudioFileInfo& info() const = 0;
     // [loader] Reads up to `frames` interleaved frames; returns frames read (0 at the end) or an error.
@@ -96,7 +97,8 @@ Result<void> checkWriterConfig(const AudioWriterConfig& config);
 // [control] Writes interleaved float frames, clipping to full scale for integer formats.
 class AudioFileWriter {
 public:
-    static Result<std::unique_ptr<AudioFileWriter>> create(const std::string& path, const AudioWriterConfig& config);
+    static Result<std::unique_ptr<AudioFileWriter>> create(const std::string& path,
+                                                           const AudioWriterConfig& config);
     virtual ~AudioFileWriter() = default;
     virtual Result<void> write(const float* interleaved, int64_t frames) = 0;
     // Flushes and closes; further writes fail. The destructor closes too, ignoring errors.
@@ -108,9 +110,9 @@ public:
 struct SignalStats {
     int64_t frames = 0;
     int channels = 0;
-    float peak = 0.0f;        // largest |sample|, linear
-    double peakDbfs = -300.0; // -300 for digital silence
-    double rmsDbfs = -300.0;  // over all channels
+    float peak = 0.0f;              // largest |sample|, linear
+    double peakDbfs = -300.0;       // -300 for digital silence
+    double rmsDbfs = -300.0;        // over all channels
     double integratedLufs = -300.0; // EBU R128 integrated loudness; -300 when gated out (silence)
     int64_t nonFiniteSamples = 0;
 };
@@ -142,7 +144,7 @@ struct CompareResult {
     int sampleRateA = 0, sampleRateB = 0;
     double maxAbsDiff = 0.0;
     int64_t maxAbsFrame = -1;
-    double snrDb = 0.0;        // 10 log10(sum a^2 / sum (a-b)^2) over the common length; +inf when identical
+    double snrDb = 0.0; // 10 log10(sum a^2 / sum (a-b)^2) over the common length; +inf when identical
     double diffRmsDbfs = -300.0;
     int64_t firstDiffFrame = -1; // -1 when identical over the common length
     int firstDiffChannel = -1;

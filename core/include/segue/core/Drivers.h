@@ -30,9 +30,9 @@ enum class LoudnessMeasurement { Background, Off };
 struct OfflineRenderOptions {
     std::string outputPath; // empty: render and measure only
     AudioWriterConfig writer{};
-    double seconds = 0.0;           // > 0: exactly round(seconds * rate) frames; 0: until silence
-    double maxSeconds = 3600.0;     // cap for "until silence"
-    double silenceSeconds = 0.25;   // "until silence" ends after this much output below -120 dBFS...
+    double seconds = 0.0;         // > 0: exactly round(seconds * rate) frames; 0: until silence
+    double maxSeconds = 3600.0;   // cap for "until silence"
+    double silenceSeconds = 0.25; // "until silence" ends after this much output below -120 dBFS...
     // ...once the timeline has finished and no voice plays.
     LoudnessMeasurement loudness = LoudnessMeasurement::Background;
     std::function<void(int64_t framesDone, int64_t framesTotal)> progress; // total is -1 until silence
@@ -52,20 +52,21 @@ struct RenderSummary {
     int64_t voicesStolen = 0;
     int64_t streamStarvedFrames = 0;
     int64_t commandsDropped = 0;
-    int64_t faultyNodes = 0; // plug-in inserts found faulty and bypassed (EngineStats::faultyNodes)
-    bool loudnessMeasured = false; // false: integratedLufs and truePeakDbtp were not measured (-300)
-    double wallSeconds = 0.0;      // end to end: opening the file to the last figure
-    double realTimeFactor = 0.0;   // durationSeconds / wallSeconds
-    double renderSeconds = 0.0;    // of which inside Engine::render(): the engine's own time
-    double streamWaitSeconds = 0.0;   // of which in Engine::waitForStreams() (the loader's hand-off)
-    double writeSeconds = 0.0;        // of which converting and writing the file
+    int64_t faultyNodes = 0;        // plug-in inserts found faulty and bypassed (EngineStats::faultyNodes)
+    bool loudnessMeasured = false;  // false: integratedLufs and truePeakDbtp were not measured (-300)
+    double wallSeconds = 0.0;       // end to end: opening the file to the last figure
+    double realTimeFactor = 0.0;    // durationSeconds / wallSeconds
+    double renderSeconds = 0.0;     // of which inside Engine::render(): the engine's own time
+    double streamWaitSeconds = 0.0; // of which in Engine::waitForStreams() (the loader's hand-off)
+    double writeSeconds = 0.0;      // of which converting and writing the file
     double loudnessHandOffSeconds = 0.0; // of which the peak scan and the hand-off to the loudness thread
-    double loudnessWaitSeconds = 0.0; // of which waiting for the loudness thread after the last block
+    double loudnessWaitSeconds = 0.0;    // of which waiting for the loudness thread after the last block
     int64_t peakResidentBytes = 0;
 };
 
 // [control] Renders `engine` (driven by `timeline` when given) on the calling thread.
-Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline, const OfflineRenderOptions& options);
+Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline,
+                                    const OfflineRenderOptions& options);
 
 struct OutputDevice {
     int index = -1;
@@ -81,9 +82,9 @@ struct OutputDevice {
 Result<std::vector<OutputDevice>> listOutputDevices();
 
 struct PortAudioOptions {
-    std::string deviceName;        // empty: the default output device; else a device whose name contains it
-    double latencySeconds = 0.0;   // 0: the device's default low latency
-    int framesPerBuffer = 0;       // 0: let PortAudio choose (paFramesPerBufferUnspecified)
+    std::string deviceName;      // empty: the default output device; else a device whose name contains it
+    double latencySeconds = 0.0; // 0: the device's default low latency
+    int framesPerBuffer = 0;     // 0: let PortAudio choose (paFramesPerBufferUnspecified)
 };
 
 class PortAudioOutput {
@@ -94,7 +95,7 @@ public:
     PortAudioOutput(const PortAudioOutput&) = delete;
     PortAudioOutput& operator=(const PortAudioOutput&) = delete;
     const std::string& deviceName() const;
-    int64_t underruns() const;     // callbacks PortAudio flagged as output underflow
+    int64_t underruns() const; // callbacks PortAudio flagged as output underflow
     int64_t callbacks() const;
     double outputLatencySeconds() const;
 

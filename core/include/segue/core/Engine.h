@@ -67,7 +67,7 @@ enum class LatePlay : uint8_t {
 };
 
 struct PlayParams {
-    BusHandle bus{}; // empty = master
+    BusHandle bus{};    // empty = master
     VoiceGroup group{}; // empty = the engine's default group (setDefaultVoiceGroup), usually none
     double gainDb = 0.0;
     double pan = 0.0;            // -1 (left) .. +1 (right), equal power
@@ -82,7 +82,7 @@ struct PlayParams {
     int priority = 0; // larger survives stealing (and the real-voice budget) longer
     VirtualMode whenVirtual = VirtualMode::KeepTime;
     std::optional<InterpolationTier> interpolation; // default: EngineConfig::interpolation
-    LatePlay whenLate = LatePlay::Start; // the sound is still loading and arrives after startFrame
+    LatePlay whenLate = LatePlay::Start;            // the sound is still loading and arrives after startFrame
 };
 
 enum class EngineEventType : uint8_t {
@@ -100,18 +100,18 @@ enum class EngineEventType : uint8_t {
 // Why a voice ended or was rejected.
 enum class VoiceEndReason : uint8_t {
     None,
-    Finished,     // played to its end
-    Stopped,      // stop(), stopAll(), or a stolen voice's fade ended
-    GroupStopped, // stopGroup() (a scene unloaded)
-    Virtual,      // turned virtual with VirtualMode::Stop
-    BusDestroyed, // its bus was destroyed while it played
-    NoSlot,       // rejected: every slot plays (StealPolicy::Reject) or fades out
-    LoadFailed,   // rejected: its sound could not be loaded
-    Late,         // rejected: its sound arrived after its start frame (LatePlay::Reject)
-    Cancelled,    // rejected: stopped, or its group stopped, before it started
-    UnknownBus,   // rejected: its bus does not exist (destroyed before the voice started)
+    Finished,      // played to its end
+    Stopped,       // stop(), stopAll(), or a stolen voice's fade ended
+    GroupStopped,  // stopGroup() (a scene unloaded)
+    Virtual,       // turned virtual with VirtualMode::Stop
+    BusDestroyed,  // its bus was destroyed while it played
+    NoSlot,        // rejected: every slot plays (StealPolicy::Reject) or fades out
+    LoadFailed,    // rejected: its sound could not be loaded
+    Late,          // rejected: its sound arrived after its start frame (LatePlay::Reject)
+    Cancelled,     // rejected: stopped, or its group stopped, before it started
+    UnknownBus,    // rejected: its bus does not exist (destroyed before the voice started)
     TooManyVoices, // rejected: every voice id the engine can track is alive (see EngineUsage)
-    Dropped,      // rejected: its start command was dropped (the overflow list was full)
+    Dropped,       // rejected: its start command was dropped (the overflow list was full)
 };
 const char* toString(VoiceEndReason reason) noexcept;
 
@@ -120,8 +120,8 @@ struct EngineEvent {
     VoiceHandle voice{};
     int64_t frame = 0; // engine frame it happened at
     int64_t count = 0;
-    BusHandle bus{};     // PluginFault
-    int32_t insert = -1; // PluginFault: index in the bus's insert chain
+    BusHandle bus{};                              // PluginFault
+    int32_t insert = -1;                          // PluginFault: index in the bus's insert chain
     VoiceEndReason reason = VoiceEndReason::None; // VoiceEnded, VoiceRejected
 };
 
@@ -153,14 +153,14 @@ struct EngineStats {
 // What is in use now, for soaks and leak checks: after a scene is unloaded and its fade has rendered,
 // every figure returns to what it was before the scene was loaded.
 struct EngineUsage {
-    int liveVoiceIds = 0;  // voices the control thread tracks (waiting, playing or fading out)
-    int maxLiveVoiceIds = 0; // the most it can track: voice slots plus command queue capacity
-    int deferredPlays = 0; // plays waiting for their sound to load
-    int buses = 0;         // buses alive, master included
-    int busSlotsFree = 0;  // slots a new bus may take
-    int streamsInUse = 0;  // stream slots open or closing
-    int sounds = 0;        // sounds loaded or loading
-    int nodes = 0;         // insert nodes in bus chains
+    int liveVoiceIds = 0;     // voices the control thread tracks (waiting, playing or fading out)
+    int maxLiveVoiceIds = 0;  // the most it can track: voice slots plus command queue capacity
+    int deferredPlays = 0;    // plays waiting for their sound to load
+    int buses = 0;            // buses alive, master included
+    int busSlotsFree = 0;     // slots a new bus may take
+    int streamsInUse = 0;     // stream slots open or closing
+    int sounds = 0;           // sounds loaded or loading
+    int nodes = 0;            // insert nodes in bus chains
     int commandsInFlight = 0; // sent and not yet applied by the audio thread
     int commandsWaiting = 0;  // in the overflow list
     int voiceGroups = 0;      // groups with live voices

@@ -17,8 +17,8 @@ struct EngineConfig {
     int streamCapacity = 16;      // concurrent disk streams, each with its own ring buffer
     int streamRingFrames = 65536; // ring size per stream
     int64_t streamThresholdFrames = 48000 * 20; // StreamMode::Auto streams sounds longer than this
-    int commandQueueCapacity = 8192;     // commands in flight to the audio thread
-    int commandOverflowCapacity = 65536; // commands waiting on the control side when the queue is full
+    int commandQueueCapacity = 8192;            // commands in flight to the audio thread
+    int commandOverflowCapacity = 65536;        // commands waiting on the control side when the queue is full
     int eventQueueCapacity = 8192;
     StealPolicy stealPolicy = StealPolicy::Oldest;
     int64_t stealFadeFrames = 96; // a stolen voice fades out over this many frames (2 ms at 48 kHz)

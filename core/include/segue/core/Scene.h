@@ -53,7 +53,17 @@ struct SceneBus {
     std::vector<SceneInsert> inserts;
 };
 
-enum class SceneAction : uint8_t { Play, Stop, SetGain, SetPan, SetPitch, SetBusGain, SetBusMute, SetParam, Midi };
+enum class SceneAction : uint8_t {
+    Play,
+    Stop,
+    SetGain,
+    SetPan,
+    SetPitch,
+    SetBusGain,
+    SetBusMute,
+    SetParam,
+    Midi
+};
 
 // How a `set param` event with a ramp moves from the value in effect to its value.
 enum class ParamCurve : uint8_t {
@@ -67,26 +77,26 @@ enum class ParamCurve : uint8_t {
 constexpr int64_t kParamRampGridFrames = 32;
 
 struct SceneEvent {
-    int64_t frame = 0;    // engine frame, from "time_s" (rounded to the nearest frame) or "frame"
+    int64_t frame = 0; // engine frame, from "time_s" (rounded to the nearest frame) or "frame"
     SceneAction action = SceneAction::Play;
-    std::string pointer;  // JSON pointer of the event, for messages
-    std::string sound;    // Play
-    std::string voice;    // a name the later events refer to (Play defines it)
-    std::string bus;      // Play target, SetBusGain/SetBusMute/SetParam target
-    PlayParams play;      // Play (bus resolved by applyScene)
-    double value = 0.0;   // SetGain dB, SetPan, SetPitch semitones, SetBusGain dB, SetBusMute 0/1, SetParam
-    int insert = 0;       // SetParam
-    std::string param;    // SetParam parameter name
+    std::string pointer; // JSON pointer of the event, for messages
+    std::string sound;   // Play
+    std::string voice;   // a name the later events refer to (Play defines it)
+    std::string bus;     // Play target, SetBusGain/SetBusMute/SetParam target
+    PlayParams play;     // Play (bus resolved by applyScene)
+    double value = 0.0;  // SetGain dB, SetPan, SetPitch semitones, SetBusGain dB, SetBusMute 0/1, SetParam
+    int insert = 0;      // SetParam
+    std::string param;   // SetParam parameter name
     uint32_t parameterId = 0; // SetParam: the parameter's id, resolved from `param` at parse time
-    int64_t rampFrames = -1; // SetGain .. SetBusGain; SetParam: -1 = a step, else a ramp of this length
-    Fade fade{};          // Stop
+    int64_t rampFrames = -1;  // SetGain .. SetBusGain; SetParam: -1 = a step, else a ramp of this length
+    Fade fade{};              // Stop
     ParamCurve curve = ParamCurve::Linear; // SetParam with a ramp
-    double rampFromValue = 0.0; // SetParam with a ramp: the value in effect at `frame` (set by the parser)
+    double rampFromValue = 0.0;  // SetParam with a ramp: the value in effect at `frame` (set by the parser)
     uint8_t midi[3] = {0, 0, 0}; // Midi: status, data1, data2 (a "note" event gives a note-on and a note-off)
 };
 
 struct SceneDesc {
-    std::string path;     // the scene file
+    std::string path; // the scene file
     int version = kSceneFormatVersion;
     int sampleRate = 48000;
     int outputChannels = 2;
@@ -94,8 +104,8 @@ struct SceneDesc {
     uint64_t seed = 0;
     InterpolationTier interpolation = InterpolationTier::Cubic;
     std::vector<SceneSound> sounds;
-    std::vector<SceneBus> buses; // in file order; parents may come later in the file. When the file has
-                                 // "master", an entry with id "master" (parent "") is appended last.
+    std::vector<SceneBus> buses;    // in file order; parents may come later in the file. When the file has
+                                    // "master", an entry with id "master" (parent "") is appended last.
     std::vector<SceneEvent> events; // sorted by frame, stable
     // Top-level sections claimed by modules (registerSceneSection), as JSON text; the module parses them.
     std::map<std::string, std::string> sections;
@@ -107,7 +117,8 @@ struct SceneDesc {
 void registerSceneSection(const std::string& key);
 // A node type of a module: inserts of this type may carry any keys; the factory checks them and its
 // messages start with `where` (the insert's JSON pointer).
-using NodeFactory = std::function<Result<std::shared_ptr<Node>>(const SceneInsert& insert, const std::string& where)>;
+using NodeFactory =
+    std::function<Result<std::shared_ptr<Node>>(const SceneInsert& insert, const std::string& where)>;
 void registerNodeType(const std::string& type, NodeFactory factory);
 // What the parser needs to know of a parameter of a module's node type to check `set param` events.
 struct NodeParameterRef {
@@ -119,8 +130,8 @@ struct NodeParameterRef {
 };
 // Resolves parameter `name` of an insert of a module's type; errors start with `where` (the event's
 // /param pointer) and name what was expected.
-using NodeParameterResolver =
-    std::function<Result<NodeParameterRef>(const SceneInsert& insert, const std::string& name, const std::string& where)>;
+using NodeParameterResolver = std::function<Result<NodeParameterRef>(
+    const SceneInsert& insert, const std::string& name, const std::string& where)>;
 void registerNodeParameters(const std::string& type, NodeParameterResolver resolver);
 const NodeParameterResolver* findNodeParameterResolver(const std::string& type);
 // [control] Registered section keys and node types.
@@ -137,7 +148,8 @@ Result<SceneDesc> loadSceneFile(const std::string& path, int sampleRateOverride 
 Result<SceneDesc> loadSceneFile(const std::string& path, int sampleRateOverride,
                                 const SceneRegistry& registry);
 // [control] Same, from text; `path` names the file in messages and is the base for relative paths.
-Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path, int sampleRateOverride = 0);
+Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path,
+                             int sampleRateOverride = 0);
 Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path, int sampleRateOverride,
                              const SceneRegistry& registry);
 
@@ -160,14 +172,14 @@ struct SceneInstance {
     // The voices of this instance (its timeline, music and banks): Engine::stopGroup stops them and
     // cancels their starts still waiting, without touching another scene's voices.
     VoiceGroup group{};
-    int64_t originFrame = 0; // ApplyOptions::originFrame
+    int64_t originFrame = 0;                                 // ApplyOptions::originFrame
     std::vector<std::shared_ptr<SceneExtension>> extensions; // in registration order
 };
 
 // [control] Creates a module's extension for a scene that has `section`. `instance` holds the core part
 // (sounds and buses by id). Errors name the scene file and the JSON pointer inside the section.
-using SceneExtensionFactory =
-    std::function<Result<std::unique_ptr<SceneExtension>>(Engine& engine, const SceneDesc& scene, const SceneInstance& instance)>;
+using SceneExtensionFactory = std::function<Result<std::unique_ptr<SceneExtension>>(
+    Engine& engine, const SceneDesc& scene, const SceneInstance& instance)>;
 // Also registers `section` as with registerSceneSection.
 void registerSceneExtension(const std::string& section, SceneExtensionFactory factory);
 

@@ -49,9 +49,15 @@ struct Fade {
 double fadeGain(FadeCurve curve, double x) noexcept;
 
 // [any] Unit conversions.
-inline double dbToLinear(double gainDb) { return gainDb <= -300.0 ? 0.0 : std::pow(10.0, gainDb / 20.0); }
-inline double linearToDb(double gainLinear) { return gainLinear <= 1e-15 ? -300.0 : 20.0 * std::log10(gainLinear); }
-inline double semitonesToRatio(double semitones) { return std::exp2(semitones / 12.0); }
+inline double dbToLinear(double gainDb) {
+    return gainDb <= -300.0 ? 0.0 : std::pow(10.0, gainDb / 20.0);
+}
+inline double linearToDb(double gainLinear) {
+    return gainLinear <= 1e-15 ? -300.0 : 20.0 * std::log10(gainLinear);
+}
+inline double semitonesToRatio(double semitones) {
+    return std::exp2(semitones / 12.0);
+}
 
 enum class LoopMode : uint8_t { Once, Loop };
 enum class StreamMode : uint8_t {

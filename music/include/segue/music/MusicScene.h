@@ -31,8 +31,9 @@ void registerSceneExtensions();
 
 Result<Score> parseScore(const SceneDesc& scene);
 // `text` from the file `path` (named in messages), converted at `sampleRate`; names checked against `score`.
-Result<std::vector<ScriptAction>> parseEventScript(const std::string& text, const std::string& path, const Score& score,
-                                                   int sampleRate, double* durationSeconds = nullptr);
+Result<std::vector<ScriptAction>> parseEventScript(const std::string& text, const std::string& path,
+                                                   const Score& score, int sampleRate,
+                                                   double* durationSeconds = nullptr);
 Result<std::vector<ScriptAction>> loadEventScript(const std::string& path, const Score& score, int sampleRate,
                                                   double* durationSeconds = nullptr);
 

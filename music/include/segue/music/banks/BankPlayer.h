@@ -47,7 +47,9 @@ public:
 class EngineBankOutput final : public BankOutput {
 public:
     explicit EngineBankOutput(Engine& engine) : m_engine(engine) {}
-    VoiceHandle play(SoundHandle sound, const PlayParams& params) override { return m_engine.play(sound, params); }
+    VoiceHandle play(SoundHandle sound, const PlayParams& params) override {
+        return m_engine.play(sound, params);
+    }
     void stop(VoiceHandle voice, const Fade& fadeOut, int64_t atFrame) override {
         m_engine.stop(voice, fadeOut, atFrame);
     }
@@ -86,15 +88,15 @@ struct BankPlay {
 };
 
 struct BankStats {
-    int64_t triggers = 0;         // trigger() calls
-    int64_t plays = 0;            // one-shots and spins started
-    int64_t droppedCooldown = 0;  // within a bank or emitter cooldown
-    int64_t droppedRate = 0;      // over the rate limit (Drop, or the queue was full)
-    int64_t queued = 0;           // delayed by the rate limit (Queue)
-    int64_t rejected = 0;         // no voice could be stolen
-    int64_t stolen = 0;           // voices of this bank taken for others
-    int64_t ignored = 0;          // a spin or scatterer already running, a release with nothing to release
-    int peakVoices = 0;           // most voices of the bank at once (by the player's count)
+    int64_t triggers = 0;        // trigger() calls
+    int64_t plays = 0;           // one-shots and spins started
+    int64_t droppedCooldown = 0; // within a bank or emitter cooldown
+    int64_t droppedRate = 0;     // over the rate limit (Drop, or the queue was full)
+    int64_t queued = 0;          // delayed by the rate limit (Queue)
+    int64_t rejected = 0;        // no voice could be stolen
+    int64_t stolen = 0;          // voices of this bank taken for others
+    int64_t ignored = 0;         // a spin or scatterer already running, a release with nothing to release
+    int peakVoices = 0;          // most voices of the bank at once (by the player's count)
     // Repetition, per selection stream (one per bank, or per emitter):
     int64_t picks = 0;
     int64_t immediateRepeats = 0; // a pick equal to the previous pick of its stream

@@ -22,7 +22,7 @@
 namespace segue::music {
 
 void registerBankSceneExtension(SceneRegistry& registry); // into a registry the caller owns
-void registerBankSceneExtension(); // into SceneRegistry::global(), once
+void registerBankSceneExtension();                        // into SceneRegistry::global(), once
 
 // `engine` gives the sounds' lengths (soundInfo); `instance` the scene's sounds and buses by id.
 Result<BankSet> parseBanks(const SceneDesc& scene, const SceneInstance& instance, const Engine& engine);

@@ -19,8 +19,8 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
-#include <string>
 #include <mutex>
+#include <string>
 #include <vector>
 
 struct segue_plugin;
@@ -98,7 +98,8 @@ struct HostRequests {
 class PluginInstance {
 public:
     // [control] Creates and inits plug-in `id` of `library`.
-    static Result<std::unique_ptr<PluginInstance>> create(std::shared_ptr<PluginLibrary> library, const std::string& id);
+    static Result<std::unique_ptr<PluginInstance>> create(std::shared_ptr<PluginLibrary> library,
+                                                          const std::string& id);
     ~PluginInstance(); // deactivates if active, then destroys
     PluginInstance(const PluginInstance&) = delete;
     PluginInstance& operator=(const PluginInstance&) = delete;
