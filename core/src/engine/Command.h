@@ -103,4 +103,12 @@ struct Command {
     CommandBody body;
 };
 
+// A command of `body` for engine frame `frame` (-1 = the next block); send() numbers it.
+inline Command makeCommand(const CommandBody& body, int64_t frame) {
+    Command c{};
+    c.frame = frame;
+    c.body = body;
+    return c;
+}
+
 } // namespace segue::detail

@@ -228,17 +228,32 @@ void Engine::Impl::handleEvent(const EngineEvent& event) {
     backlog(event);
 }
 
-void Engine::Impl::handleEnd(const VoiceEndRecord& record) {
-    auto it = liveVoices.find(record.voiceId);
-    if (it != liveVoices.end()) {
-        auto sound = sounds.find(it->second.soundId);
-        if (sound != sounds.end()) --sound->second.activeVoices;
-        if (it->second.streamSlot >= 0) {
-            loader->closeStream(it->second.streamSlot);
-            closingStreamSlots.push_back(it->second.streamSlot);
-        }
-        untrackVoice(record.voiceId);
+bool Engine::Impl::releaseVoice(uint32_t id) {
+    auto it = liveVoices.find(id);
+    if (it == liveVoices.end()) return false;
+    auto sound = sounds.find(it->second.soundId);
+    if (sound != sounds.end()) --sound->second.activeVoices;
+    if (it->second.streamSlot >= 0) {
+        loader->closeStream(it->second.streamSlot);
+        closingStreamSlots.push_back(it->second.streamSlot);
     }
+    untrackVoice(id);
+    return true;
+}
+
+void Engine::Impl::recycleStreamSlots() {
+    for (auto it = closingStreamSlots.begin(); it != closingStreamSlots.end();) {
+        if (loader->slotClosed(*it)) {
+            freeStreamSlots.push_back(*it);
+            it = closingStreamSlots.erase(it);
+        } else {
+            ++it;
+        }
+    }
+}
+
+void Engine::Impl::handleEnd(const VoiceEndRecord& record) {
+    releaseVoice(record.voiceId);
     EngineEvent event{};
     event.type = record.type;
     event.voice = VoiceHandle{record.voiceId};
@@ -267,14 +282,7 @@ void Engine::update() {
     m.flushOverflow();
     m.pollLoads();
     m.resolveDeferredPlays(-1, false);
-    for (auto it = m.closingStreamSlots.begin(); it != m.closingStreamSlots.end();) {
-        if (m.loader->slotClosed(*it)) {
-            m.freeStreamSlots.push_back(*it);
-            it = m.closingStreamSlots.erase(it);
-        } else {
-            ++it;
-        }
-    }
+    m.recycleStreamSlots();
     std::erase_if(m.sounds, [](const auto& entry) {
         return entry.second.unloadRequested && entry.second.activeVoices == 0 && !entry.second.loading;
     });

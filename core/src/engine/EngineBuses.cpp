@@ -15,12 +15,6 @@ using namespace detail;
 namespace {
 constexpr int kMaxInsertsPerBus = 16;
 
-Command busCommand(const CommandBody& body, int64_t atFrame) {
-    Command c{};
-    c.frame = atFrame;
-    c.body = body;
-    return c;
-}
 } // namespace
 
 int Engine::Impl::busSlot(BusHandle bus) const noexcept {
@@ -229,19 +223,19 @@ bool Engine::setBusGain(BusHandle bus, double gainDb, int64_t atFrame, int64_t r
     const int b = m.busSlot(bus);
     if (b < 0) return true; // stale: a harmless no-op
     m.buses[size_t(b)].gainDb = gainDb;
-    return m.send(busCommand(BusGain{bus.id, dbToLinear(gainDb), rampFrames}, atFrame));
+    return m.send(makeCommand(BusGain{bus.id, dbToLinear(gainDb), rampFrames}, atFrame));
 }
 bool Engine::setBusMute(BusHandle bus, bool muted, int64_t atFrame) {
     Impl& m = *m_impl;
     const int b = m.busSlot(bus);
     if (b < 0) return true;
     m.buses[size_t(b)].muted = muted;
-    return m.send(busCommand(BusMute{bus.id, muted}, atFrame));
+    return m.send(makeCommand(BusMute{bus.id, muted}, atFrame));
 }
 bool Engine::setBusSolo(BusHandle bus, bool soloed, int64_t atFrame) {
     Impl& m = *m_impl;
     if (m.busSlot(bus) < 0) return true;
-    return m.send(busCommand(BusSolo{bus.id, soloed}, atFrame));
+    return m.send(makeCommand(BusSolo{bus.id, soloed}, atFrame));
 }
 
 bool Engine::setInsertParameter(BusHandle bus, int insertIndex, uint32_t parameterId, double value,
@@ -252,7 +246,7 @@ bool Engine::setInsertParameter(BusHandle bus, int insertIndex, uint32_t paramet
     event.type = NodeEventType::Parameter;
     event.parameterId = parameterId;
     event.value = value;
-    return m.send(busCommand(InsertEvent{bus.id, insertIndex, event}, atFrame));
+    return m.send(makeCommand(InsertEvent{bus.id, insertIndex, event}, atFrame));
 }
 
 bool Engine::sendMidi(BusHandle bus, int insertIndex, const uint8_t (&message)[3], int64_t atFrame) {
@@ -261,7 +255,7 @@ bool Engine::sendMidi(BusHandle bus, int insertIndex, const uint8_t (&message)[3
     NodeEvent event;
     event.type = NodeEventType::Midi;
     std::copy(message, message + 3, event.midi);
-    return m.send(busCommand(InsertEvent{bus.id, insertIndex, event}, atFrame));
+    return m.send(makeCommand(InsertEvent{bus.id, insertIndex, event}, atFrame));
 }
 
 BusMeter Engine::busMeter(BusHandle bus) const {

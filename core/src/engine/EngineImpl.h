@@ -390,6 +390,11 @@ struct Engine::Impl {
     uint32_t issueVoiceId();
     void trackVoice(uint32_t id, const detail::VoiceRecord& record);
     void untrackVoice(uint32_t id);
+    // Gives back what a live voice held (its sound's count, its stream slot) and forgets it; false when
+    // the id is not alive.
+    bool releaseVoice(uint32_t id);
+    // Stream slots the loader has released go back to the free list.
+    void recycleStreamSlots();
     // Builds the start command of a play whose sound is ready and sends it (opening its stream);
     // returns why it could not (NoSlot: no stream slot, Dropped), or None.
     VoiceEndReason startPlay(uint32_t voiceId, uint32_t group, const detail::SoundRecord& sound,

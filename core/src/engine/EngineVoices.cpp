@@ -37,11 +37,7 @@ void Engine::Impl::untrackVoice(uint32_t id) {
 }
 
 void Engine::Impl::rejectOnControl(uint32_t voiceId, VoiceEndReason reason) {
-    auto it = liveVoices.find(voiceId);
-    if (it == liveVoices.end()) return;
-    auto sound = sounds.find(it->second.soundId);
-    if (sound != sounds.end()) --sound->second.activeVoices;
-    untrackVoice(voiceId);
+    if (!releaseVoice(voiceId)) return;
     voicesRejected.fetch_add(1, std::memory_order_relaxed);
     EngineEvent event{};
     event.type = EngineEventType::VoiceRejected;
@@ -80,14 +76,7 @@ VoiceEndReason Engine::Impl::startPlay(uint32_t voiceId, uint32_t group, const S
     a.whenVirtual = params.whenVirtual;
 
     if (data.streamed) {
-        for (auto it = closingStreamSlots.begin(); it != closingStreamSlots.end();) {
-            if (loader->slotClosed(*it)) {
-                freeStreamSlots.push_back(*it);
-                it = closingStreamSlots.erase(it);
-            } else {
-                ++it;
-            }
-        }
+        recycleStreamSlots();
         if (freeStreamSlots.empty()) return VoiceEndReason::NoSlot;
         const int slot = freeStreamSlots.back();
         freeStreamSlots.pop_back();
@@ -154,13 +143,6 @@ VoiceHandle Engine::play(SoundHandle sound, const PlayParams& params) {
 }
 
 namespace {
-Command voiceCommand(const CommandBody& body, int64_t atFrame) {
-    Command c{};
-    c.frame = atFrame;
-    c.body = body;
-    return c;
-}
-
 DeferredPlay* findDeferred(std::vector<DeferredPlay>& plays, uint32_t voiceId) {
     for (DeferredPlay& p : plays)
         if (p.voiceId == voiceId) return &p;
@@ -178,7 +160,7 @@ bool Engine::stop(VoiceHandle voice, const Fade& fadeOut, int64_t atFrame) {
         return true;
     }
     return m.send(
-        voiceCommand(StopVoice{voice.id, std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
+        makeCommand(StopVoice{voice.id, std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
 }
 
 bool Engine::stopAll(const Fade& fadeOut, int64_t atFrame) {
@@ -187,7 +169,7 @@ bool Engine::stopAll(const Fade& fadeOut, int64_t atFrame) {
     cancelled.swap(m.deferredPlays);
     for (const DeferredPlay& p : cancelled)
         m.rejectOnControl(p.voiceId, VoiceEndReason::Cancelled);
-    return m.send(voiceCommand(StopAll{std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
+    return m.send(makeCommand(StopAll{std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
 }
 
 bool Engine::setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame, int64_t rampFrames) {
@@ -197,7 +179,7 @@ bool Engine::setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame, int
         p->params.gainDb = gainDb;
         return true;
     }
-    return m.send(voiceCommand(VoiceGain{voice.id, dbToLinear(gainDb), rampFrames}, atFrame));
+    return m.send(makeCommand(VoiceGain{voice.id, dbToLinear(gainDb), rampFrames}, atFrame));
 }
 bool Engine::setVoicePan(VoiceHandle voice, double pan, int64_t atFrame, int64_t rampFrames) {
     Impl& m = *m_impl;
@@ -206,7 +188,7 @@ bool Engine::setVoicePan(VoiceHandle voice, double pan, int64_t atFrame, int64_t
         p->params.pan = std::clamp(pan, -1.0, 1.0);
         return true;
     }
-    return m.send(voiceCommand(VoicePan{voice.id, std::clamp(pan, -1.0, 1.0), rampFrames}, atFrame));
+    return m.send(makeCommand(VoicePan{voice.id, std::clamp(pan, -1.0, 1.0), rampFrames}, atFrame));
 }
 bool Engine::setVoicePitch(VoiceHandle voice, double semitones, int64_t atFrame, int64_t rampFrames) {
     Impl& m = *m_impl;
@@ -215,7 +197,7 @@ bool Engine::setVoicePitch(VoiceHandle voice, double semitones, int64_t atFrame,
         p->params.pitchSemitones = semitones;
         return true;
     }
-    return m.send(voiceCommand(VoicePitch{voice.id, semitones, rampFrames}, atFrame));
+    return m.send(makeCommand(VoicePitch{voice.id, semitones, rampFrames}, atFrame));
 }
 
 bool Engine::voiceLive(VoiceHandle voice) const {
@@ -246,7 +228,7 @@ bool Engine::stopGroup(VoiceGroup group, const Fade& fadeOut, int64_t atFrame) {
     for (uint32_t id : cancelled)
         m.rejectOnControl(id, VoiceEndReason::Cancelled);
     return m.send(
-        voiceCommand(StopGroup{group.id, std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
+        makeCommand(StopGroup{group.id, std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
 }
 
 int Engine::groupVoices(VoiceGroup group) const {
