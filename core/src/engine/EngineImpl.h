@@ -126,6 +126,7 @@ constexpr uint32_t busSlotOf(uint32_t handleId) noexcept {
 // One bus slot's runtime state, audio thread only (buffers allocated at creation).
 struct BusRuntime {
     uint32_t busId = 0;        // the bus this state belongs to; a plan with another id resets it
+    bool justReset = false;    // reset by the plan swap in progress (a solo elsewhere silences it)
     std::vector<float> buffer; // channels * blockFrames, planar
     bool touched = false;      // written this block (else its buffer is stale and reads as silence)
     Ramp gainLinear = Ramp::settled(1.0);

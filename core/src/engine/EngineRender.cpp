@@ -84,6 +84,7 @@ void Engine::Impl::swapPlan() noexcept {
         // A new bus in this slot (a first bus, or one that replaced a destroyed bus): it starts in the
         // state its description gives, with nothing of the slot's previous bus left.
         fresh = true;
+        state.justReset = true;
         state.busId = bus.id;
         state.gainLinear = Ramp::settled(bus.initialGainLinear);
         state.gainTarget = state.gainPreviousTarget = bus.initialGainLinear;
@@ -100,10 +101,12 @@ void Engine::Impl::swapPlan() noexcept {
         meters[bus.index].rms.store(0.0f, std::memory_order_relaxed);
     }
     recomputeSolo();
-    if (fresh && anySolo)
+    if (fresh)
         for (const PlanBus& bus : plan->order) {
             BusRuntime& state = busState[bus.index];
-            if (state.muteRampEndFrame != 0 || state.gainRampEndFrame != 0) continue; // not new
+            if (!state.justReset) continue;
+            state.justReset = false;
+            if (!anySolo) continue;
             const double target = state.muted || !soloPath[bus.index] ? 0.0 : 1.0;
             state.muteTarget = state.mutePreviousTarget = target;
             state.muteGain = Ramp::settled(target);
