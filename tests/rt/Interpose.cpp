@@ -25,12 +25,18 @@ std::atomic<long> g_renderAllocations{0};
 std::atomic<long> g_renderFrees{0};
 std::atomic<long> g_renderLocks{0};
 std::atomic<long> g_renderIo{0};
+std::atomic<long> g_watchedLocks{0};
+thread_local bool t_watchLocks = false;
 } // namespace segue::test
 
 using segue::insideRender;
 using namespace segue::test;
 
 namespace {
+void countLock() noexcept {
+    if (insideRender()) g_renderLocks.fetch_add(1, std::memory_order_relaxed);
+    if (t_watchLocks) g_watchedLocks.fetch_add(1, std::memory_order_relaxed);
+}
 template <class F> F next(const char* name) { return reinterpret_cast<F>(dlsym(RTLD_NEXT, name)); }
 } // namespace
 
@@ -64,22 +70,22 @@ void* aligned_alloc(size_t alignment, size_t size) {
 
 int pthread_mutex_lock(pthread_mutex_t* m) {
     static auto real = next<int (*)(pthread_mutex_t*)>("pthread_mutex_lock");
-    if (insideRender()) g_renderLocks.fetch_add(1, std::memory_order_relaxed);
+    countLock();
     return real(m);
 }
 int pthread_mutex_trylock(pthread_mutex_t* m) {
     static auto real = next<int (*)(pthread_mutex_t*)>("pthread_mutex_trylock");
-    if (insideRender()) g_renderLocks.fetch_add(1, std::memory_order_relaxed);
+    countLock();
     return real(m);
 }
 int pthread_cond_wait(pthread_cond_t* c, pthread_mutex_t* m) {
     static auto real = next<int (*)(pthread_cond_t*, pthread_mutex_t*)>("pthread_cond_wait");
-    if (insideRender()) g_renderLocks.fetch_add(1, std::memory_order_relaxed);
+    countLock();
     return real(c, m);
 }
 int sem_wait(sem_t* s) {
     static auto real = next<int (*)(sem_t*)>("sem_wait");
-    if (insideRender()) g_renderLocks.fetch_add(1, std::memory_order_relaxed);
+    countLock();
     return real(s);
 }
 ssize_t read(int fd, void* buffer, size_t count) {

@@ -1,5 +1,6 @@
 // The audio thread never waits: a busy scene rendered on a real-time thread while the control thread
-// keeps editing it makes no allocation, lock or file I/O inside Engine::render().
+// keeps editing it makes no allocation, lock or file I/O inside Engine::render(); and the game thread's
+// own calls take no lock while the loader works.
 #include "Interpose.h"
 #include "LatencyNode.h"
 #include "TestSupport.h"
@@ -11,8 +12,11 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
+#include <mutex>
 #include <thread>
+#include <vector>
 
 using namespace segue;
 using namespace segue::test;
@@ -142,4 +146,91 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
     REQUIRE(after.frees - before.frees == 0);
     REQUIRE(after.locks - before.locks == 0);
     REQUIRE(after.io - before.io == 0);
+}
+
+TEST_CASE("The interposer sees a lock taken inside a watched scope", "[rt]") {
+    // Proves the test below can fail: a mutex locked on a watched thread is counted.
+    std::mutex mutex;
+    const long before = g_watchedLocks.load();
+    {
+        WatchLocks watch;
+        const std::lock_guard lock(mutex);
+    }
+    REQUIRE(g_watchedLocks.load() - before == 1);
+}
+
+TEST_CASE("No game-thread call waits on the loader while a 60 s file loads and streams play", "[rt]") {
+    // The loader hand-off is lock-free: a play of a streamed sound (which opens its stream), an async
+    // load (which queues a decode) and every other call a game makes per frame take no lock, so a
+    // loader thread descheduled mid-work can never stall the game thread.
+    EngineConfig config{.sampleRate = 48000,
+                        .blockFrames = 256,
+                        .outputChannels = 2,
+                        .voiceCapacity = 64,
+                        .streamCapacity = 8,
+                        .renderMode = RenderMode::RealTime};
+    auto created = Engine::create(config);
+    REQUIRE(created.ok());
+    Engine& engine = **created;
+    const std::string dir = makeTempDir("rt-loader");
+    writeWav(dir + "/click.wav", sine(880.0, 48000, 4800, 1, 0.2), 1, 48000);
+    writeWav(dir + "/stem.wav", sine(220.0, 48000, 48000 * 4, 2, 0.2), 2, 48000);
+    writeWav(dir + "/minute.wav", sine(110.0, 48000, 48000 * 60, 2, 0.2), 2, 48000);
+    auto click = engine.loadSound(dir + "/click.wav");
+    auto stem = engine.loadSound(dir + "/stem.wav", {.stream = StreamMode::Stream});
+    REQUIRE((click.ok() && stem.ok()));
+    auto bus = engine.createBus({.name = "sfx"});
+    REQUIRE(bus.ok());
+
+    std::atomic<bool> running{true};
+    std::thread audio([&] {
+        ScopedAudioThread role;
+        std::vector<float> out(256 * 2);
+        while (running.load(std::memory_order_acquire)) {
+            engine.render(out.data(), 256);
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+        }
+    });
+    const long before = g_watchedLocks.load();
+    SoundHandle minute{};
+    std::vector<VoiceHandle> voices;
+    int framesWhileLoading = 0, streamedPlays = 0;
+    for (int frame = 0; frame < 240; ++frame) {
+        WatchLocks watch; // everything below, on this (the game) thread
+        if (frame % 40 == 0) { // a new level's minute-long file, the last one's dropped
+            if (frame > 0) engine.unloadSound(minute);
+            minute = engine.loadSoundAsync(dir + "/minute.wav");
+        }
+        if (engine.soundState(minute) == SoundState::Loading) ++framesWhileLoading;
+        if (frame % 3 == 0) {
+            voices.push_back(engine.play(*stem, {.bus = *bus, .gainDb = -18.0}));
+            ++streamedPlays;
+        }
+        voices.push_back(engine.play(*click, {.bus = *bus, .gainDb = -12.0}));
+        if (frame % 20 == 0) voices.push_back(engine.play(minute, {.bus = *bus, .gainDb = -24.0}));
+        if (voices.size() > 6) {
+            engine.setVoiceGain(voices[voices.size() - 3], -20.0, -1, 480);
+            engine.stop(voices.front(), {480, FadeCurve::Linear});
+            voices.erase(voices.begin());
+        }
+        engine.setBusGain(*bus, -double(frame % 6), -1, 256);
+        (void)engine.voiceLive(voices.back());
+        engine.update();
+        (void)engine.usage();
+        std::this_thread::sleep_for(std::chrono::microseconds(1500));
+    }
+    const long locks = g_watchedLocks.load() - before;
+    // The minute arrives meanwhile or just after (a wait, outside the watched calls).
+    REQUIRE(engine.waitForSound(minute).ok());
+    running.store(false);
+    audio.join();
+    engine.update();
+    const EngineStats stats = engine.stats();
+    INFO("frames while the minute loaded " << framesWhileLoading << ", voices started "
+                                           << stats.voicesStarted << ", stream starved frames "
+                                           << stats.streamStarvedFrames);
+    REQUIRE(framesWhileLoading >= 6); // the calls above really ran while the decodes did
+    REQUIRE(streamedPlays == 80);
+    REQUIRE(stats.voicesStarted >= 200);
+    REQUIRE(locks == 0);
 }

@@ -40,9 +40,10 @@ void settle(SoundRecord& record, Result<std::shared_ptr<SoundData>> result, cons
 } // namespace
 
 void Engine::Impl::pollLoads() {
-    for (auto& [id, record] : sounds)
-        if (record.loading)
-            if (auto done = loader->tryTakeSound(id)) settle(record, std::move(*done), config);
+    loader->takeFinished([&](uint32_t id, Result<std::shared_ptr<SoundData>> done) {
+        auto it = sounds.find(id);
+        if (it != sounds.end() && it->second.loading) settle(it->second, std::move(done), config);
+    });
 }
 
 SoundState Engine::soundState(SoundHandle sound) {

@@ -13,44 +13,94 @@ namespace {
 constexpr int64_t kFillChunkFrames = 4096;
 constexpr int64_t kDecodeChunkFrames = 32768; // between two passes over the streams
 constexpr auto kPollInterval = std::chrono::milliseconds(2);
+constexpr size_t kJobQueueCapacity = 4096; // more wait in order on the control side
 } // namespace
 
 Loader::Loader(std::vector<StreamSlot>& slots, const AudioLimits& limits, int64_t streamThresholdFrames)
-    : m_slots(slots), m_limits(limits), m_streamThresholdFrames(streamThresholdFrames),
-      m_slotClosed(slots.size(), 1), m_slotPrimed(slots.size(), 1), m_scratch(size_t(kFillChunkFrames) * 2),
-      m_thread([this] { run(); }) {}
+    : m_slots(slots), m_limits(limits), m_streamThresholdFrames(streamThresholdFrames), m_jobs(kJobQueueCapacity),
+      m_finished(kJobQueueCapacity), m_slotClosed(new std::atomic<uint8_t>[slots.size()]),
+      m_scratch(size_t(kFillChunkFrames) * 2) {
+    for (size_t i = 0; i < slots.size(); ++i)
+        m_slotClosed[i].store(1, std::memory_order_relaxed);
+    m_thread = std::thread([this] { run(); });
+}
 
 Loader::~Loader() {
-    {
-        std::lock_guard lock(m_mutex);
-        m_stop = true;
-    }
-    m_wake.notify_all();
+    m_stop.store(true, std::memory_order_release);
+    wake();
     m_thread.join();
+    Job* job = nullptr;
+    while (m_jobs.pop(job))
+        delete job;
+    Finished* finished = nullptr;
+    while (m_finished.pop(finished))
+        delete finished;
+    for (Finished* f : m_finishedBacklog)
+        delete f;
+}
+
+void Loader::wake() noexcept {
+    if (!m_wakePending.exchange(true, std::memory_order_acq_rel)) m_wake.release();
+}
+
+void Loader::flushJobs() {
+    bool sent = false;
+    while (!m_jobBacklog.empty() && m_jobs.push(m_jobBacklog.front().get())) {
+        m_jobBacklog.front().release(); // the loader owns it now
+        m_jobBacklog.pop_front();
+        sent = true;
+    }
+    if (sent) wake();
+}
+
+void Loader::post(std::unique_ptr<Job> job) {
+    flushJobs();
+    if (m_jobBacklog.empty() && m_jobs.push(job.get())) {
+        job.release(); // the loader owns it now
+        wake();
+        return;
+    }
+    m_jobBacklog.push_back(std::move(job)); // sent, in order, by the next call that finds room
 }
 
 void Loader::requestSound(uint32_t soundId, const std::string& path, StreamMode mode) {
     SEGUE_ASSERT_THREAD(ThreadRole::Control);
-    {
-        std::lock_guard lock(m_mutex);
-        m_results[soundId] = std::nullopt;
-        m_decodeJobs.push_back({soundId, path, mode});
+    m_results[soundId] = std::nullopt;
+    auto job = std::make_unique<Job>();
+    job->kind = Job::Kind::Decode;
+    job->decode = DecodeJob{soundId, path, mode};
+    post(std::move(job));
+}
+
+void Loader::drainFinished() {
+    flushJobs();
+    Finished* finished = nullptr;
+    while (m_finished.pop(finished)) {
+        std::unique_ptr<Finished> owned(finished);
+        auto it = m_results.find(owned->soundId);
+        if (it != m_results.end()) it->second = std::move(owned->result);
     }
-    m_wake.notify_all();
 }
 
 Result<std::shared_ptr<SoundData>> Loader::waitSound(uint32_t soundId) {
-    std::unique_lock lock(m_mutex);
     auto it = m_results.find(soundId);
     if (it == m_results.end()) return makeError(ErrorCode::NotFound, "no load pending for this sound");
-    m_progress.wait(lock, [&] { return it->second.has_value(); });
+    for (;;) {
+        const uint32_t seen = m_progress.load(std::memory_order_acquire);
+        drainFinished();
+        if (it->second) break;
+        if (!m_jobBacklog.empty())
+            std::this_thread::sleep_for(kPollInterval); // the job itself still waits for room
+        else
+            m_progress.wait(seen, std::memory_order_acquire);
+    }
     Result<std::shared_ptr<SoundData>> result = std::move(*it->second);
     m_results.erase(it);
     return result;
 }
 
 std::optional<Result<std::shared_ptr<SoundData>>> Loader::tryTakeSound(uint32_t soundId) {
-    std::lock_guard lock(m_mutex);
+    drainFinished();
     auto it = m_results.find(soundId);
     if (it == m_results.end() || !it->second.has_value()) return std::nullopt;
     Result<std::shared_ptr<SoundData>> result = std::move(*it->second);
@@ -59,41 +109,41 @@ std::optional<Result<std::shared_ptr<SoundData>>> Loader::tryTakeSound(uint32_t 
 }
 
 void Loader::openStream(const StreamRequest& request) {
-    {
-        std::lock_guard lock(m_mutex);
-        m_slotClosed[size_t(request.slot)] = 0;
-        m_slotPrimed[size_t(request.slot)] = 0;
-        m_openJobs.push_back(request);
-    }
-    m_wake.notify_all();
+    // The slot is closed, so the loader does not touch its flag until it takes this job.
+    m_slotClosed[size_t(request.slot)].store(0, std::memory_order_relaxed);
+    auto job = std::make_unique<Job>();
+    job->kind = Job::Kind::Open;
+    job->stream = request;
+    post(std::move(job));
 }
 
 void Loader::closeStream(int slot) {
-    {
-        std::lock_guard lock(m_mutex);
-        m_closeJobs.push_back(slot);
-    }
-    m_wake.notify_all();
+    auto job = std::make_unique<Job>();
+    job->kind = Job::Kind::Close;
+    job->slot = slot;
+    post(std::move(job));
 }
 
-bool Loader::slotClosed(int slot) {
-    std::lock_guard lock(m_mutex);
-    return m_slotClosed[size_t(slot)] != 0;
-}
-
-bool Loader::allPrimedLocked() {
-    if (!m_openJobs.empty()) return false;
-    return std::all_of(m_slotPrimed.begin(), m_slotPrimed.end(), [](uint8_t p) { return p != 0; });
+bool Loader::slotClosed(int slot) const noexcept {
+    return m_slotClosed[size_t(slot)].load(std::memory_order_acquire) != 0;
 }
 
 void Loader::waitForStreams() {
-    std::unique_lock lock(m_mutex);
     // Every open stream must be re-primed against the audio thread's current read position.
-    std::fill(m_slotPrimed.begin(), m_slotPrimed.end(), uint8_t{0});
-    for (size_t i = 0; i < m_slotClosed.size(); ++i)
-        if (m_slotClosed[i]) m_slotPrimed[i] = 1;
-    m_wake.notify_all();
-    m_progress.wait(lock, [&] { return allPrimedLocked(); });
+    const uint32_t ticket = ++m_nextTicket;
+    auto job = std::make_unique<Job>();
+    job->kind = Job::Kind::Prime;
+    job->ticket = ticket;
+    post(std::move(job));
+    for (;;) {
+        const uint32_t seen = m_progress.load(std::memory_order_acquire);
+        if (m_primedTicket.load(std::memory_order_acquire) == ticket) return;
+        flushJobs();
+        if (!m_jobBacklog.empty())
+            std::this_thread::sleep_for(kPollInterval);
+        else
+            m_progress.wait(seen, std::memory_order_acquire);
+    }
 }
 
 int64_t Loader::fileFrameOf(const StreamRequest& request, int64_t timelineFrame) const {
@@ -103,60 +153,85 @@ int64_t Loader::fileFrameOf(const StreamRequest& request, int64_t timelineFrame)
     return request.loopStart + (linear - request.loopEnd) % length;
 }
 
+bool Loader::takeJobs() {
+    bool any = false;
+    Job* raw = nullptr;
+    while (m_jobs.pop(raw)) {
+        any = true;
+        std::unique_ptr<Job> job(raw);
+        switch (job->kind) {
+        case Job::Kind::Decode:
+            m_decodeJobs.push_back(std::move(job->decode));
+            break;
+        case Job::Kind::Open:
+            open(job->stream);
+            break;
+        case Job::Kind::Close:
+            m_active.erase(job->slot);
+            m_slotClosed[size_t(job->slot)].store(1, std::memory_order_release);
+            break;
+        case Job::Kind::Prime:
+            for (auto& [slot, stream] : m_active)
+                stream.primed = false;
+            m_primeWanted = job->ticket;
+            break;
+        }
+    }
+    return any;
+}
+
+void Loader::signalProgress() noexcept {
+    m_progress.fetch_add(1, std::memory_order_release);
+    m_progress.notify_all();
+}
+
 void Loader::run() {
     setCurrentThreadRole(ThreadRole::Loader);
-    std::unique_lock lock(m_mutex);
-    while (!m_stop) {
-        while (!m_closeJobs.empty()) {
-            const int slot = m_closeJobs.front();
-            m_closeJobs.pop_front();
-            m_active.erase(slot);
-            m_slotClosed[size_t(slot)] = 1;
-            m_slotPrimed[size_t(slot)] = 1;
-        }
-        while (!m_openJobs.empty()) {
-            StreamRequest request = std::move(m_openJobs.front());
-            m_openJobs.pop_front();
-            lock.unlock();
-            open(request);
-            lock.lock();
-        }
-        // Fill every stream; mark those that are full or ended as primed.
-        bool wrote = false;
+    while (!m_stop.load(std::memory_order_acquire)) {
+        const bool tookJobs = takeJobs();
+        // Fill every stream; those that are full or ended are primed.
+        bool wrote = false, allPrimed = true;
         for (auto& [slot, stream] : m_active) {
-            lock.unlock();
             const bool progressed = fill(stream);
-            lock.lock();
             wrote = wrote || progressed;
-            if (!progressed) m_slotPrimed[size_t(slot)] = 1;
+            if (!progressed) stream.primed = true;
+            allPrimed = allPrimed && stream.primed;
         }
-        m_progress.notify_all();
+        if (allPrimed && m_primeWanted != m_primedTicket.load(std::memory_order_relaxed)) {
+            m_primedTicket.store(m_primeWanted, std::memory_order_release);
+            signalProgress();
+        }
+        flushFinished();
         // Then one chunk of decoding: streams are visited again before the next chunk.
         const bool decodesHeld = m_holdDecodes.load(std::memory_order_relaxed);
         if (!m_decoding && !m_decodeJobs.empty() && !decodesHeld) {
             DecodeJob job = std::move(m_decodeJobs.front());
             m_decodeJobs.pop_front();
-            lock.unlock();
             beginDecode(std::move(job));
-            lock.lock();
         }
         if (m_decoding) {
-            lock.unlock();
             continueDecode();
-            lock.lock();
             continue;
         }
-        if (!wrote && (m_decodeJobs.empty() || decodesHeld) && m_openJobs.empty() && m_closeJobs.empty())
-            m_wake.wait_for(lock, kPollInterval);
+        if (!wrote && !tookJobs && m_finishedBacklog.empty() && (m_decodeJobs.empty() || decodesHeld)) {
+            (void)m_wake.try_acquire_for(kPollInterval);
+            m_wakePending.store(false, std::memory_order_release);
+        }
     }
 }
 
 void Loader::publish(uint32_t soundId, Result<std::shared_ptr<SoundData>> result) {
-    {
-        std::lock_guard lock(m_mutex);
-        m_results[soundId] = std::move(result);
+    m_finishedBacklog.push_back(new Finished{soundId, std::move(result)});
+    flushFinished();
+}
+
+void Loader::flushFinished() {
+    bool sent = false;
+    while (!m_finishedBacklog.empty() && m_finished.push(m_finishedBacklog.front())) {
+        m_finishedBacklog.pop_front();
+        sent = true;
     }
-    m_progress.notify_all();
+    if (sent) signalProgress();
 }
 
 void Loader::beginDecode(DecodeJob job) {
