@@ -37,7 +37,9 @@ void countLock() noexcept {
     if (insideRender()) g_renderLocks.fetch_add(1, std::memory_order_relaxed);
     if (t_watchLocks) g_watchedLocks.fetch_add(1, std::memory_order_relaxed);
 }
-template <class F> F next(const char* name) { return reinterpret_cast<F>(dlsym(RTLD_NEXT, name)); }
+template <class F> F next(const char* name) {
+    return reinterpret_cast<F>(dlsym(RTLD_NEXT, name));
+}
 } // namespace
 
 extern "C" {

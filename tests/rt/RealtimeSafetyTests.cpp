@@ -196,7 +196,7 @@ TEST_CASE("No game-thread call waits on the loader while a 60 s file loads and s
     std::vector<VoiceHandle> voices;
     int framesWhileLoading = 0, streamedPlays = 0;
     for (int frame = 0; frame < 240; ++frame) {
-        WatchLocks watch; // everything below, on this (the game) thread
+        WatchLocks watch;      // everything below, on this (the game) thread
         if (frame % 40 == 0) { // a new level's minute-long file, the last one's dropped
             if (frame > 0) engine.unloadSound(minute);
             minute = engine.loadSoundAsync(dir + "/minute.wav");
@@ -226,11 +226,12 @@ TEST_CASE("No game-thread call waits on the loader while a 60 s file loads and s
     audio.join();
     engine.update();
     const EngineStats stats = engine.stats();
-    INFO("frames while the minute loaded " << framesWhileLoading << ", voices started "
-                                           << stats.voicesStarted << ", stream starved frames "
-                                           << stats.streamStarvedFrames);
-    REQUIRE(framesWhileLoading >= 6); // the calls above really ran while the decodes did
-    REQUIRE(streamedPlays == 80);
-    REQUIRE(stats.voicesStarted >= 200);
-    REQUIRE(locks == 0);
+    INFO("frames while the minute loaded "
+         << framesWhileLoading << ", voices started " << stats.voicesStarted << ", rejected "
+         << stats.voicesRejected << ", stream starved frames " << stats.streamStarvedFrames << ", locks "
+         << locks);
+    CHECK(framesWhileLoading >= 6); // the calls above really ran while the decodes did
+    CHECK(streamedPlays == 80);
+    CHECK(stats.voicesStarted >= 200);
+    CHECK(locks == 0);
 }

@@ -12,7 +12,37 @@ namespace segue {
 
 using namespace detail;
 
-void Engine::Impl::recomputeSolo() noexcept {
+BusMixerState::BusMixerState(const EngineConfig& cfg, int channels) : busState(size_t(cfg.busCapacity)) {
+    for (auto& bus : busState) {
+        bus.buffer.assign(size_t(cfg.blockFrames) * size_t(channels), 0.0f);
+        bus.insertAwake.assign(kMaxInsertsPerBus, 1);
+    }
+    blockBusEvents.reserve(size_t(kBlockEventCapacity + cfg.busCapacity));
+    blockNodeEvents.reserve(kBlockEventCapacity);
+    nodeEventScratch.resize(kBlockEventCapacity);
+    scratchLeft.assign(size_t(cfg.blockFrames), 0.0f);
+    scratchRight.assign(size_t(cfg.blockFrames), 0.0f);
+    envelope.assign(size_t(cfg.blockFrames) * 2, 0.0f);
+    edgeScratch.assign(size_t(cfg.blockFrames) * size_t(channels), 0.0f);
+    windowFrames = 4096 + 2 * (kMaxKernelExtent + 2);
+    window.assign(size_t(windowFrames) * 2, 0.0f);
+    soloPath.assign(size_t(cfg.busCapacity), 1);
+    underSolo.assign(size_t(cfg.busCapacity), 0);
+    soloBelow.assign(size_t(cfg.busCapacity), 0);
+    planParent.assign(size_t(cfg.busCapacity), kNoBus);
+    meterWindowFrames = std::max<int64_t>(1, cfg.sampleRate / 20);
+}
+
+double BusMixerState::busAudibility(uint32_t bus, int64_t frame) const noexcept {
+    const BusRuntime& b = busState[bus];
+    const double gain =
+        frame < b.gainRampEndFrame ? std::max(b.gainPreviousTarget, b.gainTarget) : b.gainTarget;
+    const double mute =
+        frame < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
+    return gain * mute;
+}
+
+void BusMixerState::recomputeSolo(const RenderPlan* plan) noexcept {
     anySolo = false;
     if (!plan) return;
     for (const PlanBus& pb : plan->order) {
@@ -60,7 +90,7 @@ void Engine::Impl::addToBus(uint32_t target, const float* const* src, int frames
         }
         return;
     }
-    float* scratch[2] = {edgeScratch.data(), edgeScratch.data() + stride};
+    float* scratch[2] = {mixer.edgeScratch.data(), mixer.edgeScratch.data() + stride};
     for (int c = 0; c < channels; ++c) {
         if (src == nullptr)
             std::memset(scratch[c], 0, sizeof(float) * size_t(frames));
@@ -89,28 +119,28 @@ void Engine::Impl::flushEdgeDelays(const PlanBus& pb, int frames) noexcept {
 
 void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noexcept {
     const size_t stride = size_t(config.blockFrames);
-    float* env = envelope.data();
-    float* muteEnv = envelope.data() + stride;
+    float* env = mixer.envelope.data();
+    float* muteEnv = mixer.envelope.data() + stride;
     // Latency compensation of the voices' direct input (children and sends add later, already delayed).
-    for (const PlanBus& pb : plan->order) {
-        if (!pb.voiceDelay || (!busState[pb.index].touched && !pb.voiceDelay->holdsSignal())) continue;
+    for (const PlanBus& pb : block.plan->order) {
+        if (!pb.voiceDelay || (!mixer.busState[pb.index].touched && !pb.voiceDelay->holdsSignal())) continue;
         float* buffer = touchBus(pb.index, frames);
         float* chans[2] = {buffer, buffer + stride};
         pb.voiceDelay->process(chans, frames);
     }
-    for (const PlanBus& pb : plan->order) {
-        BusRuntime& bus = busState[pb.index];
+    for (const PlanBus& pb : block.plan->order) {
+        BusRuntime& bus = mixer.busState[pb.index];
         const bool hadInput = bus.touched;
         bool anyAwake = false;
         for (size_t i = 0; i < pb.inserts.size(); ++i)
             anyAwake = anyAwake || bus.insertAwake[i];
         // An event for an insert wakes it (a note for a sleeping instrument), input or not.
-        for (const BlockNodeEvent& e : blockNodeEvents)
+        for (const BlockNodeEvent& e : mixer.blockNodeEvents)
             anyAwake = anyAwake || e.busIndex == pb.index;
 
         // Gain and mute automation of this block, split at its events.
         bool hasEvents = false;
-        for (const BlockBusEvent& e : blockBusEvents)
+        for (const BlockBusEvent& e : mixer.blockBusEvents)
             hasEvents = hasEvents || e.busIndex == pb.index;
         const bool steady = !hasEvents && !bus.gainLinear.moving() && !bus.muteGain.moving();
 
@@ -118,7 +148,7 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
             // Nothing reaches this bus: it costs nothing, but its ramps keep time.
             if (!steady) {
                 int from = 0;
-                for (const BlockBusEvent& e : blockBusEvents) {
+                for (const BlockBusEvent& e : mixer.blockBusEvents) {
                     if (e.busIndex != pb.index) continue;
                     bus.gainLinear.advance(e.offset - from);
                     bus.muteGain.advance(e.offset - from);
@@ -132,7 +162,7 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
                 bus.muteGain.advance(frames - from);
             }
             bus.meterFrames += frames;
-            if (bus.meterFrames >= meterWindowFrames) {
+            if (bus.meterFrames >= mixer.meterWindowFrames) {
                 meters[pb.index].peak.store(0.0f, std::memory_order_relaxed);
                 meters[pb.index].rms.store(0.0f, std::memory_order_relaxed);
                 bus.meterFrames = 0;
@@ -149,17 +179,17 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
         bool silent = !hadInput;
         for (size_t i = 0; i < pb.inserts.size(); ++i) {
             int count = 0;
-            for (const BlockNodeEvent& e : blockNodeEvents)
+            for (const BlockNodeEvent& e : mixer.blockNodeEvents)
                 if (e.busIndex == pb.index && e.insertIndex == int32_t(i) &&
-                    count < int(nodeEventScratch.size()))
-                    nodeEventScratch[size_t(count++)] = e.event;
+                    count < int(mixer.nodeEventScratch.size()))
+                    mixer.nodeEventScratch[size_t(count++)] = e.event;
             if (silent && !bus.insertAwake[i] && count == 0) continue;
             ProcessContext context;
             context.inputs = chans;
             context.outputs = chans;
             context.channels = channels;
             context.frames = frames;
-            context.events = nodeEventScratch.data();
+            context.events = mixer.nodeEventScratch.data();
             context.eventCount = count;
             context.engineFrame = blockStart;
             context.inputSilent = silent;
@@ -180,7 +210,7 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
         // Envelopes: gain * mute, and mute alone for pre-fader sends.
         if (!steady) {
             int from = 0;
-            for (const BlockBusEvent& e : blockBusEvents) {
+            for (const BlockBusEvent& e : mixer.blockBusEvents) {
                 if (e.busIndex != pb.index) continue;
                 for (int k = from; k < e.offset; ++k)
                     muteEnv[k] = float(bus.muteGain.valueAt(k - from));
@@ -232,7 +262,7 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
         bus.meterPeak = peak;
         bus.meterSumSquares += sum;
         bus.meterFrames += frames;
-        if (bus.meterFrames >= meterWindowFrames) {
+        if (bus.meterFrames >= mixer.meterWindowFrames) {
             meters[pb.index].peak.store(bus.meterPeak, std::memory_order_relaxed);
             meters[pb.index].rms.store(
                 float(std::sqrt(bus.meterSumSquares / double(bus.meterFrames * channels))),

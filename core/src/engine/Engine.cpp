@@ -11,10 +11,8 @@ namespace segue {
 using namespace detail;
 
 namespace {
-constexpr int kBlockEventCapacity = 4096;
 constexpr size_t kEventBacklogCapacity = 1 << 16;
 constexpr int kStealReserve = 32;
-constexpr int kMaxInsertsPerBus = 16;
 } // namespace
 
 const char* toString(VoiceEndReason reason) noexcept {
@@ -42,7 +40,7 @@ const char* toString(VoiceEndReason reason) noexcept {
     case VoiceEndReason::UnknownBus:
         return "unknown bus";
     case VoiceEndReason::TooManyVoices:
-        return "too many live voices";
+        return "too many live pool.voices";
     case VoiceEndReason::Dropped:
         return "start command dropped";
     }
@@ -92,60 +90,24 @@ Engine::Impl::Impl(const EngineConfig& cfg)
       maxLatencyFrames(int64_t(std::llround(cfg.maxLatencySeconds * cfg.sampleRate))),
       commands(size_t(cfg.commandQueueCapacity)), events(size_t(cfg.eventQueueCapacity)),
       endings(size_t(maxLiveVoiceIds)), retired(256), streamSlots(size_t(cfg.streamCapacity)),
-      meters(new BusMeterAtomics[size_t(cfg.busCapacity)]), voices(size_t(physicalVoices)),
-      voiceIds(physicalVoices), busState(size_t(cfg.busCapacity)) {
+      meters(new BusMeterAtomics[size_t(cfg.busCapacity)]), streams(cfg.streamCapacity), pool(physicalVoices),
+      mixer(cfg, channels), virtuals(cfg, physicalVoices) {
     for (auto& slot : streamSlots) {
         slot.capacityFrames = cfg.streamRingFrames;
         slot.ring.reset(new float[size_t(cfg.streamRingFrames) * 2]());
     }
-    for (int i = cfg.streamCapacity - 1; i >= 0; --i)
-        freeStreamSlots.push_back(i);
-    streamGenerations.assign(size_t(cfg.streamCapacity), 0);
-    freeVoiceSlots.reserve(size_t(physicalVoices));
-    for (int i = physicalVoices - 1; i >= 0; --i)
-        freeVoiceSlots.push_back(i);
-    // Holes are closed before anything is appended, so the list never outgrows the slots.
-    activeList.reserve(size_t(physicalVoices) * 2);
-    activeIndex.assign(size_t(physicalVoices), -1);
-    frozenList.reserve(size_t(physicalVoices));
-    frozenIndex.assign(size_t(physicalVoices), -1);
-    thawScratch.assign(size_t(physicalVoices), 0);
-    mergeScratch.assign(size_t(physicalVoices) * 2, 0);
-    for (auto& bus : busState) {
-        bus.buffer.assign(size_t(cfg.blockFrames) * size_t(channels), 0.0f);
-        bus.insertAwake.assign(kMaxInsertsPerBus, 1);
-    }
-    pending.items.resize(size_t(cfg.commandQueueCapacity));
-    blockBusEvents.reserve(size_t(kBlockEventCapacity + cfg.busCapacity));
-    blockNodeEvents.reserve(kBlockEventCapacity);
-    nodeEventScratch.resize(kBlockEventCapacity);
-    scratchLeft.assign(size_t(cfg.blockFrames), 0.0f);
-    scratchRight.assign(size_t(cfg.blockFrames), 0.0f);
-    envelope.assign(size_t(cfg.blockFrames) * 2, 0.0f);
-    edgeScratch.assign(size_t(cfg.blockFrames) * size_t(channels), 0.0f);
-    windowFrames = 4096 + 2 * (kMaxKernelExtent + 2);
-    window.assign(size_t(windowFrames) * 2, 0.0f);
-    soloPath.assign(size_t(cfg.busCapacity), 1);
-    underSolo.assign(size_t(cfg.busCapacity), 0);
-    soloBelow.assign(size_t(cfg.busCapacity), 0);
-    planParent.assign(size_t(cfg.busCapacity), kNoBus);
-    meterWindowFrames = std::max<int64_t>(1, cfg.sampleRate / 20);
-    virtualEnabled = std::isfinite(cfg.virtualThresholdDb) || cfg.realVoiceBudget > 0;
-    virtualThresholdLinear =
-        std::isfinite(cfg.virtualThresholdDb) ? float(dbToLinear(cfg.virtualThresholdDb)) : 0.0f;
-    budgetRanking.reserve(size_t(physicalVoices));
-    busAudibilityCache.assign(size_t(cfg.busCapacity), 1.0);
+    block.pending.items.resize(size_t(cfg.commandQueueCapacity));
     loader = std::make_unique<Loader>(streamSlots, cfg.limits, cfg.streamThresholdFrames);
 }
 
 Engine::Impl::~Impl() {
     loader.reset();
-    delete plan;
+    delete block.plan;
     delete pendingPlan.exchange(nullptr);
     RenderPlan* old = nullptr;
     while (retired.pop(old))
         delete old;
-    for (RenderPlan* p : unpublished)
+    for (RenderPlan* p : graph.unpublished)
         delete p;
 }
 
@@ -156,7 +118,7 @@ Result<std::unique_ptr<Engine>> Engine::create(const EngineConfig& config) {
     BusRecord master;
     master.name = "master";
     master.live = true;
-    impl->buses.push_back(std::move(master));
+    impl->graph.buses.push_back(std::move(master));
     if (auto published = impl->publishPlan(); !published) return std::move(published).error();
     return std::unique_ptr<Engine>(new Engine(std::move(impl)));
 }
@@ -171,7 +133,7 @@ const EngineConfig& Engine::config() const noexcept {
 // ---- the command channel -----------------------------------------------------------------------
 
 uint64_t Engine::Impl::inFlight() const noexcept {
-    return sentCommands - appliedCommands.load(std::memory_order_acquire);
+    return channel.sentCommands - appliedCommands.load(std::memory_order_acquire);
 }
 
 void Engine::Impl::reportDropped(int64_t count) {
@@ -184,43 +146,43 @@ void Engine::Impl::reportDropped(int64_t count) {
 }
 
 bool Engine::Impl::send(Command command) {
-    command.sequence = nextSequence++;
-    if (command.frame >= 0) command.frame += frameOrigin;
+    command.sequence = channel.nextSequence++;
+    if (command.frame >= 0) command.frame += registry.frameOrigin;
     // In flight never exceeds the pending heap's room, so the audio thread drains the whole queue at every
     // block start and a command due now is never stuck behind a full heap.
-    if (overflow.empty() && inFlight() < uint64_t(config.commandQueueCapacity)) {
+    if (channel.overflow.empty() && inFlight() < uint64_t(config.commandQueueCapacity)) {
         const bool pushed = commands.push(command);
         assert(pushed && "in flight <= capacity, so the queue has room");
         if (pushed) {
-            ++sentCommands;
+            ++channel.sentCommands;
             return true;
         }
     }
-    if (overflow.size() >= size_t(config.commandOverflowCapacity)) {
+    if (channel.overflow.size() >= size_t(config.commandOverflowCapacity)) {
         reportDropped(1);
         return false;
     }
-    overflow.push_back(command);
+    channel.overflow.push_back(command);
     commandsDeferred.fetch_add(1, std::memory_order_relaxed);
     return true;
 }
 
 void Engine::Impl::flushOverflow() {
-    while (!overflow.empty() && inFlight() < uint64_t(config.commandQueueCapacity)) {
-        if (!commands.push(overflow.front())) break;
-        ++sentCommands;
-        overflow.pop_front();
+    while (!channel.overflow.empty() && inFlight() < uint64_t(config.commandQueueCapacity)) {
+        if (!commands.push(channel.overflow.front())) break;
+        ++channel.sentCommands;
+        channel.overflow.pop_front();
     }
 }
 
 // ---- events ------------------------------------------------------------------------------------
 
 void Engine::Impl::backlog(const EngineEvent& event) {
-    if (eventBacklog.size() < kEventBacklogCapacity) {
-        eventBacklog.push_back(event);
+    if (channel.eventBacklog.size() < kEventBacklogCapacity) {
+        channel.eventBacklog.push_back(event);
         return;
     }
-    ++backlogDropped;
+    ++channel.backlogDropped;
     eventsDropped.fetch_add(1, std::memory_order_relaxed);
 }
 
@@ -229,23 +191,21 @@ void Engine::Impl::handleEvent(const EngineEvent& event) {
 }
 
 bool Engine::Impl::releaseVoice(uint32_t id) {
-    auto it = liveVoices.find(id);
-    if (it == liveVoices.end()) return false;
-    auto sound = sounds.find(it->second.soundId);
-    if (sound != sounds.end()) --sound->second.activeVoices;
+    auto it = registry.liveVoices.find(id);
+    if (it == registry.liveVoices.end()) return false;
     if (it->second.streamSlot >= 0) {
         loader->closeStream(it->second.streamSlot);
-        closingStreamSlots.push_back(it->second.streamSlot);
+        streams.closingStreamSlots.push_back(it->second.streamSlot);
     }
     untrackVoice(id);
     return true;
 }
 
 void Engine::Impl::recycleStreamSlots() {
-    for (auto it = closingStreamSlots.begin(); it != closingStreamSlots.end();) {
+    for (auto it = streams.closingStreamSlots.begin(); it != streams.closingStreamSlots.end();) {
         if (loader->slotClosed(*it)) {
-            freeStreamSlots.push_back(*it);
-            it = closingStreamSlots.erase(it);
+            streams.freeStreamSlots.push_back(*it);
+            it = streams.closingStreamSlots.erase(it);
         } else {
             ++it;
         }
@@ -283,7 +243,7 @@ void Engine::update() {
     m.pollLoads();
     m.resolveDeferredPlays(-1, false);
     m.recycleStreamSlots();
-    std::erase_if(m.sounds, [](const auto& entry) {
+    std::erase_if(m.library.sounds, [](const auto& entry) {
         return entry.second.unloadRequested && entry.second.activeVoices == 0 && !entry.second.loading;
     });
 }
@@ -292,14 +252,14 @@ std::vector<EngineEvent> Engine::takeEvents() {
     update();
     Impl& m = *m_impl;
     std::vector<EngineEvent> out;
-    out.swap(m.eventBacklog);
-    if (m.backlogDropped > 0) {
+    out.swap(m.channel.eventBacklog);
+    if (m.channel.backlogDropped > 0) {
         EngineEvent overflow{};
         overflow.type = EngineEventType::QueueOverflow;
         overflow.frame = m.renderedFrames.load(std::memory_order_acquire);
-        overflow.count = m.backlogDropped;
+        overflow.count = m.channel.backlogDropped;
         out.push_back(overflow);
-        m.backlogDropped = 0;
+        m.channel.backlogDropped = 0;
     }
     std::stable_sort(out.begin(), out.end(),
                      [](const EngineEvent& a, const EngineEvent& b) { return a.frame < b.frame; });
@@ -330,20 +290,20 @@ EngineStats Engine::stats() const {
 EngineUsage Engine::usage() const {
     const Impl& m = *m_impl;
     EngineUsage u;
-    u.liveVoiceIds = int(m.liveVoices.size());
+    u.liveVoiceIds = int(m.registry.liveVoices.size());
     u.maxLiveVoiceIds = m.maxLiveVoiceIds;
-    u.deferredPlays = int(m.deferredPlays.size());
-    for (const BusRecord& bus : m.buses) {
+    u.deferredPlays = int(m.library.deferredPlays.size());
+    for (const BusRecord& bus : m.graph.buses) {
         if (!bus.live) continue;
         ++u.buses;
         u.nodes += int(bus.inserts.size());
     }
     u.busSlotsFree = m.config.busCapacity - u.buses;
-    u.streamsInUse = m.config.streamCapacity - int(m.freeStreamSlots.size());
-    u.sounds = int(m.sounds.size());
+    u.streamsInUse = m.config.streamCapacity - int(m.streams.freeStreamSlots.size());
+    u.sounds = int(m.library.sounds.size());
     u.commandsInFlight = int(m.inFlight());
-    u.commandsWaiting = int(m.overflow.size());
-    u.voiceGroups = int(m.groupVoiceCounts.size());
+    u.commandsWaiting = int(m.channel.overflow.size());
+    u.voiceGroups = int(m.registry.groupVoiceCounts.size());
     return u;
 }
 
@@ -356,25 +316,26 @@ MemoryFootprint Engine::memoryFootprint() const {
     f.bytesPerVoiceSlot =
         int64_t(sizeof(VoiceSlot)) + 2 * int64_t(sizeof(uint32_t) + sizeof(int)) + 9 * int64_t(sizeof(int));
     f.voiceBytes = f.bytesPerVoiceSlot * f.voiceSlots;
-    for (const BusRuntime& bus : m.busState)
+    for (const BusRuntime& bus : m.mixer.busState)
         f.busBytes +=
             int64_t(sizeof(BusRuntime) + bus.buffer.capacity() * sizeof(float) + bus.insertAwake.capacity());
     for (const StreamSlot& slot : m.streamSlots)
         f.streamBytes += int64_t(sizeof(StreamSlot)) + slot.capacityFrames * 2 * 4;
     f.queueBytes =
-        int64_t((m.commands.capacity() + m.pending.items.size()) * sizeof(Command) +
+        int64_t((m.commands.capacity() + m.block.pending.items.size()) * sizeof(Command) +
                 m.events.capacity() * sizeof(EngineEvent) + m.endings.capacity() * sizeof(VoiceEndRecord));
-    f.scratchBytes = int64_t((m.scratchLeft.size() + m.scratchRight.size() + m.envelope.size() +
-                              m.window.size() + m.edgeScratch.size()) *
+    f.scratchBytes = int64_t((m.mixer.scratchLeft.size() + m.mixer.scratchRight.size() +
+                              m.mixer.envelope.size() + m.mixer.window.size() + m.mixer.edgeScratch.size()) *
                              sizeof(float));
-    for (const auto& [id, record] : m.sounds)
+    for (const auto& [id, record] : m.library.sounds)
         if (record.data) f.soundBytes += int64_t(record.data->storage.capacity() * sizeof(float));
     return f;
 }
 
 bool Engine::idle() {
     update();
-    return m_impl->liveVoices.empty() && m_impl->commands.empty() && m_impl->overflow.empty();
+    return m_impl->registry.liveVoices.empty() && m_impl->commands.empty() &&
+           m_impl->channel.overflow.empty();
 }
 
 int64_t Engine::renderedFrames() const noexcept {

@@ -12,21 +12,17 @@ namespace segue {
 
 using namespace detail;
 
-namespace {
-constexpr int kMaxInsertsPerBus = 16;
-
-} // namespace
-
 int Engine::Impl::busSlot(BusHandle bus) const noexcept {
     if (!bus.valid()) return -1;
     const uint32_t slot = busSlotOf(bus.id);
-    if (slot >= buses.size() || !buses[slot].live || buses[slot].handleId(slot) != bus.id) return -1;
+    if (slot >= graph.buses.size() || !graph.buses[slot].live || graph.buses[slot].handleId(slot) != bus.id)
+        return -1;
     return int(slot);
 }
 
 std::string Engine::Impl::busLabel(uint32_t slot) const {
-    return slot < buses.size() && buses[slot].live ? "'" + buses[slot].name + "'"
-                                                   : "#" + std::to_string(slot);
+    return slot < graph.buses.size() && graph.buses[slot].live ? "'" + graph.buses[slot].name + "'"
+                                                               : "#" + std::to_string(slot);
 }
 
 BusHandle Engine::masterBus() const noexcept {
@@ -45,14 +41,14 @@ Result<BusHandle> Engine::createBus(const BusDesc& desc) {
                                                          std::to_string(desc.gainDb));
     const int parent = desc.parent.valid() ? m.busSlot(desc.parent) : 0;
     if (parent < 0) return makeError(ErrorCode::NotFound, "bus '" + desc.name + "': unknown parent");
-    const bool reuse = !m.freeBusSlots.empty();
-    if (!reuse && int(m.buses.size()) >= m.config.busCapacity)
+    const bool reuse = !m.graph.freeBusSlots.empty();
+    if (!reuse && int(m.graph.buses.size()) >= m.config.busCapacity)
         return makeError(ErrorCode::CapacityExceeded, "bus '" + desc.name + "': all " +
                                                           std::to_string(m.config.busCapacity) +
                                                           " bus slots are used (EngineConfig.busCapacity)");
-    const uint32_t slot = reuse ? m.freeBusSlots.back() : uint32_t(m.buses.size());
-    if (!reuse) m.buses.emplace_back();
-    BusRecord& record = m.buses[slot];
+    const uint32_t slot = reuse ? m.graph.freeBusSlots.back() : uint32_t(m.graph.buses.size());
+    if (!reuse) m.graph.buses.emplace_back();
+    BusRecord& record = m.graph.buses[slot];
     const uint32_t generation = record.generation;
     record = BusRecord{};
     record.generation = generation;
@@ -64,22 +60,23 @@ Result<BusHandle> Engine::createBus(const BusDesc& desc) {
     if (auto published = m.publishPlan(); !published) {
         record = BusRecord{};
         record.generation = generation;
-        if (!reuse) m.buses.pop_back();
+        if (!reuse) m.graph.buses.pop_back();
         return std::move(published).error();
     }
-    if (reuse) m.freeBusSlots.pop_back();
+    if (reuse) m.graph.freeBusSlots.pop_back();
     // The plan carries the new bus's gain and mute: it starts in that state on the audio thread.
     return BusHandle{record.handleId(slot)};
 }
 
 int Engine::outputLatencyFrames() const noexcept {
-    return m_impl->outputLatencyFrames;
+    return m_impl->graph.outputLatencyFrames;
 }
 
 Result<BusHandle> Engine::findBus(const std::string& name) const {
     const Impl& m = *m_impl;
-    for (size_t i = 0; i < m.buses.size(); ++i)
-        if (m.buses[i].live && m.buses[i].name == name) return BusHandle{m.buses[i].handleId(uint32_t(i))};
+    for (size_t i = 0; i < m.graph.buses.size(); ++i)
+        if (m.graph.buses[i].live && m.graph.buses[i].name == name)
+            return BusHandle{m.graph.buses[i].handleId(uint32_t(i))};
     return makeError(ErrorCode::NotFound, "no bus named '" + name + "'");
 }
 
@@ -93,9 +90,9 @@ Result<void> Engine::destroyBus(BusHandle bus) {
     const int b = m.busSlot(bus);
     if (b < 0) return makeError(ErrorCode::NotFound, "destroyBus: unknown bus");
     if (b == 0) return makeError(ErrorCode::InvalidArgument, "the master bus cannot be destroyed");
-    const std::vector<BusRecord> before = m.buses;
-    BusRecord& record = m.buses[size_t(b)];
-    for (BusRecord& other : m.buses) {
+    const std::vector<BusRecord> before = m.graph.buses;
+    BusRecord& record = m.graph.buses[size_t(b)];
+    for (BusRecord& other : m.graph.buses) {
         if (!other.live) continue;
         if (other.parent == uint32_t(b)) other.parent = record.parent;
         std::erase_if(other.sends, [&](const auto& s) { return s.target == uint32_t(b); });
@@ -104,10 +101,10 @@ Result<void> Engine::destroyBus(BusHandle bus) {
     record = BusRecord{};
     record.generation = generation; // the nodes die with the last plan holding them, on this thread
     if (auto published = m.publishPlan(); !published) {
-        m.buses = before;
+        m.graph.buses = before;
         return std::move(published).error();
     }
-    m.freeBusSlots.push_back(uint32_t(b));
+    m.graph.freeBusSlots.push_back(uint32_t(b));
     return {};
 }
 
@@ -117,13 +114,13 @@ Result<void> Engine::setBusParent(BusHandle bus, BusHandle parent) {
     const int b = m.busSlot(bus), p = m.busSlot(parent);
     if (b < 0 || p < 0) return makeError(ErrorCode::NotFound, "setBusParent: unknown bus");
     if (b == 0) return makeError(ErrorCode::InvalidArgument, "the master bus has no parent");
-    if (m.wouldCycle(uint32_t(b), uint32_t(p), m.buses[size_t(b)].sends))
+    if (m.wouldCycle(uint32_t(b), uint32_t(p), m.graph.buses[size_t(b)].sends))
         return makeError(ErrorCode::RoutingCycle, "routing bus " + m.busLabel(uint32_t(b)) + " into " +
                                                       m.busLabel(uint32_t(p)) + " would close a cycle");
-    const uint32_t previous = m.buses[size_t(b)].parent;
-    m.buses[size_t(b)].parent = uint32_t(p);
+    const uint32_t previous = m.graph.buses[size_t(b)].parent;
+    m.graph.buses[size_t(b)].parent = uint32_t(p);
     if (auto published = m.publishPlan(); !published) {
-        m.buses[size_t(b)].parent = previous;
+        m.graph.buses[size_t(b)].parent = previous;
         return std::move(published).error();
     }
     return {};
@@ -137,19 +134,19 @@ Result<void> Engine::setSend(BusHandle from, BusHandle to, double gainDb, SendTa
     if (std::isnan(gainDb) || gainDb > 24.0)
         return makeError(ErrorCode::InvalidArgument,
                          "setSend: gainDb: expected -inf..24, found " + std::to_string(gainDb));
-    auto sends = m.buses[size_t(f)].sends;
+    auto sends = m.graph.buses[size_t(f)].sends;
     auto it =
         std::find_if(sends.begin(), sends.end(), [&](const auto& s) { return s.target == uint32_t(t); });
     if (it != sends.end())
         *it = {uint32_t(t), gainDb, tap};
     else
         sends.push_back({uint32_t(t), gainDb, tap});
-    if (f == t || m.wouldCycle(uint32_t(f), m.buses[size_t(f)].parent, sends))
+    if (f == t || m.wouldCycle(uint32_t(f), m.graph.buses[size_t(f)].parent, sends))
         return makeError(ErrorCode::RoutingCycle, "a send from " + m.busLabel(uint32_t(f)) + " to " +
                                                       m.busLabel(uint32_t(t)) + " would close a cycle");
-    std::swap(m.buses[size_t(f)].sends, sends);
+    std::swap(m.graph.buses[size_t(f)].sends, sends);
     if (auto published = m.publishPlan(); !published) {
-        std::swap(m.buses[size_t(f)].sends, sends);
+        std::swap(m.graph.buses[size_t(f)].sends, sends);
         return std::move(published).error();
     }
     return {};
@@ -160,13 +157,13 @@ Result<void> Engine::removeSend(BusHandle from, BusHandle to) {
     Impl& m = *m_impl;
     const int f = m.busSlot(from), t = m.busSlot(to);
     if (f < 0) return makeError(ErrorCode::NotFound, "removeSend: unknown bus");
-    auto sends = m.buses[size_t(f)].sends;
+    auto sends = m.graph.buses[size_t(f)].sends;
     const auto before = sends.size();
     std::erase_if(sends, [&](const auto& s) { return t >= 0 && s.target == uint32_t(t); });
     if (sends.size() == before) return makeError(ErrorCode::NotFound, "removeSend: no such send");
-    std::swap(m.buses[size_t(f)].sends, sends);
+    std::swap(m.graph.buses[size_t(f)].sends, sends);
     if (auto published = m.publishPlan(); !published) {
-        std::swap(m.buses[size_t(f)].sends, sends);
+        std::swap(m.graph.buses[size_t(f)].sends, sends);
         return std::move(published).error();
     }
     return {};
@@ -184,7 +181,7 @@ Result<void> Engine::setInserts(BusHandle bus, std::vector<std::shared_ptr<Node>
     // A node already in a chain is live on the audio thread: preparing it again would race with its
     // process(). Only nodes new to the engine are prepared.
     const auto live = [&](const Node* node) {
-        for (const BusRecord& record : m.buses)
+        for (const BusRecord& record : m.graph.buses)
             if (record.live)
                 for (const auto& n : record.inserts)
                     if (n.get() == node) return true;
@@ -210,9 +207,9 @@ Result<void> Engine::setInserts(BusHandle bus, std::vector<std::shared_ptr<Node>
                                                            std::to_string(m.maxLatencyFrames) +
                                                            " (EngineConfig.maxLatencySeconds)");
     }
-    std::swap(m.buses[size_t(b)].inserts, inserts);
+    std::swap(m.graph.buses[size_t(b)].inserts, inserts);
     if (auto published = m.publishPlan(); !published) {
-        std::swap(m.buses[size_t(b)].inserts, inserts);
+        std::swap(m.graph.buses[size_t(b)].inserts, inserts);
         return std::move(published).error();
     }
     return {};
@@ -222,14 +219,14 @@ bool Engine::setBusGain(BusHandle bus, double gainDb, int64_t atFrame, int64_t r
     Impl& m = *m_impl;
     const int b = m.busSlot(bus);
     if (b < 0) return true; // stale: a harmless no-op
-    m.buses[size_t(b)].gainDb = gainDb;
+    m.graph.buses[size_t(b)].gainDb = gainDb;
     return m.send(makeCommand(BusGain{bus.id, dbToLinear(gainDb), rampFrames}, atFrame));
 }
 bool Engine::setBusMute(BusHandle bus, bool muted, int64_t atFrame) {
     Impl& m = *m_impl;
     const int b = m.busSlot(bus);
     if (b < 0) return true;
-    m.buses[size_t(b)].muted = muted;
+    m.graph.buses[size_t(b)].muted = muted;
     return m.send(makeCommand(BusMute{bus.id, muted}, atFrame));
 }
 bool Engine::setBusSolo(BusHandle bus, bool soloed, int64_t atFrame) {

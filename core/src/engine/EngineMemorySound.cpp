@@ -31,7 +31,8 @@ Result<SoundHandle> Engine::loadSoundFromMemory(std::vector<float> interleaved, 
                              " channels");
     for (size_t i = 0; i < interleaved.size(); ++i)
         if (!std::isfinite(interleaved[i]))
-            return makeError(ErrorCode::CorruptFile, label + ": sample " + std::to_string(i) + " is not finite");
+            return makeError(ErrorCode::CorruptFile,
+                             label + ": sample " + std::to_string(i) + " is not finite");
 
     auto sound = std::make_shared<SoundData>();
     sound->path = label;
@@ -43,11 +44,11 @@ Result<SoundHandle> Engine::loadSoundFromMemory(std::vector<float> interleaved, 
     std::memcpy(sound->storage.data() + kGuardFrames * channels, interleaved.data(),
                 interleaved.size() * sizeof(float));
 
-    const uint32_t id = m_impl->nextSoundId++;
+    const uint32_t id = m_impl->library.nextSoundId++;
     SoundRecord record;
     record.data = std::move(sound);
     record.loading = false;
-    m_impl->sounds[id] = std::move(record);
+    m_impl->library.sounds[id] = std::move(record);
     return SoundHandle{id};
 }
 

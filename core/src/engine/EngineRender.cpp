@@ -56,29 +56,29 @@ void Engine::Impl::emit(const EngineEvent& event) noexcept {
 
 int Engine::Impl::planBusSlot(uint32_t busId) const noexcept {
     const uint32_t slot = busSlotOf(busId);
-    if (busId == 0 || slot >= plan->busIds.size() || plan->busIds[slot] != busId) return -1;
+    if (busId == 0 || slot >= block.plan->busIds.size() || block.plan->busIds[slot] != busId) return -1;
     return int(slot);
 }
 
 void Engine::Impl::swapPlan() noexcept {
     if (pendingPlan.load(std::memory_order_relaxed) == nullptr) return;
-    if (plan != nullptr && retired.capacity() == 0) return;
+    if (block.plan != nullptr && retired.capacity() == 0) return;
     RenderPlan* next = pendingPlan.exchange(nullptr, std::memory_order_acq_rel);
     if (next == nullptr) return;
-    if (plan != nullptr && !retired.push(plan)) {
+    if (block.plan != nullptr && !retired.push(block.plan)) {
         // The control thread has not collected old plans: keep the current one, try next block.
         RenderPlan* expected = nullptr;
         if (!pendingPlan.compare_exchange_strong(expected, next, std::memory_order_acq_rel))
             retired.push(next);
         return;
     }
-    plan = next;
+    block.plan = next;
     planSwaps.fetch_add(1, std::memory_order_relaxed);
-    std::fill(planParent.begin(), planParent.end(), kNoBus);
+    std::fill(mixer.planParent.begin(), mixer.planParent.end(), kNoBus);
     bool fresh = false;
-    for (const PlanBus& bus : plan->order) {
-        planParent[bus.index] = bus.parent;
-        BusRuntime& state = busState[bus.index];
+    for (const PlanBus& bus : block.plan->order) {
+        mixer.planParent[bus.index] = bus.parent;
+        BusRuntime& state = mixer.busState[bus.index];
         std::fill(state.insertAwake.begin(), state.insertAwake.end(), uint8_t{1});
         if (state.busId == bus.id) continue;
         // A new bus in this slot (a first bus, or one that replaced a destroyed bus): it starts in the
@@ -100,33 +100,33 @@ void Engine::Impl::swapPlan() noexcept {
         meters[bus.index].peak.store(0.0f, std::memory_order_relaxed);
         meters[bus.index].rms.store(0.0f, std::memory_order_relaxed);
     }
-    recomputeSolo();
+    mixer.recomputeSolo(block.plan);
     if (fresh)
-        for (const PlanBus& bus : plan->order) {
-            BusRuntime& state = busState[bus.index];
+        for (const PlanBus& bus : block.plan->order) {
+            BusRuntime& state = mixer.busState[bus.index];
             if (!state.justReset) continue;
             state.justReset = false;
-            if (!anySolo) continue;
-            const double target = state.muted || !soloPath[bus.index] ? 0.0 : 1.0;
+            if (!mixer.anySolo) continue;
+            const double target = state.muted || !mixer.soloPath[bus.index] ? 0.0 : 1.0;
             state.muteTarget = state.mutePreviousTarget = target;
             state.muteGain = Ramp::settled(target);
         }
     // Voices whose bus is gone end here: they never leak onto the master or onto the slot's next bus.
-    for (size_t i = frozenList.size(); i-- > 0;) {
-        const int slot = frozenList[i];
-        if (planBusSlot(voices[size_t(slot)].busId) < 0)
-            endVoice(slot, VoiceEndReason::BusDestroyed, frameCursor);
+    for (size_t i = pool.frozenList.size(); i-- > 0;) {
+        const int slot = pool.frozenList[i];
+        if (planBusSlot(pool.voices[size_t(slot)].busId) < 0)
+            endVoice(slot, VoiceEndReason::BusDestroyed, block.frameCursor);
     }
-    for (size_t i = 0; i < activeList.size(); ++i) {
-        const int slot = activeList[i];
-        if (slot >= 0 && planBusSlot(voices[size_t(slot)].busId) < 0)
-            endVoice(slot, VoiceEndReason::BusDestroyed, frameCursor);
+    for (size_t i = 0; i < pool.activeList.size(); ++i) {
+        const int slot = pool.activeList[i];
+        if (slot >= 0 && planBusSlot(pool.voices[size_t(slot)].busId) < 0)
+            endVoice(slot, VoiceEndReason::BusDestroyed, block.frameCursor);
     }
-    compactActive();
+    pool.compactActive();
 }
 
 float* Engine::Impl::touchBus(uint32_t index, int frames) noexcept {
-    BusRuntime& bus = busState[index];
+    BusRuntime& bus = mixer.busState[index];
     if (!bus.touched) {
         for (int c = 0; c < channels; ++c)
             std::memset(bus.buffer.data() + size_t(c) * size_t(config.blockFrames), 0,
@@ -138,55 +138,55 @@ float* Engine::Impl::touchBus(uint32_t index, int frames) noexcept {
 
 void Engine::Impl::renderBlock(float* out, int frames) noexcept {
     swapPlan();
-    const int64_t blockStart = frameCursor;
+    const int64_t blockStart = block.frameCursor;
     const int64_t blockEnd = blockStart + frames;
-    currentBlockFrames = frames;
+    block.currentBlockFrames = frames;
 
     // The control side keeps at most the heap's capacity in flight, so this drains the whole queue.
     Command command;
-    while (!pending.full() && commands.pop(command))
-        pending.push(command);
+    while (!block.pending.full() && commands.pop(command))
+        block.pending.push(command);
 
-    for (const PlanBus& bus : plan->order)
-        busState[bus.index].touched = false;
-    blockBusEvents.clear();
-    blockNodeEvents.clear();
-    blockEventsFull = false;
-    lateThisBlock = 0;
+    for (const PlanBus& bus : block.plan->order)
+        mixer.busState[bus.index].touched = false;
+    mixer.blockBusEvents.clear();
+    mixer.blockNodeEvents.clear();
+    block.blockEventsFull = false;
+    block.lateThisBlock = 0;
     uint64_t applied = 0;
 
     int64_t cursor = blockStart;
-    virtualFramesThisBlock = 0;
+    virtuals.virtualFramesThisBlock = 0;
     while (cursor < blockEnd) {
-        while (!blockEventsFull && pending.size > 0 && pending.top().frame <= cursor) {
+        while (!block.blockEventsFull && block.pending.size > 0 && block.pending.top().frame <= cursor) {
             // Taken off the heap before it applies: a StopGroup edits the heap.
-            command = pending.top();
-            pending.pop();
-            if (command.frame >= 0 && command.frame < blockStart) ++lateThisBlock;
+            command = block.pending.top();
+            block.pending.pop();
+            if (command.frame >= 0 && command.frame < blockStart) ++block.lateThisBlock;
             applyCommand(command, blockStart);
-            if (blockEventsFull) {
+            if (block.blockEventsFull) {
                 // No room left for its bus events this block: it applies at the next block, late.
-                pending.push(command);
-                if (command.frame >= 0 && command.frame < blockStart) --lateThisBlock;
+                block.pending.push(command);
+                if (command.frame >= 0 && command.frame < blockStart) --block.lateThisBlock;
                 break;
             }
             ++applied;
         }
         int64_t next = blockEnd;
-        if (!blockEventsFull && pending.size > 0 && pending.top().frame < blockEnd)
-            next = pending.top().frame;
-        if (virtualEnabled) {
+        if (!block.blockEventsFull && block.pending.size > 0 && block.pending.top().frame < blockEnd)
+            next = block.pending.top().frame;
+        if (virtuals.virtualEnabled) {
             // Virtual-voice decisions are taken on a grid of absolute frames (block-size independent).
             // A raised gain or mute re-decides every voice at its own frame; the grid re-decides the voices
             // that play (virtual or not); frozen voices wake at grid points after their deadlines.
             if (cursor % kVirtualGridFrames == 0) {
                 wakeFrozenVoices(cursor);
-                updateVirtualVoices(cursor, virtualDirty || virtualFullPending);
-                virtualFullPending = false;
-            } else if (virtualDirty) {
+                updateVirtualVoices(cursor, virtuals.virtualDirty || virtuals.virtualFullPending);
+                virtuals.virtualFullPending = false;
+            } else if (virtuals.virtualDirty) {
                 updateVirtualVoices(cursor, true);
             }
-            virtualDirty = false;
+            virtuals.virtualDirty = false;
             next = std::min(next, (cursor / kVirtualGridFrames + 1) * kVirtualGridFrames);
         }
         renderVoices(cursor, int(cursor - blockStart), int(next - cursor));
@@ -194,21 +194,21 @@ void Engine::Impl::renderBlock(float* out, int frames) noexcept {
     }
 
     processBuses(out, frames, blockStart);
-    frameCursor = blockEnd;
+    block.frameCursor = blockEnd;
     if (applied > 0) appliedCommands.fetch_add(applied, std::memory_order_release);
-    if (lateThisBlock > 0) {
-        commandsLate.fetch_add(lateThisBlock, std::memory_order_relaxed);
+    if (block.lateThisBlock > 0) {
+        commandsLate.fetch_add(block.lateThisBlock, std::memory_order_relaxed);
         EngineEvent late{};
         late.type = EngineEventType::CommandsLate;
         late.frame = blockStart;
-        late.count = lateThisBlock;
+        late.count = block.lateThisBlock;
         emit(late);
     }
-    if (virtualEnabled) {
-        virtualVoicesNow.store(virtualCount, std::memory_order_relaxed);
-        virtualVoiceFrames.fetch_add(virtualFramesThisBlock, std::memory_order_relaxed);
+    if (virtuals.virtualEnabled) {
+        virtualVoicesNow.store(virtuals.virtualCount, std::memory_order_relaxed);
+        virtualVoiceFrames.fetch_add(virtuals.virtualFramesThisBlock, std::memory_order_relaxed);
     }
-    activeVoices.store(liveVoiceCount, std::memory_order_relaxed);
+    activeVoices.store(pool.liveVoiceCount, std::memory_order_relaxed);
     renderedFrames.store(blockEnd, std::memory_order_release);
 }
 
@@ -222,27 +222,27 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
     const int32_t offset = int32_t(now - blockStart);
     // The voice a command names, thawed to `now` if it was frozen; null when it has ended.
     auto voiceSlot = [&](uint32_t id) -> VoiceSlot* {
-        const int slot = voiceIds.find(id);
+        const int slot = pool.voiceIds.find(id);
         if (slot < 0) return nullptr;
-        if (voices[size_t(slot)].frozen && !thawVoice(slot, now)) return nullptr; // it ended meanwhile
-        return &voices[size_t(slot)];
+        if (pool.voices[size_t(slot)].frozen && !thawVoice(slot, now)) return nullptr; // it ended meanwhile
+        return &pool.voices[size_t(slot)];
     };
     auto ramp = [&](int64_t requested) { return requested < 0 ? smoothingFrames : requested; };
-    const size_t busEventRoom = blockBusEvents.capacity() - blockBusEvents.size();
+    const size_t busEventRoom = mixer.blockBusEvents.capacity() - mixer.blockBusEvents.size();
     std::visit(
         Overloaded{
             [&](const StartVoice& s) { startVoice(s, c.group, now); },
             [&](const StopVoice& s) {
-                const int slot = voiceIds.find(s.voiceId);
+                const int slot = pool.voiceIds.find(s.voiceId);
                 if (slot < 0) return;
-                if (voices[size_t(slot)].frozen && !thawVoice(slot, now)) return;
+                if (pool.voices[size_t(slot)].frozen && !thawVoice(slot, now)) return;
                 stopVoice(slot, s.fadeFrames, s.curve, now);
             },
             [&](const StopAll& s) { stopVoices(0, s.fadeFrames, s.curve, now); },
             [&](const StopGroup& s) {
                 // Starts of the group still waiting for their frame never happen.
                 uint64_t cancelled = 0;
-                pending.removeIf([&](const Command& p) {
+                block.pending.removeIf([&](const Command& p) {
                     const auto* start = std::get_if<StartVoice>(&p.body);
                     if (start == nullptr || p.group != s.group) return false;
                     reportEnd(start->voiceId, EngineEventType::VoiceRejected, VoiceEndReason::Cancelled, now);
@@ -254,7 +254,8 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
             },
             [&](const VoiceGain& s) {
                 if (VoiceSlot* v = voiceSlot(s.voiceId)) {
-                    virtualDirty = virtualDirty || (v->isVirtual && s.gainLinear > v->gainLinear.to);
+                    virtuals.virtualDirty =
+                        virtuals.virtualDirty || (v->isVirtual && s.gainLinear > v->gainLinear.to);
                     v->gainLinear.retarget(s.gainLinear, ramp(s.rampFrames));
                 }
             },
@@ -271,51 +272,51 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
                 const int slot = planBusSlot(s.bus);
                 if (slot < 0) return; // destroyed: the handle is stale
                 if (busEventRoom < 1) {
-                    blockEventsFull = true;
+                    block.blockEventsFull = true;
                     return;
                 }
                 const int64_t rampFrames = ramp(s.rampFrames);
-                blockBusEvents.push_back(
+                mixer.blockBusEvents.push_back(
                     {offset, uint32_t(slot), BusEventKind::Gain, s.gainLinear, rampFrames});
-                BusRuntime& b = busState[size_t(slot)];
+                BusRuntime& b = mixer.busState[size_t(slot)];
                 b.gainPreviousTarget =
                     now < b.gainRampEndFrame ? std::max(b.gainPreviousTarget, b.gainTarget) : b.gainTarget;
-                virtualDirty = virtualDirty || s.gainLinear > b.gainTarget;
+                virtuals.virtualDirty = virtuals.virtualDirty || s.gainLinear > b.gainTarget;
                 b.gainTarget = s.gainLinear;
                 b.gainRampEndFrame = now + rampFrames;
             },
             [&](const BusMute& s) {
                 const int slot = planBusSlot(s.bus);
                 if (slot < 0) return;
-                if (busEventRoom < plan->order.size()) {
-                    blockEventsFull = true;
+                if (busEventRoom < block.plan->order.size()) {
+                    block.blockEventsFull = true;
                     return;
                 }
-                busState[size_t(slot)].muted = s.muted;
-                recomputeSolo();
+                mixer.busState[size_t(slot)].muted = s.muted;
+                mixer.recomputeSolo(block.plan);
                 fanOutMute(offset, now);
             },
             [&](const BusSolo& s) {
                 const int slot = planBusSlot(s.bus);
                 if (slot < 0) return;
-                if (busEventRoom < plan->order.size()) {
-                    blockEventsFull = true;
+                if (busEventRoom < block.plan->order.size()) {
+                    block.blockEventsFull = true;
                     return;
                 }
-                busState[size_t(slot)].soloed = s.soloed;
-                recomputeSolo();
+                mixer.busState[size_t(slot)].soloed = s.soloed;
+                mixer.recomputeSolo(block.plan);
                 fanOutMute(offset, now);
             },
             [&](const InsertEvent& s) {
                 const int slot = planBusSlot(s.bus);
                 if (slot < 0) return;
-                if (blockNodeEvents.size() == blockNodeEvents.capacity()) {
-                    blockEventsFull = true;
+                if (mixer.blockNodeEvents.size() == mixer.blockNodeEvents.capacity()) {
+                    block.blockEventsFull = true;
                     return;
                 }
                 BlockNodeEvent e{uint32_t(slot), s.insertIndex, s.event};
                 e.event.frameOffset = offset;
-                blockNodeEvents.push_back(e);
+                mixer.blockNodeEvents.push_back(e);
             },
         },
         c.body);
@@ -324,15 +325,15 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
 void Engine::Impl::fanOutMute(int32_t offset, int64_t now) noexcept {
     // Mute and solo change the audible set; every bus whose state flips gets a ramp at this offset (the
     // caller checked there is room for one event per bus).
-    for (const PlanBus& pb : plan->order) {
-        BusRuntime& b = busState[pb.index];
-        const bool silent = b.muted || (anySolo && !soloPath[pb.index]);
+    for (const PlanBus& pb : block.plan->order) {
+        BusRuntime& b = mixer.busState[pb.index];
+        const bool silent = b.muted || (mixer.anySolo && !mixer.soloPath[pb.index]);
         const double target = silent ? 0.0 : 1.0;
         if (b.muteTarget == target) continue;
-        blockBusEvents.push_back({offset, pb.index, BusEventKind::Mute, target, smoothingFrames});
+        mixer.blockBusEvents.push_back({offset, pb.index, BusEventKind::Mute, target, smoothingFrames});
         b.mutePreviousTarget =
             now < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
-        virtualDirty = virtualDirty || target > b.muteTarget;
+        virtuals.virtualDirty = virtuals.virtualDirty || target > b.muteTarget;
         b.muteTarget = target;
         b.muteRampEndFrame = now + smoothingFrames;
     }

@@ -13,10 +13,10 @@ using namespace detail;
 
 SoundHandle Engine::loadSoundAsync(const std::string& path, const LoadOptions& options) {
     SEGUE_ASSERT_THREAD(ThreadRole::Control);
-    const uint32_t id = m_impl->nextSoundId++;
+    const uint32_t id = m_impl->library.nextSoundId++;
     SoundRecord record;
     record.loading = true;
-    m_impl->sounds[id] = std::move(record);
+    m_impl->library.sounds[id] = std::move(record);
     m_impl->loader->requestSound(id, path, options.stream);
     return SoundHandle{id};
 }
@@ -41,15 +41,15 @@ void settle(SoundRecord& record, Result<std::shared_ptr<SoundData>> result, cons
 
 void Engine::Impl::pollLoads() {
     loader->takeFinished([&](uint32_t id, Result<std::shared_ptr<SoundData>> done) {
-        auto it = sounds.find(id);
-        if (it != sounds.end() && it->second.loading) settle(it->second, std::move(done), config);
+        auto it = library.sounds.find(id);
+        if (it != library.sounds.end() && it->second.loading) settle(it->second, std::move(done), config);
     });
 }
 
 SoundState Engine::soundState(SoundHandle sound) {
     SEGUE_ASSERT_THREAD(ThreadRole::Control);
-    auto it = m_impl->sounds.find(sound.id);
-    if (it == m_impl->sounds.end()) return SoundState::Unknown;
+    auto it = m_impl->library.sounds.find(sound.id);
+    if (it == m_impl->library.sounds.end()) return SoundState::Unknown;
     if (it->second.loading)
         if (auto done = m_impl->loader->tryTakeSound(sound.id))
             settle(it->second, std::move(*done), m_impl->config);
@@ -58,15 +58,15 @@ SoundState Engine::soundState(SoundHandle sound) {
 }
 
 std::optional<Error> Engine::soundError(SoundHandle sound) const {
-    auto it = m_impl->sounds.find(sound.id);
-    if (it == m_impl->sounds.end()) return makeError(ErrorCode::NotFound, "unknown sound handle");
+    auto it = m_impl->library.sounds.find(sound.id);
+    if (it == m_impl->library.sounds.end()) return makeError(ErrorCode::NotFound, "unknown sound handle");
     return it->second.loadError;
 }
 
 Result<void> Engine::waitForSound(SoundHandle sound) {
     SEGUE_ASSERT_THREAD(ThreadRole::Control);
-    auto it = m_impl->sounds.find(sound.id);
-    if (it == m_impl->sounds.end()) return makeError(ErrorCode::NotFound, "unknown sound handle");
+    auto it = m_impl->library.sounds.find(sound.id);
+    if (it == m_impl->library.sounds.end()) return makeError(ErrorCode::NotFound, "unknown sound handle");
     SoundRecord& record = it->second;
     if (record.loading) settle(record, m_impl->loader->waitSound(sound.id), m_impl->config);
     if (record.loadError) return *record.loadError;
@@ -76,15 +76,15 @@ Result<void> Engine::waitForSound(SoundHandle sound) {
 Result<SoundHandle> Engine::loadSound(const std::string& path, const LoadOptions& options) {
     const SoundHandle handle = loadSoundAsync(path, options);
     if (auto done = waitForSound(handle); !done) {
-        m_impl->sounds.erase(handle.id);
+        m_impl->library.sounds.erase(handle.id);
         return std::move(done).error();
     }
     return handle;
 }
 
 Result<SoundInfo> Engine::soundInfo(SoundHandle sound) const {
-    auto it = m_impl->sounds.find(sound.id);
-    if (it == m_impl->sounds.end() || !it->second.data)
+    auto it = m_impl->library.sounds.find(sound.id);
+    if (it == m_impl->library.sounds.end() || !it->second.data)
         return makeError(ErrorCode::NotFound, "unknown or not yet loaded sound");
     const SoundData& d = *it->second.data;
     return SoundInfo{d.path, d.sampleRate, d.channels, d.frames, d.streamed};
@@ -92,37 +92,37 @@ Result<SoundInfo> Engine::soundInfo(SoundHandle sound) const {
 
 void Engine::unloadSound(SoundHandle sound) {
     Impl& m = *m_impl;
-    auto it = m.sounds.find(sound.id);
-    if (it == m.sounds.end()) return;
+    auto it = m.library.sounds.find(sound.id);
+    if (it == m.library.sounds.end()) return;
     it->second.unloadRequested = true;
     // Plays still waiting for it will never start.
-    for (auto d = m.deferredPlays.begin(); d != m.deferredPlays.end();) {
+    for (auto d = m.library.deferredPlays.begin(); d != m.library.deferredPlays.end();) {
         if (d->soundId != sound.id) {
             ++d;
             continue;
         }
         const uint32_t voice = d->voiceId;
-        d = m.deferredPlays.erase(d);
+        d = m.library.deferredPlays.erase(d);
         m.rejectOnControl(voice, VoiceEndReason::Cancelled);
     }
     update();
 }
 
 void Engine::Impl::resolveDeferredPlays(int64_t untilFrame, bool wait) {
-    if (deferredPlays.empty()) return;
+    if (library.deferredPlays.empty()) return;
     struct OriginScope { // the waiting plays carry absolute frames
         int64_t& origin;
         int64_t saved;
         ~OriginScope() { origin = saved; }
-    } scope{frameOrigin, frameOrigin};
-    frameOrigin = 0;
+    } scope{registry.frameOrigin, registry.frameOrigin};
+    registry.frameOrigin = 0;
     const int64_t heard = renderedFrames.load(std::memory_order_acquire);
     std::vector<DeferredPlay> waiting;
     std::vector<DeferredPlay> queue;
-    queue.swap(deferredPlays);
+    queue.swap(library.deferredPlays);
     for (DeferredPlay& play : queue) {
-        auto it = sounds.find(play.soundId);
-        if (it == sounds.end()) {
+        auto it = library.sounds.find(play.soundId);
+        if (it == library.sounds.end()) {
             rejectOnControl(play.voiceId, VoiceEndReason::LoadFailed);
             continue;
         }
@@ -137,8 +137,8 @@ void Engine::Impl::resolveDeferredPlays(int64_t untilFrame, bool wait) {
             rejectOnControl(play.voiceId, VoiceEndReason::LoadFailed);
             continue;
         }
-        auto voice = liveVoices.find(play.voiceId);
-        if (voice == liveVoices.end()) continue; // stopped meanwhile
+        auto voice = registry.liveVoices.find(play.voiceId);
+        if (voice == registry.liveVoices.end()) continue; // stopped meanwhile
         const int64_t late = play.params.startFrame >= 0 ? heard - play.params.startFrame : 0;
         if (late > 0 && play.params.whenLate == LatePlay::Reject) {
             rejectOnControl(play.voiceId, VoiceEndReason::Late);
@@ -160,9 +160,9 @@ void Engine::Impl::resolveDeferredPlays(int64_t untilFrame, bool wait) {
             rejectOnControl(play.voiceId, refused);
     }
     // Plays made while this ran (none today) come after the ones still waiting.
-    waiting.insert(waiting.end(), std::make_move_iterator(deferredPlays.begin()),
-                   std::make_move_iterator(deferredPlays.end()));
-    deferredPlays = std::move(waiting);
+    waiting.insert(waiting.end(), std::make_move_iterator(library.deferredPlays.begin()),
+                   std::make_move_iterator(library.deferredPlays.end()));
+    library.deferredPlays = std::move(waiting);
 }
 
 } // namespace segue

@@ -12,28 +12,37 @@ namespace segue {
 
 using namespace detail;
 
+StreamSlotTable::StreamSlotTable(int streamCapacity) : streamGenerations(size_t(streamCapacity), 0) {
+    for (int i = streamCapacity - 1; i >= 0; --i)
+        freeStreamSlots.push_back(i);
+}
+
 uint32_t Engine::Impl::issueVoiceId() {
     // Ids wrap at 2^32: skip 0 and every id still alive, so a handle never names two voices at once.
     for (;;) {
-        const uint32_t id = nextVoiceId++;
-        if (nextVoiceId == 0) nextVoiceId = 1;
-        if (id != 0 && liveVoices.count(id) == 0) return id;
+        const uint32_t id = registry.nextVoiceId++;
+        if (registry.nextVoiceId == 0) registry.nextVoiceId = 1;
+        if (id != 0 && registry.liveVoices.count(id) == 0) return id;
     }
 }
 
 void Engine::Impl::trackVoice(uint32_t id, const VoiceRecord& record) {
-    liveVoices[id] = record;
-    if (record.group != 0) ++groupVoiceCounts[record.group];
+    registry.liveVoices[id] = record;
+    if (record.group != 0) ++registry.groupVoiceCounts[record.group];
+    if (auto sound = library.sounds.find(record.soundId); sound != library.sounds.end())
+        ++sound->second.activeVoices;
 }
 
 void Engine::Impl::untrackVoice(uint32_t id) {
-    auto it = liveVoices.find(id);
-    if (it == liveVoices.end()) return;
+    auto it = registry.liveVoices.find(id);
+    if (it == registry.liveVoices.end()) return;
     if (it->second.group != 0) {
-        auto g = groupVoiceCounts.find(it->second.group);
-        if (g != groupVoiceCounts.end() && --g->second <= 0) groupVoiceCounts.erase(g);
+        auto g = registry.groupVoiceCounts.find(it->second.group);
+        if (g != registry.groupVoiceCounts.end() && --g->second <= 0) registry.groupVoiceCounts.erase(g);
     }
-    liveVoices.erase(it);
+    if (auto sound = library.sounds.find(it->second.soundId); sound != library.sounds.end())
+        --sound->second.activeVoices;
+    registry.liveVoices.erase(it);
 }
 
 void Engine::Impl::rejectOnControl(uint32_t voiceId, VoiceEndReason reason) {
@@ -77,10 +86,10 @@ VoiceEndReason Engine::Impl::startPlay(uint32_t voiceId, uint32_t group, const S
 
     if (data.streamed) {
         recycleStreamSlots();
-        if (freeStreamSlots.empty()) return VoiceEndReason::NoSlot;
-        const int slot = freeStreamSlots.back();
-        freeStreamSlots.pop_back();
-        const uint32_t generation = ++streamGenerations[size_t(slot)];
+        if (streams.freeStreamSlots.empty()) return VoiceEndReason::NoSlot;
+        const int slot = streams.freeStreamSlots.back();
+        streams.freeStreamSlots.pop_back();
+        const uint32_t generation = ++streams.streamGenerations[size_t(slot)];
         a.streamSlot = slot;
         a.streamGeneration = generation;
         StreamRequest request;
@@ -100,41 +109,39 @@ VoiceEndReason Engine::Impl::startPlay(uint32_t voiceId, uint32_t group, const S
     if (!send(c)) {
         if (a.streamSlot >= 0) {
             loader->closeStream(a.streamSlot);
-            closingStreamSlots.push_back(a.streamSlot);
+            streams.closingStreamSlots.push_back(a.streamSlot);
         }
         return VoiceEndReason::Dropped;
     }
-    liveVoices[voiceId].streamSlot = a.streamSlot;
+    registry.liveVoices[voiceId].streamSlot = a.streamSlot;
     return VoiceEndReason::None;
 }
 
 VoiceHandle Engine::play(SoundHandle sound, const PlayParams& params) {
     SEGUE_ASSERT_THREAD(ThreadRole::Control);
     Impl& m = *m_impl;
-    auto it = m.sounds.find(sound.id);
+    auto it = m.library.sounds.find(sound.id);
     const auto refuse = [&]() -> VoiceHandle {
         m.voicesRejected.fetch_add(1, std::memory_order_relaxed);
         return {};
     };
-    if (it == m.sounds.end() || it->second.unloadRequested) return refuse();
+    if (it == m.library.sounds.end() || it->second.unloadRequested) return refuse();
     SoundRecord& record = it->second;
     if (record.loading) m.pollLoads(); // takes finished loads into their records, never waits
     if (!record.loading && !record.data) return refuse();
-    if (int(m.liveVoices.size()) >= m.maxLiveVoiceIds) return refuse();
+    if (int(m.registry.liveVoices.size()) >= m.maxLiveVoiceIds) return refuse();
 
-    const uint32_t group = params.group.valid() ? params.group.id : m.defaultGroup;
+    const uint32_t group = params.group.valid() ? params.group.id : m.registry.defaultGroup;
     const uint32_t id = m.issueVoiceId();
     m.trackVoice(id, VoiceRecord{sound.id, -1, group, record.loading});
-    ++record.activeVoices;
     if (record.loading) {
         PlayParams absolute = params; // waits with an absolute start frame (update() sends it at origin 0)
-        if (absolute.startFrame >= 0) absolute.startFrame += m.frameOrigin;
-        m.deferredPlays.push_back(DeferredPlay{id, sound.id, group, absolute});
+        if (absolute.startFrame >= 0) absolute.startFrame += m.registry.frameOrigin;
+        m.library.deferredPlays.push_back(DeferredPlay{id, sound.id, group, absolute});
         return VoiceHandle{id};
     }
     if (const VoiceEndReason refused = m.startPlay(id, group, record, params);
         refused != VoiceEndReason::None) {
-        --record.activeVoices;
         m.untrackVoice(id);
         if (refused != VoiceEndReason::Dropped) m.voicesRejected.fetch_add(1, std::memory_order_relaxed);
         return {};
@@ -153,9 +160,9 @@ DeferredPlay* findDeferred(std::vector<DeferredPlay>& plays, uint32_t voiceId) {
 bool Engine::stop(VoiceHandle voice, const Fade& fadeOut, int64_t atFrame) {
     Impl& m = *m_impl;
     if (!voice.valid()) return true;
-    auto it = m.liveVoices.find(voice.id);
-    if (it != m.liveVoices.end() && it->second.waiting) {
-        std::erase_if(m.deferredPlays, [&](const DeferredPlay& p) { return p.voiceId == voice.id; });
+    auto it = m.registry.liveVoices.find(voice.id);
+    if (it != m.registry.liveVoices.end() && it->second.waiting) {
+        std::erase_if(m.library.deferredPlays, [&](const DeferredPlay& p) { return p.voiceId == voice.id; });
         m.rejectOnControl(voice.id, VoiceEndReason::Cancelled);
         return true;
     }
@@ -166,7 +173,7 @@ bool Engine::stop(VoiceHandle voice, const Fade& fadeOut, int64_t atFrame) {
 bool Engine::stopAll(const Fade& fadeOut, int64_t atFrame) {
     Impl& m = *m_impl;
     std::vector<DeferredPlay> cancelled;
-    cancelled.swap(m.deferredPlays);
+    cancelled.swap(m.library.deferredPlays);
     for (const DeferredPlay& p : cancelled)
         m.rejectOnControl(p.voiceId, VoiceEndReason::Cancelled);
     return m.send(makeCommand(StopAll{std::max<int64_t>(0, fadeOut.frames), fadeOut.curve}, atFrame));
@@ -175,7 +182,7 @@ bool Engine::stopAll(const Fade& fadeOut, int64_t atFrame) {
 bool Engine::setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame, int64_t rampFrames) {
     Impl& m = *m_impl;
     if (!voice.valid()) return true;
-    if (DeferredPlay* p = findDeferred(m.deferredPlays, voice.id)) {
+    if (DeferredPlay* p = findDeferred(m.library.deferredPlays, voice.id)) {
         p->params.gainDb = gainDb;
         return true;
     }
@@ -184,7 +191,7 @@ bool Engine::setVoiceGain(VoiceHandle voice, double gainDb, int64_t atFrame, int
 bool Engine::setVoicePan(VoiceHandle voice, double pan, int64_t atFrame, int64_t rampFrames) {
     Impl& m = *m_impl;
     if (!voice.valid()) return true;
-    if (DeferredPlay* p = findDeferred(m.deferredPlays, voice.id)) {
+    if (DeferredPlay* p = findDeferred(m.library.deferredPlays, voice.id)) {
         p->params.pan = std::clamp(pan, -1.0, 1.0);
         return true;
     }
@@ -193,7 +200,7 @@ bool Engine::setVoicePan(VoiceHandle voice, double pan, int64_t atFrame, int64_t
 bool Engine::setVoicePitch(VoiceHandle voice, double semitones, int64_t atFrame, int64_t rampFrames) {
     Impl& m = *m_impl;
     if (!voice.valid()) return true;
-    if (DeferredPlay* p = findDeferred(m.deferredPlays, voice.id)) {
+    if (DeferredPlay* p = findDeferred(m.library.deferredPlays, voice.id)) {
         p->params.pitchSemitones = semitones;
         return true;
     }
@@ -201,15 +208,15 @@ bool Engine::setVoicePitch(VoiceHandle voice, double semitones, int64_t atFrame,
 }
 
 bool Engine::voiceLive(VoiceHandle voice) const {
-    return voice.valid() && m_impl->liveVoices.count(voice.id) != 0;
+    return voice.valid() && m_impl->registry.liveVoices.count(voice.id) != 0;
 }
 
 // ---- groups ------------------------------------------------------------------------------------
 
 VoiceGroup Engine::createVoiceGroup() {
     Impl& m = *m_impl;
-    uint32_t id = m.nextGroupId++;
-    if (m.nextGroupId == 0) m.nextGroupId = 1;
+    uint32_t id = m.registry.nextGroupId++;
+    if (m.registry.nextGroupId == 0) m.registry.nextGroupId = 1;
     return VoiceGroup{id};
 }
 
@@ -218,13 +225,13 @@ bool Engine::stopGroup(VoiceGroup group, const Fade& fadeOut, int64_t atFrame) {
     if (!group.valid()) return true;
     std::vector<DeferredPlay> kept;
     std::vector<uint32_t> cancelled;
-    for (DeferredPlay& p : m.deferredPlays) {
+    for (DeferredPlay& p : m.library.deferredPlays) {
         if (p.group == group.id)
             cancelled.push_back(p.voiceId);
         else
             kept.push_back(std::move(p));
     }
-    m.deferredPlays = std::move(kept);
+    m.library.deferredPlays = std::move(kept);
     for (uint32_t id : cancelled)
         m.rejectOnControl(id, VoiceEndReason::Cancelled);
     return m.send(
@@ -232,19 +239,19 @@ bool Engine::stopGroup(VoiceGroup group, const Fade& fadeOut, int64_t atFrame) {
 }
 
 int Engine::groupVoices(VoiceGroup group) const {
-    auto it = m_impl->groupVoiceCounts.find(group.id);
-    return it == m_impl->groupVoiceCounts.end() ? 0 : it->second;
+    auto it = m_impl->registry.groupVoiceCounts.find(group.id);
+    return it == m_impl->registry.groupVoiceCounts.end() ? 0 : it->second;
 }
 
 int64_t Engine::setFrameOrigin(int64_t origin) {
-    const int64_t previous = m_impl->frameOrigin;
-    m_impl->frameOrigin = origin;
+    const int64_t previous = m_impl->registry.frameOrigin;
+    m_impl->registry.frameOrigin = origin;
     return previous;
 }
 
 VoiceGroup Engine::setDefaultVoiceGroup(VoiceGroup group) {
-    const VoiceGroup previous{m_impl->defaultGroup};
-    m_impl->defaultGroup = group.id;
+    const VoiceGroup previous{m_impl->registry.defaultGroup};
+    m_impl->registry.defaultGroup = group.id;
     return previous;
 }
 

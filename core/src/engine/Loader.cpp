@@ -17,9 +17,9 @@ constexpr size_t kJobQueueCapacity = 4096; // more wait in order on the control 
 } // namespace
 
 Loader::Loader(std::vector<StreamSlot>& slots, const AudioLimits& limits, int64_t streamThresholdFrames)
-    : m_slots(slots), m_limits(limits), m_streamThresholdFrames(streamThresholdFrames), m_jobs(kJobQueueCapacity),
-      m_finished(kJobQueueCapacity), m_slotClosed(new std::atomic<uint8_t>[slots.size()]),
-      m_scratch(size_t(kFillChunkFrames) * 2) {
+    : m_slots(slots), m_limits(limits), m_streamThresholdFrames(streamThresholdFrames),
+      m_jobs(kJobQueueCapacity), m_finished(kJobQueueCapacity),
+      m_slotClosed(new std::atomic<uint8_t>[slots.size()]), m_scratch(size_t(kFillChunkFrames) * 2) {
     for (size_t i = 0; i < slots.size(); ++i)
         m_slotClosed[i].store(1, std::memory_order_relaxed);
     m_thread = std::thread([this] { run(); });

@@ -133,13 +133,13 @@ private:
     const int64_t m_streamThresholdFrames;
 
     // ---- shared (lock-free) ----
-    SpscQueue<Job*> m_jobs;           // control -> loader
-    SpscQueue<Finished*> m_finished;  // loader -> control
+    SpscQueue<Job*> m_jobs;                               // control -> loader
+    SpscQueue<Finished*> m_finished;                      // loader -> control
     std::unique_ptr<std::atomic<uint8_t>[]> m_slotClosed; // 1 when the loader released it (loader: release)
-    std::atomic<uint32_t> m_primedTicket{0}; // loader: the last prime request it fulfilled
-    std::atomic<uint32_t> m_progress{0};     // loader: bumped (and notified) when a result or prime lands
-    std::counting_semaphore<64> m_wake{0};   // control -> loader: there is work
-    std::atomic<bool> m_wakePending{false};  // a release not yet consumed (keeps the count bounded)
+    std::atomic<uint32_t> m_primedTicket{0};              // loader: the last prime request it fulfilled
+    std::atomic<uint32_t> m_progress{0};    // loader: bumped (and notified) when a result or prime lands
+    std::counting_semaphore<64> m_wake{0};  // control -> loader: there is work
+    std::atomic<bool> m_wakePending{false}; // a release not yet consumed (keeps the count bounded)
     std::atomic<bool> m_stop{false};
     std::atomic<bool> m_holdDecodes{false};
 

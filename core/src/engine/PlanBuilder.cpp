@@ -16,43 +16,43 @@ Result<void> Engine::Impl::publishPlan() {
     std::map<LatencyKey, std::shared_ptr<LatencyLine>> lines;
     try {
         next = std::make_unique<RenderPlan>();
-        next->generation = nextPlanGeneration;
-        const size_t n = buses.size();
+        next->generation = graph.nextPlanGeneration;
+        const size_t n = graph.buses.size();
         next->inPlan.assign(n, 0);
         next->busIds.assign(n, 0);
         for (size_t i = 0; i < n; ++i)
-            if (buses[i].live) {
+            if (graph.buses[i].live) {
                 next->inPlan[i] = 1;
-                next->busIds[i] = buses[i].handleId(uint32_t(i));
+                next->busIds[i] = graph.buses[i].handleId(uint32_t(i));
             }
         // Kahn's algorithm: a bus comes before every bus it feeds (its parent and its send targets).
         std::vector<int> feeders(n, 0);
         auto targets = [&](size_t i) {
             std::vector<uint32_t> out;
-            if (buses[i].parent != kNoBus) out.push_back(buses[i].parent);
-            for (const auto& s : buses[i].sends)
+            if (graph.buses[i].parent != kNoBus) out.push_back(graph.buses[i].parent);
+            for (const auto& s : graph.buses[i].sends)
                 out.push_back(s.target);
             return out;
         };
         for (size_t i = 0; i < n; ++i)
-            if (buses[i].live)
+            if (graph.buses[i].live)
                 for (uint32_t t : targets(i))
                     ++feeders[t];
         std::set<uint32_t> ready;
         for (size_t i = 0; i < n; ++i)
-            if (feeders[i] == 0 && buses[i].live) ready.insert(uint32_t(i));
+            if (feeders[i] == 0 && graph.buses[i].live) ready.insert(uint32_t(i));
         while (!ready.empty()) {
             const uint32_t i = *ready.begin();
             ready.erase(ready.begin());
             PlanBus bus;
             bus.index = i;
-            bus.id = buses[i].handleId(i);
-            bus.parent = buses[i].parent;
-            bus.initialGainLinear = dbToLinear(buses[i].gainDb);
-            bus.initialMuted = buses[i].muted;
-            for (const auto& s : buses[i].sends)
+            bus.id = graph.buses[i].handleId(i);
+            bus.parent = graph.buses[i].parent;
+            bus.initialGainLinear = dbToLinear(graph.buses[i].gainDb);
+            bus.initialMuted = graph.buses[i].muted;
+            for (const auto& s : graph.buses[i].sends)
                 bus.sends.push_back({s.target, float(dbToLinear(s.gainDb)), s.tap, nullptr});
-            bus.inserts = buses[i].inserts;
+            bus.inserts = graph.buses[i].inserts;
             next->order.push_back(std::move(bus));
             for (uint32_t t : targets(i))
                 if (--feeders[t] == 0) ready.insert(t);
@@ -61,12 +61,12 @@ Result<void> Engine::Impl::publishPlan() {
                "cycles are rejected before publishing");
         compensateLatency(*next, lines);
     } catch (const std::bad_alloc&) {
-        return makeError(ErrorCode::CapacityExceeded, "out of memory building the render plan");
+        return makeError(ErrorCode::CapacityExceeded, "out of memory building the render block.plan");
     }
     // Nothing below allocates or throws: the edit is committed from here on.
-    ++nextPlanGeneration;
-    latencyLines = std::move(lines);
-    outputLatencyFrames = next->outputLatencyFrames;
+    ++graph.nextPlanGeneration;
+    graph.latencyLines = std::move(lines);
+    graph.outputLatencyFrames = next->outputLatencyFrames;
     RenderPlan* previous = pendingPlan.exchange(next.release(), std::memory_order_acq_rel);
     delete previous; // never seen by the audio thread
     collectRetired();
@@ -76,7 +76,7 @@ Result<void> Engine::Impl::publishPlan() {
 void Engine::Impl::compensateLatency(RenderPlan& next,
                                      std::map<LatencyKey, std::shared_ptr<LatencyLine>>& lines) {
     // Feeders come first in plan order, so a bus's input latency is final when the pass reaches it.
-    std::vector<int> inputLatency(buses.size(), 0);
+    std::vector<int> inputLatency(graph.buses.size(), 0);
     for (PlanBus& bus : next.order) {
         int64_t out = inputLatency[bus.index];
         for (const std::shared_ptr<Node>& node : bus.inserts)
@@ -88,11 +88,11 @@ void Engine::Impl::compensateLatency(RenderPlan& next,
         for (const PlanSend& send : bus.sends)
             inputLatency[send.target] = std::max(inputLatency[send.target], bus.outputLatencyFrames);
     }
-    const auto id = [&](uint32_t slot) { return buses[slot].handleId(slot); };
+    const auto id = [&](uint32_t slot) { return graph.buses[slot].handleId(slot); };
     const auto line = [&](LatencyKey key, int delay) -> std::shared_ptr<LatencyLine> {
         if (delay <= 0) return nullptr;
-        auto it = latencyLines.find(key);
-        std::shared_ptr<LatencyLine> l = it != latencyLines.end() && it->second->delayFrames() == delay
+        auto it = graph.latencyLines.find(key);
+        std::shared_ptr<LatencyLine> l = it != graph.latencyLines.end() && it->second->delayFrames() == delay
                                              ? it->second
                                              : std::make_shared<LatencyLine>(delay, channels);
         lines[key] = l;
@@ -124,15 +124,15 @@ bool Engine::Impl::wouldCycle(uint32_t bus, uint32_t newParent,
     if (newParent != kNoBus) stack.push_back(newParent);
     for (const auto& s : sends)
         stack.push_back(s.target);
-    std::vector<uint8_t> seen(buses.size(), 0);
+    std::vector<uint8_t> seen(graph.buses.size(), 0);
     while (!stack.empty()) {
         const uint32_t b = stack.back();
         stack.pop_back();
         if (b == bus) return true;
         if (seen[b]) continue;
         seen[b] = 1;
-        if (buses[b].parent != kNoBus) stack.push_back(buses[b].parent);
-        for (const auto& s : buses[b].sends)
+        if (graph.buses[b].parent != kNoBus) stack.push_back(graph.buses[b].parent);
+        for (const auto& s : graph.buses[b].sends)
             stack.push_back(s.target);
     }
     return false;

@@ -15,13 +15,12 @@ namespace segue {
 
 using namespace detail;
 
-double Engine::Impl::busAudibility(uint32_t bus, int64_t frame) const noexcept {
-    const BusRuntime& b = busState[bus];
-    const double gain =
-        frame < b.gainRampEndFrame ? std::max(b.gainPreviousTarget, b.gainTarget) : b.gainTarget;
-    const double mute =
-        frame < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
-    return gain * mute;
+VirtualVoiceState::VirtualVoiceState(const EngineConfig& cfg, int physicalVoices)
+    : virtualEnabled(std::isfinite(cfg.virtualThresholdDb) || cfg.realVoiceBudget > 0),
+      virtualThresholdLinear(std::isfinite(cfg.virtualThresholdDb) ? float(dbToLinear(cfg.virtualThresholdDb))
+                                                                   : 0.0f),
+      busAudibilityCache(size_t(cfg.busCapacity), 1.0) {
+    budgetRanking.reserve(size_t(physicalVoices));
 }
 
 namespace {
@@ -41,18 +40,18 @@ double audibilityOf(const VoiceSlot& v, const Ramp& gain, int64_t fadeIn, int64_
 double Engine::Impl::voiceAudibility(const VoiceSlot& v, int64_t frame) const noexcept {
     if (!v.frozen)
         return audibilityOf(v, v.gainLinear, v.fadeInPosition, v.fadeOutPosition,
-                            busAudibilityCache[v.busIndex]);
+                            virtuals.busAudibilityCache[v.busIndex]);
     // A frozen voice as it would be at `frame` (what thawing it would give), without thawing it.
     const int64_t elapsed = std::max<int64_t>(0, frame - v.frozenFrame);
     Ramp gain = v.gainLinear;
     gain.advance(elapsed);
     const int64_t fadeIn = v.fadeInPosition < v.fadeInFrames ? v.fadeInPosition + elapsed : v.fadeInPosition;
     const int64_t fadeOut = v.state == VoiceState::Stopping ? v.fadeOutPosition + elapsed : v.fadeOutPosition;
-    return audibilityOf(v, gain, fadeIn, fadeOut, busAudibilityCache[v.busIndex]);
+    return audibilityOf(v, gain, fadeIn, fadeOut, virtuals.busAudibilityCache[v.busIndex]);
 }
 
 void Engine::Impl::freezeVoice(int slot, int64_t frame) noexcept {
-    VoiceSlot& v = voices[size_t(slot)];
+    VoiceSlot& v = pool.voices[size_t(slot)];
     v.frozen = true;
     v.frozenFrame = frame;
     int64_t end = -1;
@@ -67,14 +66,14 @@ void Engine::Impl::freezeVoice(int slot, int64_t frame) noexcept {
         deadline = std::min(deadline, frame + v.fadeInFrames - v.fadeInPosition);
     if (v.gainLinear.moving()) deadline = std::min(deadline, frame + v.gainLinear.remaining());
     v.frozenDeadline = deadline;
-    nextFrozenDeadline = std::min(nextFrozenDeadline, deadline);
-    removeActive(slot); // a hole, closed by the caller's compactActive()
-    frozenIndex[size_t(slot)] = int(frozenList.size());
-    frozenList.push_back(slot);
+    virtuals.nextFrozenDeadline = std::min(virtuals.nextFrozenDeadline, deadline);
+    pool.removeActive(slot); // a hole, closed by the caller's compactActive()
+    pool.frozenIndex[size_t(slot)] = int(pool.frozenList.size());
+    pool.frozenList.push_back(slot);
 }
 
 bool Engine::Impl::advanceFrozen(int slot, int64_t frame) noexcept {
-    VoiceSlot& v = voices[size_t(slot)];
+    VoiceSlot& v = pool.voices[size_t(slot)];
     if (v.frozenEndFrame >= 0 && v.frozenEndFrame <= frame) {
         const VoiceEndReason why = v.state == VoiceState::Stopping ? v.stopReason : VoiceEndReason::Finished;
         endVoice(slot, why, v.frozenEndFrame); // removes it from frozenList
@@ -84,7 +83,7 @@ bool Engine::Impl::advanceFrozen(int slot, int64_t frame) noexcept {
     // at. A negative advance would make ramps extrapolate (0 x -inf = NaN gains): never let it through.
     assert(frame >= v.frozenFrame && "a frozen voice thaws forward in time");
     const int64_t elapsed = std::max<int64_t>(0, frame - v.frozenFrame);
-    removeFrozen(slot);
+    pool.removeFrozen(slot);
     v.position = advanced(v.position, v.step, elapsed);
     if (v.loop == LoopMode::Loop && v.position.frame >= v.loopEnd) {
         v.position.frame = v.loopStart + (v.position.frame - v.loopStart) % (v.loopEnd - v.loopStart);
@@ -94,13 +93,13 @@ bool Engine::Impl::advanceFrozen(int slot, int64_t frame) noexcept {
     v.pan.advance(elapsed);
     if (v.fadeInPosition < v.fadeInFrames) v.fadeInPosition += elapsed;
     if (v.state == VoiceState::Stopping) v.fadeOutPosition += elapsed;
-    virtualFramesThisBlock += elapsed;
+    virtuals.virtualFramesThisBlock += elapsed;
     return true;
 }
 
 bool Engine::Impl::thawVoice(int slot, int64_t frame) noexcept {
     if (!advanceFrozen(slot, frame)) return false;
-    insertActive(slot);
+    pool.insertActive(slot);
     return true;
 }
 
@@ -108,35 +107,36 @@ void Engine::Impl::thawVoices(int count, int64_t frame) noexcept {
     if (count == 0) return;
     int kept = 0;
     for (int k = 0; k < count; ++k) {
-        const int slot = thawScratch[size_t(k)];
-        if (advanceFrozen(slot, frame)) thawScratch[size_t(kept++)] = slot;
+        const int slot = pool.thawScratch[size_t(k)];
+        if (advanceFrozen(slot, frame)) pool.thawScratch[size_t(kept++)] = slot;
     }
     if (kept == 0) return;
     const auto byStart = [&](int a, int b) {
-        return voices[size_t(a)].startOrder < voices[size_t(b)].startOrder;
+        return pool.voices[size_t(a)].startOrder < pool.voices[size_t(b)].startOrder;
     };
-    std::sort(thawScratch.begin(), thawScratch.begin() + kept, byStart);
+    std::sort(pool.thawScratch.begin(), pool.thawScratch.begin() + kept, byStart);
     // One merge of two lists sorted by start order, instead of one insertion (and shift) per voice.
-    compactActive();
-    const size_t total = activeList.size() + size_t(kept);
-    std::merge(activeList.begin(), activeList.end(), thawScratch.begin(), thawScratch.begin() + kept,
-               mergeScratch.begin(), byStart);
-    activeList.resize(total); // within the capacity reserved at creation
-    std::copy(mergeScratch.begin(), mergeScratch.begin() + std::ptrdiff_t(total), activeList.begin());
+    pool.compactActive();
+    const size_t total = pool.activeList.size() + size_t(kept);
+    std::merge(pool.activeList.begin(), pool.activeList.end(), pool.thawScratch.begin(),
+               pool.thawScratch.begin() + kept, pool.mergeScratch.begin(), byStart);
+    pool.activeList.resize(total); // within the capacity reserved at creation
+    std::copy(pool.mergeScratch.begin(), pool.mergeScratch.begin() + std::ptrdiff_t(total),
+              pool.activeList.begin());
     for (size_t i = 0; i < total; ++i)
-        activeIndex[size_t(activeList[i])] = int(i);
+        pool.activeIndex[size_t(pool.activeList[i])] = int(i);
 }
 
 void Engine::Impl::wakeFrozenVoices(int64_t frame) noexcept {
-    if (nextFrozenDeadline > frame) return;
-    nextFrozenDeadline = INT64_MAX;
+    if (virtuals.nextFrozenDeadline > frame) return;
+    virtuals.nextFrozenDeadline = INT64_MAX;
     int count = 0;
-    for (const int slot : frozenList) {
-        const VoiceSlot& v = voices[size_t(slot)];
+    for (const int slot : pool.frozenList) {
+        const VoiceSlot& v = pool.voices[size_t(slot)];
         if (v.frozenDeadline <= frame)
-            thawScratch[size_t(count++)] = slot;
+            pool.thawScratch[size_t(count++)] = slot;
         else
-            nextFrozenDeadline = std::min(nextFrozenDeadline, v.frozenDeadline);
+            virtuals.nextFrozenDeadline = std::min(virtuals.nextFrozenDeadline, v.frozenDeadline);
     }
     thawVoices(count, frame);
 }
@@ -144,68 +144,69 @@ void Engine::Impl::wakeFrozenVoices(int64_t frame) noexcept {
 void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
     // Bus audibility: its own gain and mute times the loudest way out (parent, or a send). Plan order
     // has every bus before the buses it feeds, so walk it backwards.
-    for (size_t i = plan->order.size(); i-- > 0;) {
-        const PlanBus& pb = plan->order[i];
-        const BusRuntime& b = busState[pb.index];
+    for (size_t i = block.plan->order.size(); i-- > 0;) {
+        const PlanBus& pb = block.plan->order[i];
+        const BusRuntime& b = mixer.busState[pb.index];
         const double mute =
             frame < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
-        const double own = busAudibility(pb.index, frame);
-        double out = pb.parent == kNoBus ? own : own * busAudibilityCache[pb.parent];
+        const double own = mixer.busAudibility(pb.index, frame);
+        double out = pb.parent == kNoBus ? own : own * virtuals.busAudibilityCache[pb.parent];
         for (const PlanSend& send : pb.sends)
             out = std::max(out, (send.tap == SendTap::PreFader ? mute : own) * double(send.gainLinear) *
-                                    busAudibilityCache[send.target]);
-        busAudibilityCache[pb.index] = out;
+                                    virtuals.busAudibilityCache[send.target]);
+        virtuals.busAudibilityCache[pb.index] = out;
     }
     // A full decision also weighs the frozen voices, in place: only those that come back are thawed
     // (in one merge), so a raised bus gain over ten thousand frozen voices costs O(N), not O(N^2).
     if (all)
-        for (size_t i = frozenList.size(); i-- > 0;) {
-            const int slot = frozenList[i];
-            const VoiceSlot& v = voices[size_t(slot)];
+        for (size_t i = pool.frozenList.size(); i-- > 0;) {
+            const int slot = pool.frozenList[i];
+            const VoiceSlot& v = pool.voices[size_t(slot)];
             if (v.frozenEndFrame >= 0 && v.frozenEndFrame <= frame)
                 endVoice(slot, v.state == VoiceState::Stopping ? v.stopReason : VoiceEndReason::Finished,
                          v.frozenEndFrame);
         }
-    budgetRanking.clear();
+    virtuals.budgetRanking.clear();
     const auto rank = [&](int slot) {
-        VoiceSlot& v = voices[size_t(slot)];
+        VoiceSlot& v = pool.voices[size_t(slot)];
         const double a = voiceAudibility(v, frame);
         v.audibility = float(a);
         v.wantReal = 0;
-        if (a >= double(virtualThresholdLinear)) budgetRanking.push_back(slot);
+        if (a >= double(virtuals.virtualThresholdLinear)) virtuals.budgetRanking.push_back(slot);
     };
-    for (const int slot : activeList)
+    for (const int slot : pool.activeList)
         if (slot >= 0) rank(slot);
     if (all)
-        for (const int slot : frozenList)
+        for (const int slot : pool.frozenList)
             rank(slot);
     // The budget keeps the highest priorities, then the loudest, then the earliest started (a strict
     // order: the kept set does not depend on the order of the candidates).
-    size_t keep = budgetRanking.size();
-    if (config.realVoiceBudget > 0 && budgetRanking.size() > size_t(config.realVoiceBudget)) {
+    size_t keep = virtuals.budgetRanking.size();
+    if (config.realVoiceBudget > 0 && virtuals.budgetRanking.size() > size_t(config.realVoiceBudget)) {
         keep = size_t(config.realVoiceBudget);
-        std::nth_element(budgetRanking.begin(), budgetRanking.begin() + std::ptrdiff_t(keep),
-                         budgetRanking.end(), [&](int x, int y) {
-                             const VoiceSlot& a = voices[size_t(x)];
-                             const VoiceSlot& b = voices[size_t(y)];
+        std::nth_element(virtuals.budgetRanking.begin(),
+                         virtuals.budgetRanking.begin() + std::ptrdiff_t(keep), virtuals.budgetRanking.end(),
+                         [&](int x, int y) {
+                             const VoiceSlot& a = pool.voices[size_t(x)];
+                             const VoiceSlot& b = pool.voices[size_t(y)];
                              if (a.priority != b.priority) return a.priority > b.priority;
                              if (a.audibility != b.audibility) return a.audibility > b.audibility;
                              return a.startOrder < b.startOrder;
                          });
     }
     // Mark: 1 = real, 2 = over budget, 0 = below the threshold.
-    for (size_t i = 0; i < budgetRanking.size(); ++i)
-        voices[size_t(budgetRanking[i])].wantReal = i < keep ? 1 : 2;
+    for (size_t i = 0; i < virtuals.budgetRanking.size(); ++i)
+        pool.voices[size_t(virtuals.budgetRanking[i])].wantReal = i < keep ? 1 : 2;
     if (all) {
         int count = 0;
-        for (const int slot : frozenList)
-            if (voices[size_t(slot)].wantReal == 1) thawScratch[size_t(count++)] = slot;
+        for (const int slot : pool.frozenList)
+            if (pool.voices[size_t(slot)].wantReal == 1) pool.thawScratch[size_t(count++)] = slot;
         thawVoices(count, frame); // they join activeList, marked real, for the pass below
     }
-    for (size_t i = 0; i < activeList.size(); ++i) {
-        const int slot = activeList[i];
+    for (size_t i = 0; i < pool.activeList.size(); ++i) {
+        const int slot = pool.activeList[i];
         if (slot < 0) continue;
-        VoiceSlot& v = voices[size_t(slot)];
+        VoiceSlot& v = pool.voices[size_t(slot)];
         if (v.wantReal == 1) {
             if (v.isVirtual || v.goingVirtual) {
                 if (v.isVirtual && v.whenVirtual == VirtualMode::Restart) {
@@ -243,10 +244,10 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
             !v.pitchSemitones.moving() && !v.virtualGain.moving() && v.whenVirtual != VirtualMode::Restart)
             freezeVoice(slot, frame); // leaves a hole at activeList[i]
     }
-    compactActive();
-    virtualCount = int(frozenList.size());
-    for (const int slot : activeList)
-        virtualCount += voices[size_t(slot)].isVirtual ? 1 : 0;
+    pool.compactActive();
+    virtuals.virtualCount = int(pool.frozenList.size());
+    for (const int slot : pool.activeList)
+        virtuals.virtualCount += pool.voices[size_t(slot)].isVirtual ? 1 : 0;
 }
 
 } // namespace segue

@@ -11,6 +11,19 @@ namespace segue {
 
 using namespace detail;
 
+VoicePool::VoicePool(int physicalVoices) : voices(size_t(physicalVoices)), voiceIds(physicalVoices) {
+    freeVoiceSlots.reserve(size_t(physicalVoices));
+    for (int i = physicalVoices - 1; i >= 0; --i)
+        freeVoiceSlots.push_back(i);
+    // Holes are closed before anything is appended, so the list never outgrows the slots.
+    activeList.reserve(size_t(physicalVoices) * 2);
+    activeIndex.assign(size_t(physicalVoices), -1);
+    frozenList.reserve(size_t(physicalVoices));
+    frozenIndex.assign(size_t(physicalVoices), -1);
+    thawScratch.assign(size_t(physicalVoices), 0);
+    mergeScratch.assign(size_t(physicalVoices) * 2, 0);
+}
+
 void Engine::Impl::reportEnd(uint32_t voiceId, EngineEventType type, VoiceEndReason why,
                              int64_t frame) noexcept {
     // The queue has room for every voice id the control thread tracks: this push cannot fail.
@@ -24,13 +37,13 @@ int Engine::Impl::stealVoice(int64_t frame) noexcept {
     for (;;) {
         int victim = -1;
         const auto consider = [&](int slot) {
-            const VoiceSlot& v = voices[size_t(slot)];
+            const VoiceSlot& v = pool.voices[size_t(slot)];
             if (v.state != VoiceState::Playing) return;
             if (victim < 0) {
                 victim = slot;
                 return;
             }
-            const VoiceSlot& best = voices[size_t(victim)];
+            const VoiceSlot& best = pool.voices[size_t(victim)];
             bool better = false;
             switch (config.stealPolicy) {
             case StealPolicy::Oldest:
@@ -48,12 +61,12 @@ int Engine::Impl::stealVoice(int64_t frame) noexcept {
             }
             if (better) victim = slot;
         };
-        for (const int slot : activeList)
+        for (const int slot : pool.activeList)
             if (slot >= 0) consider(slot);
-        for (const int slot : frozenList)
+        for (const int slot : pool.frozenList)
             consider(slot);
         // A frozen victim is brought to the command's frame (not the block's start) before it fades out.
-        if (victim >= 0 && voices[size_t(victim)].frozen && !thawVoice(victim, frame))
+        if (victim >= 0 && pool.voices[size_t(victim)].frozen && !thawVoice(victim, frame))
             continue; // it ended by then
         return victim;
     }
@@ -65,23 +78,24 @@ void Engine::Impl::startVoice(const StartVoice& a, uint32_t group, int64_t frame
         reportEnd(a.voiceId, EngineEventType::VoiceRejected, VoiceEndReason::UnknownBus, frame);
         return;
     }
-    if (liveVoiceCount >= config.voiceCapacity) {
+    if (pool.liveVoiceCount >= config.voiceCapacity) {
         const int victim = config.stealPolicy == StealPolicy::Reject ? -1 : stealVoice(frame);
         if (victim < 0) {
             reportEnd(a.voiceId, EngineEventType::VoiceRejected, VoiceEndReason::NoSlot, frame);
             return;
         }
-        const uint32_t stolenId = voices[size_t(victim)].id;
+        const uint32_t stolenId = pool.voices[size_t(victim)].id;
         stopVoice(victim, std::max<int64_t>(1, config.stealFadeFrames), FadeCurve::Linear, frame);
         voicesStolen.fetch_add(1, std::memory_order_relaxed);
         emit({EngineEventType::VoiceStolen, VoiceHandle{stolenId}, frame, 0});
     }
-    if (freeVoiceSlots.empty()) {
+    if (pool.freeVoiceSlots.empty()) {
         // Every reserve slot is fading out a stolen voice: cut the oldest of them.
         int oldest = -1;
-        for (const int slot : activeList)
-            if (slot >= 0 && voices[size_t(slot)].state == VoiceState::Stopping &&
-                (oldest < 0 || voices[size_t(slot)].startedFrame < voices[size_t(oldest)].startedFrame))
+        for (const int slot : pool.activeList)
+            if (slot >= 0 && pool.voices[size_t(slot)].state == VoiceState::Stopping &&
+                (oldest < 0 ||
+                 pool.voices[size_t(slot)].startedFrame < pool.voices[size_t(oldest)].startedFrame))
                 oldest = slot;
         if (oldest < 0) {
             reportEnd(a.voiceId, EngineEventType::VoiceRejected, VoiceEndReason::NoSlot, frame);
@@ -89,10 +103,11 @@ void Engine::Impl::startVoice(const StartVoice& a, uint32_t group, int64_t frame
         }
         endVoice(oldest, VoiceEndReason::Stopped, frame);
     }
-    if (activeList.size() == activeList.capacity()) compactActive(); // never grows past its reservation
-    const int slot = freeVoiceSlots.back();
-    freeVoiceSlots.pop_back();
-    VoiceSlot& v = voices[size_t(slot)];
+    if (pool.activeList.size() == pool.activeList.capacity())
+        pool.compactActive(); // never grows past its reservation
+    const int slot = pool.freeVoiceSlots.back();
+    pool.freeVoiceSlots.pop_back();
+    VoiceSlot& v = pool.voices[size_t(slot)];
     v = VoiceSlot{};
     v.id = a.voiceId;
     v.group = group;
@@ -116,7 +131,7 @@ void Engine::Impl::startVoice(const StartVoice& a, uint32_t group, int64_t frame
     v.whenVirtual = a.whenVirtual;
     v.startOffsetFrames = a.offsetFrames;
     v.startedFrame = frame;
-    v.startOrder = nextStartOrder++;
+    v.startOrder = pool.nextStartOrder++;
     v.step = voiceStep(v);
     if (a.streamSlot >= 0) {
         // Streams are unrolled by the loader: the voice reads its own timeline from 0.
@@ -126,26 +141,27 @@ void Engine::Impl::startVoice(const StartVoice& a, uint32_t group, int64_t frame
         v.position = SourcePosition{a.offsetFrames, 0};
         if (v.loop == LoopMode::Loop && v.position.frame >= v.loopEnd) v.position.frame = v.loopStart;
     }
-    voiceIds.insert(v.id, slot);
-    activeIndex[size_t(slot)] = int(activeList.size());
-    activeList.push_back(slot);
-    ++liveVoiceCount;
-    if (config.realVoiceBudget > 0) virtualFullPending = true; // rank it against every voice at the grid
+    pool.voiceIds.insert(v.id, slot);
+    pool.activeIndex[size_t(slot)] = int(pool.activeList.size());
+    pool.activeList.push_back(slot);
+    ++pool.liveVoiceCount;
+    if (config.realVoiceBudget > 0)
+        virtuals.virtualFullPending = true; // rank it against every voice at the grid
     voicesStarted.fetch_add(1, std::memory_order_relaxed);
-    if (liveVoiceCount > peakVoices.load(std::memory_order_relaxed))
-        peakVoices.store(liveVoiceCount, std::memory_order_relaxed);
+    if (pool.liveVoiceCount > peakVoices.load(std::memory_order_relaxed))
+        peakVoices.store(pool.liveVoiceCount, std::memory_order_relaxed);
     emit({EngineEventType::VoiceStarted, VoiceHandle{v.id}, frame, 0});
 }
 
 void Engine::Impl::stopVoice(int slot, int64_t fadeFrames, FadeCurve curve, int64_t frame,
                              VoiceEndReason why) noexcept {
-    VoiceSlot& v = voices[size_t(slot)];
+    VoiceSlot& v = pool.voices[size_t(slot)];
     if (fadeFrames == 0) {
         endVoice(slot, why, frame);
     } else if (v.state == VoiceState::Playing) { // a voice already fading out keeps its fade
         v.state = VoiceState::Stopping;
         v.stopReason = why;
-        --liveVoiceCount;
+        --pool.liveVoiceCount;
         v.fadeOutFrames = fadeFrames;
         v.fadeOutPosition = 0;
         v.fadeOutCurve = curve;
@@ -155,48 +171,48 @@ void Engine::Impl::stopVoice(int slot, int64_t fadeFrames, FadeCurve curve, int6
 void Engine::Impl::stopVoices(uint32_t group, int64_t fadeFrames, FadeCurve curve, int64_t frame) noexcept {
     // Frozen voices of the group are brought to `frame` in one pass, then everything stops there.
     int count = 0;
-    for (const int slot : frozenList)
-        if (group == 0 || voices[size_t(slot)].group == group) thawScratch[size_t(count++)] = slot;
+    for (const int slot : pool.frozenList)
+        if (group == 0 || pool.voices[size_t(slot)].group == group) pool.thawScratch[size_t(count++)] = slot;
     thawVoices(count, frame);
     const VoiceEndReason reason = group == 0 ? VoiceEndReason::Stopped : VoiceEndReason::GroupStopped;
-    for (size_t i = 0; i < activeList.size(); ++i) {
-        const int slot = activeList[i];
+    for (size_t i = 0; i < pool.activeList.size(); ++i) {
+        const int slot = pool.activeList[i];
         if (slot < 0) continue;
-        VoiceSlot& v = voices[size_t(slot)];
+        VoiceSlot& v = pool.voices[size_t(slot)];
         if (group != 0 && v.group != group) continue;
         stopVoice(slot, fadeFrames, curve, frame, reason);
     }
-    compactActive();
+    pool.compactActive();
 }
 
 void Engine::Impl::endVoice(int slot, VoiceEndReason why, int64_t frame) noexcept {
-    VoiceSlot& v = voices[size_t(slot)];
+    VoiceSlot& v = pool.voices[size_t(slot)];
     if (v.state == VoiceState::Free) return;
-    if (v.state == VoiceState::Playing) --liveVoiceCount;
+    if (v.state == VoiceState::Playing) --pool.liveVoiceCount;
     reportEnd(v.id, EngineEventType::VoiceEnded, why, frame);
-    voiceIds.erase(v.id);
+    pool.voiceIds.erase(v.id);
     if (v.frozen)
-        removeFrozen(slot);
+        pool.removeFrozen(slot);
     else
-        removeActive(slot);
-    if (config.realVoiceBudget > 0) virtualFullPending = true; // a budget place may have come free
+        pool.removeActive(slot);
+    if (config.realVoiceBudget > 0) virtuals.virtualFullPending = true; // a budget place may have come free
     v.state = VoiceState::Free;
     v.id = 0;
-    freeVoiceSlots.push_back(slot);
+    pool.freeVoiceSlots.push_back(slot);
 }
 
 void Engine::Impl::renderVoices(int64_t segmentStart, int offset, int frames) noexcept {
     if (frames <= 0) return;
-    for (size_t i = 0; i < activeList.size(); ++i) {
-        const int slot = activeList[i];
-        if (slot >= 0) renderVoice(voices[size_t(slot)], slot, segmentStart, offset, frames);
+    for (size_t i = 0; i < pool.activeList.size(); ++i) {
+        const int slot = pool.activeList[i];
+        if (slot >= 0) renderVoice(pool.voices[size_t(slot)], slot, segmentStart, offset, frames);
     }
-    compactActive();
+    pool.compactActive();
 }
 
 // ---- the pool's lists ----------------------------------------------------------------------------
 
-void Engine::Impl::insertActive(int slot) noexcept {
+void VoicePool::insertActive(int slot) noexcept {
     compactActive();
     const uint64_t order = voices[size_t(slot)].startOrder;
     const auto at = std::lower_bound(activeList.begin(), activeList.end(), order,
@@ -207,7 +223,7 @@ void Engine::Impl::insertActive(int slot) noexcept {
         activeIndex[size_t(activeList[i])] = int(i);
 }
 
-void Engine::Impl::removeActive(int slot) noexcept {
+void VoicePool::removeActive(int slot) noexcept {
     const int index = activeIndex[size_t(slot)];
     if (index < 0) return;
     activeList[size_t(index)] = -1;
@@ -215,7 +231,7 @@ void Engine::Impl::removeActive(int slot) noexcept {
     ++activeHoles;
 }
 
-void Engine::Impl::compactActive() noexcept {
+void VoicePool::compactActive() noexcept {
     if (activeHoles == 0) return;
     size_t kept = 0;
     for (size_t i = 0; i < activeList.size(); ++i) {
@@ -228,7 +244,7 @@ void Engine::Impl::compactActive() noexcept {
     activeHoles = 0;
 }
 
-void Engine::Impl::removeFrozen(int slot) noexcept {
+void VoicePool::removeFrozen(int slot) noexcept {
     const int index = frozenIndex[size_t(slot)];
     const int last = frozenList.back();
     frozenList[size_t(index)] = last;

@@ -36,8 +36,8 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
     StreamSlot* ring = stream ? &streamSlots[size_t(v.streamSlot)] : nullptr;
     const size_t stride = size_t(config.blockFrames);
     // Voices whose bus was destroyed ended when the plan without it arrived (swapPlan).
-    assert(plan->busIds[v.busIndex] == v.busId && "a voice plays only on its own bus");
-    float* bus = touchBus(v.busIndex, currentBlockFrames);
+    assert(block.plan->busIds[v.busIndex] == v.busId && "a voice plays only on its own bus");
+    float* bus = touchBus(v.busIndex, block.currentBlockFrames);
     float* busRight = channels > 1 ? bus + stride + offset : nullptr;
 
     int done = 0;
@@ -80,7 +80,7 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
         // Source window for the chunk.
         const KernelExtent extent = kernelExtent(v.tier, step);
         const int64_t maxChunk =
-            int64_t((Wide)(windowFrames - extent.before - extent.after - 4) * kFixedOne / step);
+            int64_t((Wide)(mixer.windowFrames - extent.before - extent.after - 4) * kFixedOne / step);
         n = std::max<int64_t>(1, std::min(n, maxChunk));
         if (v.virtualGain.moving()) n = std::min(n, v.virtualGain.remaining());
         if (v.isVirtual) {
@@ -89,7 +89,7 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
             if (stream)
                 ring->readFrame.store(std::max<int64_t>(0, v.position.frame - kStreamHistoryFrames),
                                       std::memory_order_release);
-            virtualFramesThisBlock += n;
+            virtuals.virtualFramesThisBlock += n;
         } else {
             const SourcePosition last = advanced(v.position, step, n - 1);
             const int64_t first = v.position.frame - extent.before;
@@ -106,7 +106,7 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
             } else {
                 // Gather [first, lastNeeded] into the window, mapping loop wraps and stream rings.
                 const int64_t count = lastNeeded - first + 1;
-                float* w = window.data();
+                float* w = mixer.window.data();
                 if (stream) {
                     const bool ready = ring->generation.load(std::memory_order_acquire) == v.streamGeneration;
                     const int64_t available = ready ? ring->writeFrame.load(std::memory_order_acquire) : 0;
@@ -143,8 +143,9 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
                 src = w;
                 local.frame = v.position.frame - first;
             }
-            const int64_t base = src == window.data() ? first : 0;
-            resample(v.tier, src, srcChannels, local, step, scratchLeft.data(), scratchRight.data(), int(n));
+            const int64_t base = src == mixer.window.data() ? first : 0;
+            resample(v.tier, src, srcChannels, local, step, mixer.scratchLeft.data(),
+                     mixer.scratchRight.data(), int(n));
             v.position = SourcePosition{local.frame + base, local.frac};
             if (stream)
                 ring->readFrame.store(std::max<int64_t>(0, v.position.frame - kStreamHistoryFrames),
@@ -154,7 +155,7 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
             const bool fading = v.fadeInPosition < v.fadeInFrames || v.state == VoiceState::Stopping ||
                                 v.virtualGain.moving();
             const bool constantGain = !v.gainLinear.moving() && !fading;
-            float* env = envelope.data();
+            float* env = mixer.envelope.data();
             float g = float(v.gainLinear.value());
             if (!constantGain) {
                 for (int64_t i = 0; i < n; ++i) {
@@ -169,15 +170,15 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
                 }
                 g = env[n - 1];
             }
-            if (!virtualEnabled) v.audibility = g;
+            if (!virtuals.virtualEnabled) v.audibility = g;
             const bool stereoSource = srcChannels > 1;
             float panLeft = 1.0f, panRight = 1.0f;
             if (!v.pan.moving()) panGains(v.pan.value(), stereoSource, panLeft, panRight);
 
             float* dl = bus + offset + done;
             float* dr = busRight ? busRight + done : nullptr;
-            const float* sl = scratchLeft.data();
-            const float* sr = stereoSource ? scratchRight.data() : scratchLeft.data();
+            const float* sl = mixer.scratchLeft.data();
+            const float* sr = stereoSource ? mixer.scratchRight.data() : mixer.scratchLeft.data();
             if (channels == 1) {
                 const float scale = stereoSource ? 0.5f : 1.0f;
                 for (int64_t i = 0; i < n; ++i) {

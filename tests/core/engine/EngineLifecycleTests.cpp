@@ -130,7 +130,7 @@ TEST_CASE("Voice ids that wrap at 2^32 skip ids still alive", "[engine][lifecycl
     const SoundHandle tone = loadSamples(*engine, sine(440.0, 48000, 4800), 1, 48000);
     const VoiceHandle v1 = engine->play(tone, {.loop = LoopMode::Loop});
     REQUIRE(v1.id == 1);
-    engine->implForTesting().nextVoiceId = 0xFFFFFFFFu;
+    engine->implForTesting().registry.nextVoiceId = 0xFFFFFFFFu;
     const VoiceHandle last = engine->play(tone, {.loop = LoopMode::Loop});
     const VoiceHandle wrapped = engine->play(tone, {.loop = LoopMode::Loop});
     CHECK(last.id == 0xFFFFFFFFu);

@@ -1,0 +1,82 @@
+#pragma once
+// The bus mixer's state, audio thread only (BusMixer.cpp): every bus slot's runtime (buffers, gain and
+// mute ramps, solo, meters; it survives plan swaps and is reset when the slot holds another bus), the
+// events of the block being rendered, and the scratch buffers of the mix. Sized at creation.
+
+#include "Command.h"
+#include "Ramp.h"
+#include "RenderPlan.h"
+
+#include "segue/core/EngineConfig.h"
+#include "segue/core/Node.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace segue::detail {
+
+constexpr int kMaxInsertsPerBus = 16;     // Engine::setInserts refuses longer chains
+constexpr int kBlockEventCapacity = 4096; // bus and insert events one block holds
+
+// One bus slot's runtime state, audio thread only (buffers allocated at creation).
+struct BusRuntime {
+    uint32_t busId = 0;        // the bus this state belongs to; a plan with another id resets it
+    bool justReset = false;    // reset by the plan swap in progress (a solo elsewhere silences it)
+    std::vector<float> buffer; // channels * blockFrames, planar
+    bool touched = false;      // written this block (else its buffer is stale and reads as silence)
+    Ramp gainLinear = Ramp::settled(1.0);
+    Ramp muteGain = Ramp::settled(1.0); // 0 when muted or silenced by another bus's solo
+    bool muted = false;
+    bool soloed = false;
+    double muteTarget = 1.0; // where muteGain is heading once this block's events are applied
+    // Audibility bookkeeping, updated when commands apply (exact frames, so virtual decisions are
+    // independent of block size): while a ramp runs, the louder of its old and new target counts.
+    double gainTarget = 1.0, gainPreviousTarget = 1.0;
+    int64_t gainRampEndFrame = 0;
+    double mutePreviousTarget = 1.0;
+    int64_t muteRampEndFrame = 0;
+    std::vector<uint8_t> insertAwake; // per insert: 0 after it returned Sleep with silent input
+    // metering window
+    double meterSumSquares = 0.0;
+    float meterPeak = 0.0f;
+    int64_t meterFrames = 0;
+};
+
+enum class BusEventKind : uint8_t { Gain, Mute };
+struct BlockBusEvent {
+    int32_t offset;
+    uint32_t busIndex;
+    BusEventKind kind;
+    double value;
+    int64_t rampFrames;
+};
+
+struct BlockNodeEvent {
+    uint32_t busIndex;
+    int32_t insertIndex;
+    NodeEvent event;
+};
+
+struct BusMixerState {
+    BusMixerState(const EngineConfig& config, int channels);
+
+    std::vector<BusRuntime> busState; // by bus slot
+    std::vector<BlockBusEvent> blockBusEvents;
+    std::vector<BlockNodeEvent> blockNodeEvents;
+    std::vector<NodeEvent> nodeEventScratch;
+    std::vector<float> scratchLeft, scratchRight, envelope, window;
+    std::vector<float>
+        edgeScratch; // channels * blockFrames: a send's signal on its way through a latency line
+    int64_t windowFrames = 0;
+    std::vector<uint8_t> soloPath, underSolo, soloBelow;
+    std::vector<uint32_t> planParent; // by bus slot, from the current plan
+    bool anySolo = false;
+    int64_t meterWindowFrames = 0;
+
+    // Solo paths of `plan`'s buses from their soloed flags.
+    void recomputeSolo(const RenderPlan* plan) noexcept;
+    // The gain times mute a bus will have at `frame` (the louder target while a ramp runs).
+    double busAudibility(uint32_t bus, int64_t frame) const noexcept;
+};
+
+} // namespace segue::detail
