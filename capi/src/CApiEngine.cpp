@@ -57,7 +57,7 @@ segue_event convert(const music::MusicEvent& in, uint32_t sceneId) {
         type = SEGUE_EVENT_STINGER_REJECTED;
         break;
     case music::MusicEventType::CategoryChanged:
-        type = SEGUE_EVENT_STATE_CHANGED;
+        type = SEGUE_EVENT_CATEGORY_CHANGED;
         break;
     case music::MusicEventType::Stopped:
         type = SEGUE_EVENT_MUSIC_STOPPED;

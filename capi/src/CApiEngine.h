@@ -57,6 +57,7 @@ struct segue_engine {
     std::vector<segue::capi::PendingUnload> unloads;
     uint32_t highestVoiceId = 0;            // ids above were never issued (liveness: Engine::voiceLive)
     std::unordered_set<uint32_t> ownSounds; // loaded with segue_sound_load
+    std::unordered_set<uint32_t> ownBuses;  // made with segue_bus_create
     std::deque<segue_event> events;         // ready for segue_engine_read_events
     std::vector<segue_event> heldEvents;    // music events waiting for their frame to be rendered
     int64_t eventsDropped = 0;
@@ -98,6 +99,24 @@ void collectEvents(segue_engine& engine);
 void pushEvent(segue_engine& engine, const segue_event& event);
 // [control] Queues the SEGUE_EVENT_OVERFLOW of drops not yet reported, if there is room.
 void reportDroppedEvents(segue_engine& engine);
+
+// [any] The checks of the arguments every timed command shares. SEGUE_OK or the error (message set).
+// A frame argument below `lowest`:
+segue_result checkFrame(const char* function, const char* name, int64_t value, int64_t lowest);
+// gain_db in -300..24, at_frame and ramp_frames >= -1:
+segue_result checkGainChange(const char* function, double gainDb, int64_t atFrame, int64_t rampFrames);
+// A command the engine dropped: its overflow list was full too (reported by SEGUE_EVENT_OVERFLOW).
+segue_result commandDropped(const char* function);
+// [control] A live bus handle: INVALID_HANDLE for {0}, STALE_HANDLE for a bus that no longer exists.
+segue_result checkBus(const segue_engine& engine, segue_bus bus, const char* function,
+                      const char* name = "bus");
+
+// [any] A number as messages show it: the shortest form that reads back the same ("60", "0.25", "nan").
+std::string formatValue(double value);
+// [any] INVALID_ARGUMENT unless low <= value <= high (NaN is outside): "<function>: <name>: expected
+// <low>..<high>[ <unit>], found <value>".
+segue_result checkRange(const char* function, const std::string& name, double value, double low, double high,
+                        const std::string& unit = "");
 
 // [any] Copies `text` into a fixed buffer, NUL-terminated, truncated.
 void copyName(char* out, size_t capacity, const std::string& text);

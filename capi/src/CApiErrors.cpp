@@ -5,6 +5,8 @@
 // only, never the audio thread).
 #include "CApiEngine.h"
 
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 
@@ -118,6 +120,53 @@ void copyName(char* out, size_t capacity, const std::string& value) {
     out[n] = '\0';
 }
 
+segue_result checkFrame(const char* function, const char* name, int64_t value, int64_t lowest) {
+    if (value >= lowest) return SEGUE_OK;
+    return fail(SEGUE_ERROR_INVALID_ARGUMENT, std::string(function) + ": " + name +
+                                                  ": expected >= " + std::to_string(lowest) + ", found " +
+                                                  std::to_string(value));
+}
+
+segue_result commandDropped(const char* function) {
+    return fail(SEGUE_ERROR_CAPACITY_EXCEEDED,
+                std::string(function) + ": dropped: the command queue and its overflow list are full "
+                                        "(call segue_engine_update more often)");
+}
+
+segue_result checkGainChange(const char* function, double gainDb, int64_t atFrame, int64_t rampFrames) {
+    if (!(gainDb >= -300.0 && gainDb <= 24.0))
+        return fail(SEGUE_ERROR_INVALID_ARGUMENT,
+                    std::string(function) + ": gain_db: expected -300..24, found " + std::to_string(gainDb));
+    if (const segue_result r = checkFrame(function, "at_frame", atFrame, -1); r != SEGUE_OK) return r;
+    return checkFrame(function, "ramp_frames", rampFrames, -1);
+}
+
+std::string formatValue(double value) {
+    char text[32];
+    for (int digits = 6; digits <= 17; ++digits) {
+        std::snprintf(text, sizeof text, "%.*g", digits, value);
+        if (std::strtod(text, nullptr) == value || value != value) break;
+    }
+    return text;
+}
+
+segue_result checkRange(const char* function, const std::string& name, double value, double low, double high,
+                        const std::string& unit) {
+    if (value >= low && value <= high) return SEGUE_OK;
+    return fail(SEGUE_ERROR_INVALID_ARGUMENT,
+                std::string(function) + ": " + name + ": expected " + formatValue(low) + ".." +
+                    formatValue(high) + (unit.empty() ? "" : " " + unit) + ", found " + formatValue(value));
+}
+
+segue_result checkBus(const segue_engine& engine, segue_bus bus, const char* function, const char* name) {
+    if (bus.id == 0) return fail(SEGUE_ERROR_INVALID_HANDLE, std::string(function) + ": " + name + " {0}");
+    if (!engine.engine->busExists(BusHandle{bus.id}))
+        return fail(SEGUE_ERROR_STALE_HANDLE, std::string(function) + ": " + name + " " +
+                                                  std::to_string(bus.id) +
+                                                  " does not exist (any more): nothing was done");
+    return SEGUE_OK;
+}
+
 } // namespace segue::capi
 
 extern "C" {
@@ -220,8 +269,8 @@ const char* segue_event_type_name(segue_event_type type) {
         return "stinger-played";
     case SEGUE_EVENT_STINGER_REJECTED:
         return "stinger-rejected";
-    case SEGUE_EVENT_STATE_CHANGED:
-        return "state-changed";
+    case SEGUE_EVENT_CATEGORY_CHANGED:
+        return "category-changed";
     case SEGUE_EVENT_MUSIC_STOPPED:
         return "music-stopped";
     case SEGUE_EVENT_OVERFLOW:

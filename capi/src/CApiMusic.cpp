@@ -53,32 +53,32 @@ segue_result checkAt(const char* function, int64_t at_frame) {
 
 extern "C" {
 
-segue_result segue_music_set_state(segue_engine* engine, segue_scene scene, const char* state,
-                                   int64_t at_frame) {
-    static const char* const kFunction = "segue_music_set_state";
+segue_result segue_music_set_category(segue_engine* engine, segue_scene scene, const char* category,
+                                      int64_t at_frame) {
+    static const char* const kFunction = "segue_music_set_category";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
         LoadedScene* loaded = nullptr;
         music::MusicEngine* musicEngine = nullptr;
         if (const segue_result r = findMusic(e, scene, kFunction, loaded, musicEngine); r != SEGUE_OK)
             return r;
-        if (state == nullptr)
-            return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": state is NULL");
+        if (category == nullptr)
+            return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": category is NULL");
         if (const segue_result r = checkAt(kFunction, at_frame); r != SEGUE_OK) return r;
-        if (musicEngine->score().findCategory(state) < 0) {
+        if (musicEngine->score().findCategory(category) < 0) {
             std::string names;
             for (const auto& [name, root] : musicEngine->score().categories)
                 names += (names.empty() ? "" : ", ") + name;
             return fail(SEGUE_ERROR_NOT_FOUND, std::string(kFunction) + ": " + loaded->desc.path +
-                                                   ": /music/categories: no state \"" + state +
+                                                   ": /music/categories: no category \"" + category +
                                                    "\" (expected one of: " + names + ")");
         }
-        musicEngine->setCategory(state, at_frame);
+        musicEngine->setCategory(category, at_frame);
         return succeed();
     });
 }
 
 segue_result segue_music_set_intensity(segue_engine* engine, segue_scene scene, double intensity,
-                                       int64_t ramp_frames, int64_t at_frame) {
+                                       int64_t at_frame, int64_t ramp_frames) {
     static const char* const kFunction = "segue_music_set_intensity";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
         LoadedScene* loaded = nullptr;
@@ -123,8 +123,8 @@ segue_result segue_music_trigger_stinger(segue_engine* engine, segue_scene scene
     });
 }
 
-segue_result segue_music_stop(segue_engine* engine, segue_scene scene, int64_t fade_frames,
-                              int64_t at_frame) {
+segue_result segue_music_stop(segue_engine* engine, segue_scene scene, int64_t at_frame,
+                              int64_t fade_frames) {
     static const char* const kFunction = "segue_music_stop";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
         LoadedScene* loaded = nullptr;
@@ -144,20 +144,20 @@ segue_result segue_music_stop(segue_engine* engine, segue_scene scene, int64_t f
     });
 }
 
-segue_result segue_music_current(segue_engine* engine, segue_scene scene, char* out_state,
-                                 int32_t state_capacity, char* out_cue, int32_t cue_capacity) {
+segue_result segue_music_current(segue_engine* engine, segue_scene scene, char* out_category,
+                                 int32_t category_capacity, char* out_cue, int32_t cue_capacity) {
     static const char* const kFunction = "segue_music_current";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
         LoadedScene* loaded = nullptr;
         music::MusicEngine* musicEngine = nullptr;
         if (const segue_result r = findMusic(e, scene, kFunction, loaded, musicEngine); r != SEGUE_OK)
             return r;
-        if (state_capacity < 0 || cue_capacity < 0 || (state_capacity > 0 && out_state == nullptr) ||
+        if (category_capacity < 0 || cue_capacity < 0 || (category_capacity > 0 && out_category == nullptr) ||
             (cue_capacity > 0 && out_cue == nullptr))
             return fail(SEGUE_ERROR_INVALID_ARGUMENT,
                         std::string(kFunction) +
                             ": a buffer is NULL while its capacity is above 0, or a capacity < 0");
-        copyName(out_state, size_t(state_capacity), musicEngine->currentCategory());
+        copyName(out_category, size_t(category_capacity), musicEngine->currentCategory());
         copyName(out_cue, size_t(cue_capacity), musicEngine->currentCue());
         return succeed();
     });

@@ -42,16 +42,16 @@ static void play_tick(segue_engine* engine, segue_scene scene, long tick, int sa
     const long second = tick / TICKS_PER_SECOND;
     const int first_tick_of_second = tick % TICKS_PER_SECOND == 0;
     if (tick == 0) {
-        check(segue_music_set_state(engine, scene, "explore", -1), "explore");
-        check(segue_music_set_intensity(engine, scene, 0.2, 0, -1), "intensity");
+        check(segue_music_set_category(engine, scene, "explore", -1), "explore");
+        check(segue_music_set_intensity(engine, scene, 0.2, -1, 0), "intensity");
     }
     /* A coin every 1.5 s while exploring, from the player. */
     if (tick % 90 == 45 && second < 8) check(segue_bank_trigger(engine, scene, "coin", "player", -1), "coin");
     if (!first_tick_of_second) return;
     switch (second) {
     case 3:
-        check(segue_music_set_state(engine, scene, "tension", -1), "tension");
-        check(segue_music_set_intensity(engine, scene, 0.6, 2 * (int64_t)sample_rate, -1), "intensity");
+        check(segue_music_set_category(engine, scene, "tension", -1), "tension");
+        check(segue_music_set_intensity(engine, scene, 0.6, -1, 2 * (int64_t)sample_rate), "intensity");
         break;
     case 4:
         check(segue_bank_trigger(engine, scene, "spin", "machine", -1), "spin");
@@ -61,8 +61,8 @@ static void play_tick(segue_engine* engine, segue_scene scene, long tick, int sa
         check(segue_bank_trigger(engine, scene, "reel_stop", "machine", -1), "reel stop");
         break;
     case 7:
-        check(segue_music_set_state(engine, scene, "battle", -1), "battle");
-        check(segue_music_set_intensity(engine, scene, 1.0, (int64_t)sample_rate / 2, -1), "intensity");
+        check(segue_music_set_category(engine, scene, "battle", -1), "battle");
+        check(segue_music_set_intensity(engine, scene, 1.0, -1, (int64_t)sample_rate / 2), "intensity");
         break;
     case 9:
         check(segue_music_trigger_stinger(engine, scene, "hit", -1), "stinger hit");
@@ -71,15 +71,15 @@ static void play_tick(segue_engine* engine, segue_scene scene, long tick, int sa
         check(segue_bank_trigger(engine, scene, "win_small", "machine", -1), "win");
         break;
     case 12:
-        check(segue_music_set_state(engine, scene, "explore", -1), "explore");
-        check(segue_music_set_intensity(engine, scene, 0.3, 2 * (int64_t)sample_rate, -1), "intensity");
+        check(segue_music_set_category(engine, scene, "explore", -1), "explore");
+        check(segue_music_set_intensity(engine, scene, 0.3, -1, 2 * (int64_t)sample_rate), "intensity");
         check(segue_music_trigger_stinger(engine, scene, "discover", -1), "stinger discover");
         break;
     case 15:
         check(segue_bank_trigger(engine, scene, "win_big", "machine", -1), "big win");
         break;
     case 17:
-        check(segue_music_stop(engine, scene, 2 * (int64_t)sample_rate, -1), "music stop");
+        check(segue_music_stop(engine, scene, -1, 2 * (int64_t)sample_rate), "music stop");
         break;
     default:
         break;
@@ -103,7 +103,7 @@ static void read_events(segue_engine* engine, int sample_rate, long* bars, long*
                 ++*voices_ended;
                 break;
             case SEGUE_EVENT_CUE_START:
-            case SEGUE_EVENT_STATE_CHANGED:
+            case SEGUE_EVENT_CATEGORY_CHANGED:
             case SEGUE_EVENT_STINGER_PLAYED:
             case SEGUE_EVENT_STINGER_REJECTED:
             case SEGUE_EVENT_MUSIC_STOPPED:

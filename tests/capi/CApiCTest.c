@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
     CHECK(segue_bank_trigger(engine, scene, "coin", "player", 22050) == SEGUE_OK);
     CHECK(segue_bank_trigger(engine, scene, "no-such-bank", NULL, -1) == SEGUE_ERROR_NOT_FOUND);
     CHECK(strstr(segue_last_error(), "no-such-bank") != NULL);
-    CHECK(segue_music_set_state(engine, scene, "battle", -1) == SEGUE_ERROR_NOT_AVAILABLE);
+    CHECK(segue_music_set_category(engine, scene, "battle", -1) == SEGUE_ERROR_NOT_AVAILABLE);
 
     buffer = (float*)malloc(sizeof(float) * 2 * 44100);
     CHECK(buffer != NULL);

@@ -169,16 +169,16 @@ TEST_CASE("capi: handles, arguments and threads are checked", "[capi]") {
     const std::string score = kSource + "/content/score.json";
     REQUIRE(segue_scene_load(e.engine, score.c_str(), &scene) == SEGUE_OK);
 
-    CHECK(segue_music_set_state(e.engine, segue_scene{7}, "battle", -1) == SEGUE_ERROR_INVALID_HANDLE);
-    CHECK(segue_music_set_state(e.engine, scene, "boss", -1) == SEGUE_ERROR_NOT_FOUND);
+    CHECK(segue_music_set_category(e.engine, segue_scene{7}, "battle", -1) == SEGUE_ERROR_INVALID_HANDLE);
+    CHECK(segue_music_set_category(e.engine, scene, "boss", -1) == SEGUE_ERROR_NOT_FOUND);
     CHECK(std::string(segue_last_error()).find("battle") != std::string::npos); // lists what exists
-    CHECK(segue_music_set_state(e.engine, scene, "battle", -1) == SEGUE_OK);
-    CHECK(segue_music_set_intensity(e.engine, scene, 1.5, 0, -1) == SEGUE_ERROR_INVALID_ARGUMENT);
+    CHECK(segue_music_set_category(e.engine, scene, "battle", -1) == SEGUE_OK);
+    CHECK(segue_music_set_intensity(e.engine, scene, 1.5, -1, 0) == SEGUE_ERROR_INVALID_ARGUMENT);
     CHECK(segue_music_trigger_stinger(e.engine, scene, "nope", -1) == SEGUE_ERROR_NOT_FOUND);
     CHECK(segue_bank_trigger(e.engine, scene, "coin", nullptr, -1) == SEGUE_ERROR_NOT_AVAILABLE);
     CHECK(segue_engine_render(e.engine, nullptr, 10) == SEGUE_ERROR_NULL_POINTER);
     CHECK(segue_engine_render(e.engine, nullptr, -1) == SEGUE_ERROR_INVALID_ARGUMENT);
-    CHECK(segue_voice_stop(e.engine, segue_voice{0}, 0, -1) == SEGUE_ERROR_INVALID_HANDLE);
+    CHECK(segue_voice_stop(e.engine, segue_voice{0}, -1, 0) == SEGUE_ERROR_INVALID_HANDLE);
 
     segue_engine_config bad = segue_engine_config_default();
     bad.sample_rate = 1000;
@@ -199,7 +199,7 @@ TEST_CASE("capi: handles, arguments and threads are checked", "[capi]") {
     CHECK(other == SEGUE_ERROR_WRONG_THREAD);
 
     REQUIRE(segue_scene_unload(e.engine, scene, 0) == SEGUE_OK);
-    CHECK(segue_music_set_state(e.engine, scene, "battle", -1) == SEGUE_ERROR_STALE_HANDLE);
+    CHECK(segue_music_set_category(e.engine, scene, "battle", -1) == SEGUE_ERROR_STALE_HANDLE);
     CHECK(segue_engine_render(reinterpret_cast<segue_engine*>(&other), nullptr, 0) ==
           SEGUE_ERROR_INVALID_HANDLE);
 }
@@ -244,7 +244,7 @@ TEST_CASE("capi: events come back with exact frames", "[capi]") {
     CHECK(ended == 30001 + decoded->info.frames);
     REQUIRE(segue_voice_playing(e.engine, voice, &playing) == SEGUE_OK);
     CHECK(playing == 0);
-    CHECK(segue_voice_stop(e.engine, voice, 0, -1) == SEGUE_ERROR_STALE_HANDLE);
+    CHECK(segue_voice_stop(e.engine, voice, -1, 0) == SEGUE_ERROR_STALE_HANDLE);
 
     REQUIRE(bars.size() >= 4);
     REQUIRE(beats.size() >= 16);
@@ -276,7 +276,7 @@ TEST_CASE("capi: a state change and a stinger show up as events at their frames"
     const std::string score = kSource + "/content/score.json";
     REQUIRE(segue_scene_load(e.engine, score.c_str(), &scene) == SEGUE_OK);
     (void)renderWithC(e.engine, 44100, 44100);
-    REQUIRE(segue_music_set_state(e.engine, scene, "battle", -1) == SEGUE_OK);
+    REQUIRE(segue_music_set_category(e.engine, scene, "battle", -1) == SEGUE_OK);
     REQUIRE(segue_music_trigger_stinger(e.engine, scene, "discover", -1) == SEGUE_OK);
     (void)renderWithC(e.engine, 6 * 44100, 4410);
     bool transition = false, stinger = false;

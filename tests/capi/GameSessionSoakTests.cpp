@@ -154,7 +154,7 @@ struct Session {
         if (!ownVoices.empty() && u(random) < 0.15) {
             const size_t i = size_t(random() % ownVoices.size());
             const segue_result r = times.time(
-                "segue_voice_stop", [&] { return segue_voice_stop(engine, ownVoices[i], 240, -1); });
+                "segue_voice_stop", [&] { return segue_voice_stop(engine, ownVoices[i], -1, 240); });
             REQUIRE((r == SEGUE_OK || r == SEGUE_ERROR_STALE_HANDLE));
             ownVoices.erase(ownVoices.begin() + std::ptrdiff_t(i));
         }
@@ -183,7 +183,7 @@ struct Session {
     }
     void stopOwnVoices() {
         for (segue_voice v : ownVoices) {
-            const segue_result r = segue_voice_stop(engine, v, 0, -1);
+            const segue_result r = segue_voice_stop(engine, v, -1, 0);
             REQUIRE((r == SEGUE_OK || r == SEGUE_ERROR_STALE_HANDLE));
         }
         ownVoices.clear();

@@ -23,6 +23,8 @@
  *     engine pointer that was destroyed (or never created) gives SEGUE_ERROR_INVALID_HANDLE.
  *   - Time is counted in frames (one frame = one sample per channel) of the engine's sample rate, as
  *     int64_t. Every "at_frame" argument is an absolute engine frame; -1 means "as soon as possible".
+ *     Timed calls take their arguments in one order: the value, then `at_frame`, then the duration of the
+ *     change (`ramp_frames` or `fade_frames`), as in segue_voice_stop(engine, voice, at_frame, fade_frames).
  *   - Offline engines render when you call segue_engine_render(); device engines render on PortAudio's
  *     thread and segue_engine_update() keeps the scenes' timelines and the music ahead of the play
  *     position. The same calls with the same frames give bit-identical audio in both modes.
@@ -82,7 +84,7 @@ enum {
     SEGUE_ERROR_SCENE_SCHEMA = 13, /* well-formed JSON of the wrong shape; the message names the place */
     SEGUE_ERROR_ROUTING_CYCLE = 14,
     SEGUE_ERROR_CAPACITY_EXCEEDED = 15, /* voices, buses, queues or events exhausted */
-    SEGUE_ERROR_NOT_FOUND = 16,         /* a sound, bus, state, stinger or bank id that does not exist */
+    SEGUE_ERROR_NOT_FOUND = 16,         /* a sound, bus, category, stinger, bank or parameter that does not exist */
     SEGUE_ERROR_DEVICE = 17,            /* PortAudio refused */
     SEGUE_ERROR_WRITE_FAILED = 18,
     SEGUE_ERROR_NOT_AVAILABLE = 19, /* the scene has no "music" (or "banks") section */
@@ -276,6 +278,71 @@ SEGUE_API segue_result segue_scene_bus_find(segue_engine* engine, segue_scene sc
 SEGUE_API segue_result segue_bus_set_gain(segue_engine* engine, segue_bus bus, double gain_db,
                                           int64_t at_frame, int64_t ramp_frames);
 
+/* What segue_bus_create makes. */
+typedef struct segue_bus_desc {
+    uint32_t struct_size; /* set by segue_bus_desc_default(); 0 is rejected */
+    const char* name;     /* required, unique among the engine's buses (a scene's are "scene<id>/<bus>") */
+    segue_bus parent;     /* {0} = the master */
+    double gain_db;       /* -300 .. +24; default 0 */
+    int32_t muted;        /* 1 = starts muted; default 0 */
+} segue_bus_desc;
+
+/* [any] A bus description with every default filled in. */
+SEGUE_API segue_bus_desc segue_bus_desc_default(void);
+/* [control] Creates a bus of the game's own (no scene's). SEGUE_ERROR_CAPACITY_EXCEEDED when all 64 bus
+ * slots are in use (the master's, every loaded scene's and the game's own; a destroyed bus gives its slot
+ * back); SEGUE_ERROR_STALE_HANDLE for a parent that no longer exists. */
+SEGUE_API segue_result segue_bus_create(segue_engine* engine, const segue_bus_desc* desc, segue_bus* out_bus);
+/* [control] Destroys a bus made by segue_bus_create. Its voices end (SEGUE_END_BUS_DESTROYED), its children
+ * move to its parent and the sends to it go. A scene's buses go with their scene (SEGUE_ERROR_INVALID_ARGUMENT),
+ * the master never. The handle is stale from now on, also when a later bus takes its slot. */
+SEGUE_API segue_result segue_bus_destroy(segue_engine* engine, segue_bus bus);
+/* [control] Routes `bus` into `parent`. SEGUE_ERROR_INVALID_ARGUMENT for the master, SEGUE_ERROR_ROUTING_CYCLE
+ * for a parent that the bus feeds. */
+SEGUE_API segue_result segue_bus_set_parent(segue_engine* engine, segue_bus bus, segue_bus parent);
+
+typedef int32_t segue_send_tap;
+enum {
+    SEGUE_SEND_POST_FADER = 0, /* after the bus's gain and mute */
+    SEGUE_SEND_PRE_FADER = 1   /* after its inserts and its mute, before its gain */
+};
+/* [control] Sends `from` into `to` at gain_db (-300 .. +24), replacing an existing send between them.
+ * SEGUE_ERROR_ROUTING_CYCLE for a send to itself or one that would close a loop. */
+SEGUE_API segue_result segue_bus_set_send(segue_engine* engine, segue_bus from, segue_bus to, double gain_db,
+                                          segue_send_tap tap);
+/* [control] Removes the send from `from` to `to`; SEGUE_ERROR_NOT_FOUND when there is none. */
+SEGUE_API segue_result segue_bus_remove_send(segue_engine* engine, segue_bus from, segue_bus to);
+/* [control] Mutes (1) or unmutes (0) a bus at `at_frame` (-1 = the next block), with the engine's smoothing. */
+SEGUE_API segue_result segue_bus_set_mute(segue_engine* engine, segue_bus bus, int32_t muted, int64_t at_frame);
+/* [control] Solos (1) or unsolos (0) a bus at `at_frame`: while any bus is soloed, only soloed buses, the
+ * buses under them and the buses above them sound. */
+SEGUE_API segue_result segue_bus_set_solo(segue_engine* engine, segue_bus bus, int32_t soloed, int64_t at_frame);
+/* [control] Replaces a bus's insert chain with the one `inserts_json` describes, written as a bus's inserts in
+ * a scene file: {"inserts": [{"type": "filter", "params": {"cutoff_hz": 800}}, {"type": "plugin", "id":
+ * "lv2:http://..."}]} (at most 16; every built-in, Segue plug-in and LV2 type). Errors name the JSON pointer:
+ * "segue_bus_set_inserts: inserts_json: /inserts/0/params/q: expected ...". Inserts already live elsewhere
+ * are not shared: every call makes new instances, prepared here (never on the audio thread). On any error the
+ * chain is unchanged. */
+SEGUE_API segue_result segue_bus_set_inserts(segue_engine* engine, segue_bus bus, const char* inserts_json);
+/* [control] Sets parameter `parameter` (by name, as in the scene file) of insert `insert` (0-based) of `bus` to
+ * `value` at `at_frame` (-1 = the next block); the node smooths the change. SEGUE_ERROR_NOT_FOUND for a name
+ * the insert does not have (the message lists the names), SEGUE_ERROR_INVALID_ARGUMENT for a value outside
+ * the parameter's range (the message gives the range and unit) or an insert index out of range. */
+SEGUE_API segue_result segue_bus_set_parameter(segue_engine* engine, segue_bus bus, int32_t insert,
+                                               const char* parameter, double value, int64_t at_frame);
+
+#define SEGUE_UNIT_CAPACITY 16
+typedef struct segue_parameter_info {
+    uint32_t struct_size; /* the caller sets sizeof(segue_parameter_info) */
+    double min_value;
+    double max_value;
+    double default_value;
+    char unit[SEGUE_UNIT_CAPACITY]; /* "Hz", "dB", "s", ... ("" when it has none), NUL-terminated */
+} segue_parameter_info;
+/* [control] The range, default and unit of parameter `parameter` of insert `insert` of `bus`. */
+SEGUE_API segue_result segue_bus_get_parameter_info(segue_engine* engine, segue_bus bus, int32_t insert,
+                                                    const char* parameter, segue_parameter_info* out_info);
+
 /* ---- voices ------------------------------------------------------------------------------------- */
 
 typedef struct segue_play_params {
@@ -303,15 +370,22 @@ SEGUE_API segue_play_params segue_play_params_default(void);
  * SEGUE_EVENT_VOICE_REJECTED or steals another (SEGUE_EVENT_VOICE_STOLEN). */
 SEGUE_API segue_result segue_voice_play(segue_engine* engine, segue_sound sound,
                                         const segue_play_params* params, segue_voice* out_voice);
-/* [control] Stops a voice with a linear fade of `fade_frames` (>= 0) at `at_frame` (-1 = the next block).
+/* [control] Stops a voice at `at_frame` (-1 = the next block) with a linear fade of `fade_frames` (>= 0).
  * A voice that already ended gives SEGUE_ERROR_STALE_HANDLE (nothing to do); a dropped command
  * SEGUE_ERROR_CAPACITY_EXCEEDED, as for every command below. */
-SEGUE_API segue_result segue_voice_stop(segue_engine* engine, segue_voice voice, int64_t fade_frames,
-                                        int64_t at_frame);
+SEGUE_API segue_result segue_voice_stop(segue_engine* engine, segue_voice voice, int64_t at_frame,
+                                        int64_t fade_frames);
 /* [control] Sets a voice's gain in dB, ramped over `ramp_frames` (-1 = the engine's smoothing) from
  * `at_frame` (-1 = the next block). */
 SEGUE_API segue_result segue_voice_set_gain(segue_engine* engine, segue_voice voice, double gain_db,
                                             int64_t at_frame, int64_t ramp_frames);
+/* [control] Sets a voice's pitch in semitones (-48 .. +48) from `at_frame`, ramped over `ramp_frames` (-1 =
+ * the engine's smoothing, 0 = a step). */
+SEGUE_API segue_result segue_voice_set_pitch(segue_engine* engine, segue_voice voice, double semitones,
+                                             int64_t at_frame, int64_t ramp_frames);
+/* [control] Sets a voice's pan (-1 left .. +1 right) from `at_frame`, ramped over `ramp_frames`. */
+SEGUE_API segue_result segue_voice_set_pan(segue_engine* engine, segue_voice voice, double pan,
+                                           int64_t at_frame, int64_t ramp_frames);
 /* [control] Whether a voice is still alive (1: waiting for its sound, playing or fading out) or has ended
  * (0), as far as segue_engine_update() has learnt. */
 SEGUE_API segue_result segue_voice_playing(segue_engine* engine, segue_voice voice, int32_t* out_playing);
@@ -335,7 +409,7 @@ enum {
     SEGUE_EVENT_STINGER_SCHEDULED = 17,
     SEGUE_EVENT_STINGER_PLAYED = 18, /* `name` = the stinger */
     SEGUE_EVENT_STINGER_REJECTED = 19,
-    SEGUE_EVENT_STATE_CHANGED = 20, /* `name` = the new music state (category) */
+    SEGUE_EVENT_CATEGORY_CHANGED = 20, /* `name` = the new music category */
     SEGUE_EVENT_MUSIC_STOPPED = 21,
     SEGUE_EVENT_OVERFLOW = 30,     /* `count` events or commands were dropped (a queue was full) */
     SEGUE_EVENT_COMMANDS_LATE = 31 /* `count` commands were applied after their frame, at `frame` */
@@ -386,25 +460,25 @@ SEGUE_API const char* segue_event_type_name(segue_event_type type);
 
 /* ---- music (the scene's "music" section; SEGUE_ERROR_NOT_AVAILABLE without one) ------------------ */
 
-/* [control] Asks the music of `scene` to move to state (category) `state` at `at_frame` (-1 = now: the
- * frame the music has been sent up to). The transition rules of the score decide where it lands.
- * SEGUE_ERROR_NOT_FOUND for a state the score does not have. */
-SEGUE_API segue_result segue_music_set_state(segue_engine* engine, segue_scene scene, const char* state,
-                                             int64_t at_frame);
-/* [control] Sets the music intensity (0 .. 1), reached over `ramp_frames` (>= 0) from `at_frame`. */
+/* [control] Asks the music of `scene` to move to category `category` (a key of the score's "categories") at
+ * `at_frame` (-1 = now: the frame the music has been sent up to). The transition rules of the score decide
+ * where it lands. SEGUE_ERROR_NOT_FOUND for a category the score does not have. */
+SEGUE_API segue_result segue_music_set_category(segue_engine* engine, segue_scene scene, const char* category,
+                                                int64_t at_frame);
+/* [control] Sets the music intensity (0 .. 1) from `at_frame`, reached over `ramp_frames` (>= 0). */
 SEGUE_API segue_result segue_music_set_intensity(segue_engine* engine, segue_scene scene, double intensity,
-                                                 int64_t ramp_frames, int64_t at_frame);
+                                                 int64_t at_frame, int64_t ramp_frames);
 /* [control] Plays stinger `stinger` on its sync point after `at_frame`. A trigger within its cooldown is
  * rejected by the music (a SEGUE_EVENT_STINGER_REJECTED event), not by this call. */
 SEGUE_API segue_result segue_music_trigger_stinger(segue_engine* engine, segue_scene scene,
                                                    const char* stinger, int64_t at_frame);
-/* [control] Stops the music with a fade of `fade_frames` (>= 0) from `at_frame`. */
-SEGUE_API segue_result segue_music_stop(segue_engine* engine, segue_scene scene, int64_t fade_frames,
-                                        int64_t at_frame);
-/* [control] The current music state and cue, NUL-terminated and truncated to `capacity` bytes (either
+/* [control] Stops the music from `at_frame` with a fade of `fade_frames` (>= 0). */
+SEGUE_API segue_result segue_music_stop(segue_engine* engine, segue_scene scene, int64_t at_frame,
+                                        int64_t fade_frames);
+/* [control] The current music category and cue, NUL-terminated and truncated to `capacity` bytes (either
  * buffer may be NULL when its capacity is 0). */
-SEGUE_API segue_result segue_music_current(segue_engine* engine, segue_scene scene, char* out_state,
-                                           int32_t state_capacity, char* out_cue, int32_t cue_capacity);
+SEGUE_API segue_result segue_music_current(segue_engine* engine, segue_scene scene, char* out_category,
+                                           int32_t category_capacity, char* out_cue, int32_t cue_capacity);
 
 /* ---- banks (the scene's "banks" section; SEGUE_ERROR_NOT_AVAILABLE without one) ------------------ */
 

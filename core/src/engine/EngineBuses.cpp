@@ -169,6 +169,31 @@ Result<void> Engine::removeSend(BusHandle from, BusHandle to) {
     return {};
 }
 
+Result<ParameterInfo> Engine::insertParameter(BusHandle bus, int insertIndex, const std::string& name) const {
+    const Impl& m = *m_impl;
+    const int b = m.busSlot(bus);
+    if (b < 0)
+        return makeError(ErrorCode::InvalidArgument,
+                         "bus " + std::to_string(bus.id) + " does not exist (any more)");
+    const auto& inserts = m.graph.buses[size_t(b)].inserts;
+    if (insertIndex < 0 || size_t(insertIndex) >= inserts.size())
+        return makeError(ErrorCode::InvalidArgument,
+                         "bus " + m.busLabel(uint32_t(b)) + ": insert " + std::to_string(insertIndex) +
+                             ": expected 0.." + std::to_string(int(inserts.size()) - 1) + " (the bus has " +
+                             std::to_string(inserts.size()) + " inserts)");
+    const Node& node = *inserts[size_t(insertIndex)];
+    std::string names;
+    for (int i = 0; i < node.parameterCount(); ++i) {
+        ParameterInfo info = node.parameterInfo(i);
+        if (info.name == name) return info;
+        names += (names.empty() ? "" : ", ") + info.name;
+    }
+    return makeError(ErrorCode::NotFound, "bus " + m.busLabel(uint32_t(b)) + ": insert " +
+                                              std::to_string(insertIndex) + " (" + node.typeName() +
+                                              "): no parameter '" + name + "'; expected one of " +
+                                              (names.empty() ? "(none: it has no parameters)" : names));
+}
+
 Result<void> Engine::setInserts(BusHandle bus, std::vector<std::shared_ptr<Node>> inserts) {
     SEGUE_ASSERT_THREAD(ThreadRole::Control);
     Impl& m = *m_impl;

@@ -74,6 +74,8 @@ void Engine::Impl::swapPlan() noexcept {
     }
     block.plan = next;
     planSwaps.fetch_add(1, std::memory_order_relaxed);
+    // New routing (a send, a parent, a bus) can make any frozen voice audible: weigh them all again.
+    virtuals.virtualFullPending = true;
     std::fill(mixer.planParent.begin(), mixer.planParent.end(), kNoBus);
     bool fresh = false;
     for (const PlanBus& bus : block.plan->order) {

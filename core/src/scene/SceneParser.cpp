@@ -782,3 +782,22 @@ Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& pat
 }
 
 } // namespace segue
+
+namespace segue {
+
+Result<std::vector<SceneInsert>> parseInsertChain(const std::string& jsonText, const std::string& label,
+                                                  const SceneRegistry& registry) {
+    try {
+        const SceneContext context(label);
+        const Json root = scene::parseJsonText(jsonText, label);
+        const ObjectView chain(context, root, "", {"inserts"}, "an insert chain {\"inserts\": [...]}");
+        if (!chain.has("inserts")) context.expected("/inserts", "a list of inserts (required)", "nothing");
+        return parseInserts(chain, registry);
+    } catch (SceneFailure& failure) {
+        return std::move(failure.error);
+    } catch (const std::exception& e) {
+        return makeError(ErrorCode::Internal, label + ": insert chain parser: " + e.what());
+    }
+}
+
+} // namespace segue

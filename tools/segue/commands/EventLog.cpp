@@ -33,6 +33,10 @@ const char* engineEventName(EngineEventType type) {
         return "stream_starved";
     case EngineEventType::PluginFault:
         return "plugin_fault";
+    case EngineEventType::CommandsLate:
+        return "commands_late";
+    case EngineEventType::VoiceLate:
+        return "voice_late";
     }
     return "unknown";
 }
@@ -112,6 +116,8 @@ void EventLog::drainEngine(std::vector<Line>& lines) {
         if (e.voice.valid()) j["voice"] = e.voice.id;
         if (e.type == EngineEventType::QueueOverflow) j["commands"] = e.count;
         if (e.type == EngineEventType::StreamStarved) j["frames"] = e.count;
+        if (e.type == EngineEventType::CommandsLate) j["commands"] = e.count;
+        if (e.type == EngineEventType::VoiceLate) j["frames_late"] = e.count;
         if (e.type == EngineEventType::PluginFault) {
             j["bus"] = e.bus.id < m_busNames.size() ? m_busNames[e.bus.id] : std::to_string(e.bus.id);
             j["insert"] = e.insert;

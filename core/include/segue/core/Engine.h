@@ -234,6 +234,9 @@ public:
     // is, never prepared again. A node reporting more latency than EngineConfig::maxLatencySeconds is
     // refused. On any error the chain is unchanged.
     Result<void> setInserts(BusHandle bus, std::vector<std::shared_ptr<Node>> inserts);
+    // The parameter `name` of insert `insertIndex` of `bus` (its id for setInsertParameter, unit, range and
+    // default). NotFound names the parameters the insert has; InvalidArgument a stale bus or a bad index.
+    Result<ParameterInfo> insertParameter(BusHandle bus, int insertIndex, const std::string& name) const;
     // The commands below return false only when the command was dropped (see Backpressure above).
     // Smoothed over gainSmoothingSeconds, or applied exactly at atFrame (>= 0) with a ramp of rampFrames.
     bool setBusGain(BusHandle bus, double gainDb, int64_t atFrame = -1, int64_t rampFrames = -1);

@@ -264,6 +264,11 @@ private:
     void sendRampPoints(Engine& engine, int64_t beforeFrame);
 };
 
+// [control] Parses an insert chain written as a bus's "inserts" in a scene, `{"inserts": [{"type": ...},
+// ...]}`, with the scene format's checks; errors read "<label>: /inserts/1/params/q: expected ...".
+Result<std::vector<SceneInsert>> parseInsertChain(const std::string& jsonText, const std::string& label,
+                                                  const SceneRegistry& registry);
+
 // [control] Creates a built-in node by type name with parameters by name; the message names the
 // insert's JSON pointer when the type or a parameter is unknown.
 Result<std::shared_ptr<Node>> createBuiltinNode(const SceneInsert& insert, const std::string& where);
