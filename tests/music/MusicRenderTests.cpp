@@ -280,3 +280,73 @@ TEST_CASE("music: the same scene, events and seed render bit-identical audio",
     // Another seed picks other cues: other audio.
     CHECK(std::memcmp(a.data(), d.data(), a.size() * sizeof(float)) != 0);
 }
+
+TEST_CASE("music: a fractional pickup plays the file's first sample and keeps the downbeat on its frame",
+          "[music][render][pickup]") {
+    // 1.5 beats at 117 bpm at 44.1 kHz is 33923.08 frames. The pickup rule (docs/music.md, "Cues"): the
+    // file's entry marker is its frame P = ceil(33923.08 - 1e-6) = 33924, which lands on the sync frame,
+    // and the file starts P frames before it, from sample 0. The click file marks both: 0.5 at sample 0,
+    // 0.25 at sample P, silence elsewhere. Its first sample is heard before a stinger, before a cue
+    // entered by a transition, and before each later pass of that cue (natural succession).
+    const int rate = 44100;
+    const int64_t pickup = 33924;
+    const auto beatFrame = [](int64_t anchor, int64_t k) { return anchor + (k * 60 * 44100 + 116) / 117; };
+    std::vector<float> click(size_t(pickup + 1000) * 2, 0.0f);
+    click[0] = click[1] = 0.5f;
+    click[size_t(pickup) * 2] = click[size_t(pickup) * 2 + 1] = 0.25f;
+    const std::vector<float> silence(size_t(rate) * 2, 0.0f);
+    const std::string music = R"({
+      "cues": [
+        {"id": "bed", "sound": "silence", "tempo_bpm": 117, "length_bars": 4, "loops": 0, "categories": ["calm"]},
+        {"id": "enter", "sound": "click", "tempo_bpm": 117, "pickup_beats": 1.5, "length_bars": 4, "loops": 0,
+         "tail_beats": 0, "categories": ["busy"]},
+        {"id": "sting", "sound": "click", "tempo_bpm": 117, "pickup_beats": 1.5, "length_beats": 4}
+      ],
+      "transitions": [{"from": "*", "to": "*", "exit": "next_bar"}],
+      "stingers": [{"id": "hit", "cue": "sting", "sync": "next_bar"}],
+      "initial": {"category": "calm"},
+      "script": [{"time_s": 3.0, "stinger": "hit"}, {"time_s": 9.0, "category": "busy"}]
+    })";
+    const int64_t frames = int64_t(rate) * 20;
+    // The downbeats, in integers: the stinger on bar 2 of the bed's first pass (at or after 3 s + P); the
+    // bed's second pass starts at its first exit marker (16 beats); "enter" on the next bar line at or
+    // after 9 s + P (bar 1 of that pass); its second pass 16 beats later.
+    const int64_t stingerSync = beatFrame(0, 8);
+    const int64_t bedPass2 = beatFrame(0, 16);
+    const int64_t enterSync = beatFrame(bedPass2, 4);
+    const int64_t enterPass2 = beatFrame(enterSync, 16);
+    REQUIRE(stingerSync == 180924);
+    REQUIRE(enterSync == 452309);
+    REQUIRE(enterPass2 == 814156);
+    const std::string dir = segue::test::makeTempDir("music-pickup");
+    for (int block : {4096, 509}) {
+        INFO("block " << block);
+        const Rendered r = renderMusic(dir, rate, {{"click", click}, {"silence", silence}}, music, frames, block);
+        int64_t scheduled = -1;
+        std::vector<int64_t> enterStarts;
+        for (const MusicEvent& e : r.events) {
+            if (e.type == MusicEventType::StingerScheduled) scheduled = e.frame;
+            if (e.type == MusicEventType::CueStart && e.cue == "enter") enterStarts.push_back(e.frame);
+        }
+        CHECK(scheduled == stingerSync);
+        REQUIRE(enterStarts.size() == 2);
+        CHECK(enterStarts[0] == enterSync);
+        CHECK(enterStarts[1] == enterPass2);
+        // Exactly the six marks, where the rule puts them, on both channels.
+        std::map<int64_t, float> expected = {{stingerSync - pickup, 0.5f}, {stingerSync, 0.25f},
+                                             {enterSync - pickup, 0.5f},   {enterSync, 0.25f},
+                                             {enterPass2 - pickup, 0.5f},  {enterPass2, 0.25f}};
+        std::map<int64_t, float> heard;
+        for (int64_t n = 0; n < frames; ++n)
+            if (r.audio[size_t(n) * 2] != 0.0f || r.audio[size_t(n) * 2 + 1] != 0.0f) {
+                CHECK(r.audio[size_t(n) * 2] == r.audio[size_t(n) * 2 + 1]);
+                heard[n] = r.audio[size_t(n) * 2];
+            }
+        REQUIRE(heard.size() == expected.size());
+        for (const auto& [frame, value] : expected) {
+            INFO("frame " << frame);
+            REQUIRE(heard.count(frame) == 1);
+            CHECK(heard[frame] == Approx(value).margin(1e-6));
+        }
+    }
+}

@@ -87,7 +87,7 @@ void checkRun(const Run& run, int rate) {
         if (e.type != MusicEventType::TransitionScheduled) continue;
         ++transitions;
         const int64_t anchor = anchors.at(e.from);
-        const int64_t lead = e.cue == "b" ? (60 * int64_t(rate)) / 97 : 0; // b's pickup: floor(60 rate / 97)
+        const int64_t lead = e.cue == "b" ? (60 * int64_t(rate) + 96) / 97 : 0; // b's pickup: ceil(60 rate / 97)
         const int64_t earliest = e.requestFrame + lead;
         int64_t expected;
         if (e.from == "b") {
@@ -102,14 +102,15 @@ void checkRun(const Run& run, int rate) {
         REQUIRE(e.frame == expected);
     }
     CHECK(transitions == 5); // the five script changes (the initial start is not a transition)
-    // Every cue start has a voice whose entry marker sounds exactly at the start frame.
+    // Every cue start has a voice whose entry marker sounds exactly at the start frame. The pickup rule:
+    // b's file plays from its first sample (offset 0), ceil(60 rate / 97) frames (its entry marker by the
+    // rounding rule at the source rate) before the start.
     for (const MusicEvent& e : run.events) {
         if (e.type != MusicEventType::CueStart) continue;
-        const int64_t pickup = e.cue == "b" ? (60 * int64_t(rate)) / 97 : 0;
-        const int64_t sourceEntry = e.cue == "b" ? (60 * int64_t(rate) + 96) / 97 : 0; // ceil: the rule at the source rate
+        const int64_t pickup = e.cue == "b" ? (60 * int64_t(rate) + 96) / 97 : 0;
         bool found = false;
         for (const auto& c : run.commands)
-            if (c.kind == RecordingMusicOutput::Kind::Play && c.frame == e.frame - pickup && c.frame + (sourceEntry - c.frames) == e.frame)
+            if (c.kind == RecordingMusicOutput::Kind::Play && c.frame == e.frame - pickup && c.frames == 0)
                 found = true;
         INFO(e.cue << " at " << e.frame);
         CHECK(found);

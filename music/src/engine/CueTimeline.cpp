@@ -24,11 +24,14 @@ CueInstance CueTimeline::makeInstance(const CueStart& how) {
     inst.nextBeat = std::ceil(how.startBeat - 1e-9);
     while (inst.nextMarker < cue.markers.size() && cue.markers[inst.nextMarker].beat < how.startBeat - 1e-9)
         ++inst.nextMarker;
-    int64_t voiceStart =
-        (how.pickup && how.startBeat == 0.0) ? inst.clock.frameOfBeat(-cue.pickupBeats) : how.syncFrame;
+    // The pickup rule: the files start pickupFrames before the sync frame, from their first sample.
+    const bool withPickup = how.pickup && how.startBeat == 0.0;
+    const int64_t pickupStart = how.syncFrame - m_setup.pickupFrames[size_t(how.cue)];
+    int64_t voiceStart = withPickup ? pickupStart : how.syncFrame;
     if (how.fade.frames > 0 && how.fadeStart > voiceStart)
         voiceStart = how.fadeStart; // a fade-in skips what is before it
     voiceStart = std::max(voiceStart, how.earliest);
+    const StemStart from = withPickup && voiceStart == pickupStart ? StemStart::FirstSample : StemStart::AtClock;
     inst.firstVoiceFrame = kNever;
     inst.endFrame = how.syncFrame;
     const double intensity = m_intensity.intensityAt(how.syncFrame);
@@ -40,7 +43,7 @@ CueInstance CueTimeline::makeInstance(const CueStart& how) {
             inst.endFrame = std::max(inst.endFrame, stopFrame);
             continue;
         }
-        startAudioStem(inst, how, s, voiceStart, intensity);
+        startAudioStem(inst, how, s, voiceStart, from, intensity);
     }
     if (inst.firstVoiceFrame == kNever) inst.firstVoiceFrame = how.syncFrame;
     return inst;
@@ -48,7 +51,7 @@ CueInstance CueTimeline::makeInstance(const CueStart& how) {
 
 // Plays audio stem `s` of `inst` from `voiceStart` (false when the file has nothing left to play there).
 bool CueTimeline::startAudioStem(CueInstance& inst, const CueStart& how, size_t s, int64_t voiceStart,
-                                 double intensity) {
+                                 StemStart from, double intensity) {
     const Cue& cue = m_setup.cueAt(how.cue);
     const Stem& stem = cue.stems[s];
     const MusicSound& sound = m_setup.stemSounds[size_t(how.cue)][s];
@@ -56,7 +59,11 @@ bool CueTimeline::startAudioStem(CueInstance& inst, const CueStart& how, size_t 
     const MusicClock source(cue.tempo, cue.meter, sound.sampleRate, 0, -cue.pickupBeats);
     const int64_t sourceAtSync = source.frameOfBeat(how.startBeat);
     int64_t start = voiceStart;
-    int64_t offset = sourceAtSync + int64_t(std::llround(double(start - how.syncFrame) * ratio));
+    // A whole pickup plays from the file's first sample. At the engine's rate that puts the file's frame
+    // sourceAtSync (= pickupFrames) on the sync frame exactly; at another rate within one frame of its own.
+    int64_t offset = from == StemStart::FirstSample
+                         ? 0
+                         : sourceAtSync + int64_t(std::llround(double(start - how.syncFrame) * ratio));
     if (offset < 0) { // the file starts later than asked (a pickup longer than the file's)
         start += int64_t(std::ceil(double(-offset) / ratio));
         offset = 0;

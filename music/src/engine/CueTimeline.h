@@ -17,7 +17,8 @@ public:
                 MusicEventLog& log);
 
     // Schedules `how.cue` so that its beat `startBeat` sounds at `syncFrame`. With `pickup` (and
-    // startBeat 0) the audio before the entry marker plays before syncFrame. No voice starts before
+    // startBeat 0) the audio before the entry marker plays before syncFrame: the files start
+    // MusicSetup::pickupFrames before it, from their first sample (the pickup rule). No voice starts before
     // `earliest`; what would have is skipped. `fadeStart`/`fade` shape the start (fade.frames 0 = none).
     CueInstance makeInstance(const CueStart& how);
     static CueInstance silence(int64_t frame);
@@ -45,7 +46,10 @@ public:
     bool playing() const { return m_hasCurrent || !m_upcoming.empty(); }
 
 private:
-    bool startAudioStem(CueInstance& inst, const CueStart& how, size_t s, int64_t voiceStart,
+    // Where an audio stem's file starts: from its first sample (a whole pickup plays), or at the offset
+    // the cue's clock gives `voiceStart` (an entry past beat 0, a start cut by a fade-in or the request).
+    enum class StemStart { FirstSample, AtClock };
+    bool startAudioStem(CueInstance& inst, const CueStart& how, size_t s, int64_t voiceStart, StemStart from,
                         double intensity);
 
     const MusicSetup& m_setup;

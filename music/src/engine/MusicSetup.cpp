@@ -42,9 +42,12 @@ Result<MusicSetup> MusicSetup::build(std::shared_ptr<const Score> score, const M
         setup.stemSounds.push_back(stemSounds);
         setup.stemBuses.push_back(stemBuses);
         setup.stemInserts.push_back(stemInserts);
-        const MusicClock clock(cue.tempo, cue.meter, config.sampleRate, 0, 0.0);
-        const int64_t pickup = -clock.frameOfBeat(-cue.pickupBeats);
-        setup.pickupFrames.push_back(pickup);
+        // The pickup rule (docs/music.md, "Cues"): a file that starts at frame 0 has its entry marker on
+        // the frame the rounding rule gives beat 0 of a clock whose beat -pickup is frame 0, ceil(x - 1e-6)
+        // for an exact pickup of x frames. That many frames of pickup play before the sync frame, so the
+        // file's first sample plays and its entry marker lands on the sync frame.
+        const MusicClock fileClock(cue.tempo, cue.meter, config.sampleRate, 0, -cue.pickupBeats);
+        setup.pickupFrames.push_back(fileClock.frameOfBeat(0.0));
     }
     for (const Stinger& s : score->stingers)
         setup.stingerBuses.push_back(busOf(s.bus.empty() ? score->stingerBus : s.bus));
