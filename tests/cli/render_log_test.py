@@ -89,7 +89,8 @@ if events:
     rejected = [e for e in music if e["type"] == "stinger_rejected"]
     check("score: stinger_rejected lines = the summary's stingers_rejected, each with its reason",
           len(rejected) == summary["modules"]["music"]["stingers_rejected"] and
-          all(e["reason"] == "cooldown" and e["cooldown_s"] > 0 for e in rejected), str(rejected[:2]))
+          all(e["reason"] == "pending" or (e["reason"] == "cooldown" and e["cooldown_s"] > 0) for e in rejected),
+          str(rejected[:2]))
     played = [e for e in music if e["type"] == "stinger_played"]
     check("score: stinger_played lines = the summary's stingers_played",
           len(played) == summary["modules"]["music"]["stingers_played"], f"{len(played)} vs {summary['modules']['music']}")

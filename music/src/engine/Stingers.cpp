@@ -39,13 +39,19 @@ void Stingers::play(int index, int64_t at) {
     if (index < 0) return;
     const Stinger& s = m_setup.score->stingers[size_t(index)];
     const int64_t cooldown = int64_t(std::llround(s.cooldownSeconds * m_setup.rate()));
-    MusicEvent e{MusicEventType::StingerRejected, at, at, s.id};
-    if (m_lastSync[size_t(index)] >= 0 && at < m_lastSync[size_t(index)] + cooldown) {
-        m_log.emit(e);
+    const int64_t sync = syncFrame(s, at);
+    // A trigger that lands on the sync frame of a play of this stinger still pending would double it: the
+    // pending play takes it. Else the cooldown separates the sync points of two plays (what is heard).
+    const char* reason = nullptr;
+    for (const Pending& p : m_pending)
+        if (p.stinger == index && p.frame == sync) reason = kStingerPending;
+    const int64_t last = m_lastSync[size_t(index)];
+    if (!reason && last >= 0 && std::llabs(sync - last) < cooldown) reason = kStingerCooldown;
+    if (reason) {
+        m_log.emit(MusicEvent{MusicEventType::StingerRejected, at, at, s.id, "", reason});
         ++m_log.stats.stingersRejected;
         return;
     }
-    const int64_t sync = syncFrame(s, at);
     // Its voices and MIDI playbacks run on their own: the instance itself is not kept.
     m_cues.makeInstance(CueStart{.cue = s.cue,
                                  .syncFrame = sync,
@@ -55,9 +61,7 @@ void Stingers::play(int index, int64_t at) {
                                  .extraGainDb = s.gainDb,
                                  .isStinger = true});
     m_lastSync[size_t(index)] = sync;
-    e.type = MusicEventType::StingerScheduled;
-    e.frame = sync;
-    m_log.emit(e);
+    m_log.emit(MusicEvent{MusicEventType::StingerScheduled, sync, at, s.id});
     m_pending.push_back({sync, index});
     ++m_log.stats.stingersPlayed;
 }

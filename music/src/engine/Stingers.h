@@ -1,8 +1,10 @@
 #pragma once
 // Stingers (policy): placed on the current cue's grid/beat/bar/marker, with their pickup before the sync
 // point. If the current cue stops being current (its exit, or a scheduled transition) before that sync
-// point, the stinger is moved to the boundary frame where the next cue enters. A trigger within
-// `cooldown_s` of the previous sync point of the same stinger is rejected (StingerRejected event).
+// point, the stinger is moved to the boundary frame where the next cue enters. Several plays of one
+// stinger may be pending. A trigger is rejected (a StingerRejected event whose `name` is the reason) when
+// its sync point is that of a pending play of the same stinger ("pending": it would double it), or
+// closer than `cooldown_s` to the sync point of the previous accepted play of the stinger ("cooldown").
 //
 // Threads: [control] only.
 #include "engine/CueTimeline.h"

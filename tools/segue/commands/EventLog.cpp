@@ -148,11 +148,9 @@ void EventLog::drainMusic(std::vector<Line>& lines) {
         case music::MusicEventType::StingerRejected: {
             j["stinger"] = e.cue;
             j["request_frame"] = e.requestFrame;
+            j["reason"] = e.name; // "pending" or "cooldown" (docs/music.md, Stingers)
             for (const music::Stinger& s : score.stingers)
-                if (s.id == e.cue) {
-                    j["reason"] = "cooldown";
-                    j["cooldown_s"] = s.cooldownSeconds;
-                }
+                if (s.id == e.cue) j["cooldown_s"] = s.cooldownSeconds;
             break;
         }
         case music::MusicEventType::StingerScheduled:

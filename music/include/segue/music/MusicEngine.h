@@ -119,13 +119,17 @@ enum class MusicEventType : uint8_t {
 };
 const char* toString(MusicEventType type) noexcept;
 
+// Why a stinger trigger was rejected (MusicEvent::name of a StingerRejected event).
+inline constexpr const char* kStingerPending = "pending";   // a play of it is pending on the same sync frame
+inline constexpr const char* kStingerCooldown = "cooldown"; // within cooldown_s of its previous sync point
+
 struct MusicEvent {
     MusicEventType type = MusicEventType::Beat;
     int64_t frame = 0; // engine frame it happens at (for Scheduled events: the frame it will happen at)
     int64_t requestFrame = 0; // the frame the decision was taken
     std::string cue;          // cue (or stinger) id; for transitions the destination
     std::string from;         // transitions: the cue left
-    std::string name;         // marker name, category
+    std::string name;         // marker name, category; StingerRejected: the reason (kStingerPending, ...)
     int64_t bar = 0;          // music bar, 1-based, counted since the music started
     int beat = 0;             // 1-based beat in the bar
 };
