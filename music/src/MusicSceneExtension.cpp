@@ -173,6 +173,12 @@ Result<std::unique_ptr<SceneExtension>> createExtension(Engine& engine, const Sc
 
 void registerSceneExtensions(SceneRegistry& registry) {
     registry.registerExtension("music", createExtension);
+    // parseScene refuses a scene whose score does not parse (all or nothing, before anything is loaded).
+    registry.registerSectionCheck("music", [](const SceneDesc& scene) -> Result<void> {
+        auto score = parseScore(scene);
+        if (!score) return std::move(score).error();
+        return {};
+    });
 }
 
 void registerSceneExtensions() {

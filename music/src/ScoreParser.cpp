@@ -5,6 +5,7 @@
 #include "EventScript.h"
 #include "midi/MidiSceneClip.h"
 #include "segue/core/scene/SceneJson.h"
+#include "segue/core/scene/SceneReference.h"
 #include "segue/music/banks/Bank.h"
 #include "segue/music/midi/MidiFile.h"
 
@@ -72,9 +73,10 @@ public:
                 m_context.expected(p + "/id", "a cue id (non-empty string)",
                                    it == c.end() ? "nothing" : scene::describeJson(*it));
             const std::string id = it->get<std::string>();
-            for (const Cue& other : m_score.cues)
-                if (other.id == id)
-                    m_context.fail(p + "/id", "expected a unique cue id, found '" + id + "' again");
+            for (size_t j = 0; j < m_score.cues.size(); ++j)
+                if (m_score.cues[j].id == id)
+                    scene::failDuplicateName(m_context, p + "/id", "cue id", id,
+                                             view.child("cues") + "/" + std::to_string(j) + "/id");
             Cue cue;
             cue.id = id;
             m_score.cues.push_back(cue);
@@ -91,10 +93,10 @@ public:
                 if (it == c.end() || !it->is_string() || it->get<std::string>().empty())
                     m_context.expected(p + "/id", "a container id (non-empty string)",
                                        it == c.end() ? "nothing" : scene::describeJson(*it));
-                for (const Container& other : m_score.containers)
-                    if (other.id == it->get<std::string>())
-                        m_context.fail(p + "/id",
-                                       "expected a unique container id, found '" + other.id + "' again");
+                for (size_t j = 0; j < m_score.containers.size(); ++j)
+                    if (m_score.containers[j].id == it->get<std::string>())
+                        scene::failDuplicateName(m_context, p + "/id", "container id", m_score.containers[j].id,
+                                                 view.child("containers") + "/" + std::to_string(j) + "/id");
                 Container container;
                 container.id = it->get<std::string>();
                 m_score.containers.push_back(container);
@@ -276,11 +278,7 @@ private:
     [[noreturn]] static void failUnknown(const SceneContext& context, const std::string& p,
                                          const std::string& what, const std::string& name,
                                          const std::vector<std::string>& ids) {
-        std::string text =
-            "expected a " + what + " id (one of " + scene::joinNames(ids) + "), found '" + name + "'";
-        const std::string suggestion = scene::closestName(name, ids);
-        if (!suggestion.empty()) text += " (did you mean '" + suggestion + "'?)";
-        context.fail(p, text);
+        scene::failUnknownName(context, p, "a " + what + " id (one of " + scene::joinNames(ids) + ")", name, ids);
     }
     [[noreturn]] static void unknownIn(const SceneContext& context, const std::string& p,
                                        const std::string& what, const std::string& name, const Score& score) {
@@ -322,7 +320,7 @@ private:
     void checkKey(const ObjectView& v, const std::string& key) const {
         if (!key.empty() && keyTonicPitchClass(key) < 0)
             m_context.expected(v.child("key"), "a key such as \"A minor\", \"F# major\" or \"Bb\"",
-                               "\"" + key + "\"");
+                               scene::describeJson(Json(key)));
     }
 
     std::string busId(const ObjectView& v, const std::string& key) const {
@@ -455,9 +453,9 @@ private:
         if (!found) unknown(busPointer, "bus", stem.instrument.bus, ids);
         if (stem.instrument.insert >= int(found->inserts.size()))
             m_context.expected(target.is_string() ? q : q + "/insert",
-                               "the index of an insert of bus '" + found->id + "' (it has " +
-                                   std::to_string(found->inserts.size()) + ")",
-                               std::to_string(stem.instrument.insert));
+                               "the index of an insert of bus " + scene::Json(found->id).dump() +
+                                   " (it has " + std::to_string(found->inserts.size()) + ")",
+                               "integer " + std::to_string(stem.instrument.insert));
     }
 
     Stem parseStem(const Json& value, const std::string& p, int index, const Cue& cue) const {
@@ -659,10 +657,10 @@ private:
             for (const ContainerChild& child : m_score.containers[size_t(c)].children) {
                 if (!child.isContainer) continue;
                 if (state[size_t(child.index)] == 1)
-                    m_context.fail(at + "/" + std::to_string(c),
-                                   "expected containers without cycles, found '" +
-                                       m_score.containers[size_t(c)].id + "' containing '" +
-                                       m_score.containers[size_t(child.index)].id + "' which contains it");
+                    m_context.expected(at + "/" + std::to_string(c), "containers without cycles",
+                                       scene::foundName(m_score.containers[size_t(c)].id) + " containing " +
+                                           scene::foundName(m_score.containers[size_t(child.index)].id) +
+                                           ", which contains it");
                 if (state[size_t(child.index)] == 0) visit(child.index);
             }
             state[size_t(c)] = 2;
@@ -723,9 +721,10 @@ private:
                            "a stinger");
         Stinger s;
         s.id = v.requiredString("id", "a stinger id");
-        for (const Stinger& other : m_score.stingers)
-            if (other.id == s.id)
-                m_context.fail(v.child("id"), "expected a unique stinger id, found '" + s.id + "' again");
+        for (size_t j = 0; j < m_score.stingers.size(); ++j)
+            if (m_score.stingers[j].id == s.id)
+                scene::failDuplicateName(m_context, v.child("id"), "stinger id", s.id,
+                                         p.substr(0, p.rfind('/')) + "/" + std::to_string(j) + "/id");
         const std::string cue = v.requiredString("cue", "a cue id");
         s.cue = m_score.findCue(cue);
         if (s.cue < 0) unknown(v.child("cue"), "cue", cue, cueIds());

@@ -160,6 +160,29 @@ expect(2, r"^segue: A subcommand is required", where="stderr")
 expect(2, r"^segue music: A subcommand is required", "music", where="stderr")
 expect(0, r"segue 0\.1", "--version")
 
+# --- One way to load a scene: a mistake in any section refuses it in every command, with one message -----
+# score.json with a banks section holding an unknown key: the music is fine, the banks are not.
+with open(os.path.join(src, "content", "score.json")) as f:
+    scene_doc = json.load(f)
+for sound in scene_doc["sounds"]:
+    sound["file"] = os.path.join(src, "content", sound["file"])
+scene_doc["banks"] = {"bogus": 1, "banks": [{"id": "b", "variations": [scene_doc["sounds"][0]["id"]]}]}
+with open("bad-banks.json", "w") as f:
+    json.dump(scene_doc, f)
+bad_banks = r"bad-banks\.json: /banks/bogus: unknown key 'bogus'; expected one of seed, clock, groups, banks, events, duration_s"
+messages = {}
+for status, command, args in [(3, "render", ["render", "bad-banks.json", "-o", "bb.wav", "--seconds", "1"]),
+                              (3, "play", ["play", "bad-banks.json", "--null", "--seconds", "1"]),
+                              (3, "music report", ["music", "report", "bad-banks.json", "--hours", "0.01"]),
+                              (3, "music bank-report", ["music", "bank-report", "bad-banks.json", "--hours", "0.01"]),
+                              (2, "bench music", ["bench", "music", "--quick", "--score", "bad-banks.json"]),
+                              (2, "bench banks", ["bench", "banks", "--quick", "--scene", "bad-banks.json"])]:
+    rc, out, err = expect(status, "^segue " + command + ": scene-schema: .*" + bad_banks + "$", *args, where="stderr")
+    messages[command] = err.strip().split(": ", 1)[-1]
+check("every command refuses bad-banks.json with the same message", len(set(messages.values())) == 1,
+      "  " + "\n  ".join(f"{c}: {m}" for c, m in messages.items()))
+check("a refused render leaves no bb.wav", not os.path.exists("bb.wav"))
+
 # --- Headless: no ALSA/JACK noise unless --verbose; play suggests --null; --null does not starve -------
 # An empty HOME: ALSA's own configuration only (no ~/.asoundrc), as on a fresh headless machine.
 home = os.path.join(scratch, "home")

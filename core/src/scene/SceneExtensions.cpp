@@ -13,7 +13,21 @@ struct SceneRegistry::State {
     std::map<std::string, NodeFactory> nodeTypes;
     std::map<std::string, NodeParameterResolver> parameterResolvers;
     std::vector<std::pair<std::string, SceneExtensionFactory>> extensions;
+    std::vector<std::pair<std::string, SceneSectionCheck>> checks;
 };
+
+namespace {
+// Replaces the entry of `section`, or appends one (registration order is kept).
+template <typename T>
+void setEntry(std::vector<std::pair<std::string, T>>& entries, const std::string& section, T value) {
+    for (auto& entry : entries)
+        if (entry.first == section) {
+            entry.second = std::move(value);
+            return;
+        }
+    entries.emplace_back(section, std::move(value));
+}
+} // namespace
 
 SceneRegistry::SceneRegistry() : m_state(std::make_unique<State>()) {}
 SceneRegistry::~SceneRegistry() = default;
@@ -42,12 +56,13 @@ void SceneRegistry::registerNodeParameters(const std::string& type, NodeParamete
 void SceneRegistry::registerExtension(const std::string& section, SceneExtensionFactory factory) {
     registerSection(section);
     std::lock_guard lock(m_state->mutex);
-    for (auto& entry : m_state->extensions)
-        if (entry.first == section) {
-            entry.second = std::move(factory);
-            return;
-        }
-    m_state->extensions.emplace_back(section, std::move(factory));
+    setEntry(m_state->extensions, section, std::move(factory));
+}
+
+void SceneRegistry::registerSectionCheck(const std::string& section, SceneSectionCheck check) {
+    registerSection(section);
+    std::lock_guard lock(m_state->mutex);
+    setEntry(m_state->checks, section, std::move(check));
 }
 
 std::vector<std::string> SceneRegistry::sections() const {
@@ -78,6 +93,11 @@ const NodeParameterResolver* SceneRegistry::findNodeParameterResolver(const std:
 std::vector<std::pair<std::string, SceneExtensionFactory>> SceneRegistry::extensions() const {
     std::lock_guard lock(m_state->mutex);
     return m_state->extensions;
+}
+
+std::vector<std::pair<std::string, SceneSectionCheck>> SceneRegistry::sectionChecks() const {
+    std::lock_guard lock(m_state->mutex);
+    return m_state->checks;
 }
 
 // ---- the process-wide registry ---------------------------------------------------------------------

@@ -11,6 +11,7 @@
 #include "scene/SceneText.h"
 #include "segue/core/Scene.h"
 #include "segue/core/scene/SceneJson.h"
+#include "segue/core/scene/SceneReference.h"
 
 #include <algorithm>
 #include <cmath>
@@ -265,12 +266,12 @@ void checkRouting(const SceneContext& context, const std::vector<SceneBus>& buse
         const SceneBus& bus = buses[i];
         if (!known(bus.parent))
             context.expected(pointers[i].parent, "the id of a bus in /buses or \"master\"",
-                             jsonQuoted(bus.parent) + didYouMean(bus.parent, ids));
+                             scene::foundName(bus.parent, ids));
         for (size_t j = 0; j < bus.sends.size(); ++j) {
             const std::string& to = bus.sends[j].to;
             if (!known(to))
                 context.expected(pointers[i].sendTargets[j], "the id of a bus in /buses or \"master\"",
-                                 jsonQuoted(to) + didYouMean(to, ids));
+                                 scene::foundName(to, ids));
             if (to == bus.id)
                 context.expected(pointers[i].sendTargets[j], "another bus than the sender",
                                  jsonQuoted(to) + " (a bus cannot send to itself)");
@@ -415,7 +416,7 @@ private:
             required ? view.requiredString(key, "a bus id") : view.string(key, "master", "a bus id");
         if (std::find(m_busIds.begin(), m_busIds.end(), id) == m_busIds.end())
             m_context.expected(view.child(key), "the id of a bus in /buses or \"master\"",
-                               jsonQuoted(id) + didYouMean(id, m_busIds));
+                               scene::foundName(id, m_busIds));
         return id;
     }
 
@@ -459,7 +460,7 @@ private:
         event.sound = view.requiredString("play", "the id of a sound in /sounds");
         if (std::find(m_soundIds.begin(), m_soundIds.end(), event.sound) == m_soundIds.end())
             m_context.expected(view.child("play"), "the id of a sound in /sounds",
-                               jsonQuoted(event.sound) + didYouMean(event.sound, m_soundIds));
+                               scene::foundName(event.sound, m_soundIds));
         event.bus = busReference(view, "bus", false);
         event.voice = view.string("voice", "", "a voice name");
         PlayParams& p = event.play;
@@ -613,8 +614,8 @@ void parseSounds(const SceneContext& context, const Json& sounds, const std::str
         s.id = sound.requiredString("id", "a sound id");
         for (size_t j = 0; j < desc.sounds.size(); ++j)
             if (desc.sounds[j].id == s.id)
-                context.expected(sound.child("id"), "a unique sound id",
-                                 jsonQuoted(s.id) + " again (first at /sounds/" + std::to_string(j) + "/id)");
+                scene::failDuplicateName(context, sound.child("id"), "sound id", s.id,
+                                         "/sounds/" + std::to_string(j) + "/id");
         s.path = resolveSoundPath(sound, sound.requiredString("file", "a path to an audio file"), path);
         s.stream = StreamMode(sound.choice("stream", 0, kStreamNames));
         desc.sounds.push_back(std::move(s));
@@ -739,9 +740,8 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
             SceneBus b = parseBus(bus, pointers, registry);
             for (size_t j = 0; j < desc.buses.size(); ++j)
                 if (desc.buses[j].id == b.id)
-                    context.expected(bus.child("id"), "a unique bus id",
-                                     jsonQuoted(b.id) + " again (first at /buses/" + std::to_string(j) +
-                                         "/id)");
+                    scene::failDuplicateName(context, bus.child("id"), "bus id", b.id,
+                                             "/buses/" + std::to_string(j) + "/id");
             desc.buses.push_back(std::move(b));
             busPointers.push_back(std::move(pointers));
         }
@@ -773,7 +773,12 @@ Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& pat
 Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& path, int sampleRateOverride,
                              const SceneRegistry& registry) {
     try {
-        return parseSceneOrThrow(jsonText, path, sampleRateOverride, registry);
+        SceneDesc desc = parseSceneOrThrow(jsonText, path, sampleRateOverride, registry);
+        // The modules' sections, all or nothing too (a copy of the checks: none runs under the lock).
+        for (const auto& [section, check] : registry.sectionChecks())
+            if (desc.sections.count(section))
+                if (auto checked = check(desc); !checked) return std::move(checked).error();
+        return desc;
     } catch (SceneFailure& failure) {
         return std::move(failure.error);
     } catch (const std::exception& e) { // nlohmann type errors would be a bug of this parser

@@ -4,6 +4,7 @@
 #include "segue/music/banks/BankScene.h"
 
 #include "segue/core/scene/SceneJson.h"
+#include "segue/core/scene/SceneReference.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,12 +25,20 @@ const std::vector<std::string> kQuantizeNames = {"none", "beat", "bar", "grid"};
 const std::vector<std::string> kTransposeNames = {"none", "key"};
 const std::vector<std::string> kOverflowNames = {"drop", "queue"};
 
+// With an instance and its engine, sounds and buses resolve to handles (applyScene); without, the section
+// is only checked against the scene's ids (parseScene's check: nothing is loaded yet).
 class BankParser {
 public:
-    BankParser(const SceneDesc& scene, const SceneInstance& instance, const Engine& engine,
+    BankParser(const SceneDesc& scene, const SceneInstance* instance, const Engine* engine,
                const SceneContext& context)
         : m_scene(scene), m_instance(instance), m_engine(engine), m_context(context),
-          m_rate(scene.sampleRate) {}
+          m_rate(scene.sampleRate) {
+        for (const SceneSound& sound : scene.sounds)
+            m_soundIds.push_back(sound.id);
+        for (const SceneBus& bus : scene.buses)
+            if (bus.id != "master") m_busIds.push_back(bus.id);
+        m_busIds.push_back("master");
+    }
 
     BankSet parse(const Json& root) {
         const ObjectView view(m_context, root, "/banks",
@@ -47,9 +56,10 @@ public:
                                    "a voice group");
                 BankGroup group;
                 group.id = g.requiredString("id", "a group id");
-                for (const auto& other : set.groups)
-                    if (other.id == group.id)
-                        m_context.expected(g.child("id"), "a unique group id", "\"" + group.id + "\" again");
+                for (size_t j = 0; j < set.groups.size(); ++j)
+                    if (set.groups[j].id == group.id)
+                        scene::failDuplicateName(m_context, g.child("id"), "group id", group.id,
+                                                 view.child("groups") + "/" + std::to_string(j) + "/id");
                 group.maxVoices = int(g.integer("max_voices", 0, 0, 4096));
                 group.steal = StealPolicy(g.choice("steal", 0, kStealNames));
                 set.groups.push_back(group);
@@ -60,10 +70,11 @@ public:
             m_context.expected(view.child("banks"), "at least one bank", banks ? "array of 0" : "nothing");
         for (size_t i = 0; i < banks->size(); ++i) {
             BankDesc bank = parseBank((*banks)[i], view.child("banks") + "/" + std::to_string(i), set);
-            for (const auto& other : set.banks)
-                if (other.id == bank.id)
-                    m_context.expected(view.child("banks") + "/" + std::to_string(i) + "/id",
-                                       "a unique bank id", "\"" + bank.id + "\" again");
+            for (size_t j = 0; j < set.banks.size(); ++j)
+                if (set.banks[j].id == bank.id)
+                    scene::failDuplicateName(m_context, view.child("banks") + "/" + std::to_string(i) + "/id",
+                                             "bank id", bank.id,
+                                             view.child("banks") + "/" + std::to_string(j) + "/id");
             set.banks.push_back(std::move(bank));
         }
         set.scriptDurationSeconds = view.number("duration_s", 0.0, 0.0, 1e7, "seconds");
@@ -80,10 +91,11 @@ public:
 
 private:
     const SceneDesc& m_scene;
-    const SceneInstance& m_instance;
-    const Engine& m_engine;
+    const SceneInstance* m_instance; // null: check only
+    const Engine* m_engine;
     const SceneContext& m_context;
     int m_rate;
+    std::vector<std::string> m_soundIds, m_busIds; // the scene's, for references ("master" included)
 
     int64_t secondsToFrames(double seconds) const { return int64_t(std::llround(seconds * m_rate)); }
 
@@ -104,7 +116,7 @@ private:
         clock.key = v.string("key", "", "a key name");
         if (!clock.key.empty() && keyTonicPitchClass(clock.key) < 0)
             m_context.expected(v.child("key"), "a key such as \"A minor\" or \"F# major\"",
-                               "\"" + clock.key + "\"");
+                               scene::describeJson(Json(clock.key)));
         clock.anchorFrame = secondsToFrames(v.number("anchor_s", 0.0, 0.0, 1e7, "seconds"));
         return clock;
     }
@@ -112,10 +124,13 @@ private:
     SoundRef sound(const Json& value, const std::string& at) {
         if (!value.is_string()) m_context.expected(at, "a sound id (string)", scene::describeJson(value));
         const std::string id = value.get<std::string>();
-        const auto found = m_instance.sounds.find(id);
-        if (found == m_instance.sounds.end())
-            m_context.expected(at, "the id of one of the scene's sounds", "string \"" + id + "\"");
-        auto info = m_engine.soundInfo(found->second);
+        if (std::find(m_soundIds.begin(), m_soundIds.end(), id) == m_soundIds.end())
+            scene::failUnknownName(m_context, at, "the id of a sound in /sounds", id, m_soundIds);
+        if (!m_instance) return SoundRef{.id = id};
+        const auto found = m_instance->sounds.find(id);
+        if (found == m_instance->sounds.end())
+            scene::failUnknownName(m_context, at, "the id of a sound in /sounds", id, m_soundIds);
+        auto info = m_engine->soundInfo(found->second);
         if (!info) m_context.fail(at, "sound \"" + id + "\" is not loaded: " + info.error().message);
         return SoundRef{
             .id = id, .handle = found->second, .frames = info->frames, .sampleRate = info->sampleRate};
@@ -235,18 +250,26 @@ private:
         bank.pan = range(v, "pan", -1.0, 1.0, "");
         bank.baseGainDb = v.number("base_gain_db", 0.0, -144.0, 24.0, "dB");
         bank.busId = v.string("bus", "master", "a bus id");
-        const auto bus = m_instance.buses.find(bank.busId);
-        if (bus == m_instance.buses.end())
-            m_context.expected(v.child("bus"), "a bus id of the scene or \"master\"",
-                               "string \"" + bank.busId + "\"");
-        bank.bus = bus->second;
+        if (std::find(m_busIds.begin(), m_busIds.end(), bank.busId) == m_busIds.end())
+            scene::failUnknownName(m_context, v.child("bus"), "the id of a bus in /buses or \"master\"",
+                                   bank.busId, m_busIds);
+        if (m_instance) {
+            const auto bus = m_instance->buses.find(bank.busId);
+            if (bus == m_instance->buses.end())
+                scene::failUnknownName(m_context, v.child("bus"), "the id of a bus in /buses or \"master\"",
+                                       bank.busId, m_busIds);
+            bank.bus = bus->second;
+        }
         if (v.has("group")) {
             const std::string group = v.requiredString("group", "a group id");
-            for (size_t g = 0; g < set.groups.size(); ++g)
+            std::vector<std::string> groupIds;
+            for (size_t g = 0; g < set.groups.size(); ++g) {
+                groupIds.push_back(set.groups[g].id);
                 if (set.groups[g].id == group) bank.group = int(g);
+            }
             if (bank.group < 0)
-                m_context.expected(v.child("group"), "the id of a group in /banks/groups",
-                                   "string \"" + group + "\"");
+                scene::failUnknownName(m_context, v.child("group"), "the id of a group in /banks/groups", group,
+                                       groupIds);
         }
         bank.maxVoices = int(v.integer("max_voices", 0, 0, 4096));
         bank.steal = StealPolicy(v.choice("steal", 0, kStealNames));
@@ -292,8 +315,8 @@ private:
             std::vector<std::string> names;
             for (const auto& b : set.banks)
                 names.push_back(b.id);
-            m_context.expected(v.child(key), "the id of a bank (" + scene::joinNames(names) + ")",
-                               "string \"" + id + "\"");
+            scene::failUnknownName(m_context, v.child(key), "the id of a bank (one of " + scene::joinNames(names) + ")",
+                                   id, names);
         }
         event.emitter = v.string("emitter", "", "an emitter name");
         return event;
@@ -341,7 +364,9 @@ private:
 
 } // namespace
 
-Result<BankSet> parseBanks(const SceneDesc& scene, const SceneInstance& instance, const Engine& engine) {
+namespace {
+
+Result<BankSet> parseBanksSection(const SceneDesc& scene, const SceneInstance* instance, const Engine* engine) {
     const auto it = scene.sections.find("banks");
     if (it == scene.sections.end())
         return makeError(ErrorCode::SceneSchema,
@@ -358,7 +383,20 @@ Result<BankSet> parseBanks(const SceneDesc& scene, const SceneInstance& instance
     }
 }
 
+} // namespace
+
+Result<BankSet> parseBanks(const SceneDesc& scene, const SceneInstance& instance, const Engine& engine) {
+    return parseBanksSection(scene, &instance, &engine);
+}
+
+Result<void> checkBanks(const SceneDesc& scene) {
+    auto set = parseBanksSection(scene, nullptr, nullptr);
+    if (!set) return std::move(set).error();
+    return {};
+}
+
 void registerBankSceneExtension(SceneRegistry& registry) {
+    registry.registerSectionCheck("banks", checkBanks);
     registry.registerExtension("banks",
                                [](Engine& engine, const SceneDesc& scene,
                                   const SceneInstance& instance) -> Result<std::unique_ptr<SceneExtension>> {

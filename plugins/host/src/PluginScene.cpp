@@ -2,6 +2,7 @@
 #include "segue/plugins/PluginScene.h"
 
 #include "segue/core/Scene.h"
+#include "segue/core/scene/SceneReference.h"
 #include "segue/plugins/PluginNode.h"
 
 #include <nlohmann/json.hpp>
@@ -109,7 +110,7 @@ Result<std::string> pluginIdOf(const Json& root, const std::string& where) {
     for (const PluginInfo& info : PluginRegistry::global().plugins())
         ids.push_back(info.id);
     return schema(where + "/id", "expected the id of an installed plug-in (one of " + joined(ids) +
-                                     "), found string \"" + id + "\"");
+                                     "), found " + scene::foundName(id, ids));
 }
 
 Result<std::shared_ptr<Node>> createPluginNode(const SceneInsert& insert, const std::string& where) {

@@ -95,3 +95,45 @@ TEST_CASE("scene registry: a node type registered in a registry the caller owns"
                Contains("nodes.json") && Contains("/buses/0/inserts/0: refused by the test's factory"));
     CHECK(calls == 1);
 }
+
+TEST_CASE("scene registry: a section check refuses the scene when it is parsed, all or nothing", "[scene]") {
+    SceneRegistry mine;
+    std::vector<std::string> order;
+    int soundsSeen = -1;
+    mine.registerSectionCheck("checked_a", [&](const SceneDesc& scene) -> Result<void> {
+        order.push_back("a");
+        soundsSeen = int(scene.sounds.size()); // the core part is read before any check runs
+        if (scene.sections.at("checked_a") == R"({"bad":true})")
+            return makeError(ErrorCode::SceneSchema, scene.path + ": /checked_a/bad: expected nothing, found it");
+        return {};
+    });
+    mine.registerSectionCheck("checked_b", [&](const SceneDesc&) -> Result<void> {
+        order.push_back("b");
+        return makeError(ErrorCode::SceneSchema, "b refuses");
+    });
+    CHECK(contains(mine.sections(), "checked_a")); // a check claims its section, as an extension does
+    CHECK(contains(mine.sections(), "checked_b"));
+    const std::string sounds = R"("sounds": [{"id": "k", "file": "k.wav"}, {"id": "h", "file": "h.wav"}])";
+
+    auto fine = parseScene(R"({"segue_scene": 1, )" + sounds + R"(, "checked_a": {"bad": false}})", "/tmp/c.json", 0, mine);
+    REQUIRE(fine.ok());
+    CHECK(order == std::vector<std::string>{"a"}); // b's section is absent: its check does not run
+    CHECK(soundsSeen == 2);
+
+    order.clear();
+    auto bad = parseScene(R"({"segue_scene": 1, "checked_a": {"bad": true}, "checked_b": 1})", "/tmp/c.json", 0, mine);
+    REQUIRE_FALSE(bad.ok());
+    CHECK(bad.error().code == ErrorCode::SceneSchema);
+    CHECK(bad.error().message == "/tmp/c.json: /checked_a/bad: expected nothing, found it");
+    CHECK(order == std::vector<std::string>{"a"}); // the first failure ends the load
+
+    order.clear();
+    auto second = parseScene(R"({"segue_scene": 1, "checked_b": 1, "checked_a": {}})", "/tmp/c.json", 0, mine);
+    REQUIRE_FALSE(second.ok());
+    CHECK(second.error().message == "b refuses");
+    CHECK(order == std::vector<std::string>{"a", "b"}); // registration order, not file order
+
+    // The process-wide registry does not know these checks.
+    registerSceneSection("checked_a");
+    CHECK(parseScene(R"({"segue_scene": 1, "checked_a": {"bad": true}})", "/tmp/c.json").ok());
+}

@@ -315,21 +315,24 @@ TEST_CASE("banks: a bad banks section is refused with the file and the place in 
         std::string text = bankScene(kEvents);
         text.replace(text.find(bad.from), bad.from.size(), bad.to);
         const std::string path = writeBankScene(dir, text);
+        // Refused when the file is read (the section's check), not only when it is applied.
         auto scene = loadSceneFile(path);
-        REQUIRE(scene.ok());
-        auto engine = makeEngine();
-        auto instance = applyScene(*engine, *scene);
-        REQUIRE_FALSE(instance.ok());
-        INFO(instance.error().message);
-        CHECK(instance.error().message.rfind(path + ": " + bad.pointer, 0) == 0);
+        REQUIRE_FALSE(scene.ok());
+        INFO(scene.error().message);
+        CHECK(scene.error().message.rfind(path + ": " + bad.pointer, 0) == 0);
     }
-    // An event naming an unknown bank.
-    const std::string path = writeBankScene(dir, bankScene(R"({"time_s": 0, "trigger": "jackpot"})"));
+    // An event naming an unknown bank, and a bank naming an unknown bus: the one style of references
+    // (segue/core/scene/SceneReference.h), the music section's too.
+    std::string path = writeBankScene(dir, bankScene(R"({"time_s": 0, "trigger": "coins"})"));
     auto scene = loadSceneFile(path);
-    REQUIRE(scene.ok());
-    auto engine = makeEngine();
-    auto instance = applyScene(*engine, *scene);
-    REQUIRE_FALSE(instance.ok());
-    CHECK(instance.error().message.rfind(path + ": /banks/events/0/trigger: expected the id of a bank (",
-                                         0) == 0);
+    REQUIRE_FALSE(scene.ok());
+    CHECK(scene.error().message.rfind(path + ": /banks/events/0/trigger: expected the id of a bank (one of ", 0) == 0);
+    CHECK_THAT(scene.error().message, Catch::EndsWith("(one of coin, win), found string \"coins\" (did you mean 'coin'?)"));
+    std::string text = bankScene(kEvents);
+    text.replace(text.find("\"bus\": \"sfx\""), 12, "\"bus\": \"nobox\"");
+    path = writeBankScene(dir, text);
+    scene = loadSceneFile(path);
+    REQUIRE_FALSE(scene.ok());
+    CHECK(scene.error().message == path + ": /banks/banks/0/bus: expected the id of a bus in /buses or \"master\", "
+                                          "found string \"nobox\"");
 }

@@ -367,11 +367,18 @@ TEST_CASE("MIDI cue: scene mistakes name the file and the place", "[music][midi]
             R"({"segue_scene": 1, "buses": [{"id": "synth", "inserts": [{"type": "gain"}]}],
                                      "music": {"cues": [)" +
             cue + "]}}";
+        // The music section's check refuses the scene when it is parsed (all or nothing), with the
+        // message parseScore gives.
         auto scene = parseScene(text, dir + "/s.json");
-        REQUIRE(scene);
-        auto score = parseScore(*scene);
+        REQUIRE_FALSE(scene);
+        SceneRegistry core; // the core format alone: the section is kept as text, parseScore reads it
+        core.registerSection("music");
+        auto unchecked = parseScene(text, dir + "/s.json", 0, core);
+        REQUIRE(unchecked);
+        auto score = parseScore(*unchecked);
         REQUIRE_FALSE(score);
-        return score.error().message;
+        CHECK(score.error().message == scene.error().message);
+        return scene.error().message;
     };
     CHECK(load(R"({"id": "c", "length_bars": 1, "instrument": "synth", "midi": "bad.mid"})") ==
           dir + "/s.json: /music/cues/0/midi: " + dir +
@@ -388,8 +395,8 @@ TEST_CASE("MIDI cue: scene mistakes name the file and the place", "[music][midi]
     CHECK(
         load(
             R"({"id": "c", "length_bars": 1, "instrument": {"bus": "synth", "insert": 1}, "midi": {"notes": [{"beat": 0, "note": 60}]}})")
-            .find("/music/cues/0/instrument/insert: expected the index of an insert of bus 'synth' (it has "
-                  "1), found 1") != std::string::npos);
+            .find("/music/cues/0/instrument/insert: expected the index of an insert of bus \"synth\" (it has "
+                  "1), found integer 1") != std::string::npos);
     CHECK(
         load(
             R"({"id": "c", "length_bars": 1, "instrument": "synth", "midi": {"notes": [{"beat": 0, "note": 128}]}})")
@@ -405,7 +412,11 @@ TEST_CASE("MIDI cue: scene mistakes name the file and the place", "[music][midi]
     CHECK(load(R"({"id": "c", "length_bars": 1, "key": "Cx major", "instrument": "synth",
                    "midi": {"notes": [{"beat": 0, "note": 60}]}})") ==
           dir + "/s.json: /music/cues/0/key: expected a key such as \"A minor\", \"F# major\" or \"Bb\", "
-                "found \"Cx major\"");
+                "found string \"Cx major\"");
+    // A reference to nothing: the one style of every section (segue/core/scene/SceneReference.h).
+    CHECK(load(R"({"id": "c", "length_bars": 1, "instrument": "synht", "midi": {"notes": [{"beat": 0, "note": 60}]}})") ==
+          dir + "/s.json: /music/cues/0/instrument: expected a bus id (one of synth), found string \"synht\" "
+                "(did you mean 'synth'?)");
 }
 
 TEST_CASE("MIDI cue: after an hour of loops every note is on its pass's frame", "[music][midi]") {

@@ -130,6 +130,8 @@ void sendTriggers(music::BankPlayer& player, int64_t& next, int64_t total, int64
 }
 
 int runBenchBanks(const BanksArgs& args) {
+    // A bad --scene fails before the workloads run (its report reads it again, below).
+    if (std::filesystem::exists(args.scene) && !readScene(args.scene, "bench banks")) return 2;
     nlohmann::json report = {{"sample_rate", kRate},
                              {"block_frames", kBlock},
                              {"banks", kBanks},
@@ -306,8 +308,8 @@ int runBenchBanks(const BanksArgs& args) {
 
     // 4. The bank report on the slot-machine demo.
     if (std::filesystem::exists(args.scene)) {
-        music::registerBankSceneExtension();
-        auto scene = loadScene(args.scene, SceneOverrides{.mode = RenderMode::Offline, .noStreaming = true});
+        auto scene = loadScene(args.scene, SceneOverrides{.mode = RenderMode::Offline, .noStreaming = true,
+                                                          .command = "bench banks"});
         if (!scene) return 2;
         auto set = music::parseBanks(scene->desc, scene->instance, *scene->engine);
         if (!set) return std::fprintf(stderr, "segue bench banks: %s\n", set.error().describe().c_str()), 2;

@@ -13,6 +13,7 @@
 #include "BenchCheck.h"
 #include "BenchClock.h"
 #include "Commands.h"
+#include "commands/SceneSetup.h"
 
 #include "segue/core/AudioFile.h"
 #include "segue/core/Engine.h"
@@ -205,6 +206,8 @@ bool renderSynthetic(const std::string& dir, int stems, int seconds, RenderFigur
 }
 
 int runBenchMusic(const MusicArgs& args) {
+    // A bad --score fails before the workloads run (its report reads it again, below).
+    if (std::filesystem::exists(args.score) && !readScene(args.score, "bench music")) return 2;
     const std::string dir =
         (std::filesystem::temp_directory_path() / ("segue-bench-music-" + std::to_string(::getpid())))
             .string();
@@ -301,9 +304,8 @@ int runBenchMusic(const MusicArgs& args) {
         timeReport("synthetic, 16 stems", *scene, "", args.quick ? 10.0 : 100.0, true);
     }
     if (std::filesystem::exists(args.score)) {
-        auto scene = loadSceneFile(args.score);
-        if (!scene)
-            return std::fprintf(stderr, "segue bench music: %s\n", scene.error().describe().c_str()), 2;
+        auto scene = readScene(args.score, "bench music"); // the commands' one way to read a scene
+        if (!scene) return 2;
         const std::string events = std::filesystem::exists(args.events) ? args.events : "";
         timeReport(std::filesystem::path(args.score).filename().string() +
                        (events.empty() ? "" : " + session"),

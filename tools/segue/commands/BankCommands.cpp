@@ -1,6 +1,5 @@
 // segue music bank-report SCENE.json [--hours H] [--seed N] [--json OUT]: the scene's short-cue banks run
 // for hours of simulated time (its trigger list repeated), with repetition and voice measures per bank.
-// This file also registers the "banks" scene section, so every command that loads scenes plays banks.
 #include "CliSupport.h"
 #include "Commands.h"
 #include "SceneSetup.h"
@@ -54,11 +53,6 @@ void addBankReportCommand(CLI::App& music, int& exitCode) {
     cmd->callback([args, seed, &exitCode] { exitCode = runBankReport(*args, seed->count() > 0); });
 }
 
-// Registers the "banks" scene section before main() parses any scene.
-struct BankSceneRegistration {
-    BankSceneRegistration() { music::registerBankSceneExtension(); }
-};
-const BankSceneRegistration kBankSceneRegistration;
 const CommandRegistration kBankReportRegistration{"music", 40, addBankReportCommand};
 
 } // namespace

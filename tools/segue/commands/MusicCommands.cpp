@@ -5,6 +5,7 @@
 
 #include "CliSupport.h"
 #include "Commands.h"
+#include "SceneSetup.h"
 
 #include "segue/core/Scene.h"
 #include "segue/music/MusicScene.h"
@@ -19,9 +20,6 @@
 namespace segue::cli {
 
 namespace {
-
-// The music scene section must be known before any scene is parsed: register it when the CLI starts.
-const bool kMusicSectionRegistered = (music::registerSceneExtensions(), true);
 
 struct ReportArgs {
     std::string scene;
@@ -42,8 +40,8 @@ std::string gapText(int64_t plays, double seconds) {
 int runReport(const ReportArgs& args) {
     if (!(args.hours > 0.0 && args.hours <= 10000.0))
         return fail(kExitUsage, "music report", "--hours: expected 0 < H <= 10000, found %g", args.hours);
-    auto scene = loadSceneFile(args.scene);
-    if (!scene) return fail(kExitRuntime, "music report", "%s", scene.error().describe().c_str());
+    auto scene = readScene(args.scene, "music report"); // every section checked, banks included
+    if (!scene) return kExitRuntime;
     music::ReportOptions options{
         .hours = args.hours, .seed = args.seed, .seedGiven = args.seedGiven, .eventsPath = args.events};
     auto report = music::simulateRepetition(*scene, options);

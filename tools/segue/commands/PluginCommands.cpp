@@ -23,11 +23,6 @@ namespace segue::cli {
 
 namespace {
 
-// Scene files with plug-ins work in every command.
-struct RegisterPluginScenes {
-    RegisterPluginScenes() { plugins::registerSceneTypes(); }
-} g_registerPluginScenes;
-
 struct ListArgs {
     std::string json;
     bool details = false;

@@ -3,20 +3,34 @@
 #include "CliSupport.h"
 
 #include "segue/music/MusicScene.h"
+#include "segue/music/banks/BankScene.h"
+#include "segue/plugins/PluginScene.h"
 
 #include <cstdint>
 #include <cstdio>
 
 namespace segue::cli {
 
-std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverrides& overrides) {
-    music::registerSceneExtensions(); // the "music" section of scenes
-    auto scene = std::make_unique<LoadedScene>();
-    auto desc = loadSceneFile(path, overrides.sampleRate);
+void registerSceneModules() {
+    music::registerSceneExtensions();    // "music"
+    music::registerBankSceneExtension(); // "banks"
+    plugins::registerSceneTypes();       // plug-in inserts
+}
+
+std::optional<SceneDesc> readScene(const std::string& path, const std::string& command, int sampleRateOverride) {
+    registerSceneModules();
+    auto desc = loadSceneFile(path, sampleRateOverride);
     if (!desc) {
-        fail(kExitRuntime, overrides.command.c_str(), "%s", desc.error().describe().c_str());
-        return nullptr;
+        fail(kExitRuntime, command.c_str(), "%s", desc.error().describe().c_str());
+        return std::nullopt;
     }
+    return std::move(*desc);
+}
+
+std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverrides& overrides) {
+    auto scene = std::make_unique<LoadedScene>();
+    auto desc = readScene(path, overrides.command, overrides.sampleRate);
+    if (!desc) return nullptr;
     scene->desc = std::move(*desc);
     if (overrides.noStreaming)
         for (SceneSound& sound : scene->desc.sounds)

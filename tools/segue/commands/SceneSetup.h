@@ -1,13 +1,25 @@
 #pragma once
-// Shared by `segue render` and `segue play`: load a scene file, build an engine for it and apply it.
+// The one way the commands load a scene (render, play, music report, music bank-report, bench music,
+// bench banks): readScene registers every module's part of the format and reads the file, all sections
+// checked; loadScene then builds an engine for it and applies it.
 
 #include "segue/core/Engine.h"
 #include "segue/core/Scene.h"
 
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace segue::cli {
+
+// [control] The music and banks sections and plug-in inserts, in SceneRegistry::global(), once.
+void registerSceneModules();
+
+// [control] registerSceneModules(), then loadSceneFile: a scene with a mistake anywhere, a module's
+// section included, is refused whichever command reads it, with one message. `command` prefixes the
+// message ("segue music report: ..."); prints it to stderr and returns nullopt on failure (a runtime
+// error, exit status 3; the benchmarks exit 2).
+std::optional<SceneDesc> readScene(const std::string& path, const std::string& command, int sampleRateOverride = 0);
 
 struct SceneOverrides {
     int sampleRate = 0; // 0: the scene's

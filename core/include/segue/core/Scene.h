@@ -4,7 +4,8 @@
 // a version number ("segue_scene": 1).
 //
 // Loading is all or nothing: parseScene either returns a complete SceneDesc or an Error whose message
-// names the file, the JSON pointer (/events/3/gain_db), what was expected and what was found.
+// names the file, the JSON pointer (/events/3/gain_db), what was expected and what was found. Module
+// sections (music, banks) are checked too, by the SceneSectionCheck their module registered.
 // applyScene then builds it in an Engine; it checks and loads everything that can fail (sounds, nodes,
 // names, capacity) before it creates the first bus, and unloads what it loaded if a check fails.
 //
@@ -183,6 +184,14 @@ using SceneExtensionFactory = std::function<Result<std::unique_ptr<SceneExtensio
 // Also registers `section` as with registerSceneSection.
 void registerSceneExtension(const std::string& section, SceneExtensionFactory factory);
 
+// A module's check of its section, so that loading stays all or nothing whoever loads the scene (a
+// command that only reads the file, a game through the C API, a render): parseScene (and loadSceneFile)
+// runs it, in registration order, on a scene that has the section once the core part is read, and returns
+// its error instead of the scene. It sees the SceneDesc alone (sounds and buses by id, nothing loaded);
+// what needs an engine (a sound's length) waits for the extension's factory in applyScene. Errors name the
+// file and the JSON pointer, like the parser's.
+using SceneSectionCheck = std::function<Result<void>(const SceneDesc& scene)>;
+
 // What modules add to the scene format: section keys, node types and their parameters, and the extensions
 // applyScene creates. A value the caller owns: a program (or a test) that wants its own set makes one,
 // has the modules register into it (music::registerSceneExtensions(registry), ...) and passes it to
@@ -201,6 +210,7 @@ public:
     void registerNodeType(const std::string& type, NodeFactory factory);
     void registerNodeParameters(const std::string& type, NodeParameterResolver resolver);
     void registerExtension(const std::string& section, SceneExtensionFactory factory); // + the section
+    void registerSectionCheck(const std::string& section, SceneSectionCheck check);     // + the section
 
     std::vector<std::string> sections() const;
     std::vector<std::string> nodeTypes() const;
@@ -208,6 +218,7 @@ public:
     const NodeFactory* findNodeFactory(const std::string& type) const;
     const NodeParameterResolver* findNodeParameterResolver(const std::string& type) const;
     std::vector<std::pair<std::string, SceneExtensionFactory>> extensions() const; // registration order
+    std::vector<std::pair<std::string, SceneSectionCheck>> sectionChecks() const;  // registration order
 
 private:
     struct State;

@@ -1,7 +1,8 @@
 #pragma once
 // The music module's part of scene files: the "music" section (docs/music.md) and event scripts.
 //
-//   registerSceneExtensions(registry)  registers the "music" section in a SceneRegistry the caller owns;
+//   registerSceneExtensions(registry)  registers the "music" section in a SceneRegistry the caller owns:
+//                              parseScene checks it (parseScore; a bad score refuses the scene), and
 //                              the extension it creates parses the section, builds a MusicEngine over
 //                              the scene's Engine and drives it before each block.
 //   registerSceneExtensions()  the same into SceneRegistry::global(), once (the convenience the CLI and

@@ -7,7 +7,8 @@
 //                                 a static library is only linked when referenced: the CLI and the tests
 //                                 call this.
 //   parseBanks                    the section into a BankSet, all or nothing, with sounds and buses
-//                                 resolved in an applied scene; messages read
+//                                 resolved in an applied scene (checkBanks: the same checks on the
+//                                 SceneDesc alone, run by parseScene); messages read
 //                                 "<scene file>: /banks/banks/3/avoid_last: expected ..., found ...".
 //   findBankPlayer                the player of an applied scene, for game code (trigger, release,
 //                                 setClock to follow the music engine, saveState).
@@ -26,6 +27,9 @@ void registerBankSceneExtension();                        // into SceneRegistry:
 
 // `engine` gives the sounds' lengths (soundInfo); `instance` the scene's sounds and buses by id.
 Result<BankSet> parseBanks(const SceneDesc& scene, const SceneInstance& instance, const Engine& engine);
+// The same checks against the scene's own sound and bus ids, nothing loaded: parseScene runs it (the
+// section check registerBankSceneExtension registers), so a scene with a bad banks section never loads.
+Result<void> checkBanks(const SceneDesc& scene);
 
 // The bank player of an applied scene (null when the scene has no "banks" section).
 BankPlayer* findBankPlayer(const SceneInstance& instance);
