@@ -95,7 +95,8 @@ public:
                                        it == c.end() ? "nothing" : scene::describeJson(*it));
                 for (size_t j = 0; j < m_score.containers.size(); ++j)
                     if (m_score.containers[j].id == it->get<std::string>())
-                        scene::failDuplicateName(m_context, p + "/id", "container id", m_score.containers[j].id,
+                        scene::failDuplicateName(m_context, p + "/id", "container id",
+                                                 m_score.containers[j].id,
                                                  view.child("containers") + "/" + std::to_string(j) + "/id");
                 Container container;
                 container.id = it->get<std::string>();
@@ -278,7 +279,8 @@ private:
     [[noreturn]] static void failUnknown(const SceneContext& context, const std::string& p,
                                          const std::string& what, const std::string& name,
                                          const std::vector<std::string>& ids) {
-        scene::failUnknownName(context, p, "a " + what + " id (one of " + scene::joinNames(ids) + ")", name, ids);
+        scene::failUnknownName(context, p, "a " + what + " id (one of " + scene::joinNames(ids) + ")", name,
+                               ids);
     }
     [[noreturn]] static void unknownIn(const SceneContext& context, const std::string& p,
                                        const std::string& what, const std::string& name, const Score& score) {

@@ -321,7 +321,8 @@ TEST_CASE("music: a fractional pickup plays the file's first sample and keeps th
     const std::string dir = segue::test::makeTempDir("music-pickup");
     for (int block : {4096, 509}) {
         INFO("block " << block);
-        const Rendered r = renderMusic(dir, rate, {{"click", click}, {"silence", silence}}, music, frames, block);
+        const Rendered r =
+            renderMusic(dir, rate, {{"click", click}, {"silence", silence}}, music, frames, block);
         int64_t scheduled = -1;
         std::vector<int64_t> enterStarts;
         for (const MusicEvent& e : r.events) {

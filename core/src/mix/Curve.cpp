@@ -69,14 +69,16 @@ double curveShapeValue(CurveShape shape, double t, double base) noexcept {
 }
 
 Result<Curve> Curve::make(std::vector<CurvePoint> points) {
-    if (points.empty()) return makeError(ErrorCode::InvalidArgument, "curve: expected at least one point, found none");
+    if (points.empty())
+        return makeError(ErrorCode::InvalidArgument, "curve: expected at least one point, found none");
     for (size_t i = 0; i < points.size(); ++i) {
         const CurvePoint& p = points[i];
         if (!std::isfinite(p.x)) return pointError(i, "expected a finite x, found " + number(p.x));
         if (!std::isfinite(p.y)) return pointError(i, "expected a finite y, found " + number(p.y));
         if (i > 0 && !(p.x > points[i - 1].x))
-            return pointError(i, "x " + number(p.x) + " is not after point " + std::to_string(i - 1) + "'s x " +
-                                     number(points[i - 1].x) + " (points must be sorted by x, each x once)");
+            return pointError(i, "x " + number(p.x) + " is not after point " + std::to_string(i - 1) +
+                                     "'s x " + number(points[i - 1].x) +
+                                     " (points must be sorted by x, each x once)");
         if (usesBase(p.shape) && !(p.base > 1.0 && p.base <= kMaxBase))
             return pointError(i, std::string("expected a base in (1, 1e6] for the ") + toString(p.shape) +
                                      " segment, found " + number(p.base));

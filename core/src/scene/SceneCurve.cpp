@@ -30,25 +30,29 @@ mix::Curve parseCurve(const SceneContext& context, const Json& value, const std:
                                "a point ([x, y] or {\"x\", \"y\", \"shape\", \"base\"})");
             for (const char* key : {"x", "y"})
                 if (!v.has(key))
-                    context.expected(v.child(key), std::string("a number (required key '") + key + "')", "nothing");
+                    context.expected(v.child(key), std::string("a number (required key '") + key + "')",
+                                     "nothing");
             point.x = v.number("x", 0.0, -kCurveValueLimit, kCurveValueLimit, "");
             point.y = v.number("y", 0.0, -kCurveValueLimit, kCurveValueLimit, "");
             point.shape = mix::CurveShape(v.choice("shape", 0, kShapeNames));
             const bool based =
                 point.shape == mix::CurveShape::Exponential || point.shape == mix::CurveShape::Logarithmic;
             if (v.has("base") && !based)
-                context.expected(v.child("base"), "no 'base' on a " + kShapeNames[size_t(point.shape)] +
-                                                      " segment (only exponential and logarithmic have one)",
+                context.expected(v.child("base"),
+                                 "no 'base' on a " + kShapeNames[size_t(point.shape)] +
+                                     " segment (only exponential and logarithmic have one)",
                                  describeJson(*v.find("base")));
             if (v.has("base")) {
                 point.base = v.number("base", 3.0, 1.0, 1e6, "");
-                if (!(point.base > 1.0)) context.expected(v.child("base"), "a base > 1", describeJson(*v.find("base")));
+                if (!(point.base > 1.0))
+                    context.expected(v.child("base"), "a base > 1", describeJson(*v.find("base")));
             }
         }
         if (i > 0 && !(point.x > points.back().x))
             context.expected(xPointer,
                              "a number greater than " + nodes::formatNumber(points.back().x) +
-                                 " (the x of point " + std::to_string(i - 1) + "; points are sorted by x, each x once)",
+                                 " (the x of point " + std::to_string(i - 1) +
+                                 "; points are sorted by x, each x once)",
                              describeJson(Json(point.x)));
         points.push_back(point);
     }

@@ -268,8 +268,8 @@ private:
                 if (set.groups[g].id == group) bank.group = int(g);
             }
             if (bank.group < 0)
-                scene::failUnknownName(m_context, v.child("group"), "the id of a group in /banks/groups", group,
-                                       groupIds);
+                scene::failUnknownName(m_context, v.child("group"), "the id of a group in /banks/groups",
+                                       group, groupIds);
         }
         bank.maxVoices = int(v.integer("max_voices", 0, 0, 4096));
         bank.steal = StealPolicy(v.choice("steal", 0, kStealNames));
@@ -315,8 +315,8 @@ private:
             std::vector<std::string> names;
             for (const auto& b : set.banks)
                 names.push_back(b.id);
-            scene::failUnknownName(m_context, v.child(key), "the id of a bank (one of " + scene::joinNames(names) + ")",
-                                   id, names);
+            scene::failUnknownName(m_context, v.child(key),
+                                   "the id of a bank (one of " + scene::joinNames(names) + ")", id, names);
         }
         event.emitter = v.string("emitter", "", "an emitter name");
         return event;
@@ -366,7 +366,8 @@ private:
 
 namespace {
 
-Result<BankSet> parseBanksSection(const SceneDesc& scene, const SceneInstance* instance, const Engine* engine) {
+Result<BankSet> parseBanksSection(const SceneDesc& scene, const SceneInstance* instance,
+                                  const Engine* engine) {
     const auto it = scene.sections.find("banks");
     if (it == scene.sections.end())
         return makeError(ErrorCode::SceneSchema,

@@ -31,7 +31,8 @@ CueInstance CueTimeline::makeInstance(const CueStart& how) {
     if (how.fade.frames > 0 && how.fadeStart > voiceStart)
         voiceStart = how.fadeStart; // a fade-in skips what is before it
     voiceStart = std::max(voiceStart, how.earliest);
-    const StemStart from = withPickup && voiceStart == pickupStart ? StemStart::FirstSample : StemStart::AtClock;
+    const StemStart from =
+        withPickup && voiceStart == pickupStart ? StemStart::FirstSample : StemStart::AtClock;
     inst.firstVoiceFrame = kNever;
     inst.endFrame = how.syncFrame;
     const double intensity = m_intensity.intensityAt(how.syncFrame);

@@ -24,8 +24,9 @@ struct MusicSetup {
     std::vector<std::vector<BusHandle>> stemBuses;
     std::vector<std::vector<int>> stemInserts; // MIDI stems: the instrument's insert index
     std::vector<BusHandle> stingerBuses;
-    std::vector<int64_t> pickupFrames; // per cue, at the engine rate: ceil(exact pickup - 1e-6) (the pickup rule)
-    int64_t maxPickupFrames = 0;       // the longest pickup of a cue that is not a stinger
+    std::vector<int64_t>
+        pickupFrames;            // per cue, at the engine rate: ceil(exact pickup - 1e-6) (the pickup rule)
+    int64_t maxPickupFrames = 0; // the longest pickup of a cue that is not a stinger
     int64_t lookaheadFrames = 0;
     int64_t tickFrames = 480; // how often an intensity ramp updates immediate stems
 

@@ -43,9 +43,10 @@ TEST_CASE("curve: every shape matches its formula at 100 points", "[mix][curve]"
         CurveShape shape;
         double base;
     };
-    const Case cases[] = {{CurveShape::Linear, 3},       {CurveShape::SCurve, 3},        {CurveShape::Exponential, 3},
-                          {CurveShape::Exponential, 1.41}, {CurveShape::Exponential, 100}, {CurveShape::Logarithmic, 3},
-                          {CurveShape::Logarithmic, 1.41}, {CurveShape::Logarithmic, 100}, {CurveShape::Constant, 3}};
+    const Case cases[] = {
+        {CurveShape::Linear, 3},         {CurveShape::SCurve, 3},        {CurveShape::Exponential, 3},
+        {CurveShape::Exponential, 1.41}, {CurveShape::Exponential, 100}, {CurveShape::Logarithmic, 3},
+        {CurveShape::Logarithmic, 1.41}, {CurveShape::Logarithmic, 100}, {CurveShape::Constant, 3}};
     for (const Case& c : cases) {
         // A falling segment over an offset range: -2 .. 3 maps 6 .. -60 (dB, say).
         const double x0 = -2.0, x1 = 3.0, y0 = 6.0, y1 = -60.0;
@@ -57,10 +58,11 @@ TEST_CASE("curve: every shape matches its formula at 100 points", "[mix][curve]"
             const long double tx = ((long double)x - x0) / (x1 - x0); // t as the curve sees x
             const long double expected = y0 + (long double)(y1 - y0) * reference(c.shape, tx, c.base);
             worst = std::max(worst, double(std::fabs((long double)curve.evaluate(x) - expected)));
-            CHECK(curveShapeValue(c.shape, double(tx), c.base) == Approx(double(reference(c.shape, tx, c.base))).margin(1e-15));
+            CHECK(curveShapeValue(c.shape, double(tx), c.base) ==
+                  Approx(double(reference(c.shape, tx, c.base))).margin(1e-15));
         }
         INFO(toString(c.shape) << " base " << c.base << ": worst error " << worst);
-        CHECK(worst < 1e-12); // of a 66-unit range: double rounding only
+        CHECK(worst < 1e-12);            // of a 66-unit range: double rounding only
         CHECK(curve.evaluate(x0) == y0); // through its points, exactly
         CHECK(curve.evaluate(x1) == y1);
     }
@@ -75,7 +77,8 @@ TEST_CASE("curve: every shape matches its formula at 100 points", "[mix][curve]"
               Approx(t).epsilon(1e-14));
 }
 
-TEST_CASE("curve: each segment has the shape of the point it starts at; outside, the ends hold", "[mix][curve]") {
+TEST_CASE("curve: each segment has the shape of the point it starts at; outside, the ends hold",
+          "[mix][curve]") {
     auto made = Curve::make({{0.0, -80.0, CurveShape::Logarithmic},
                              {0.25, -20.0, CurveShape::SCurve},
                              {0.5, -6.0, CurveShape::Constant},
@@ -83,9 +86,10 @@ TEST_CASE("curve: each segment has the shape of the point it starts at; outside,
                              {1.0, 0.0}});
     REQUIRE(made.ok());
     const Curve& c = *made;
-    CHECK(c.evaluate(0.125) == Approx(-80.0 + 60.0 * std::log(2.0) / std::log(3.0)).epsilon(1e-14)); // t = 1/2
-    CHECK(c.evaluate(0.375) == Approx(-13.0).epsilon(1e-14));                                           // s(1/2) = 1/2
-    CHECK(c.evaluate(0.6) == -6.0);                                                                     // held
+    CHECK(c.evaluate(0.125) ==
+          Approx(-80.0 + 60.0 * std::log(2.0) / std::log(3.0)).epsilon(1e-14)); // t = 1/2
+    CHECK(c.evaluate(0.375) == Approx(-13.0).epsilon(1e-14));                   // s(1/2) = 1/2
+    CHECK(c.evaluate(0.6) == -6.0);                                             // held
     CHECK(c.evaluate(0.749999) == -6.0);
     CHECK(c.evaluate(0.75) == -3.0); // the next point takes over on its x
     CHECK(c.evaluate(0.875) == Approx(-3.0 + 3.0 * (std::sqrt(10.0) - 1.0) / 9.0).epsilon(1e-14));
@@ -103,7 +107,8 @@ TEST_CASE("curve: each segment has the shape of the point it starts at; outside,
     CHECK(Curve().evaluate(0.5) == 0.0);
 }
 
-TEST_CASE("curve: unsorted, repeated, NaN and infinite points and bad bases are refused by name", "[mix][curve]") {
+TEST_CASE("curve: unsorted, repeated, NaN and infinite points and bad bases are refused by name",
+          "[mix][curve]") {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const double inf = std::numeric_limits<double>::infinity();
     auto error = [](std::vector<CurvePoint> points) {
@@ -115,7 +120,8 @@ TEST_CASE("curve: unsorted, repeated, NaN and infinite points and bad bases are 
     CHECK(error({}) == "curve: expected at least one point, found none");
     CHECK(error({{0, 0}, {0.7, 1}, {0.5, 2}}) ==
           "curve: point 2: x 0.5 is not after point 1's x 0.7 (points must be sorted by x, each x once)");
-    CHECK(error({{0, 0}, {0, 1}}) == "curve: point 1: x 0 is not after point 0's x 0 (points must be sorted by x, each x once)");
+    CHECK(error({{0, 0}, {0, 1}}) ==
+          "curve: point 1: x 0 is not after point 0's x 0 (points must be sorted by x, each x once)");
     CHECK(error({{0, 0}, {nan, 1}}) == "curve: point 1: expected a finite x, found nan");
     CHECK(error({{0, inf}}) == "curve: point 0: expected a finite y, found inf");
     CHECK(error({{0, 0, CurveShape::Exponential, 1.0}, {1, 1}}) ==

@@ -48,20 +48,28 @@ TEST_CASE("scene curves: every mistake names its place", "[scene][curve]") {
     const std::string at = kFile + ": /parameters/0/curve";
     CHECK(errorOf("[]") == at + ": expected a curve (an array of at least one point), found array of 0");
     CHECK(errorOf(R"({"x": 0})") == at + ": expected a curve (an array of at least one point), found object");
-    CHECK(errorOf("[[0, 0], [0.7, 1], [0.5, 2]]") ==
-          at + "/2/0: expected a number greater than 0.7 (the x of point 1; points are sorted by x, each x once), "
-               "found number 0.5");
-    CHECK(errorOf(R"([[0, 0], {"x": 0, "y": 1}])") ==
-          at + "/1/x: expected a number greater than 0 (the x of point 0; points are sorted by x, each x once), "
-               "found number 0");
+    CHECK(errorOf("[[0, 0], [0.7, 1], [0.5, 2]]") == at + "/2/0: expected a number greater than 0.7 (the x "
+                                                          "of point 1; points are sorted by x, each x once), "
+                                                          "found number 0.5");
+    CHECK(
+        errorOf(R"([[0, 0], {"x": 0, "y": 1}])") ==
+        at +
+            "/1/x: expected a number greater than 0 (the x of point 0; points are sorted by x, each x once), "
+            "found number 0");
     CHECK(errorOf("[[0, 0, 1]]") == at + "/0: expected a point [x, y], found array of 3");
-    CHECK(errorOf(R"([[0, "loud"]])") == at + "/0/1: expected number from -1e+09 to 1e+09, found string \"loud\"");
-    CHECK(errorOf(R"([{"x": 0, "y": 0, "shape": "sine"}])").rfind(at + "/0/shape: expected one of linear|s_curve|", 0) == 0);
-    CHECK(errorOf(R"([{"x": 0, "y": 0, "shap": "linear"}])")
-              .rfind(at + "/0/shap: unknown key 'shap'; expected one of x, y, shape, base (did you mean 'shape'?)", 0) == 0);
+    CHECK(errorOf(R"([[0, "loud"]])") ==
+          at + "/0/1: expected number from -1e+09 to 1e+09, found string \"loud\"");
+    CHECK(errorOf(R"([{"x": 0, "y": 0, "shape": "sine"}])")
+              .rfind(at + "/0/shape: expected one of linear|s_curve|", 0) == 0);
+    CHECK(
+        errorOf(R"([{"x": 0, "y": 0, "shap": "linear"}])")
+            .rfind(
+                at + "/0/shap: unknown key 'shap'; expected one of x, y, shape, base (did you mean 'shape'?)",
+                0) == 0);
     CHECK(errorOf(R"([{"y": 0}])") == at + "/0/x: expected a number (required key 'x'), found nothing");
     CHECK(errorOf(R"([{"x": 0, "y": 0, "base": 2}])") ==
-          at + "/0/base: expected no 'base' on a linear segment (only exponential and logarithmic have one), found integer 2");
+          at + "/0/base: expected no 'base' on a linear segment (only exponential and logarithmic have one), "
+               "found integer 2");
     CHECK(errorOf(R"([{"x": 0, "y": 0, "shape": "exponential", "base": 1}])") ==
           at + "/0/base: expected a base > 1, found integer 1");
     CHECK(errorOf("[[1e10, 0]]") == at + "/0/0: expected number from -1e+09 to 1e+09, found number 1e+10");

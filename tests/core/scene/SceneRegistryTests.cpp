@@ -104,7 +104,8 @@ TEST_CASE("scene registry: a section check refuses the scene when it is parsed, 
         order.push_back("a");
         soundsSeen = int(scene.sounds.size()); // the core part is read before any check runs
         if (scene.sections.at("checked_a") == R"({"bad":true})")
-            return makeError(ErrorCode::SceneSchema, scene.path + ": /checked_a/bad: expected nothing, found it");
+            return makeError(ErrorCode::SceneSchema,
+                             scene.path + ": /checked_a/bad: expected nothing, found it");
         return {};
     });
     mine.registerSectionCheck("checked_b", [&](const SceneDesc&) -> Result<void> {
@@ -115,20 +116,23 @@ TEST_CASE("scene registry: a section check refuses the scene when it is parsed, 
     CHECK(contains(mine.sections(), "checked_b"));
     const std::string sounds = R"("sounds": [{"id": "k", "file": "k.wav"}, {"id": "h", "file": "h.wav"}])";
 
-    auto fine = parseScene(R"({"segue_scene": 1, )" + sounds + R"(, "checked_a": {"bad": false}})", "/tmp/c.json", 0, mine);
+    auto fine = parseScene(R"({"segue_scene": 1, )" + sounds + R"(, "checked_a": {"bad": false}})",
+                           "/tmp/c.json", 0, mine);
     REQUIRE(fine.ok());
     CHECK(order == std::vector<std::string>{"a"}); // b's section is absent: its check does not run
     CHECK(soundsSeen == 2);
 
     order.clear();
-    auto bad = parseScene(R"({"segue_scene": 1, "checked_a": {"bad": true}, "checked_b": 1})", "/tmp/c.json", 0, mine);
+    auto bad = parseScene(R"({"segue_scene": 1, "checked_a": {"bad": true}, "checked_b": 1})", "/tmp/c.json",
+                          0, mine);
     REQUIRE_FALSE(bad.ok());
     CHECK(bad.error().code == ErrorCode::SceneSchema);
     CHECK(bad.error().message == "/tmp/c.json: /checked_a/bad: expected nothing, found it");
     CHECK(order == std::vector<std::string>{"a"}); // the first failure ends the load
 
     order.clear();
-    auto second = parseScene(R"({"segue_scene": 1, "checked_b": 1, "checked_a": {}})", "/tmp/c.json", 0, mine);
+    auto second =
+        parseScene(R"({"segue_scene": 1, "checked_b": 1, "checked_a": {}})", "/tmp/c.json", 0, mine);
     REQUIRE_FALSE(second.ok());
     CHECK(second.error().message == "b refuses");
     CHECK(order == std::vector<std::string>{"a", "b"}); // registration order, not file order

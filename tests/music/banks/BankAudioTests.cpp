@@ -326,13 +326,16 @@ TEST_CASE("banks: a bad banks section is refused with the file and the place in 
     std::string path = writeBankScene(dir, bankScene(R"({"time_s": 0, "trigger": "coins"})"));
     auto scene = loadSceneFile(path);
     REQUIRE_FALSE(scene.ok());
-    CHECK(scene.error().message.rfind(path + ": /banks/events/0/trigger: expected the id of a bank (one of ", 0) == 0);
-    CHECK_THAT(scene.error().message, Catch::EndsWith("(one of coin, win), found string \"coins\" (did you mean 'coin'?)"));
+    CHECK(scene.error().message.rfind(path + ": /banks/events/0/trigger: expected the id of a bank (one of ",
+                                      0) == 0);
+    CHECK_THAT(scene.error().message,
+               Catch::EndsWith("(one of coin, win), found string \"coins\" (did you mean 'coin'?)"));
     std::string text = bankScene(kEvents);
     text.replace(text.find("\"bus\": \"sfx\""), 12, "\"bus\": \"nobox\"");
     path = writeBankScene(dir, text);
     scene = loadSceneFile(path);
     REQUIRE_FALSE(scene.ok());
-    CHECK(scene.error().message == path + ": /banks/banks/0/bus: expected the id of a bus in /buses or \"master\", "
-                                          "found string \"nobox\"");
+    CHECK(scene.error().message ==
+          path + ": /banks/banks/0/bus: expected the id of a bus in /buses or \"master\", "
+                 "found string \"nobox\"");
 }

@@ -73,9 +73,12 @@ Outcome run(const std::string& stinger) {
         if (e.type == MusicEventType::StingerRejected) {
             CHECK(trigger != triggers.end());
             CHECK(e.frame == e.requestFrame); // reported at the trigger
-            if (e.name == kStingerPending) ++out.pending;
-            else if (e.name == kStingerCooldown) ++out.cooldown;
-            else ++out.otherReason;
+            if (e.name == kStingerPending)
+                ++out.pending;
+            else if (e.name == kStingerCooldown)
+                ++out.cooldown;
+            else
+                ++out.otherReason;
         }
         if (e.type == MusicEventType::StingerPlayed) out.played.push_back(e.frame);
     }

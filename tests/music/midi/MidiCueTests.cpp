@@ -414,9 +414,11 @@ TEST_CASE("MIDI cue: scene mistakes name the file and the place", "[music][midi]
           dir + "/s.json: /music/cues/0/key: expected a key such as \"A minor\", \"F# major\" or \"Bb\", "
                 "found string \"Cx major\"");
     // A reference to nothing: the one style of every section (segue/core/scene/SceneReference.h).
-    CHECK(load(R"({"id": "c", "length_bars": 1, "instrument": "synht", "midi": {"notes": [{"beat": 0, "note": 60}]}})") ==
-          dir + "/s.json: /music/cues/0/instrument: expected a bus id (one of synth), found string \"synht\" "
-                "(did you mean 'synth'?)");
+    CHECK(
+        load(
+            R"({"id": "c", "length_bars": 1, "instrument": "synht", "midi": {"notes": [{"beat": 0, "note": 60}]}})") ==
+        dir + "/s.json: /music/cues/0/instrument: expected a bus id (one of synth), found string \"synht\" "
+              "(did you mean 'synth'?)");
 }
 
 TEST_CASE("MIDI cue: after an hour of loops every note is on its pass's frame", "[music][midi]") {

@@ -308,8 +308,9 @@ int runBenchBanks(const BanksArgs& args) {
 
     // 4. The bank report on the slot-machine demo.
     if (std::filesystem::exists(args.scene)) {
-        auto scene = loadScene(args.scene, SceneOverrides{.mode = RenderMode::Offline, .noStreaming = true,
-                                                          .command = "bench banks"});
+        auto scene = loadScene(
+            args.scene,
+            SceneOverrides{.mode = RenderMode::Offline, .noStreaming = true, .command = "bench banks"});
         if (!scene) return 2;
         auto set = music::parseBanks(scene->desc, scene->instance, *scene->engine);
         if (!set) return std::fprintf(stderr, "segue bench banks: %s\n", set.error().describe().c_str()), 2;

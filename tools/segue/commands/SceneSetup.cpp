@@ -17,7 +17,8 @@ void registerSceneModules() {
     plugins::registerSceneTypes();       // plug-in inserts
 }
 
-std::optional<SceneDesc> readScene(const std::string& path, const std::string& command, int sampleRateOverride) {
+std::optional<SceneDesc> readScene(const std::string& path, const std::string& command,
+                                   int sampleRateOverride) {
     registerSceneModules();
     auto desc = loadSceneFile(path, sampleRateOverride);
     if (!desc) {

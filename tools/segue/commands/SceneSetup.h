@@ -19,7 +19,8 @@ void registerSceneModules();
 // section included, is refused whichever command reads it, with one message. `command` prefixes the
 // message ("segue music report: ..."); prints it to stderr and returns nullopt on failure (a runtime
 // error, exit status 3; the benchmarks exit 2).
-std::optional<SceneDesc> readScene(const std::string& path, const std::string& command, int sampleRateOverride = 0);
+std::optional<SceneDesc> readScene(const std::string& path, const std::string& command,
+                                   int sampleRateOverride = 0);
 
 struct SceneOverrides {
     int sampleRate = 0; // 0: the scene's

@@ -210,7 +210,7 @@ public:
     void registerNodeType(const std::string& type, NodeFactory factory);
     void registerNodeParameters(const std::string& type, NodeParameterResolver resolver);
     void registerExtension(const std::string& section, SceneExtensionFactory factory); // + the section
-    void registerSectionCheck(const std::string& section, SceneSectionCheck check);     // + the section
+    void registerSectionCheck(const std::string& section, SceneSectionCheck check);    // + the section
 
     std::vector<std::string> sections() const;
     std::vector<std::string> nodeTypes() const;

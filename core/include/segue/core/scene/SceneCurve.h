@@ -2,7 +2,8 @@
 // A curve in a scene file (docs/parameters.md, "Curves"): an array of points, each either [x, y] (the
 // segment from it is linear) or {"x", "y", "shape", "base"}, x strictly increasing. Strict keys and
 // JSON-pointer errors like the rest of the format:
-//   "<file>: /parameters/0/targets/1/curve/2/x: expected a number greater than 0.7 (the x of point 1), found number 0.5"
+//   <file>: /parameters/0/curve/2/x: expected a number greater than 0.7 (the x of point 1; points are
+//   sorted by x, each x once), found number 0.5
 // For the sections that map a value through a curve (the game parameters of issue 14); the core parser
 // itself has none yet.
 //
