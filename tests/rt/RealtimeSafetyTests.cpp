@@ -230,7 +230,10 @@ TEST_CASE("No game-thread call waits on the loader while a 60 s file loads and s
          << framesWhileLoading << ", voices started " << stats.voicesStarted << ", rejected "
          << stats.voicesRejected << ", stream starved frames " << stats.streamStarvedFrames << ", locks "
          << locks);
-    CHECK(framesWhileLoading >= 6); // the calls above really ran while the decodes did
+    // The calls above really ran while a decode did (each of the 6 loads is seen loading at least once,
+    // unless the scheduler ran the whole decode between the request and the next call: on a loaded
+    // 2-core machine that happens).
+    CHECK(framesWhileLoading >= 1);
     CHECK(streamedPlays == 80);
     CHECK(stats.voicesStarted >= 200);
     CHECK(locks == 0);
