@@ -458,6 +458,19 @@ SEGUE_API segue_result segue_engine_read_events(segue_engine* engine, segue_even
 /* [any] A stable lower-case name of an event type ("voice-ended", "beat", ...); "unknown" otherwise. */
 SEGUE_API const char* segue_event_type_name(segue_event_type type);
 
+/* ---- game parameters (the scene's "parameters" section, docs/parameters.md) ------------------------ */
+
+/* [control] Sets game parameter `parameter` of `scene` to `value` (within the parameter's min .. max) from
+ * `at_frame` (-1 = now: the frame the scene has been sent up to; an earlier frame is moved there). The value
+ * moves at the parameter's seek speed and its targets (bus gains, mutes, insert parameters) follow its
+ * curves, frame-exact. SEGUE_ERROR_NOT_FOUND for a parameter the scene does not have (the message lists
+ * them), SEGUE_ERROR_INVALID_ARGUMENT for a value out of range. */
+SEGUE_API segue_result segue_parameter_set(segue_engine* engine, segue_scene scene, const char* parameter,
+                                           double value, int64_t at_frame);
+/* [control] The value a game parameter was last set to (its default before any set). */
+SEGUE_API segue_result segue_parameter_get(segue_engine* engine, segue_scene scene, const char* parameter,
+                                           double* out_value);
+
 /* ---- music (the scene's "music" section; SEGUE_ERROR_NOT_AVAILABLE without one) ------------------ */
 
 /* [control] Asks the music of `scene` to move to category `category` (a key of the score's "categories") at

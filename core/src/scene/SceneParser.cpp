@@ -8,6 +8,7 @@
 // Threads: [control].
 
 #include "nodes/BuiltinNodes.h"
+#include "scene/SceneParameters.h"
 #include "scene/SceneText.h"
 #include "segue/core/Scene.h"
 #include "segue/core/scene/SceneJson.h"
@@ -47,8 +48,8 @@ const std::vector<std::string> kInterpolationNames{"linear", "cubic", "sinc"};
 const std::vector<std::string> kStreamNames{"auto", "memory", "stream"};
 const std::vector<std::string> kCurveNames{"linear", "equal_power", "s_curve", "exponential"};
 const std::vector<std::string> kTapNames{"post", "pre"};
-const std::vector<std::string> kSetNames{"gain_db",     "pan",      "pitch_semitones",
-                                         "bus_gain_db", "bus_mute", "param"};
+const std::vector<std::string> kSetNames{"gain_db",  "pan",   "pitch_semitones", "bus_gain_db",
+                                         "bus_mute", "param", "parameter"};
 
 std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
     a.insert(a.end(), b.begin(), b.end());
@@ -67,6 +68,7 @@ const std::vector<std::string> kSetBusGainKeys =
 const std::vector<std::string> kSetBusMuteKeys = concat(kTimeKeys, {"set", "bus", "value"});
 const std::vector<std::string> kSetParamKeys =
     concat(kTimeKeys, {"set", "bus", "insert", "param", "value", "ramp_s", "ramp_frames", "curve"});
+const std::vector<std::string> kSetParameterKeys = concat(kTimeKeys, {"set", "parameter", "value"});
 const std::vector<std::string> kMidiKeys = concat(kTimeKeys, {"midi", "bus", "insert"});
 const std::vector<std::string> kNoteKeys =
     concat(kTimeKeys, {"note", "velocity", "length_s", "length_frames", "channel", "bus", "insert"});
@@ -74,8 +76,8 @@ const std::vector<std::string> kParamCurveNames{"linear", "exponential", "s_curv
 
 std::vector<std::string> allEventKeys() {
     std::vector<std::string> all;
-    for (const auto* list :
-         {&kPlayKeys, &kStopKeys, &kSetVoiceKeys, &kSetBusGainKeys, &kSetParamKeys, &kMidiKeys, &kNoteKeys})
+    for (const auto* list : {&kPlayKeys, &kStopKeys, &kSetVoiceKeys, &kSetBusGainKeys, &kSetParamKeys,
+                             &kSetParameterKeys, &kMidiKeys, &kNoteKeys})
         for (const std::string& k : *list)
             if (std::find(all.begin(), all.end(), k) == all.end()) all.push_back(k);
     return all;
@@ -494,6 +496,7 @@ private:
 
     void parseSet(const Json& value, const std::string& pointer, const std::string& kind, SceneEvent& event,
                   std::string& voicePointer) const {
+        if (kind == "parameter") return parseSetParameter(value, pointer, event);
         const bool voiceSet = kind == "gain_db" || kind == "pan" || kind == "pitch_semitones";
         const std::vector<std::string>& keys = voiceSet                ? kSetVoiceKeys
                                                : kind == "bus_gain_db" ? kSetBusGainKeys
@@ -538,6 +541,24 @@ private:
         }
     }
 
+    void parseSetParameter(const Json& value, const std::string& pointer, SceneEvent& event) const {
+        const ObjectView view(m_context, value, pointer, kSetParameterKeys, "a set event");
+        event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
+        event.action = SceneAction::SetParameter;
+        event.param = view.requiredString("parameter", "the id of a parameter in /parameters");
+        std::vector<std::string> ids;
+        const SceneParameter* found = nullptr;
+        for (const SceneParameter& p : m_desc.parameters) {
+            ids.push_back(p.id);
+            if (p.id == event.param) found = &p;
+        }
+        if (!found)
+            m_context.expected(view.child("parameter"), "the id of a parameter in /parameters",
+                               scene::foundName(event.param, ids));
+        event.value = scene::numberValue(m_context, requiredValue(view, "a parameter value"),
+                                         view.child("value"), found->minValue, found->maxValue, "");
+    }
+
     void parseSetParam(const ObjectView& view, SceneEvent& event) const {
         const SceneBus* bus = nullptr;
         for (const SceneBus& b : m_desc.buses)
@@ -545,36 +566,8 @@ private:
         event.insert = insertIndex(view, event.bus);
         const SceneInsert& target = bus->inserts[size_t(event.insert)];
         event.param = view.requiredString("param", "a parameter name");
-        const std::vector<nodes::BuiltinParameter> params = nodes::builtinParameters(target.type);
-        NodeParameterRef ref;
-        if (params.empty()) {
-            const NodeParameterResolver* resolver = m_registry.findNodeParameterResolver(target.type);
-            if (!resolver)
-                m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" +
-                                                        target.type + "' (the node type has no parameters)");
-            Result<NodeParameterRef> resolved = (*resolver)(target, event.param, view.child("param"));
-            if (!resolved)
-                throw SceneFailure{
-                    makeError(ErrorCode::SceneSchema, m_context.file() + ": " + resolved.error().message)};
-            ref = *resolved;
-        } else {
-            std::vector<std::string> names;
-            for (const nodes::BuiltinParameter& p : params)
-                names.push_back(p.info.name);
-            const auto found = std::find(names.begin(), names.end(), event.param);
-            if (found == names.end())
-                m_context.fail(view.child("param"), "unknown parameter '" + event.param + "' of '" +
-                                                        target.type + "'; expected one of " +
-                                                        joinNames(names) + didYouMean(event.param, names));
-            const nodes::BuiltinParameter& p = params[size_t(found - names.begin())];
-            ref.id = p.info.id;
-            ref.unit = p.info.unit;
-            ref.minValue = p.info.minValue;
-            ref.maxValue = p.info.maxValue;
-            ref.integer = p.integer;
-            const auto initial = target.params.find(p.info.name);
-            ref.initialValue = initial != target.params.end() ? initial->second : p.info.defaultValue;
-        }
+        const NodeParameterRef ref =
+            scene::resolveInsertParameter(m_context, target, event.param, view.child("param"), m_registry);
         const Json& v = requiredValue(view, "a parameter value");
         event.value =
             scene::numberValue(m_context, v, view.child("value"), ref.minValue, ref.maxValue, ref.unit);
@@ -701,8 +694,9 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         context.expected("/segue_scene", "scene format version 1 (the only one this Segue reads)",
                          "version " + version->dump());
 
-    std::vector<std::string> topKeys{"segue_scene",   "sample_rate", "channels", "duration_s", "seed",
-                                     "interpolation", "sounds",      "buses",    "master",     "events"};
+    std::vector<std::string> topKeys{"segue_scene", "sample_rate",   "channels", "duration_s",
+                                     "seed",        "interpolation", "sounds",   "buses",
+                                     "master",      "parameters",    "events"};
     const std::vector<std::string> sectionKeys = registry.sections();
     topKeys.insert(topKeys.end(), sectionKeys.begin(), sectionKeys.end());
     const ObjectView top(context, root, "", topKeys, "a scene");
@@ -759,6 +753,8 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         desc.buses.push_back(std::move(m));
     }
 
+    if (const Json* parameters = top.array("parameters", "a list of game parameters"))
+        scene::parseParameters(context, *parameters, desc, registry);
     if (const Json* events = top.array("events", "a list of events"))
         parseEvents(context, *events, desc, rate, registry);
     return desc;

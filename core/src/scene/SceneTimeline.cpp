@@ -3,6 +3,7 @@
 //
 // Threads: [control].
 
+#include "scene/ParameterRunner.h"
 #include "segue/core/Scene.h"
 
 #include <algorithm>
@@ -13,10 +14,24 @@
 namespace segue {
 
 SceneTimeline::SceneTimeline(const SceneDesc& scene, const SceneInstance& instance)
-    : m_events(&scene.events), m_instance(&instance) {}
+    : m_events(&scene.events), m_instance(&instance),
+      m_parameters(scene.parameters.empty() ? nullptr : std::make_shared<ParameterRunner>(scene, instance)) {}
+
+Result<void> SceneTimeline::setParameter(const std::string& id, double value, int64_t atFrame) {
+    if (!m_parameters)
+        return makeError(ErrorCode::NotFound, "no game parameter '" + id + "' (the scene has none)");
+    return m_parameters->set(id, value, atFrame);
+}
+
+Result<double> SceneTimeline::parameter(const std::string& id) const {
+    if (!m_parameters)
+        return makeError(ErrorCode::NotFound, "no game parameter '" + id + "' (the scene has none)");
+    return m_parameters->target(id);
+}
 
 bool SceneTimeline::finished() const {
     if (m_next < m_events->size() || !m_ramps.empty()) return false;
+    if (m_parameters && !m_parameters->idle()) return false;
     for (const auto& extension : m_instance->extensions)
         if (!extension->finished()) return false;
     return true;
@@ -148,8 +163,13 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
         case SceneAction::Midi:
             engine.sendMidi(bus(event.bus), event.insert, event.midi, event.frame);
             break;
+        case SceneAction::SetParameter:
+            if (m_parameters)
+                (void)m_parameters->set(event.param, event.value, event.frame); // checked by the parser
+            break;
         }
     }
+    if (m_parameters) m_parameters->dispatch(engine, untilFrame);
     return sent;
 }
 

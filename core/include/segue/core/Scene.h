@@ -13,6 +13,7 @@
 
 #include "segue/core/Engine.h"
 #include "segue/core/Error.h"
+#include "segue/core/mix/Curve.h"
 
 #include <cstdint>
 #include <functional>
@@ -63,7 +64,8 @@ enum class SceneAction : uint8_t {
     SetBusGain,
     SetBusMute,
     SetParam,
-    Midi
+    Midi,
+    SetParameter, // a game parameter (SceneParameter): its target value, reached at its seek speed
 };
 
 // How a `set param` event with a ramp moves from the value in effect to its value.
@@ -76,6 +78,9 @@ enum class ParamCurve : uint8_t {
 // The timeline sends a parameter ramp as parameter changes on a grid of this many absolute engine frames
 // (plus the exact end), so a ramp renders the same at every block size; nodes smooth between the points.
 constexpr int64_t kParamRampGridFrames = 32;
+// Game parameters move their targets on this grid of scene frames: a bus gain ramps per sample from one
+// grid point's value to the next; an insert parameter gets the value of each grid point at that frame.
+constexpr int64_t kParameterGridFrames = 64;
 
 struct SceneEvent {
     int64_t frame = 0; // engine frame, from "time_s" (rounded to the nearest frame) or "frame"
@@ -87,13 +92,39 @@ struct SceneEvent {
     PlayParams play;     // Play (bus resolved by applyScene)
     double value = 0.0;  // SetGain dB, SetPan, SetPitch semitones, SetBusGain dB, SetBusMute 0/1, SetParam
     int insert = 0;      // SetParam
-    std::string param;   // SetParam parameter name
+    std::string param;   // SetParam parameter name; SetParameter: the game parameter's id
     uint32_t parameterId = 0; // SetParam: the parameter's id, resolved from `param` at parse time
     int64_t rampFrames = -1;  // SetGain .. SetBusGain; SetParam: -1 = a step, else a ramp of this length
     Fade fade{};              // Stop
     ParamCurve curve = ParamCurve::Linear; // SetParam with a ramp
     double rampFromValue = 0.0;  // SetParam with a ramp: the value in effect at `frame` (set by the parser)
     uint8_t midi[3] = {0, 0, 0}; // Midi: status, data1, data2 (a "note" event gives a note-on and a note-off)
+};
+
+// A game parameter (docs/parameters.md): a named value the game sets at engine frames, which drives
+// targets through curves. Targets of one bus's gain add up (in dB, on the bus's own gain_db); an insert
+// parameter or a bus's mute has one driver.
+enum class ParameterTargetKind : uint8_t {
+    BusGain,        // the curve gives an offset in dB, added to the bus's gain_db
+    BusMute,        // muted while the curve gives >= 0.5
+    InsertParameter // the curve gives the parameter's plain value
+};
+struct SceneParameterTarget {
+    ParameterTargetKind kind = ParameterTargetKind::BusGain;
+    std::string bus;
+    int insert = 0;           // InsertParameter
+    std::string param;        // InsertParameter: the parameter's name
+    uint32_t parameterId = 0; // InsertParameter: resolved at parse time
+    mix::Curve curve;
+    std::string pointer; // JSON pointer, for messages
+};
+struct SceneParameter {
+    std::string id;
+    double minValue = 0.0, maxValue = 1.0, defaultValue = 0.0;
+    double seekPerSecond =
+        0.0; // how fast the value moves towards a new target (units per second); 0: at once
+    std::vector<SceneParameterTarget> targets;
+    std::string pointer;
 };
 
 struct SceneDesc {
@@ -108,6 +139,7 @@ struct SceneDesc {
     std::vector<SceneBus> buses;    // in file order; parents may come later in the file. When the file has
                                     // "master", an entry with id "master" (parent "") is appended last.
     std::vector<SceneEvent> events; // sorted by frame, stable
+    std::vector<SceneParameter> parameters;
     // Top-level sections claimed by modules (registerSceneSection), as JSON text; the module parses them.
     std::map<std::string, std::string> sections;
 };
@@ -247,6 +279,8 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const S
 // Plays a scene's timeline into an engine: call before rendering each block, with the engine frame the
 // block ends at; every event whose frame is before it is sent, carrying its frame.
 // The timeline keeps pointers to `scene` and `instance`: both must outlive it.
+class ParameterRunner; // core/src/scene/ParameterRunner.h
+
 class SceneTimeline {
 public:
     SceneTimeline(const SceneDesc& scene, const SceneInstance& instance);
@@ -255,6 +289,13 @@ public:
     int dispatch(Engine& engine, int64_t untilFrame);
     // The scene's own events have all been sent and every extension has finished.
     bool finished() const;
+    // [control] Sets game parameter `id` to `value` from scene frame `atFrame` (-1: the first frame not yet
+    // dispatched; an earlier frame than that is moved to it). The value moves there at the parameter's
+    // seek speed; its targets follow on a grid of kParameterGridFrames. NotFound for an unknown id (the
+    // message lists the ids), InvalidArgument for a value outside the parameter's range.
+    Result<void> setParameter(const std::string& id, double value, int64_t atFrame = -1);
+    // [control] The target value last set (the default before any set); NotFound for an unknown id.
+    Result<double> parameter(const std::string& id) const;
     int64_t lastEventFrame() const; // -1 when the scene has no events
 
 private:
@@ -273,6 +314,7 @@ private:
     };
     std::vector<ParamRamp> m_ramps; // ramps in progress, in start order
     void sendRampPoints(Engine& engine, int64_t beforeFrame);
+    std::shared_ptr<ParameterRunner> m_parameters; // null when the scene has no parameters
 };
 
 // [control] Parses an insert chain written as a bus's "inserts" in a scene, `{"inserts": [{"type": ...},

@@ -1,0 +1,65 @@
+// The C API's game parameters (capi/src/CApiParameters.cpp): sets at engine frames, the value kept, and
+// every refusal with its code and message.
+#include "segue/segue.h"
+
+#include "TestSupport.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+using segue::test::makeTempDir;
+using segue::test::writeBytes;
+using segue::test::writeWav;
+
+TEST_CASE("C API game parameters: a set moves a bus gain along its curve", "[capi]") {
+    const std::string dir = makeTempDir("capi-parameters");
+    writeWav(dir + "/dc.wav", std::vector<float>(4800, 0.25f), 1, 48000);
+    writeBytes(dir + "/level.json", R"({"segue_scene": 1, "sample_rate": 48000, "channels": 2,
+  "sounds": [{"id": "dc", "file": "dc.wav"}], "buses": [{"id": "music"}],
+  "parameters": [{"id": "danger", "min": 0, "max": 1, "seek_per_s": 2,
+                  "targets": [{"bus": "music", "property": "gain_db", "curve": [[0, -20], [1, 0]]}]}],
+  "events": [{"frame": 0, "play": "dc", "bus": "music", "loop": true}]})");
+    segue_engine_config config = segue_engine_config_default();
+    config.output = SEGUE_OUTPUT_OFFLINE;
+    config.sample_rate = 48000;
+    config.block_frames = 512;
+    segue_engine* engine = nullptr;
+    REQUIRE(segue_engine_create(&config, &engine) == SEGUE_OK);
+    segue_scene scene{};
+    REQUIRE(segue_scene_load(engine, (dir + "/level.json").c_str(), &scene) == SEGUE_OK);
+    std::vector<float> out(size_t(48000) * 2);
+    REQUIRE(segue_engine_render(engine, out.data(), 4800) == SEGUE_OK);
+    const float quiet = out[4799 * 2]; // the default 0: -20 dB
+
+    double value = -1.0;
+    REQUIRE(segue_parameter_get(engine, scene, "danger", &value) == SEGUE_OK);
+    CHECK(value == 0.0);
+    // 0 -> 1 at 2 per second: 24,000 frames from frame 9,600 (on the 64-frame grid).
+    REQUIRE(segue_parameter_set(engine, scene, "danger", 1.0, 9600) == SEGUE_OK);
+    REQUIRE(segue_parameter_get(engine, scene, "danger", &value) == SEGUE_OK);
+    CHECK(value == 1.0);
+    REQUIRE(segue_engine_render(engine, out.data(), 48000) == SEGUE_OK); // frames 4,800 .. 52,800
+    const auto at = [&](int64_t frame) { return double(out[size_t(frame - 4800) * 2]); };
+    CHECK(std::fabs(at(9000) / quiet - 1.0) < 1e-6); // not yet moving
+    // On a grid point half-way (frame 21,632 = 338 x 64): danger (21632 - 9600) / 24000, the curve's dB.
+    const double danger = (21632.0 - 9600.0) / 24000.0;
+    CHECK(std::fabs(at(21632) / quiet - std::pow(10.0, 20.0 * danger / 20.0)) < 1e-6);
+    CHECK(std::fabs(at(40000) / quiet - std::pow(10.0, 20.0 / 20.0)) < 1e-6); // arrived: 0 dB
+
+    CHECK(segue_parameter_set(engine, scene, "dangr", 1.0, -1) == SEGUE_ERROR_NOT_FOUND);
+    CHECK(std::string(segue_last_error()) ==
+          "segue_parameter_set: " + dir + "/level.json: no game parameter 'dangr' (the scene has: danger)");
+    CHECK(segue_parameter_set(engine, scene, "danger", 1.5, -1) == SEGUE_ERROR_INVALID_ARGUMENT);
+    CHECK(std::string(segue_last_error()) ==
+          "segue_parameter_set: " + dir + "/level.json: game parameter 'danger': expected 0 to 1, found 1.5");
+    CHECK(segue_parameter_set(engine, scene, "danger", 0.5, -2) == SEGUE_ERROR_INVALID_ARGUMENT);
+    CHECK(segue_parameter_set(engine, scene, nullptr, 0.5, -1) == SEGUE_ERROR_NULL_POINTER);
+    CHECK(segue_parameter_get(engine, scene, "danger", nullptr) == SEGUE_ERROR_NULL_POINTER);
+    CHECK(segue_parameter_set(engine, segue_scene{99}, "danger", 0.5, -1) == SEGUE_ERROR_INVALID_HANDLE);
+    REQUIRE(segue_scene_unload(engine, scene, 0) == SEGUE_OK);
+    CHECK(segue_parameter_set(engine, scene, "danger", 0.5, -1) == SEGUE_ERROR_STALE_HANDLE);
+    segue_engine_destroy(engine);
+}
