@@ -75,6 +75,10 @@ segue_event convert(const music::MusicEvent& in, uint32_t sceneId) {
     case music::MusicEventType::CategoryChanged:
         copyName(event.name, sizeof event.name, in.name.empty() ? in.cue : in.name);
         break;
+    case music::MusicEventType::StingerRejected:
+        copyName(event.name, sizeof event.name, in.cue);
+        copyName(event.detail, sizeof event.detail, in.name);
+        break;
     default:
         copyName(event.name, sizeof event.name, in.cue);
         copyName(event.from, sizeof event.from, in.from);

@@ -278,8 +278,12 @@ TEST_CASE("capi: a state change and a stinger show up as events at their frames"
     (void)renderWithC(e.engine, 44100, 44100);
     REQUIRE(segue_music_set_category(e.engine, scene, "battle", -1) == SEGUE_OK);
     REQUIRE(segue_music_trigger_stinger(e.engine, scene, "discover", -1) == SEGUE_OK);
+    // The same stinger again at once: it would land on the same sync frame, so the music rejects it and
+    // says why in the event's detail.
+    REQUIRE(segue_music_trigger_stinger(e.engine, scene, "discover", -1) == SEGUE_OK);
     (void)renderWithC(e.engine, 6 * 44100, 4410);
     bool transition = false, stinger = false;
+    int rejected = 0;
     char state[32] = {0}, cue[32] = {0};
     for (const segue_event& event : readAll(e.engine)) {
         if (event.type == SEGUE_EVENT_TRANSITION && std::string(event.name).rfind("battle", 0) == 0) {
@@ -291,11 +295,17 @@ TEST_CASE("capi: a state change and a stinger show up as events at their frames"
             stinger = true;
             CHECK(event.frame >= 44100);
         }
+        if (event.type == SEGUE_EVENT_STINGER_REJECTED) {
+            ++rejected;
+            CHECK(std::string(event.name) == "discover");
+            CHECK(std::string(event.detail) == "pending");
+        }
         CHECK(event.scene.id ==
               (event.type >= SEGUE_EVENT_BEAT && event.type < SEGUE_EVENT_OVERFLOW ? scene.id : 0u));
     }
     CHECK(transition);
     CHECK(stinger);
+    CHECK(rejected == 1);
     REQUIRE(segue_music_current(e.engine, scene, state, sizeof state, cue, sizeof cue) == SEGUE_OK);
     CHECK(std::string(state) == "battle");
     CHECK(std::string(cue).rfind("battle", 0) == 0);

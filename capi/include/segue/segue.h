@@ -408,7 +408,7 @@ enum {
     SEGUE_EVENT_TRANSITION = 16,           /* `name` = the cue entered, `from` = the cue left */
     SEGUE_EVENT_STINGER_SCHEDULED = 17,
     SEGUE_EVENT_STINGER_PLAYED = 18, /* `name` = the stinger */
-    SEGUE_EVENT_STINGER_REJECTED = 19,
+    SEGUE_EVENT_STINGER_REJECTED = 19, /* `name` = the stinger, `detail` = why */
     SEGUE_EVENT_CATEGORY_CHANGED = 20, /* `name` = the new music category */
     SEGUE_EVENT_MUSIC_STOPPED = 21,
     SEGUE_EVENT_OVERFLOW = 30,     /* `count` events or commands were dropped (a queue was full) */
@@ -446,6 +446,8 @@ typedef struct segue_event {
     segue_end_reason reason;              /* SEGUE_EVENT_VOICE_ENDED, _VOICE_REJECTED */
     char name[SEGUE_EVENT_NAME_CAPACITY]; /* NUL-terminated, truncated; "" when unused */
     char from[SEGUE_EVENT_NAME_CAPACITY];
+    char detail[SEGUE_EVENT_NAME_CAPACITY]; /* SEGUE_EVENT_STINGER_REJECTED: why ("pending": a play of it waits
+                                               on the same sync frame; "cooldown": within its cooldown_s) */
 } segue_event;
 
 /* [control] Copies up to `capacity` events, oldest first, into `out` and removes them; `*out_count` gets
@@ -481,8 +483,9 @@ SEGUE_API segue_result segue_music_set_category(segue_engine* engine, segue_scen
 /* [control] Sets the music intensity (0 .. 1) from `at_frame`, reached over `ramp_frames` (>= 0). */
 SEGUE_API segue_result segue_music_set_intensity(segue_engine* engine, segue_scene scene, double intensity,
                                                  int64_t at_frame, int64_t ramp_frames);
-/* [control] Plays stinger `stinger` on its sync point after `at_frame`. A trigger within its cooldown is
- * rejected by the music (a SEGUE_EVENT_STINGER_REJECTED event), not by this call. */
+/* [control] Plays stinger `stinger` on its sync point after `at_frame`. A trigger within its cooldown, or one
+ * whose sync frame already has a play of it waiting, is rejected by the music (a SEGUE_EVENT_STINGER_REJECTED
+ * event whose `detail` says which), not by this call. */
 SEGUE_API segue_result segue_music_trigger_stinger(segue_engine* engine, segue_scene scene,
                                                    const char* stinger, int64_t at_frame);
 /* [control] Stops the music from `at_frame` with a fade of `fade_frames` (>= 0). */
