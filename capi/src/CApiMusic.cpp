@@ -94,7 +94,7 @@ segue_result segue_music_set_intensity(segue_engine* engine, segue_scene scene, 
                                                           ": ramp_frames: expected >= 0, found " +
                                                           std::to_string(ramp_frames));
         if (const segue_result r = checkAt(kFunction, at_frame); r != SEGUE_OK) return r;
-        musicEngine->setIntensity(intensity, ramp_frames, at_frame);
+        musicEngine->setIntensity(intensity, at_frame, ramp_frames);
         return succeed();
     });
 }

@@ -211,7 +211,7 @@ void MusicEngine::setCategory(const std::string& category, int64_t atFrame) {
     m_impl->addAction(action(ActionType::SetCategory, atFrame, category));
 }
 
-void MusicEngine::setIntensity(double intensity, int64_t rampFrames, int64_t atFrame) {
+void MusicEngine::setIntensity(double intensity, int64_t atFrame, int64_t rampFrames) {
     ScriptAction a = action(ActionType::SetIntensity, atFrame);
     a.value = intensity;
     a.rampFrames = rampFrames;
