@@ -78,6 +78,11 @@ segue_add_golden_test(NAME demo SCENE ${PROJECT_SOURCE_DIR}/content/demo.json
   GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/demo.flac ARGS --seconds 4 --sample-rate 24000
   BLOCK_SIZES 37)
 
+# Names and paths in any script: the bundled scene in tests/fixtures/scènes du monde 世界 🎵/ rendered, its
+# summary, JSON, log and messages checked for every name (label "cli").
+add_test(NAME cli.names-in-any-script COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/names_in_any_script_test.py
+  $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-names-scratch ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.names-in-any-script PROPERTIES LABELS "cli")
 # The command line: exit statuses and messages for good and bad input.
 add_test(NAME cli.bad-input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:segue>
   ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR})
@@ -109,7 +114,11 @@ set(SEGUE_FUZZ_MUTATIONS 3000 CACHE STRING "Inputs per target in the ctest mutat
 set(segue_fuzz_targets scene:FuzzScene:segue_core audio:FuzzAudioFile:segue_core)
 if(TARGET segue_music)
   list(APPEND segue_fuzz_targets acid:FuzzAcidChunk:segue_music script:FuzzEventScript:segue_music
-    bank-state:FuzzBankState:segue_music midi:FuzzMidiFile:segue_music)
+    bank-state:FuzzBankState:segue_music midi:FuzzMidiFile:segue_music
+    scene-banks:FuzzSceneBanks:segue_music scene-music:FuzzSceneMusic:segue_music)
+endif()
+if(TARGET segue_capi)
+  list(APPEND segue_fuzz_targets capi:FuzzCApi:segue_capi)
 endif()
 if(TARGET segue_plugins)
   list(APPEND segue_fuzz_targets plugin-state:FuzzPluginState:segue_plugins)

@@ -4,6 +4,7 @@
 // Threads: [any]. The last error is thread-local; the registry is guarded by a mutex (control threads
 // only, never the audio thread).
 #include "CApiEngine.h"
+#include "segue/core/MessageText.h"
 
 #include <cstring>
 #include <mutex>
@@ -23,7 +24,9 @@ std::unordered_set<const segue_engine*>& registry() {
 } // namespace
 
 segue_result fail(segue_result code, const std::string& message) {
-    t_lastError = message;
+    // Paths and names come from the game: bytes that are not UTF-8 are shown as \xNN, so the message is
+    // always valid UTF-8 whatever the caller passed.
+    t_lastError = printableText(message);
     return code;
 }
 
@@ -113,7 +116,8 @@ segue_result findScene(segue_engine& engine, segue_scene scene, const char* func
 
 void copyName(char* out, size_t capacity, const std::string& value) {
     if (out == nullptr || capacity == 0) return;
-    const size_t n = value.size() < capacity - 1 ? value.size() : capacity - 1;
+    // Cut on a character boundary: a name in any script never ends in half a character.
+    const size_t n = utf8PrefixBytes(value, capacity - 1);
     std::memcpy(out, value.data(), n);
     out[n] = '\0';
 }

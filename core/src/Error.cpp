@@ -1,6 +1,7 @@
 // Names of the error codes. They are stable: scripts and JSON output match on them.
 
 #include "segue/core/Error.h"
+#include "segue/core/MessageText.h"
 
 namespace segue {
 
@@ -36,6 +37,10 @@ const char* toString(ErrorCode code) noexcept {
         return "internal";
     }
     return "unknown";
+}
+
+Error makeError(ErrorCode code, std::string message) {
+    return Error{code, printableText(message)};
 }
 
 } // namespace segue

@@ -5,6 +5,7 @@
 #include "EventScript.h"
 #include "segue/music/MusicScene.h"
 
+#include <exception>
 #include <fstream>
 #include <sstream>
 
@@ -34,6 +35,8 @@ Result<std::vector<ScriptAction>> parseEventScript(const std::string& text, cons
         return parseScriptActions(context, *events, "/events", score, sampleRate);
     } catch (const scene::SceneFailure& failure) {
         return failure.error;
+    } catch (const std::exception& e) { // a type error would be a bug of this parser: reported, never thrown
+        return makeError(ErrorCode::Internal, path + ": event script parser: " + e.what());
     }
 }
 

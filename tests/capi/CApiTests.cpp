@@ -314,3 +314,29 @@ TEST_CASE("capi: the output latency of a scene with a lookahead insert", "[capi]
     REQUIRE(segue_engine_output_latency_frames(e.engine, &latency) == SEGUE_OK);
     CHECK(latency == 144);
 }
+
+TEST_CASE("capi: segue_last_error names files in any script and is always valid UTF-8", "[capi][messages]") {
+    CEngine e(48000);
+    segue_scene scene{};
+    const std::string e2 = "\xC3\xA9"; // é
+    std::string accents;
+    for (int i = 0; i < 62; ++i)
+        accents += e2;
+    // A folder with spaces, accents, CJK and emoji; a value cut to 60 characters on a character boundary.
+    const std::string dir = scratchPath("niveau 1 - forêt 森 🎵");
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/scène.json";
+    writeText(path, R"({"segue_scene": 1, "sounds": [{"id": "鼓", "file": "鼓.wav", "stream": "musique )" + accents +
+                        "\"}]}");
+    CHECK(segue_scene_load(e.engine, path.c_str(), &scene) == SEGUE_ERROR_SCENE_SCHEMA);
+    CHECK(std::string(segue_last_error()) ==
+          "segue_scene_load: " + path + ": /sounds/0/stream: expected one of auto|memory|stream, found string "
+          "\"musique " + accents.substr(0, 49 * 2) + "...\"");
+
+    // A path that is not UTF-8 (Latin-1 "é"): shown as \xE9.
+    const std::string latin1 = scratchPath("caf\xE9.json");
+    CHECK(segue_scene_load(e.engine, latin1.c_str(), &scene) == SEGUE_ERROR_FILE_NOT_FOUND);
+    const std::string message = segue_last_error();
+    CHECK(message.find(scratchPath("caf\\xE9.json")) != std::string::npos);
+    CHECK(message.find('\xE9') == std::string::npos);
+}

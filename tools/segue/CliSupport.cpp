@@ -47,7 +47,9 @@ void JsonOutput::restoreStdout() {
 
 bool JsonOutput::write(const nlohmann::json& json) {
     if (m_path.empty()) return true;
-    const std::string text = json.dump(2) + "\n";
+    // Names from plug-in descriptors and file systems may hold bytes that are not UTF-8: written as U+FFFD
+    // instead of throwing (dump's default).
+    const std::string text = json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     if (m_path == "-") {
         restoreStdout();
         std::fwrite(text.data(), 1, text.size(), stdout);

@@ -94,8 +94,8 @@ enum {
  * unknown code gives "unknown". */
 SEGUE_API const char* segue_result_name(segue_result result);
 /* [any] The message of the last call on this thread that returned a segue_result: what failed, naming the
- * file, the place in it and what was expected; "" after a success. Valid until the next such call on this
- * thread. */
+ * file, the place in it and what was expected; "" after a success. Always valid UTF-8 (bytes of a path or
+ * name that are not UTF-8 are shown as \xNN). Valid until the next such call on this thread. */
 SEGUE_API const char* segue_last_error(void);
 
 /* ---- handles ------------------------------------------------------------------------------------ */
@@ -370,7 +370,7 @@ typedef struct segue_event {
     int32_t beat;                         /* music events: 1-based beat in the bar */
     int64_t count;                        /* SEGUE_EVENT_OVERFLOW, _COMMANDS_LATE, _VOICE_LATE */
     segue_end_reason reason;              /* SEGUE_EVENT_VOICE_ENDED, _VOICE_REJECTED */
-    char name[SEGUE_EVENT_NAME_CAPACITY]; /* NUL-terminated, truncated; "" when unused */
+    char name[SEGUE_EVENT_NAME_CAPACITY]; /* NUL-terminated, cut on a UTF-8 boundary; "" when unused */
     char from[SEGUE_EVENT_NAME_CAPACITY];
 } segue_event;
 
@@ -401,8 +401,8 @@ SEGUE_API segue_result segue_music_trigger_stinger(segue_engine* engine, segue_s
 /* [control] Stops the music with a fade of `fade_frames` (>= 0) from `at_frame`. */
 SEGUE_API segue_result segue_music_stop(segue_engine* engine, segue_scene scene, int64_t fade_frames,
                                         int64_t at_frame);
-/* [control] The current music state and cue, NUL-terminated and truncated to `capacity` bytes (either
- * buffer may be NULL when its capacity is 0). */
+/* [control] The current music state and cue, NUL-terminated and truncated to `capacity` bytes on a UTF-8
+ * character boundary (either buffer may be NULL when its capacity is 0). */
 SEGUE_API segue_result segue_music_current(segue_engine* engine, segue_scene scene, char* out_state,
                                            int32_t state_capacity, char* out_cue, int32_t cue_capacity);
 

@@ -1,6 +1,7 @@
 #include "segue/core/scene/SceneJson.h"
 
 #include "nodes/BuiltinNodes.h"
+#include "segue/core/MessageText.h"
 
 #include <algorithm>
 #include <limits>
@@ -21,11 +22,8 @@ std::string describeJson(const Json& value) {
         return "integer " + value.dump();
     case Json::value_t::number_float:
         return "number " + formatNumber(value.get<double>());
-    case Json::value_t::string: {
-        std::string text = value.get<std::string>();
-        if (text.size() > 60) text = text.substr(0, 57) + "...";
-        return "string " + Json(text).dump();
-    }
+    case Json::value_t::string: // cut on a character boundary; never dump(), which throws on a cut character
+        return "string " + quotedText(value.get_ref<const std::string&>(), 60);
     case Json::value_t::array:
         return "array of " + std::to_string(value.size());
     case Json::value_t::object:
@@ -36,7 +34,21 @@ std::string describeJson(const Json& value) {
 }
 
 namespace {
-size_t editDistance(const std::string& a, const std::string& b) {
+// The characters of `text` (a stray byte is one): edit distances count characters, not bytes, so a typo
+// in a CJK or Hebrew id is one edit like a typo in "kick".
+std::vector<std::string_view> characters(const std::string& text) {
+    std::vector<std::string_view> out;
+    for (size_t i = 0; i < text.size();) {
+        const size_t n = std::max<size_t>(1, utf8SequenceLength(text, i));
+        out.push_back(std::string_view(text).substr(i, n));
+        i += n;
+    }
+    return out;
+}
+
+size_t editDistance(const std::string& textA, const std::string& textB) {
+    const std::vector<std::string_view> a = characters(textA);
+    const std::vector<std::string_view> b = characters(textB);
     std::vector<size_t> row(b.size() + 1);
     for (size_t j = 0; j <= b.size(); ++j)
         row[j] = j;

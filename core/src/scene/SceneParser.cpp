@@ -9,6 +9,7 @@
 
 #include "nodes/BuiltinNodes.h"
 #include "scene/SceneText.h"
+#include "segue/core/MessageText.h"
 #include "segue/core/Scene.h"
 #include "segue/core/scene/SceneJson.h"
 
@@ -82,7 +83,7 @@ std::vector<std::string> allEventKeys() {
 
 // A string value as messages show it after "found": string "kick".
 std::string jsonQuoted(const std::string& text) {
-    return "string " + Json(text).dump();
+    return "string " + quotedText(text);
 }
 
 std::string didYouMean(const std::string& name, const std::vector<std::string>& candidates) {

@@ -67,7 +67,10 @@ std::string BankPlayer::saveStateText() const {
         if (!bags.empty()) bank["emitter_bags"] = bags;
         banks.push_back(bank);
     }
-    return Json{{"segue_bank_state", kBankStateVersion}, {"banks", banks}}.dump(1) + "\n";
+    // Emitter names come from the game: bytes that are not UTF-8 are saved as U+FFFD instead of throwing.
+    return Json{{"segue_bank_state", kBankStateVersion}, {"banks", banks}}.dump(1, ' ', false,
+                                                                                Json::error_handler_t::replace) +
+           "\n";
 }
 
 namespace {

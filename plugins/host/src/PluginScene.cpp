@@ -1,7 +1,9 @@
 // The "plugin" insert type of scene files (docs/scene-format.md, "Plug-in inserts"). [control].
 #include "segue/plugins/PluginScene.h"
 
+#include "segue/core/MessageText.h"
 #include "segue/core/Scene.h"
+#include "segue/core/scene/SceneJson.h"
 #include "segue/plugins/PluginNode.h"
 
 #include <nlohmann/json.hpp>
@@ -16,7 +18,7 @@ namespace segue::plugins {
 
 namespace {
 
-using Json = nlohmann::json;
+using Json = scene::Json; // ordered: parameters are checked in the order the file gives them
 
 const std::vector<std::string> kInsertKeys{"type",       "id",     "params",   "state",
                                            "state_text", "cc_map", "tempo_bpm"};
@@ -27,14 +29,9 @@ std::string number(double v) {
     return std::string(buffer, r.ptr);
 }
 
+// "string \"...\"" (cut on a character boundary), "integer 3", ...: the scene walker's wording.
 std::string describe(const Json& v) {
-    if (v.is_string()) return "string " + v.dump();
-    if (v.is_boolean()) return std::string("boolean ") + (v.get<bool>() ? "true" : "false");
-    if (v.is_number_integer()) return "integer " + v.dump();
-    if (v.is_number()) return "number " + number(v.get<double>());
-    if (v.is_null()) return "null";
-    if (v.is_array()) return "array of " + std::to_string(v.size());
-    return "object";
+    return scene::describeJson(v);
 }
 
 std::string escape(const std::string& token) {
@@ -45,10 +42,7 @@ std::string escape(const std::string& token) {
 }
 
 std::string joined(const std::vector<std::string>& names) {
-    std::string out;
-    for (const std::string& n : names)
-        out += (out.empty() ? "" : ", ") + n;
-    return out;
+    return scene::joinNames(names);
 }
 
 Error schema(const std::string& pointer, const std::string& message) {
@@ -109,7 +103,7 @@ Result<std::string> pluginIdOf(const Json& root, const std::string& where) {
     for (const PluginInfo& info : PluginRegistry::global().plugins())
         ids.push_back(info.id);
     return schema(where + "/id", "expected the id of an installed plug-in (one of " + joined(ids) +
-                                     "), found string \"" + id + "\"");
+                                     "), found string " + quotedText(id, 60));
 }
 
 Result<std::shared_ptr<Node>> createPluginNode(const SceneInsert& insert, const std::string& where) {

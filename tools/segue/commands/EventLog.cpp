@@ -78,7 +78,7 @@ const char* partName(music::BankPart part) {
 
 // The object's members without its braces, to follow "frame" and "time_s" on the line.
 std::string members(const nlohmann::ordered_json& object) {
-    const std::string text = object.dump();
+    const std::string text = object.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
     return text.size() > 2 ? text.substr(1, text.size() - 2) : std::string();
 }
 

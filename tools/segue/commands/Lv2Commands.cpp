@@ -7,6 +7,7 @@
 #include "CliSupport.h"
 #include "Commands.h"
 
+#include "segue/core/MessageText.h"
 #include "segue/plugins/Lv2Host.h"
 #include "segue/plugins/Validator.h"
 
@@ -34,8 +35,7 @@ struct ReportArgs {
 std::string cell(std::string text) {
     for (char& c : text)
         if (c == '|' || c == '\n' || c == '\r') c = c == '|' ? '/' : ' ';
-    if (text.size() > 220) text = text.substr(0, 217) + "...";
-    return text;
+    return shortenText(text, 220);
 }
 
 std::string bundleOf(const plugins::lv2::Lv2PluginInfo& info) {

@@ -6,6 +6,7 @@
 #include "CliSupport.h"
 #include "Commands.h"
 
+#include "segue/core/MessageText.h"
 #include "segue/core/Scene.h"
 #include "segue/music/MusicScene.h"
 #include "segue/music/RepetitionReport.h"
@@ -64,7 +65,7 @@ int runReport(const ReportArgs& args) {
         for (const auto& it : c.items) {
             char mean[64];
             std::snprintf(mean, sizeof mean, "%.2f / %.0f s", it.meanGapPlays, it.meanGapSeconds);
-            std::printf("  %-18s %8lld %6.1f%% %6.1f%% %18s %18s\n", it.id.c_str(), (long long)it.plays,
+            std::printf("  %s %8lld %6.1f%% %6.1f%% %18s %18s\n", padColumns(it.id, 18).c_str(), (long long)it.plays,
                         100 * it.share, 100 * it.targetShare,
                         gapText(it.minGapPlays, it.minGapSeconds).c_str(), it.plays > 1 ? mean : "-");
         }

@@ -7,6 +7,7 @@
 #include "CliSupport.h"
 #include "Commands.h"
 
+#include "segue/core/MessageText.h"
 #include "segue/plugins/Lv2Host.h"
 #include "segue/plugins/PluginHost.h"
 #include "segue/plugins/PluginScene.h"
@@ -41,9 +42,10 @@ constexpr size_t kIdColumnMax = 36;  // the plug-in table's first column
 
 std::string fitUri(const std::string& uri, bool wide, size_t columns = kUriColumnMax) {
     if (wide || uri.size() <= columns) return uri;
+    // Cut in bytes (the column is ASCII in practice), but never inside a character: an IRI may carry any.
     const size_t keepEnd = columns / 2;
     const size_t keepStart = columns - keepEnd - 3;
-    return uri.substr(0, keepStart) + "..." + uri.substr(uri.size() - keepEnd);
+    return uri.substr(0, utf8PrefixBytes(uri, keepStart)) + "..." + uri.substr(utf8SuffixStart(uri, keepEnd));
 }
 
 // Where a plug-in comes from: its library's file name (the whole path with --wide).
@@ -64,10 +66,10 @@ nlohmann::json listLv2(bool details, bool wide) {
                 "uri");
     for (const lv2::Lv2PluginInfo& p : infos) {
         const std::string audio = std::to_string(p.ports.audioIn) + "/" + std::to_string(p.ports.audioOut);
-        std::printf("%-11s %-7s %-5s %-6zu %-8s %-24.24s %s\n",
+        std::printf("%-11s %-7s %-5s %-6zu %-8s %s %s\n",
                     p.generator ? "generator" : lv2::toString(p.kind), audio.c_str(),
                     p.ports.midiIn ? "in" : "-", p.params.size(), p.latencyPort >= 0 ? "reported" : "-",
-                    p.name.c_str(), fitUri(p.id, wide).c_str());
+                    fitColumns(p.name, 24).c_str(), fitUri(p.id, wide).c_str());
         if (!p.supported) std::printf("%12sunsupported: %s\n", "", p.unsupportedReason.c_str());
         nlohmann::json params = nlohmann::json::array();
         for (const lv2::Lv2Param& q : p.params) {
@@ -119,14 +121,15 @@ int runList(const ListArgs& args) {
     const auto& list = registry.plugins();
     const int idWidth = int(kIdColumnMax);
     std::printf("%-*s %-12s %-8s %-20s %s\n", idWidth, "id", "kind", "version", "name", "from");
+    // Columns counted in terminal columns, not bytes: names and ids may be in any script.
     for (const plugins::PluginInfo& p : list)
-        std::printf("%-*s %-12s %-8s %-20.20s %s\n", idWidth, fitUri(p.id, args.wide, kIdColumnMax).c_str(),
-                    plugins::toString(p.kind), p.version.c_str(), p.name.c_str(),
+        std::printf("%s %-12s %-8s %s %s\n", padColumns(fitUri(p.id, args.wide, kIdColumnMax), idWidth).c_str(),
+                    plugins::toString(p.kind), p.version.c_str(), fitColumns(p.name, 20).c_str(),
                     fromText(p.path, args.wide).c_str());
     for (const plugins::PluginInfo& p : registry.shadowed())
-        std::printf("%-*s %-12s %-8s %-20.20s %s (shadowed)\n", idWidth,
-                    fitUri(p.id, args.wide, kIdColumnMax).c_str(), plugins::toString(p.kind),
-                    p.version.c_str(), p.name.c_str(), fromText(p.path, args.wide).c_str());
+        std::printf("%s %-12s %-8s %s %s (shadowed)\n",
+                    padColumns(fitUri(p.id, args.wide, kIdColumnMax), idWidth).c_str(), plugins::toString(p.kind),
+                    p.version.c_str(), fitColumns(p.name, 20).c_str(), fromText(p.path, args.wide).c_str());
     for (const plugins::ScanProblem& problem : registry.problems())
         std::fprintf(stderr, "segue plugin list: %s\n", problem.message.c_str());
     std::printf("search path:");
@@ -176,7 +179,7 @@ int runValidate(const ValidateArgs& args) {
     int failed = 0;
     for (const plugins::TestResult& r : report->results) {
         failed += r.passed ? 0 : 1;
-        std::printf("%-4s %-22s %-12s %7.2f s  %s\n", r.passed ? "pass" : "FAIL", r.plugin.c_str(),
+        std::printf("%-4s %s %-12s %7.2f s  %s\n", r.passed ? "pass" : "FAIL", padColumns(r.plugin, 22).c_str(),
                     r.test.c_str(), r.seconds, r.reason.c_str());
     }
     std::printf("%d of %zu tests passed\n", int(report->results.size()) - failed, report->results.size());

@@ -76,6 +76,9 @@ private:
     bool m_ok = true;
 };
 
-inline Error makeError(ErrorCode code, std::string message) { return Error{code, std::move(message)}; }
+// [any] An Error whose message is printable whatever the file names and values quoted in it: bytes that
+// are not UTF-8 are escaped as \xNN (printableText, segue/core/MessageText.h), so the message can be shown
+// and written as a JSON string without failing.
+Error makeError(ErrorCode code, std::string message);
 
 } // namespace segue
