@@ -24,6 +24,7 @@ struct Fixture {
 
 Fixture& fixture() {
     static Fixture f = [] {
+        segue::music::registerBankSceneExtension(); // "banks" is a known section (taken out below)
         Fixture fx;
         auto scene = segue::loadSceneFile(SEGUE_SOURCE_DIR "/content/slots.json");
         if (!scene) std::abort();

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -34,7 +35,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     scene.sections["music"] = std::string(reinterpret_cast<const char*>(data), size);
     auto score = segue::music::parseScore(scene);
     if (!score) {
-        if (score.error().message.find("/fuzz/music.json") == std::string::npos) __builtin_trap();
+        if (score.error().message.find("/fuzz/music.json") == std::string::npos) {
+            std::fprintf(stderr, "message without the file: %s\n", score.error().message.c_str());
+            __builtin_trap();
+        }
         return 0;
     }
     const int rate = score->sampleRate;
@@ -51,19 +55,29 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     auto engine = segue::music::MusicEngine::create(
         shared, segue::music::MusicEngineConfig{.sampleRate = rate, .seed = 1}, sounds, buses, output);
     if (!engine) {
-        if (engine.error().message.empty()) __builtin_trap();
+        if (engine.error().message.empty()) __builtin_trap(); // a refusal says why
         return 0;
     }
     segue::music::MusicEngine& music = **engine;
     int64_t last = 0;
     for (int second = 1; second <= 8; ++second) {
-        if (second == 2 && !shared->cues.empty() && !shared->cues[0].categories.empty())
-            music.setCategory(shared->cues.back().categories.front(), -1);
+        if (second == 2 && !shared->categories.empty())
+            music.setCategory(shared->categories.back().first, -1);
         if (second == 3) music.setIntensity(1.0, rate, -1);
         if (second == 4 && !shared->stingers.empty()) music.triggerStinger(shared->stingers.front().id, -1);
         music.advance(int64_t(rate) * second);
         for (const auto& e : music.takeEvents()) {
-            if (e.frame < last) __builtin_trap();
+            const bool scheduled = e.type == segue::music::MusicEventType::TransitionScheduled ||
+                                   e.type == segue::music::MusicEventType::StingerScheduled;
+            if (scheduled) { // said when decided, for the frame it will happen at
+                if (e.frame < e.requestFrame) __builtin_trap();
+                continue;
+            }
+            if (e.frame < last) {
+                std::fprintf(stderr, "event %d at frame %lld after frame %lld\n", int(e.type), (long long)e.frame,
+                             (long long)last);
+                __builtin_trap();
+            }
             last = e.frame;
         }
     }
