@@ -78,11 +78,6 @@ segue_add_golden_test(NAME demo SCENE ${PROJECT_SOURCE_DIR}/content/demo.json
   GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/demo.flac ARGS --seconds 4 --sample-rate 24000
   BLOCK_SIZES 37)
 
-# Names and paths in any script: the bundled scene in tests/fixtures/scènes du monde 世界 🎵/ rendered, its
-# summary, JSON, log and messages checked for every name (label "cli").
-add_test(NAME cli.names-in-any-script COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/names_in_any_script_test.py
-  $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-names-scratch ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli.names-in-any-script PROPERTIES LABELS "cli")
 # The command line: exit statuses and messages for good and bad input.
 add_test(NAME cli.bad-input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:segue>
   ${CMAKE_CURRENT_BINARY_DIR}/cli-scratch ${PROJECT_SOURCE_DIR})
@@ -153,6 +148,13 @@ endforeach()
 # Test plug-ins that misbehave on purpose, for tests/plugins (MODULE libraries built against the SDK only).
 add_subdirectory(fixtures/plugins)
 
+# Names and paths in any script: the bundled scene in tests/fixtures/scènes du monde 世界 🎵/ rendered, its
+# summary, JSON, log and messages checked for every name; a test plug-in in a folder named in any script
+# (label "cli").
+add_test(NAME cli.names-in-any-script COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/names_in_any_script_test.py
+  $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-names-scratch ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/fixtures/plugins)
+set_tests_properties(cli.names-in-any-script PROPERTIES LABELS "cli")
 # `segue plugin validate` exit statuses for a good built-in and for the test plug-ins.
 add_test(NAME cli.plugin-validate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plugin_validate_test.sh $<TARGET_FILE:segue>
   ${PROJECT_BINARY_DIR}/lib/segue/plugins ${CMAKE_CURRENT_BINARY_DIR}/fixtures/plugins)

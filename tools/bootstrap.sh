@@ -20,6 +20,7 @@ packages=(
   libpng-dev libfreetype-dev fonts-dejavu-core libkissfft-dev  # segue compare --diff-png: PNG, labels, FFT
   libmp3lame-dev                 # pkg-config --static segue: libsndfile's sndfile.pc lists -lmp3lame
   libopenal-dev   # optional: OpenAL Soft as the reference point of `segue bench mixer`
+  clang libclang-rt-14-dev  # tools/ci/fuzz.sh: libFuzzer (-fsanitize=fuzzer) with ASan and UBSan
 )
 
 missing=()

@@ -5,7 +5,9 @@ Cyrillic, Japanese, Chinese, Hebrew, Arabic, French and emoji. `segue render` re
 folder of the same kind; the text summary, the JSON summary, the event log, `segue info` and the messages of
 a broken copy must show every name exactly as written (no cut character, no escape, no U+FFFD).
 
-    names_in_any_script_test.py <segue> <scratch dir> <source dir>
+A test plug-in copied into a folder and a file named in any script is listed with its path exact.
+
+    names_in_any_script_test.py <segue> <scratch dir> <source dir> <test plug-in folder>
 """
 import json
 import os
@@ -13,7 +15,7 @@ import shutil
 import subprocess
 import sys
 
-segue, scratch, src = sys.argv[1], sys.argv[2], sys.argv[3]
+segue, scratch, src, test_plugins = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
 shutil.rmtree(scratch, ignore_errors=True)
 out_dir = os.path.join(scratch, "sortie 出力 é")
 os.makedirs(out_dir)
@@ -29,8 +31,9 @@ def check(name, condition, detail=""):
         failures.append(f"FAIL: {name}\n  {detail}")
 
 
-def run(*args, cwd=None):
-    return subprocess.run([segue, *args], capture_output=True, cwd=cwd, encoding="utf-8", errors="strict")
+def run(*args, cwd=None, env=None):
+    return subprocess.run([segue, *args], capture_output=True, cwd=cwd, env=env, encoding="utf-8",
+                          errors="strict")
 
 
 wav = os.path.join(out_dir, "rendu 🎵.wav")
@@ -89,6 +92,22 @@ check("broken: exit 3", p.returncode == 3, p.stderr)
 expected = (f"segue render: scene-schema: {broken_path}: /events/1/bus: expected the id of a bus in /buses or "
             "\"master\", found string \"効果\" (did you mean '効果音'?)\n")
 check("broken: the exact message", p.stderr == expected, repr(p.stderr))
+
+# A plug-in in a folder and a file named in any script: `segue plugin list` shows the path exactly.
+plugin_dir = os.path.join(scratch, "greffons é 插件 🎛")
+os.makedirs(plugin_dir)
+plugin = os.path.join(plugin_dir, "sonde é.so")
+shutil.copy(os.path.join(test_plugins, "segue-test-probe.so"), plugin)
+env = dict(os.environ, SEGUE_PLUGIN_PATH=plugin_dir)
+p = run("plugin", "list", "--json", "-", env=env)
+check("plugin list: exit 0", p.returncode == 0, p.stderr)
+probe = [x for x in json.loads(p.stdout) if x["id"] == "org.segue.test.probe"] if p.returncode == 0 else []
+check("plugin list: JSON path", [x["path"] for x in probe] == [plugin], probe)
+p = run("plugin", "list", "--wide", env=env)
+check("plugin list: the search path names the folder", f"search path: {plugin_dir} " in p.stdout, p.stdout[-400:])
+check("plugin list --wide: the table names the file",
+      any(line.startswith("org.segue.test.probe ") and line.endswith(" " + plugin) for line in p.stdout.splitlines()),
+      p.stdout[:600])
 
 for f in failures:
     print(f)

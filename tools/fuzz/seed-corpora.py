@@ -384,6 +384,51 @@ def seed_capi():
                                               1, 0, 1, 6, 1, 200]))
 
 
+# ---- libFuzzer dictionaries (tests/fuzz/dict/<target>.dict) -------------------------------------------
+
+# The sources whose string literals are a target's keys and enum values.
+DICT_SOURCES = {
+    "scene": ["core/src/scene/*.cpp", "core/src/nodes/*.cpp"],
+    "scene-banks": ["music/src/banks/BankScene.cpp"],
+    "scene-music": ["music/src/ScoreParser.cpp", "music/src/midi/MidiSceneClip.cpp"],
+    "script": ["music/src/EventScript.cpp", "music/src/ScoreParser.cpp"],
+    "bank-state": ["music/src/banks/BankState.cpp"],
+}
+JSON_TOKENS = ['"{"', '"}"', '"["', '"]"', '":"', '","', '"\\""', '"null"', '"true"', '"false"', '"-1"', '"0"',
+               '"1e308"', '"-1e308"', '"1e400"', '"4294967296"', '"9223372036854775808"', '"0.5"', '"\\\\u0000"',
+               '"\\\\ud800"', '"\\xc3\\xa9"', '"\\xe9"', '"\\xe6\\xbc\\xa2"', '"\\xf0\\x9f\\x8e\\xb5"']
+BINARY_TOKENS = {
+    "audio": ['"RIFF"', '"WAVE"', '"fmt "', '"data"', '"FORM"', '"AIFF"', '"AIFC"', '"COMM"', '"SSND"', '"fLaC"',
+              '"OggS"', '"\\x01vorbis"', '"\\xfe\\xff"', '"LIST"', '"fact"', '"PEAK"', '"cue "'],
+    "acid": ['"RIFF"', '"WAVE"', '"fmt "', '"data"', '"acid"', '"smpl"', '"FORM"', '"AIFF"', '"COMM"', '"SSND"',
+             '"basc"', '"\\x00\\x80"', '"\\x00\\x00\\xf0B"', '"\\x00\\x00\\xc0\\x7f"'],
+    "midi": ['"MThd"', '"MTrk"', '"\\xff/\\x00"', '"\\xffQ\\x03"', '"\\xffX\\x04"', '"\\xffY\\x02"',
+             '"\\xff\\x03"', '"\\xff\\x7f"', '"\\xf0"', '"\\xf7"', '"\\x90"', '"\\x80"', '"\\xb0"',
+             '"\\xc0"', '"\\xe0"', '"\\xd0"', '"\\xa0"', '"\\x8f\\xff\\xff\\x7f"', '"\\x00\\x06"'],
+    "plugin-state": ['"SGST"', '"\\x01\\x00\\x00\\x00"', '"\\x00\\x00\\xf8\\x7f"'] +
+                    [f'"{p}"' for p in BUILTINS],
+    "capi": ['"\\x01\\x00"', '"\\x01\\x06"', '"\\x01\\x07"', '"\\x01\\x0c"', '"\\x01\\x0f"',
+             '"\\xff\\xff\\xff\\xff"', '"\\x00\\x00\\x00\\x00"'],
+}
+
+
+def write_dicts():
+    folder = os.path.join(ROOT, "tests", "fuzz", "dict")
+    os.makedirs(folder, exist_ok=True)
+    for target in sorted(set(DICT_SOURCES) | set(BINARY_TOKENS)):
+        words = set()
+        for pattern in DICT_SOURCES.get(target, []):
+            for path in glob.glob(os.path.join(ROOT, pattern)):
+                for literal in re.findall(r'"([a-z][a-z0-9_]*(?:/[0-9]+)?)"', open(path, encoding="utf-8").read()):
+                    words.add('"\\"' + literal + '\\""')
+        tokens = sorted(words) + (JSON_TOKENS if target in DICT_SOURCES else []) + BINARY_TOKENS.get(target, [])
+        with open(os.path.join(folder, target + ".dict"), "w", encoding="utf-8") as f:
+            f.write(f"# libFuzzer dictionary of the {target} target, written by tools/fuzz/seed-corpora.py\n")
+            for n, token in enumerate(tokens):
+                f.write(f"t{n}={token}\n")
+        print(f"{target + '.dict':18} {len(tokens)} tokens")
+
+
 def main():
     if "--clean" in sys.argv:
         for p in glob.glob(os.path.join(CORPUS, "*", "seed-*")):
@@ -397,6 +442,7 @@ def main():
     seed_audio()
     seed_plugin_state()
     seed_capi()
+    write_dicts()
     for target in sorted(written):
         print(f"{target:14} {written[target]} seeds")
 
