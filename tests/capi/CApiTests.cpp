@@ -340,3 +340,36 @@ TEST_CASE("capi: segue_last_error names files in any script and is always valid 
     CHECK(message.find(scratchPath("caf\\xE9.json")) != std::string::npos);
     CHECK(message.find('\xE9') == std::string::npos);
 }
+
+// Found by the capi fuzz target (docs/reliability.md, "Findings"): a stop that reaches the audio thread
+// before the voice's start is lost. The pending heap orders by frame, and a stop at -1 ("the next block")
+// sorts before a start stamped at any frame >= 0: a start in the past (applied late) or at a later frame.
+// Hidden ([.]) until the engine's owner fixes it: `segue_capi_tests "[known-defect]"` shows it failing.
+TEST_CASE("capi: a stop sent before the voice's start has applied still stops it", "[.][capi][known-defect]") {
+    CEngine e(48000, 256);
+    segue_scene scene{};
+    REQUIRE(segue_scene_load(e.engine, (kSource + "/content/slots.json").c_str(), &scene) == SEGUE_OK);
+    segue_sound loop{};
+    REQUIRE(segue_sound_find(e.engine, scene, "spin-loop", &loop) == SEGUE_OK);
+    std::vector<float> out(256 * 2);
+    for (int i = 0; i < 4; ++i)
+        REQUIRE(segue_engine_render(e.engine, out.data(), 256) == SEGUE_OK);
+    for (const int64_t start : {int64_t(0), int64_t(2048)}) { // in the past (1024 rendered), in the future
+        INFO("start_frame " << start);
+        segue_play_params params = segue_play_params_default();
+        params.loop = 1;
+        params.start_frame = start;
+        segue_voice voice{};
+        REQUIRE(segue_voice_play(e.engine, loop, &params, &voice) == SEGUE_OK);
+        REQUIRE(segue_voice_stop(e.engine, voice, 0, -1) == SEGUE_OK);
+        for (int i = 0; i < 16; ++i)
+            REQUIRE(segue_engine_render(e.engine, out.data(), 256) == SEGUE_OK);
+        segue_event events[64];
+        int32_t count = 0;
+        while (segue_engine_read_events(e.engine, events, 64, &count) == SEGUE_OK && count == 64) {
+        }
+        int32_t playing = -1;
+        REQUIRE(segue_voice_playing(e.engine, voice, &playing) == SEGUE_OK);
+        CHECK(playing == 0);
+    }
+}

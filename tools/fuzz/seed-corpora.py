@@ -429,6 +429,19 @@ def write_dicts():
         print(f"{target + '.dict':18} {len(tokens)} tokens")
 
 
+# ---- a hostile plug-in's answers (FuzzPluginHost) ------------------------------------------------------
+
+def seed_plugin_host():
+    rng = random.Random(6)
+    for n in range(20):
+        put("plugin-host", f"random-{n:02d}.bin", bytes(rng.randrange(256) for _ in range(rng.choice((24, 80, 300)))))
+    # One plug-in, well formed: id a, name, kind effect, features, no failures, every extension, 2 params.
+    good = [1] + [0, 5, 0, 0, 2, 2, 2] * 3 + [1, 1, 1] + [0, 0] + [0, 0, 0, 0, 2, 1, 0] + [2] + \
+           [0, 4, 2, 0, 2, 3, 1, 2, 0] * 2 + [1, 0, 1, 0, 1, 1, 1, 1, 1, 1, 1, 1]
+    put("plugin-host", "one-good-plugin.bin", bytes(good))
+    put("plugin-host", "three-plugins-hostile.bin", bytes([3, 2, 9, 9, 9, 9, 9, 9] * 4 + [255] * 40))
+
+
 def main():
     if "--clean" in sys.argv:
         for p in glob.glob(os.path.join(CORPUS, "*", "seed-*")):
@@ -442,6 +455,7 @@ def main():
     seed_audio()
     seed_plugin_state()
     seed_capi()
+    seed_plugin_host()
     write_dicts()
     for target in sorted(written):
         print(f"{target:14} {written[target]} seeds")

@@ -56,7 +56,8 @@ Result<double> paramValue(const PluginInstance& instance, const ParamDesc& p, co
         number(p.minValue) + " to " + number(p.maxValue) + (p.unit.empty() ? "" : " (" + p.unit + ")");
     if (v.is_string() && p.isEnum()) {
         std::vector<std::string> names;
-        for (double x = p.minValue; x <= p.maxValue; x += 1.0) {
+        // At most 1,024 names: a hostile range (-1e300 .. 1e300, where x + 1 == x) would never end.
+        for (double x = p.minValue; x <= p.maxValue && names.size() < 1024; x += 1.0) {
             const std::string name = instance.valueToText(p.id, x);
             if (name == v.get<std::string>()) return x;
             names.push_back(name);
