@@ -64,3 +64,16 @@ TEST_CASE("plug-in messages: rejected state names the plug-in", "[plugins][messa
     CHECK(isValidUtf8(message));
     CHECK(message.find("/state_text: plug-in 'org.segue.filter' rejected the state (") != std::string::npos);
 }
+
+TEST_CASE("plug-in messages: an enum whose range has no end is named in at most 1,024 values",
+          "[plugins][messages]") {
+    // org.segue.test.hostile-enum: "mode" from -1e300 to 1e300, every value named "v". Listing the names
+    // used to loop forever (x + 1 == x at 1e300).
+    const std::string message =
+        applyError(R"({"type": "plugin", "id": "org.segue.test.hostile-enum", "params": {"mode": "nope"}})");
+    std::string names = "v";
+    for (int i = 1; i < 1024; ++i)
+        names += ", v";
+    CHECK(message == "scènes/plug-in.json: /buses/0/inserts/0/params/mode: expected one of " + names +
+                         " for 'mode', found string \"nope\"");
+}
