@@ -50,7 +50,11 @@ foreach(name ${SEGUE_BUILTIN_PLUGINS})
   target_compile_definitions(segue_plugin_${name} PRIVATE SEGUE_BUILTIN_FACTORY=${name}Factory)
   target_link_libraries(segue_plugin_${name} PRIVATE segue::plugin_sdk)
   target_link_options(segue_plugin_${name} PRIVATE LINKER:--exclude-libs,ALL LINKER:--no-undefined)
-  add_dependencies(segue_plugins segue_plugin_${name})
+  # The fuzz build (clang, ASan in the executables only) links no module: its targets use the built-ins
+  # linked into segue::plugins, and a module with --no-undefined cannot see clang's ASan runtime.
+  if(NOT SEGUE_FUZZ)
+    add_dependencies(segue_plugins segue_plugin_${name})
+  endif()
 endforeach()
 # The sampler decodes its zones' files with segue::decodeAudioFile.
 target_link_libraries(segue_plugin_sampler PRIVATE segue::core nlohmann_json::nlohmann_json)

@@ -21,5 +21,7 @@ set_target_properties(segue_plugin_lv2 PROPERTIES PREFIX "" OUTPUT_NAME "segue-l
 target_include_directories(segue_plugin_lv2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lv2/src)
 target_link_libraries(segue_plugin_lv2 PRIVATE segue_lv2 PkgConfig::LILV)
 target_link_options(segue_plugin_lv2 PRIVATE LINKER:--exclude-libs,ALL LINKER:--no-undefined)
-add_dependencies(segue_plugins segue_plugin_lv2)
+if(NOT SEGUE_FUZZ) # the fuzz build links no module (plugins/CMakeLists.txt)
+  add_dependencies(segue_plugins segue_plugin_lv2)
+endif()
 install(TARGETS segue_plugin_lv2 LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/segue/plugins COMPONENT plugins)
