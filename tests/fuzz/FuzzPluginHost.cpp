@@ -24,12 +24,12 @@
 
 namespace {
 
-#define check(condition)                                                                                  \
-    do {                                                                                                  \
-        if (!(condition)) {                                                                               \
-            std::fprintf(stderr, "%s:%d: %s\n", __FILE__, __LINE__, #condition);                          \
-            __builtin_trap();                                                                             \
-        }                                                                                                 \
+#define check(condition)                                                                                     \
+    do {                                                                                                     \
+        if (!(condition)) {                                                                                  \
+            std::fprintf(stderr, "%s:%d: %s\n", __FILE__, __LINE__, #condition);                             \
+            __builtin_trap();                                                                                \
+        }                                                                                                    \
     } while (0)
 
 // The input, read as a stream of small values (0 past its end).
@@ -55,8 +55,18 @@ struct Bytes {
     }
 };
 
-const char* const kTexts[] = {"org.segue.fuzz.a", "org.segue.fuzz.b", "", "nodot", "a..b", "Fuzz 🎛 é",
-                              "音量", "שלום", "caf\xE9", "\xFF\xFE\xC3", "org.segue.fuzz.a", nullptr};
+const char* const kTexts[] = {"org.segue.fuzz.a",
+                              "org.segue.fuzz.b",
+                              "",
+                              "nodot",
+                              "a..b",
+                              "Fuzz 🎛 é",
+                              "音量",
+                              "שלום",
+                              "caf\xE9",
+                              "\xFF\xFE\xC3",
+                              "org.segue.fuzz.a",
+                              nullptr};
 constexpr size_t kTextCount = sizeof kTexts / sizeof kTexts[0];
 
 // What the plug-in answers, decided from the input before the host asks.
@@ -94,7 +104,8 @@ void readScript(Bytes& in) {
         d.vendor = kTexts[in.u8() % kTextCount];
         d.version = kTexts[in.u8() % kTextCount];
         d.description = kTexts[in.u8() % kTextCount];
-        d.kind = segue_plugin_kind(in.u8() % 5);
+        const int kind = in.u8() % 5; // 0 and 4 are not kinds: stored as a C plug-in would store them
+        std::memcpy(&d.kind, &kind, sizeof kind);
         const uint8_t f = in.u8() % 3;
         d.features = f == 0 ? nullptr : f == 1 ? kFeaturesNone : kFeaturesAny;
     }
@@ -111,7 +122,8 @@ void readScript(Bytes& in) {
     s.withLatency = !(ext & 4);
     s.withTail = !(ext & 8);
     s.withMappings = !(ext & 16);
-    s.ports = segue_audio_ports_info{in.u32() % 3 == 0 ? in.u32() : in.u8() % 10u, in.u8() % 10u, in.u8() % 2u};
+    s.ports =
+        segue_audio_ports_info{in.u32() % 3 == 0 ? in.u32() : in.u8() % 10u, in.u8() % 10u, in.u8() % 2u};
     s.portsFail = in.u8() % 8 == 0;
     const uint8_t count = in.u8() % 12;
     for (uint8_t i = 0; i < count; ++i) {
@@ -175,8 +187,8 @@ void paramsFlush(const segue_plugin*, const segue_input_events* in, const segue_
     for (uint32_t i = 0; in && in->size && i < in->size(in); ++i)
         (void)in->get(in, i);
 }
-const segue_plugin_params kParams{&paramsCount, &paramsInfo, &paramsValue, &paramsToText, &paramsFromText,
-                                  &paramsFlush};
+const segue_plugin_params kParams{&paramsCount,  &paramsInfo,     &paramsValue,
+                                  &paramsToText, &paramsFromText, &paramsFlush};
 
 bool portsGet(const segue_plugin*, segue_audio_ports_info* info) {
     *info = g_script.ports;
@@ -238,8 +250,14 @@ const segue_plugin* factoryCreate(const segue_plugin_factory*, const segue_host*
     const segue_plugin_descriptor* desc = &g_script.descriptors[0];
     for (const auto& d : g_script.descriptors)
         if (d.id && std::strcmp(d.id, id) == 0) desc = &d;
-    return new segue_plugin{desc,           nullptr,           &pluginInit,    &pluginDestroy,
-                            &pluginActivate, &pluginDeactivate, &pluginReset,  g_script.missingProcess ? nullptr : &pluginProcess,
+    return new segue_plugin{desc,
+                            nullptr,
+                            &pluginInit,
+                            &pluginDestroy,
+                            &pluginActivate,
+                            &pluginDeactivate,
+                            &pluginReset,
+                            g_script.missingProcess ? nullptr : &pluginProcess,
                             &pluginExtension};
 }
 const segue_plugin_factory kFactory{&factoryCount, &factoryDescriptor, &factoryCreate};

@@ -35,6 +35,6 @@ for t in $fuzz_targets; do
   "$build/tests/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$build/artifacts/$name-" "${dict[@]}" "$scratch" "tests/fuzz/corpus/$name" \
     > "$build/fuzz-$name.log" 2>&1 || { tail -60 "$build/fuzz-$name.log"; exit 1; }
-  grep -E '^#[0-9]+ *DONE' "$build/fuzz-$name.log" || true
+  grep -E '^#[0-9]+[[:space:]]+DONE' "$build/fuzz-$name.log" || true
 done
 echo "fuzz: all passed"

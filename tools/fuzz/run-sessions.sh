@@ -33,7 +33,7 @@ for name in "${targets[@]}"; do
   "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$build/artifacts/$name-" "${dict[@]}" "$scratch" "tests/fuzz/corpus/$name" \
     > "$build/session-$name.log" 2>&1 || status=$?
-  grep -E '^#[0-9]+ *(INITED|DONE)|^stat::number_of_executed_units|^stat::peak_rss' "$build/session-$name.log" || true
+  grep -E '^#[0-9]+[[:space:]]+(INITED|DONE)|^stat::number_of_executed_units|^stat::peak_rss' "$build/session-$name.log" || true
   if [[ $status -ne 0 ]]; then
     echo "$name: exit $status (finding: see $build/session-$name.log and $build/artifacts/)"
     continue

@@ -55,17 +55,22 @@ void Engine::Impl::freezeVoice(int slot, int64_t frame) noexcept {
     VoiceSlot& v = voices[size_t(slot)];
     v.frozen = true;
     v.frozenFrame = frame;
+    // `frames` after `frame`, saturated: a fade or ramp may be as long as INT64_MAX frames (found by the capi
+    // fuzz target: frame + INT64_MAX overflowed).
+    const auto after = [frame](int64_t frames) {
+        return frames > INT64_MAX - frame ? INT64_MAX : frame + frames;
+    };
     int64_t end = -1;
-    if (v.loop == LoopMode::Once) end = frame + framesBefore(v.position, v.step, v.sound->frames);
+    if (v.loop == LoopMode::Once) end = after(framesBefore(v.position, v.step, v.sound->frames));
     if (v.state == VoiceState::Stopping) {
-        const int64_t fadeEnd = frame + (v.fadeOutFrames - v.fadeOutPosition);
+        const int64_t fadeEnd = after(v.fadeOutFrames - v.fadeOutPosition);
         end = end < 0 ? fadeEnd : std::min(end, fadeEnd);
     }
     v.frozenEndFrame = end;
     int64_t deadline = end < 0 ? INT64_MAX : end;
     if (v.fadeInPosition < v.fadeInFrames)
-        deadline = std::min(deadline, frame + v.fadeInFrames - v.fadeInPosition);
-    if (v.gainLinear.moving()) deadline = std::min(deadline, frame + v.gainLinear.remaining());
+        deadline = std::min(deadline, after(v.fadeInFrames - v.fadeInPosition));
+    if (v.gainLinear.moving()) deadline = std::min(deadline, after(v.gainLinear.remaining()));
     v.frozenDeadline = deadline;
     nextFrozenDeadline = std::min(nextFrozenDeadline, deadline);
     removeActive(slot); // a hole, closed by the caller's compactActive()

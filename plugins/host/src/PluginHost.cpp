@@ -104,9 +104,14 @@ std::vector<PluginInfo> PluginLibrary::describe() const {
         info.vendor = d->vendor ? d->vendor : "";
         info.version = d->version ? d->version : "";
         info.description = d->description ? d->description : "";
-        info.kind = d->kind == SEGUE_PLUGIN_INSTRUMENT    ? PluginKind::Instrument
-                    : d->kind == SEGUE_PLUGIN_TRANSFORMER ? PluginKind::Transformer
-                                                          : PluginKind::Effect;
+        // Read as the integer it is: a plug-in (C) may store any value, and loading a C++ enum outside its
+        // range is undefined (found by the plugin-host fuzz target). Unknown kinds are effects.
+        static_assert(sizeof(segue_plugin_kind) == sizeof(int));
+        int kind = 0;
+        std::memcpy(&kind, &d->kind, sizeof kind);
+        info.kind = kind == SEGUE_PLUGIN_INSTRUMENT    ? PluginKind::Instrument
+                    : kind == SEGUE_PLUGIN_TRANSFORMER ? PluginKind::Transformer
+                                                       : PluginKind::Effect;
         for (const char* const* f = d->features; f && *f; ++f)
             info.features.emplace_back(*f);
         info.path = m_path;

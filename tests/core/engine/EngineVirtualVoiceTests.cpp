@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 using namespace segue;
 using namespace segue::test;
@@ -86,4 +87,27 @@ TEST_CASE("Virtual voices keep the render block-size independent", "[engine][vir
         const auto out = render(block);
         REQUIRE(std::memcmp(out.data(), reference.data(), out.size() * sizeof(float)) == 0);
     }
+}
+
+TEST_CASE("A virtual voice with fades and ramps of INT64_MAX frames freezes without overflow",
+          "[engine][virtual]") {
+    // Found by the capi fuzz target under UBSan: freezing a voice computed frame + INT64_MAX (its
+    // deadline), a signed overflow. The sanitize preset runs this test with -fno-sanitize-recover.
+    auto engine = makeEngine({.sampleRate = 48000, .blockFrames = 256, .outputChannels = 1,
+                              .virtualThresholdDb = -80.0});
+    const std::vector<float> ones(48000, 1.0f);
+    const SoundHandle sound = loadSamples(*engine, ones, 1, 48000);
+    auto quiet = engine->createBus({.name = "quiet"});
+    REQUIRE(quiet.ok());
+    REQUIRE(engine->setBusGain(*quiet, -120.0, 0, 0));
+    const int64_t kForever = std::numeric_limits<int64_t>::max();
+    const VoiceHandle voice =
+        engine->play(sound, {.bus = *quiet, .loop = LoopMode::Loop, .startFrame = 0, .fadeIn = {.frames = kForever}});
+    auto out = renderFrames(*engine, 4096);
+    CHECK(engine->stats().virtualVoices == 1);
+    REQUIRE(engine->stop(voice, {.frames = kForever}));
+    out = renderFrames(*engine, 4096);
+    CHECK(engine->stats().virtualVoices == 1); // still fading out, for ever, virtually
+    for (float x : out)
+        REQUIRE(std::isfinite(x));
 }
