@@ -11,10 +11,10 @@ using namespace segue;
 
 namespace {
 
-const std::string kE = "\xC3\xA9";              // é (2 bytes)
-const std::string kKan = "\xE6\xBC\xA2";        // 漢 (3 bytes, 2 columns)
-const std::string kNote = "\xF0\x9F\x8E\xB5";   // 🎵 (4 bytes, 2 columns)
-const std::string kShin = "\xD7\xA9";           // ש (Hebrew, 2 bytes)
+const std::string kE = "\xC3\xA9";            // é (2 bytes)
+const std::string kKan = "\xE6\xBC\xA2";      // 漢 (3 bytes, 2 columns)
+const std::string kNote = "\xF0\x9F\x8E\xB5"; // 🎵 (4 bytes, 2 columns)
+const std::string kShin = "\xD7\xA9";         // ש (Hebrew, 2 bytes)
 
 } // namespace
 
@@ -23,12 +23,12 @@ TEST_CASE("message text: well-formed and ill-formed UTF-8 sequences", "[messages
     CHECK(utf8SequenceLength(kE, 0) == 2);
     CHECK(utf8SequenceLength(kKan, 0) == 3);
     CHECK(utf8SequenceLength(kNote, 0) == 4);
-    CHECK(utf8SequenceLength(kE, 1) == 0);                  // a continuation byte alone
-    CHECK(utf8SequenceLength("\xC0\x80", 0) == 0);          // overlong NUL
-    CHECK(utf8SequenceLength("\xE0\x80\x80", 0) == 0);      // overlong
-    CHECK(utf8SequenceLength("\xED\xA0\x80", 0) == 0);      // a UTF-16 surrogate
-    CHECK(utf8SequenceLength("\xF4\x90\x80\x80", 0) == 0);  // beyond U+10FFFF
-    CHECK(utf8SequenceLength("\xE6\xBC", 0) == 0);          // cut short
+    CHECK(utf8SequenceLength(kE, 1) == 0);                 // a continuation byte alone
+    CHECK(utf8SequenceLength("\xC0\x80", 0) == 0);         // overlong NUL
+    CHECK(utf8SequenceLength("\xE0\x80\x80", 0) == 0);     // overlong
+    CHECK(utf8SequenceLength("\xED\xA0\x80", 0) == 0);     // a UTF-16 surrogate
+    CHECK(utf8SequenceLength("\xF4\x90\x80\x80", 0) == 0); // beyond U+10FFFF
+    CHECK(utf8SequenceLength("\xE6\xBC", 0) == 0);         // cut short
     CHECK(utf8SequenceLength("\xFF", 0) == 0);
     CHECK(isValidUtf8("musique-" + kE + kKan + kNote + kShin));
     CHECK_FALSE(isValidUtf8("caf\xE9")); // Latin-1
@@ -40,7 +40,9 @@ TEST_CASE("message text: cuts never split a character", "[messages]") {
     CHECK(utf8PrefixBytes(text, 10) == 7);
     CHECK(utf8PrefixBytes(text, 6) == 4);
     CHECK(utf8PrefixBytes(text, 3) == 2);
-    CHECK(utf8PrefixBytes("a\xFF" "b", 2) == 2); // a stray byte counts one
+    CHECK(utf8PrefixBytes("a\xFF"
+                          "b",
+                          2) == 2); // a stray byte counts one
     CHECK(utf8SuffixStart(text, 4) == 7);
     CHECK(utf8SuffixStart(text, 6) == 7);
     CHECK(utf8SuffixStart(text, 7) == 4);

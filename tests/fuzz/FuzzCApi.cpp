@@ -45,12 +45,12 @@ struct Bytes {
 };
 
 // A broken invariant: said where, then trapped (libFuzzer and the replay keep the input).
-#define check(condition)                                                                                  \
-    do {                                                                                                  \
-        if (!(condition)) {                                                                               \
-            std::fprintf(stderr, "%s:%d: %s\n", __FILE__, __LINE__, #condition);                          \
-            __builtin_trap();                                                                             \
-        }                                                                                                 \
+#define check(condition)                                                                                     \
+    do {                                                                                                     \
+        if (!(condition)) {                                                                                  \
+            std::fprintf(stderr, "%s:%d: %s\n", __FILE__, __LINE__, #condition);                             \
+            __builtin_trap();                                                                                \
+        }                                                                                                    \
     } while (0)
 
 // The contract of every call that returns a segue_result.
@@ -97,8 +97,8 @@ Fixture& fixture() {
 }
 
 double number(Bytes& in) {
-    static const double kValues[] = {0.0,  -0.0, 1.0,  -1.0,   0.5,     24.0,   24.0001, -300.0,
-                                     -301, 1e9,  -1e9, 1e-320, 1e308,   -1e308, 12.0,    -6.0};
+    static const double kValues[] = {0.0,  -0.0, 1.0,  -1.0,   0.5,   24.0,   24.0001, -300.0,
+                                     -301, 1e9,  -1e9, 1e-320, 1e308, -1e308, 12.0,    -6.0};
     const uint8_t pick = in.u8();
     if (pick < 16) return kValues[pick];
     if (pick == 16) return std::numeric_limits<double>::quiet_NaN();
@@ -108,7 +108,14 @@ double number(Bytes& in) {
 }
 
 int64_t frame(Bytes& in) {
-    static const int64_t kValues[] = {-1, 0, 1, -2, 255, 256, 48000, std::numeric_limits<int64_t>::max(),
+    static const int64_t kValues[] = {-1,
+                                      0,
+                                      1,
+                                      -2,
+                                      255,
+                                      256,
+                                      48000,
+                                      std::numeric_limits<int64_t>::max(),
                                       std::numeric_limits<int64_t>::min()};
     const uint8_t pick = in.u8();
     if (pick < 9) return kValues[pick];
@@ -117,12 +124,12 @@ int64_t frame(Bytes& in) {
 
 // A name: the real ones, close misses, any script, bytes that are not UTF-8, NULL.
 const char* name(Bytes& in) {
-    static const char* const kNames[] = {"coin",        "reel_stop",  "spin",     "win_small", "arcade",
-                                         "explore",     "tension",    "battle",   "hit",       "discover",
-                                         "master",      "sfx",        "reels",    "music",     "stingers",
-                                         "",            "coin ",      "COIN",     "硬貨",      "machine à sous",
-                                         "🎵",          "שלום",       "caf\xE9",  "\xFF\xFE",  "\xC3",
-                                         "reel1",       "cabinet",    "coin-1",   "x",         nullptr};
+    static const char* const kNames[] = {"coin",    "reel_stop", "spin",    "win_small", "arcade",
+                                         "explore", "tension",   "battle",  "hit",       "discover",
+                                         "master",  "sfx",       "reels",   "music",     "stingers",
+                                         "",        "coin ",     "COIN",    "硬貨",      "machine à sous",
+                                         "🎵",       "שלום",      "caf\xE9", "\xFF\xFE",  "\xC3",
+                                         "reel1",   "cabinet",   "coin-1",  "x",         nullptr};
     return kNames[in.u8() % (sizeof kNames / sizeof kNames[0])];
 }
 
@@ -169,7 +176,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             if (!f.sounds.empty() && sound.id < 3) sound = f.sounds[sound.id % f.sounds.size()];
             segue_voice voice{};
             const bool nullParams = in.u8() % 4 == 0;
-            if (checked(segue_voice_play(engine, sound, nullParams ? nullptr : &params, &voice)) == SEGUE_OK) {
+            if (checked(segue_voice_play(engine, sound, nullParams ? nullptr : &params, &voice)) ==
+                SEGUE_OK) {
                 voices.push_back(voice);
                 // Known defect (docs/reliability.md, "Findings left to the engine's owner"): a stop that
                 // reaches the audio thread before the voice's start is lost (a start at a later frame, or
@@ -199,8 +207,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         case 4: {
             segue_bus bus{};
             if (checked(segue_bus_find(engine, name(in), &bus)) == SEGUE_OK) check(bus.id != 0);
-            checked(segue_bus_set_gain(engine, segue_bus{in.u8() % 2 ? bus.id : in.u32()}, number(in), frame(in),
-                                       frame(in)));
+            checked(segue_bus_set_gain(engine, segue_bus{in.u8() % 2 ? bus.id : in.u32()}, number(in),
+                                       frame(in), frame(in)));
             break;
         }
         case 5: {
@@ -216,8 +224,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         case 7: {
             int32_t count = -1;
             const int32_t capacity = int32_t(in.u8() % 10) - 1;
-            if (checked(segue_engine_read_events(engine, in.u8() % 16 == 0 ? nullptr : events,
-                                                 capacity, &count)) == SEGUE_OK) {
+            if (checked(segue_engine_read_events(engine, in.u8() % 16 == 0 ? nullptr : events, capacity,
+                                                 &count)) == SEGUE_OK) {
                 check(count >= 0 && count <= capacity);
                 for (int32_t i = 0; i < count; ++i) {
                     check(std::memchr(events[i].name, 0, sizeof events[i].name) != nullptr);
@@ -259,8 +267,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             break;
         }
         case 15: { // loads that fail: no file, a folder, not UTF-8, NULL, malformed
-            static const char* const kPaths[] = {"/nonexistent/scène 世界.json", "/tmp", "/nonexistent/caf\xE9.json",
-                                                 nullptr, SEGUE_SOURCE_DIR "/tests/fuzz/corpus/scene/truncated.json",
+            static const char* const kPaths[] = {"/nonexistent/scène 世界.json",
+                                                 "/tmp",
+                                                 "/nonexistent/caf\xE9.json",
+                                                 nullptr,
+                                                 SEGUE_SOURCE_DIR "/tests/fuzz/corpus/scene/truncated.json",
                                                  ""};
             segue_scene s{};
             const char* path = kPaths[in.u8() % 6];
@@ -281,7 +292,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             break;
         }
         case 18:
-            checked(segue_music_stop(engine, segue_scene{in.u8() % 2 ? f.slots.id : in.u32()}, frame(in), frame(in)));
+            checked(segue_music_stop(engine, segue_scene{in.u8() % 2 ? f.slots.id : in.u32()}, frame(in),
+                                     frame(in)));
             break;
         default: {
             segue_engine_usage usage{};
@@ -306,7 +318,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     for (const segue_voice& v : voices) {
         int32_t playing = -1;
-        const bool known = std::find(explicitStarts.begin(), explicitStarts.end(), v.id) != explicitStarts.end();
+        const bool known =
+            std::find(explicitStarts.begin(), explicitStarts.end(), v.id) != explicitStarts.end();
         if (segue_voice_playing(f.engine, v, &playing) == SEGUE_OK && !known) check(playing == 0);
     }
     segue_engine_usage usage{};

@@ -57,8 +57,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (size_t i = 1; i < set->events.size(); ++i)
         if (set->events[i].frame < set->events[i - 1].frame) __builtin_trap();
     segue::music::NullBankOutput output;
-    auto player = segue::music::BankPlayer::create(std::make_shared<const segue::music::BankSet>(*set), output,
-                                                   segue::music::BankPlayerConfig{.recordPlays = false});
+    auto player =
+        segue::music::BankPlayer::create(std::make_shared<const segue::music::BankSet>(*set), output,
+                                         segue::music::BankPlayerConfig{.recordPlays = false});
     if (!player) return 0; // refused as a whole (a message naming the file was checked above)
     const int64_t rate = set->sampleRate;
     for (int pass = 0; pass < 2; ++pass)

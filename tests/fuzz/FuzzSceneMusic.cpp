@@ -74,8 +74,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                 continue;
             }
             if (e.frame < last) {
-                std::fprintf(stderr, "event %d at frame %lld after frame %lld\n", int(e.type), (long long)e.frame,
-                             (long long)last);
+                std::fprintf(stderr, "event %d at frame %lld after frame %lld\n", int(e.type),
+                             (long long)e.frame, (long long)last);
                 __builtin_trap();
             }
             last = e.frame;

@@ -2,9 +2,9 @@
 // metadata) with text in any script: long values are cut on a character boundary, bytes that are not
 // UTF-8 are shown as \xNN, and no error path throws (the event script used to terminate the process with
 // nlohmann's type_error.316 when a cut split an "é").
-#include "banks/BankTestUtil.h"
 #include "MusicTestScene.h"
 #include "TestSupport.h"
+#include "banks/BankTestUtil.h"
 
 #include "segue/core/Engine.h"
 #include "segue/core/MessageText.h"
@@ -41,7 +41,8 @@ const char* kSounds = R"({"id": "sa", "file": "a.wav"})";
 
 } // namespace
 
-TEST_CASE("messages: the event script cuts a long accented value on a character boundary", "[music][messages]") {
+TEST_CASE("messages: the event script cuts a long accented value on a character boundary",
+          "[music][messages]") {
     const auto score = scoreFrom(kSounds, R"({"cues": [{"id": "a", "sound": "sa", "tempo_bpm": 120,
         "length_bars": 1, "categories": ["x"]}], "initial": {"category": "x"}})",
                                  48000);
@@ -50,13 +51,15 @@ TEST_CASE("messages: the event script cuts a long accented value on a character 
         auto actions = parseEventScript(script, "scripts/événements.json", *score, 48000);
         REQUIRE_FALSE(actions.ok());
         CHECK(actions.error().code == ErrorCode::SceneSchema);
-        CHECK(actions.error().message == "scripts/événements.json: /events/0/time_s: expected number from 0 to "
-                                         "1e+07 (seconds), found string " +
-                                             shown);
+        CHECK(actions.error().message ==
+              "scripts/événements.json: /events/0/time_s: expected number from 0 to "
+              "1e+07 (seconds), found string " +
+                  shown);
     }
     SECTION("bytes that are not UTF-8 are a syntax error, shown escaped") {
-        auto actions = parseEventScript("{\"segue_music_script\": 1, \"events\": [{\"time_s\": \"caf\xE9\"}]}",
-                                        "scripts/caf\xE9.json", *score, 48000);
+        auto actions =
+            parseEventScript("{\"segue_music_script\": 1, \"events\": [{\"time_s\": \"caf\xE9\"}]}",
+                             "scripts/caf\xE9.json", *score, 48000);
         REQUIRE_FALSE(actions.ok());
         CHECK(actions.error().code == ErrorCode::SceneSyntax);
         CHECK(isValidUtf8(actions.error().message));
@@ -67,8 +70,10 @@ TEST_CASE("messages: the event script cuts a long accented value on a character 
 
 TEST_CASE("messages: the score cuts a long accented value on a character boundary", "[music][messages]") {
     registerSceneExtensions();
-    const std::string text = R"({"segue_scene": 1, "sounds": [{"id": "sa", "file": "a.wav"}], "music": {"cues": [
-        {"id": "a", "sound": "sa", "tempo_bpm": ")" + kLonger + R"(", "length_bars": 1, "categories": ["x"]}]}})";
+    const std::string text =
+        R"({"segue_scene": 1, "sounds": [{"id": "sa", "file": "a.wav"}], "music": {"cues": [
+        {"id": "a", "sound": "sa", "tempo_bpm": ")" +
+        kLonger + R"(", "length_bars": 1, "categories": ["x"]}]}})";
     auto scene = parseScene(text, "musique/partition.json");
     std::string message;
     if (!scene) {
@@ -89,17 +94,20 @@ TEST_CASE("messages: the banks section cuts a long accented value on a character
     const std::string dir = segue::test::makeTempDir("banques é 硬貨");
     segue::test::writeWav(dir + "/pièce 1.wav", std::vector<float>(480, 0.25f), 1, 48000);
     const std::string path = dir + "/machine à sous.json";
-    segue::test::writeBytes(path, R"({"segue_scene": 1, "sounds": [{"id": "pièce", "file": "pièce 1.wav"}], "banks": {"banks": [
-        {"id": "硬貨", "variations": ["pièce"], "selection": ")" + kLonger + R"("}]}})");
+    segue::test::writeBytes(
+        path, R"({"segue_scene": 1, "sounds": [{"id": "pièce", "file": "pièce 1.wav"}], "banks": {"banks": [
+        {"id": "硬貨", "variations": ["pièce"], "selection": ")" +
+                  kLonger + R"("}]}})");
     auto scene = loadSceneFile(path);
     REQUIRE(scene.ok());
     auto engine = Engine::create(EngineConfig{.sampleRate = 48000, .renderMode = RenderMode::Offline});
     REQUIRE(engine.ok());
     auto instance = applyScene(**engine, *scene);
     REQUIRE_FALSE(instance.ok());
-    CHECK(instance.error().message == path + ": /banks/banks/0/selection: expected one of "
-                                             "sequence|random|shuffle, found string " +
-                                             kLongerQuoted);
+    CHECK(instance.error().message == path +
+                                          ": /banks/banks/0/selection: expected one of "
+                                          "sequence|random|shuffle, found string " +
+                                          kLongerQuoted);
 }
 
 TEST_CASE("messages: a bank state file with bytes that are not UTF-8 is refused with a printable message",

@@ -27,7 +27,8 @@ std::string repeated(const std::string& s, int n) {
 // The error of applying a scene whose one bus has `insert` as its only insert.
 std::string applyError(const std::string& insert) {
     (void)test::registryWithTestPlugins();
-    const std::string text = R"({"segue_scene": 1, "buses": [{"id": "réverbération", "inserts": [)" + insert + "]}]}";
+    const std::string text =
+        R"({"segue_scene": 1, "buses": [{"id": "réverbération", "inserts": [)" + insert + "]}]}";
     Result<SceneDesc> desc = parseScene(text, "scènes/plug-in.json");
     if (!desc) return desc.error().message;
     auto engine = Engine::create(EngineConfig{.sampleRate = 48000, .renderMode = RenderMode::Offline});
@@ -42,25 +43,28 @@ std::string applyError(const std::string& insert) {
 TEST_CASE("plug-in messages: long accented values are cut on a character boundary", "[plugins][messages]") {
     const std::string longer = "musique " + repeated(kE, 62); // 70 characters
     const std::string shown = "\"musique " + repeated(kE, 49) + "...\"";
-    const std::string param = applyError(R"({"type": "plugin", "id": "org.segue.filter", "params": {"cutoff_hz": ")" +
-                                         longer + "\"}}");
+    const std::string param = applyError(
+        R"({"type": "plugin", "id": "org.segue.filter", "params": {"cutoff_hz": ")" + longer + "\"}}");
     CHECK(isValidUtf8(param));
-    CHECK(param.find("/params/cutoff_hz: expected number from 20 to 20000 (Hz) for 'cutoff_hz', found string " +
-                     shown) != std::string::npos);
+    CHECK(
+        param.find("/params/cutoff_hz: expected number from 20 to 20000 (Hz) for 'cutoff_hz', found string " +
+                   shown) != std::string::npos);
 
     const std::string id = applyError(R"({"type": "plugin", "id": ")" + longer + "\"}");
     CHECK(isValidUtf8(id));
     CHECK(id.find("found string " + shown) != std::string::npos);
-    CHECK(id.find("/buses/0/inserts/0/id: expected the id of an installed plug-in (one of ") != std::string::npos);
+    CHECK(id.find("/buses/0/inserts/0/id: expected the id of an installed plug-in (one of ") !=
+          std::string::npos);
 
-    const std::string cjk = applyError(R"({"type": "plugin", "id": "org.segue.filter", "params": {"周波数": 1}})");
+    const std::string cjk =
+        applyError(R"({"type": "plugin", "id": "org.segue.filter", "params": {"周波数": 1}})");
     CHECK(cjk.find("/params/周波数: unknown parameter '周波数' of 'org.segue.filter'; expected one of ") !=
           std::string::npos);
 }
 
 TEST_CASE("plug-in messages: rejected state names the plug-in", "[plugins][messages]") {
-    const std::string message =
-        applyError(R"({"type": "plugin", "id": "org.segue.filter", "state_text": "état 🎵 ne veut rien dire"})");
+    const std::string message = applyError(
+        R"({"type": "plugin", "id": "org.segue.filter", "state_text": "état 🎵 ne veut rien dire"})");
     CHECK(isValidUtf8(message));
     CHECK(message.find("/state_text: plug-in 'org.segue.filter' rejected the state (") != std::string::npos);
 }
