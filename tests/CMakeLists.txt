@@ -109,10 +109,15 @@ set(SEGUE_FUZZ_MUTATIONS 3000 CACHE STRING "Inputs per target in the ctest mutat
 set(segue_fuzz_targets scene:FuzzScene:segue_core audio:FuzzAudioFile:segue_core)
 if(TARGET segue_music)
   list(APPEND segue_fuzz_targets acid:FuzzAcidChunk:segue_music script:FuzzEventScript:segue_music
-    bank-state:FuzzBankState:segue_music midi:FuzzMidiFile:segue_music)
+    bank-state:FuzzBankState:segue_music midi:FuzzMidiFile:segue_music
+    scene-banks:FuzzSceneBanks:segue_music scene-music:FuzzSceneMusic:segue_music)
+endif()
+if(TARGET segue_capi)
+  list(APPEND segue_fuzz_targets capi:FuzzCApi:segue_capi)
 endif()
 if(TARGET segue_plugins)
-  list(APPEND segue_fuzz_targets plugin-state:FuzzPluginState:segue_plugins)
+  list(APPEND segue_fuzz_targets plugin-state:FuzzPluginState:segue_plugins
+    plugin-host:FuzzPluginHost:segue_plugins)
 endif()
 foreach(entry ${segue_fuzz_targets})
   string(REPLACE ":" ";" parts ${entry})
@@ -144,6 +149,13 @@ endforeach()
 # Test plug-ins that misbehave on purpose, for tests/plugins (MODULE libraries built against the SDK only).
 add_subdirectory(fixtures/plugins)
 
+# Names and paths in any script: the bundled scene in tests/fixtures/scènes du monde 世界 🎵/ rendered, its
+# summary, JSON, log and messages checked for every name; a test plug-in in a folder named in any script
+# (label "cli").
+add_test(NAME cli.names-in-any-script COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/names_in_any_script_test.py
+  $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-names-scratch ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/fixtures/plugins)
+set_tests_properties(cli.names-in-any-script PROPERTIES LABELS "cli")
 # `segue plugin validate` exit statuses for a good built-in and for the test plug-ins.
 add_test(NAME cli.plugin-validate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plugin_validate_test.sh $<TARGET_FILE:segue>
   ${PROJECT_BINARY_DIR}/lib/segue/plugins ${CMAKE_CURRENT_BINARY_DIR}/fixtures/plugins)

@@ -324,3 +324,63 @@ TEST_CASE("capi: the output latency of a scene with a lookahead insert", "[capi]
     REQUIRE(segue_engine_output_latency_frames(e.engine, &latency) == SEGUE_OK);
     CHECK(latency == 144);
 }
+
+TEST_CASE("capi: segue_last_error names files in any script and is always valid UTF-8", "[capi][messages]") {
+    CEngine e(48000);
+    segue_scene scene{};
+    const std::string e2 = "\xC3\xA9"; // é
+    std::string accents;
+    for (int i = 0; i < 62; ++i)
+        accents += e2;
+    // A folder with spaces, accents, CJK and emoji; a value cut to 60 characters on a character boundary.
+    const std::string dir = scratchPath("niveau 1 - forêt 森 🎵");
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/scène.json";
+    writeText(path, R"({"segue_scene": 1, "sounds": [{"id": "鼓", "file": "鼓.wav", "stream": "musique )" + accents +
+                        "\"}]}");
+    CHECK(segue_scene_load(e.engine, path.c_str(), &scene) == SEGUE_ERROR_SCENE_SCHEMA);
+    CHECK(std::string(segue_last_error()) ==
+          "segue_scene_load: " + path + ": /sounds/0/stream: expected one of auto|memory|stream, found string "
+          "\"musique " + accents.substr(0, 49 * 2) + "...\"");
+
+    // A path that is not UTF-8 (Latin-1 "é"): shown as \xE9.
+    const std::string latin1 = scratchPath("caf\xE9.json");
+    CHECK(segue_scene_load(e.engine, latin1.c_str(), &scene) == SEGUE_ERROR_FILE_NOT_FOUND);
+    const std::string message = segue_last_error();
+    CHECK(message.find(scratchPath("caf\\xE9.json")) != std::string::npos);
+    CHECK(message.find('\xE9') == std::string::npos);
+}
+
+// Found by the capi fuzz target (docs/reliability.md, "Findings"): a stop that reaches the audio thread
+// before the voice's start is lost. The pending heap orders by frame, and a stop at -1 ("the next block")
+// sorts before a start stamped at any frame >= 0: a start in the past (applied late) or at a later frame.
+// It failed before the fix (the heap now stamps -1 with the block's frame, and a stop of a voice whose
+// start is still waiting cancels that start).
+TEST_CASE("capi: a stop sent before the voice's start has applied still stops it", "[capi]") {
+    CEngine e(48000, 256);
+    segue_scene scene{};
+    REQUIRE(segue_scene_load(e.engine, (kSource + "/content/slots.json").c_str(), &scene) == SEGUE_OK);
+    segue_sound loop{};
+    REQUIRE(segue_sound_find(e.engine, scene, "spin-loop", &loop) == SEGUE_OK);
+    std::vector<float> out(256 * 2);
+    for (int i = 0; i < 4; ++i)
+        REQUIRE(segue_engine_render(e.engine, out.data(), 256) == SEGUE_OK);
+    for (const int64_t start : {int64_t(0), int64_t(2048)}) { // in the past (1024 rendered), in the future
+        INFO("start_frame " << start);
+        segue_play_params params = segue_play_params_default();
+        params.loop = 1;
+        params.start_frame = start;
+        segue_voice voice{};
+        REQUIRE(segue_voice_play(e.engine, loop, &params, &voice) == SEGUE_OK);
+        REQUIRE(segue_voice_stop(e.engine, voice, -1, 0) == SEGUE_OK);
+        for (int i = 0; i < 16; ++i)
+            REQUIRE(segue_engine_render(e.engine, out.data(), 256) == SEGUE_OK);
+        segue_event events[64];
+        int32_t count = 0;
+        while (segue_engine_read_events(e.engine, events, 64, &count) == SEGUE_OK && count == 64) {
+        }
+        int32_t playing = -1;
+        REQUIRE(segue_voice_playing(e.engine, voice, &playing) == SEGUE_OK);
+        CHECK(playing == 0);
+    }
+}

@@ -144,10 +144,14 @@ void Engine::Impl::renderBlock(float* out, int frames) noexcept {
     const int64_t blockEnd = blockStart + frames;
     block.currentBlockFrames = frames;
 
-    // The control side keeps at most the heap's capacity in flight, so this drains the whole queue.
+    // The control side keeps at most the heap's capacity in flight, so this drains the whole queue. A
+    // command for "the next block" (-1) is stamped with this block's first frame: it then sorts after
+    // commands for earlier frames (a start applied late) and before those for later ones, as sent.
     Command command;
-    while (!block.pending.full() && commands.pop(command))
+    while (!block.pending.full() && commands.pop(command)) {
+        if (command.frame < 0) command.frame = blockStart;
         block.pending.push(command);
+    }
 
     for (const PlanBus& bus : block.plan->order)
         mixer.busState[bus.index].touched = false;
@@ -236,7 +240,20 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
             [&](const StartVoice& s) { startVoice(s, c.group, now); },
             [&](const StopVoice& s) {
                 const int slot = pool.voiceIds.find(s.voiceId);
-                if (slot < 0) return;
+                if (slot < 0) {
+                    // Not started yet: its start is still waiting for its frame, and never happens.
+                    uint64_t cancelled = 0;
+                    block.pending.removeIf([&](const Command& p) {
+                        const auto* start = std::get_if<StartVoice>(&p.body);
+                        if (start == nullptr || start->voiceId != s.voiceId) return false;
+                        reportEnd(start->voiceId, EngineEventType::VoiceRejected, VoiceEndReason::Cancelled,
+                                  now);
+                        ++cancelled;
+                        return true;
+                    });
+                    if (cancelled > 0) appliedCommands.fetch_add(cancelled, std::memory_order_release);
+                    return;
+                }
                 if (pool.voices[size_t(slot)].frozen && !thawVoice(slot, now)) return;
                 stopVoice(slot, s.fadeFrames, s.curve, now);
             },

@@ -1,6 +1,7 @@
 // The "plugin" insert type of scene files (docs/scene-format.md, "Plug-in inserts"). [control].
 #include "segue/plugins/PluginScene.h"
 
+#include "segue/core/MessageText.h"
 #include "segue/core/Scene.h"
 #include "segue/core/scene/SceneReference.h"
 #include "segue/plugins/PluginNode.h"
@@ -17,7 +18,7 @@ namespace segue::plugins {
 
 namespace {
 
-using Json = nlohmann::json;
+using Json = scene::Json; // ordered: parameters are checked in the order the file gives them
 
 const std::vector<std::string> kInsertKeys{"type",       "id",     "params",   "state",
                                            "state_text", "cc_map", "tempo_bpm"};
@@ -28,14 +29,9 @@ std::string number(double v) {
     return std::string(buffer, r.ptr);
 }
 
+// "string \"...\"" (cut on a character boundary), "integer 3", ...: the scene walker's wording.
 std::string describe(const Json& v) {
-    if (v.is_string()) return "string " + v.dump();
-    if (v.is_boolean()) return std::string("boolean ") + (v.get<bool>() ? "true" : "false");
-    if (v.is_number_integer()) return "integer " + v.dump();
-    if (v.is_number()) return "number " + number(v.get<double>());
-    if (v.is_null()) return "null";
-    if (v.is_array()) return "array of " + std::to_string(v.size());
-    return "object";
+    return scene::describeJson(v);
 }
 
 std::string escape(const std::string& token) {
@@ -46,10 +42,7 @@ std::string escape(const std::string& token) {
 }
 
 std::string joined(const std::vector<std::string>& names) {
-    std::string out;
-    for (const std::string& n : names)
-        out += (out.empty() ? "" : ", ") + n;
-    return out;
+    return scene::joinNames(names);
 }
 
 Error schema(const std::string& pointer, const std::string& message) {
@@ -63,7 +56,8 @@ Result<double> paramValue(const PluginInstance& instance, const ParamDesc& p, co
         number(p.minValue) + " to " + number(p.maxValue) + (p.unit.empty() ? "" : " (" + p.unit + ")");
     if (v.is_string() && p.isEnum()) {
         std::vector<std::string> names;
-        for (double x = p.minValue; x <= p.maxValue; x += 1.0) {
+        // At most 1,024 names: a hostile range (-1e300 .. 1e300, where x + 1 == x) would never end.
+        for (double x = p.minValue; x <= p.maxValue && names.size() < 1024; x += 1.0) {
             const std::string name = instance.valueToText(p.id, x);
             if (name == v.get<std::string>()) return x;
             names.push_back(name);
