@@ -15,6 +15,7 @@ option(SEGUE_WITH_OPENAL "Compare against OpenAL Soft in segue bench mixer when 
 # Rubber Band (GPL-2.0-or-later) stretches acid loops; without it loops are resampled (varispeed: the pitch
 # follows the tempo) and the whole of Segue stays under its own licence (README.md, docs/music.md).
 option(SEGUE_WITH_RUBBERBAND "Stretch loops with Rubber Band (GPL-2.0-or-later); OFF: varispeed" ON)
+option(SEGUE_WITH_MONITOR "Build segue monitor's web page when cpp-httplib is installed" ON)
 option(SEGUE_LONG_TESTS "Register the long forms of the soak and stress tests" OFF)
 option(SEGUE_FUZZ "Build the fuzz targets as libFuzzer binaries (clang; docs/reliability.md)" OFF)
 

@@ -27,6 +27,17 @@ pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(KISSFFT REQUIRED IMPORTED_TARGET kissfft-float)
 
+# `segue monitor` serves its page through cpp-httplib (Debian libcpp-httplib-dev: httplib.h and
+# libcpp-httplib). Optional: without it the CLI is built with a monitor command that says so.
+set(SEGUE_HAVE_HTTPLIB OFF)
+if(SEGUE_WITH_MONITOR)
+  pkg_check_modules(HTTPLIB QUIET IMPORTED_TARGET cpp-httplib)
+  if(HTTPLIB_FOUND)
+    set(SEGUE_HAVE_HTTPLIB ON)
+  endif()
+endif()
+message(STATUS "Segue: segue monitor (cpp-httplib): ${SEGUE_HAVE_HTTPLIB}")
+
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
 

@@ -91,6 +91,14 @@ set_tests_properties(cli.conventions PROPERTIES LABELS "cli")
 add_test(NAME cli.render-log COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_log_test.py
   $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-render-log-scratch ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.render-log PROPERTIES LABELS "cli")
+# `segue render --timeline` and `segue music report --timeline`: the pictures against the event log.
+add_test(NAME cli.render-timeline COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_timeline_test.py
+  $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-render-timeline-scratch ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.render-timeline PROPERTIES LABELS "cli")
+# `segue monitor --null` loaded by headless Chromium (skipped, 77, without chromium or the monitor).
+add_test(NAME cli.monitor-browser COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/monitor_browser_test.py
+  $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-monitor-browser-scratch ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.monitor-browser PROPERTIES LABELS "browser;cli" SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Numerical stress (label "stress"): a short form here; -DSEGUE_LONG_TESTS=ON for 10 minutes per pattern.
 file(GLOB SEGUE_STRESS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stress/*.cpp)
@@ -166,6 +174,7 @@ if(TARGET segue_capi)
   add_executable(segue_capi_tests ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiBusesTests.cpp ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiVoicesTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiSessionTests.cpp ${CMAKE_CURRENT_SOURCE_DIR}/capi/GameSessionSoakTests.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiProfileTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
   target_include_directories(segue_capi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(segue_capi_tests PRIVATE segue::segue Catch2::Catch2WithMain)
@@ -173,9 +182,11 @@ if(TARGET segue_capi)
     SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   catch_discover_tests(segue_capi_tests PROPERTIES LABELS "unit;capi")
 endif()
-# The CLI's pictures (tools/segue/commands/DiffPicture.cpp), read back through libpng (label "cli").
+# The CLI's pictures (tools/segue/commands/DiffPicture.cpp, TimelinePicture.cpp), read back through libpng
+# (label "cli").
 if(TARGET segue_cli_pictures)
   add_executable(segue_tools_tests ${CMAKE_CURRENT_SOURCE_DIR}/tools/segue/commands/DiffPictureTests.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/tools/segue/commands/TimelinePictureTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
   target_include_directories(segue_tools_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(segue_tools_tests PRIVATE segue_cli_pictures Catch2::Catch2WithMain)

@@ -1,9 +1,11 @@
 # The `segue` command line.
 file(GLOB_RECURSE SEGUE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/segue/*.cpp)
-# The pictures (`segue compare --diff-png`): libpng, FreeType and kissfft, in a library of their own that
-# the CLI and tests/tools link (their flags stay off the other sources).
-set(picture_sources ${CMAKE_CURRENT_SOURCE_DIR}/segue/commands/DiffPicture.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/segue/commands/PngWriter.cpp ${CMAKE_CURRENT_SOURCE_DIR}/segue/commands/TextRenderer.cpp)
+# The pictures (`segue compare --diff-png`, `--timeline`): libpng, FreeType and kissfft, in a library of
+# their own that the CLI and tests/tools link (their flags stay off the other sources).
+set(picture_sources)
+foreach(name DiffPicture PngWriter TextRenderer TimelineCanvas TimelinePicture)
+  list(APPEND picture_sources ${CMAKE_CURRENT_SOURCE_DIR}/segue/commands/${name}.cpp)
+endforeach()
 list(REMOVE_ITEM SEGUE_CLI_SOURCES ${picture_sources})
 add_library(segue_cli_pictures STATIC ${picture_sources})
 target_include_directories(segue_cli_pictures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/segue/commands)
@@ -19,6 +21,10 @@ foreach(module music plugins)
     target_link_libraries(segue PRIVATE segue::${module})
   endif()
 endforeach()
+if(SEGUE_HAVE_HTTPLIB) # segue monitor's page (tools/segue/commands/MonitorCommand.cpp)
+  target_link_libraries(segue PRIVATE PkgConfig::HTTPLIB)
+  target_compile_definitions(segue PRIVATE SEGUE_HAVE_MONITOR=1)
+endif()
 if(SEGUE_HAVE_OPENAL)
   target_link_libraries(segue PRIVATE PkgConfig::OPENAL)
   target_compile_definitions(segue PRIVATE SEGUE_HAVE_OPENAL=1)

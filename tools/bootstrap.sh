@@ -20,6 +20,8 @@ packages=(
   libpng-dev libfreetype-dev fonts-dejavu-core libkissfft-dev  # segue compare --diff-png: PNG, labels, FFT
   libmp3lame-dev                 # pkg-config --static segue: libsndfile's sndfile.pc lists -lmp3lame
   libopenal-dev   # optional: OpenAL Soft as the reference point of `segue bench mixer`
+  libcpp-httplib-dev             # segue monitor: its page over HTTP on 127.0.0.1 (optional)
+  chromium                       # the browser test of segue monitor (ctest label browser): about 120 MB
 )
 
 missing=()

@@ -136,11 +136,14 @@ Result<RepetitionReport> simulateRepetition(const SceneDesc& scene, const Report
         double weightSum = 0;
         for (const auto& ch : container.children)
             weightSum += ch.weight;
+        const size_t hours = size_t(std::max(1.0, std::ceil(report.simulatedSeconds / 3600.0)));
+        std::vector<std::vector<int64_t>> perHour(k, std::vector<int64_t>(hours, 0));
         std::vector<int64_t> plays(k, 0), lastIndex(k, -1), lastFrameOf(k, -1), minGap(k, -1), gapCount(k, 0);
         std::vector<double> gapSum(k, 0), gapSecondsSum(k, 0), minGapSeconds(k, -1);
         int64_t immediate = 0, run = 0, heard = 0;
         for (size_t i = 0; i < seq.size(); ++i) {
             const size_t item = size_t(seq[i]);
+            ++perHour[item][std::min(hours - 1, size_t(frames[i] / (int64_t(rate) * 3600)))];
             if (plays[item]++ == 0 && ++heard == int64_t(k))
                 r.secondsUntilAllHeard = double(frames[i]) / rate;
             if (i > 0 && seq[i] == seq[i - 1])
@@ -150,6 +153,7 @@ Result<RepetitionReport> simulateRepetition(const SceneDesc& scene, const Report
             r.longestRun = std::max(r.longestRun, run);
             if (lastIndex[item] >= 0) {
                 const int64_t gap = int64_t(i) - lastIndex[item];
+                ++r.gapHistogram[size_t(std::min<int64_t>(gap, ContainerReport::kGapBins) - 1)];
                 const double gapSeconds = double(frames[i] - lastFrameOf[item]) / rate;
                 minGap[item] = minGap[item] < 0 ? gap : std::min(minGap[item], gap);
                 minGapSeconds[item] =
@@ -176,6 +180,7 @@ Result<RepetitionReport> simulateRepetition(const SceneDesc& scene, const Report
             item.meanGapPlays = gapCount[i] ? gapSum[i] / double(gapCount[i]) : 0.0;
             item.minGapSeconds = minGapSeconds[i];
             item.meanGapSeconds = gapCount[i] ? gapSecondsSum[i] / double(gapCount[i]) : 0.0;
+            item.playsPerHour = std::move(perHour[i]);
             if (item.share > 0) r.entropyBits -= item.share * std::log2(item.share);
             if (item.share > 0 && item.targetShare > 0)
                 r.klBits += item.share * std::log2(item.share / item.targetShare);

@@ -504,6 +504,43 @@ SEGUE_API segue_result segue_writer_write(segue_writer* writer, const float* int
 /* [control] Flushes, closes and frees the writer (also when the flush fails). NULL is a no-op. */
 SEGUE_API segue_result segue_writer_close(segue_writer* writer);
 
+/* ---- profile (a live picture of the engine, for a monitor or an in-game overlay) ----------------- */
+
+#define SEGUE_PROFILE_MAX_BUSES 32
+#define SEGUE_PROFILE_NAME_CAPACITY 64
+
+typedef struct segue_profile_bus {
+    segue_bus bus;
+    segue_scene scene;                     /* the scene that made it; {0} for the master */
+    char name[SEGUE_PROFILE_NAME_CAPACITY]; /* the scene's id of the bus ("master" for the master) */
+    float peak;                             /* linear, largest |sample| of the last ~50 ms metered */
+    float rms;                              /* linear, over the same window, all channels */
+} segue_profile_bus;
+
+typedef struct segue_profile {
+    uint32_t struct_size;   /* set it to sizeof(segue_profile) */
+    int64_t rendered_frames;
+    int32_t voices_real;    /* playing and mixed */
+    int32_t voices_virtual; /* playing virtually: below the audibility threshold or over the budget */
+    int32_t peak_voices;
+    int64_t voices_started;
+    int64_t voices_stolen;
+    int64_t faulty_nodes;          /* plug-in inserts found faulty and bypassed */
+    int64_t stream_starved_frames;
+    int32_t bus_total;             /* buses of the master and every loaded scene */
+    int32_t bus_count;             /* of which in `buses` (at most SEGUE_PROFILE_MAX_BUSES) */
+    segue_profile_bus buses[SEGUE_PROFILE_MAX_BUSES]; /* the master first, then each scene's in id order */
+    segue_scene music_scene;       /* the first loaded scene with a "music" section; {0}: none */
+    char music_category[SEGUE_PROFILE_NAME_CAPACITY]; /* its current category and cue; "" when silent */
+    char music_cue[SEGUE_PROFILE_NAME_CAPACITY];
+} segue_profile;
+
+/* [control] Fills `*out_profile` (its struct_size must be set): voice counts, meters, the music's state.
+ * Lock-free: it reads the counters and meters the audio thread publishes as atomics and the control
+ * thread's own records, so a game may call it every frame (60 Hz and more) and the audio thread never
+ * waits for it. Meters and counts are those of the last block rendered. */
+SEGUE_API segue_result segue_engine_get_profile(segue_engine* engine, segue_profile* out_profile);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

@@ -89,8 +89,8 @@ std::string members(const nlohmann::ordered_json& object) {
 } // namespace
 
 std::unique_ptr<EventLog> EventLog::open(const std::string& path, const LoadedScene& scene) {
-    std::FILE* file = std::fopen(path.c_str(), "wb");
-    if (!file) {
+    std::FILE* file = path.empty() ? nullptr : std::fopen(path.c_str(), "wb");
+    if (!path.empty() && !file) {
         fail(kExitRuntime, "render", "--log: cannot write %s: %s", path.c_str(), std::strerror(errno));
         return nullptr;
     }
@@ -99,7 +99,8 @@ std::unique_ptr<EventLog> EventLog::open(const std::string& path, const LoadedSc
 
 EventLog::EventLog(std::string path, std::FILE* file, const LoadedScene& scene)
     : m_path(std::move(path)), m_file(file), m_scene(scene), m_sampleRate(scene.desc.sampleRate) {
-    if (music::BankPlayer* banks = music::findBankPlayer(scene.instance)) banks->setRecordPlays(true);
+    if (music::BankPlayer* banks = music::findBankPlayer(scene.instance); banks && m_file)
+        banks->setRecordPlays(true);
     for (const auto& [name, handle] : scene.instance.buses) {
         if (handle.id >= m_busNames.size()) m_busNames.resize(handle.id + 1);
         m_busNames[handle.id] = name;
@@ -112,6 +113,9 @@ EventLog::~EventLog() {
 
 void EventLog::drainEngine(std::vector<Line>& lines) {
     for (const EngineEvent& e : m_scene.engine->takeEvents()) {
+        for (EventObserver* observer : m_observers)
+            observer->engineEvent(e);
+        if (!m_file) continue;
         nlohmann::ordered_json j = {{"source", "engine"}, {"type", engineEventName(e.type)}};
         if (e.voice.valid()) j["voice"] = e.voice.id;
         if (e.type == EngineEventType::QueueOverflow) j["commands"] = e.count;
@@ -131,6 +135,9 @@ void EventLog::drainMusic(std::vector<Line>& lines) {
     if (!engine) return;
     const music::Score& score = engine->score();
     for (const music::MusicEvent& e : engine->takeEvents()) {
+        for (EventObserver* observer : m_observers)
+            observer->musicEvent(e);
+        if (!m_file) continue;
         nlohmann::ordered_json j = {{"source", "music"}, {"type", music::toString(e.type)}};
         switch (e.type) {
         case music::MusicEventType::Beat:
@@ -182,7 +189,7 @@ void EventLog::drainMusic(std::vector<Line>& lines) {
 
 void EventLog::drainBanks(std::vector<Line>& lines) {
     music::BankPlayer* banks = music::findBankPlayer(m_scene.instance);
-    if (!banks) return;
+    if (!banks || !m_file) return;
     const music::BankSet& set = banks->set();
     for (const music::BankPlay& p : banks->plays()) {
         const music::BankDesc& bank = set.banks[size_t(p.bank)];
@@ -221,7 +228,7 @@ void EventLog::drainBanks(std::vector<Line>& lines) {
 }
 
 void EventLog::drain() {
-    if (!m_file) return;
+    if (m_closed) return;
     std::vector<Line> lines;
     drainEngine(lines);
     drainMusic(lines);
@@ -236,8 +243,10 @@ void EventLog::drain() {
 }
 
 bool EventLog::close() {
-    if (!m_file) return true;
+    if (m_closed) return true;
     drain();
+    m_closed = true;
+    if (!m_file) return true;
     const bool ok = std::ferror(m_file) == 0;
     const bool closed = std::fclose(m_file) == 0;
     m_file = nullptr;

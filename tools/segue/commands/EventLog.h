@@ -15,6 +15,9 @@
 // (request_frame); bank drops carry the end frame of the block in which they were counted (the bank
 // player counts drops, it does not log them).
 //
+// The same stream feeds observers (`segue render --timeline` draws it): each engine and music event is
+// handed to them as it is taken, before it is written; an EventLog opened without a file only observes.
+//
 // Threads: [control] only, between blocks (the offline driver's progress callback).
 
 #include "SceneSetup.h"
@@ -25,12 +28,27 @@
 #include <string>
 #include <vector>
 
+namespace segue::music {
+struct MusicEvent;
+}
+
 namespace segue::cli {
+
+// [control] Sees every event an EventLog takes, in the order it takes them (engine, then music, per drain).
+class EventObserver {
+public:
+    virtual ~EventObserver() = default;
+    virtual void engineEvent(const EngineEvent&) {}
+    virtual void musicEvent(const music::MusicEvent&) {}
+};
 
 class EventLog {
 public:
-    // [control] Opens `path` for writing; nullptr (after printing why, as "segue render: ...") on failure.
+    // [control] Opens `path` for writing (empty: no file, the events go to the observers only); nullptr
+    // (after printing why, as "segue render: ...") on failure.
     static std::unique_ptr<EventLog> open(const std::string& path, const LoadedScene& scene);
+    // [control] Hands every event taken from now on to `observer` too (it must outlive the log).
+    void addObserver(EventObserver* observer) { m_observers.push_back(observer); }
     ~EventLog();
     EventLog(const EventLog&) = delete;
     EventLog& operator=(const EventLog&) = delete;
@@ -58,6 +76,8 @@ private:
     std::vector<std::string> m_busNames;           // by BusHandle value
     std::vector<std::vector<int64_t>> m_bankDrops; // per bank: cooldown, rate, rejected so far
     int64_t m_lines = 0;
+    bool m_closed = false;
+    std::vector<EventObserver*> m_observers;
 };
 
 } // namespace segue::cli

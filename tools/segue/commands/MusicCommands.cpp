@@ -1,11 +1,13 @@
-// segue music report SCENE.json [--events FILE] [--hours H] [--seed N] [--json OUT]: simulates the scene's
-// interactive score for hours without audio and prints, per container, how repetitive its choices are.
+// segue music report SCENE.json [--events FILE] [--hours H] [--seed N] [--json OUT] [--timeline FILE]:
+// simulates the scene's interactive score for hours without audio and prints, per container, how
+// repetitive its choices are; --timeline draws plays per hour and repeat gaps (TimelinePicture.h).
 //
 // Threads: [control] (the CLI's main thread).
 
 #include "CliSupport.h"
 #include "Commands.h"
 #include "SceneSetup.h"
+#include "TimelinePicture.h"
 
 #include "segue/core/Scene.h"
 #include "segue/music/MusicScene.h"
@@ -28,7 +30,21 @@ struct ReportArgs {
     uint64_t seed = 0;
     bool seedGiven = false;
     std::string json;
+    std::string timeline;
 };
+
+// The report's picture: the containers that picked, their items' plays per hour and repeat gaps.
+ReportTimelineData reportTimeline(const music::RepetitionReport& r) {
+    ReportTimelineData data{.title = r.scene, .simulatedHours = r.simulatedSeconds / 3600.0};
+    for (const auto& c : r.containers) {
+        if (c.picks == 0) continue;
+        ReportTimelineContainer container{.id = c.id, .gapHistogram = c.gapHistogram};
+        for (const auto& it : c.items)
+            container.items.push_back({.id = it.id, .playsPerHour = it.playsPerHour});
+        data.containers.push_back(std::move(container));
+    }
+    return data;
+}
 
 std::string gapText(int64_t plays, double seconds) {
     if (plays < 0) return "-";
@@ -40,6 +56,9 @@ std::string gapText(int64_t plays, double seconds) {
 int runReport(const ReportArgs& args) {
     if (!(args.hours > 0.0 && args.hours <= 10000.0))
         return fail(kExitUsage, "music report", "--hours: expected 0 < H <= 10000, found %g", args.hours);
+    if (!args.timeline.empty() && !timelineExtensionKnown(args.timeline))
+        return fail(kExitUsage, "music report", "--timeline: expected a .png or .svg file name, found '%s'",
+                    args.timeline.c_str());
     auto scene = readScene(args.scene, "music report"); // every section checked, banks included
     if (!scene) return kExitRuntime;
     music::ReportOptions options{
@@ -77,6 +96,11 @@ int runReport(const ReportArgs& args) {
                         ? "never"
                         : (std::to_string(int64_t(c.secondsUntilAllHeard)) + " s").c_str());
     }
+    if (!args.timeline.empty()) {
+        if (auto ok = writeReportTimeline(args.timeline, reportTimeline(r)); !ok)
+            return fail(kExitRuntime, "music report", "--timeline: %s", ok.error().describe().c_str());
+        std::printf("\ntimeline   %s\n", args.timeline.c_str());
+    }
     if (!args.json.empty()) {
         nlohmann::json j = {{"scene", r.scene},
                             {"simulated_s", r.simulatedSeconds},
@@ -96,7 +120,8 @@ int runReport(const ReportArgs& args) {
                                  {"min_gap_plays", it.minGapPlays},
                                  {"mean_gap_plays", it.meanGapPlays},
                                  {"min_gap_s", it.minGapSeconds},
-                                 {"mean_gap_s", it.meanGapSeconds}});
+                                 {"mean_gap_s", it.meanGapSeconds},
+                                 {"plays_per_hour", it.playsPerHour}});
             j["containers"].push_back({{"id", c.id},
                                        {"mode", c.mode},
                                        {"avoid_last", c.avoidLastN},
@@ -112,7 +137,8 @@ int runReport(const ReportArgs& args) {
                                        {"entropy_bits", c.entropyBits},
                                        {"max_entropy_bits", c.maxEntropyBits},
                                        {"kl_bits", c.klBits},
-                                       {"seconds_until_all_heard", c.secondsUntilAllHeard}});
+                                       {"seconds_until_all_heard", c.secondsUntilAllHeard},
+                                       {"gap_histogram", c.gapHistogram}});
         }
         if (!json.write(j)) return kExitRuntime;
     }
@@ -128,6 +154,8 @@ void addMusicReportCommand(CLI::App& parent, int& exitCode) {
                     "Event script (default: the scene's own), repeated over the hours");
     cmd->add_option("--hours", args->hours, "Simulated hours (default 10)");
     auto* seed = cmd->add_option("--seed", args->seed, "Seed (default: the scene's)");
+    cmd->add_option("--timeline", args->timeline,
+                    "Draw each container's plays per hour and repeat gaps to FILE (.png or .svg)");
     cmd->add_option("--json", args->json, "Also write the report as JSON to FILE ('-': stdout)");
     cmd->callback([args, seed, &exitCode] {
         args->seedGiven = seed->count() > 0;

@@ -1,6 +1,7 @@
 // segue play SCENE.json: real-time playback through PortAudio (or the null driver); segue devices.
 #include "CliSupport.h"
 #include "Commands.h"
+#include "RealtimeOutput.h"
 #include "SceneSetup.h"
 
 #include "segue/core/Drivers.h"
@@ -44,35 +45,15 @@ int runPlay(const PlayArgs& args) {
     const int64_t lookaheadFrames = rate / 5;
     const double seconds = args.seconds > 0.0 ? args.seconds : scene->desc.durationSeconds;
     const int64_t endFrame = seconds > 0.0 ? int64_t(std::llround(seconds * rate)) : -1;
-    scene->timeline->dispatch(engine, lookaheadFrames);
-    // The voices of the first events are queued; their streams are primed on the loader thread. Nothing
-    // renders yet, so wait for that: otherwise a streamed sound that starts at frame 0 plays its first
-    // block as silence (the null output renders its first block at once, before the loader has read).
-    engine.update();
-    engine.waitForStreams(args.blockFrames);
-
-    std::unique_ptr<PortAudioOutput> output;
-    std::unique_ptr<NullOutput> nullOutput;
-    if (args.null) {
-        auto started = NullOutput::start(engine);
-        if (!started) return fail(kExitRuntime, "play", "%s", started.error().describe().c_str());
-        nullOutput = std::move(*started);
-        std::printf("playing %s on the null output\n", args.scene.c_str());
-    } else {
-        PortAudioOptions options{.deviceName = args.device,
-                                 .latencySeconds = args.latencySeconds,
-                                 .framesPerBuffer = args.framesPerBuffer};
-        auto started = PortAudioOutput::start(engine, options);
-        if (!started)
-            return fail(kExitRuntime, "play",
-                        "%s\n  (no sound hardware? `segue play --null` renders in real time to no device; "
-                        "--verbose shows the audio back ends' own messages)",
-                        started.error().describe().c_str());
-        output = std::move(*started);
-        std::printf("playing %s on '%s' (latency %.1f ms)\n", args.scene.c_str(),
-                    output->deviceName().c_str(), output->outputLatencySeconds() * 1000.0);
-    }
-    std::fflush(stdout);
+    auto output = RealtimeOutput::start(*scene, args.scene,
+                                        {.null = args.null,
+                                         .device = args.device,
+                                         .latencySeconds = args.latencySeconds,
+                                         .framesPerBuffer = args.framesPerBuffer,
+                                         .blockFrames = args.blockFrames,
+                                         .lookaheadFrames = lookaheadFrames},
+                                        "play");
+    if (!output) return kExitRuntime;
     int64_t quietSince = -1;
     for (;;) {
         const int64_t now = engine.renderedFrames();
@@ -86,9 +67,8 @@ int runPlay(const PlayArgs& args) {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     const EngineStats stats = engine.stats();
-    const int64_t underruns = output ? output->underruns() : 0;
+    const int64_t underruns = output->underruns();
     output.reset();
-    nullOutput.reset();
     std::printf("played %.3f s, %lld voices, %lld underruns, %lld starved stream frames\n",
                 double(stats.renderedFrames) / rate, (long long)stats.voicesStarted, (long long)underruns,
                 (long long)stats.streamStarvedFrames);

@@ -4,6 +4,7 @@
 #include "EventLog.h"
 #include "OutputFormat.h"
 #include "SceneSetup.h"
+#include "TimelineRecorder.h"
 
 #include "segue/core/Drivers.h"
 #include "segue/music/MusicScene.h"
@@ -36,7 +37,8 @@ struct RenderArgs {
     bool noStreaming = false;
     bool noSummary = false;
     std::string events;
-    std::string log; // --log FILE.jsonl
+    std::string log;      // --log FILE.jsonl
+    std::string timeline; // --timeline FILE.png|.svg
 };
 
 int runRender(const RenderArgs& args) {
@@ -46,6 +48,9 @@ int runRender(const RenderArgs& args) {
     if (!chosen) return kExitUsage;
     const std::optional<FileFormat> format = chosen->format;
     const std::optional<SampleFormat> sampleFormat = chosen->sampleFormat;
+    if (!args.timeline.empty() && !timelineExtensionKnown(args.timeline))
+        return fail(kExitUsage, "render", "--timeline: expected a .png or .svg file name, found '%s'",
+                    args.timeline.c_str());
     if (args.blockFrames < 1 || args.blockFrames > 8192)
         return fail(kExitUsage, "render", "--block-size: expected 1..8192, found %d", args.blockFrames);
     SceneOverrides overrides{.sampleRate = args.sampleRate,
@@ -86,11 +91,18 @@ int runRender(const RenderArgs& args) {
             }
         };
     }
+    // The event log and the timeline read the same event stream, taken after every block.
     std::unique_ptr<EventLog> log;
-    if (!args.log.empty()) {
+    std::unique_ptr<TimelineRecorder> timeline;
+    if (!args.log.empty() || !args.timeline.empty()) {
         if (!(log = EventLog::open(args.log, *scene))) return kExitRuntime;
-        options.progress = [&log, previous = options.progress](int64_t done, int64_t total) {
+        if (!args.timeline.empty()) {
+            timeline = std::make_unique<TimelineRecorder>(*scene, args.scene);
+            log->addObserver(timeline.get());
+        }
+        options.progress = [&log, &timeline, previous = options.progress](int64_t done, int64_t total) {
             log->drain();
+            if (timeline) timeline->sample();
             if (previous) previous(done, total);
         };
     }
@@ -98,7 +110,17 @@ int runRender(const RenderArgs& args) {
     if (terminal) std::fprintf(stderr, "\r%60s\r", "");
     if (!summary) return fail(kExitRuntime, "render", "%s", summary.error().describe().c_str());
     if (log && !log->close()) return kExitRuntime;
-    if (log) std::printf("log        %s (%lld events)\n", args.log.c_str(), (long long)log->linesWritten());
+    if (log && !args.log.empty())
+        std::printf("log        %s (%lld events)\n", args.log.c_str(), (long long)log->linesWritten());
+    if (timeline) {
+        // The waveform and the loudness per second come from the file as written.
+        auto written = decodeAudioFile(args.output, AudioLimits{.maxChannels = 8});
+        if (!written)
+            return fail(kExitRuntime, "render", "--timeline: %s", written.error().describe().c_str());
+        if (auto ok = writeTimeline(args.timeline, timeline->finish(*written)); !ok)
+            return fail(kExitRuntime, "render", "--timeline: %s", ok.error().describe().c_str());
+        std::printf("timeline   %s\n", args.timeline.c_str());
+    }
     const RenderSummary& s = *summary;
     // End to end: from reading the scene to the last figure (what a user waits for, less process start).
     const double endToEndSeconds =
@@ -225,6 +247,9 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--events", args->events, "Music event script (JSON) replacing the scene's own");
     cmd->add_option("--log", args->log,
                     "Write every engine, music and bank event with its frame and time to FILE (JSON lines)");
+    cmd->add_option("--timeline", args->timeline,
+                    "Draw the cues, requests, stingers, intensity, voices and loudness over the waveform "
+                    "to FILE (.png or .svg)");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->add_flag("--no-stream", args->noStreaming, "Decode every sound into memory (no disk streaming)");
     cmd->add_flag("--no-summary", args->noSummary,

@@ -34,6 +34,8 @@ struct ItemReport {
     double meanGapPlays = 0.0;
     double minGapSeconds = -1.0;
     double meanGapSeconds = 0.0;
+    // Plays begun in each simulated hour (index = hour; the last hour may be partial).
+    std::vector<int64_t> playsPerHour;
 };
 
 struct ContainerReport {
@@ -50,6 +52,10 @@ struct ContainerReport {
     double entropyBits = 0.0, maxEntropyBits = 0.0;
     double klBits = 0.0;        // KL(observed || target weights)
     double secondsUntilAllHeard = -1.0; // -1: some item never played
+    // Repeat gaps of every item, in picks between two plays of it: [g - 1] counts gaps of g for
+    // g = 1 .. kGapBins - 1 (1 = an immediate repeat), [kGapBins - 1] every gap >= kGapBins.
+    static constexpr int kGapBins = 16;
+    std::vector<int64_t> gapHistogram = std::vector<int64_t>(kGapBins, 0);
 };
 
 struct RepetitionReport {
