@@ -53,15 +53,10 @@ void requestStop(int) {
 int runMonitor(const MonitorArgs& args) {
     if (args.port < 0 || args.port > 65535)
         return fail(kExitUsage, "monitor", "--port: expected 0..65535, found %d", args.port);
-    if (args.blockFrames < 1 || args.blockFrames > 8192)
-        return fail(kExitUsage, "monitor", "--block-size: expected 1..8192, found %d", args.blockFrames);
-    configureAudioBackendMessages(args.verbose);
-    SceneOverrides overrides{.blockFrames = args.blockFrames,
-                             .mode = RenderMode::RealTime,
-                             .eventsPath = args.events,
-                             .command = "monitor"};
-    auto scene = loadScene(args.scene, overrides);
-    if (!scene) return kExitRuntime;
+    int status = kExitOk;
+    auto scene =
+        loadRealtimeScene(args.scene, args.events, args.blockFrames, args.verbose, "monitor", status);
+    if (!scene) return status;
     Engine& engine = *scene->engine;
     const int rate = engine.config().sampleRate;
     const int64_t lookaheadFrames = rate / 5;
@@ -101,7 +96,7 @@ int runMonitor(const MonitorArgs& args) {
                                          .blockFrames = args.blockFrames,
                                          .lookaheadFrames = lookaheadFrames},
                                         "monitor");
-    int status = kExitOk;
+    status = kExitOk;
     if (output) {
         std::printf("monitor    http://%s:%d/  (Ctrl-C stops)\n", host, port);
         std::fflush(stdout);

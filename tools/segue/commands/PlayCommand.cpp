@@ -30,15 +30,9 @@ struct PlayArgs {
 };
 
 int runPlay(const PlayArgs& args) {
-    if (args.blockFrames < 1 || args.blockFrames > 8192)
-        return fail(kExitUsage, "play", "--block-size: expected 1..8192, found %d", args.blockFrames);
-    configureAudioBackendMessages(args.verbose);
-    SceneOverrides overrides{.blockFrames = args.blockFrames,
-                             .mode = RenderMode::RealTime,
-                             .eventsPath = args.events,
-                             .command = "play"};
-    auto scene = loadScene(args.scene, overrides);
-    if (!scene) return kExitRuntime;
+    int status = kExitOk;
+    auto scene = loadRealtimeScene(args.scene, args.events, args.blockFrames, args.verbose, "play", status);
+    if (!scene) return status;
     Engine& engine = *scene->engine;
     const int rate = engine.config().sampleRate;
     // Events are sent ahead of the play position with their frames, so they land sample-exactly.

@@ -9,6 +9,23 @@
 
 namespace segue::cli {
 
+std::unique_ptr<LoadedScene> loadRealtimeScene(const std::string& path, const std::string& eventsPath,
+                                               int blockFrames, bool verbose, const char* command,
+                                               int& status) {
+    if (blockFrames < 1 || blockFrames > 8192) {
+        status = fail(kExitUsage, command, "--block-size: expected 1..8192, found %d", blockFrames);
+        return nullptr;
+    }
+    configureAudioBackendMessages(verbose);
+    SceneOverrides overrides{.blockFrames = blockFrames,
+                             .mode = RenderMode::RealTime,
+                             .eventsPath = eventsPath,
+                             .command = command};
+    auto scene = loadScene(path, overrides);
+    if (!scene) status = kExitRuntime;
+    return scene;
+}
+
 std::unique_ptr<RealtimeOutput> RealtimeOutput::start(LoadedScene& scene, const std::string& scenePath,
                                                       const RealtimeOptions& options, const char* command) {
     Engine& engine = *scene.engine;

@@ -23,6 +23,13 @@ struct RealtimeOptions {
     int64_t lookaheadFrames = 0; // the first events are sent this far ahead before the output starts
 };
 
+// [control] The scene of a real-time command: checks --block-size (1..8192; status 2), quiets ALSA's and
+// JACK's messages unless `verbose`, and loads the scene in real-time mode (status 3 on failure). nullptr
+// after printing why, with `status` set.
+std::unique_ptr<LoadedScene> loadRealtimeScene(const std::string& path, const std::string& eventsPath,
+                                               int blockFrames, bool verbose, const char* command,
+                                               int& status);
+
 class RealtimeOutput {
 public:
     // [control] Sends the timeline's first events, primes their streams and starts the output; prints
