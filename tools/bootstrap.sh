@@ -21,6 +21,8 @@ packages=(
   libmp3lame-dev                 # pkg-config --static segue: libsndfile's sndfile.pc lists -lmp3lame
   libopenal-dev   # optional: OpenAL Soft as the reference point of `segue bench mixer`
   clang libclang-rt-14-dev  # tools/ci/fuzz.sh: libFuzzer (-fsanitize=fuzzer) with ASan and UBSan
+  libcpp-httplib-dev             # segue monitor: its page over HTTP on 127.0.0.1 (optional)
+  chromium                       # the browser test of segue monitor (ctest label browser): about 120 MB
 )
 
 missing=()
