@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # CI: a short coverage-guided libFuzzer session per fuzz target (docs/reliability.md, "libFuzzer sessions"):
 # clang with -fsanitize=fuzzer,address,undefined (-DSEGUE_FUZZ=ON), only the fuzz targets built, each
-# target run for SEGUE_FUZZ_SECONDS (default 20) from its committed corpus with its dictionary, one
+# target run for SEGUE_FUZZ_SECONDS (default 10: CI stays under 40 minutes) from its committed corpus with its dictionary, one
 # process at a time. New inputs go to a scratch folder (the tree is not touched); a crash, a sanitizer
 # report, a leak or a timeout fails the run and leaves the input in build/fuzz-ci/artifacts/.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
-seconds=${SEGUE_FUZZ_SECONDS:-20}
+seconds=${SEGUE_FUZZ_SECONDS:-10}
 build=build/fuzz-ci # (build/fuzz is the long sessions' build: tools/fuzz/run-sessions.sh)
 if ! command -v clang++ > /dev/null; then
   echo "fuzz: clang++ not found (tools/bootstrap.sh installs clang and libclang-rt-14-dev)" >&2
