@@ -88,9 +88,10 @@ Result<void> ParameterRunner::set(const std::string& id, double value, int64_t a
     Param& param = m_params[size_t(*index)];
     const SceneParameter& desc = *param.desc;
     if (!(value >= desc.minValue && value <= desc.maxValue))
-        return makeError(ErrorCode::InvalidArgument,
-                         "game parameter '" + id + "': expected " + nodes::formatNumber(desc.minValue) + " to " +
-                             nodes::formatNumber(desc.maxValue) + ", found " + nodes::formatNumber(value));
+        return makeError(ErrorCode::InvalidArgument, "game parameter '" + id + "': expected " +
+                                                         nodes::formatNumber(desc.minValue) + " to " +
+                                                         nodes::formatNumber(desc.maxValue) + ", found " +
+                                                         nodes::formatNumber(value));
     // On the grid: a set never falls inside a segment already sent, so what is sent does not depend on
     // how the frames were split into blocks.
     const int64_t earliest = std::max(atFrame, m_dispatched);
