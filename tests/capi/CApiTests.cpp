@@ -336,12 +336,14 @@ TEST_CASE("capi: segue_last_error names files in any script and is always valid 
     const std::string dir = scratchPath("niveau 1 - forêt 森 🎵");
     std::filesystem::create_directories(dir);
     const std::string path = dir + "/scène.json";
-    writeText(path, R"({"segue_scene": 1, "sounds": [{"id": "鼓", "file": "鼓.wav", "stream": "musique )" + accents +
-                        "\"}]}");
+    writeText(path, R"({"segue_scene": 1, "sounds": [{"id": "鼓", "file": "鼓.wav", "stream": "musique )" +
+                        accents + "\"}]}");
     CHECK(segue_scene_load(e.engine, path.c_str(), &scene) == SEGUE_ERROR_SCENE_SCHEMA);
     CHECK(std::string(segue_last_error()) ==
-          "segue_scene_load: " + path + ": /sounds/0/stream: expected one of auto|memory|stream, found string "
-          "\"musique " + accents.substr(0, 49 * 2) + "...\"");
+          "segue_scene_load: " + path +
+              ": /sounds/0/stream: expected one of auto|memory|stream, found string "
+              "\"musique " +
+              accents.substr(0, 49 * 2) + "...\"");
 
     // A path that is not UTF-8 (Latin-1 "é"): shown as \xE9.
     const std::string latin1 = scratchPath("caf\xE9.json");

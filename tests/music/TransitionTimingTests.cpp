@@ -17,9 +17,11 @@ int64_t beatFrame(int64_t anchor, int64_t k, int rate, int bpm) {
     return anchor + (num >= 0 ? (num + bpm - 1) / bpm : -((-num) / bpm));
 }
 
-const char* kSounds = R"({"id": "sa", "file": "a.wav"}, {"id": "sb", "file": "b.wav"}, {"id": "sc", "file": "c.wav"})";
+const char* kSounds =
+    R"({"id": "sa", "file": "a.wav"}, {"id": "sb", "file": "b.wav"}, {"id": "sc", "file": "c.wav"})";
 
-// a: 123 bpm 4/4, 2 bars. b: 97 bpm 7/8, 2 bars, a 1-beat pickup. c: 100 -> 140 bpm ramp over 8 beats, 4 bars.
+// a: 123 bpm 4/4, 2 bars. b: 97 bpm 7/8, 2 bars, a 1-beat pickup. c: 100 -> 140 bpm ramp over 8 beats, 4
+// bars.
 const char* kMusic = R"({
   "cues": [
     {"id": "a", "sound": "sa", "tempo_bpm": 123, "length_bars": 2, "categories": ["x"], "tail_beats": 0},
@@ -51,7 +53,8 @@ Run runScore(std::shared_ptr<const Score> score, int64_t total, const std::vecto
     for (size_t i = 0; frame < total; ++i) {
         frame += blocks[i % blocks.size()];
         sim->engine->advance(frame);
-        for (auto& e : sim->engine->takeEvents()) run.events.push_back(e);
+        for (auto& e : sim->engine->takeEvents())
+            run.events.push_back(e);
     }
     run.commands = sim->output.commands;
     return run;
@@ -61,7 +64,8 @@ Run runScore(std::shared_ptr<const Score> score, int64_t total, const std::vecto
 int64_t expectedSync(const std::string& from, int64_t anchor, int64_t earliest, int rate) {
     if (from == "a") { // next bar of 4 beats at 123 bpm, clamped to the exit (2 bars)
         int64_t bar = 0;
-        while (beatFrame(anchor, bar * 4, rate, 123) < earliest) ++bar;
+        while (beatFrame(anchor, bar * 4, rate, 123) < earliest)
+            ++bar;
         return std::min(beatFrame(anchor, bar * 4, rate, 123), beatFrame(anchor, 8, rate, 123));
     }
     if (from == "b") { // towards z: next beat; towards others: next bar of 7 beats; exit at 14 beats
@@ -87,13 +91,15 @@ void checkRun(const Run& run, int rate) {
         if (e.type != MusicEventType::TransitionScheduled) continue;
         ++transitions;
         const int64_t anchor = anchors.at(e.from);
-        const int64_t lead = e.cue == "b" ? (60 * int64_t(rate) + 96) / 97 : 0; // b's pickup: ceil(60 rate / 97)
+        const int64_t lead =
+            e.cue == "b" ? (60 * int64_t(rate) + 96) / 97 : 0; // b's pickup: ceil(60 rate / 97)
         const int64_t earliest = e.requestFrame + lead;
         int64_t expected;
         if (e.from == "b") {
             int64_t k = 0;
             const int step = e.cue == "c" ? 1 : 7;
-            while (beatFrame(anchor, k, rate, 97) < earliest) k += step;
+            while (beatFrame(anchor, k, rate, 97) < earliest)
+                k += step;
             expected = std::min(beatFrame(anchor, k, rate, 97), beatFrame(anchor, 14, rate, 97));
         } else {
             expected = expectedSync(e.from, anchor, earliest, rate);
@@ -128,9 +134,12 @@ TEST_CASE("transitions land on the predicted frame at any rate and block size", 
         checkRun(reference, rate);
         std::mt19937 gen{uint32_t(rate)};
         std::vector<int> random(257);
-        for (int& b : random) b = int(gen() % 4096) + 1;
-        for (const auto& blocks : std::vector<std::vector<int>>{{1}, {2, 3}, {7}, {64}, {127}, {512}, {1000}, random}) {
-            if (blocks == std::vector<int>{1} && rate != 48000) continue; // one frame at a time: once is enough
+        for (int& b : random)
+            b = int(gen() % 4096) + 1;
+        for (const auto& blocks :
+             std::vector<std::vector<int>>{{1}, {2, 3}, {7}, {64}, {127}, {512}, {1000}, random}) {
+            if (blocks == std::vector<int>{1} && rate != 48000)
+                continue; // one frame at a time: once is enough
             const Run run = runScore(score, total, blocks);
             INFO("blocks " << blocks.front());
             REQUIRE(run.commands.size() == reference.commands.size());
@@ -140,12 +149,14 @@ TEST_CASE("transitions land on the predicted frame at any rate and block size", 
                 REQUIRE(run.commands[i].voice == reference.commands[i].voice);
             }
             REQUIRE(run.events.size() == reference.events.size());
-            for (size_t i = 0; i < run.events.size(); ++i) REQUIRE(run.events[i].frame == reference.events[i].frame);
+            for (size_t i = 0; i < run.events.size(); ++i)
+                REQUIRE(run.events[i].frame == reference.events[i].frame);
         }
     }
 }
 
-TEST_CASE("a request exactly on a bar line transitions on that bar line; hours of looping do not drift", "[music][timing]") {
+TEST_CASE("a request exactly on a bar line transitions on that bar line; hours of looping do not drift",
+          "[music][timing]") {
     const char* music = R"({
       "cues": [
         {"id": "a", "sound": "sa", "tempo_bpm": 123, "length_bars": 2, "loops": 0, "categories": ["x"], "tail_beats": 0},
@@ -166,7 +177,8 @@ TEST_CASE("a request exactly on a bar line transitions on that bar line; hours o
         const int64_t loopFrames = beatFrame(0, 8, rate, 123);
         CHECK(clock->anchorFrame() % loopFrames == 0);
         CHECK(clock->anchorFrame() > hours - loopFrames);
-        const int64_t anchor = clock->anchorFrame() + loopFrames; // the next loop (already queued) or this one
+        const int64_t anchor =
+            clock->anchorFrame() + loopFrames; // the next loop (already queued) or this one
         const int64_t bar1 = beatFrame(anchor, 4, rate, 123);
         // Exactly on a bar line of the next loop: it leaves on that bar line.
         sim->engine->setCategory("y", bar1);

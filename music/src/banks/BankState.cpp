@@ -68,8 +68,8 @@ std::string BankPlayer::saveStateText() const {
         banks.push_back(bank);
     }
     // Emitter names come from the game: bytes that are not UTF-8 are saved as U+FFFD instead of throwing.
-    return Json{{"segue_bank_state", kBankStateVersion}, {"banks", banks}}.dump(1, ' ', false,
-                                                                                Json::error_handler_t::replace) +
+    return Json{{"segue_bank_state", kBankStateVersion}, {"banks", banks}}.dump(
+               1, ' ', false, Json::error_handler_t::replace) +
            "\n";
 }
 

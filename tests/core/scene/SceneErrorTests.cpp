@@ -344,13 +344,15 @@ TEST_CASE("scene errors: values and names in any script are shown whole or cut o
     for (int i = 0; i < 40; ++i)
         accents += e;
     SECTION("a long accented value (a byte cut at 57 used to split an é and end in type_error.316)") {
-        const std::string text = R"({"segue_scene": 1, "sounds": [{"id": "kick", "file": "kick.wav", "stream": "musique-)" +
-                                 accents + "\"}]}";
+        const std::string text =
+            R"({"segue_scene": 1, "sounds": [{"id": "kick", "file": "kick.wav", "stream": "musique-)" +
+            accents + "\"}]}";
         CHECK(expectError(text, ErrorCode::SceneSchema, "/sounds/0/stream") ==
-              kFile + ": /sounds/0/stream: expected one of auto|memory|stream, found string \"musique-" + accents +
-                  "\"");
-        const std::string longer = R"({"segue_scene": 1, "sounds": [{"id": "kick", "file": "kick.wav", "stream": "musique-)" +
-                                   accents + accents + "\"}]}";
+              kFile + ": /sounds/0/stream: expected one of auto|memory|stream, found string \"musique-" +
+                  accents + "\"");
+        const std::string longer =
+            R"({"segue_scene": 1, "sounds": [{"id": "kick", "file": "kick.wav", "stream": "musique-)" +
+            accents + accents + "\"}]}";
         CHECK(expectError(longer, ErrorCode::SceneSchema, "/sounds/0/stream") ==
               kFile + ": /sounds/0/stream: expected one of auto|memory|stream, found string \"musique-" +
                   (accents + accents).substr(0, 49 * 2) + "...\"");
@@ -362,13 +364,15 @@ TEST_CASE("scene errors: values and names in any script are shown whole or cut o
               kFile + ": /buses/1/parent: expected the id of a bus in /buses or \"master\", found string "
                       "\"שלוס\" (did you mean 'שלום'?)");
         // One character apart, three bytes apart: the suggestion counts characters.
-        const std::string cjk = R"({"segue_scene": 1, "buses": [{"id": "歌手"}, {"id": "x", "parent": "鼓手"}]})";
+        const std::string cjk =
+            R"({"segue_scene": 1, "buses": [{"id": "歌手"}, {"id": "x", "parent": "鼓手"}]})";
         CHECK(expectError(cjk, ErrorCode::SceneSchema, "/buses/1/parent") ==
               kFile + ": /buses/1/parent: expected the id of a bus in /buses or \"master\", found string "
                       "\"鼓手\" (did you mean '歌手'?)");
     }
     SECTION("bytes that are not UTF-8 in the file and its name are shown as \\xNN") {
-        auto parsed = parseScene("{\"segue_scene\": 1, \"sounds\": [{\"id\": \"caf\xE9\"}]}", "sc\xE8nes/a.json");
+        auto parsed =
+            parseScene("{\"segue_scene\": 1, \"sounds\": [{\"id\": \"caf\xE9\"}]}", "sc\xE8nes/a.json");
         REQUIRE_FALSE(parsed.ok());
         CHECK(parsed.error().code == ErrorCode::SceneSyntax);
         CHECK_THAT(parsed.error().message, StartsWith("sc\\xE8nes/a.json:1:43: malformed JSON: "));

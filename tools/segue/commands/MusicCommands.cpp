@@ -82,8 +82,8 @@ int runReport(const ReportArgs& args) {
         for (const auto& it : c.items) {
             char mean[64];
             std::snprintf(mean, sizeof mean, "%.2f / %.0f s", it.meanGapPlays, it.meanGapSeconds);
-            std::printf("  %s %8lld %6.1f%% %6.1f%% %18s %18s\n", padColumns(it.id, 18).c_str(), (long long)it.plays,
-                        100 * it.share, 100 * it.targetShare,
+            std::printf("  %s %8lld %6.1f%% %6.1f%% %18s %18s\n", padColumns(it.id, 18).c_str(),
+                        (long long)it.plays, 100 * it.share, 100 * it.targetShare,
                         gapText(it.minGapPlays, it.minGapSeconds).c_str(), it.plays > 1 ? mean : "-");
         }
         std::printf("  immediate repeats %.2f%% (independent draws %.2f%%), longest run %lld\n",

@@ -61,10 +61,10 @@ nlohmann::json listLv2(bool details, bool wide) {
                 "uri");
     for (const lv2::Lv2PluginInfo& p : infos) {
         const std::string audio = std::to_string(p.ports.audioIn) + "/" + std::to_string(p.ports.audioOut);
-        std::printf("%-11s %-7s %-5s %-6zu %-8s %s %s\n",
-                    p.generator ? "generator" : lv2::toString(p.kind), audio.c_str(),
-                    p.ports.midiIn ? "in" : "-", p.params.size(), p.latencyPort >= 0 ? "reported" : "-",
-                    fitColumns(p.name, 24).c_str(), fitUri(p.id, wide).c_str());
+        std::printf("%-11s %-7s %-5s %-6zu %-8s %s %s\n", p.generator ? "generator" : lv2::toString(p.kind),
+                    audio.c_str(), p.ports.midiIn ? "in" : "-", p.params.size(),
+                    p.latencyPort >= 0 ? "reported" : "-", fitColumns(p.name, 24).c_str(),
+                    fitUri(p.id, wide).c_str());
         if (!p.supported) std::printf("%12sunsupported: %s\n", "", p.unsupportedReason.c_str());
         nlohmann::json params = nlohmann::json::array();
         for (const lv2::Lv2Param& q : p.params) {
@@ -118,13 +118,15 @@ int runList(const ListArgs& args) {
     std::printf("%-*s %-12s %-8s %-20s %s\n", idWidth, "id", "kind", "version", "name", "from");
     // Columns counted in terminal columns, not bytes: names and ids may be in any script.
     for (const plugins::PluginInfo& p : list)
-        std::printf("%s %-12s %-8s %s %s\n", padColumns(fitUri(p.id, args.wide, kIdColumnMax), idWidth).c_str(),
+        std::printf("%s %-12s %-8s %s %s\n",
+                    padColumns(fitUri(p.id, args.wide, kIdColumnMax), idWidth).c_str(),
                     plugins::toString(p.kind), p.version.c_str(), fitColumns(p.name, 20).c_str(),
                     fromText(p.path, args.wide).c_str());
     for (const plugins::PluginInfo& p : registry.shadowed())
         std::printf("%s %-12s %-8s %s %s (shadowed)\n",
-                    padColumns(fitUri(p.id, args.wide, kIdColumnMax), idWidth).c_str(), plugins::toString(p.kind),
-                    p.version.c_str(), fitColumns(p.name, 20).c_str(), fromText(p.path, args.wide).c_str());
+                    padColumns(fitUri(p.id, args.wide, kIdColumnMax), idWidth).c_str(),
+                    plugins::toString(p.kind), p.version.c_str(), fitColumns(p.name, 20).c_str(),
+                    fromText(p.path, args.wide).c_str());
     for (const plugins::ScanProblem& problem : registry.problems())
         std::fprintf(stderr, "segue plugin list: %s\n", problem.message.c_str());
     std::printf("search path:");
@@ -174,8 +176,8 @@ int runValidate(const ValidateArgs& args) {
     int failed = 0;
     for (const plugins::TestResult& r : report->results) {
         failed += r.passed ? 0 : 1;
-        std::printf("%-4s %s %-12s %7.2f s  %s\n", r.passed ? "pass" : "FAIL", padColumns(r.plugin, 22).c_str(),
-                    r.test.c_str(), r.seconds, r.reason.c_str());
+        std::printf("%-4s %s %-12s %7.2f s  %s\n", r.passed ? "pass" : "FAIL",
+                    padColumns(r.plugin, 22).c_str(), r.test.c_str(), r.seconds, r.reason.c_str());
     }
     std::printf("%d of %zu tests passed\n", int(report->results.size()) - failed, report->results.size());
     if (json.wanted()) {

@@ -174,7 +174,8 @@ public:
 
     // ---- game actions [control]. atFrame -1 = now (the frame advance() last reached). ----------------
     void setCategory(const std::string& category, int64_t atFrame = -1);
-    void setIntensity(double intensity, int64_t atFrame = -1, int64_t rampFrames = 0); // value, when, how long
+    void setIntensity(double intensity, int64_t atFrame = -1,
+                      int64_t rampFrames = 0); // value, when, how long
     void triggerStinger(const std::string& stinger, int64_t atFrame = -1);
     void stop(const MusicFade& fade, ExitSync sync = ExitSync::Immediate, int64_t atFrame = -1);
     // The next cue chosen is this one (whatever the containers would pick).

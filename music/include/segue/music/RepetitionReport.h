@@ -20,17 +20,17 @@ namespace segue::music {
 struct ReportOptions {
     double hours = 10.0;
     uint64_t seed = 0;
-    bool seedGiven = false;     // else the scene's seed
-    std::string eventsPath;     // empty: the scene's own script
+    bool seedGiven = false; // else the scene's seed
+    std::string eventsPath; // empty: the scene's own script
 };
 
 struct ItemReport {
-    std::string id;            // cue or container id
+    std::string id; // cue or container id
     double weight = 1.0;
     int64_t plays = 0;
-    double share = 0.0;        // plays / all picks of the container
-    double targetShare = 0.0;  // weight / sum of weights
-    int64_t minGapPlays = -1;  // -1: played at most once
+    double share = 0.0;       // plays / all picks of the container
+    double targetShare = 0.0; // weight / sum of weights
+    int64_t minGapPlays = -1; // -1: played at most once
     double meanGapPlays = 0.0;
     double minGapSeconds = -1.0;
     double meanGapSeconds = 0.0;
@@ -47,10 +47,10 @@ struct ContainerReport {
     double immediateRepeatRate = 0.0;
     double independentRepeatRate = 0.0; // expected with independent draws at the observed shares
     int64_t longestRun = 0;
-    int64_t repeated2Grams = 0, repeated3Grams = 0;   // n-grams - distinct n-grams
+    int64_t repeated2Grams = 0, repeated3Grams = 0;          // n-grams - distinct n-grams
     double independent2Grams = 0.0, independent3Grams = 0.0; // expected under independent draws
     double entropyBits = 0.0, maxEntropyBits = 0.0;
-    double klBits = 0.0;        // KL(observed || target weights)
+    double klBits = 0.0;                // KL(observed || target weights)
     double secondsUntilAllHeard = -1.0; // -1: some item never played
     // Repeat gaps of every item, in picks between two plays of it: [g - 1] counts gaps of g for
     // g = 1 .. kGapBins - 1 (1 = an immediate repeat), [kGapBins - 1] every gap >= kGapBins.
