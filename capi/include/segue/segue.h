@@ -84,8 +84,8 @@ enum {
     SEGUE_ERROR_SCENE_SCHEMA = 13, /* well-formed JSON of the wrong shape; the message names the place */
     SEGUE_ERROR_ROUTING_CYCLE = 14,
     SEGUE_ERROR_CAPACITY_EXCEEDED = 15, /* voices, buses, queues or events exhausted */
-    SEGUE_ERROR_NOT_FOUND = 16,         /* a sound, bus, category, stinger, bank or parameter that does not exist */
-    SEGUE_ERROR_DEVICE = 17,            /* PortAudio refused */
+    SEGUE_ERROR_NOT_FOUND = 16, /* a sound, bus, category, stinger, bank or parameter that does not exist */
+    SEGUE_ERROR_DEVICE = 17,    /* PortAudio refused */
     SEGUE_ERROR_WRITE_FAILED = 18,
     SEGUE_ERROR_NOT_AVAILABLE = 19, /* the scene has no "music" (or "banks") section */
     SEGUE_ERROR_OUT_OF_MEMORY = 20,
@@ -294,11 +294,12 @@ SEGUE_API segue_bus_desc segue_bus_desc_default(void);
  * back); SEGUE_ERROR_STALE_HANDLE for a parent that no longer exists. */
 SEGUE_API segue_result segue_bus_create(segue_engine* engine, const segue_bus_desc* desc, segue_bus* out_bus);
 /* [control] Destroys a bus made by segue_bus_create. Its voices end (SEGUE_END_BUS_DESTROYED), its children
- * move to its parent and the sends to it go. A scene's buses go with their scene (SEGUE_ERROR_INVALID_ARGUMENT),
- * the master never. The handle is stale from now on, also when a later bus takes its slot. */
+ * move to its parent and the sends to it go. A scene's buses go with their scene
+ * (SEGUE_ERROR_INVALID_ARGUMENT), the master never. The handle is stale from now on, also when a later bus
+ * takes its slot. */
 SEGUE_API segue_result segue_bus_destroy(segue_engine* engine, segue_bus bus);
-/* [control] Routes `bus` into `parent`. SEGUE_ERROR_INVALID_ARGUMENT for the master, SEGUE_ERROR_ROUTING_CYCLE
- * for a parent that the bus feeds. */
+/* [control] Routes `bus` into `parent`. SEGUE_ERROR_INVALID_ARGUMENT for the master,
+ * SEGUE_ERROR_ROUTING_CYCLE for a parent that the bus feeds. */
 SEGUE_API segue_result segue_bus_set_parent(segue_engine* engine, segue_bus bus, segue_bus parent);
 
 typedef int32_t segue_send_tap;
@@ -312,22 +313,25 @@ SEGUE_API segue_result segue_bus_set_send(segue_engine* engine, segue_bus from, 
                                           segue_send_tap tap);
 /* [control] Removes the send from `from` to `to`; SEGUE_ERROR_NOT_FOUND when there is none. */
 SEGUE_API segue_result segue_bus_remove_send(segue_engine* engine, segue_bus from, segue_bus to);
-/* [control] Mutes (1) or unmutes (0) a bus at `at_frame` (-1 = the next block), with the engine's smoothing. */
-SEGUE_API segue_result segue_bus_set_mute(segue_engine* engine, segue_bus bus, int32_t muted, int64_t at_frame);
+/* [control] Mutes (1) or unmutes (0) a bus at `at_frame` (-1 = the next block), with the engine's smoothing.
+ */
+SEGUE_API segue_result segue_bus_set_mute(segue_engine* engine, segue_bus bus, int32_t muted,
+                                          int64_t at_frame);
 /* [control] Solos (1) or unsolos (0) a bus at `at_frame`: while any bus is soloed, only soloed buses, the
  * buses under them and the buses above them sound. */
-SEGUE_API segue_result segue_bus_set_solo(segue_engine* engine, segue_bus bus, int32_t soloed, int64_t at_frame);
-/* [control] Replaces a bus's insert chain with the one `inserts_json` describes, written as a bus's inserts in
- * a scene file: {"inserts": [{"type": "filter", "params": {"cutoff_hz": 800}}, {"type": "plugin", "id":
+SEGUE_API segue_result segue_bus_set_solo(segue_engine* engine, segue_bus bus, int32_t soloed,
+                                          int64_t at_frame);
+/* [control] Replaces a bus's insert chain with the one `inserts_json` describes, written as a bus's inserts
+ * in a scene file: {"inserts": [{"type": "filter", "params": {"cutoff_hz": 800}}, {"type": "plugin", "id":
  * "lv2:http://..."}]} (at most 16; every built-in, Segue plug-in and LV2 type). Errors name the JSON pointer:
  * "segue_bus_set_inserts: inserts_json: /inserts/0/params/q: expected ...". Inserts already live elsewhere
  * are not shared: every call makes new instances, prepared here (never on the audio thread). On any error the
  * chain is unchanged. */
 SEGUE_API segue_result segue_bus_set_inserts(segue_engine* engine, segue_bus bus, const char* inserts_json);
-/* [control] Sets parameter `parameter` (by name, as in the scene file) of insert `insert` (0-based) of `bus` to
- * `value` at `at_frame` (-1 = the next block); the node smooths the change. SEGUE_ERROR_NOT_FOUND for a name
- * the insert does not have (the message lists the names), SEGUE_ERROR_INVALID_ARGUMENT for a value outside
- * the parameter's range (the message gives the range and unit) or an insert index out of range. */
+/* [control] Sets parameter `parameter` (by name, as in the scene file) of insert `insert` (0-based) of `bus`
+ * to `value` at `at_frame` (-1 = the next block); the node smooths the change. SEGUE_ERROR_NOT_FOUND for a
+ * name the insert does not have (the message lists the names), SEGUE_ERROR_INVALID_ARGUMENT for a value
+ * outside the parameter's range (the message gives the range and unit) or an insert index out of range. */
 SEGUE_API segue_result segue_bus_set_parameter(segue_engine* engine, segue_bus bus, int32_t insert,
                                                const char* parameter, double value, int64_t at_frame);
 
@@ -407,7 +411,7 @@ enum {
     SEGUE_EVENT_TRANSITION_SCHEDULED = 15, /* `frame` = when it will happen, `name` = to, `from` = from */
     SEGUE_EVENT_TRANSITION = 16,           /* `name` = the cue entered, `from` = the cue left */
     SEGUE_EVENT_STINGER_SCHEDULED = 17,
-    SEGUE_EVENT_STINGER_PLAYED = 18, /* `name` = the stinger */
+    SEGUE_EVENT_STINGER_PLAYED = 18,   /* `name` = the stinger */
     SEGUE_EVENT_STINGER_REJECTED = 19, /* `name` = the stinger, `detail` = why */
     SEGUE_EVENT_CATEGORY_CHANGED = 20, /* `name` = the new music category */
     SEGUE_EVENT_MUSIC_STOPPED = 21,
@@ -446,8 +450,9 @@ typedef struct segue_event {
     segue_end_reason reason;              /* SEGUE_EVENT_VOICE_ENDED, _VOICE_REJECTED */
     char name[SEGUE_EVENT_NAME_CAPACITY]; /* NUL-terminated, cut on a UTF-8 boundary; "" when unused */
     char from[SEGUE_EVENT_NAME_CAPACITY];
-    char detail[SEGUE_EVENT_NAME_CAPACITY]; /* SEGUE_EVENT_STINGER_REJECTED: why ("pending": a play of it waits
-                                               on the same sync frame; "cooldown": within its cooldown_s) */
+    char
+        detail[SEGUE_EVENT_NAME_CAPACITY]; /* SEGUE_EVENT_STINGER_REJECTED: why ("pending": a play of it waits
+                                              on the same sync frame; "cooldown": within its cooldown_s) */
 } segue_event;
 
 /* [control] Copies up to `capacity` events, oldest first, into `out` and removes them; `*out_count` gets
@@ -527,26 +532,26 @@ SEGUE_API segue_result segue_writer_close(segue_writer* writer);
 
 typedef struct segue_profile_bus {
     segue_bus bus;
-    segue_scene scene;                     /* the scene that made it; {0} for the master */
+    segue_scene scene;                      /* the scene that made it; {0} for the master */
     char name[SEGUE_PROFILE_NAME_CAPACITY]; /* the scene's id of the bus ("master" for the master) */
     float peak;                             /* linear, largest |sample| of the last ~50 ms metered */
     float rms;                              /* linear, over the same window, all channels */
 } segue_profile_bus;
 
 typedef struct segue_profile {
-    uint32_t struct_size;   /* set it to sizeof(segue_profile) */
+    uint32_t struct_size; /* set it to sizeof(segue_profile) */
     int64_t rendered_frames;
     int32_t voices_real;    /* playing and mixed */
     int32_t voices_virtual; /* playing virtually: below the audibility threshold or over the budget */
     int32_t peak_voices;
     int64_t voices_started;
     int64_t voices_stolen;
-    int64_t faulty_nodes;          /* plug-in inserts found faulty and bypassed */
+    int64_t faulty_nodes; /* plug-in inserts found faulty and bypassed */
     int64_t stream_starved_frames;
-    int32_t bus_total;             /* buses of the master and every loaded scene */
-    int32_t bus_count;             /* of which in `buses` (at most SEGUE_PROFILE_MAX_BUSES) */
+    int32_t bus_total; /* buses of the master and every loaded scene */
+    int32_t bus_count; /* of which in `buses` (at most SEGUE_PROFILE_MAX_BUSES) */
     segue_profile_bus buses[SEGUE_PROFILE_MAX_BUSES]; /* the master first, then each scene's in id order */
-    segue_scene music_scene;       /* the first loaded scene with a "music" section; {0}: none */
+    segue_scene music_scene; /* the first loaded scene with a "music" section; {0}: none */
     char music_category[SEGUE_PROFILE_NAME_CAPACITY]; /* its current category and cue; "" when silent */
     char music_cue[SEGUE_PROFILE_NAME_CAPACITY];
 } segue_profile;
