@@ -231,3 +231,13 @@ segue_add_bench_test(stretch 6 0 "all [0-9]+ checks passed" stretch --quick --qu
 segue_add_bench_test(banks 7 0 "all checks passed" banks --quick)
 segue_add_bench_test(music 4 0 "all checks passed" music --quick)
 segue_add_bench_test(lv2 5 0 "all [0-9]+ checks passed" lv2 --blocks 100)
+
+# Every test name is one ctest entry (no '[', ']' or ';', which CMake lists would misread).
+set(segue_test_binaries $<TARGET_FILE:segue_core_tests> $<TARGET_FILE:segue_rt_tests>)
+foreach(module music plugins capi)
+  if(TARGET segue_${module}_tests)
+    list(APPEND segue_test_binaries $<TARGET_FILE:segue_${module}_tests>)
+  endif()
+endforeach()
+add_test(NAME tests.names COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/check_test_names.sh ${segue_test_binaries})
+set_tests_properties(tests.names PROPERTIES LABELS "unit")

@@ -1,4 +1,4 @@
-// The C API's game parameters (capi/src/CApiParameters.cpp): sets at engine frames, the value kept, and
+// The C API's game parameters and snapshots (capi/src/CApiParameters.cpp): sets at engine frames, the value kept, and
 // every refusal with its code and message.
 #include "segue/segue.h"
 
@@ -61,5 +61,57 @@ TEST_CASE("C API game parameters: a set moves a bus gain along its curve", "[cap
     CHECK(segue_parameter_set(engine, segue_scene{99}, "danger", 0.5, -1) == SEGUE_ERROR_INVALID_HANDLE);
     REQUIRE(segue_scene_unload(engine, scene, 0) == SEGUE_OK);
     CHECK(segue_parameter_set(engine, scene, "danger", 0.5, -1) == SEGUE_ERROR_STALE_HANDLE);
+    segue_engine_destroy(engine);
+}
+
+TEST_CASE("C API snapshots: start and stop at engine frames, the state kept, and every refusal",
+          "[capi]") {
+    const std::string dir = makeTempDir("capi-snapshots");
+    writeWav(dir + "/dc.wav", std::vector<float>(4800, 0.25f), 1, 48000);
+    writeBytes(dir + "/level.json", R"({"segue_scene": 1, "sample_rate": 48000, "channels": 2,
+  "sounds": [{"id": "dc", "file": "dc.wav"}], "buses": [{"id": "music"}],
+  "snapshots": [{"id": "pause", "fade_in_s": 0.5, "fade_out_s": 0.25,
+                 "targets": [{"bus": "music", "property": "gain_db", "value": -20}]}],
+  "events": [{"frame": 0, "play": "dc", "bus": "music", "loop": true}]})");
+    segue_engine_config config = segue_engine_config_default();
+    config.output = SEGUE_OUTPUT_OFFLINE;
+    config.sample_rate = 48000;
+    config.block_frames = 512;
+    segue_engine* engine = nullptr;
+    REQUIRE(segue_engine_create(&config, &engine) == SEGUE_OK);
+    segue_scene scene{};
+    REQUIRE(segue_scene_load(engine, (dir + "/level.json").c_str(), &scene) == SEGUE_OK);
+    std::vector<float> out(size_t(48000) * 2);
+    REQUIRE(segue_engine_render(engine, out.data(), 4800) == SEGUE_OK);
+    const float full = out[4799 * 2]; // no snapshot: 0 dB
+
+    int32_t active = -1;
+    double weight = -1.0;
+    REQUIRE(segue_snapshot_get_state(engine, scene, "pause", -1, &active, &weight) == SEGUE_OK);
+    CHECK(active == 0);
+    CHECK(weight == 0.0);
+    // In from frame 9,600 over 0.5 s (24,000 frames): half-way at 21,600, -10 dB there (override, in dB).
+    REQUIRE(segue_snapshot_start(engine, scene, "pause", 9600) == SEGUE_OK);
+    REQUIRE(segue_snapshot_get_state(engine, scene, "pause", 21600, &active, &weight) == SEGUE_OK);
+    CHECK(active == 1);
+    CHECK(weight == Approx(0.5).margin(1e-12));
+    REQUIRE(segue_engine_render(engine, out.data(), 48000) == SEGUE_OK); // frames 4,800 .. 52,800
+    const auto at = [&](int64_t frame) { return double(out[size_t(frame - 4800) * 2]); };
+    CHECK(std::fabs(at(9000) / full - 1.0) < 1e-6);
+    CHECK(std::fabs(at(21632) / full - std::pow(10.0, -20.0 * (21632.0 - 9600.0) / 24000.0 / 20.0)) < 2e-6);
+    CHECK(std::fabs(at(40000) / full - std::pow(10.0, -1.0)) < 2e-6); // arrived: -20 dB
+    REQUIRE(segue_snapshot_stop(engine, scene, "pause", -1) == SEGUE_OK);
+    REQUIRE(segue_snapshot_get_state(engine, scene, "pause", -1, &active, nullptr) == SEGUE_OK);
+    CHECK(active == 0);
+
+    CHECK(segue_snapshot_start(engine, scene, "paws", -1) == SEGUE_ERROR_NOT_FOUND);
+    CHECK(std::string(segue_last_error()) ==
+          "segue_snapshot_start: " + dir + "/level.json: no snapshot 'paws' (the scene has: pause)");
+    CHECK(segue_snapshot_stop(engine, scene, "pause", -2) == SEGUE_ERROR_INVALID_ARGUMENT);
+    CHECK(segue_snapshot_start(engine, scene, nullptr, -1) == SEGUE_ERROR_NULL_POINTER);
+    CHECK(segue_snapshot_get_state(engine, scene, "paws", -1, nullptr, nullptr) == SEGUE_ERROR_NOT_FOUND);
+    CHECK(segue_snapshot_start(engine, segue_scene{99}, "pause", -1) == SEGUE_ERROR_INVALID_HANDLE);
+    REQUIRE(segue_scene_unload(engine, scene, 0) == SEGUE_OK);
+    CHECK(segue_snapshot_start(engine, scene, "pause", -1) == SEGUE_ERROR_STALE_HANDLE);
     segue_engine_destroy(engine);
 }

@@ -478,6 +478,23 @@ SEGUE_API segue_result segue_parameter_set(segue_engine* engine, segue_scene sce
 SEGUE_API segue_result segue_parameter_get(segue_engine* engine, segue_scene scene, const char* parameter,
                                            double* out_value);
 
+/* ---- snapshots (the scene's "snapshots" section, docs/parameters.md#snapshots) --------------------- */
+
+/* [control] Starts snapshot `snapshot` of `scene` from `at_frame` (-1 = now, as for segue_parameter_set):
+ * its weight rises from where it is to 1 at its fade-in rate, and its bus gains and insert parameters blend
+ * over the mix by the documented rule. Starting an active snapshot changes nothing.
+ * SEGUE_ERROR_NOT_FOUND for a snapshot the scene does not have (the message lists them). */
+SEGUE_API segue_result segue_snapshot_start(segue_engine* engine, segue_scene scene, const char* snapshot,
+                                            int64_t at_frame);
+/* [control] Stops snapshot `snapshot` from `at_frame` (-1 = now): its weight falls to 0 at its fade-out
+ * rate. */
+SEGUE_API segue_result segue_snapshot_stop(segue_engine* engine, segue_scene scene, const char* snapshot,
+                                           int64_t at_frame);
+/* [control] Whether `snapshot` was last started (1) or stopped (0), and its weight (fade envelope times
+ * intensity, 0 to 1) at `at_frame` (-1 = now) as scheduled; either out-parameter may be NULL. */
+SEGUE_API segue_result segue_snapshot_get_state(segue_engine* engine, segue_scene scene, const char* snapshot,
+                                                int64_t at_frame, int32_t* out_active, double* out_weight);
+
 /* ---- music (the scene's "music" section; SEGUE_ERROR_NOT_AVAILABLE without one) ------------------ */
 
 /* [control] Asks the music of `scene` to move to category `category` (a key of the score's "categories") at

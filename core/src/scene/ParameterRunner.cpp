@@ -15,9 +15,24 @@ int64_t nextGridPoint(int64_t frame) {
 } // namespace
 
 ParameterRunner::ParameterRunner(const SceneDesc& scene, const SceneInstance& instance)
-    : m_sampleRate(scene.sampleRate) {
-    for (const SceneParameter& p : scene.parameters)
-        m_params.push_back(Param{&p, {}, p.defaultValue});
+    : m_instance(&instance), m_sampleRate(scene.sampleRate) {
+    for (const SceneParameter& p : scene.parameters) {
+        m_params.push_back(&p);
+        m_tracks.push_back(Track{{}, p.defaultValue, p.defaultValue});
+    }
+    // Snapshots in the order they apply: priority, then file order.
+    std::vector<size_t> order(scene.snapshots.size());
+    for (size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        return scene.snapshots[a].priority < scene.snapshots[b].priority;
+    });
+    for (size_t i : order) {
+        const SceneSnapshot& s = scene.snapshots[i];
+        const double initial = s.active ? 1.0 : 0.0;
+        m_snapshots.push_back(Snapshot{&s, int(m_tracks.size()), Driver{-1, nullptr}});
+        m_tracks.push_back(Track{{}, initial, initial});
+    }
     const auto busOf = [&](const std::string& id) {
         const auto it = instance.buses.find(id);
         return it == instance.buses.end() ? BusHandle{} : it->second;
@@ -29,84 +44,139 @@ ParameterRunner::ParameterRunner(const SceneDesc& scene, const SceneInstance& in
     };
     for (size_t i = 0; i < scene.parameters.size(); ++i)
         for (const SceneParameterTarget& t : scene.parameters[i].targets) {
-            const BusHandle bus = busOf(t.bus);
-            // One property per bus gain (its drivers add up), one per mute and insert parameter.
-            auto same = [&](const Property& p) {
-                return p.kind == t.kind && p.bus.id == bus.id &&
-                       (t.kind != ParameterTargetKind::InsertParameter ||
-                        (p.insert == t.insert && p.parameterId == t.parameterId));
-            };
-            auto it = std::find_if(m_properties.begin(), m_properties.end(), same);
-            if (it == m_properties.end()) {
-                Property p;
-                p.kind = t.kind;
-                p.bus = bus;
-                p.insert = t.insert;
-                p.parameterId = t.parameterId;
-                p.baseDb = baseGain(t.bus);
-                m_properties.push_back(p);
-                it = m_properties.end() - 1;
+            if (t.kind == ParameterTargetKind::SnapshotIntensity) {
+                for (Snapshot& s : m_snapshots)
+                    if (s.desc->id == t.snapshot) s.intensity = Driver{int(i), &t.curve};
+                continue;
             }
-            it->drivers.push_back(Driver{int(i), &t.curve});
+            Property key;
+            key.kind = t.kind;
+            key.bus = busOf(t.bus);
+            key.insert = t.insert;
+            key.parameterId = t.parameterId;
+            key.baseValue = t.kind == ParameterTargetKind::BusGain ? baseGain(t.bus) : t.initialValue;
+            key.minValue = t.kind == ParameterTargetKind::BusGain ? kMinBusGainDb : t.minValue;
+            key.maxValue = t.kind == ParameterTargetKind::BusGain ? kMaxBusGainDb : t.maxValue;
+            Property& p = property(key);
+            p.drivers.push_back(Driver{int(i), &t.curve});
+            p.tracks.push_back(int(i));
         }
+    for (size_t j = 0; j < m_snapshots.size(); ++j)
+        for (const SceneSnapshotTarget& t : m_snapshots[j].desc->targets) {
+            const bool gain = t.kind == SnapshotTargetKind::BusGain;
+            Property key;
+            key.kind = gain ? ParameterTargetKind::BusGain : ParameterTargetKind::InsertParameter;
+            key.bus = busOf(t.bus);
+            key.insert = t.insert;
+            key.parameterId = t.parameterId;
+            key.baseValue = gain ? baseGain(t.bus) : t.initialValue;
+            key.minValue = gain ? kMinBusGainDb : t.minValue;
+            key.maxValue = gain ? kMaxBusGainDb : t.maxValue;
+            Property& p = property(key);
+            p.layers.push_back(Layer{int(j), t.value});
+            p.tracks.push_back(m_snapshots[j].track);
+            if (m_snapshots[j].intensity.param >= 0) p.tracks.push_back(m_snapshots[j].intensity.param);
+        }
+    for (Property& p : m_properties) {
+        std::sort(p.tracks.begin(), p.tracks.end());
+        p.tracks.erase(std::unique(p.tracks.begin(), p.tracks.end()), p.tracks.end());
+    }
+}
+
+// The property `key` stands for (one per bus gain: its drivers add up; one per mute and insert
+// parameter), made from `key` when there is none yet.
+ParameterRunner::Property& ParameterRunner::property(const Property& key) {
+    const auto same = [&](const Property& p) {
+        return p.kind == key.kind && p.bus.id == key.bus.id &&
+               (key.kind != ParameterTargetKind::InsertParameter ||
+                (p.insert == key.insert && p.parameterId == key.parameterId));
+    };
+    const auto it = std::find_if(m_properties.begin(), m_properties.end(), same);
+    if (it != m_properties.end()) return *it;
+    m_properties.push_back(key);
+    return m_properties.back();
 }
 
 Result<int> ParameterRunner::find(const std::string& id) const {
     std::string ids;
     for (size_t i = 0; i < m_params.size(); ++i) {
-        if (m_params[i].desc->id == id) return int(i);
-        ids += (ids.empty() ? "" : ", ") + m_params[i].desc->id;
+        if (m_params[i]->id == id) return int(i);
+        ids += (ids.empty() ? "" : ", ") + m_params[i]->id;
     }
-    return makeError(ErrorCode::NotFound, "no game parameter '" + id + "' (the scene has: " + ids + ")");
+    return makeError(ErrorCode::NotFound, "no game parameter '" + id + "' (the scene has: " +
+                                              (ids.empty() ? std::string("none") : ids) + ")");
 }
 
-double ParameterRunner::valueAt(const Param& param, int64_t frame) const noexcept {
+Result<int> ParameterRunner::findSnapshot(const std::string& id) const {
+    std::string ids;
+    for (size_t i = 0; i < m_snapshots.size(); ++i) {
+        if (m_snapshots[i].desc->id == id) return int(i);
+        ids += (ids.empty() ? "" : ", ") + m_snapshots[i].desc->id;
+    }
+    return makeError(ErrorCode::NotFound, "no snapshot '" + id + "' (the scene has: " +
+                                              (ids.empty() ? std::string("none") : ids) + ")");
+}
+
+double ParameterRunner::valueAt(const Track& track, int64_t frame, bool before) const noexcept {
     const Motion* m = nullptr;
-    for (const Motion& motion : param.motions) {
-        if (motion.start > frame) break;
+    for (const Motion& motion : track.motions) {
+        if (motion.start > frame || (before && motion.start == frame)) break;
         m = &motion;
     }
-    if (!m) return param.desc->defaultValue;
+    if (!m) return track.initial;
     if (frame >= m->end) return m->to;
     return m->from + (m->to - m->from) * double(frame - m->start) / double(m->end - m->start);
 }
 
-double ParameterRunner::propertyAt(const Property& property, int64_t frame) const noexcept {
-    if (property.kind == ParameterTargetKind::BusGain) {
-        double db = property.baseDb;
-        for (const Driver& d : property.drivers)
-            db += d.curve->evaluate(valueAt(m_params[size_t(d.param)], frame));
-        return std::clamp(db, kMinBusGainDb, kMaxBusGainDb);
-    }
-    const Driver& d = property.drivers.front();
-    return d.curve->evaluate(valueAt(m_params[size_t(d.param)], frame));
+double ParameterRunner::weightAt(const Snapshot& snapshot, int64_t frame, bool before) const noexcept {
+    const double envelope = valueAt(m_tracks[size_t(snapshot.track)], frame, before);
+    if (snapshot.intensity.param < 0 || envelope == 0.0) return envelope;
+    const double intensity = snapshot.intensity.curve->evaluate(
+        valueAt(m_tracks[size_t(snapshot.intensity.param)], frame, before));
+    return envelope * std::clamp(intensity, 0.0, 1.0);
 }
 
-Result<void> ParameterRunner::set(const std::string& id, double value, int64_t atFrame) {
-    Result<int> index = find(id);
-    if (!index) return std::move(index).error();
-    Param& param = m_params[size_t(*index)];
-    const SceneParameter& desc = *param.desc;
-    if (!(value >= desc.minValue && value <= desc.maxValue))
-        return makeError(ErrorCode::InvalidArgument, "game parameter '" + id + "': expected " +
-                                                         nodes::formatNumber(desc.minValue) + " to " +
-                                                         nodes::formatNumber(desc.maxValue) + ", found " +
-                                                         nodes::formatNumber(value));
+double ParameterRunner::propertyAt(const Property& property, int64_t frame, bool before) const noexcept {
+    const auto driven = [&](const Driver& d) {
+        return d.curve->evaluate(valueAt(m_tracks[size_t(d.param)], frame, before));
+    };
+    if (property.kind == ParameterTargetKind::BusMute) return driven(property.drivers.front());
+    double v = property.baseValue;
+    if (property.kind == ParameterTargetKind::BusGain) {
+        for (const Driver& d : property.drivers)
+            v += driven(d);
+    } else if (!property.drivers.empty()) {
+        v = driven(property.drivers.front());
+    }
+    for (const Layer& layer : property.layers) {
+        const Snapshot& snapshot = m_snapshots[size_t(layer.snapshot)];
+        const double w = weightAt(snapshot, frame, before);
+        if (w == 0.0) continue;
+        if (snapshot.desc->mode == SnapshotMode::Override)
+            v += w * (layer.value - v);
+        else
+            v += w * layer.value;
+    }
+    return std::clamp(v, property.minValue, property.maxValue);
+}
+
+void ParameterRunner::move(int index, double value, double perSecond, int64_t atFrame) {
+    Track& track = m_tracks[size_t(index)];
     // On the grid: a set never falls inside a segment already sent, so what is sent does not depend on
     // how the frames were split into blocks.
     const int64_t earliest = std::max(atFrame, m_dispatched);
     const int64_t frame = (earliest + kParameterGridFrames - 1) / kParameterGridFrames * kParameterGridFrames;
-    const double from = valueAt(param, frame);
-    std::erase_if(param.motions, [&](const Motion& m) { return m.start >= frame; });
+    const double from = valueAt(track, frame);
+    std::erase_if(track.motions, [&](const Motion& m) { return m.start >= frame; });
     int64_t frames = 0;
-    if (desc.seekPerSecond > 0.0)
-        frames = int64_t(std::ceil(std::fabs(value - from) / desc.seekPerSecond * double(m_sampleRate)));
-    param.motions.push_back(Motion{frame, frame + frames, from, value});
-    param.target = value;
+    // The motion's length in whole frames, rounded up (a length within 1e-7 frames of a whole number is
+    // that number: 0.63466... / 4 per second at 48 kHz is 7,616 frames, not 7,617).
+    if (perSecond > 0.0)
+        frames = int64_t(std::ceil(std::fabs(value - from) / perSecond * double(m_sampleRate) - 1e-7));
+    track.motions.push_back(Motion{frame, frame + frames, from, value});
+    track.target = value;
     for (Property& p : m_properties) {
-        if (std::none_of(p.drivers.begin(), p.drivers.end(),
-                         [&](const Driver& d) { return d.param == *index; }))
-            continue;
+        if (!std::binary_search(p.tracks.begin(), p.tracks.end(), index)) continue;
         if (p.next > p.until) { // idle: start at the set's frame
             p.next = frame;
             p.until = frame + frames;
@@ -116,13 +186,55 @@ Result<void> ParameterRunner::set(const std::string& id, double value, int64_t a
             p.until = std::max(p.until, frame + frames);
         }
     }
+}
+
+Result<void> ParameterRunner::set(const std::string& id, double value, int64_t atFrame) {
+    Result<int> index = find(id);
+    if (!index) return std::move(index).error();
+    const SceneParameter& desc = *m_params[size_t(*index)];
+    if (!(value >= desc.minValue && value <= desc.maxValue))
+        return makeError(ErrorCode::InvalidArgument, "game parameter '" + id + "': expected " +
+                                                         nodes::formatNumber(desc.minValue) + " to " +
+                                                         nodes::formatNumber(desc.maxValue) + ", found " +
+                                                         nodes::formatNumber(value));
+    move(*index, value, desc.seekPerSecond, atFrame);
     return {};
+}
+
+Result<void> ParameterRunner::setSnapshot(const std::string& id, bool active, int64_t atFrame) {
+    Result<int> index = findSnapshot(id);
+    if (!index) return std::move(index).error();
+    const Snapshot& snapshot = m_snapshots[size_t(*index)];
+    const double seconds = active ? snapshot.desc->fadeInSeconds : snapshot.desc->fadeOutSeconds;
+    move(snapshot.track, active ? 1.0 : 0.0, seconds > 0.0 ? 1.0 / seconds : 0.0, atFrame);
+    return {};
+}
+
+Result<double> ParameterRunner::busGainDb(const std::string& bus, int64_t frame) const {
+    const auto it = m_instance->buses.find(bus);
+    if (it != m_instance->buses.end())
+        for (const Property& p : m_properties)
+            if (p.kind == ParameterTargetKind::BusGain && p.bus.id == it->second.id)
+                return propertyAt(p, frame < 0 ? m_dispatched : frame);
+    return makeError(ErrorCode::NotFound, "no parameter or snapshot drives the gain of bus '" + bus + "'");
+}
+
+Result<bool> ParameterRunner::snapshotActive(const std::string& id) const {
+    Result<int> index = findSnapshot(id);
+    if (!index) return std::move(index).error();
+    return m_tracks[size_t(m_snapshots[size_t(*index)].track)].target > 0.5;
+}
+
+Result<double> ParameterRunner::snapshotWeight(const std::string& id, int64_t frame) const {
+    Result<int> index = findSnapshot(id);
+    if (!index) return std::move(index).error();
+    return weightAt(m_snapshots[size_t(*index)], frame < 0 ? m_dispatched : frame);
 }
 
 Result<double> ParameterRunner::target(const std::string& id) const {
     Result<int> index = find(id);
     if (!index) return std::move(index).error();
-    return m_params[size_t(*index)].target;
+    return m_tracks[size_t(*index)].target;
 }
 
 bool ParameterRunner::idle() const noexcept {
@@ -147,6 +259,8 @@ void ParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
             case ParameterTargetKind::InsertParameter:
                 engine.setInsertParameter(p.bus, p.insert, p.parameterId, v, m_dispatched);
                 break;
+            case ParameterTargetKind::SnapshotIntensity: // not a property: weighs a snapshot's layers
+                break;
             }
         }
     }
@@ -159,8 +273,9 @@ void ParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
                 if (g0 == p.until) {
                     if (p.fresh) engine.setBusGain(p.bus, propertyAt(p, g0), g0, -1); // a step, smoothed
                 } else {
-                    engine.setBusGain(p.bus, propertyAt(p, g1), g0,
-                                      g1 - g0); // per-sample ramp to the next point
+                    // A per-sample ramp to the value just before the next point: a jump set at that
+                    // point (which may come after this segment was sent) starts there.
+                    engine.setBusGain(p.bus, propertyAt(p, g1, true), g0, g1 - g0);
                 }
                 break;
             case ParameterTargetKind::BusMute: {
@@ -172,6 +287,8 @@ void ParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
             case ParameterTargetKind::InsertParameter:
                 engine.setInsertParameter(p.bus, p.insert, p.parameterId, propertyAt(p, g0), g0);
                 break;
+            case ParameterTargetKind::SnapshotIntensity:
+                break;
             }
             p.fresh = false;
             p.next = g1;
@@ -179,9 +296,9 @@ void ParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
     }
     m_dispatched = std::max(m_dispatched, untilFrame);
     // Motions wholly in the past are no longer needed, except the last of each parameter.
-    for (Param& param : m_params)
-        while (param.motions.size() > 1 && param.motions[1].start <= m_dispatched)
-            param.motions.erase(param.motions.begin());
+    for (Track& track : m_tracks)
+        while (track.motions.size() > 1 && track.motions[1].start <= m_dispatched)
+            track.motions.erase(track.motions.begin());
 }
 
 } // namespace segue

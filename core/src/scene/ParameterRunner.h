@@ -1,13 +1,15 @@
 #pragma once
-// ParameterRunner: a scene instance's game parameters at run time (docs/parameters.md), owned by its
-// SceneTimeline. [control]
+// ParameterRunner: a scene instance's game parameters and snapshots at run time (docs/parameters.md),
+// owned by its SceneTimeline. [control]
 //
-// A set at frame F starts a motion from the value in effect at F to the new value, at the parameter's seek
-// speed (at once when it is 0); a later set replaces the motions from its frame on. Each driven property
-// (a bus's gain, a bus's mute, an insert parameter) is sent on the grid of kParameterGridFrames scene
-// frames while one of its drivers moves: a bus gain as per-sample ramps from one grid point's value to the
-// next, an insert parameter as its value at each grid point, a mute when it changes. Every command carries
-// an explicit frame, so a parameter script renders bit-identically at any block size.
+// Each game parameter and each snapshot's fade envelope is a track: a value over scene frames made of
+// straight motions. A set at frame F starts a motion from the value in effect at F to the new value, at
+// the parameter's seek speed or the snapshot's fade rate (at once when it is 0); a later set replaces the
+// motions from its frame on. Each driven property (a bus's gain, a bus's mute, an insert parameter) is a
+// pure function of the tracks it depends on, and is sent on the grid of kParameterGridFrames scene frames
+// while one of them moves: a bus gain as per-sample ramps from one grid point's value to the next, an
+// insert parameter as its value at each grid point, a mute when it changes. Every command carries an
+// explicit frame, so a script of sets renders bit-identically at any block size.
 #include "segue/core/Scene.h"
 
 #include <string>
@@ -21,6 +23,15 @@ public:
 
     Result<void> set(const std::string& id, double value, int64_t atFrame);
     Result<double> target(const std::string& id) const;
+    // Starts (fades in) or stops (fades out) snapshot `id` from scene frame atFrame (on the grid).
+    Result<void> setSnapshot(const std::string& id, bool active, int64_t atFrame);
+    Result<bool> snapshotActive(const std::string& id) const;
+    // The weight (envelope times intensity, 0..1) of snapshot `id` at scene frame `frame` (-1: the first
+    // frame not yet dispatched).
+    Result<double> snapshotWeight(const std::string& id, int64_t frame) const;
+    // The gain in dB the parameters and snapshots give bus `bus` at scene frame `frame` (-1: the first frame
+    // not yet dispatched); NotFound when nothing drives it.
+    Result<double> busGainDb(const std::string& bus, int64_t frame) const;
     // Sends every grid point before `untilFrame` (scene frames; the engine's origin is the caller's).
     void dispatch(Engine& engine, int64_t untilFrame);
     bool idle() const noexcept;
@@ -30,34 +41,57 @@ private:
         int64_t start = 0, end = 0;
         double from = 0.0, to = 0.0;
     };
-    struct Param {
-        const SceneParameter* desc = nullptr;
+    // A parameter's value or a snapshot's envelope over scene frames.
+    struct Track {
         std::vector<Motion> motions; // by start
-        double target = 0.0;
+        double initial = 0.0;        // before the first motion
+        double target = 0.0;         // where the last set sends it
     };
     struct Driver {
-        int param = 0;
+        int param = 0; // track index
         const mix::Curve* curve = nullptr;
+    };
+    struct Snapshot {
+        const SceneSnapshot* desc = nullptr;
+        int track = 0;                 // its envelope's track
+        Driver intensity{-1, nullptr}; // param -1: intensity 1
+    };
+    struct Layer {
+        int snapshot = 0; // index into m_snapshots
+        double value = 0.0;
     };
     struct Property {
         ParameterTargetKind kind = ParameterTargetKind::BusGain;
         BusHandle bus{};
         int insert = 0;
         uint32_t parameterId = 0;
-        double baseDb = 0.0; // BusGain: the bus's own gain_db
+        double baseValue = 0.0; // BusGain: the bus's own gain_db; InsertParameter: the insert's own value
+        double minValue = 0.0, maxValue = 0.0; // the clamp after the snapshots
         std::vector<Driver> drivers;
-        int64_t next = 0;   // the next grid point to send
-        int64_t until = -1; // the last frame to send (next > until: idle)
-        bool fresh = false; // activated and nothing sent since
-        bool muted = false; // BusMute: as last sent
+        std::vector<Layer> layers; // in the order they apply (priority, then file order)
+        std::vector<int> tracks;   // every track the property's value depends on
+        int64_t next = 0;          // the next grid point to send
+        int64_t until = -1;        // the last frame to send (next > until: idle)
+        bool fresh = false;        // activated and nothing sent since
+        bool muted = false;        // BusMute: as last sent
     };
 
-    double valueAt(const Param& param, int64_t frame) const noexcept;
-    double propertyAt(const Property& property, int64_t frame) const noexcept;
+    // At `frame`, or `before` it (its left limit: the jumps set at `frame` not yet made).
+    double valueAt(const Track& track, int64_t frame, bool before = false) const noexcept;
+    double weightAt(const Snapshot& snapshot, int64_t frame, bool before = false) const noexcept;
+    double propertyAt(const Property& property, int64_t frame, bool before = false) const noexcept;
+    Property& property(const Property& key);
+    // Moves track `index` to `value` from the grid point at or after atFrame, at `perSecond` (0: a jump),
+    // and schedules every property that depends on it.
+    void move(int index, double value, double perSecond, int64_t atFrame);
     Result<int> find(const std::string& id) const;
+    Result<int> findSnapshot(const std::string& id) const;
 
+    const SceneInstance* m_instance;
     int m_sampleRate;
-    std::vector<Param> m_params;
+    std::vector<const SceneParameter*> m_params; // track i < m_params.size() is parameter i
+    std::vector<Snapshot> m_snapshots;
+    std::vector<Track> m_tracks;
     std::vector<Property> m_properties;
     int64_t m_dispatched = 0; // every frame below this has been sent
     bool m_started = false;   // the initial values have been sent

@@ -18,7 +18,7 @@ namespace {
 
 constexpr double kMinGainDb = -144.0, kMaxGainDb = 24.0;
 const std::vector<std::string> kParameterKeys{"id", "min", "max", "default", "seek_per_s", "targets"};
-const std::vector<std::string> kTargetKeys{"bus", "property", "insert", "param", "curve"};
+const std::vector<std::string> kTargetKeys{"bus", "snapshot", "property", "insert", "param", "curve"};
 const std::vector<std::string> kProperties{"gain_db", "mute"};
 
 std::string suggestion(const std::string& name, const std::vector<std::string>& candidates) {
@@ -40,20 +40,32 @@ SceneParameterTarget parseTarget(const SceneContext& context, const Json& value,
     const ObjectView view(context, value, pointer, kTargetKeys, "a parameter target");
     SceneParameterTarget t;
     t.pointer = pointer;
-    t.bus = view.requiredString("bus", "the id of a bus in /buses or \"master\"");
-    std::vector<std::string> busIds;
-    const SceneBus* bus = nullptr;
-    for (const SceneBus& b : desc.buses) {
-        busIds.push_back(b.id);
-        if (b.id == t.bus) bus = &b;
+    if (view.has("snapshot")) {
+        for (const char* key : {"bus", "insert", "param"})
+            if (view.has(key))
+                context.expected(view.child(key), "no '" + std::string(key) + "' in a snapshot target",
+                                 describeJson(*view.find(key)));
+        t.kind = ParameterTargetKind::SnapshotIntensity;
+        t.snapshot = view.requiredString("snapshot", "the id of a snapshot in /snapshots");
+        std::vector<std::string> ids;
+        for (const SceneSnapshot& s : desc.snapshots)
+            ids.push_back(s.id);
+        if (std::find(ids.begin(), ids.end(), t.snapshot) == ids.end())
+            failUnknownName(context, view.child("snapshot"), "the id of a snapshot in /snapshots", t.snapshot,
+                            ids);
+        const std::string property = view.requiredString("property", "\"intensity\"");
+        if (property != "intensity")
+            failUnknownName(context, view.child("property"), "a snapshot property (\"intensity\")", property,
+                            {"intensity"});
+        const Json* curve = view.find("curve");
+        if (!curve) context.expected(view.child("curve"), "a curve (required key 'curve')", "nothing");
+        t.curve = parseCurve(context, *curve, view.child("curve"));
+        checkCurveRange(context, t.curve, view.child("curve"), 0.0, 1.0, "intensities (0 to 1)");
+        return t;
     }
-    if (t.bus == "master" && !bus) {
-        static const SceneBus master{.id = "master", .parent = ""};
-        bus = &master;
-    }
-    if (std::find(busIds.begin(), busIds.end(), "master") == busIds.end()) busIds.push_back("master");
-    if (!bus)
-        failUnknownName(context, view.child("bus"), "the id of a bus in /buses or \"master\"", t.bus, busIds);
+    const SceneBus& target = targetBus(context, view, desc);
+    const SceneBus* bus = &target;
+    t.bus = bus->id;
     const Json* curve = view.find("curve");
     if (!curve) context.expected(view.child("curve"), "a curve (required key 'curve')", "nothing");
     t.curve = parseCurve(context, *curve, view.child("curve"));
@@ -61,18 +73,11 @@ SceneParameterTarget parseTarget(const SceneContext& context, const Json& value,
         if (view.has("property"))
             context.expected(view.child("property"), "either 'property' or 'insert' and 'param'", "both");
         t.kind = ParameterTargetKind::InsertParameter;
-        const Json* insert = view.find("insert");
-        if (!insert)
-            context.expected(view.child("insert"), "an insert index (required with 'param')", "nothing");
-        if (bus->inserts.empty())
-            context.expected(view.child("insert"), "the index of an insert of bus '" + t.bus + "'",
-                             describeJson(*insert) + " (the bus has no inserts)");
-        t.insert =
-            int(integerValue(context, *insert, view.child("insert"), 0, int64_t(bus->inserts.size()) - 1));
-        t.param = view.requiredString("param", "a parameter name");
-        const NodeParameterRef ref = resolveInsertParameter(context, bus->inserts[size_t(t.insert)], t.param,
-                                                            view.child("param"), registry);
+        const NodeParameterRef ref = targetInsertParameter(context, view, *bus, registry, t.insert, t.param);
         t.parameterId = ref.id;
+        t.initialValue = ref.initialValue;
+        t.minValue = ref.minValue;
+        t.maxValue = ref.maxValue;
         checkCurveRange(context, t.curve, view.child("curve"), ref.minValue, ref.maxValue,
                         "values of '" + t.param + "' (" + describeJson(Json(ref.minValue)) + " to " +
                             describeJson(Json(ref.maxValue)) + (ref.unit.empty() ? "" : " " + ref.unit) +
@@ -95,6 +100,39 @@ SceneParameterTarget parseTarget(const SceneContext& context, const Json& value,
 }
 
 } // namespace
+
+const SceneBus& targetBus(const SceneContext& context, const ObjectView& view, const SceneDesc& desc) {
+    const std::string id = view.requiredString("bus", "the id of a bus in /buses or \"master\"");
+    std::vector<std::string> busIds;
+    const SceneBus* bus = nullptr;
+    for (const SceneBus& b : desc.buses) {
+        busIds.push_back(b.id);
+        if (b.id == id) bus = &b;
+    }
+    if (id == "master" && !bus) {
+        static const SceneBus master{.id = "master", .parent = ""};
+        bus = &master;
+    }
+    if (std::find(busIds.begin(), busIds.end(), "master") == busIds.end()) busIds.push_back("master");
+    if (!bus)
+        failUnknownName(context, view.child("bus"), "the id of a bus in /buses or \"master\"", id, busIds);
+    return *bus;
+}
+
+NodeParameterRef targetInsertParameter(const SceneContext& context, const ObjectView& view,
+                                       const SceneBus& bus, const SceneRegistry& registry, int& insertIndex,
+                                       std::string& param) {
+    const Json* insert = view.find("insert");
+    if (!insert) context.expected(view.child("insert"), "an insert index (required with 'param')", "nothing");
+    if (bus.inserts.empty())
+        context.expected(view.child("insert"), "the index of an insert of bus '" + bus.id + "'",
+                         describeJson(*insert) + " (the bus has no inserts)");
+    insertIndex =
+        int(integerValue(context, *insert, view.child("insert"), 0, int64_t(bus.inserts.size()) - 1));
+    param = view.requiredString("param", "a parameter name");
+    return resolveInsertParameter(context, bus.inserts[size_t(insertIndex)], param, view.child("param"),
+                                  registry);
+}
 
 NodeParameterRef resolveInsertParameter(const SceneContext& context, const SceneInsert& target,
                                         const std::string& name, const std::string& pointer,
@@ -158,9 +196,11 @@ void parseParameters(const SceneContext& context, const Json& list, SceneDesc& d
                     context, (*targets)[t], view.child("targets") + "/" + std::to_string(t), desc, registry);
                 if (target.kind != ParameterTargetKind::BusGain) {
                     const std::string key =
-                        target.bus + (target.kind == ParameterTargetKind::BusMute
-                                          ? std::string("/mute")
-                                          : "/" + std::to_string(target.insert) + "/" + target.param);
+                        target.kind == ParameterTargetKind::SnapshotIntensity
+                            ? "the intensity of snapshot '" + target.snapshot + "'"
+                        : target.kind == ParameterTargetKind::BusMute
+                            ? target.bus + "/mute"
+                            : target.bus + "/" + std::to_string(target.insert) + "/" + target.param;
                     for (const auto& [driven, first] : drivenBy)
                         if (driven == key)
                             context.expected(target.pointer, "a property no other parameter drives",

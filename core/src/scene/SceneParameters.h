@@ -12,6 +12,19 @@ namespace segue::scene {
 void parseParameters(const SceneContext& context, const Json& list, SceneDesc& desc,
                      const SceneRegistry& registry);
 
+// The "snapshots" section (docs/parameters.md#snapshots), parsed before "parameters" (whose targets may
+// name snapshots). The buses must be in desc already. SceneSnapshots.cpp.
+void parseSnapshots(const SceneContext& context, const Json& list, SceneDesc& desc,
+                    const SceneRegistry& registry);
+
+// The bus that `view`'s required "bus" key names: one of desc.buses or "master" (with a suggestion).
+const SceneBus& targetBus(const SceneContext& context, const ObjectView& view, const SceneDesc& desc);
+// The insert parameter that `view`'s "insert" (index) and "param" (name) keys name on `bus`; sets
+// `insertIndex` and `param`.
+NodeParameterRef targetInsertParameter(const SceneContext& context, const ObjectView& view,
+                                       const SceneBus& bus, const SceneRegistry& registry, int& insertIndex,
+                                       std::string& param);
+
 // Parameter `name` of `insert` (built-in or a module's type); errors name `pointer` and the names there are.
 NodeParameterRef resolveInsertParameter(const SceneContext& context, const SceneInsert& insert,
                                         const std::string& name, const std::string& pointer,

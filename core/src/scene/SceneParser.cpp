@@ -70,6 +70,8 @@ const std::vector<std::string> kSetBusMuteKeys = concat(kTimeKeys, {"set", "bus"
 const std::vector<std::string> kSetParamKeys =
     concat(kTimeKeys, {"set", "bus", "insert", "param", "value", "ramp_s", "ramp_frames", "curve"});
 const std::vector<std::string> kSetParameterKeys = concat(kTimeKeys, {"set", "parameter", "value"});
+const std::vector<std::string> kSnapshotEventKeys = concat(kTimeKeys, {"snapshot", "action"});
+const std::vector<std::string> kSnapshotActions{"start", "stop"};
 const std::vector<std::string> kMidiKeys = concat(kTimeKeys, {"midi", "bus", "insert"});
 const std::vector<std::string> kNoteKeys =
     concat(kTimeKeys, {"note", "velocity", "length_s", "length_frames", "channel", "bus", "insert"});
@@ -78,7 +80,7 @@ const std::vector<std::string> kParamCurveNames{"linear", "exponential", "s_curv
 std::vector<std::string> allEventKeys() {
     std::vector<std::string> all;
     for (const auto* list : {&kPlayKeys, &kStopKeys, &kSetVoiceKeys, &kSetBusGainKeys, &kSetParamKeys,
-                             &kSetParameterKeys, &kMidiKeys, &kNoteKeys})
+                             &kSetParameterKeys, &kSnapshotEventKeys, &kMidiKeys, &kNoteKeys})
         for (const std::string& k : *list)
             if (std::find(all.begin(), all.end(), k) == all.end()) all.push_back(k);
     return all;
@@ -345,17 +347,19 @@ public:
 
     SceneEvent parse(const Json& value, const std::string& pointer, std::string& voicePointer) {
         if (!value.is_object()) m_context.expected(pointer, "an event (object)", describeJson(value));
-        const char* kinds[] = {"play", "stop", "set", "midi", "note"};
+        const char* kinds[] = {"play", "stop", "set", "snapshot", "midi", "note"};
         std::vector<std::string> present;
         for (const char* k : kinds)
             if (value.contains(k)) present.push_back(k);
         if (present.empty()) {
             const ObjectView any(m_context, value, pointer, allEventKeys(), "an event");
-            m_context.expected(pointer, "an event with one of the keys 'play', 'stop', 'set', 'midi', 'note'",
-                               "none of them");
+            m_context.expected(
+                pointer, "an event with one of the keys 'play', 'stop', 'set', 'snapshot', 'midi', 'note'",
+                "none of them");
         }
         if (present.size() > 1)
-            m_context.expected(pointer, "exactly one of the keys 'play', 'stop', 'set', 'midi', 'note'",
+            m_context.expected(pointer,
+                               "exactly one of the keys 'play', 'stop', 'set', 'snapshot', 'midi', 'note'",
                                "both '" + present[0] + "' and '" + present[1] + "'");
         SceneEvent event;
         event.pointer = pointer;
@@ -371,6 +375,21 @@ public:
             voicePointer = view.child("stop");
             if (const Json* fade = view.find("fade_out"))
                 event.fade = parseFade(m_context, *fade, view.child("fade_out"), m_rate);
+        } else if (present[0] == "snapshot") {
+            const ObjectView view(m_context, value, pointer, kSnapshotEventKeys, "a snapshot event");
+            event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
+            event.param = view.requiredString("snapshot", "the id of a snapshot in /snapshots");
+            std::vector<std::string> ids;
+            for (const SceneSnapshot& s : m_desc.snapshots)
+                ids.push_back(s.id);
+            if (std::find(ids.begin(), ids.end(), event.param) == ids.end())
+                m_context.expected(view.child("snapshot"), "the id of a snapshot in /snapshots",
+                                   scene::foundName(event.param, ids));
+            if (!view.has("action"))
+                m_context.expected(view.child("action"), "\"start\" or \"stop\" (required key 'action')",
+                                   "nothing");
+            event.action = view.choice("action", 0, kSnapshotActions) == 0 ? SceneAction::StartSnapshot
+                                                                           : SceneAction::StopSnapshot;
         } else if (present[0] == "midi") {
             const ObjectView view(m_context, value, pointer, kMidiKeys, "a midi event");
             event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
@@ -695,9 +714,9 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         context.expected("/segue_scene", "scene format version 1 (the only one this Segue reads)",
                          "version " + version->dump());
 
-    std::vector<std::string> topKeys{"segue_scene", "sample_rate",   "channels", "duration_s",
-                                     "seed",        "interpolation", "sounds",   "buses",
-                                     "master",      "parameters",    "events"};
+    std::vector<std::string> topKeys{"segue_scene", "sample_rate",   "channels",   "duration_s",
+                                     "seed",        "interpolation", "sounds",     "buses",
+                                     "master",      "snapshots",     "parameters", "events"};
     const std::vector<std::string> sectionKeys = registry.sections();
     topKeys.insert(topKeys.end(), sectionKeys.begin(), sectionKeys.end());
     const ObjectView top(context, root, "", topKeys, "a scene");
@@ -754,6 +773,8 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         desc.buses.push_back(std::move(m));
     }
 
+    if (const Json* snapshots = top.array("snapshots", "a list of snapshots"))
+        scene::parseSnapshots(context, *snapshots, desc, registry);
     if (const Json* parameters = top.array("parameters", "a list of game parameters"))
         scene::parseParameters(context, *parameters, desc, registry);
     if (const Json* events = top.array("events", "a list of events"))

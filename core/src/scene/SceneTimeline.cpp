@@ -15,7 +15,9 @@ namespace segue {
 
 SceneTimeline::SceneTimeline(const SceneDesc& scene, const SceneInstance& instance)
     : m_events(&scene.events), m_instance(&instance),
-      m_parameters(scene.parameters.empty() ? nullptr : std::make_shared<ParameterRunner>(scene, instance)) {}
+      m_parameters(scene.parameters.empty() && scene.snapshots.empty()
+                       ? nullptr
+                       : std::make_shared<ParameterRunner>(scene, instance)) {}
 
 Result<void> SceneTimeline::setParameter(const std::string& id, double value, int64_t atFrame) {
     if (!m_parameters)
@@ -27,6 +29,28 @@ Result<double> SceneTimeline::parameter(const std::string& id) const {
     if (!m_parameters)
         return makeError(ErrorCode::NotFound, "no game parameter '" + id + "' (the scene has none)");
     return m_parameters->target(id);
+}
+
+Result<void> SceneTimeline::setSnapshot(const std::string& id, bool active, int64_t atFrame) {
+    if (!m_parameters) return makeError(ErrorCode::NotFound, "no snapshot '" + id + "' (the scene has none)");
+    return m_parameters->setSnapshot(id, active, atFrame);
+}
+
+Result<bool> SceneTimeline::snapshotActive(const std::string& id) const {
+    if (!m_parameters) return makeError(ErrorCode::NotFound, "no snapshot '" + id + "' (the scene has none)");
+    return m_parameters->snapshotActive(id);
+}
+
+Result<double> SceneTimeline::snapshotWeight(const std::string& id, int64_t frame) const {
+    if (!m_parameters) return makeError(ErrorCode::NotFound, "no snapshot '" + id + "' (the scene has none)");
+    return m_parameters->snapshotWeight(id, frame);
+}
+
+Result<double> SceneTimeline::drivenBusGainDb(const std::string& bus, int64_t frame) const {
+    if (!m_parameters)
+        return makeError(ErrorCode::NotFound,
+                         "no parameter or snapshot drives the gain of bus '" + bus + "'");
+    return m_parameters->busGainDb(bus, frame);
 }
 
 bool SceneTimeline::finished() const {
@@ -166,6 +190,12 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
         case SceneAction::SetParameter:
             if (m_parameters)
                 (void)m_parameters->set(event.param, event.value, event.frame); // checked by the parser
+            break;
+        case SceneAction::StartSnapshot:
+        case SceneAction::StopSnapshot:
+            if (m_parameters)
+                (void)m_parameters->setSnapshot(event.param, event.action == SceneAction::StartSnapshot,
+                                                event.frame);
             break;
         }
     }

@@ -65,7 +65,9 @@ enum class SceneAction : uint8_t {
     SetBusMute,
     SetParam,
     Midi,
-    SetParameter, // a game parameter (SceneParameter): its target value, reached at its seek speed
+    SetParameter,  // a game parameter (SceneParameter): its target value, reached at its seek speed
+    StartSnapshot, // a snapshot (SceneSnapshot) fades in; `param` is its id
+    StopSnapshot,  // a snapshot fades out
 };
 
 // How a `set param` event with a ramp moves from the value in effect to its value.
@@ -106,12 +108,16 @@ struct SceneEvent {
 // parameter or a bus's mute has one driver.
 enum class ParameterTargetKind : uint8_t {
     BusGain,        // the curve gives an offset in dB, added to the bus's gain_db
-    BusMute,        // muted while the curve gives >= 0.5
-    InsertParameter // the curve gives the parameter's plain value
+    BusMute,         // muted while the curve gives >= 0.5
+    InsertParameter, // the curve gives the parameter's plain value
+    SnapshotIntensity // the curve gives a snapshot's intensity, clamped to 0..1
 };
 struct SceneParameterTarget {
     ParameterTargetKind kind = ParameterTargetKind::BusGain;
     std::string bus;
+    std::string snapshot;     // SnapshotIntensity: the snapshot's id
+    double initialValue = 0.0; // InsertParameter: the insert's own value (the scene's, else the default)
+    double minValue = 0.0, maxValue = 0.0; // InsertParameter: the parameter's range
     int insert = 0;           // InsertParameter
     std::string param;        // InsertParameter: the parameter's name
     uint32_t parameterId = 0; // InsertParameter: resolved at parse time
@@ -124,6 +130,40 @@ struct SceneParameter {
     double seekPerSecond =
         0.0; // how fast the value moves towards a new target (units per second); 0: at once
     std::vector<SceneParameterTarget> targets;
+    std::string pointer;
+};
+
+// A snapshot (mix state, docs/parameters.md#snapshots): a named set of bus gains and insert parameters
+// that fades in when started and out when stopped. Its weight is its fade envelope (0..1) times its
+// intensity (1, or what a parameter's SnapshotIntensity target gives). Active snapshots apply in order of
+// priority (then file order), each on what the ones below left: an override moves a property towards its
+// value by the weight, an offset adds its value times the weight.
+enum class SnapshotMode : uint8_t {
+    Override, // p += w * (value - p)
+    Offset    // p += w * value
+};
+enum class SnapshotTargetKind : uint8_t {
+    BusGain,        // dB, on the bus's gain_db and the parameters' offsets
+    InsertParameter // the parameter's plain value
+};
+struct SceneSnapshotTarget {
+    SnapshotTargetKind kind = SnapshotTargetKind::BusGain;
+    std::string bus;
+    int insert = 0;            // InsertParameter
+    std::string param;         // InsertParameter: the parameter's name
+    uint32_t parameterId = 0;  // InsertParameter: resolved at parse time
+    double initialValue = 0.0; // InsertParameter: the insert's own value
+    double minValue = 0.0, maxValue = 0.0; // InsertParameter: the parameter's range
+    double value = 0.0; // Override: the level it sets (dB or plain); Offset: what it adds at weight 1
+    std::string pointer;
+};
+struct SceneSnapshot {
+    std::string id;
+    SnapshotMode mode = SnapshotMode::Override;
+    int priority = 0;
+    double fadeInSeconds = 0.0, fadeOutSeconds = 0.0; // from weight 0 to 1 and back; 0: at once
+    bool active = false;                              // started at the scene's first frame
+    std::vector<SceneSnapshotTarget> targets;
     std::string pointer;
 };
 
@@ -140,6 +180,7 @@ struct SceneDesc {
                                     // "master", an entry with id "master" (parent "") is appended last.
     std::vector<SceneEvent> events; // sorted by frame, stable
     std::vector<SceneParameter> parameters;
+    std::vector<SceneSnapshot> snapshots;
     // Top-level sections claimed by modules (registerSceneSection), as JSON text; the module parses them.
     std::map<std::string, std::string> sections;
 };
@@ -296,6 +337,18 @@ public:
     Result<void> setParameter(const std::string& id, double value, int64_t atFrame = -1);
     // [control] The target value last set (the default before any set); NotFound for an unknown id.
     Result<double> parameter(const std::string& id) const;
+    // [control] Starts (active) or stops snapshot `id` from scene frame `atFrame` (-1: the first frame not
+    // yet dispatched), on the same grid as parameters: it fades in or out from its weight at that frame
+    // at its fade rate. NotFound for an unknown id (the message lists the ids).
+    Result<void> setSnapshot(const std::string& id, bool active, int64_t atFrame = -1);
+    // [control] Whether snapshot `id` was last started (true) or stopped.
+    Result<bool> snapshotActive(const std::string& id) const;
+    // [control] Its weight (fade envelope times intensity, 0..1) at scene frame `frame` (-1: the first frame
+    // not yet dispatched), as scheduled now.
+    Result<double> snapshotWeight(const std::string& id, int64_t frame) const;
+    // [control] The gain in dB that parameters and snapshots give bus `bus` at scene frame `frame` (-1: now),
+    // as scheduled: what the mix is sent on the grid points. NotFound when none drives it.
+    Result<double> drivenBusGainDb(const std::string& bus, int64_t frame) const;
     int64_t lastEventFrame() const; // -1 when the scene has no events
 
 private:
@@ -314,7 +367,7 @@ private:
     };
     std::vector<ParamRamp> m_ramps; // ramps in progress, in start order
     void sendRampPoints(Engine& engine, int64_t beforeFrame);
-    std::shared_ptr<ParameterRunner> m_parameters; // null when the scene has no parameters
+    std::shared_ptr<ParameterRunner> m_parameters; // null when the scene has no parameters or snapshots
 };
 
 // [control] Parses an insert chain written as a bus's "inserts" in a scene, `{"inserts": [{"type": ...},
