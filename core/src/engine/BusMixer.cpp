@@ -18,11 +18,13 @@ BusMixerState::BusMixerState(const EngineConfig& cfg, int channels) : busState(s
         bus.insertAwake.assign(kMaxInsertsPerBus, 1);
     }
     blockBusEvents.reserve(size_t(kBlockEventCapacity + cfg.busCapacity));
+    blockSendEvents.reserve(kBlockEventCapacity);
     blockNodeEvents.reserve(kBlockEventCapacity);
     nodeEventScratch.resize(kBlockEventCapacity);
     scratchLeft.assign(size_t(cfg.blockFrames), 0.0f);
     scratchRight.assign(size_t(cfg.blockFrames), 0.0f);
     envelope.assign(size_t(cfg.blockFrames) * 2, 0.0f);
+    sendEnvelope.assign(size_t(cfg.blockFrames), 0.0f);
     edgeScratch.assign(size_t(cfg.blockFrames) * size_t(channels), 0.0f);
     windowFrames = 4096 + 2 * (kMaxKernelExtent + 2);
     window.assign(size_t(windowFrames) * 2, 0.0f);
@@ -40,6 +42,35 @@ double BusMixerState::busAudibility(uint32_t bus, int64_t frame) const noexcept 
     const double mute =
         frame < b.muteRampEndFrame ? std::max(b.mutePreviousTarget, b.muteTarget) : b.muteTarget;
     return gain * mute;
+}
+
+double BusMixerState::sendAudibility(uint32_t bus, uint32_t targetId, float planGain,
+                                     int64_t frame) noexcept {
+    const SendRuntime* s = busState[bus].send(targetId);
+    if (!s) return double(planGain);
+    return frame < s->rampEndFrame ? std::max(s->previousTarget, s->target) : s->target;
+}
+
+void BusMixerState::syncSends(const PlanBus& pb, const RenderPlan& plan) noexcept {
+    BusRuntime& bus = busState[pb.index];
+    for (SendRuntime& s : bus.sends) {
+        if (s.targetId == 0) continue;
+        const bool kept = std::any_of(pb.sends.begin(), pb.sends.end(),
+                                      [&](const PlanSend& p) { return plan.busIds[p.target] == s.targetId; });
+        if (!kept) s = SendRuntime{};
+    }
+    for (const PlanSend& p : pb.sends) {
+        const uint32_t id = plan.busIds[p.target];
+        if (bus.send(id)) continue;
+        for (SendRuntime& s : bus.sends)
+            if (s.targetId == 0) {
+                s.targetId = id;
+                s.gainLinear = Ramp::settled(double(p.gainLinear));
+                s.target = s.previousTarget = double(p.gainLinear);
+                s.rampEndFrame = 0;
+                break;
+            }
+    }
 }
 
 void BusMixerState::recomputeSolo(const RenderPlan* plan) noexcept {
@@ -117,6 +148,31 @@ void Engine::Impl::flushEdgeDelays(const PlanBus& pb, int frames) noexcept {
             addToBus(send.target, nullptr, frames, 1.0f, nullptr, send.delay.get());
 }
 
+float Engine::Impl::sendGain(const PlanBus& pb, const PlanSend& send, int frames, float*& env) noexcept {
+    env = nullptr;
+    SendRuntime* s = mixer.busState[pb.index].send(block.plan->busIds[send.target]);
+    if (!s) return send.gainLinear;
+    bool events = false;
+    for (const BlockSendEvent& e : mixer.blockSendEvents)
+        events = events || (e.busIndex == pb.index && e.targetId == s->targetId);
+    if (!events && !s->gainLinear.moving()) return float(s->gainLinear.value());
+    float* out = mixer.sendEnvelope.data();
+    int from = 0;
+    for (const BlockSendEvent& e : mixer.blockSendEvents) {
+        if (e.busIndex != pb.index || e.targetId != s->targetId) continue;
+        for (int k = from; k < e.offset; ++k)
+            out[k] = float(s->gainLinear.valueAt(k - from));
+        s->gainLinear.advance(e.offset - from);
+        from = e.offset;
+        s->gainLinear.retarget(e.value, e.rampFrames);
+    }
+    for (int k = from; k < frames; ++k)
+        out[k] = float(s->gainLinear.valueAt(k - from));
+    s->gainLinear.advance(frames - from);
+    env = out;
+    return 1.0f;
+}
+
 void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noexcept {
     const size_t stride = size_t(config.blockFrames);
     float* env = mixer.envelope.data();
@@ -168,6 +224,10 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
                 bus.meterFrames = 0;
             }
             if (pb.parent == kNoBus) std::memset(out, 0, sizeof(float) * size_t(frames) * size_t(channels));
+            for (const PlanSend& send : pb.sends) { // their levels keep time too
+                float* unused = nullptr;
+                (void)sendGain(pb, send, frames, unused);
+            }
             flushEdgeDelays(pb, frames);
             continue;
         }
@@ -230,10 +290,17 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
 
         for (const PlanSend& send : pb.sends) {
             if (send.tap != SendTap::PreFader) continue;
-            if (steady)
-                addToBus(send.target, chans, frames, steadyMute * send.gainLinear, nullptr, send.delay.get());
-            else
-                addToBus(send.target, chans, frames, send.gainLinear, muteEnv, send.delay.get());
+            float* sendEnv = nullptr;
+            const float gain = sendGain(pb, send, frames, sendEnv);
+            if (sendEnv) { // a moving level: times the mute
+                for (int k = 0; k < frames; ++k)
+                    sendEnv[k] *= steady ? steadyMute : muteEnv[k];
+                addToBus(send.target, chans, frames, 1.0f, sendEnv, send.delay.get());
+            } else if (steady) {
+                addToBus(send.target, chans, frames, steadyMute * gain, nullptr, send.delay.get());
+            } else {
+                addToBus(send.target, chans, frames, gain, muteEnv, send.delay.get());
+            }
         }
         for (int c = 0; c < channels; ++c) {
             float* s = chans[c];
@@ -247,8 +314,11 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
             }
         }
         for (const PlanSend& send : pb.sends)
-            if (send.tap == SendTap::PostFader)
-                addToBus(send.target, chans, frames, send.gainLinear, nullptr, send.delay.get());
+            if (send.tap == SendTap::PostFader) {
+                float* sendEnv = nullptr;
+                const float gain = sendGain(pb, send, frames, sendEnv);
+                addToBus(send.target, chans, frames, gain, sendEnv, send.delay.get());
+            }
 
         // Meter.
         float peak = bus.meterPeak;

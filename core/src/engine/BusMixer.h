@@ -17,6 +17,16 @@ namespace segue::detail {
 
 constexpr int kMaxInsertsPerBus = 16;     // Engine::setInserts refuses longer chains
 constexpr int kBlockEventCapacity = 4096; // bus and insert events one block holds
+constexpr int kMaxSendsPerBus = 16;       // Engine::setSend refuses more
+
+// One send's level at run time (it survives plan swaps while the send exists).
+struct SendRuntime {
+    uint32_t targetId = 0; // BusHandle id of the send's target; 0: a free entry
+    Ramp gainLinear = Ramp::settled(1.0);
+    // Audibility bookkeeping, as for the bus gain: while a ramp runs, the louder target counts.
+    double target = 1.0, previousTarget = 1.0;
+    int64_t rampEndFrame = 0;
+};
 
 // One bus slot's runtime state, audio thread only (buffers allocated at creation).
 struct BusRuntime {
@@ -36,6 +46,12 @@ struct BusRuntime {
     double mutePreviousTarget = 1.0;
     int64_t muteRampEndFrame = 0;
     std::vector<uint8_t> insertAwake; // per insert: 0 after it returned Sleep with silent input
+    SendRuntime sends[kMaxSendsPerBus];
+    SendRuntime* send(uint32_t targetId) noexcept {
+        for (SendRuntime& s : sends)
+            if (s.targetId == targetId && targetId != 0) return &s;
+        return nullptr;
+    }
     // metering window
     double meterSumSquares = 0.0;
     float meterPeak = 0.0f;
@@ -51,6 +67,14 @@ struct BlockBusEvent {
     int64_t rampFrames;
 };
 
+struct BlockSendEvent {
+    int32_t offset;
+    uint32_t busIndex;
+    uint32_t targetId;
+    double value;
+    int64_t rampFrames;
+};
+
 struct BlockNodeEvent {
     uint32_t busIndex;
     int32_t insertIndex;
@@ -62,9 +86,12 @@ struct BusMixerState {
 
     std::vector<BusRuntime> busState; // by bus slot
     std::vector<BlockBusEvent> blockBusEvents;
+    std::vector<BlockSendEvent> blockSendEvents;
     std::vector<BlockNodeEvent> blockNodeEvents;
     std::vector<NodeEvent> nodeEventScratch;
     std::vector<float> scratchLeft, scratchRight, envelope, window;
+    std::vector<float>
+        sendEnvelope; // blockFrames: one send's gain (times the bus's mute for a pre-fader send)
     std::vector<float>
         edgeScratch; // channels * blockFrames: a send's signal on its way through a latency line
     int64_t windowFrames = 0;
@@ -77,6 +104,11 @@ struct BusMixerState {
     void recomputeSolo(const RenderPlan* plan) noexcept;
     // The gain times mute a bus will have at `frame` (the louder target while a ramp runs).
     double busAudibility(uint32_t bus, int64_t frame) const noexcept;
+    // A send's level at `frame` for audibility (the louder target while a ramp runs); `planGain` when the
+    // send has no runtime entry yet.
+    double sendAudibility(uint32_t bus, uint32_t targetId, float planGain, int64_t frame) noexcept;
+    // Makes the runtime sends of bus slot `bus` those of `pb` (new ones at their plan gain).
+    void syncSends(const PlanBus& pb, const RenderPlan& plan) noexcept;
 };
 
 } // namespace segue::detail

@@ -77,6 +77,14 @@ struct BusGain {
     int64_t rampFrames;
 };
 
+// A send's level (Engine::setSendGain): ramps per sample like a bus gain.
+struct SendGain {
+    uint32_t bus;    // BusHandle id of the send's source
+    uint32_t target; // BusHandle id of its target
+    double gainLinear;
+    int64_t rampFrames;
+};
+
 struct BusMute {
     uint32_t bus;
     bool muted;
@@ -94,7 +102,7 @@ struct InsertEvent {
 };
 
 using CommandBody = std::variant<StartVoice, StopVoice, StopAll, StopGroup, VoiceGain, VoicePan, VoicePitch,
-                                 BusGain, BusMute, BusSolo, InsertEvent>;
+                                 BusGain, SendGain, BusMute, BusSolo, InsertEvent>;
 
 struct Command {
     int64_t frame = -1;    // target engine frame; -1 = at the start of the next block

@@ -324,9 +324,10 @@ MemoryFootprint Engine::memoryFootprint() const {
     f.queueBytes =
         int64_t((m.commands.capacity() + m.block.pending.items.size()) * sizeof(Command) +
                 m.events.capacity() * sizeof(EngineEvent) + m.endings.capacity() * sizeof(VoiceEndRecord));
-    f.scratchBytes = int64_t((m.mixer.scratchLeft.size() + m.mixer.scratchRight.size() +
-                              m.mixer.envelope.size() + m.mixer.window.size() + m.mixer.edgeScratch.size()) *
-                             sizeof(float));
+    f.scratchBytes =
+        int64_t((m.mixer.scratchLeft.size() + m.mixer.scratchRight.size() + m.mixer.envelope.size() +
+                 m.mixer.sendEnvelope.size() + m.mixer.window.size() + m.mixer.edgeScratch.size()) *
+                sizeof(float));
     for (const auto& [id, record] : m.library.sounds)
         if (record.data) f.soundBytes += int64_t(record.data->storage.capacity() * sizeof(float));
     return f;

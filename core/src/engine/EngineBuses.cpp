@@ -137,8 +137,14 @@ Result<void> Engine::setSend(BusHandle from, BusHandle to, double gainDb, SendTa
     auto sends = m.graph.buses[size_t(f)].sends;
     auto it =
         std::find_if(sends.begin(), sends.end(), [&](const auto& s) { return s.target == uint32_t(t); });
+    const bool gainChanged = it != sends.end() && it->gainDb != gainDb;
     if (it != sends.end())
         *it = {uint32_t(t), gainDb, tap};
+    else if (sends.size() >= size_t(detail::kMaxSendsPerBus))
+        return makeError(ErrorCode::CapacityExceeded, "bus " + m.busLabel(uint32_t(f)) + ": at most " +
+                                                          std::to_string(detail::kMaxSendsPerBus) +
+                                                          " sends, a send to " + m.busLabel(uint32_t(t)) +
+                                                          " would be one more");
     else
         sends.push_back({uint32_t(t), gainDb, tap});
     if (f == t || m.wouldCycle(uint32_t(f), m.graph.buses[size_t(f)].parent, sends))
@@ -149,6 +155,8 @@ Result<void> Engine::setSend(BusHandle from, BusHandle to, double gainDb, SendTa
         std::swap(m.graph.buses[size_t(f)].sends, sends);
         return std::move(published).error();
     }
+    // A send the audio thread already has keeps its level at run time: move it there.
+    if (gainChanged) m.send(makeCommand(SendGain{from.id, to.id, dbToLinear(gainDb), -1}, -1));
     return {};
 }
 
@@ -247,6 +255,18 @@ bool Engine::setBusGain(BusHandle bus, double gainDb, int64_t atFrame, int64_t r
     m.graph.buses[size_t(b)].gainDb = gainDb;
     return m.send(makeCommand(BusGain{bus.id, dbToLinear(gainDb), rampFrames}, atFrame));
 }
+bool Engine::setSendGain(BusHandle from, BusHandle to, double gainDb, int64_t atFrame, int64_t rampFrames) {
+    Impl& m = *m_impl;
+    const int f = m.busSlot(from), t = m.busSlot(to);
+    if (f < 0 || t < 0) return true; // stale: a harmless no-op
+    for (auto& s : m.graph.buses[size_t(f)].sends)
+        if (s.target == uint32_t(t)) {
+            s.gainDb = gainDb; // a later plan starts the send here
+            return m.send(makeCommand(SendGain{from.id, to.id, dbToLinear(gainDb), rampFrames}, atFrame));
+        }
+    return true;
+}
+
 bool Engine::setBusMute(BusHandle bus, bool muted, int64_t atFrame) {
     Impl& m = *m_impl;
     const int b = m.busSlot(bus);

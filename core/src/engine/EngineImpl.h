@@ -212,6 +212,9 @@ struct Engine::Impl {
                   detail::LatencyLine* delay) noexcept;
     // A bus that was skipped this block still empties the latency lines of its outgoing edges.
     void flushEdgeDelays(const detail::PlanBus& bus, int frames) noexcept;
+    // This block's level of `send` of `pb`: a constant (`env` null), or per sample in mixer.sendEnvelope
+    // (`env` points there, the constant is 1); its events applied and its ramp advanced by `frames`.
+    float sendGain(const detail::PlanBus& pb, const detail::PlanSend& send, int frames, float*& env) noexcept;
     // The live slot of a bus handle id in the current plan, or -1.
     int planBusSlot(uint32_t busId) const noexcept;
     double voiceAudibility(const detail::VoiceSlot& voice, int64_t frame) const noexcept;

@@ -81,6 +81,10 @@ void Engine::Impl::swapPlan() noexcept {
     for (const PlanBus& bus : block.plan->order) {
         mixer.planParent[bus.index] = bus.parent;
         BusRuntime& state = mixer.busState[bus.index];
+        if (state.busId != bus.id)
+            for (SendRuntime& s : state.sends)
+                s = SendRuntime{};
+        mixer.syncSends(bus, *block.plan);
         std::fill(state.insertAwake.begin(), state.insertAwake.end(), uint8_t{1});
         if (state.busId == bus.id) continue;
         // A new bus in this slot (a first bus, or one that replaced a destroyed bus): it starts in the
@@ -156,6 +160,7 @@ void Engine::Impl::renderBlock(float* out, int frames) noexcept {
     for (const PlanBus& bus : block.plan->order)
         mixer.busState[bus.index].touched = false;
     mixer.blockBusEvents.clear();
+    mixer.blockSendEvents.clear();
     mixer.blockNodeEvents.clear();
     block.blockEventsFull = false;
     block.lateThisBlock = 0;
@@ -303,6 +308,23 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
                 virtuals.virtualDirty = virtuals.virtualDirty || s.gainLinear > b.gainTarget;
                 b.gainTarget = s.gainLinear;
                 b.gainRampEndFrame = now + rampFrames;
+            },
+            [&](const SendGain& s) {
+                const int slot = planBusSlot(s.bus);
+                if (slot < 0) return;
+                SendRuntime* send = mixer.busState[size_t(slot)].send(s.target);
+                if (!send) return; // no such send (any more)
+                if (mixer.blockSendEvents.size() >= mixer.blockSendEvents.capacity()) {
+                    block.blockEventsFull = true;
+                    return;
+                }
+                const int64_t rampFrames = ramp(s.rampFrames);
+                mixer.blockSendEvents.push_back({offset, uint32_t(slot), s.target, s.gainLinear, rampFrames});
+                send->previousTarget =
+                    now < send->rampEndFrame ? std::max(send->previousTarget, send->target) : send->target;
+                virtuals.virtualDirty = virtuals.virtualDirty || s.gainLinear > send->target;
+                send->target = s.gainLinear;
+                send->rampEndFrame = now + rampFrames;
             },
             [&](const BusMute& s) {
                 const int slot = planBusSlot(s.bus);

@@ -157,7 +157,9 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
         const double own = mixer.busAudibility(pb.index, frame);
         double out = pb.parent == kNoBus ? own : own * virtuals.busAudibilityCache[pb.parent];
         for (const PlanSend& send : pb.sends)
-            out = std::max(out, (send.tap == SendTap::PreFader ? mute : own) * double(send.gainLinear) *
+            out = std::max(out, (send.tap == SendTap::PreFader ? mute : own) *
+                                    mixer.sendAudibility(pb.index, block.plan->busIds[send.target],
+                                                         send.gainLinear, frame) *
                                     virtuals.busAudibilityCache[send.target]);
         virtuals.busAudibilityCache[pb.index] = out;
     }

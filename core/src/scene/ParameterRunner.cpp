@@ -49,27 +49,33 @@ ParameterRunner::ParameterRunner(const SceneDesc& scene, const SceneInstance& in
                     if (s.desc->id == t.snapshot) s.intensity = Driver{int(i), &t.curve};
                 continue;
             }
+            const bool gain =
+                t.kind == ParameterTargetKind::BusGain || t.kind == ParameterTargetKind::SendGain;
             Property key;
             key.kind = t.kind;
             key.bus = busOf(t.bus);
+            key.sendTarget = t.kind == ParameterTargetKind::SendGain ? busOf(t.send) : BusHandle{};
             key.insert = t.insert;
             key.parameterId = t.parameterId;
             key.baseValue = t.kind == ParameterTargetKind::BusGain ? baseGain(t.bus) : t.initialValue;
-            key.minValue = t.kind == ParameterTargetKind::BusGain ? kMinBusGainDb : t.minValue;
-            key.maxValue = t.kind == ParameterTargetKind::BusGain ? kMaxBusGainDb : t.maxValue;
+            key.minValue = gain ? kMinBusGainDb : t.minValue;
+            key.maxValue = gain ? kMaxBusGainDb : t.maxValue;
             Property& p = property(key);
             p.drivers.push_back(Driver{int(i), &t.curve});
             p.tracks.push_back(int(i));
         }
     for (size_t j = 0; j < m_snapshots.size(); ++j)
         for (const SceneSnapshotTarget& t : m_snapshots[j].desc->targets) {
-            const bool gain = t.kind == SnapshotTargetKind::BusGain;
+            const bool gain = t.kind != SnapshotTargetKind::InsertParameter;
             Property key;
-            key.kind = gain ? ParameterTargetKind::BusGain : ParameterTargetKind::InsertParameter;
+            key.kind = t.kind == SnapshotTargetKind::BusGain    ? ParameterTargetKind::BusGain
+                       : t.kind == SnapshotTargetKind::SendGain ? ParameterTargetKind::SendGain
+                                                                : ParameterTargetKind::InsertParameter;
             key.bus = busOf(t.bus);
+            key.sendTarget = t.kind == SnapshotTargetKind::SendGain ? busOf(t.send) : BusHandle{};
             key.insert = t.insert;
             key.parameterId = t.parameterId;
-            key.baseValue = gain ? baseGain(t.bus) : t.initialValue;
+            key.baseValue = t.kind == SnapshotTargetKind::BusGain ? baseGain(t.bus) : t.initialValue;
             key.minValue = gain ? kMinBusGainDb : t.minValue;
             key.maxValue = gain ? kMaxBusGainDb : t.maxValue;
             Property& p = property(key);
@@ -87,7 +93,7 @@ ParameterRunner::ParameterRunner(const SceneDesc& scene, const SceneInstance& in
 // parameter), made from `key` when there is none yet.
 ParameterRunner::Property& ParameterRunner::property(const Property& key) {
     const auto same = [&](const Property& p) {
-        return p.kind == key.kind && p.bus.id == key.bus.id &&
+        return p.kind == key.kind && p.bus.id == key.bus.id && p.sendTarget.id == key.sendTarget.id &&
                (key.kind != ParameterTargetKind::InsertParameter ||
                 (p.insert == key.insert && p.parameterId == key.parameterId));
     };
@@ -142,7 +148,7 @@ double ParameterRunner::propertyAt(const Property& property, int64_t frame, bool
     };
     if (property.kind == ParameterTargetKind::BusMute) return driven(property.drivers.front());
     double v = property.baseValue;
-    if (property.kind == ParameterTargetKind::BusGain) {
+    if (property.kind == ParameterTargetKind::BusGain || property.kind == ParameterTargetKind::SendGain) {
         for (const Driver& d : property.drivers)
             v += driven(d);
     } else if (!property.drivers.empty()) {
@@ -252,6 +258,9 @@ void ParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
             case ParameterTargetKind::BusGain:
                 engine.setBusGain(p.bus, v, m_dispatched, 0);
                 break;
+            case ParameterTargetKind::SendGain:
+                engine.setSendGain(p.bus, p.sendTarget, v, m_dispatched, 0);
+                break;
             case ParameterTargetKind::BusMute:
                 p.muted = v >= 0.5;
                 engine.setBusMute(p.bus, p.muted, m_dispatched);
@@ -276,6 +285,13 @@ void ParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
                     // A per-sample ramp to the value just before the next point: a jump set at that
                     // point (which may come after this segment was sent) starts there.
                     engine.setBusGain(p.bus, propertyAt(p, g1, true), g0, g1 - g0);
+                }
+                break;
+            case ParameterTargetKind::SendGain: // as a bus gain
+                if (g0 == p.until) {
+                    if (p.fresh) engine.setSendGain(p.bus, p.sendTarget, propertyAt(p, g0), g0, -1);
+                } else {
+                    engine.setSendGain(p.bus, p.sendTarget, propertyAt(p, g1, true), g0, g1 - g0);
                 }
                 break;
             case ParameterTargetKind::BusMute: {

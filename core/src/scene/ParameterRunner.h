@@ -5,7 +5,8 @@
 // Each game parameter and each snapshot's fade envelope is a track: a value over scene frames made of
 // straight motions. A set at frame F starts a motion from the value in effect at F to the new value, at
 // the parameter's seek speed or the snapshot's fade rate (at once when it is 0); a later set replaces the
-// motions from its frame on. Each driven property (a bus's gain, a bus's mute, an insert parameter) is a
+// motions from its frame on. Each driven property (a bus's gain, a send's gain, a bus's mute, an insert
+// parameter) is a
 // pure function of the tracks it depends on, and is sent on the grid of kParameterGridFrames scene frames
 // while one of them moves: a bus gain as per-sample ramps from one grid point's value to the next, an
 // insert parameter as its value at each grid point, a mute when it changes. Every command carries an
@@ -63,9 +64,11 @@ private:
     struct Property {
         ParameterTargetKind kind = ParameterTargetKind::BusGain;
         BusHandle bus{};
+        BusHandle sendTarget{}; // SendGain
         int insert = 0;
         uint32_t parameterId = 0;
-        double baseValue = 0.0; // BusGain: the bus's own gain_db; InsertParameter: the insert's own value
+        double baseValue =
+            0.0; // a gain: its own gain_db in the scene; InsertParameter: the insert's own value
         double minValue = 0.0, maxValue = 0.0; // the clamp after the snapshots
         std::vector<Driver> drivers;
         std::vector<Layer> layers; // in the order they apply (priority, then file order)

@@ -7,6 +7,7 @@
 
 #include "nodes/BuiltinNodes.h"
 #include "segue/core/scene/SceneCurve.h"
+#include "segue/core/MessageText.h"
 #include "segue/core/scene/SceneReference.h"
 
 #include <algorithm>
@@ -18,7 +19,7 @@ namespace {
 
 constexpr double kMinGainDb = -144.0, kMaxGainDb = 24.0;
 const std::vector<std::string> kParameterKeys{"id", "min", "max", "default", "seek_per_s", "targets"};
-const std::vector<std::string> kTargetKeys{"bus", "snapshot", "property", "insert", "param", "curve"};
+const std::vector<std::string> kTargetKeys{"bus", "snapshot", "send", "property", "insert", "param", "curve"};
 const std::vector<std::string> kProperties{"gain_db", "mute"};
 
 std::string suggestion(const std::string& name, const std::vector<std::string>& candidates) {
@@ -69,6 +70,19 @@ SceneParameterTarget parseTarget(const SceneContext& context, const Json& value,
     const Json* curve = view.find("curve");
     if (!curve) context.expected(view.child("curve"), "a curve (required key 'curve')", "nothing");
     t.curve = parseCurve(context, *curve, view.child("curve"));
+    if (view.has("send")) {
+        for (const char* key : {"property", "insert", "param"})
+            if (view.has(key))
+                context.expected(view.child(key), "no '" + std::string(key) + "' in a send target",
+                                 describeJson(*view.find(key)));
+        t.kind = ParameterTargetKind::SendGain;
+        const SceneSend& send = targetSend(context, view, *bus);
+        t.send = send.to;
+        t.initialValue = send.gainDb;
+        checkCurveRange(context, t.curve, view.child("curve"), -2.0 * kMaxGainDb + kMinGainDb,
+                        kMaxGainDb - kMinGainDb, "gain offsets in dB (-192 to 168)");
+        return t;
+    }
     if (view.has("param") || view.has("insert")) {
         if (view.has("property"))
             context.expected(view.child("property"), "either 'property' or 'insert' and 'param'", "both");
@@ -117,6 +131,20 @@ const SceneBus& targetBus(const SceneContext& context, const ObjectView& view, c
     if (!bus)
         failUnknownName(context, view.child("bus"), "the id of a bus in /buses or \"master\"", id, busIds);
     return *bus;
+}
+
+const SceneSend& targetSend(const SceneContext& context, const ObjectView& view, const SceneBus& bus) {
+    const std::string to = view.requiredString("send", "the target bus of a send of bus '" + bus.id + "'");
+    std::vector<std::string> targets;
+    for (const SceneSend& s : bus.sends) {
+        if (s.to == to) return s;
+        targets.push_back(s.to);
+    }
+    if (targets.empty())
+        context.expected(view.child("send"), "the target bus of a send of bus '" + bus.id + "'",
+                         quotedText(to) + " (the bus has no sends)");
+    failUnknownName(context, view.child("send"), "the target bus of a send of bus '" + bus.id + "'", to,
+                    targets);
 }
 
 NodeParameterRef targetInsertParameter(const SceneContext& context, const ObjectView& view,

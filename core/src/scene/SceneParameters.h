@@ -19,6 +19,8 @@ void parseSnapshots(const SceneContext& context, const Json& list, SceneDesc& de
 
 // The bus that `view`'s required "bus" key names: one of desc.buses or "master" (with a suggestion).
 const SceneBus& targetBus(const SceneContext& context, const ObjectView& view, const SceneDesc& desc);
+// The send of `bus` that `view`'s "send" key names (by its target bus).
+const SceneSend& targetSend(const SceneContext& context, const ObjectView& view, const SceneBus& bus);
 // The insert parameter that `view`'s "insert" (index) and "param" (name) keys name on `bus`; sets
 // `insertIndex` and `param`.
 NodeParameterRef targetInsertParameter(const SceneContext& context, const ObjectView& view,

@@ -16,7 +16,7 @@ namespace {
 constexpr double kMinGainDb = -144.0, kMaxGainDb = 24.0;
 const std::vector<std::string> kSnapshotKeys{"id",         "mode",   "priority", "fade_in_s",
                                              "fade_out_s", "active", "targets"};
-const std::vector<std::string> kTargetKeys{"bus", "property", "insert", "param", "value"};
+const std::vector<std::string> kTargetKeys{"bus", "send", "property", "insert", "param", "value"};
 const std::vector<std::string> kModes{"override", "offset"};
 
 SceneSnapshotTarget parseTarget(const SceneContext& context, const Json& value, const std::string& pointer,
@@ -28,6 +28,24 @@ SceneSnapshotTarget parseTarget(const SceneContext& context, const Json& value, 
     t.bus = bus.id;
     const Json* v = view.find("value");
     if (!v) context.expected(view.child("value"), "a value (required key 'value')", "nothing");
+    const auto gainValue = [&] {
+        return mode == SnapshotMode::Override
+                   ? numberValue(context, *v, view.child("value"), kMinGainDb, kMaxGainDb, "dB")
+                   : numberValue(context, *v, view.child("value"), kMinGainDb - kMaxGainDb,
+                                 kMaxGainDb - kMinGainDb, "dB");
+    };
+    if (view.has("send")) {
+        for (const char* key : {"property", "insert", "param"})
+            if (view.has(key))
+                context.expected(view.child(key), "no '" + std::string(key) + "' in a send target",
+                                 describeJson(*view.find(key)));
+        t.kind = SnapshotTargetKind::SendGain;
+        const SceneSend& send = targetSend(context, view, bus);
+        t.send = send.to;
+        t.initialValue = send.gainDb;
+        t.value = gainValue();
+        return t;
+    }
     if (view.has("param") || view.has("insert")) {
         if (view.has("property"))
             context.expected(view.child("property"), "either 'property' or 'insert' and 'param'", "both");
@@ -50,10 +68,7 @@ SceneSnapshotTarget parseTarget(const SceneContext& context, const Json& value, 
             failUnknownName(context, view.child("property"), "a bus property of a snapshot (\"gain_db\")",
                             property, {"gain_db"});
         t.kind = SnapshotTargetKind::BusGain;
-        t.value = mode == SnapshotMode::Override
-                      ? numberValue(context, *v, view.child("value"), kMinGainDb, kMaxGainDb, "dB")
-                      : numberValue(context, *v, view.child("value"), kMinGainDb - kMaxGainDb,
-                                    kMaxGainDb - kMinGainDb, "dB");
+        t.value = gainValue();
     }
     return t;
 }
@@ -84,8 +99,8 @@ void parseSnapshots(const SceneContext& context, const Json& list, SceneDesc& de
                                 s.mode, desc, registry);
                 // One entry per property in a snapshot: a second would be ambiguous.
                 for (const SceneSnapshotTarget& other : s.targets)
-                    if (other.kind == target.kind && other.bus == target.bus &&
-                        (target.kind == SnapshotTargetKind::BusGain ||
+                    if (other.kind == target.kind && other.bus == target.bus && other.send == target.send &&
+                        (target.kind != SnapshotTargetKind::InsertParameter ||
                          (other.insert == target.insert && other.parameterId == target.parameterId)))
                         context.expected(target.pointer, "a property this snapshot does not set yet",
                                          "a second entry for it (first at " + other.pointer + ")");

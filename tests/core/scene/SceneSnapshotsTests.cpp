@@ -254,3 +254,81 @@ TEST_CASE("Snapshots: the section's checks name the place", "[scene][snapshots]"
                                                             {"id": "q", "targets": [{"snapshot": "a", "property": "intensity", "curve": [[0, 0], [1, 1]]}]}])"),
         Contains("/parameters/1/targets/0") && Contains("first at /parameters/0/targets/0"));
 }
+
+TEST_CASE("Snapshots and parameters drive a send's level per sample, frame-exact at any block size",
+          "[scene][snapshots]") {
+    Fixture f;
+    // Only the pre-fader send from "dry" (at -144 dB) reaches the output, through "fx".
+    auto desc = f.load(R"({"segue_scene": 1,
+  "sounds": [{"id": "dc", "file": "dc.wav"}],
+  "buses": [{"id": "fx"},
+            {"id": "dry", "gain_db": -144, "sends": [{"to": "fx", "gain_db": -6, "tap": "pre"}]}],
+  "snapshots": [{"id": "cave", "fade_in_s": 0.5,
+                 "targets": [{"bus": "dry", "send": "fx", "value": -3}]}],
+  "parameters": [{"id": "wet", "min": 0, "max": 1, "default": 1, "seek_per_s": 1,
+                  "targets": [{"bus": "dry", "send": "fx", "curve": [[0, -30], [1, 0]]}]}],
+  "events": [{"frame": 0, "play": "dc", "bus": "dry", "loop": true},
+             {"frame": 4800, "set": "parameter", "parameter": "wet", "value": 0.5},
+             {"frame": 38400, "snapshot": "cave", "action": "start"}]})");
+    if (!desc.ok()) FAIL(desc.error().message);
+    // wet 1 -> 0.5 from 4,800 at 1 per second: 24,000 frames; then cave from 38,400 over 24,000 frames.
+    const auto expected = [](int64_t g) {
+        const double wet = g < 4800 ? 1.0 : std::max(0.5, 1.0 - double(g - 4800) / 48000.0);
+        const double w = g < 38400 ? 0.0 : std::min(1.0, double(g - 38400) / 24000.0);
+        double p = -6.0 + (-30.0 + 30.0 * wet);
+        p += w * (-3.0 - p);
+        return p;
+    };
+    const Rendered r = render(*desc, 512, 64000, [](SceneTimeline&, int64_t) {});
+    const double zeroDb = double(r.left[2000]) / std::pow(10.0, -6.0 / 20.0);
+    REQUIRE(zeroDb > 0.1);
+    for (int64_t g = 3200; g < 64000; g += 640) {
+        INFO("frame " << g << " expected " << expected(g) << " dB");
+        CHECK(std::fabs(double(r.left[size_t(g)]) / zeroDb / std::pow(10.0, expected(g) / 20.0) - 1.0) <
+              2e-6);
+    }
+    for (const int block : {1, 64, 479, 4096}) {
+        INFO("block " << block);
+        const Rendered out = render(*desc, block, 64000, [](SceneTimeline&, int64_t) {});
+        CHECK(out.left == r.left);
+    }
+}
+
+TEST_CASE("Engine::setSendGain ramps per sample from its frame, and setSend refuses a 17th send", "[engine]") {
+    auto engine = Engine::create(
+        EngineConfig{.sampleRate = 48000, .blockFrames = 256, .renderMode = RenderMode::Offline});
+    REQUIRE(engine.ok());
+    Engine& e = **engine;
+    BusHandle fx = *e.createBus(BusDesc{.name = "fx"});
+    BusHandle dry = *e.createBus(BusDesc{.name = "dry"});
+    REQUIRE(e.setSend(dry, fx, 0.0, SendTap::PreFader).ok());
+    e.setBusGain(dry, -144.0, 0, 0);
+    auto sound = e.loadSoundFromMemory(std::vector<float>(4800, 0.5f), 1, 48000, "dc");
+    REQUIRE(sound.ok());
+    PlayParams params;
+    params.bus = dry;
+    params.loop = LoopMode::Loop;
+    params.startFrame = 0;
+    e.play(*sound, params);
+    // -20 dB over 1,000 frames from frame 3,000.
+    REQUIRE(e.setSendGain(dry, fx, -20.0, 3000, 1000));
+    std::vector<float> out(size_t(8192) * 2);
+    for (int64_t frame = 0; frame < 8192; frame += 256) {
+        e.update();
+        e.render(out.data() + frame * 2, 256);
+    }
+    const double full = out[2999 * 2];
+    REQUIRE(full > 0.1);
+    CHECK(out[3000 * 2] == out[2999 * 2]);
+    for (const int64_t k : {1, 250, 500, 999, 1000, 2000}) {
+        const double g = k >= 1000 ? 0.1 : 1.0 + (0.1 - 1.0) * double(k) / 1000.0; // linear in amplitude
+        INFO("frame " << 3000 + k);
+        CHECK(std::fabs(double(out[size_t(3000 + k) * 2]) / full - g) < 1e-6);
+    }
+    for (int i = 0; i < 15; ++i)
+        REQUIRE(e.setSend(dry, *e.createBus(BusDesc{.name = "aux" + std::to_string(i)}), -6.0).ok());
+    Result<void> seventeenth = e.setSend(dry, *e.createBus(BusDesc{.name = "one-more"}), -6.0);
+    REQUIRE_FALSE(seventeenth.ok());
+    CHECK(seventeenth.error().code == ErrorCode::CapacityExceeded);
+    CHECK_THAT(seventeenth.error().message, Contains("at most 16 sends"));
+}

@@ -227,6 +227,8 @@ public:
     Result<void> destroyBus(BusHandle bus);
     // Rejects a parent or send that would close a routing cycle.
     Result<void> setBusParent(BusHandle bus, BusHandle parent);
+    // At most 16 sends per bus (CapacityExceeded). Changing an existing send's gain moves it with the
+    // engine's smoothing from the next block (for a frame-exact ramp, setSendGain).
     Result<void> setSend(BusHandle from, BusHandle to, double gainDb, SendTap tap = SendTap::PostFader);
     Result<void> removeSend(BusHandle from, BusHandle to);
     // Replaces the insert chain. Nodes new to the engine are prepared here (allocation happens now, not on
@@ -240,6 +242,10 @@ public:
     // The commands below return false only when the command was dropped (see Backpressure above).
     // Smoothed over gainSmoothingSeconds, or applied exactly at atFrame (>= 0) with a ramp of rampFrames.
     bool setBusGain(BusHandle bus, double gainDb, int64_t atFrame = -1, int64_t rampFrames = -1);
+    // The level of the send from `from` to `to`, like setBusGain (per-sample ramp, exact frame); a no-op
+    // when there is no such send.
+    bool setSendGain(BusHandle from, BusHandle to, double gainDb, int64_t atFrame = -1,
+                     int64_t rampFrames = -1);
     bool setBusMute(BusHandle bus, bool muted, int64_t atFrame = -1);
     bool setBusSolo(BusHandle bus, bool soloed, int64_t atFrame = -1);
     // Sets a parameter of insert `insertIndex` of `bus`, at a frame or at the next block.

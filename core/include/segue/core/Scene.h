@@ -107,20 +107,22 @@ struct SceneEvent {
 // targets through curves. Targets of one bus's gain add up (in dB, on the bus's own gain_db); an insert
 // parameter or a bus's mute has one driver.
 enum class ParameterTargetKind : uint8_t {
-    BusGain,        // the curve gives an offset in dB, added to the bus's gain_db
-    BusMute,         // muted while the curve gives >= 0.5
-    InsertParameter, // the curve gives the parameter's plain value
-    SnapshotIntensity // the curve gives a snapshot's intensity, clamped to 0..1
+    BusGain,           // the curve gives an offset in dB, added to the bus's gain_db
+    BusMute,           // muted while the curve gives >= 0.5
+    InsertParameter,   // the curve gives the parameter's plain value
+    SnapshotIntensity, // the curve gives a snapshot's intensity, clamped to 0..1
+    SendGain           // the curve gives an offset in dB, added to the send's gain_db (offsets add up)
 };
 struct SceneParameterTarget {
     ParameterTargetKind kind = ParameterTargetKind::BusGain;
     std::string bus;
-    std::string snapshot;     // SnapshotIntensity: the snapshot's id
+    std::string snapshot;      // SnapshotIntensity: the snapshot's id
+    std::string send;          // SendGain: the send's target bus
     double initialValue = 0.0; // InsertParameter: the insert's own value (the scene's, else the default)
     double minValue = 0.0, maxValue = 0.0; // InsertParameter: the parameter's range
-    int insert = 0;           // InsertParameter
-    std::string param;        // InsertParameter: the parameter's name
-    uint32_t parameterId = 0; // InsertParameter: resolved at parse time
+    int insert = 0;                        // InsertParameter
+    std::string param;                     // InsertParameter: the parameter's name
+    uint32_t parameterId = 0;              // InsertParameter: resolved at parse time
     mix::Curve curve;
     std::string pointer; // JSON pointer, for messages
 };
@@ -143,16 +145,18 @@ enum class SnapshotMode : uint8_t {
     Offset    // p += w * value
 };
 enum class SnapshotTargetKind : uint8_t {
-    BusGain,        // dB, on the bus's gain_db and the parameters' offsets
-    InsertParameter // the parameter's plain value
+    BusGain,         // dB, on the bus's gain_db and the parameters' offsets
+    InsertParameter, // the parameter's plain value
+    SendGain         // dB, on the send's gain_db and the parameters' offsets
 };
 struct SceneSnapshotTarget {
     SnapshotTargetKind kind = SnapshotTargetKind::BusGain;
     std::string bus;
-    int insert = 0;            // InsertParameter
-    std::string param;         // InsertParameter: the parameter's name
-    uint32_t parameterId = 0;  // InsertParameter: resolved at parse time
-    double initialValue = 0.0; // InsertParameter: the insert's own value
+    std::string send;                      // SendGain: the send's target bus
+    int insert = 0;                        // InsertParameter
+    std::string param;                     // InsertParameter: the parameter's name
+    uint32_t parameterId = 0;              // InsertParameter: resolved at parse time
+    double initialValue = 0.0;             // InsertParameter: the insert's own value
     double minValue = 0.0, maxValue = 0.0; // InsertParameter: the parameter's range
     double value = 0.0; // Override: the level it sets (dB or plain); Offset: what it adds at weight 1
     std::string pointer;
