@@ -2,6 +2,7 @@
 //
 // Threads: [control] (the thread that created the engine).
 #include "CApiEngine.h"
+#include "CApiVoiceParameters.h"
 
 #include <algorithm>
 #include <cmath>
@@ -108,7 +109,10 @@ segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const seg
             return fail(SEGUE_ERROR_STALE_HANDLE, std::string(kFunction) + ": params.bus " +
                                                       std::to_string(p.bus.id) +
                                                       " does not exist (any more)");
-        const VoiceHandle voice = e.engine->play(SoundHandle{sound.id}, play);
+        // A sound of a scene with voice parameters: the voice starts where their defaults put it.
+        const VoiceParameterOwner owner = voiceParameterOwner(e, SoundHandle{sound.id});
+        const VoiceHandle voice = e.engine->play(
+            SoundHandle{sound.id}, owner.scene ? owner.scene->timeline->voiceStartParams(owner.sound, play) : play);
         if (!voice.valid())
             return fail(SEGUE_ERROR_CAPACITY_EXCEEDED,
                         std::string(kFunction) +
@@ -116,6 +120,7 @@ segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const seg
                             "every voice id the engine tracks is alive, or no stream slot is "
                             "free (call segue_engine_update more often)");
         e.highestVoiceId = std::max(e.highestVoiceId, voice.id);
+        trackVoiceParameters(e, owner, voice, play);
         out_voice->id = voice.id;
         return succeed();
     });

@@ -16,6 +16,9 @@
 #include "segue/music/banks/Bank.h"
 #include "segue/music/loops/LoopStretch.h"
 
+#include "segue/core/scene/SceneJson.h"
+#include "segue/core/scene/SceneReference.h"
+
 #include <cmath>
 #include <mutex>
 
@@ -38,6 +41,13 @@ public:
 
     void dispatch(Engine&, int64_t untilFrame) override { m_engine->advance(untilFrame); }
     bool finished() const override { return m_engine->finished(); }
+    // {"music": "intensity", ...}: ramps of the intensity from grid point to grid point.
+    int resolveParameterTarget(const SceneParameterTarget& target) override {
+        return target.module == "music" && target.name == "intensity" ? 0 : -1;
+    }
+    void driveParameterTarget(int, double value, int64_t frame, int64_t rampFrames) override {
+        m_engine->setIntensity(value, frame, std::max<int64_t>(0, rampFrames));
+    }
     MusicEngine& engine() { return *m_engine; }
 
 private:
@@ -169,10 +179,35 @@ Result<std::unique_ptr<SceneExtension>> createExtension(Engine& engine, const Sc
     return std::unique_ptr<SceneExtension>(std::move(extension));
 }
 
+// A game parameter's music target: {"music": "intensity", "curve": ...} with values in 0..1, in a scene
+// that has music.
+Result<void> checkMusicTarget(const SceneDesc& scene, const SceneParameterTarget& target) {
+    const scene::SceneContext context(scene.path);
+    try {
+        if (target.name != "intensity")
+            scene::failUnknownName(context, target.pointer + "/music", "a music target (\"intensity\")",
+                                   target.name, {"intensity"});
+        if (!target.property.empty())
+            context.expected(target.pointer + "/property", "no 'property' on the music intensity",
+                             scene::foundName(target.property));
+        if (!scene.sections.count("music"))
+            context.expected(target.pointer + "/music", "a scene with a \"music\" section", "none");
+        const auto& points = target.curve.points();
+        for (size_t i = 0; i < points.size(); ++i)
+            if (!(points[i].y >= 0.0 && points[i].y <= 1.0))
+                context.expected(target.pointer + "/curve/" + std::to_string(i), "intensities (0 to 1)",
+                                 "y " + scene::describeJson(scene::Json(points[i].y)));
+        return {};
+    } catch (const scene::SceneFailure& failure) {
+        return failure.error;
+    }
+}
+
 } // namespace
 
 void registerSceneExtensions(SceneRegistry& registry) {
     registry.registerExtension("music", createExtension);
+    registry.registerParameterTarget("music", checkMusicTarget);
     // parseScene refuses a scene whose score does not parse (all or nothing, before anything is loaded).
     registry.registerSectionCheck("music", [](const SceneDesc& scene) -> Result<void> {
         auto score = parseScore(scene);

@@ -477,6 +477,18 @@ SEGUE_API segue_result segue_parameter_set(segue_engine* engine, segue_scene sce
 /* [control] The value a game parameter was last set to (its default before any set). */
 SEGUE_API segue_result segue_parameter_get(segue_engine* engine, segue_scene scene, const char* parameter,
                                            double* out_value);
+/* [control] Sets voice parameter `parameter` (one with "scope": "voice") of `voice` to `value` from
+ * `at_frame` (-1 = now). Each voice of a sound the parameter targets has its own value, starting at the
+ * default; the voice's gain, pitch and pan follow the curves, frame-exact, as for segue_parameter_set.
+ * Voices started with segue_voice_play of a scene's sound (segue_sound_find) and the scene's own plays
+ * have them. SEGUE_ERROR_NOT_FOUND for a voice without voice parameters or a parameter its sound does not
+ * have (the message lists them), SEGUE_ERROR_INVALID_ARGUMENT for a value out of range or the id of a
+ * global parameter, SEGUE_ERROR_STALE_HANDLE for a voice that ended. */
+SEGUE_API segue_result segue_voice_set_parameter(segue_engine* engine, segue_voice voice, const char* parameter,
+                                                 double value, int64_t at_frame);
+/* [control] The value a voice parameter of `voice` was last set to (its default before any set). */
+SEGUE_API segue_result segue_voice_get_parameter(segue_engine* engine, segue_voice voice, const char* parameter,
+                                                 double* out_value);
 
 /* ---- music (the scene's "music" section; SEGUE_ERROR_NOT_AVAILABLE without one) ------------------ */
 

@@ -29,6 +29,11 @@ ParameterRunner::ParameterRunner(const SceneDesc& scene, const SceneInstance& in
     };
     for (size_t i = 0; i < scene.parameters.size(); ++i)
         for (const SceneParameterTarget& t : scene.parameters[i].targets) {
+            if (scene.parameters[i].scope == ParameterScope::Voice) break; // VoiceParameterRunner's
+            if (t.kind == ParameterTargetKind::Extension) {
+                addExtensionTarget(instance, int(i), t);
+                continue;
+            }
             const BusHandle bus = busOf(t.bus);
             // One property per bus gain (its drivers add up), one per mute and insert parameter.
             auto same = [&](const Property& p) {
@@ -48,6 +53,21 @@ ParameterRunner::ParameterRunner(const SceneDesc& scene, const SceneInstance& in
                 it = m_properties.end() - 1;
             }
             it->drivers.push_back(Driver{int(i), &t.curve});
+        }
+}
+
+// A module's target: driven through the extension that resolves it (none: the module is not there).
+void ParameterRunner::addExtensionTarget(const SceneInstance& instance, int param,
+                                         const SceneParameterTarget& target) {
+    for (const auto& extension : instance.extensions)
+        if (const int index = extension->resolveParameterTarget(target); index >= 0) {
+            Property p;
+            p.kind = ParameterTargetKind::Extension;
+            p.extension = extension.get();
+            p.extensionTarget = index;
+            p.drivers.push_back(Driver{param, &target.curve});
+            m_properties.push_back(p);
+            return;
         }
 }
 
@@ -147,6 +167,11 @@ void ParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
             case ParameterTargetKind::InsertParameter:
                 engine.setInsertParameter(p.bus, p.insert, p.parameterId, v, m_dispatched);
                 break;
+            case ParameterTargetKind::Extension:
+                p.extension->driveParameterTarget(p.extensionTarget, v, m_dispatched, 0);
+                break;
+            default: // voice targets: VoiceParameterRunner
+                break;
             }
         }
     }
@@ -171,6 +196,14 @@ void ParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
             }
             case ParameterTargetKind::InsertParameter:
                 engine.setInsertParameter(p.bus, p.insert, p.parameterId, propertyAt(p, g0), g0);
+                break;
+            case ParameterTargetKind::Extension: // as a bus gain: ramps to each grid point's value
+                if (g0 != p.until)
+                    p.extension->driveParameterTarget(p.extensionTarget, propertyAt(p, g1), g0, g1 - g0);
+                else if (p.fresh)
+                    p.extension->driveParameterTarget(p.extensionTarget, propertyAt(p, g0), g0, 0);
+                break;
+            default:
                 break;
             }
             p.fresh = false;

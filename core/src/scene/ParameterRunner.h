@@ -4,7 +4,7 @@
 //
 // A set at frame F starts a motion from the value in effect at F to the new value, at the parameter's seek
 // speed (at once when it is 0); a later set replaces the motions from its frame on. Each driven property
-// (a bus's gain, a bus's mute, an insert parameter) is sent on the grid of kParameterGridFrames scene
+// (a bus's gain, a bus's mute, an insert parameter, a module's target) is sent on the grid of kParameterGridFrames scene
 // frames while one of its drivers moves: a bus gain as per-sample ramps from one grid point's value to the
 // next, an insert parameter as its value at each grid point, a mute when it changes. Every command carries
 // an explicit frame, so a parameter script renders bit-identically at any block size.
@@ -45,6 +45,8 @@ private:
         int insert = 0;
         uint32_t parameterId = 0;
         double baseDb = 0.0; // BusGain: the bus's own gain_db
+        SceneExtension* extension = nullptr; // Extension: the module's extension and its index for the target
+        int extensionTarget = -1;
         std::vector<Driver> drivers;
         int64_t next = 0;   // the next grid point to send
         int64_t until = -1; // the last frame to send (next > until: idle)
@@ -54,6 +56,7 @@ private:
 
     double valueAt(const Param& param, int64_t frame) const noexcept;
     double propertyAt(const Property& property, int64_t frame) const noexcept;
+    void addExtensionTarget(const SceneInstance& instance, int param, const SceneParameterTarget& target);
     Result<int> find(const std::string& id) const;
 
     int m_sampleRate;

@@ -14,6 +14,7 @@ struct SceneRegistry::State {
     std::map<std::string, NodeParameterResolver> parameterResolvers;
     std::vector<std::pair<std::string, SceneExtensionFactory>> extensions;
     std::vector<std::pair<std::string, SceneSectionCheck>> checks;
+    std::vector<std::pair<std::string, ParameterTargetCheck>> parameterTargets;
 };
 
 namespace {
@@ -65,6 +66,11 @@ void SceneRegistry::registerSectionCheck(const std::string& section, SceneSectio
     setEntry(m_state->checks, section, std::move(check));
 }
 
+void SceneRegistry::registerParameterTarget(const std::string& key, ParameterTargetCheck check) {
+    std::lock_guard lock(m_state->mutex);
+    setEntry(m_state->parameterTargets, key, std::move(check));
+}
+
 std::vector<std::string> SceneRegistry::sections() const {
     std::lock_guard lock(m_state->mutex);
     return m_state->sections;
@@ -98,6 +104,11 @@ std::vector<std::pair<std::string, SceneExtensionFactory>> SceneRegistry::extens
 std::vector<std::pair<std::string, SceneSectionCheck>> SceneRegistry::sectionChecks() const {
     std::lock_guard lock(m_state->mutex);
     return m_state->checks;
+}
+
+std::vector<std::pair<std::string, ParameterTargetCheck>> SceneRegistry::parameterTargets() const {
+    std::lock_guard lock(m_state->mutex);
+    return m_state->parameterTargets;
 }
 
 // ---- the process-wide registry ---------------------------------------------------------------------

@@ -6,6 +6,7 @@
 #include "scene/SceneParameters.h"
 
 #include "nodes/BuiltinNodes.h"
+#include "scene/SceneParameterTargets.h"
 #include "segue/core/scene/SceneCurve.h"
 #include "segue/core/scene/SceneReference.h"
 
@@ -17,7 +18,9 @@ namespace segue::scene {
 namespace {
 
 constexpr double kMinGainDb = -144.0, kMaxGainDb = 24.0;
-const std::vector<std::string> kParameterKeys{"id", "min", "max", "default", "seek_per_s", "targets"};
+const std::vector<std::string> kParameterKeys{"id",         "min",     "max",  "default",
+                                              "seek_per_s", "targets", "scope"};
+const std::vector<std::string> kScopes{"global", "voice"};
 const std::vector<std::string> kTargetKeys{"bus", "property", "insert", "param", "curve"};
 const std::vector<std::string> kProperties{"gain_db", "mute"};
 
@@ -36,7 +39,9 @@ void checkCurveRange(const SceneContext& context, const mix::Curve& curve, const
 }
 
 SceneParameterTarget parseTarget(const SceneContext& context, const Json& value, const std::string& pointer,
-                                 const SceneDesc& desc, const SceneRegistry& registry) {
+                                 const SceneDesc& desc, const SceneRegistry& registry, ParameterScope scope) {
+    if (SceneParameterTarget t; parseVoiceOrModuleTarget(context, value, pointer, desc, registry, scope, t))
+        return t; // SceneParameterTargets.cpp
     const ObjectView view(context, value, pointer, kTargetKeys, "a parameter target");
     SceneParameterTarget t;
     t.pointer = pointer;
@@ -140,6 +145,7 @@ void parseParameters(const SceneContext& context, const Json& list, SceneDesc& d
         SceneParameter p;
         p.pointer = pointer;
         p.id = view.requiredString("id", "a parameter id");
+        p.scope = ParameterScope(view.choice("scope", 0, kScopes));
         for (size_t j = 0; j < desc.parameters.size(); ++j)
             if (desc.parameters[j].id == p.id)
                 failDuplicateName(context, view.child("id"), "parameter id", p.id,
@@ -154,13 +160,10 @@ void parseParameters(const SceneContext& context, const Json& list, SceneDesc& d
         p.seekPerSecond = view.number("seek_per_s", 0.0, 0.0, 1e12, "per second");
         if (const Json* targets = view.array("targets", "a list of parameter targets"))
             for (size_t t = 0; t < targets->size(); ++t) {
-                SceneParameterTarget target = parseTarget(
-                    context, (*targets)[t], view.child("targets") + "/" + std::to_string(t), desc, registry);
-                if (target.kind != ParameterTargetKind::BusGain) {
-                    const std::string key =
-                        target.bus + (target.kind == ParameterTargetKind::BusMute
-                                          ? std::string("/mute")
-                                          : "/" + std::to_string(target.insert) + "/" + target.param);
+                SceneParameterTarget target =
+                    parseTarget(context, (*targets)[t], view.child("targets") + "/" + std::to_string(t), desc,
+                                registry, p.scope);
+                if (const std::string key = singleDriverKey(target); !key.empty()) {
                     for (const auto& [driven, first] : drivenBy)
                         if (driven == key)
                             context.expected(target.pointer, "a property no other parameter drives",

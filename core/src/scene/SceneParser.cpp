@@ -8,6 +8,7 @@
 // Threads: [control].
 
 #include "nodes/BuiltinNodes.h"
+#include "scene/SceneParameterTargets.h"
 #include "scene/SceneParameters.h"
 #include "scene/SceneText.h"
 #include "segue/core/MessageText.h"
@@ -69,7 +70,7 @@ const std::vector<std::string> kSetBusGainKeys =
 const std::vector<std::string> kSetBusMuteKeys = concat(kTimeKeys, {"set", "bus", "value"});
 const std::vector<std::string> kSetParamKeys =
     concat(kTimeKeys, {"set", "bus", "insert", "param", "value", "ramp_s", "ramp_frames", "curve"});
-const std::vector<std::string> kSetParameterKeys = concat(kTimeKeys, {"set", "parameter", "value"});
+const std::vector<std::string> kSetParameterKeys = concat(kTimeKeys, {"set", "parameter", "voice", "value"});
 const std::vector<std::string> kMidiKeys = concat(kTimeKeys, {"midi", "bus", "insert"});
 const std::vector<std::string> kNoteKeys =
     concat(kTimeKeys, {"note", "velocity", "length_s", "length_frames", "channel", "bus", "insert"});
@@ -497,7 +498,7 @@ private:
 
     void parseSet(const Json& value, const std::string& pointer, const std::string& kind, SceneEvent& event,
                   std::string& voicePointer) const {
-        if (kind == "parameter") return parseSetParameter(value, pointer, event);
+        if (kind == "parameter") return parseSetParameter(value, pointer, event, voicePointer);
         const bool voiceSet = kind == "gain_db" || kind == "pan" || kind == "pitch_semitones";
         const std::vector<std::string>& keys = voiceSet                ? kSetVoiceKeys
                                                : kind == "bus_gain_db" ? kSetBusGainKeys
@@ -542,7 +543,8 @@ private:
         }
     }
 
-    void parseSetParameter(const Json& value, const std::string& pointer, SceneEvent& event) const {
+    void parseSetParameter(const Json& value, const std::string& pointer, SceneEvent& event,
+                           std::string& voicePointer) const {
         const ObjectView view(m_context, value, pointer, kSetParameterKeys, "a set event");
         event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
         event.action = SceneAction::SetParameter;
@@ -556,6 +558,17 @@ private:
         if (!found)
             m_context.expected(view.child("parameter"), "the id of a parameter in /parameters",
                                scene::foundName(event.param, ids));
+        // A voice parameter is set on a voice a play names (checked with the other voice names).
+        const bool perVoice = found->scope == ParameterScope::Voice;
+        if (perVoice != view.has("voice"))
+            m_context.expected(view.child("voice"),
+                               perVoice ? "the name of a voice ('" + event.param + "' has \"scope\": \"voice\")"
+                                        : "no 'voice' ('" + event.param + "' is a global parameter)",
+                               perVoice ? "nothing" : describeJson(*view.find("voice")));
+        if (perVoice) {
+            event.voice = view.requiredString("voice", "the name of a voice");
+            voicePointer = view.child("voice");
+        }
         event.value = scene::numberValue(m_context, requiredValue(view, "a parameter value"),
                                          view.child("value"), found->minValue, found->maxValue, "");
     }
@@ -775,6 +788,8 @@ Result<SceneDesc> parseScene(const std::string& jsonText, const std::string& pat
         for (const auto& [section, check] : registry.sectionChecks())
             if (desc.sections.count(section))
                 if (auto checked = check(desc); !checked) return std::move(checked).error();
+        if (auto checked = scene::checkModuleTargets(desc, registry); !checked)
+            return std::move(checked).error();
         return desc;
     } catch (SceneFailure& failure) {
         return std::move(failure.error);

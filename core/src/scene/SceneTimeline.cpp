@@ -4,6 +4,7 @@
 // Threads: [control].
 
 #include "scene/ParameterRunner.h"
+#include "scene/VoiceParameterRunner.h"
 #include "segue/core/Scene.h"
 
 #include <algorithm>
@@ -15,11 +16,20 @@ namespace segue {
 
 SceneTimeline::SceneTimeline(const SceneDesc& scene, const SceneInstance& instance)
     : m_events(&scene.events), m_instance(&instance),
-      m_parameters(scene.parameters.empty() ? nullptr : std::make_shared<ParameterRunner>(scene, instance)) {}
+      m_parameters(scene.parameters.empty() ? nullptr : std::make_shared<ParameterRunner>(scene, instance)) {
+    if (std::any_of(scene.parameters.begin(), scene.parameters.end(),
+                    [](const SceneParameter& p) { return p.scope == ParameterScope::Voice; }))
+        m_voiceParameters = std::make_shared<VoiceParameterRunner>(scene);
+}
 
 Result<void> SceneTimeline::setParameter(const std::string& id, double value, int64_t atFrame) {
     if (!m_parameters)
         return makeError(ErrorCode::NotFound, "no game parameter '" + id + "' (the scene has none)");
+    if (m_voiceParameters && m_voiceParameters->declares(id))
+        return makeError(ErrorCode::InvalidArgument,
+                         "game parameter '" + id +
+                             "' has \"scope\": \"voice\": set it on a voice (segue_voice_set_parameter, "
+                             "SceneTimeline::setVoiceParameter)");
     return m_parameters->set(id, value, atFrame);
 }
 
@@ -32,9 +42,51 @@ Result<double> SceneTimeline::parameter(const std::string& id) const {
 bool SceneTimeline::finished() const {
     if (m_next < m_events->size() || !m_ramps.empty()) return false;
     if (m_parameters && !m_parameters->idle()) return false;
+    if (m_voiceParameters && !m_voiceParameters->idle()) return false;
     for (const auto& extension : m_instance->extensions)
         if (!extension->finished()) return false;
     return true;
+}
+
+bool SceneTimeline::hasVoiceParameters(const std::string& sound) const {
+    return m_voiceParameters && m_voiceParameters->hasParameters(sound);
+}
+
+PlayParams SceneTimeline::voiceStartParams(const std::string& sound, const PlayParams& play) const {
+    return m_voiceParameters ? m_voiceParameters->startParams(sound, play) : play;
+}
+
+void SceneTimeline::trackVoice(VoiceHandle voice, const std::string& sound, const PlayParams& play,
+                               int64_t startFrame) {
+    if (m_voiceParameters) m_voiceParameters->track(voice, sound, play, startFrame);
+}
+
+Result<void> SceneTimeline::setVoiceParameter(VoiceHandle voice, const std::string& id, double value,
+                                              int64_t atFrame) {
+    if (!(m_voiceParameters && m_voiceParameters->declares(id)) && m_parameters && m_parameters->target(id))
+        return makeError(ErrorCode::InvalidArgument,
+                         "game parameter '" + id +
+                             "' is global (no \"scope\": \"voice\"): set it on the scene "
+                             "(segue_parameter_set, SceneTimeline::setParameter), not on a voice");
+    if (!m_voiceParameters)
+        return makeError(ErrorCode::NotFound,
+                         "no voice parameter '" + id + "' (the scene has no \"scope\": \"voice\" parameters)");
+    return m_voiceParameters->set(voice, id, value, atFrame);
+}
+
+Result<double> SceneTimeline::voiceParameter(VoiceHandle voice, const std::string& id) const {
+    if (!m_voiceParameters)
+        return makeError(ErrorCode::NotFound,
+                         "no voice parameter '" + id + "' (the scene has no \"scope\": \"voice\" parameters)");
+    return m_voiceParameters->target(voice, id);
+}
+
+bool SceneTimeline::tracksVoice(VoiceHandle voice) const {
+    return m_voiceParameters && m_voiceParameters->tracks(voice);
+}
+
+size_t SceneTimeline::trackedVoices() const {
+    return m_voiceParameters ? m_voiceParameters->voices() : 0;
 }
 
 int64_t SceneTimeline::lastEventFrame() const {
@@ -101,6 +153,16 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
             engine.setFrameOrigin(m_instance->originFrame)};
     untilFrame -= m_instance->originFrame;
     int sent = 0;
+    // Game parameters first: the sets of the events due now, then their targets up to untilFrame, so that
+    // the targets of the modules (the music intensity, bank ranges) are known before the modules run.
+    if (m_parameters) {
+        for (size_t i = m_next; i < m_events->size() && (*m_events)[i].frame < untilFrame; ++i) {
+            const SceneEvent& event = (*m_events)[i];
+            if (event.action == SceneAction::SetParameter && event.voice.empty())
+                (void)m_parameters->set(event.param, event.value, event.frame); // checked by the parser
+        }
+        m_parameters->dispatch(engine, untilFrame);
+    }
     for (const auto& extension : m_instance->extensions)
         extension->dispatch(engine, untilFrame);
     while (true) {
@@ -117,7 +179,10 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
             PlayParams params = event.play;
             params.bus = bus(event.bus.empty() ? "master" : event.bus);
             params.startFrame = event.frame;
-            const VoiceHandle handle = engine.play(sound->second, params);
+            const bool perVoice = m_voiceParameters && m_voiceParameters->hasParameters(event.sound);
+            const VoiceHandle handle = engine.play(
+                sound->second, perVoice ? m_voiceParameters->startParams(event.sound, params) : params);
+            if (perVoice) m_voiceParameters->track(handle, event.sound, params, event.frame);
             if (!event.voice.empty()) m_voices[event.voice] = handle;
             break;
         }
@@ -163,13 +228,13 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
         case SceneAction::Midi:
             engine.sendMidi(bus(event.bus), event.insert, event.midi, event.frame);
             break;
-        case SceneAction::SetParameter:
-            if (m_parameters)
-                (void)m_parameters->set(event.param, event.value, event.frame); // checked by the parser
+        case SceneAction::SetParameter: // global ones were set before the extensions ran (above)
+            if (!event.voice.empty() && m_voiceParameters)
+                (void)m_voiceParameters->set(voice(event.voice), event.param, event.value, event.frame);
             break;
         }
     }
-    if (m_parameters) m_parameters->dispatch(engine, untilFrame);
+    if (m_voiceParameters) m_voiceParameters->dispatch(engine, untilFrame);
     return sent;
 }
 

@@ -119,8 +119,10 @@ void BankPlayer::dispatch(int64_t untilFrame) {
         const Pending p = m.pending.top();
         m.pending.pop();
         m.now = std::max(m.now, p.frame);
+        m.applyPropertyChanges(p.frame); // the values a game parameter set for this frame
         m.handle(p);
     }
+    m.applyPropertyChanges(untilFrame - 1);
     m.now = std::max(m.now, untilFrame);
     m.prune(m.now);
 }

@@ -64,7 +64,8 @@ struct BankEmitterState {
 };
 
 struct BankRuntime {
-    const BankDesc* desc = nullptr;
+    const BankDesc* desc = nullptr;   // the set's, or `driven` once a property was set
+    std::unique_ptr<BankDesc> driven; // a copy whose driven properties (BankProperty) change over time
     std::unique_ptr<SelectionStream> stream; // BankMemory::Global
     int64_t lastAcceptFrame = std::numeric_limits<int64_t>::min();
     std::deque<int64_t> acceptFrames; // rate limit window, oldest first
@@ -86,6 +87,14 @@ struct ActiveVoice {
     double gainDb = 0.0;
     uint64_t order = 0; // start order, for ties
     bool spin = false;
+};
+
+// A BankProperty change waiting for its frame.
+struct PropertyChange {
+    int64_t frame = 0;
+    int bank = 0;
+    BankProperty property = BankProperty::BaseGainDb;
+    double value = 0.0;
 };
 
 enum class PendingKind : uint8_t { Trigger, Release, ScatterSpawn };
@@ -128,6 +137,7 @@ struct BankPlayer::Impl {
     std::unordered_map<std::string, uint32_t> emitterIds;
     std::vector<std::string> emitterNames;
     std::vector<uint8_t> scratchFlags;
+    std::vector<PropertyChange> propertyChanges; // by frame, in arrival order within a frame
 
     SelectionStream& streamFor(int bank, uint32_t emitter);
     void push(Pending p);
@@ -147,6 +157,7 @@ struct BankPlayer::Impl {
     void log(const BankPlay& play);
     int64_t engineFrames(const SoundRef& sound, double pitchSemitones) const;
     double draw(const UniformRange& range);
+    void applyPropertyChanges(int64_t throughFrame); // BankProperties.cpp
 };
 
 } // namespace segue::music

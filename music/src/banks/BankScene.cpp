@@ -354,12 +354,26 @@ public:
     bool finished() const override { return m_next >= m_set->events.size() && m_player->idle(); }
     BankPlayer& player() { return *m_player; }
 
+    // {"bank": "coins", "property": "pitch_range_semitones", ...}: each grid point's value from its frame.
+    int resolveParameterTarget(const SceneParameterTarget& target) override {
+        BankProperty property{};
+        const int bank = m_set->findBank(target.name);
+        if (target.module != "bank" || bank < 0 || !parseBankProperty(target.property, property)) return -1;
+        m_targets.emplace_back(bank, property);
+        return int(m_targets.size()) - 1;
+    }
+    void driveParameterTarget(int target, double value, int64_t frame, int64_t rampFrames) override {
+        const auto& [bank, property] = m_targets.at(size_t(target));
+        m_player->setBankProperty(bank, property, value, frame + std::max<int64_t>(0, rampFrames));
+    }
+
 private:
     EngineBankOutput m_output;
     std::shared_ptr<const BankSet> m_set;
     std::unique_ptr<BankPlayer> m_player;
     std::vector<uint32_t> m_emitters; // per event
     size_t m_next = 0;
+    std::vector<std::pair<int, BankProperty>> m_targets; // game parameter targets, by resolved index
 };
 
 } // namespace
@@ -396,8 +410,55 @@ Result<void> checkBanks(const SceneDesc& scene) {
     return {};
 }
 
+namespace {
+
+// A game parameter's bank target: a bank of the section, one of its drivable properties, curve values in
+// that property's range; a rate_limit_max target needs a bank with a rate limit.
+Result<void> checkBankTarget(const SceneDesc& scene, const SceneParameterTarget& target) {
+    const SceneContext context(scene.path);
+    try {
+        auto set = parseBanksSection(scene, nullptr, nullptr);
+        std::vector<std::string> ids;
+        if (set)
+            for (const BankDesc& b : set->banks)
+                ids.push_back(b.id);
+        const int bank = set ? set->findBank(target.name) : -1;
+        if (bank < 0)
+            context.expected(target.pointer + "/bank", "the id of a bank in /banks/banks",
+                             set ? scene::foundName(target.name, ids)
+                                 : scene::foundName(target.name) + " (the scene has no \"banks\" section)");
+        std::vector<std::string> names;
+        for (BankProperty p : {BankProperty::PitchRangeSemitones, BankProperty::GainRangeDb,
+                               BankProperty::BaseGainDb, BankProperty::RateLimitMax})
+            names.push_back(toString(p));
+        BankProperty property{};
+        if (!parseBankProperty(target.property, property))
+            scene::failUnknownName(context, target.pointer + "/property",
+                                   "a bank property (" + scene::joinNames(names) + ")", target.property, names);
+        if (property == BankProperty::RateLimitMax && set->banks[size_t(bank)].rateLimit.maxTriggers <= 0)
+            context.expected(target.pointer + "/property",
+                             "a property bank '" + target.name + "' has (rate_limit_max needs its 'rate_limit')",
+                             "\"rate_limit_max\" on a bank without a rate limit");
+        double low = 0.0, high = 0.0;
+        bankPropertyRange(property, low, high);
+        const auto& points = target.curve.points();
+        for (size_t i = 0; i < points.size(); ++i)
+            if (!(points[i].y >= low && points[i].y <= high))
+                context.expected(target.pointer + "/curve/" + std::to_string(i),
+                                 "values of " + target.property + " (" + scene::describeJson(Json(low)) + " to " +
+                                     scene::describeJson(Json(high)) + ")",
+                                 "y " + scene::describeJson(Json(points[i].y)));
+        return {};
+    } catch (const SceneFailure& failure) {
+        return failure.error;
+    }
+}
+
+} // namespace
+
 void registerBankSceneExtension(SceneRegistry& registry) {
     registry.registerSectionCheck("banks", checkBanks);
+    registry.registerParameterTarget("bank", checkBankTarget);
     registry.registerExtension("banks",
                                [](Engine& engine, const SceneDesc& scene,
                                   const SceneInstance& instance) -> Result<std::unique_ptr<SceneExtension>> {

@@ -105,9 +105,15 @@ struct SceneEvent {
 // targets through curves. Targets of one bus's gain add up (in dB, on the bus's own gain_db); an insert
 // parameter or a bus's mute has one driver.
 enum class ParameterTargetKind : uint8_t {
-    BusGain,        // the curve gives an offset in dB, added to the bus's gain_db
-    BusMute,        // muted while the curve gives >= 0.5
-    InsertParameter // the curve gives the parameter's plain value
+    BusGain,         // the curve gives an offset in dB, added to the bus's gain_db
+    BusMute,         // muted while the curve gives >= 0.5
+    InsertParameter, // the curve gives the parameter's plain value
+    // Per-voice targets (ParameterScope::Voice): offsets added to each voice's own start value; the
+    // offsets of every parameter that drives one property add up.
+    VoiceGain,  // dB
+    VoicePitch, // semitones
+    VoicePan,   // -1 .. +1 (the sum is clamped)
+    Extension,  // a module's target (registerParameterTarget): the music intensity, a bank's range
 };
 struct SceneParameterTarget {
     ParameterTargetKind kind = ParameterTargetKind::BusGain;
@@ -115,11 +121,19 @@ struct SceneParameterTarget {
     int insert = 0;           // InsertParameter
     std::string param;        // InsertParameter: the parameter's name
     uint32_t parameterId = 0; // InsertParameter: resolved at parse time
+    std::string sound;        // VoiceGain/VoicePitch/VoicePan: the scene sound whose voices it drives
+    std::string module;       // Extension: the key that names it ("music", "bank")
+    std::string name;         // Extension: that key's value ("intensity", a bank id)
+    std::string property;     // Extension: its "property" ("" when it has none)
     mix::Curve curve;
     std::string pointer; // JSON pointer, for messages
 };
+// A global parameter has one value for the scene instance; a voice parameter one value per voice of the
+// sounds its targets name (set with SceneTimeline::setVoiceParameter, segue_voice_set_parameter).
+enum class ParameterScope : uint8_t { Global, Voice };
 struct SceneParameter {
     std::string id;
+    ParameterScope scope = ParameterScope::Global;
     double minValue = 0.0, maxValue = 1.0, defaultValue = 0.0;
     double seekPerSecond =
         0.0; // how fast the value moves towards a new target (units per second); 0: at once
@@ -196,7 +210,25 @@ public:
     virtual void dispatch(Engine& engine, int64_t untilFrame) = 0;
     // [control] True when the extension has nothing more to start (a render "until silence" may end).
     virtual bool finished() const = 0;
+    // [control] Game parameter targets of the module (ParameterTargetKind::Extension): resolves `target`
+    // to an index of the extension's own (-1: not one of this extension's), once, when the timeline is
+    // made. The timeline then drives it with driveParameterTarget: from scene frame `frame` the target
+    // moves linearly to `value`, reached at frame + rampFrames (0: at once). Calls come in frame order,
+    // each before the dispatch() that covers its frame, so the extension can apply them frame-exact.
+    virtual int resolveParameterTarget(const SceneParameterTarget& target) {
+        (void)target;
+        return -1;
+    }
+    virtual void driveParameterTarget(int target, double value, int64_t frame, int64_t rampFrames) {
+        (void)target, (void)value, (void)frame, (void)rampFrames;
+    }
 };
+
+// A module's check of a target of a game parameter that it registered (registerParameterTarget): the
+// parser has read the target's key (`target.module`), its value (`target.name`), its "property" and its
+// curve; the check runs once the module's sections have passed theirs, and refuses an unknown name or
+// property, or curve values out of range, naming the file and `target.pointer`.
+using ParameterTargetCheck = std::function<Result<void>(const SceneDesc& scene, const SceneParameterTarget& target)>;
 
 // What applyScene built, by scene id.
 struct SceneInstance {
@@ -243,6 +275,9 @@ public:
     void registerNodeParameters(const std::string& type, NodeParameterResolver resolver);
     void registerExtension(const std::string& section, SceneExtensionFactory factory); // + the section
     void registerSectionCheck(const std::string& section, SceneSectionCheck check);    // + the section
+    // A kind of game parameter target: a target object with key `key` (`{"music": "intensity", ...}`)
+    // is read as a ParameterTargetKind::Extension target and checked by `check`.
+    void registerParameterTarget(const std::string& key, ParameterTargetCheck check);
 
     std::vector<std::string> sections() const;
     std::vector<std::string> nodeTypes() const;
@@ -251,6 +286,7 @@ public:
     const NodeParameterResolver* findNodeParameterResolver(const std::string& type) const;
     std::vector<std::pair<std::string, SceneExtensionFactory>> extensions() const; // registration order
     std::vector<std::pair<std::string, SceneSectionCheck>> sectionChecks() const;  // registration order
+    std::vector<std::pair<std::string, ParameterTargetCheck>> parameterTargets() const; // by key, in order
 
 private:
     struct State;
@@ -279,7 +315,8 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const S
 // Plays a scene's timeline into an engine: call before rendering each block, with the engine frame the
 // block ends at; every event whose frame is before it is sent, carrying its frame.
 // The timeline keeps pointers to `scene` and `instance`: both must outlive it.
-class ParameterRunner; // core/src/scene/ParameterRunner.h
+class ParameterRunner;      // core/src/scene/ParameterRunner.h
+class VoiceParameterRunner; // core/src/scene/VoiceParameterRunner.h
 
 class SceneTimeline {
 public:
@@ -298,6 +335,24 @@ public:
     Result<double> parameter(const std::string& id) const;
     int64_t lastEventFrame() const; // -1 when the scene has no events
 
+    // ---- voice parameters ("scope": "voice", docs/parameters.md#voice-parameters) [control] -------------
+    // The scene's own plays get them by themselves; a voice the game starts of a scene sound (a handle
+    // from the instance's sounds) gets them when the game asks: `play` made with voiceStartParams (the
+    // voice starts where its parameters' defaults put it), then trackVoice with the handle, the play
+    // parameters as the game wrote them and the voice's start in scene frames. Its bookkeeping is freed
+    // once the engine says it has ended (Engine::voiceLive), at the next dispatch.
+    bool hasVoiceParameters(const std::string& sound) const;
+    PlayParams voiceStartParams(const std::string& sound, const PlayParams& play) const;
+    void trackVoice(VoiceHandle voice, const std::string& sound, const PlayParams& play, int64_t startFrame);
+    // Sets voice parameter `id` of `voice` from scene frame `atFrame` (-1: now), as setParameter does.
+    // NotFound for a voice not tracked or an id its sound's parameters do not have (the message lists
+    // them), InvalidArgument for a value out of range or a global parameter's id.
+    Result<void> setVoiceParameter(VoiceHandle voice, const std::string& id, double value,
+                                   int64_t atFrame = -1);
+    Result<double> voiceParameter(VoiceHandle voice, const std::string& id) const;
+    bool tracksVoice(VoiceHandle voice) const;
+    size_t trackedVoices() const; // voices with voice parameters still tracked (their bookkeeping)
+
 private:
     const std::vector<SceneEvent>* m_events;
     const SceneInstance* m_instance;
@@ -315,6 +370,7 @@ private:
     std::vector<ParamRamp> m_ramps; // ramps in progress, in start order
     void sendRampPoints(Engine& engine, int64_t beforeFrame);
     std::shared_ptr<ParameterRunner> m_parameters; // null when the scene has no parameters
+    std::shared_ptr<VoiceParameterRunner> m_voiceParameters; // null when it has no voice parameters
 };
 
 // [control] Parses an insert chain written as a bus's "inserts" in a scene, `{"inserts": [{"type": ...},

@@ -69,6 +69,20 @@ private:
     uint32_t m_next = 1;
 };
 
+// A bank property a game parameter may drive (docs/parameters.md#music-and-bank-targets), as it is named in
+// scene files: each replaces what the bank's own description says, from a frame on.
+enum class BankProperty : uint8_t {
+    PitchRangeSemitones, // "pitch_range_semitones": pitch drawn from centre +- value (centre of pitch_semitones)
+    GainRangeDb,         // "gain_range_db": gain drawn from centre +- value (centre of gain_db)
+    BaseGainDb,          // "base_gain_db"
+    RateLimitMax,        // "rate_limit_max": triggers per rate-limit window (rounded; the bank needs one)
+};
+// [any] The name of a property in scene files, and the property of a name (false: no such property).
+const char* toString(BankProperty property) noexcept;
+bool parseBankProperty(const std::string& name, BankProperty& out) noexcept;
+// [any] The values a property takes: low .. high.
+void bankPropertyRange(BankProperty property, double& low, double& high) noexcept;
+
 enum class BankPart : int8_t { OneShot = -1, Start = 0, Loop = 1, Stop = 2 };
 
 // One sound the player started.
@@ -129,6 +143,13 @@ public:
     // The id of an emitter name (made on first use).
     uint32_t emitter(const std::string& name);
     int findBank(const std::string& id) const;
+
+    // [control] From `atFrame` on (clamped to now()), bank `bank`'s `property` is `value` (clamped to its
+    // range): a trigger decided at a frame uses the values set for that frame or before. Changes must
+    // arrive before the dispatch() that reaches their frame (a game parameter's targets do).
+    void setBankProperty(int bank, BankProperty property, double value, int64_t atFrame);
+    // The value in effect now (after the changes dispatch() has reached).
+    double bankProperty(int bank, BankProperty property) const;
 
     // [control] Processes everything due before `untilFrame` (exclusive), issuing commands with frames.
     void dispatch(int64_t untilFrame);
