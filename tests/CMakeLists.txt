@@ -185,11 +185,13 @@ if(TARGET segue_capi)
   set_tests_properties(capi.c99 capi.exports capi.api-doc PROPERTIES LABELS "capi")
   add_executable(segue_capi_tests ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiBusesTests.cpp ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiVoicesTests.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiParametersTests.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiParametersTests.cpp ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiVoiceParametersTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiSessionTests.cpp ${CMAKE_CURRENT_SOURCE_DIR}/capi/GameSessionSoakTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiProfileTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
-  target_include_directories(segue_capi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  # capi/src: the voice parameter soak reads the scene timeline's bookkeeping (CApiEngine.h).
+  target_include_directories(segue_capi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+    ${PROJECT_SOURCE_DIR}/capi/src)
   target_link_libraries(segue_capi_tests PRIVATE segue::segue Catch2::Catch2WithMain)
   target_compile_definitions(segue_capi_tests PRIVATE SEGUE_LONG_TESTS=$<BOOL:${SEGUE_LONG_TESTS}>
     SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -23,8 +23,9 @@ void trackVoiceParameters(segue_engine& engine, const VoiceParameterOwner& owner
                           const PlayParams& play) {
     if (!owner.scene || !voice.valid()) return;
     // "The next block" is where the scenes have been sent to; the timeline counts from the scene's origin.
-    const int64_t start =
-        play.startFrame >= 0 ? play.startFrame : std::max(engine.engine->renderedFrames(), engine.dispatchedUntil);
+    const int64_t start = play.startFrame >= 0
+                              ? play.startFrame
+                              : std::max(engine.engine->renderedFrames(), engine.dispatchedUntil);
     owner.scene->timeline->trackVoice(voice, owner.sound, play, start - owner.scene->instance.originFrame);
 }
 
@@ -53,10 +54,11 @@ LoadedScene* voiceScene(segue_engine& e, segue_voice voice, const char* paramete
     for (auto& [id, scene] : e.scenes)
         for (const SceneParameter& p : scene->desc.parameters)
             if (p.id == parameter && p.scope == ParameterScope::Global) {
-                result = fail(SEGUE_ERROR_INVALID_ARGUMENT,
-                              std::string(function) + ": " + scene->desc.path + ": game parameter '" + parameter +
-                                  "' is global (no \"scope\": \"voice\"): set it with segue_parameter_set, "
-                                  "not on a voice");
+                result =
+                    fail(SEGUE_ERROR_INVALID_ARGUMENT,
+                         std::string(function) + ": " + scene->desc.path + ": game parameter '" + parameter +
+                             "' is global (no \"scope\": \"voice\"): set it with segue_parameter_set, "
+                             "not on a voice");
                 return nullptr;
             }
     result = fail(SEGUE_ERROR_NOT_FOUND,
@@ -82,7 +84,8 @@ segue_result segue_voice_set_parameter(segue_engine* engine, segue_voice voice, 
         if (!scene) return result;
         const int64_t origin = scene->instance.originFrame;
         const int64_t frame = at_frame < 0 ? -1 : std::max<int64_t>(0, at_frame - origin);
-        if (Result<void> done = scene->timeline->setVoiceParameter(VoiceHandle{voice.id}, parameter, value, frame);
+        if (Result<void> done =
+                scene->timeline->setVoiceParameter(VoiceHandle{voice.id}, parameter, value, frame);
             !done)
             return fail(toResult(done.error().code),
                         std::string(kFunction) + ": " + scene->desc.path + ": " + done.error().message);

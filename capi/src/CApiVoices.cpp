@@ -111,8 +111,9 @@ segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const seg
                                                       " does not exist (any more)");
         // A sound of a scene with voice parameters: the voice starts where their defaults put it.
         const VoiceParameterOwner owner = voiceParameterOwner(e, SoundHandle{sound.id});
-        const VoiceHandle voice = e.engine->play(
-            SoundHandle{sound.id}, owner.scene ? owner.scene->timeline->voiceStartParams(owner.sound, play) : play);
+        const VoiceHandle voice =
+            e.engine->play(SoundHandle{sound.id},
+                           owner.scene ? owner.scene->timeline->voiceStartParams(owner.sound, play) : play);
         if (!voice.valid())
             return fail(SEGUE_ERROR_CAPACITY_EXCEEDED,
                         std::string(kFunction) +

@@ -484,11 +484,11 @@ SEGUE_API segue_result segue_parameter_get(segue_engine* engine, segue_scene sce
  * have them. SEGUE_ERROR_NOT_FOUND for a voice without voice parameters or a parameter its sound does not
  * have (the message lists them), SEGUE_ERROR_INVALID_ARGUMENT for a value out of range or the id of a
  * global parameter, SEGUE_ERROR_STALE_HANDLE for a voice that ended. */
-SEGUE_API segue_result segue_voice_set_parameter(segue_engine* engine, segue_voice voice, const char* parameter,
-                                                 double value, int64_t at_frame);
+SEGUE_API segue_result segue_voice_set_parameter(segue_engine* engine, segue_voice voice,
+                                                 const char* parameter, double value, int64_t at_frame);
 /* [control] The value a voice parameter of `voice` was last set to (its default before any set). */
-SEGUE_API segue_result segue_voice_get_parameter(segue_engine* engine, segue_voice voice, const char* parameter,
-                                                 double* out_value);
+SEGUE_API segue_result segue_voice_get_parameter(segue_engine* engine, segue_voice voice,
+                                                 const char* parameter, double* out_value);
 
 /* ---- music (the scene's "music" section; SEGUE_ERROR_NOT_AVAILABLE without one) ------------------ */
 

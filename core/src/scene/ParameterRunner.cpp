@@ -54,6 +54,16 @@ ParameterRunner::ParameterRunner(const SceneDesc& scene, const SceneInstance& in
             }
             it->drivers.push_back(Driver{int(i), &t.curve});
         }
+    // A set finds its parameter and the properties it drives without a search (the game may set a thousand
+    // parameters every frame).
+    m_propertiesOf.resize(m_params.size());
+    for (size_t i = 0; i < m_params.size(); ++i)
+        m_paramIndex.emplace(m_params[i].desc->id, int(i));
+    for (size_t k = 0; k < m_properties.size(); ++k)
+        for (const Driver& d : m_properties[k].drivers) {
+            std::vector<int>& of = m_propertiesOf[size_t(d.param)];
+            if (of.empty() || of.back() != int(k)) of.push_back(int(k));
+        }
 }
 
 // A module's target: driven through the extension that resolves it (none: the module is not there).
@@ -72,11 +82,10 @@ void ParameterRunner::addExtensionTarget(const SceneInstance& instance, int para
 }
 
 Result<int> ParameterRunner::find(const std::string& id) const {
+    if (const auto found = m_paramIndex.find(id); found != m_paramIndex.end()) return found->second;
     std::string ids;
-    for (size_t i = 0; i < m_params.size(); ++i) {
-        if (m_params[i].desc->id == id) return int(i);
+    for (size_t i = 0; i < m_params.size(); ++i)
         ids += (ids.empty() ? "" : ", ") + m_params[i].desc->id;
-    }
     return makeError(ErrorCode::NotFound, "no game parameter '" + id + "' (the scene has: " + ids + ")");
 }
 
@@ -123,10 +132,8 @@ Result<void> ParameterRunner::set(const std::string& id, double value, int64_t a
         frames = int64_t(std::ceil(std::fabs(value - from) / desc.seekPerSecond * double(m_sampleRate)));
     param.motions.push_back(Motion{frame, frame + frames, from, value});
     param.target = value;
-    for (Property& p : m_properties) {
-        if (std::none_of(p.drivers.begin(), p.drivers.end(),
-                         [&](const Driver& d) { return d.param == *index; }))
-            continue;
+    for (const int k : m_propertiesOf[size_t(*index)]) {
+        Property& p = m_properties[size_t(k)];
         if (p.next > p.until) { // idle: start at the set's frame
             p.next = frame;
             p.until = frame + frames;

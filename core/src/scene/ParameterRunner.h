@@ -4,13 +4,15 @@
 //
 // A set at frame F starts a motion from the value in effect at F to the new value, at the parameter's seek
 // speed (at once when it is 0); a later set replaces the motions from its frame on. Each driven property
-// (a bus's gain, a bus's mute, an insert parameter, a module's target) is sent on the grid of kParameterGridFrames scene
-// frames while one of its drivers moves: a bus gain as per-sample ramps from one grid point's value to the
-// next, an insert parameter as its value at each grid point, a mute when it changes. Every command carries
-// an explicit frame, so a parameter script renders bit-identically at any block size.
+// (a bus's gain, a bus's mute, an insert parameter, a module's target) is sent on the grid of
+// kParameterGridFrames scene frames while one of its drivers moves: a bus gain as per-sample ramps from one
+// grid point's value to the next, an insert parameter as its value at each grid point, a mute when it
+// changes. Every command carries an explicit frame, so a parameter script renders bit-identically at any
+// block size.
 #include "segue/core/Scene.h"
 
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace segue {
@@ -44,7 +46,7 @@ private:
         BusHandle bus{};
         int insert = 0;
         uint32_t parameterId = 0;
-        double baseDb = 0.0; // BusGain: the bus's own gain_db
+        double baseDb = 0.0;                 // BusGain: the bus's own gain_db
         SceneExtension* extension = nullptr; // Extension: the module's extension and its index for the target
         int extensionTarget = -1;
         std::vector<Driver> drivers;
@@ -62,8 +64,10 @@ private:
     int m_sampleRate;
     std::vector<Param> m_params;
     std::vector<Property> m_properties;
-    int64_t m_dispatched = 0; // every frame below this has been sent
-    bool m_started = false;   // the initial values have been sent
+    std::unordered_map<std::string, int> m_paramIndex; // id -> index into m_params
+    std::vector<std::vector<int>> m_propertiesOf;      // per parameter: the properties it drives
+    int64_t m_dispatched = 0;                          // every frame below this has been sent
+    bool m_started = false;                            // the initial values have been sent
 };
 
 } // namespace segue

@@ -48,8 +48,9 @@ void parseVoiceTarget(const SceneContext& context, const Json& value, const std:
                         "a voice property (\"gain_db\", \"pitch_semitones\" or \"pan\")", property,
                         kVoiceProperties);
     const size_t index = size_t(found - kVoiceProperties.begin());
-    t.kind = index == 0 ? ParameterTargetKind::VoiceGain
-                        : index == 1 ? ParameterTargetKind::VoicePitch : ParameterTargetKind::VoicePan;
+    t.kind = index == 0   ? ParameterTargetKind::VoiceGain
+             : index == 1 ? ParameterTargetKind::VoicePitch
+                          : ParameterTargetKind::VoicePan;
     requiredCurve(context, view, t.curve);
     const auto& points = t.curve.points();
     for (size_t i = 0; i < points.size(); ++i)

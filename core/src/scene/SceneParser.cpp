@@ -562,8 +562,9 @@ private:
         const bool perVoice = found->scope == ParameterScope::Voice;
         if (perVoice != view.has("voice"))
             m_context.expected(view.child("voice"),
-                               perVoice ? "the name of a voice ('" + event.param + "' has \"scope\": \"voice\")"
-                                        : "no 'voice' ('" + event.param + "' is a global parameter)",
+                               perVoice
+                                   ? "the name of a voice ('" + event.param + "' has \"scope\": \"voice\")"
+                                   : "no 'voice' ('" + event.param + "' is a global parameter)",
                                perVoice ? "nothing" : describeJson(*view.find("voice")));
         if (perVoice) {
             event.voice = view.requiredString("voice", "the name of a voice");

@@ -69,15 +69,15 @@ Result<void> SceneTimeline::setVoiceParameter(VoiceHandle voice, const std::stri
                              "' is global (no \"scope\": \"voice\"): set it on the scene "
                              "(segue_parameter_set, SceneTimeline::setParameter), not on a voice");
     if (!m_voiceParameters)
-        return makeError(ErrorCode::NotFound,
-                         "no voice parameter '" + id + "' (the scene has no \"scope\": \"voice\" parameters)");
+        return makeError(ErrorCode::NotFound, "no voice parameter '" + id +
+                                                  "' (the scene has no \"scope\": \"voice\" parameters)");
     return m_voiceParameters->set(voice, id, value, atFrame);
 }
 
 Result<double> SceneTimeline::voiceParameter(VoiceHandle voice, const std::string& id) const {
     if (!m_voiceParameters)
-        return makeError(ErrorCode::NotFound,
-                         "no voice parameter '" + id + "' (the scene has no \"scope\": \"voice\" parameters)");
+        return makeError(ErrorCode::NotFound, "no voice parameter '" + id +
+                                                  "' (the scene has no \"scope\": \"voice\" parameters)");
     return m_voiceParameters->target(voice, id);
 }
 

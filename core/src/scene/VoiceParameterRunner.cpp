@@ -113,8 +113,7 @@ double VoiceParameterRunner::propertyAt(const Voice& voice, int property, int64_
     const SoundParameters& s = m_sounds[size_t(voice.sound)];
     double sum = voice.base[size_t(property)];
     for (const Driver& d : s.drivers[size_t(property)])
-        sum += d.curve->evaluate(
-            valueAt(*s.params[size_t(d.param)], voice.params[size_t(d.param)], frame));
+        sum += d.curve->evaluate(valueAt(*s.params[size_t(d.param)], voice.params[size_t(d.param)], frame));
     return std::clamp(sum, kLow[property], kHigh[property]);
 }
 
@@ -122,16 +121,17 @@ Result<void> VoiceParameterRunner::set(VoiceHandle voice, const std::string& id,
                                        int64_t atFrame) {
     const auto found = m_voices.find(voice.id);
     if (found == m_voices.end())
-        return makeError(ErrorCode::NotFound, "voice " + std::to_string(voice.id) +
-                                                  " has no voice parameters (the scene's voice parameters "
-                                                  "drive voices of: " +
-                                                  [&] {
-                                                      std::vector<std::string> sounds;
-                                                      for (const SoundParameters& s : m_sounds)
-                                                          sounds.push_back(s.sound);
-                                                      return joined(sounds);
-                                                  }() +
-                                                  ")");
+        return makeError(
+            ErrorCode::NotFound, "voice " + std::to_string(voice.id) +
+                                     " has no voice parameters (the scene's voice parameters "
+                                     "drive voices of: " +
+                                     [&] {
+                                         std::vector<std::string> sounds;
+                                         for (const SoundParameters& s : m_sounds)
+                                             sounds.push_back(s.sound);
+                                         return joined(sounds);
+                                     }() +
+                                     ")");
     Voice& v = found->second;
     const SoundParameters& s = m_sounds[size_t(v.sound)];
     std::vector<std::string> ids;
@@ -181,7 +181,8 @@ Result<void> VoiceParameterRunner::set(VoiceHandle voice, const std::string& id,
 Result<double> VoiceParameterRunner::target(VoiceHandle voice, const std::string& id) const {
     const auto found = m_voices.find(voice.id);
     if (found == m_voices.end())
-        return makeError(ErrorCode::NotFound, "voice " + std::to_string(voice.id) + " has no voice parameters");
+        return makeError(ErrorCode::NotFound,
+                         "voice " + std::to_string(voice.id) + " has no voice parameters");
     const Voice& v = found->second;
     const SoundParameters& s = m_sounds[size_t(v.sound)];
     std::vector<std::string> ids;

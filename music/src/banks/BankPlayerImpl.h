@@ -64,8 +64,8 @@ struct BankEmitterState {
 };
 
 struct BankRuntime {
-    const BankDesc* desc = nullptr;   // the set's, or `driven` once a property was set
-    std::unique_ptr<BankDesc> driven; // a copy whose driven properties (BankProperty) change over time
+    const BankDesc* desc = nullptr;          // the set's, or `driven` once a property was set
+    std::unique_ptr<BankDesc> driven;        // a copy whose driven properties (BankProperty) change over time
     std::unique_ptr<SelectionStream> stream; // BankMemory::Global
     int64_t lastAcceptFrame = std::numeric_limits<int64_t>::min();
     std::deque<int64_t> acceptFrames; // rate limit window, oldest first

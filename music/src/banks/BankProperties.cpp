@@ -99,7 +99,8 @@ void BankPlayer::Impl::applyPropertyChanges(int64_t throughFrame) {
             d.baseGainDb = c.value;
             break;
         case BankProperty::RateLimitMax:
-            if (own.rateLimit.maxTriggers > 0) d.rateLimit.maxTriggers = std::max(1, int(std::lround(c.value)));
+            if (own.rateLimit.maxTriggers > 0)
+                d.rateLimit.maxTriggers = std::max(1, int(std::lround(c.value)));
             break;
         }
     }

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace segue::music {
 
@@ -412,6 +413,12 @@ Result<void> checkBanks(const SceneDesc& scene) {
 
 namespace {
 
+std::string plainNumber(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
 // A game parameter's bank target: a bank of the section, one of its drivable properties, curve values in
 // that property's range; a rate_limit_max target needs a bank with a rate limit.
 Result<void> checkBankTarget(const SceneDesc& scene, const SceneParameterTarget& target) {
@@ -434,10 +441,12 @@ Result<void> checkBankTarget(const SceneDesc& scene, const SceneParameterTarget&
         BankProperty property{};
         if (!parseBankProperty(target.property, property))
             scene::failUnknownName(context, target.pointer + "/property",
-                                   "a bank property (" + scene::joinNames(names) + ")", target.property, names);
+                                   "a bank property (" + scene::joinNames(names) + ")", target.property,
+                                   names);
         if (property == BankProperty::RateLimitMax && set->banks[size_t(bank)].rateLimit.maxTriggers <= 0)
             context.expected(target.pointer + "/property",
-                             "a property bank '" + target.name + "' has (rate_limit_max needs its 'rate_limit')",
+                             "a property bank '" + target.name +
+                                 "' has (rate_limit_max needs its 'rate_limit')",
                              "\"rate_limit_max\" on a bank without a rate limit");
         double low = 0.0, high = 0.0;
         bankPropertyRange(property, low, high);
@@ -445,8 +454,8 @@ Result<void> checkBankTarget(const SceneDesc& scene, const SceneParameterTarget&
         for (size_t i = 0; i < points.size(); ++i)
             if (!(points[i].y >= low && points[i].y <= high))
                 context.expected(target.pointer + "/curve/" + std::to_string(i),
-                                 "values of " + target.property + " (" + scene::describeJson(Json(low)) + " to " +
-                                     scene::describeJson(Json(high)) + ")",
+                                 "values of " + target.property + " (" + plainNumber(low) + " to " +
+                                     plainNumber(high) + ")",
                                  "y " + scene::describeJson(Json(points[i].y)));
         return {};
     } catch (const SceneFailure& failure) {

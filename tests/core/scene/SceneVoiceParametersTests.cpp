@@ -62,8 +62,7 @@ struct Run {
 };
 
 // Interleaved stereo, `frames` frames in blocks of `block`, `script` called before each block's dispatch.
-template <class Script>
-std::vector<float> render(Run& run, int block, int64_t frames, Script&& script) {
+template <class Script> std::vector<float> render(Run& run, int block, int64_t frames, Script&& script) {
     std::vector<float> out(size_t(frames) * 2);
     for (int64_t frame = 0; frame < frames; frame += block) {
         const int n = int(std::min<int64_t>(block, frames - frame));
@@ -137,7 +136,8 @@ TEST_CASE("Voice parameters: gain, pitch and pan render bit-identically at block
     const auto script = [&](int block) {
         return [&, block](Run& run, int64_t frame) {
             if (frame <= 2000 && frame + block > 2000)
-                gameVoice = run.play("sine", PlayParams{.pan = 0.3, .loop = LoopMode::Loop, .startFrame = 2000});
+                gameVoice =
+                    run.play("sine", PlayParams{.pan = 0.3, .loop = LoopMode::Loop, .startFrame = 2000});
             if (frame <= 12288 && frame + block > 12288) {
                 REQUIRE(run.timeline->setVoiceParameter(gameVoice, "rpm", 8000, 12288).ok());
                 REQUIRE(run.timeline->setVoiceParameter(gameVoice, "load", 0.25, 12288).ok());
@@ -187,8 +187,8 @@ TEST_CASE("Voice parameters: the timeline's refusals", "[scene][parameters][voic
     auto unknown = run.timeline->setVoiceParameter(car, "rmp", 1.0);
     REQUIRE_FALSE(unknown.ok());
     CHECK(unknown.error().code == ErrorCode::NotFound);
-    CHECK(unknown.error().message == "no voice parameter 'rmp' on voice " + std::to_string(car.id) +
-                                         " (sound 'dc' has: rpm)");
+    CHECK(unknown.error().message ==
+          "no voice parameter 'rmp' on voice " + std::to_string(car.id) + " (sound 'dc' has: rpm)");
     auto range = run.timeline->setVoiceParameter(car, "rpm", 101.0);
     REQUIRE_FALSE(range.ok());
     CHECK(range.error().code == ErrorCode::InvalidArgument);
@@ -215,10 +215,11 @@ TEST_CASE("Voice parameters: the scene file's checks", "[scene][parameters][voic
     Fixture f;
     const std::string head = R"({"segue_scene": 1, "sounds": [{"id": "engine", "file": "dc.wav"}],
       "buses": [{"id": "car"}], "parameters": [)";
-    CHECK_THAT(f.error(head + R"({"id": "rpm", "targets": [{"sound": "engine", "property": "gain_db",
+    CHECK_THAT(
+        f.error(head + R"({"id": "rpm", "targets": [{"sound": "engine", "property": "gain_db",
         "curve": [[0, 0]]}]}]})"),
-               Contains("/parameters/0/targets/0/sound: expected a bus, insert or module target (voice targets "
-                        "need \"scope\": \"voice\" on the parameter), found a voice target"));
+        Contains("/parameters/0/targets/0/sound: expected a bus, insert or module target (voice targets "
+                 "need \"scope\": \"voice\" on the parameter), found a voice target"));
     CHECK_THAT(f.error(head + R"({"id": "rpm", "scope": "voice", "targets": [{"bus": "car", "property":
         "gain_db", "curve": [[0, 0]]}]}]})"),
                Contains("/parameters/0/targets/0: expected a voice target"));
@@ -233,10 +234,11 @@ TEST_CASE("Voice parameters: the scene file's checks", "[scene][parameters][voic
         "pan", "curve": [[0, 0], [1, 3]]}]}]})"),
                Contains("/parameters/0/targets/0/curve/1: expected pan offsets (-2 to 2), found y number 3"));
     CHECK_THAT(f.error(head + R"({"id": "rpm", "scope": "engine"}]})"), Contains("/parameters/0/scope"));
-    CHECK_THAT(f.error(head + R"({"id": "rpm", "scope": "voice"}], "events": [{"frame": 0, "set": "parameter",
+    CHECK_THAT(
+        f.error(head + R"({"id": "rpm", "scope": "voice"}], "events": [{"frame": 0, "set": "parameter",
         "parameter": "rpm", "value": 1}]})"),
-               Contains("/events/0/voice: expected the name of a voice ('rpm' has \"scope\": \"voice\"), found "
-                        "nothing"));
+        Contains("/events/0/voice: expected the name of a voice ('rpm' has \"scope\": \"voice\"), found "
+                 "nothing"));
     CHECK_THAT(f.error(head + R"({"id": "speed"}], "events": [{"frame": 0, "play": "engine", "voice": "a"},
         {"frame": 0, "set": "parameter", "parameter": "speed", "voice": "a", "value": 1}]})"),
                Contains("/events/1/voice: expected no 'voice' ('speed' is a global parameter)"));

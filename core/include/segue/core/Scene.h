@@ -228,7 +228,8 @@ public:
 // parser has read the target's key (`target.module`), its value (`target.name`), its "property" and its
 // curve; the check runs once the module's sections have passed theirs, and refuses an unknown name or
 // property, or curve values out of range, naming the file and `target.pointer`.
-using ParameterTargetCheck = std::function<Result<void>(const SceneDesc& scene, const SceneParameterTarget& target)>;
+using ParameterTargetCheck =
+    std::function<Result<void>(const SceneDesc& scene, const SceneParameterTarget& target)>;
 
 // What applyScene built, by scene id.
 struct SceneInstance {
@@ -284,8 +285,8 @@ public:
     // Stable pointers (valid while the registry lives; a type registered again replaces the value).
     const NodeFactory* findNodeFactory(const std::string& type) const;
     const NodeParameterResolver* findNodeParameterResolver(const std::string& type) const;
-    std::vector<std::pair<std::string, SceneExtensionFactory>> extensions() const; // registration order
-    std::vector<std::pair<std::string, SceneSectionCheck>> sectionChecks() const;  // registration order
+    std::vector<std::pair<std::string, SceneExtensionFactory>> extensions() const;      // registration order
+    std::vector<std::pair<std::string, SceneSectionCheck>> sectionChecks() const;       // registration order
     std::vector<std::pair<std::string, ParameterTargetCheck>> parameterTargets() const; // by key, in order
 
 private:
@@ -369,7 +370,7 @@ private:
     };
     std::vector<ParamRamp> m_ramps; // ramps in progress, in start order
     void sendRampPoints(Engine& engine, int64_t beforeFrame);
-    std::shared_ptr<ParameterRunner> m_parameters; // null when the scene has no parameters
+    std::shared_ptr<ParameterRunner> m_parameters;           // null when the scene has no parameters
     std::shared_ptr<VoiceParameterRunner> m_voiceParameters; // null when it has no voice parameters
 };
 

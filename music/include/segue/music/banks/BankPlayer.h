@@ -72,7 +72,8 @@ private:
 // A bank property a game parameter may drive (docs/parameters.md#music-and-bank-targets), as it is named in
 // scene files: each replaces what the bank's own description says, from a frame on.
 enum class BankProperty : uint8_t {
-    PitchRangeSemitones, // "pitch_range_semitones": pitch drawn from centre +- value (centre of pitch_semitones)
+    PitchRangeSemitones, // "pitch_range_semitones": pitch drawn from centre +- value (centre of
+                         // pitch_semitones)
     GainRangeDb,         // "gain_range_db": gain drawn from centre +- value (centre of gain_db)
     BaseGainDb,          // "base_gain_db"
     RateLimitMax,        // "rate_limit_max": triggers per rate-limit window (rounded; the bank needs one)
