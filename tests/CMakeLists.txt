@@ -230,6 +230,7 @@ segue_add_bench_test(mixer-virtual 0 3 "4096 voices: real voices mixed = 0"
 segue_add_bench_test(skip 12 0 "all [0-9]+ checks passed" skip --quick)
 segue_add_bench_test(plugins 15 0 "all [0-9]+ checks passed" plugins --quick)
 segue_add_bench_test(stretch 6 0 "all [0-9]+ checks passed" stretch --quick --quality short)
+segue_add_bench_test(parameters 7 0 "all [0-9]+ checks passed" parameters --quick)
 segue_add_bench_test(banks 7 0 "all checks passed" banks --quick)
 segue_add_bench_test(music 4 0 "all checks passed" music --quick)
 segue_add_bench_test(lv2 5 0 "all [0-9]+ checks passed" lv2 --blocks 100)
