@@ -185,11 +185,13 @@ if(TARGET segue_capi)
   set_tests_properties(capi.c99 capi.exports capi.api-doc PROPERTIES LABELS "capi")
   add_executable(segue_capi_tests ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiBusesTests.cpp ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiVoicesTests.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiParametersTests.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiParametersTests.cpp ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiVoiceParametersTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiSessionTests.cpp ${CMAKE_CURRENT_SOURCE_DIR}/capi/GameSessionSoakTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiProfileTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
-  target_include_directories(segue_capi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  # capi/src: the voice parameter soak reads the scene timeline's bookkeeping (CApiEngine.h).
+  target_include_directories(segue_capi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+    ${PROJECT_SOURCE_DIR}/capi/src)
   target_link_libraries(segue_capi_tests PRIVATE segue::segue Catch2::Catch2WithMain)
   target_compile_definitions(segue_capi_tests PRIVATE SEGUE_LONG_TESTS=$<BOOL:${SEGUE_LONG_TESTS}>
     SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -228,6 +230,7 @@ segue_add_bench_test(mixer-virtual 0 3 "4096 voices: real voices mixed = 0"
 segue_add_bench_test(skip 12 0 "all [0-9]+ checks passed" skip --quick)
 segue_add_bench_test(plugins 15 0 "all [0-9]+ checks passed" plugins --quick)
 segue_add_bench_test(stretch 6 0 "all [0-9]+ checks passed" stretch --quick --quality short)
+segue_add_bench_test(parameters 7 0 "all [0-9]+ checks passed" parameters --quick)
 segue_add_bench_test(banks 7 0 "all checks passed" banks --quick)
 segue_add_bench_test(music 4 0 "all checks passed" music --quick)
 segue_add_bench_test(lv2 5 0 "all [0-9]+ checks passed" lv2 --blocks 100)

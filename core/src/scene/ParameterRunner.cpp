@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace segue {
 
@@ -44,6 +45,11 @@ ParameterRunner::ParameterRunner(const SceneDesc& scene, const SceneInstance& in
     };
     for (size_t i = 0; i < scene.parameters.size(); ++i)
         for (const SceneParameterTarget& t : scene.parameters[i].targets) {
+            if (scene.parameters[i].scope == ParameterScope::Voice) break; // VoiceParameterRunner's
+            if (t.kind == ParameterTargetKind::Extension) {
+                addExtensionTarget(instance, int(i), t);
+                continue;
+            }
             if (t.kind == ParameterTargetKind::SnapshotIntensity) {
                 for (Snapshot& s : m_snapshots)
                     if (s.desc->id == t.snapshot) s.intensity = Driver{int(i), &t.curve};
@@ -83,10 +89,36 @@ ParameterRunner::ParameterRunner(const SceneDesc& scene, const SceneInstance& in
             p.tracks.push_back(m_snapshots[j].track);
             if (m_snapshots[j].intensity.param >= 0) p.tracks.push_back(m_snapshots[j].intensity.param);
         }
-    for (Property& p : m_properties) {
+    // A set finds its parameter and the properties it moves without a search (the game may set a thousand
+    // parameters every frame).
+    for (size_t i = 0; i < m_params.size(); ++i)
+        m_paramIndex.emplace(m_params[i]->id, int(i));
+    m_propertiesOf.resize(m_tracks.size());
+    for (size_t k = 0; k < m_properties.size(); ++k) {
+        Property& p = m_properties[k];
         std::sort(p.tracks.begin(), p.tracks.end());
         p.tracks.erase(std::unique(p.tracks.begin(), p.tracks.end()), p.tracks.end());
+        for (const int track : p.tracks)
+            m_propertiesOf[size_t(track)].push_back(int(k));
     }
+}
+
+// A module's target: driven through the extension that resolves it (none: the module is not there).
+void ParameterRunner::addExtensionTarget(const SceneInstance& instance, int param,
+                                         const SceneParameterTarget& target) {
+    for (const auto& extension : instance.extensions)
+        if (const int index = extension->resolveParameterTarget(target); index >= 0) {
+            Property p;
+            p.kind = ParameterTargetKind::Extension;
+            p.extension = extension.get();
+            p.extensionTarget = index;
+            p.drivers.push_back(Driver{param, &target.curve});
+            p.tracks.push_back(param);
+            p.minValue = -std::numeric_limits<double>::infinity();
+            p.maxValue = std::numeric_limits<double>::infinity();
+            m_properties.push_back(p);
+            return;
+        }
 }
 
 // The property `key` stands for (one per bus gain: its drivers add up; one per mute and insert
@@ -104,6 +136,7 @@ ParameterRunner::Property& ParameterRunner::property(const Property& key) {
 }
 
 Result<int> ParameterRunner::find(const std::string& id) const {
+    if (const auto found = m_paramIndex.find(id); found != m_paramIndex.end()) return found->second;
     std::string ids;
     for (size_t i = 0; i < m_params.size(); ++i) {
         if (m_params[i]->id == id) return int(i);
@@ -181,8 +214,8 @@ void ParameterRunner::move(int index, double value, double perSecond, int64_t at
         frames = int64_t(std::ceil(std::fabs(value - from) / perSecond * double(m_sampleRate) - 1e-7));
     track.motions.push_back(Motion{frame, frame + frames, from, value});
     track.target = value;
-    for (Property& p : m_properties) {
-        if (!std::binary_search(p.tracks.begin(), p.tracks.end(), index)) continue;
+    for (const int k : m_propertiesOf[size_t(index)]) {
+        Property& p = m_properties[size_t(k)];
         if (p.next > p.until) { // idle: start at the set's frame
             p.next = frame;
             p.until = frame + frames;
@@ -268,7 +301,10 @@ void ParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
             case ParameterTargetKind::InsertParameter:
                 engine.setInsertParameter(p.bus, p.insert, p.parameterId, v, m_dispatched);
                 break;
-            case ParameterTargetKind::SnapshotIntensity: // not a property: weighs a snapshot's layers
+            case ParameterTargetKind::Extension:
+                p.extension->driveParameterTarget(p.extensionTarget, v, m_dispatched, 0);
+                break;
+            default: // a snapshot's intensity weighs its layers; voice targets: VoiceParameterRunner
                 break;
             }
         }
@@ -303,7 +339,14 @@ void ParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
             case ParameterTargetKind::InsertParameter:
                 engine.setInsertParameter(p.bus, p.insert, p.parameterId, propertyAt(p, g0), g0);
                 break;
-            case ParameterTargetKind::SnapshotIntensity:
+            case ParameterTargetKind::Extension: // as a bus gain: ramps to each grid point's value
+                if (g0 != p.until)
+                    p.extension->driveParameterTarget(p.extensionTarget, propertyAt(p, g1, true), g0,
+                                                      g1 - g0);
+                else if (p.fresh)
+                    p.extension->driveParameterTarget(p.extensionTarget, propertyAt(p, g0), g0, 0);
+                break;
+            default:
                 break;
             }
             p.fresh = false;

@@ -6,7 +6,7 @@
 // straight motions. A set at frame F starts a motion from the value in effect at F to the new value, at
 // the parameter's seek speed or the snapshot's fade rate (at once when it is 0); a later set replaces the
 // motions from its frame on. Each driven property (a bus's gain, a send's gain, a bus's mute, an insert
-// parameter) is a
+// parameter, a module's target such as the music intensity) is a
 // pure function of the tracks it depends on, and is sent on the grid of kParameterGridFrames scene frames
 // while one of them moves: a bus gain as per-sample ramps from one grid point's value to the next, an
 // insert parameter as its value at each grid point, a mute when it changes. Every command carries an
@@ -14,6 +14,7 @@
 #include "segue/core/Scene.h"
 
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace segue {
@@ -64,7 +65,9 @@ private:
     struct Property {
         ParameterTargetKind kind = ParameterTargetKind::BusGain;
         BusHandle bus{};
-        BusHandle sendTarget{}; // SendGain
+        BusHandle sendTarget{};              // SendGain
+        SceneExtension* extension = nullptr; // Extension: the module's extension and its index for the target
+        int extensionTarget = -1;
         int insert = 0;
         uint32_t parameterId = 0;
         double baseValue =
@@ -87,6 +90,7 @@ private:
     // Moves track `index` to `value` from the grid point at or after atFrame, at `perSecond` (0: a jump),
     // and schedules every property that depends on it.
     void move(int index, double value, double perSecond, int64_t atFrame);
+    void addExtensionTarget(const SceneInstance& instance, int param, const SceneParameterTarget& target);
     Result<int> find(const std::string& id) const;
     Result<int> findSnapshot(const std::string& id) const;
 
@@ -96,8 +100,10 @@ private:
     std::vector<Snapshot> m_snapshots;
     std::vector<Track> m_tracks;
     std::vector<Property> m_properties;
-    int64_t m_dispatched = 0; // every frame below this has been sent
-    bool m_started = false;   // the initial values have been sent
+    std::unordered_map<std::string, int> m_paramIndex; // id -> index into m_params
+    std::vector<std::vector<int>> m_propertiesOf;      // per track: the properties that depend on it
+    int64_t m_dispatched = 0;                          // every frame below this has been sent
+    bool m_started = false;                            // the initial values have been sent
 };
 
 } // namespace segue
