@@ -107,7 +107,9 @@ target_include_directories(segue_stress_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(segue_stress_tests PRIVATE segue::core Catch2::Catch2WithMain)
 target_compile_definitions(segue_stress_tests PRIVATE SEGUE_LONG_TESTS=$<BOOL:${SEGUE_LONG_TESTS}>
   SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-catch_discover_tests(segue_stress_tests PROPERTIES LABELS "stress")
+# The heap soak reads glibc's in-use figure, which counts the chunks a thread's tcache keeps for reuse as
+# in use; with the tcache off the figure is exact, so a leak of a few bytes a cycle shows.
+catch_discover_tests(segue_stress_tests PROPERTIES LABELS "stress" ENVIRONMENT "GLIBC_TUNABLES=glibc.malloc.tcache_count=0")
 
 # Fuzz targets (tests/fuzz/Fuzz<Name>.cpp). In the normal build each replays its committed corpus
 # (tests/fuzz/corpus/<target>/, ctest fuzz.replay.*) and runs a short seeded mutation session

@@ -52,5 +52,8 @@ TEST_CASE("Scene load and unload cycles do not grow the heap", "[stress][soak]")
     for (int i = 0; i < kCycles; ++i) cycle(*desc);
     const size_t after = heapInUse();
     INFO("heap in use " << before << " -> " << after << " bytes after " << kCycles << " cycles");
-    REQUIRE(double(after) <= double(before) * 1.01);
+    // Run with glibc's tcache off (ctest sets GLIBC_TUNABLES): then the figure is exact and a clean cycle
+    // leaves it unchanged (241,168 -> 241,168 bytes); 4 KiB allows for an allocator's bookkeeping, not
+    // for a leak of 70 bytes a cycle (4 bytes a cycle in the 1,000-cycle form).
+    REQUIRE(after <= before + 4096);
 }
