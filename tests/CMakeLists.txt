@@ -77,6 +77,11 @@ endforeach()
 segue_add_golden_test(NAME demo SCENE ${PROJECT_SOURCE_DIR}/content/demo.json
   GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/demo.flac ARGS --seconds 4 --sample-rate 24000
   BLOCK_SIZES 37)
+# The game-driven mix (game parameters, a snapshot, ducking), whole, at 24 kHz; and at block sizes 1, 64,
+# 479 and 4096, bit-identical.
+segue_add_golden_test(NAME mix SCENE ${PROJECT_SOURCE_DIR}/content/mix.json
+  GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/mix.flac ARGS --sample-rate 24000
+  BLOCK_SIZES 1 64 479 4096)
 
 # The command line: exit statuses and messages for good and bad input.
 add_test(NAME cli.bad-input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:segue>
