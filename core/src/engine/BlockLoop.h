@@ -40,6 +40,7 @@ struct BlockLoop {
     RenderPlan* plan = nullptr;
     int64_t frameCursor = 0; // first frame of the next block
     int currentBlockFrames = 0;
+    int64_t segmentCursor = 0; // the frame the block loop is at (commands and wakes apply here)
     PendingHeap pending;
     bool blockEventsFull = false; // no room for a mute's fan-out: the rest of the block's commands wait
     int64_t lateThisBlock = 0;

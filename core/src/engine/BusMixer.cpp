@@ -12,7 +12,8 @@ namespace segue {
 
 using namespace detail;
 
-BusMixerState::BusMixerState(const EngineConfig& cfg, int channels) : busState(size_t(cfg.busCapacity)) {
+BusMixerState::BusMixerState(const EngineConfig& cfg, int channels, int voiceChangeCapacity)
+    : busState(size_t(cfg.busCapacity)) {
     for (auto& bus : busState) {
         bus.buffer.assign(size_t(cfg.blockFrames) * size_t(channels), 0.0f);
         bus.insertAwake.assign(kMaxInsertsPerBus, 1);
@@ -31,6 +32,13 @@ BusMixerState::BusMixerState(const EngineConfig& cfg, int channels) : busState(s
     soloBelow.assign(size_t(cfg.busCapacity), 0);
     planParent.assign(size_t(cfg.busCapacity), kNoBus);
     meterWindowFrames = std::max<int64_t>(1, cfg.sampleRate / 20);
+    ducks.resize(size_t(kMaxDuckRules));
+    voicesOnBus.assign(size_t(cfg.busCapacity), 0);
+    voiceChanges.reserve(size_t(voiceChangeCapacity));
+    voiceDelta.assign(size_t(cfg.blockFrames) + 1, 0); // + the frame after the block
+    duckGain.assign(size_t(cfg.blockFrames), 1.0f);
+    sidechainScratch.assign(size_t(cfg.blockFrames) * size_t(channels), 0.0f);
+    silence.assign(size_t(cfg.blockFrames), 0.0f);
 }
 
 double BusMixerState::busAudibility(uint32_t bus, int64_t frame) const noexcept {
@@ -144,7 +152,7 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
             hasEvents = hasEvents || e.busIndex == pb.index;
         const bool steady = !hasEvents && !bus.gainLinear.moving() && !bus.muteGain.moving();
 
-        if (!hadInput && !(anyAwake && !pb.inserts.empty())) {
+        if (!hadInput && !(anyAwake && !pb.inserts.empty()) && !sidechainLive(pb)) {
             // Nothing reaches this bus: it costs nothing, but its ramps keep time.
             if (!steady) {
                 int from = 0;
@@ -168,6 +176,8 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
                 bus.meterFrames = 0;
             }
             if (pb.parent == kNoBus) std::memset(out, 0, sizeof(float) * size_t(frames) * size_t(channels));
+            runDuckSources(pb, nullptr, frames); // silent: its rules' envelopes still keep time
+            writeTap(pb, nullptr, frames);
             flushEdgeDelays(pb, frames);
             continue;
         }
@@ -183,7 +193,9 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
                 if (e.busIndex == pb.index && e.insertIndex == int32_t(i) &&
                     count < int(mixer.nodeEventScratch.size()))
                     mixer.nodeEventScratch[size_t(count++)] = e.event;
-            if (silent && !bus.insertAwake[i] && count == 0) continue;
+            bool sidechainSilent = true; // its line runs every block, even while the insert sleeps
+            const float* const* sidechain = sidechainFor(pb, int(i), frames, sidechainSilent);
+            if (silent && !bus.insertAwake[i] && count == 0 && sidechainSilent) continue;
             ProcessContext context;
             context.inputs = chans;
             context.outputs = chans;
@@ -193,6 +205,8 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
             context.eventCount = count;
             context.engineFrame = blockStart;
             context.inputSilent = silent;
+            context.sidechain = sidechain;
+            context.sidechainSilent = sidechainSilent;
             const ProcessStatus status = pb.inserts[i]->process(context);
             bus.insertAwake[i] = !(status == ProcessStatus::Sleep);
             if (status != ProcessStatus::Sleep) silent = false;
@@ -246,6 +260,13 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
                     s[k] *= env[k];
             }
         }
+        // Ducking: a second fader after the first (post-fader sends and the meter see it).
+        if (!pb.ducksOn.empty() && duckGainOf(pb, frames)) {
+            const float* duck = mixer.duckGain.data();
+            for (int c = 0; c < channels; ++c)
+                for (int k = 0; k < frames; ++k)
+                    chans[c][k] *= duck[k];
+        }
         for (const PlanSend& send : pb.sends)
             if (send.tap == SendTap::PostFader)
                 addToBus(send.target, chans, frames, send.gainLinear, nullptr, send.delay.get());
@@ -272,6 +293,8 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
             bus.meterFrames = 0;
         }
 
+        runDuckSources(pb, chans, frames); // the post-fader signal, before its parent edge's delay
+        writeTap(pb, chans, frames);
         if (pb.parent != kNoBus) {
             if (pb.parentDelay) pb.parentDelay->process(chans, frames); // the meter has seen it undelayed
             float* parent = touchBus(pb.parent, frames);
@@ -287,6 +310,7 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
                     out[size_t(k) * size_t(channels) + size_t(c)] = chans[c][k];
         }
     }
+    foldVoiceChanges();
 }
 
 } // namespace segue

@@ -4,6 +4,7 @@
 // events of the block being rendered, and the scratch buffers of the mix. Sized at creation.
 
 #include "Command.h"
+#include "DuckEnvelope.h"
 #include "Ramp.h"
 #include "RenderPlan.h"
 
@@ -57,8 +58,15 @@ struct BlockNodeEvent {
     NodeEvent event;
 };
 
+// A voice starting or ending on a bus inside the block being rendered (for Voices ducking rules).
+struct VoiceChange {
+    int32_t offset;   // in the block
+    uint32_t busSlot;
+    int32_t delta;    // +1 started, -1 ended
+};
+
 struct BusMixerState {
-    BusMixerState(const EngineConfig& config, int channels);
+    BusMixerState(const EngineConfig& config, int channels, int voiceChangeCapacity);
 
     std::vector<BusRuntime> busState; // by bus slot
     std::vector<BlockBusEvent> blockBusEvents;
@@ -72,6 +80,20 @@ struct BusMixerState {
     std::vector<uint32_t> planParent; // by bus slot, from the current plan
     bool anySolo = false;
     int64_t meterWindowFrames = 0;
+    // Ducking: each rule slot's envelope (ruleId 0 = none yet), the voices playing on each bus slot at the
+    // block's start, the starts and ends inside the block, and the per-frame count scratch.
+    struct DuckState {
+        uint32_t ruleId = 0;
+        DuckEnvelope envelope;
+    };
+    std::vector<DuckState> ducks; // kMaxDuckRules
+    std::vector<int32_t> voicesOnBus;
+    std::vector<VoiceChange> voiceChanges; // reserved for every start and end one block can hold
+    std::vector<int32_t> voiceDelta;       // blockFrames
+    std::vector<float> duckGain;           // blockFrames: the target's combined duck gain
+    std::vector<float> sidechainScratch;   // channels * blockFrames: a sidechain on its way through its line
+    std::vector<float> silence;            // blockFrames of zeros
+    const float* sidechainInputs[2] = {nullptr, nullptr}; // what an insert's ProcessContext::sidechain points to
 
     // Solo paths of `plan`'s buses from their soloed flags.
     void recomputeSolo(const RenderPlan* plan) noexcept;

@@ -37,24 +37,38 @@ struct BusRecord {
     };
     std::vector<Send> sends;
     std::vector<std::shared_ptr<Node>> inserts;
+    std::vector<uint32_t> sidechains; // per insert: the BusHandle id of its sidechain source, 0 = none
     bool live = false;       // false: a free slot
     uint32_t generation = 0; // bumped when the slot is freed
     uint32_t handleId(uint32_t slot) const noexcept { return busHandleId(slot, generation); }
 };
 
 // One latency line's edge: a bus's voice input (target = the bus), its parent edge or one of its sends.
-enum class LatencyEdge : uint8_t { VoiceInput, Parent, Send };
+enum class LatencyEdge : uint8_t { VoiceInput, Parent, Send, Sidechain };
 struct LatencyKey {
     LatencyEdge edge;
     uint32_t source; // BusHandle ids: a reused slot never inherits a line still holding another bus's signal
     uint32_t target;
     SendTap tap;
+    int32_t insert = -1; // Sidechain: the insert of `target` that reads it
     auto operator<=>(const LatencyKey&) const = default;
+};
+
+// A ducking rule as the control thread holds it (EngineDucking.cpp); buses by BusHandle id, so a rule whose
+// bus was destroyed is stale and left out of every plan (and removed by the next edit).
+constexpr uint32_t duckRuleId(uint32_t slot, uint32_t generation) noexcept {
+    return (generation << 16) | (slot + 1);
+}
+struct DuckRecord {
+    DuckRule rule;
+    bool live = false;
+    uint32_t generation = 0;
 };
 
 struct BusTable {
     std::vector<BusRecord> buses;       // by slot; slot 0 is master
     std::vector<uint32_t> freeBusSlots; // stack of slots whose bus was destroyed
+    std::vector<DuckRecord> duckRules; // by rule slot, at most kMaxDuckRules
     std::vector<RenderPlan*> unpublished;
     uint64_t nextPlanGeneration = 1;
     // The latency lines of the last published plan, by edge: the next plan takes over those whose edge

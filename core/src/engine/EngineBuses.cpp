@@ -233,8 +233,11 @@ Result<void> Engine::setInserts(BusHandle bus, std::vector<std::shared_ptr<Node>
                                                            " (EngineConfig.maxLatencySeconds)");
     }
     std::swap(m.graph.buses[size_t(b)].inserts, inserts);
+    std::vector<uint32_t> sidechains(m.graph.buses[size_t(b)].inserts.size(), 0); // a new chain has none
+    std::swap(m.graph.buses[size_t(b)].sidechains, sidechains);
     if (auto published = m.publishPlan(); !published) {
         std::swap(m.graph.buses[size_t(b)].inserts, inserts);
+        std::swap(m.graph.buses[size_t(b)].sidechains, sidechains);
         return std::move(published).error();
     }
     return {};

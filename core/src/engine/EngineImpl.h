@@ -156,6 +156,8 @@ struct Engine::Impl {
     // Sets the plan's latencies and latency lines (RenderPlan.h), reusing the last plan's lines.
     void compensateLatency(detail::RenderPlan& next,
                            std::map<detail::LatencyKey, std::shared_ptr<detail::LatencyLine>>& lines);
+    // The plan's duck rules, sidechains, taps and their scratch (PlanBuilder.cpp), before latency.
+    void planDucksAndSidechains(detail::RenderPlan& next);
     void collectRetired();
     void drainAudioEvents();
     void handleEvent(const EngineEvent& event);
@@ -163,6 +165,11 @@ struct Engine::Impl {
     void backlog(const EngineEvent& event);
     bool wouldCycle(uint32_t bus, uint32_t newParent,
                     const std::vector<detail::BusRecord::Send>& sends) const;
+    // Would an order edge from -> to (a duck rule's source before its target, a sidechain source before
+    // the bus reading it) close a cycle with the routing and the other order edges?
+    bool orderWouldCycle(uint32_t from, uint32_t to) const;
+    // The buses that must come after bus slot `i` only for ordering (ducks and sidechains it sources).
+    std::vector<uint32_t> orderTargets(uint32_t i) const;
     // The slot of a live bus handle, or -1 (stale, unknown, or 0).
     int busSlot(BusHandle bus) const noexcept;
     std::string busLabel(uint32_t slot) const;
@@ -225,6 +232,20 @@ struct Engine::Impl {
     bool advanceFrozen(int slot, int64_t frame) noexcept;
     void wakeFrozenVoices(int64_t frame) noexcept;
     float* touchBus(uint32_t index, int frames) noexcept;
+    // Ducking and sidechains (BusDucking.cpp): a voice started (+1) or ended (-1) on a bus at `frame`.
+    void noteVoiceChange(uint32_t busSlot, int64_t frame, int32_t delta) noexcept;
+    // Runs the envelopes of the rules whose source is `pb` over the block (`post`: its post-fader
+    // signal, null when it was silent), into the plan's duckGainDb.
+    void runDuckSources(const detail::PlanBus& pb, const float* const* post, int frames) noexcept;
+    // The combined duck gain of `pb` per frame into mixer.duckGain; false when it is 1 throughout.
+    bool duckGainOf(const detail::PlanBus& pb, int frames) noexcept;
+    // Copies `pb`'s post-fader signal to its tap (or marks it silent).
+    void writeTap(const detail::PlanBus& pb, const float* const* post, int frames) noexcept;
+    // The sidechain of insert `insert` of `pb` for this block, through its line; null when none.
+    const float* const* sidechainFor(const detail::PlanBus& pb, int insert, int frames, bool& silent) noexcept;
+    // After the buses: this block's voice starts and ends folded into the per-bus counts.
+    void foldVoiceChanges() noexcept;
+    bool sidechainLive(const detail::PlanBus& pb) const noexcept;
     void emit(const EngineEvent& event) noexcept;
     void swapPlan() noexcept;
 };

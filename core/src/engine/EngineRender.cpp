@@ -127,6 +127,17 @@ void Engine::Impl::swapPlan() noexcept {
     pool.compactActive();
 }
 
+void Engine::Impl::noteVoiceChange(uint32_t busSlot, int64_t frame, int32_t delta) noexcept {
+    // A voice ending at a frame already behind the loop (a frozen voice noticed at a grid point) counts
+    // from where the loop is: the same frame at every block size.
+    const int64_t offset =
+        std::clamp<int64_t>(std::max(frame, block.segmentCursor) - block.frameCursor, 0, block.currentBlockFrames);
+    if (mixer.voiceChanges.size() < mixer.voiceChanges.capacity())
+        mixer.voiceChanges.push_back({int32_t(offset), busSlot, delta});
+    else
+        mixer.voicesOnBus[busSlot] += delta; // cannot happen (reserved for a block's worth): stays counted
+}
+
 float* Engine::Impl::touchBus(uint32_t index, int frames) noexcept {
     BusRuntime& bus = mixer.busState[index];
     if (!bus.touched) {
@@ -139,10 +150,11 @@ float* Engine::Impl::touchBus(uint32_t index, int frames) noexcept {
 }
 
 void Engine::Impl::renderBlock(float* out, int frames) noexcept {
+    block.segmentCursor = block.frameCursor;
+    block.currentBlockFrames = frames;
     swapPlan();
     const int64_t blockStart = block.frameCursor;
     const int64_t blockEnd = blockStart + frames;
-    block.currentBlockFrames = frames;
 
     // The control side keeps at most the heap's capacity in flight, so this drains the whole queue. A
     // command for "the next block" (-1) is stamped with this block's first frame: it then sorts after
@@ -164,6 +176,7 @@ void Engine::Impl::renderBlock(float* out, int frames) noexcept {
     int64_t cursor = blockStart;
     virtuals.virtualFramesThisBlock = 0;
     while (cursor < blockEnd) {
+        block.segmentCursor = cursor;
         while (!block.blockEventsFull && block.pending.size > 0 && block.pending.top().frame <= cursor) {
             // Taken off the heap before it applies: a StopGroup edits the heap.
             command = block.pending.top();

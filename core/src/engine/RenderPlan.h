@@ -32,6 +32,26 @@ struct PlanSend {
     std::shared_ptr<LatencyLine> delay; // null when the edge needs no compensation
 };
 
+// A ducking rule in the plan: its envelope state lives in BusMixerState::ducks[slot] (it survives swaps).
+struct PlanDuck {
+    uint32_t slot;   // rule slot
+    uint32_t ruleId; // DuckRuleHandle id: another id in the slot resets the state
+    uint32_t source, target; // bus slots; the source comes first in `order`
+    DuckTrigger trigger;
+    double thresholdLinear;
+    double depthDb;
+    int64_t attackFrames, holdFrames, releaseFrames;
+    std::vector<uint8_t> watched; // Voices: by bus slot, 1 for the source and every bus below it
+};
+
+// An insert's sidechain: the source's post-fader signal from its tap, through a line that aligns it.
+struct PlanSidechain {
+    int insert;     // index in the bus's chain
+    uint32_t source; // bus slot
+    uint32_t tap;    // index in RenderPlan::taps
+    std::shared_ptr<LatencyLine> delay; // null when no delay is needed
+};
+
 struct PlanBus {
     uint32_t index;  // bus slot
     uint32_t id;     // BusHandle id: when the slot's runtime state belongs to another id, it is reset
@@ -44,6 +64,10 @@ struct PlanBus {
     int outputLatencyFrames = 0;              // input latency + the inserts' latencies
     std::shared_ptr<LatencyLine> voiceDelay;  // voices' direct input, by inputLatencyFrames
     std::shared_ptr<LatencyLine> parentDelay; // its output into the parent
+    std::vector<uint32_t> ducksFrom;          // PlanDuck indices whose source is this bus
+    std::vector<uint32_t> ducksOn;            // PlanDuck indices whose target is this bus
+    std::vector<PlanSidechain> sidechains;    // of its inserts
+    int tap = -1;                             // index in RenderPlan::taps when a sidechain reads this bus
 };
 
 struct RenderPlan {
@@ -52,6 +76,12 @@ struct RenderPlan {
     std::vector<uint8_t> inPlan;  // by bus slot: 1 when the bus is in `order`
     std::vector<uint32_t> busIds; // by bus slot: the BusHandle id of the bus in it, 0 when none
     int outputLatencyFrames = 0;  // the master's: how late every path reaches the output
+    std::vector<PlanDuck> ducks;
+    // Scratch the audio thread writes while this plan is in use (allocated here, on the control thread):
+    // each duck's gain in dB per frame of the block, and each tapped bus's post-fader signal.
+    std::vector<std::vector<double>> duckGainDb;
+    std::vector<std::vector<float>> taps; // channels * blockFrames, planar
+    std::vector<uint8_t> tapWritten;      // this block
 };
 
 } // namespace segue::detail

@@ -142,6 +142,7 @@ void Engine::Impl::startVoice(const StartVoice& a, uint32_t group, int64_t frame
         if (v.loop == LoopMode::Loop && v.position.frame >= v.loopEnd) v.position.frame = v.loopStart;
     }
     pool.voiceIds.insert(v.id, slot);
+    noteVoiceChange(v.busIndex, frame, +1);
     pool.activeIndex[size_t(slot)] = int(pool.activeList.size());
     pool.activeList.push_back(slot);
     ++pool.liveVoiceCount;
@@ -190,6 +191,7 @@ void Engine::Impl::endVoice(int slot, VoiceEndReason why, int64_t frame) noexcep
     if (v.state == VoiceState::Free) return;
     if (v.state == VoiceState::Playing) --pool.liveVoiceCount;
     reportEnd(v.id, EngineEventType::VoiceEnded, why, frame);
+    noteVoiceChange(v.busIndex, frame, -1);
     pool.voiceIds.erase(v.id);
     if (v.frozen)
         pool.removeFrozen(slot);

@@ -60,6 +60,30 @@ struct BusDesc {
 
 enum class SendTap : uint8_t { PostFader, PreFader };
 
+// A ducking rule (docs/parameters.md#ducking-and-sidechain): `target` is turned down by up to depthDb
+// while `source` is active, with a per-sample envelope (attack, hold, release in frames). The source is
+// processed before the target in the render plan; a rule that would need a cycle is refused.
+enum class DuckTrigger : uint8_t {
+    Level,  // the source's post-fader signal: max over channels |x| >= thresholdDb, frame by frame
+    Voices, // at least one voice (real or virtual) plays on the source bus or a bus below it
+};
+struct DuckRule {
+    BusHandle target{};
+    BusHandle source{};
+    DuckTrigger trigger = DuckTrigger::Voices;
+    double depthDb = -12.0;      // the gain when fully ducked: -96 .. 0
+    double thresholdDb = -40.0;  // Level only: -120 .. 0
+    int64_t attackFrames = 480;  // from 0 to depthDb, linear in dB; 0 = at once
+    int64_t holdFrames = 0;      // the duck stays engaged this long after the trigger ends
+    int64_t releaseFrames = 12000; // from depthDb back to 0, linear in dB; 0 = at once
+};
+struct DuckRuleHandle {
+    uint32_t id = 0;
+    bool valid() const { return id != 0; }
+    friend bool operator==(DuckRuleHandle, DuckRuleHandle) = default;
+};
+constexpr int kMaxDuckRules = 64; // per engine
+
 // What a play of a sound that is still loading does when the sound arrives after the frame asked for.
 enum class LatePlay : uint8_t {
     Start,  // start when it arrives (a VoiceLate event says how late)
@@ -234,6 +258,16 @@ public:
     // is, never prepared again. A node reporting more latency than EngineConfig::maxLatencySeconds is
     // refused. On any error the chain is unchanged.
     Result<void> setInserts(BusHandle bus, std::vector<std::shared_ptr<Node>> inserts);
+    // Feeds insert `insertIndex` of `bus` a sidechain: the post-fader signal of `source` (the signal it
+    // sends to its parent), delayed so it reaches the insert aligned with the insert's own input (latency
+    // compensation). An empty `source` disconnects. InvalidArgument when the node takes no sidechain
+    // (Node::sidechainChannels() == 0), the source is the bus itself, or the order would need a cycle.
+    // A new insert chain (setInserts) starts with no sidechains.
+    Result<void> setInsertSidechain(BusHandle bus, int insertIndex, BusHandle source);
+    // Adds a ducking rule (see DuckRule); InvalidArgument names what is wrong (a range, a bus ducking
+    // itself, a cycle), CapacityExceeded past kMaxDuckRules. A rule ends with its target or source bus.
+    Result<DuckRuleHandle> addDuckRule(const DuckRule& rule);
+    Result<void> removeDuckRule(DuckRuleHandle rule); // NotFound for a stale handle
     // The parameter `name` of insert `insertIndex` of `bus` (its id for setInsertParameter, unit, range and
     // default). NotFound names the parameters the insert has; InvalidArgument a stale bus or a bad index.
     Result<ParameterInfo> insertParameter(BusHandle bus, int insertIndex, const std::string& name) const;

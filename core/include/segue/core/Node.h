@@ -45,6 +45,10 @@ struct ProcessContext {
     int eventCount = 0;
     int64_t engineFrame = 0;  // engine frame of the block's first sample
     bool inputSilent = false; // every input sample is exactly 0
+    // The sidechain input (Engine::setInsertSidechain): `channels` pointers, frames each, already delayed
+    // to line up with `inputs`; null when the insert has none connected.
+    const float* const* sidechain = nullptr;
+    bool sidechainSilent = true; // every sidechain sample is exactly 0 (or none is connected)
 };
 
 enum class ProcessStatus : uint8_t {
@@ -76,6 +80,8 @@ public:
     virtual const char* typeName() const noexcept = 0;
     virtual int latencyFrames() const noexcept { return 0; }
     virtual int64_t tailFrames() const noexcept { return 0; }
+    // How many sidechain channels the node reads (0: it takes no sidechain). Immutable after prepare.
+    virtual int sidechainChannels() const noexcept { return 0; }
     virtual int parameterCount() const noexcept { return 0; }
     virtual ParameterInfo parameterInfo(int index) const {
         (void)index;
