@@ -107,6 +107,7 @@ void Engine::Impl::planDucksAndSidechains(RenderPlan& next) {
         }
         const uint32_t index = uint32_t(next.ducks.size());
         next.order[size_t(position[size_t(source)])].ducksFrom.push_back(index);
+        if (rule.trigger == DuckTrigger::Level) next.order[size_t(position[size_t(source)])].listened = true;
         next.order[size_t(position[size_t(target)])].ducksOn.push_back(index);
         next.ducks.push_back(std::move(duck));
         next.duckGainDb.emplace_back(size_t(config.blockFrames), 0.0);
@@ -117,6 +118,7 @@ void Engine::Impl::planDucksAndSidechains(RenderPlan& next) {
             const int source = sources[i] != 0 ? inPlan(sources[i]) : -1;
             if (source < 0) continue;
             PlanBus& from = next.order[size_t(position[size_t(source)])];
+            from.listened = true;
             if (from.tap < 0) {
                 from.tap = int(next.taps.size());
                 next.taps.emplace_back(size_t(config.blockFrames) * size_t(channels), 0.0f);

@@ -68,6 +68,7 @@ struct PlanBus {
     std::vector<uint32_t> ducksOn;            // PlanDuck indices whose target is this bus
     std::vector<PlanSidechain> sidechains;    // of its inserts
     int tap = -1;                             // index in RenderPlan::taps when a sidechain reads this bus
+    bool listened = false; // a sidechain or a Level ducking rule reads its post-fader signal (virtual voices)
 };
 
 struct RenderPlan {

@@ -159,6 +159,8 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
         for (const PlanSend& send : pb.sends)
             out = std::max(out, (send.tap == SendTap::PreFader ? mute : own) * double(send.gainLinear) *
                                     virtuals.busAudibilityCache[send.target]);
+        // Its post-fader signal is read (a sidechain, a level ducking rule): it is heard there too.
+        if (pb.listened) out = std::max(out, own);
         virtuals.busAudibilityCache[pb.index] = out;
     }
     // A full decision also weighs the frozen voices, in place: only those that come back are thawed

@@ -79,6 +79,12 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const A
             if (!node) return makeError(node.error().code, scene.path + ": " + node.error().message);
             if (Result<void> prepared = (*node)->prepare(prepare); !prepared)
                 return prefixed(scene, where, prepared.error());
+            if (const SceneInsert& insert = scene.buses[i].inserts[j];
+                !insert.sidechain.empty() && (*node)->sidechainChannels() <= 0)
+                return makeError(ErrorCode::SceneSchema,
+                                 scene.path + ": " + insert.sidechainPointer + ": expected no 'sidechain' on a '" +
+                                     insert.type + "' insert (it has no sidechain input), found string \"" +
+                                     insert.sidechain + "\"");
             chains[i].push_back(std::move(*node));
         }
     }
@@ -180,6 +186,25 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const A
             engine.setBusSolo(handle, true, now);
         }
     }
+    // Sidechains and ducking rules, once every bus and chain exists (the parser checked names and cycles).
+    for (size_t i = 0; i < scene.buses.size(); ++i)
+        for (size_t j = 0; j < scene.buses[i].inserts.size(); ++j)
+            if (const SceneInsert& insert = scene.buses[i].inserts[j]; !insert.sidechain.empty())
+                if (Result<void> r = engine.setInsertSidechain(instance.buses[scene.buses[i].id], int(j),
+                                                               instance.buses[insert.sidechain]);
+                    !r)
+                    return fail(insert.sidechainPointer, r.error());
+    for (const SceneDuckRule& rule : scene.ducking)
+        if (Result<DuckRuleHandle> r = engine.addDuckRule({.target = instance.buses[rule.target],
+                                                           .source = instance.buses[rule.source],
+                                                           .trigger = rule.trigger,
+                                                           .depthDb = rule.depthDb,
+                                                           .thresholdDb = rule.thresholdDb,
+                                                           .attackFrames = rule.attackFrames,
+                                                           .holdFrames = rule.holdFrames,
+                                                           .releaseFrames = rule.releaseFrames});
+            !r)
+            return fail(rule.pointer, r.error());
     // ---- 4. modules' extensions (music, banks ...) -----------------------------------------------------
     for (const auto& [section, factory] : registry.extensions()) {
         if (!scene.sections.count(section)) continue;

@@ -8,6 +8,7 @@
 // Threads: [control].
 
 #include "nodes/BuiltinNodes.h"
+#include "scene/SceneDucking.h"
 #include "scene/SceneParameters.h"
 #include "scene/SceneText.h"
 #include "segue/core/MessageText.h"
@@ -180,13 +181,26 @@ std::vector<SceneInsert> parseInserts(const ObjectView& owner, const SceneRegist
                 SceneInsert insert;
                 insert.type = type->get<std::string>();
                 insert.json = raw.dump();
+                if (const auto sidechain = raw.find("sidechain"); sidechain != raw.end()) {
+                    // The bus it names is checked with the ducking rules (SceneDucking.cpp); whether the
+                    // node takes a sidechain, when it is created (applyScene).
+                    insert.sidechainPointer = pointer + "/sidechain";
+                    if (!sidechain->is_string())
+                        context.expected(insert.sidechainPointer, "the id of a bus (a string)",
+                                         describeJson(*sidechain));
+                    insert.sidechain = sidechain->get<std::string>();
+                }
                 inserts.push_back(std::move(insert));
                 continue;
             }
         }
-        const ObjectView item(context, raw, pointer, {"type", "params"}, "an insert");
+        const ObjectView item(context, raw, pointer, {"type", "params", "sidechain"}, "an insert");
         SceneInsert insert;
         insert.type = item.requiredString("type", "a node type");
+        if (const Json* sidechain = item.find("sidechain"))
+            context.expected(item.child("sidechain"),
+                             "no 'sidechain' on a '" + insert.type + "' insert (it has no sidechain input)",
+                             describeJson(*sidechain));
         insert.json = raw.dump();
         std::vector<std::string> types = nodes::builtinNodeTypes();
         for (const std::string& t : registry.nodeTypes())
@@ -697,7 +711,7 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
 
     std::vector<std::string> topKeys{"segue_scene", "sample_rate",   "channels", "duration_s",
                                      "seed",        "interpolation", "sounds",   "buses",
-                                     "master",      "parameters",    "events"};
+                                     "master",      "parameters",    "events",  "ducking"};
     const std::vector<std::string> sectionKeys = registry.sections();
     topKeys.insert(topKeys.end(), sectionKeys.begin(), sectionKeys.end());
     const ObjectView top(context, root, "", topKeys, "a scene");
@@ -754,6 +768,7 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         desc.buses.push_back(std::move(m));
     }
 
+    scene::parseDucking(context, top.find("ducking"), desc, rate); // and the inserts' sidechains
     if (const Json* parameters = top.array("parameters", "a list of game parameters"))
         scene::parseParameters(context, *parameters, desc, registry);
     if (const Json* events = top.array("events", "a list of events"))

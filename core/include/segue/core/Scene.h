@@ -43,6 +43,8 @@ struct SceneInsert {
     std::string type;                     // a built-in node type ("filter", "delay", ...) or a registered one
     std::map<std::string, double> params; // parameter name -> plain value
     std::string json;                     // the insert object as written (for node types of modules)
+    std::string sidechain;                // "sidechain": the bus whose post-fader signal it reads, or ""
+    std::string sidechainPointer;         // its JSON pointer, for messages
 };
 
 struct SceneBus {
@@ -127,6 +129,17 @@ struct SceneParameter {
     std::string pointer;
 };
 
+// A ducking rule of the "ducking" section (docs/parameters.md#ducking-and-sidechain): `target` ducks by
+// depthDb while `source` is active (its voices, or its level against thresholdDb). Times in frames at the
+// scene's rate (from the *_ms keys, rounded to the nearest frame).
+struct SceneDuckRule {
+    std::string target, source;
+    DuckTrigger trigger = DuckTrigger::Voices;
+    double depthDb = -12.0, thresholdDb = -40.0;
+    int64_t attackFrames = 0, holdFrames = 0, releaseFrames = 0;
+    std::string pointer;
+};
+
 struct SceneDesc {
     std::string path; // the scene file
     int version = kSceneFormatVersion;
@@ -140,6 +153,7 @@ struct SceneDesc {
                                     // "master", an entry with id "master" (parent "") is appended last.
     std::vector<SceneEvent> events; // sorted by frame, stable
     std::vector<SceneParameter> parameters;
+    std::vector<SceneDuckRule> ducking;
     // Top-level sections claimed by modules (registerSceneSection), as JSON text; the module parses them.
     std::map<std::string, std::string> sections;
 };
