@@ -9,6 +9,10 @@
 // limiter mode the smoothed gain is also capped by the delayed frame's own need: no output peak exceeds
 // the threshold (plus makeup).
 //
+// Sidechain (segue.sidechain/1, stereo): when the host connects one, the detector takes the larger |x| of
+// the two sidechain channels instead of the input's; the gain still applies to the (delayed) input. The host
+// aligns the sidechain with the input, and the sidechain's frame goes through the same lookahead window.
+//
 // The lookahead (and so the latency) is fixed at activate: a new lookahead_ms while active asks the host
 // for a restart (host->request_restart) and applies after the next activate.
 #include "common/Builtin.h"
@@ -66,6 +70,7 @@ public:
         addParam(sdk::numberParam(kMakeupDb, "makeup_db", "dB", 0.0, 24.0, 0.0));
         addParam(sdk::bypassParam(kBypass));
         setAudioPorts(kChannels, kChannels, false);
+        setSidechain(kChannels);
     }
 
 private:
@@ -132,9 +137,13 @@ private:
         const double threshold = param(kThresholdDb), knee = m_limiter ? 0.0 : param(kKneeDb);
         const float* in[kChannels] = {block.in(0), block.in(1)};
         float* out[kChannels] = {block.out(0), block.out(1)};
+        // The detector's input: the sidechain when one is connected, else the input itself.
+        const float* key[kChannels] = {in[0], in[1]};
+        if (block.sidechain)
+            key[0] = block.sidechainIn(0), key[1] = block.sidechainIn(std::min<uint32_t>(1, block.sidechainChannels - 1));
         for (uint32_t i = 0; i < block.frames; ++i) {
             const float x0 = in[0][i], x1 = in[1][i];
-            const double level = std::max(std::fabs(double(x0)), std::fabs(double(x1)));
+            const double level = std::max(std::fabs(double(key[0][i])), std::fabs(double(key[1][i])));
             const double need =
                 level > 1e-10 ? curveGainDb(20.0 * std::log10(level), threshold, m_slope, knee) : 0.0;
             // Running minimum of `need` over the last lookahead + 1 frames (monotonic queue on a ring).

@@ -236,6 +236,9 @@ Result<std::unique_ptr<PluginInstance>> PluginInstance::create(std::shared_ptr<P
     instance->m_tailExt = static_cast<const segue_plugin_tail*>(ext(SEGUE_EXT_TAIL));
     instance->m_mappingsExt = static_cast<const segue_plugin_midi_mappings*>(ext(SEGUE_EXT_MIDI_MAPPINGS));
     const bool instrument = instance->m_info.kind == PluginKind::Instrument;
+    if (const auto* sidechain = static_cast<const segue_plugin_sidechain*>(ext(SEGUE_EXT_SIDECHAIN));
+        sidechain && sidechain->channels && !instrument)
+        instance->m_sidechainChannels = int(std::min<uint32_t>(sidechain->channels(plugin), 8));
     instance->m_inputChannels = instrument ? 0 : 2;
     instance->m_outputChannels = 2;
     if (const auto* ports = static_cast<const segue_plugin_audio_ports*>(ext(SEGUE_EXT_AUDIO_PORTS))) {

@@ -122,6 +122,7 @@ Result<void> PluginNode::prepare(const NodePrepare& prepare) {
     for (int c = 0; c < m_pluginOutputs; ++c)
         m_outputs[size_t(c)] = m_outputStorage.data() + size_t(c) * size_t(m_maxFrames);
     m_inputs.assign(size_t(std::max(m_pluginInputs, 1)), nullptr);
+    m_sidechain.assign(size_t(m_instance->sidechainChannels()), nullptr);
     m_latencyFrames = int(m_instance->latencyFrames());
     m_bypassChannels = prepare.channels;
     m_bypassRing.assign(m_instrument ? 0 : size_t(m_latencyFrames) * size_t(prepare.channels), 0.0f);
@@ -290,6 +291,14 @@ ProcessStatus PluginNode::process(const ProcessContext& context) noexcept {
     p.outputs = m_outputs.data();
     p.in_events = &in;
     p.out_events = &out;
+    if (context.sidechain != nullptr && !m_sidechain.empty()) {
+        // ABI 1.1: the engine's sidechain channel c feeds the plug-in's c (a mono bus feeds every one).
+        for (size_t c = 0; c < m_sidechain.size(); ++c)
+            m_sidechain[c] = context.sidechain[std::min<int>(int(c), context.channels - 1)];
+        p.flags |= SEGUE_PROCESS_SIDECHAIN | (context.sidechainSilent ? SEGUE_PROCESS_SIDECHAIN_SILENT : 0u);
+        p.sidechain_channels = uint32_t(m_sidechain.size());
+        p.sidechain = m_sidechain.data();
+    }
     const segue_plugin* plugin = m_instance->plugin();
     const segue_process_status status = plugin->process(plugin, &p);
     if (status != SEGUE_PROCESS_CONTINUE && status != SEGUE_PROCESS_SLEEP)

@@ -35,6 +35,13 @@ typedef enum segue_process_status {
  * sets it, so either side alone falls back to the real-time rules. */
 #define SEGUE_PROCESS_OFFLINE (1u << 1)
 
+/* ABI 1.1: the sidechain fields at the end of segue_process are there and connected (the plug-in declared
+ * segue.sidechain/1 and the host feeds it from another bus). When clear, the plug-in must not read them: a
+ * 1.0 host's struct ends before them. A 1.0 plug-in never looks at this bit or those fields. */
+#define SEGUE_PROCESS_SIDECHAIN (1u << 2)
+/* ABI 1.1, with SEGUE_PROCESS_SIDECHAIN: every sidechain sample of this block is exactly 0. */
+#define SEGUE_PROCESS_SIDECHAIN_SILENT (1u << 3)
+
 typedef struct segue_process {
     int64_t steady_frame;  /* the host's frame counter at the first frame; -1 when it has none */
     uint32_t frames_count; /* min_frames .. max_frames given to activate() */
@@ -50,6 +57,12 @@ typedef struct segue_process {
 
     const segue_input_events* in_events;   /* never NULL */
     const segue_output_events* out_events; /* never NULL */
+
+    /* ABI 1.1, valid only with SEGUE_PROCESS_SIDECHAIN: the sidechain input, sidechain_channels pointers of
+     * frames_count floats each (the count segue.sidechain/1 declared), never overlapping inputs or
+     * outputs. The host has already delayed it so that sidechain frame i lines up with input frame i. */
+    uint32_t sidechain_channels;
+    const float* const* sidechain;
 } segue_process;
 
 #ifdef __cplusplus

@@ -1,6 +1,6 @@
 #ifndef SEGUE_PLUGIN_H
 #define SEGUE_PLUGIN_H
-/* The Segue plug-in ABI, version 1.0: plain C, documented in these headers (they are the specification).
+/* The Segue plug-in ABI, version 1.1: plain C, documented in these headers (they are the specification).
  *
  *   version.h      ABI version, thread and state vocabulary
  *   entry.h        the one exported symbol, segue_plugin_entry
@@ -12,7 +12,7 @@
  *   host.h         what the host gives: extensions, restart and process requests
  *   stream.h       byte streams for state
  *   ext/<name>.h   extensions by id with revision: audio-ports, params, midi-mappings, state, latency,
- *                  tail (plug-in); log, thread-check (host)
+ *                  tail, sidechain (plug-in, 1.1); log, thread-check (host)
  *
  * Extension ids are "segue.<name>/<revision>". A new extension, or a changed one, gets a new id (a new
  * revision); a plug-in may answer several revisions. Drafts are named "segue.<name>.draft/<n>" until
@@ -33,6 +33,7 @@
 #include "segue_plugin/ext/log.h"
 #include "segue_plugin/ext/midi-mappings.h"
 #include "segue_plugin/ext/params.h"
+#include "segue_plugin/ext/sidechain.h"
 #include "segue_plugin/ext/state.h"
 #include "segue_plugin/ext/tail.h"
 #include "segue_plugin/ext/thread-check.h"

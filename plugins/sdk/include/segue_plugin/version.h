@@ -21,7 +21,9 @@ typedef struct segue_version {
 } segue_version;
 
 #define SEGUE_PLUGIN_VERSION_MAJOR 1
-#define SEGUE_PLUGIN_VERSION_MINOR 0
+/* 1.1: the sidechain input (ext/sidechain.h; SEGUE_PROCESS_SIDECHAIN and the sidechain fields at the end of
+ * segue_process). A 1.0 plug-in loads and runs unchanged in a 1.1 host. */
+#define SEGUE_PLUGIN_VERSION_MINOR 1
 #define SEGUE_PLUGIN_VERSION_REVISION 0
 #define SEGUE_PLUGIN_VERSION_INIT                                                                            \
     { SEGUE_PLUGIN_VERSION_MAJOR, SEGUE_PLUGIN_VERSION_MINOR, SEGUE_PLUGIN_VERSION_REVISION }

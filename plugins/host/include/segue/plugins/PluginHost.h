@@ -110,6 +110,8 @@ public:
     int inputChannels() const noexcept { return m_inputChannels; }
     int outputChannels() const noexcept { return m_outputChannels; }
     bool inPlace() const noexcept { return m_inPlace; }
+    // segue.sidechain/1 (ABI 1.1): the sidechain's channel count, 0 without one (every 1.0 plug-in).
+    int sidechainChannels() const noexcept { return m_sidechainChannels; }
     const std::vector<ParamDesc>& params() const noexcept { return m_params; }
     const ParamDesc* findParam(const std::string& name) const noexcept;
     const ParamDesc* findParam(uint32_t id) const noexcept;
@@ -147,6 +149,7 @@ private:
     const segue_plugin_tail* m_tailExt = nullptr;
     const segue_plugin_midi_mappings* m_mappingsExt = nullptr;
     int m_inputChannels = 2;
+    int m_sidechainChannels = 0;
     int m_outputChannels = 2;
     bool m_inPlace = false;
     bool m_active = false;

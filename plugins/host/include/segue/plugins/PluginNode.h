@@ -78,6 +78,7 @@ public:
     const char* typeName() const noexcept override { return "plugin"; }
     int latencyFrames() const noexcept override { return m_latencyFrames; }
     int64_t tailFrames() const noexcept override { return m_tailFrames; }
+    int sidechainChannels() const noexcept override { return m_instance->sidechainChannels(); }
     int parameterCount() const noexcept override { return int(m_instance->params().size()); }
     ParameterInfo parameterInfo(int index) const override;
 
@@ -103,6 +104,7 @@ private:
     double m_tempoBpm = 120.0;
     std::vector<float> m_outputStorage;
     std::vector<float*> m_outputs;
+    std::vector<const float*> m_sidechain; // the plug-in's sidechain channels, pointing into the engine's
     std::vector<const float*> m_inputs;
     struct EventSlot;                                         // one event of any ABI type
     std::unique_ptr<EventSlot[]> m_events;                    // kEventCapacity + 1 (the transport)

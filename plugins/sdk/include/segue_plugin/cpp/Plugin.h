@@ -49,8 +49,13 @@ struct AudioBlock {
     // SEGUE_PROCESS_OFFLINE: the host renders offline, so work that waits (a load) may be done here, and
     // it may allocate. The same for every block of an activation.
     bool offline = false;
+    // The sidechain (segue.sidechain/1, declared with setSidechain): null when the host connected none,
+    // else sidechainChannels whole-block pointers, aligned with the inputs; use sidechainIn(c).
+    const float* const* sidechain = nullptr;
+    uint32_t sidechainChannels = 0;
 
     const float* in(uint32_t channel) const noexcept { return inputs[channel] + offset; }
+    const float* sidechainIn(uint32_t channel) const noexcept { return sidechain[channel] + offset; }
     float* out(uint32_t channel) const noexcept { return outputs[channel] + offset; }
 };
 
@@ -106,6 +111,9 @@ protected:
     void addMidiMapping(int channel, int cc, uint32_t paramId) {
         m_mappings.push_back(segue_midi_mapping{int16_t(channel), uint8_t(cc), paramId});
     }
+    // segue.sidechain/1: a sidechain input of `channels` (1..8) the host may connect to another bus; render()
+    // then finds it in AudioBlock::sidechain (null when none is connected).
+    void setSidechain(uint32_t channels) { m_sidechainChannels = std::min<uint32_t>(channels, 8); }
     void setAudioPorts(uint32_t inputChannels, uint32_t outputChannels, bool inPlace) {
         m_ports =
             segue_audio_ports_info{inputChannels, outputChannels, inPlace ? SEGUE_AUDIO_PORTS_IN_PLACE : 0u};
@@ -218,6 +226,10 @@ private:
         if (to <= from) return;
         AudioBlock block{p.inputs, p.outputs, p.input_channels, p.output_channels, from, to - from, silent};
         block.offline = m_offline;
+        if (sidechainConnected(p)) {
+            block.sidechain = p.sidechain;
+            block.sidechainChannels = p.sidechain_channels;
+        }
         if (m_bypassIndex >= 0 && m_params[size_t(m_bypassIndex)]->audioValue >= 0.5) {
             for (uint32_t c = 0; c < p.output_channels; ++c) {
                 float* out = block.out(c);
@@ -259,6 +271,12 @@ private:
         renderRange(p, position, to, silent);
     }
 
+    // ABI 1.1: the host set the sidechain fields (and this plug-in declared one).
+    bool sidechainConnected(const segue_process& p) const noexcept {
+        return m_sidechainChannels > 0 && (p.flags & SEGUE_PROCESS_SIDECHAIN) && p.sidechain &&
+               p.sidechain_channels >= m_sidechainChannels;
+    }
+
     // An effect with a finite tail sleeps by the tail rule; an instrument by quiet().
     bool sleepsAfterTail(const segue_process& p) const noexcept {
         return p.input_channels > 0 && tailFrames() != SEGUE_TAIL_INFINITE;
@@ -290,6 +308,22 @@ private:
             first = std::min(first, f);
             last = std::max<int64_t>(last, f);
         }
+        // A connected sidechain's samples are activity too: a keyed effect tracks its key while its own
+        // input is silent.
+        if (sidechainConnected(p) && !(p.flags & SEGUE_PROCESS_SIDECHAIN_SILENT))
+            for (uint32_t c = 0; c < p.sidechain_channels; ++c) {
+                const float* x = p.sidechain[c];
+                for (uint32_t i = 0; i < first; ++i)
+                    if (x[i] != 0.0f) {
+                        first = i;
+                        break;
+                    }
+                for (int64_t i = int64_t(frames) - 1; i > last; --i)
+                    if (x[i] != 0.0f) {
+                        last = i;
+                        break;
+                    }
+            }
         if (!silent && p.inputs) {
             for (uint32_t c = 0; c < p.input_channels; ++c) {
                 const float* x = p.inputs[c];
@@ -495,6 +529,7 @@ private:
     // segue.latency/1, segue.tail/1
     static uint32_t abiLatency(const segue_plugin* p) { return self(p).latencyFrames(); }
     static uint32_t abiTail(const segue_plugin* p) { return self(p).tailFrames(); }
+    static uint32_t abiSidechainChannels(const segue_plugin* p) { return self(p).m_sidechainChannels; }
 
     // segue.state/1: "SGST", format 1, plug-in id, the parameters (id, IEEE-754 bits) in declaration
     // order, then the plug-in's extra bytes. Little-endian.
@@ -607,6 +642,7 @@ private:
         static const segue_plugin_latency latency{&Plugin::abiLatency};
         static const segue_plugin_tail tail{&Plugin::abiTail};
         static const segue_plugin_state state{&Plugin::abiStateSave, &Plugin::abiStateLoad};
+        static const segue_plugin_sidechain sidechain{&Plugin::abiSidechainChannels};
         if (!id) return nullptr;
         if (std::strcmp(id, SEGUE_EXT_AUDIO_PORTS) == 0) return &ports;
         if (std::strcmp(id, SEGUE_EXT_PARAMS) == 0) return &params;
@@ -615,6 +651,8 @@ private:
         if (std::strcmp(id, SEGUE_EXT_LATENCY) == 0) return &latency;
         if (std::strcmp(id, SEGUE_EXT_TAIL) == 0) return &tail;
         if (std::strcmp(id, SEGUE_EXT_STATE) == 0) return &state;
+        if (std::strcmp(id, SEGUE_EXT_SIDECHAIN) == 0)
+            return self(p).m_sidechainChannels > 0 ? &sidechain : nullptr;
         return nullptr;
     }
 
@@ -625,6 +663,7 @@ private:
     std::vector<int> m_indexById;
     std::vector<segue_midi_mapping> m_mappings;
     segue_audio_ports_info m_ports{2, 2, 0};
+    uint32_t m_sidechainChannels = 0; // setSidechain
     int m_bypassIndex = -1;
     // Set in activate [main].
     double m_sampleRate = 48000.0;
