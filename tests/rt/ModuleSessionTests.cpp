@@ -163,3 +163,42 @@ TEST_CASE(
     REQUIRE(r.peak > 0.001); // the instrument sounded
     requireNoWaiting(r);
 }
+
+TEST_CASE("Ducking rules and a sidechained compressor render with no allocation, lock or I/O",
+          "[rt][modules][ducking]") {
+    // A looped bed on music, ducked by dialogue's voices and by sfx's level, and compressed with the
+    // dialogue (which has a lookahead compressor of its own: a latency line on the sidechain) as its key.
+    const std::string dir = makeTempDir("rt-ducking");
+    writeWav(dir + "/bed.wav", sine(220.0, 48000, 48000, 2, 0.4), 2, 48000);
+    writeWav(dir + "/line.wav", sine(600.0, 48000, 24000, 2, 0.5), 2, 48000);
+    writeWav(dir + "/hit.wav", sine(90.0, 48000, 4800, 2, 0.8), 2, 48000);
+    std::string events = "    {\"time_s\": 0, \"play\": \"bed\", \"bus\": \"music\", \"loop\": true}";
+    for (int second = 0; second < int(kSessionSeconds); ++second) {
+        events += ",\n    {\"time_s\": " + std::to_string(second + 0.1) +
+                  ", \"play\": \"line\", \"bus\": \"dialogue\"}";
+        events += ",\n    {\"time_s\": " + std::to_string(second + 0.7) + ", \"play\": \"hit\", \"bus\": \"sfx\"}";
+    }
+    const std::string scene =
+        "{\n  \"segue_scene\": 1, \"sample_rate\": 48000, \"channels\": 2,\n"
+        "  \"sounds\": [{\"id\": \"bed\", \"file\": \"bed.wav\"}, {\"id\": \"line\", \"file\": \"line.wav\"},\n"
+        "             {\"id\": \"hit\", \"file\": \"hit.wav\"}],\n"
+        "  \"buses\": [\n"
+        "    {\"id\": \"dialogue\", \"inserts\": [{\"type\": \"plugin\", \"id\": \"org.segue.compressor\",\n"
+        "        \"params\": {\"lookahead_ms\": 5}}]},\n"
+        "    {\"id\": \"sfx\"},\n"
+        "    {\"id\": \"music\", \"inserts\": [{\"type\": \"plugin\", \"id\": \"org.segue.compressor\",\n"
+        "        \"sidechain\": \"dialogue\", \"params\": {\"threshold_db\": -30, \"lookahead_ms\": 1}}]}],\n"
+        "  \"ducking\": [\n"
+        "    {\"target\": \"music\", \"source\": \"dialogue\", \"depth_db\": -9, \"attack_ms\": 20, \"hold_ms\": 100,\n"
+        "     \"release_ms\": 300},\n"
+        "    {\"target\": \"music\", \"source\": \"sfx\", \"trigger\": \"level\", \"threshold_db\": -20,\n"
+        "     \"depth_db\": -15, \"attack_ms\": 2, \"release_ms\": 150}],\n"
+        "  \"events\": [\n" +
+        events + "\n  ]\n}\n";
+    const std::string path = dir + "/ducking.json";
+    std::ofstream(path) << scene;
+    const auto r = runSession(path);
+    REQUIRE(r.stats.voicesStarted >= 2 * int64_t(kSessionSeconds));
+    REQUIRE(r.peak > 0.01);
+    requireNoWaiting(r);
+}
