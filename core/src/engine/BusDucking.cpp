@@ -73,11 +73,17 @@ bool Engine::Impl::duckGainOf(const PlanBus& pb, int frames) noexcept {
     }
     if (!ducked) return false;
     float* gain = mixer.duckGain.data();
+    double previousDb = 0.0;
+    float previousGain = 1.0f; // a steady duck (fully engaged, or held) costs one pow per block
     for (int k = 0; k < frames; ++k) {
         double deepest = 0.0; // the deepest rule wins
         for (const uint32_t index : pb.ducksOn)
             deepest = std::min(deepest, plan.duckGainDb[index][size_t(k)]);
-        gain[k] = deepest == 0.0 ? 1.0f : float(std::pow(10.0, deepest / 20.0));
+        if (deepest != previousDb) {
+            previousDb = deepest;
+            previousGain = deepest == 0.0 ? 1.0f : float(std::pow(10.0, deepest / 20.0));
+        }
+        gain[k] = previousGain;
     }
     return true;
 }
