@@ -176,11 +176,13 @@ TEST_CASE("Ducking rules and a sidechained compressor render with no allocation,
     for (int second = 0; second < int(kSessionSeconds); ++second) {
         events += ",\n    {\"time_s\": " + std::to_string(second + 0.1) +
                   ", \"play\": \"line\", \"bus\": \"dialogue\"}";
-        events += ",\n    {\"time_s\": " + std::to_string(second + 0.7) + ", \"play\": \"hit\", \"bus\": \"sfx\"}";
+        events +=
+            ",\n    {\"time_s\": " + std::to_string(second + 0.7) + ", \"play\": \"hit\", \"bus\": \"sfx\"}";
     }
     const std::string scene =
         "{\n  \"segue_scene\": 1, \"sample_rate\": 48000, \"channels\": 2,\n"
-        "  \"sounds\": [{\"id\": \"bed\", \"file\": \"bed.wav\"}, {\"id\": \"line\", \"file\": \"line.wav\"},\n"
+        "  \"sounds\": [{\"id\": \"bed\", \"file\": \"bed.wav\"}, {\"id\": \"line\", \"file\": "
+        "\"line.wav\"},\n"
         "             {\"id\": \"hit\", \"file\": \"hit.wav\"}],\n"
         "  \"buses\": [\n"
         "    {\"id\": \"dialogue\", \"inserts\": [{\"type\": \"plugin\", \"id\": \"org.segue.compressor\",\n"
@@ -189,7 +191,8 @@ TEST_CASE("Ducking rules and a sidechained compressor render with no allocation,
         "    {\"id\": \"music\", \"inserts\": [{\"type\": \"plugin\", \"id\": \"org.segue.compressor\",\n"
         "        \"sidechain\": \"dialogue\", \"params\": {\"threshold_db\": -30, \"lookahead_ms\": 1}}]}],\n"
         "  \"ducking\": [\n"
-        "    {\"target\": \"music\", \"source\": \"dialogue\", \"depth_db\": -9, \"attack_ms\": 20, \"hold_ms\": 100,\n"
+        "    {\"target\": \"music\", \"source\": \"dialogue\", \"depth_db\": -9, \"attack_ms\": 20, "
+        "\"hold_ms\": 100,\n"
         "     \"release_ms\": 300},\n"
         "    {\"target\": \"music\", \"source\": \"sfx\", \"trigger\": \"level\", \"threshold_db\": -20,\n"
         "     \"depth_db\": -15, \"attack_ms\": 2, \"release_ms\": 150}],\n"

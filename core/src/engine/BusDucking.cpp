@@ -104,7 +104,8 @@ bool Engine::Impl::sidechainLive(const PlanBus& pb) const noexcept {
     return false;
 }
 
-const float* const* Engine::Impl::sidechainFor(const PlanBus& pb, int insert, int frames, bool& silent) noexcept {
+const float* const* Engine::Impl::sidechainFor(const PlanBus& pb, int insert, int frames,
+                                               bool& silent) noexcept {
     silent = true;
     const PlanSidechain* sc = nullptr;
     for (const PlanSidechain& s : pb.sidechains)

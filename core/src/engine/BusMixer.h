@@ -60,9 +60,9 @@ struct BlockNodeEvent {
 
 // A voice starting or ending on a bus inside the block being rendered (for Voices ducking rules).
 struct VoiceChange {
-    int32_t offset;   // in the block
+    int32_t offset; // in the block
     uint32_t busSlot;
-    int32_t delta;    // +1 started, -1 ended
+    int32_t delta; // +1 started, -1 ended
 };
 
 struct BusMixerState {
@@ -93,7 +93,8 @@ struct BusMixerState {
     std::vector<float> duckGain;           // blockFrames: the target's combined duck gain
     std::vector<float> sidechainScratch;   // channels * blockFrames: a sidechain on its way through its line
     std::vector<float> silence;            // blockFrames of zeros
-    const float* sidechainInputs[2] = {nullptr, nullptr}; // what an insert's ProcessContext::sidechain points to
+    const float* sidechainInputs[2] = {nullptr,
+                                       nullptr}; // what an insert's ProcessContext::sidechain points to
 
     // Solo paths of `plan`'s buses from their soloed flags.
     void recomputeSolo(const RenderPlan* plan) noexcept;

@@ -68,7 +68,7 @@ struct DuckRecord {
 struct BusTable {
     std::vector<BusRecord> buses;       // by slot; slot 0 is master
     std::vector<uint32_t> freeBusSlots; // stack of slots whose bus was destroyed
-    std::vector<DuckRecord> duckRules; // by rule slot, at most kMaxDuckRules
+    std::vector<DuckRecord> duckRules;  // by rule slot, at most kMaxDuckRules
     std::vector<RenderPlan*> unpublished;
     uint64_t nextPlanGeneration = 1;
     // The latency lines of the last published plan, by edge: the next plan takes over those whose edge

@@ -44,7 +44,8 @@ struct DuckEnvelope {
             --holdLeft;
             engaged = true;
         }
-        position = engaged ? std::min(fullSteps, position + attackSteps) : std::max<int64_t>(0, position - releaseSteps);
+        position = engaged ? std::min(fullSteps, position + attackSteps)
+                           : std::max<int64_t>(0, position - releaseSteps);
         return gainDb();
     }
     double amount() const noexcept { return double(position) / double(fullSteps); }

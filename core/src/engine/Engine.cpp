@@ -91,7 +91,8 @@ Engine::Impl::Impl(const EngineConfig& cfg)
       commands(size_t(cfg.commandQueueCapacity)), events(size_t(cfg.eventQueueCapacity)),
       endings(size_t(maxLiveVoiceIds)), retired(256), streamSlots(size_t(cfg.streamCapacity)),
       meters(new BusMeterAtomics[size_t(cfg.busCapacity)]), streams(cfg.streamCapacity), pool(physicalVoices),
-      mixer(cfg, channels, cfg.voiceCapacity + kStealReserve + 2 * cfg.commandQueueCapacity), virtuals(cfg, physicalVoices) {
+      mixer(cfg, channels, cfg.voiceCapacity + kStealReserve + 2 * cfg.commandQueueCapacity),
+      virtuals(cfg, physicalVoices) {
     for (auto& slot : streamSlots) {
         slot.capacityFrames = cfg.streamRingFrames;
         slot.ring.reset(new float[size_t(cfg.streamRingFrames) * 2]());

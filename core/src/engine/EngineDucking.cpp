@@ -63,9 +63,9 @@ Result<void> Engine::setInsertSidechain(BusHandle bus, int insertIndex, BusHandl
     if (b < 0) return makeError(ErrorCode::NotFound, "setInsertSidechain: unknown bus");
     BusRecord& record = m.graph.buses[size_t(b)];
     if (insertIndex < 0 || size_t(insertIndex) >= record.inserts.size())
-        return makeError(ErrorCode::InvalidArgument,
-                         "bus " + m.busLabel(uint32_t(b)) + ": no insert " + std::to_string(insertIndex) +
-                             " (the chain has " + std::to_string(record.inserts.size()) + ")");
+        return makeError(ErrorCode::InvalidArgument, "bus " + m.busLabel(uint32_t(b)) + ": no insert " +
+                                                         std::to_string(insertIndex) + " (the chain has " +
+                                                         std::to_string(record.inserts.size()) + ")");
     const std::string where = "bus " + m.busLabel(uint32_t(b)) + " insert " + std::to_string(insertIndex) +
                               " (" + record.inserts[size_t(insertIndex)]->typeName() + ")";
     uint32_t sourceId = 0;
@@ -102,8 +102,7 @@ Result<DuckRuleHandle> Engine::addDuckRule(const DuckRule& rule) {
     if (source < 0) return makeError(ErrorCode::NotFound, "addDuckRule: unknown source bus");
     const std::string where =
         "duck rule " + m.busLabel(uint32_t(target)) + " <- " + m.busLabel(uint32_t(source));
-    if (target == source)
-        return makeError(ErrorCode::InvalidArgument, where + ": a bus cannot duck itself");
+    if (target == source) return makeError(ErrorCode::InvalidArgument, where + ": a bus cannot duck itself");
     if (!(rule.depthDb >= -96.0 && rule.depthDb <= 0.0))
         return makeError(ErrorCode::InvalidArgument,
                          where + ": depth " + numberText(rule.depthDb) + " dB, expected -96 to 0");
@@ -111,8 +110,9 @@ Result<DuckRuleHandle> Engine::addDuckRule(const DuckRule& rule) {
         return makeError(ErrorCode::InvalidArgument,
                          where + ": threshold " + numberText(rule.thresholdDb) + " dB, expected -120 to 0");
     const int64_t maxFrames = int64_t(60) * m.config.sampleRate;
-    for (const auto& [name, frames] : {std::pair{"attack", rule.attackFrames}, std::pair{"hold", rule.holdFrames},
-                                       std::pair{"release", rule.releaseFrames}})
+    for (const auto& [name, frames] :
+         {std::pair{"attack", rule.attackFrames}, std::pair{"hold", rule.holdFrames},
+          std::pair{"release", rule.releaseFrames}})
         if (frames < 0 || frames > maxFrames)
             return makeError(ErrorCode::InvalidArgument, where + ": " + name + " " + std::to_string(frames) +
                                                              " frames, expected 0 to " +

@@ -242,7 +242,8 @@ struct Engine::Impl {
     // Copies `pb`'s post-fader signal to its tap (or marks it silent).
     void writeTap(const detail::PlanBus& pb, const float* const* post, int frames) noexcept;
     // The sidechain of insert `insert` of `pb` for this block, through its line; null when none.
-    const float* const* sidechainFor(const detail::PlanBus& pb, int insert, int frames, bool& silent) noexcept;
+    const float* const* sidechainFor(const detail::PlanBus& pb, int insert, int frames,
+                                     bool& silent) noexcept;
     // After the buses: this block's voice starts and ends folded into the per-bus counts.
     void foldVoiceChanges() noexcept;
     bool sidechainLive(const detail::PlanBus& pb) const noexcept;

@@ -130,8 +130,8 @@ void Engine::Impl::swapPlan() noexcept {
 void Engine::Impl::noteVoiceChange(uint32_t busSlot, int64_t frame, int32_t delta) noexcept {
     // A voice ending at a frame already behind the loop (a frozen voice noticed at a grid point) counts
     // from where the loop is: the same frame at every block size.
-    const int64_t offset =
-        std::clamp<int64_t>(std::max(frame, block.segmentCursor) - block.frameCursor, 0, block.currentBlockFrames);
+    const int64_t offset = std::clamp<int64_t>(std::max(frame, block.segmentCursor) - block.frameCursor, 0,
+                                               block.currentBlockFrames);
     if (mixer.voiceChanges.size() < mixer.voiceChanges.capacity())
         mixer.voiceChanges.push_back({int32_t(offset), busSlot, delta});
     else

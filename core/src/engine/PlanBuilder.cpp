@@ -92,14 +92,23 @@ void Engine::Impl::planDucksAndSidechains(RenderPlan& next) {
         const int source = inPlan(record.rule.source.id), target = inPlan(record.rule.target.id);
         if (source < 0 || target < 0) continue; // a bus of the rule is gone: the rule is stale
         const DuckRule& rule = record.rule;
-        PlanDuck duck{uint32_t(r), duckRuleId(uint32_t(r), record.generation), uint32_t(source), uint32_t(target),
-                      rule.trigger, std::pow(10.0, rule.thresholdDb / 20.0), rule.depthDb, rule.attackFrames,
-                      rule.holdFrames, rule.releaseFrames, {}};
+        PlanDuck duck{uint32_t(r),
+                      duckRuleId(uint32_t(r), record.generation),
+                      uint32_t(source),
+                      uint32_t(target),
+                      rule.trigger,
+                      std::pow(10.0, rule.thresholdDb / 20.0),
+                      rule.depthDb,
+                      rule.attackFrames,
+                      rule.holdFrames,
+                      rule.releaseFrames,
+                      {}};
         if (rule.trigger == DuckTrigger::Voices) {
             // The source and every bus whose parent chain reaches it.
             duck.watched.assign(n, 0);
             for (const PlanBus& bus : next.order)
-                for (uint32_t b = bus.index, steps = 0; b != kNoBus && steps <= n; b = graph.buses[b].parent, ++steps)
+                for (uint32_t b = bus.index, steps = 0; b != kNoBus && steps <= n;
+                     b = graph.buses[b].parent, ++steps)
                     if (b == uint32_t(source)) {
                         duck.watched[bus.index] = 1;
                         break;

@@ -34,8 +34,8 @@ struct PlanSend {
 
 // A ducking rule in the plan: its envelope state lives in BusMixerState::ducks[slot] (it survives swaps).
 struct PlanDuck {
-    uint32_t slot;   // rule slot
-    uint32_t ruleId; // DuckRuleHandle id: another id in the slot resets the state
+    uint32_t slot;           // rule slot
+    uint32_t ruleId;         // DuckRuleHandle id: another id in the slot resets the state
     uint32_t source, target; // bus slots; the source comes first in `order`
     DuckTrigger trigger;
     double thresholdLinear;
@@ -46,9 +46,9 @@ struct PlanDuck {
 
 // An insert's sidechain: the source's post-fader signal from its tap, through a line that aligns it.
 struct PlanSidechain {
-    int insert;     // index in the bus's chain
-    uint32_t source; // bus slot
-    uint32_t tap;    // index in RenderPlan::taps
+    int insert;                         // index in the bus's chain
+    uint32_t source;                    // bus slot
+    uint32_t tap;                       // index in RenderPlan::taps
     std::shared_ptr<LatencyLine> delay; // null when no delay is needed
 };
 

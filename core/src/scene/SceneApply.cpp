@@ -82,8 +82,9 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const A
             if (const SceneInsert& insert = scene.buses[i].inserts[j];
                 !insert.sidechain.empty() && (*node)->sidechainChannels() <= 0)
                 return makeError(ErrorCode::SceneSchema,
-                                 scene.path + ": " + insert.sidechainPointer + ": expected no 'sidechain' on a '" +
-                                     insert.type + "' insert (it has no sidechain input), found string \"" +
+                                 scene.path + ": " + insert.sidechainPointer +
+                                     ": expected no 'sidechain' on a '" + insert.type +
+                                     "' insert (it has no sidechain input), found string \"" +
                                      insert.sidechain + "\"");
             chains[i].push_back(std::move(*node));
         }

@@ -14,7 +14,7 @@ namespace segue::scene {
 
 namespace {
 
-const std::vector<std::string> kRuleKeys{"target",    "source",  "trigger",    "depth_db",
+const std::vector<std::string> kRuleKeys{"target",       "source",    "trigger", "depth_db",
                                          "threshold_db", "attack_ms", "hold_ms", "release_ms"};
 const std::vector<std::string> kTriggers{"voices", "level"};
 constexpr double kMaxTimeMs = 60000.0;
@@ -72,7 +72,8 @@ private:
 void addOrderEdge(const SceneContext& context, OrderGraph& graph, const std::string& source,
                   const std::string& user, const std::string& pointer, const std::string& what) {
     const int from = graph.indexOf(source), to = graph.indexOf(user);
-    if (from < 0) failUnknownName(context, pointer, "the id of a bus in /buses or \"master\"", source, graph.ids());
+    if (from < 0)
+        failUnknownName(context, pointer, "the id of a bus in /buses or \"master\"", source, graph.ids());
     if (from == to)
         context.expected(pointer, "another bus than '" + user + "' (" + what + " cannot be its own source)",
                          foundName(source));
@@ -99,8 +100,8 @@ SceneDuckRule parseRule(const SceneContext& context, const Json& value, const st
     rule.depthDb = view.number("depth_db", -12.0, -96.0, 0.0, "dB");
     if (rule.trigger == DuckTrigger::Level) {
         if (!view.has("threshold_db"))
-            context.expected(view.child("threshold_db"), "a threshold in dB (required with \"trigger\": \"level\")",
-                             "nothing");
+            context.expected(view.child("threshold_db"),
+                             "a threshold in dB (required with \"trigger\": \"level\")", "nothing");
         rule.thresholdDb = view.number("threshold_db", -40.0, -120.0, 0.0, "dB");
     } else if (const Json* threshold = view.find("threshold_db")) {
         context.expected(view.child("threshold_db"),
@@ -124,7 +125,8 @@ void parseDucking(const SceneContext& context, const Json* list, SceneDesc& desc
     for (const SceneBus& bus : desc.buses)
         for (const SceneInsert& insert : bus.inserts)
             if (!insert.sidechain.empty())
-                addOrderEdge(context, graph, insert.sidechain, bus.id, insert.sidechainPointer, "a sidechain");
+                addOrderEdge(context, graph, insert.sidechain, bus.id, insert.sidechainPointer,
+                             "a sidechain");
     if (!list) return;
     if (!list->is_array()) context.expected("/ducking", "a list of ducking rules", describeJson(*list));
     for (size_t i = 0; i < list->size(); ++i) {

@@ -711,7 +711,7 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
 
     std::vector<std::string> topKeys{"segue_scene", "sample_rate",   "channels", "duration_s",
                                      "seed",        "interpolation", "sounds",   "buses",
-                                     "master",      "parameters",    "events",  "ducking"};
+                                     "master",      "parameters",    "events",   "ducking"};
     const std::vector<std::string> sectionKeys = registry.sections();
     topKeys.insert(topKeys.end(), sectionKeys.begin(), sectionKeys.end());
     const ObjectView top(context, root, "", topKeys, "a scene");

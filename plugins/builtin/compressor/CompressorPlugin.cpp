@@ -140,7 +140,8 @@ private:
         // The detector's input: the sidechain when one is connected, else the input itself.
         const float* key[kChannels] = {in[0], in[1]};
         if (block.sidechain)
-            key[0] = block.sidechainIn(0), key[1] = block.sidechainIn(std::min<uint32_t>(1, block.sidechainChannels - 1));
+            key[0] = block.sidechainIn(0),
+            key[1] = block.sidechainIn(std::min<uint32_t>(1, block.sidechainChannels - 1));
         for (uint32_t i = 0; i < block.frames; ++i) {
             const float x0 = in[0][i], x1 = in[1][i];
             const double level = std::max(std::fabs(double(key[0][i])), std::fabs(double(key[1][i])));

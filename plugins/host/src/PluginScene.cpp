@@ -20,7 +20,7 @@ namespace {
 
 using Json = scene::Json; // ordered: parameters are checked in the order the file gives them
 
-const std::vector<std::string> kInsertKeys{"type",       "id",     "params",   "state",
+const std::vector<std::string> kInsertKeys{"type",       "id",     "params",    "state",
                                            "state_text", "cc_map", "tempo_bpm", "sidechain"};
 
 std::string number(double v) {

@@ -44,8 +44,11 @@ struct DuckScene {
 // music alone and the dialogue's own signal is still live for a level trigger.
 // Voices under the muted sink are inaudible: virtual unless virtual voices are off (-inf).
 DuckScene duckScene(double virtualThresholdDb = -INFINITY) {
-    DuckScene s{makeEngine({.sampleRate = 48000, .blockFrames = 4096, .outputChannels = 1,
-                            .gainSmoothingSeconds = 0.0, .virtualThresholdDb = virtualThresholdDb})};
+    DuckScene s{makeEngine({.sampleRate = 48000,
+                            .blockFrames = 4096,
+                            .outputChannels = 1,
+                            .gainSmoothingSeconds = 0.0,
+                            .virtualThresholdDb = virtualThresholdDb})};
     Engine& e = *s.engine;
     s.music = *e.createBus({.name = "music"});
     s.sink = *e.createBus({.name = "sink", .muted = true});
@@ -96,8 +99,12 @@ TEST_CASE("Ducking: a voices rule ducks the target while a voice plays on the so
     for (const int block : {1, 64, 479, 4096}) {
         DuckScene s = duckScene();
         Engine& e = *s.engine;
-        auto rule = e.addDuckRule({.target = s.music, .source = s.dialogue, .trigger = DuckTrigger::Voices,
-                                   .depthDb = depth, .attackFrames = attack, .holdFrames = hold,
+        auto rule = e.addDuckRule({.target = s.music,
+                                   .source = s.dialogue,
+                                   .trigger = DuckTrigger::Voices,
+                                   .depthDb = depth,
+                                   .attackFrames = attack,
+                                   .holdFrames = hold,
                                    .releaseFrames = release});
         REQUIRE(rule.ok());
         const SoundHandle line = loadSamples(e, constant(length, 0.0f), 1, 48000); // silence still counts
@@ -106,15 +113,16 @@ TEST_CASE("Ducking: a voices rule ducks the target while a voice plays on the so
     }
     const std::vector<float>& out = renders[0];
     for (int64_t n = 0; n < 12000; ++n) {
-        const double expected = kMusicLevel * dbToGain(depth * expectedAmount(n, t0, t0 + length, attack, hold, release));
+        const double expected =
+            kMusicLevel * dbToGain(depth * expectedAmount(n, t0, t0 + length, attack, hold, release));
         INFO("frame " << n);
         REQUIRE(double(out[size_t(n)]) == Approx(expected).margin(1e-6));
     }
     CHECK(out[size_t(t0 - 1)] == kMusicLevel);
-    CHECK(out[size_t(t0)] < kMusicLevel);                                          // ducks on the start frame
+    CHECK(out[size_t(t0)] < kMusicLevel); // ducks on the start frame
     CHECK(double(out[size_t(t0 + attack - 1)]) == Approx(kMusicLevel * dbToGain(depth)).margin(1e-7));
     CHECK(out[size_t(t0 + length + hold + release - 2)] < kMusicLevel);
-    CHECK(out[size_t(t0 + length + hold + release - 1)] == kMusicLevel);           // back to 0 dB exactly
+    CHECK(out[size_t(t0 + length + hold + release - 1)] == kMusicLevel); // back to 0 dB exactly
     for (size_t i = 1; i < renders.size(); ++i)
         REQUIRE(renders[i] == renders[0]); // bit-identical at block sizes 1, 64, 479 and 4096
 }
@@ -130,16 +138,21 @@ TEST_CASE("Ducking: a level rule follows the source's post-fader peak against th
     for (const int block : {1, 64, 479, 4096}) {
         DuckScene s = duckScene();
         Engine& e = *s.engine;
-        REQUIRE(e.addDuckRule({.target = s.music, .source = s.dialogue, .trigger = DuckTrigger::Level,
-                               .depthDb = -20.0, .thresholdDb = -30.0, .attackFrames = attack,
-                               .holdFrames = hold, .releaseFrames = release})
+        REQUIRE(e.addDuckRule({.target = s.music,
+                               .source = s.dialogue,
+                               .trigger = DuckTrigger::Level,
+                               .depthDb = -20.0,
+                               .thresholdDb = -30.0,
+                               .attackFrames = attack,
+                               .holdFrames = hold,
+                               .releaseFrames = release})
                     .ok());
         e.play(loadSamples(e, speech, 1, 48000), {.bus = s.dialogue, .startFrame = start});
         renders.push_back(renderInBlocks(e, 8000, block));
     }
     for (int64_t n = 0; n < 8000; ++n) {
-        const double expected =
-            kMusicLevel * dbToGain(-20.0 * expectedAmount(n, start + 200, start + 900, attack, hold, release));
+        const double expected = kMusicLevel * dbToGain(-20.0 * expectedAmount(n, start + 200, start + 900,
+                                                                              attack, hold, release));
         INFO("frame " << n);
         REQUIRE(double(renders[0][size_t(n)]) == Approx(expected).margin(1e-6));
     }
@@ -153,12 +166,16 @@ TEST_CASE("Ducking: of several rules on one target the deepest wins, frame by fr
     auto fx = e.createBus({.name = "fx", .parent = s.sink});
     REQUIRE(fx.ok());
     // Rule A: -6 dB while dialogue voices play [0, 2000); rule B: -18 dB while fx plays [1000, 1500).
-    REQUIRE(e.addDuckRule({.target = s.music, .source = s.dialogue, .depthDb = -6.0, .attackFrames = 0,
+    REQUIRE(e.addDuckRule({.target = s.music,
+                           .source = s.dialogue,
+                           .depthDb = -6.0,
+                           .attackFrames = 0,
                            .releaseFrames = 0})
                 .ok());
-    REQUIRE(e.addDuckRule({.target = s.music, .source = *fx, .depthDb = -18.0, .attackFrames = 400,
-                           .releaseFrames = 400})
-                .ok());
+    REQUIRE(
+        e.addDuckRule(
+             {.target = s.music, .source = *fx, .depthDb = -18.0, .attackFrames = 400, .releaseFrames = 400})
+            .ok());
     e.play(loadSamples(e, constant(2000, 0.0f), 1, 48000), {.bus = s.dialogue, .startFrame = 0});
     e.play(loadSamples(e, constant(500, 0.0f), 1, 48000), {.bus = *fx, .startFrame = 1000});
     const auto out = renderFrames(e, 3000, 256);
@@ -176,8 +193,8 @@ TEST_CASE("Ducking: a voice on a child bus of the source triggers; removing the 
     Engine& e = *s.engine;
     auto lines = e.createBus({.name = "lines", .parent = s.dialogue});
     REQUIRE(lines.ok());
-    auto rule = e.addDuckRule({.target = s.music, .source = s.dialogue, .depthDb = -10.0, .attackFrames = 0,
-                               .releaseFrames = 0});
+    auto rule = e.addDuckRule(
+        {.target = s.music, .source = s.dialogue, .depthDb = -10.0, .attackFrames = 0, .releaseFrames = 0});
     REQUIRE(rule.ok());
     e.play(loadSamples(e, constant(4096 * 4, 0.0f), 1, 48000), {.bus = *lines, .startFrame = 0});
     auto out = renderFrames(e, 4096);
@@ -237,8 +254,8 @@ TEST_CASE("Sidechain: the source is delayed to meet the insert's own input, to t
     // ramp plays on both from frame 0. Aligned, the difference is exactly 0 everywhere.
     for (const int sourceLatency : {10, 30, 50}) {
         for (const int block : {1, 64, 479}) {
-            auto engine = makeEngine({.sampleRate = 48000, .blockFrames = 512, .outputChannels = 1,
-                                      .gainSmoothingSeconds = 0.0});
+            auto engine = makeEngine(
+                {.sampleRate = 48000, .blockFrames = 512, .outputChannels = 1, .gainSmoothingSeconds = 0.0});
             Engine& e = *engine;
             auto b = e.createBus({.name = "B"});
             auto sink = e.createBus({.name = "sink", .muted = true});
@@ -264,8 +281,8 @@ TEST_CASE("Sidechain: the source is delayed to meet the insert's own input, to t
         }
     }
     // Disconnected, the same chain passes B's signal at the output latency (so the zeros above are real).
-    auto engine = makeEngine({.sampleRate = 48000, .blockFrames = 512, .outputChannels = 1,
-                              .gainSmoothingSeconds = 0.0});
+    auto engine = makeEngine(
+        {.sampleRate = 48000, .blockFrames = 512, .outputChannels = 1, .gainSmoothingSeconds = 0.0});
     Engine& e = *engine;
     auto b = e.createBus({.name = "B"});
     auto src = e.createBus({.name = "S"});
@@ -289,7 +306,10 @@ TEST_CASE("Ducking: a frozen virtual voice's end counts from the virtual grid po
     for (const int block : {1, 64, 479, 4096}) {
         DuckScene s = duckScene(-80.0);
         Engine& e = *s.engine;
-        REQUIRE(e.addDuckRule({.target = s.music, .source = s.dialogue, .depthDb = -10.0, .attackFrames = 0,
+        REQUIRE(e.addDuckRule({.target = s.music,
+                               .source = s.dialogue,
+                               .depthDb = -10.0,
+                               .attackFrames = 0,
                                .releaseFrames = 0})
                     .ok());
         e.play(loadSamples(e, constant(3000, 0.25f), 1, 48000), {.bus = s.dialogue, .startFrame = 1000});

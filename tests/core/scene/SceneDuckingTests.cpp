@@ -35,8 +35,10 @@ struct Fixture {
     static std::string scene(const std::string& ducking, const std::string& buses = kBuses) {
         return std::string(R"({"segue_scene": 1,
   "sounds": [{"id": "bed", "file": "bed.wav"}, {"id": "line", "file": "line.wav"}],
-  "buses": )") + buses + R"(,
-  "ducking": )" + ducking + R"(,
+  "buses": )") +
+               buses + R"(,
+  "ducking": )" +
+               ducking + R"(,
   "events": [{"frame": 0, "play": "bed", "bus": "music", "loop": true},
              {"frame": 4800, "play": "line", "bus": "dialogue"},
              {"frame": 24000, "play": "line", "bus": "sfx"}]})";
@@ -49,8 +51,10 @@ const char* kTwoRules = R"([
    "release_ms": 20}])";
 
 std::vector<float> renderLeft(const SceneDesc& desc, int block, int64_t frames) {
-    auto engine = Engine::create(EngineConfig{.sampleRate = 48000, .blockFrames = block,
-                                              .gainSmoothingSeconds = 0.0, .renderMode = RenderMode::Offline});
+    auto engine = Engine::create(EngineConfig{.sampleRate = 48000,
+                                              .blockFrames = block,
+                                              .gainSmoothingSeconds = 0.0,
+                                              .renderMode = RenderMode::Offline});
     REQUIRE(engine.ok());
     auto instance = applyScene(**engine, desc);
     REQUIRE(instance.ok());
@@ -102,8 +106,9 @@ TEST_CASE("Ducking section: every refusal names the file and the pointer", "[sce
     Fixture f;
     const std::string file = f.scenePath + ": ";
     CHECK_THAT(f.error(R"([{"target": "music", "source": "dialogue", "depth": -6}])"),
-               Contains(file + "/ducking/0/depth: unknown key 'depth'; expected one of target, source, trigger, "
-                               "depth_db, threshold_db, attack_ms, hold_ms, release_ms"));
+               Contains(file +
+                        "/ducking/0/depth: unknown key 'depth'; expected one of target, source, trigger, "
+                        "depth_db, threshold_db, attack_ms, hold_ms, release_ms"));
     CHECK_THAT(f.error(R"([{"target": "musc", "source": "dialogue"}])"),
                Contains(file + "/ducking/0/target: expected the id of a bus in /buses or \"master\", found "
                                "string \"musc\" (did you mean 'music'?)"));
@@ -124,23 +129,28 @@ TEST_CASE("Ducking section: every refusal names the file and the pointer", "[sce
     CHECK_THAT(f.error(R"([{"target": "music", "source": "dialogue", "trigger": "level"}])"),
                Contains(file + "/ducking/0/threshold_db: expected a threshold in dB (required with "
                                "\"trigger\": \"level\"), found nothing"));
-    CHECK_THAT(f.error(R"([{"target": "music", "source": "dialogue", "threshold_db": -30}])"),
-               Contains(file + "/ducking/0/threshold_db: expected no 'threshold_db' with \"trigger\": \"voices\""));
+    CHECK_THAT(
+        f.error(R"([{"target": "music", "source": "dialogue", "threshold_db": -30}])"),
+        Contains(file + "/ducking/0/threshold_db: expected no 'threshold_db' with \"trigger\": \"voices\""));
     CHECK_THAT(f.error(R"([{"target": "music", "source": "music"}])"),
-               Contains(file + "/ducking/0/source: expected another bus than 'music' (a ducking rule cannot be "
-                               "its own source), found string \"music\""));
+               Contains(file +
+                        "/ducking/0/source: expected another bus than 'music' (a ducking rule cannot be "
+                        "its own source), found string \"music\""));
     // sink feeds the master: the master may be ducked by sink, sink not by the master.
     CHECK_THAT(f.error(R"([{"target": "sink", "source": "master"}])"),
-               Contains(file + "/ducking/0/source: expected a bus that 'sink' does not feed (a ducking rule "
-                               "needs its source processed first), found string \"master\", fed by it: sink -> "
-                               "master"));
+               Contains(file +
+                        "/ducking/0/source: expected a bus that 'sink' does not feed (a ducking rule "
+                        "needs its source processed first), found string \"master\", fed by it: sink -> "
+                        "master"));
     // A cycle through an earlier rule: music before dialogue, then dialogue before music.
     CHECK_THAT(f.error(R"([{"target": "dialogue", "source": "music"}, {"target": "music", "source": "sfx"},
                           {"target": "sfx", "source": "dialogue"}])"),
-               Contains(file + "/ducking/2/source: expected a bus that 'sfx' does not feed (a ducking rule "
-                               "needs its source processed first), found string \"dialogue\", fed by it: sfx -> "
-                               "music -> dialogue"));
-    CHECK_THAT(f.error(R"({"target": "music"})"), Contains(file + "/ducking: expected a list of ducking rules"));
+               Contains(file +
+                        "/ducking/2/source: expected a bus that 'sfx' does not feed (a ducking rule "
+                        "needs its source processed first), found string \"dialogue\", fed by it: sfx -> "
+                        "music -> dialogue"));
+    CHECK_THAT(f.error(R"({"target": "music"})"),
+               Contains(file + "/ducking: expected a list of ducking rules"));
     auto fine = f.load(Fixture::scene(R"([{"target": "master", "source": "sink"}])"));
     CHECK(fine);
 }

@@ -106,7 +106,8 @@ TEST_CASE("Sidechain: the compressor keyed by another bus matches the reference,
     const std::string dir = sidechainSceneDir();
     const int64_t frames = 12000;
     int latency = 0;
-    const std::vector<float> out = render(dir, sidechainScene(R"(, "sidechain": "dialogue")"), frames, 64, &latency);
+    const std::vector<float> out =
+        render(dir, sidechainScene(R"(, "sidechain": "dialogue")"), frames, 64, &latency);
     // The dialogue path is 48 frames late at its tap; the music bus's input is delayed to meet it, then
     // the lookahead: 48 + 96 at the output.
     CHECK(latency == int(kDialogueLatency + kLookahead));
@@ -156,7 +157,8 @@ TEST_CASE("Sidechain: an ABI 1.0 plug-in loads and runs, and takes no sidechain"
     REQUIRE(node);
     CHECK((*node)->sidechainChannels() == 0);
     CHECK((*node)->instance().sidechainChannels() == 0);
-    auto engine = Engine::create(EngineConfig{.sampleRate = 48000, .blockFrames = 64, .gainSmoothingSeconds = 0.0});
+    auto engine =
+        Engine::create(EngineConfig{.sampleRate = 48000, .blockFrames = 64, .gainSmoothingSeconds = 0.0});
     REQUIRE(engine.ok());
     Engine& e = **engine;
     auto bus = e.createBus({.name = "old"});
@@ -188,9 +190,10 @@ TEST_CASE("Sidechain: scene errors name the pointer", "[plugins][sidechain][scen
         CHECK((*engine)->usage().buses == 1); // nothing half-built stays behind
         return instance.error().message;
     };
-    CHECK_THAT(error(sidechainScene(R"(, "sidechain": "dialog")")),
-               Catch::Contains("/buses/2/inserts/0/sidechain: expected the id of a bus in /buses or \"master\", "
-                               "found string \"dialog\" (did you mean 'dialogue'?)"));
+    CHECK_THAT(
+        error(sidechainScene(R"(, "sidechain": "dialog")")),
+        Catch::Contains("/buses/2/inserts/0/sidechain: expected the id of a bus in /buses or \"master\", "
+                        "found string \"dialog\" (did you mean 'dialogue'?)"));
     CHECK_THAT(error(sidechainScene(R"(, "sidechain": "music")")),
                Catch::Contains("/buses/2/inserts/0/sidechain: expected another bus than 'music' (a sidechain "
                                "cannot be its own source)"));
@@ -199,7 +202,8 @@ TEST_CASE("Sidechain: scene errors name the pointer", "[plugins][sidechain][scen
                                "sidechain needs its source processed first), found string \"master\", fed by "
                                "it: music -> master"));
     CHECK_THAT(error(sidechainScene(R"(, "sidechain": 3)")),
-               Catch::Contains("/buses/2/inserts/0/sidechain: expected the id of a bus (a string), found integer 3"));
+               Catch::Contains(
+                   "/buses/2/inserts/0/sidechain: expected the id of a bus (a string), found integer 3"));
     // A node type without a sidechain input: a core built-in at parse time, a plug-in when it is created.
     std::string filter = sidechainScene("");
     filter.replace(filter.find(R"({"type": "plugin", "id": "org.segue.test.latency"})"),
@@ -210,6 +214,7 @@ TEST_CASE("Sidechain: scene errors name the pointer", "[plugins][sidechain][scen
     std::string old = sidechainScene("");
     old.replace(old.find("org.segue.test.latency"), std::string("org.segue.test.latency").size(),
                 "org.segue.test.abi10\", \"sidechain\": \"music");
-    CHECK_THAT(error(old), Catch::Contains("/buses/1/inserts/0/sidechain: expected no 'sidechain' on a "
-                                           "'plugin' insert (it has no sidechain input), found string \"music\""));
+    CHECK_THAT(error(old),
+               Catch::Contains("/buses/1/inserts/0/sidechain: expected no 'sidechain' on a "
+                               "'plugin' insert (it has no sidechain input), found string \"music\""));
 }

@@ -71,10 +71,10 @@ struct DuckRule {
     BusHandle target{};
     BusHandle source{};
     DuckTrigger trigger = DuckTrigger::Voices;
-    double depthDb = -12.0;      // the gain when fully ducked: -96 .. 0
-    double thresholdDb = -40.0;  // Level only: -120 .. 0
-    int64_t attackFrames = 480;  // from 0 to depthDb, linear in dB; 0 = at once
-    int64_t holdFrames = 0;      // the duck stays engaged this long after the trigger ends
+    double depthDb = -12.0;        // the gain when fully ducked: -96 .. 0
+    double thresholdDb = -40.0;    // Level only: -120 .. 0
+    int64_t attackFrames = 480;    // from 0 to depthDb, linear in dB; 0 = at once
+    int64_t holdFrames = 0;        // the duck stays engaged this long after the trigger ends
     int64_t releaseFrames = 12000; // from depthDb back to 0, linear in dB; 0 = at once
 };
 struct DuckRuleHandle {
