@@ -120,7 +120,7 @@ TEST_CASE("capi session: an unload right after load leaves no voice, even with p
     CHECK(stats.voices_started == 0); // cancelled before it started
 }
 
-TEST_CASE("capi session: two instances of one scene side by side; unloading one leaves the other playing",
+TEST_CASE("capi session: two instances of one scene side by side, and unloading one leaves the other playing",
           "[capi][session]") {
     Engine e;
     const std::string level = writeLevel("capi-instances");

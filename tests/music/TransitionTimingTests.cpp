@@ -155,7 +155,7 @@ TEST_CASE("transitions land on the predicted frame at any rate and block size", 
     }
 }
 
-TEST_CASE("a request exactly on a bar line transitions on that bar line; hours of looping do not drift",
+TEST_CASE("a request exactly on a bar line transitions on that bar line, and hours of looping do not drift",
           "[music][timing]") {
     const char* music = R"({
       "cues": [

@@ -187,7 +187,7 @@ TEST_CASE("Ducking: of several rules on one target the deepest wins, frame by fr
     }
 }
 
-TEST_CASE("Ducking: a voice on a child bus of the source triggers; removing the rule restores the target",
+TEST_CASE("Ducking: a voice on a child bus of the source triggers, and removing the rule restores the target",
           "[engine][ducking]") {
     DuckScene s = duckScene();
     Engine& e = *s.engine;
@@ -205,7 +205,7 @@ TEST_CASE("Ducking: a voice on a child bus of the source triggers; removing the 
     CHECK(out[100] == kMusicLevel);
 }
 
-TEST_CASE("Ducking: refusals name the problem; order edges count as routing for later edits",
+TEST_CASE("Ducking: refusals name the problem, and order edges count as routing for later edits",
           "[engine][ducking]") {
     DuckScene s = duckScene();
     Engine& e = *s.engine;

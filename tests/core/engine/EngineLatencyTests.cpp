@@ -122,7 +122,7 @@ TEST_CASE("Latency: a short sound on a skipped bus still leaves its delay line",
     REQUIRE(out[310] == 0.0f);
 }
 
-TEST_CASE("Latency: a plan swap keeps the audio in flight; a new latency re-aligns", "[engine][latency]") {
+TEST_CASE("Latency: a plan swap keeps the audio in flight, and a new latency re-aligns", "[engine][latency]") {
     auto engine = monoEngine();
     const SoundHandle click = loadSamples(*engine, rampSignal(10), 1, 48000);
     auto wet = engine->createBus({.name = "wet"});

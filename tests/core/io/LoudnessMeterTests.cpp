@@ -53,7 +53,7 @@ TEST_CASE("loudness does not depend on the block size", "[io][loudness]") {
         CHECK(integrated(samples, 2, 48000, block) == Approx(reference).margin(1e-9));
 }
 
-TEST_CASE("true peak of a sine is its amplitude; silence is gated out", "[io][loudness]") {
+TEST_CASE("true peak of a sine is its amplitude, and silence is gated out", "[io][loudness]") {
     const std::vector<float> samples = test::sine(1000.0, 48000, 48000 * 3, 2, amplitudeFromDb(-20.0));
     LoudnessMeter meter(2, 48000);
     meter.add(samples.data(), 48000 * 3);

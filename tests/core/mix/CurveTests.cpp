@@ -77,7 +77,7 @@ TEST_CASE("curve: every shape matches its formula at 100 points", "[mix][curve]"
               Approx(t).epsilon(1e-14));
 }
 
-TEST_CASE("curve: each segment has the shape of the point it starts at; outside, the ends hold",
+TEST_CASE("curve: each segment has the shape of the point it starts at, and outside, the ends hold",
           "[mix][curve]") {
     auto made = Curve::make({{0.0, -80.0, CurveShape::Logarithmic},
                              {0.25, -20.0, CurveShape::SCurve},

@@ -98,7 +98,7 @@ TEST_CASE("applyScene: an unreadable sound fails with the engine's code, named b
     CHECK_FALSE(engine->findBus("drums").ok());
 }
 
-TEST_CASE("applyScene: the engine must run at the scene's rate; bus names must be free", "[scene]") {
+TEST_CASE("applyScene: the engine must run at the scene's rate, and bus names must be free", "[scene]") {
     SceneFixture fixture;
     const SceneDesc desc = fixture.parse(kScene);
     auto engine44 = makeEngine(44100);

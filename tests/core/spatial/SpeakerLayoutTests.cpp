@@ -99,7 +99,7 @@ TEST_CASE("Stereo mirrors sources behind to the front and holds them inside the 
     CHECK(std::fabs(centre[1] - std::sqrt(0.5)) < 1e-12);
 }
 
-TEST_CASE("Spread 1 plays every speaker at the same level; float gains match the double ones", "[spatial]") {
+TEST_CASE("Spread 1 plays every speaker at the same level, and float gains match the double ones", "[spatial]") {
     const SpeakerLayout& layout = speakerLayout(Layout::Surround71);
     double g[kMaxSpeakers];
     panGainsDouble(layout, 37.0 * kDeg, 1.0, g);

@@ -37,7 +37,7 @@ const SelectionCase kCases[] = {
 
 } // namespace
 
-TEST_CASE("banks: no immediate repeat over 100,000 triggers; the minimum gap is N+1 (global memory)",
+TEST_CASE("banks: no immediate repeat over 100,000 triggers, and the minimum gap is N+1 (global memory)",
           "[music][banks][selection]") {
     for (const SelectionCase& c : kCases) {
         INFO("mode " << int(c.mode) << ", " << c.weights.size() << " variations, avoid " << c.avoid);

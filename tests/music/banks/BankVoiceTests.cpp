@@ -150,7 +150,7 @@ TEST_CASE("banks: stealing takes the quietest voice", "[music][banks][voices]") 
     CHECK(output.stops[1].voice == VoiceHandle{3});
 }
 
-TEST_CASE("banks: stealing takes the lowest priority voice of a group; higher priorities are never taken",
+TEST_CASE("banks: stealing takes the lowest priority voice of a group, and higher priorities are never taken",
           "[music][banks][voices]") {
     BankDesc high = oneShotBank("win", 2, 48000), low = oneShotBank("coin", 2, 48000, 10),
              lowest = oneShotBank("tick", 2, 48000, 20);

@@ -111,7 +111,7 @@ TEST_CASE("overrides win over the chunk and are named in messages", "[loops]") {
     CHECK(q->bpm == 60.0);
 }
 
-TEST_CASE("AIFF basc chunk: beats, meter, root; tempo from the length", "[loops]") {
+TEST_CASE("AIFF basc chunk: beats, meter, root, and tempo from the length", "[loops]") {
     const std::string dir = segue::test::makeTempDir("loops-basc");
     const std::string path = writeFile(dir, "a.aiff", aiffWithBasc(22050, 33075, 6, 55, 3, 4, 0));
     auto m = readLoopMetadata(path);

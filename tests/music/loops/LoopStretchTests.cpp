@@ -138,7 +138,7 @@ TEST_CASE("a loop at its native tempo and key passes through bit-exact, unproces
     CHECK(cache.stats().misses == 0);
 }
 
-TEST_CASE("one-shots are neither stretched nor transposed; unpitched loops are not transposed", "[loops]") {
+TEST_CASE("one-shots are neither stretched nor transposed, and unpitched loops are not transposed", "[loops]") {
     const int rate = 22050, frames = 30000;
     LoopMetadata m = loopMetadata(rate, frames, 4, 57);
     m.kind = LoopKind::OneShot;

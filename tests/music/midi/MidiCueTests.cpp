@@ -188,7 +188,7 @@ TEST_CASE("MIDI cue: messages land on the tempo map's frame at any rate and bloc
     CHECK(r.synth2.empty());
 }
 
-TEST_CASE("MIDI cue: a file's tempo map and ticks drive the frames; a pickup plays before the entry",
+TEST_CASE("MIDI cue: a file's tempo map and ticks drive the frames, and a pickup plays before the entry",
           "[music][midi]") {
     // 96 ticks per quarter: tempo 120 at 0, 150 at tick 192 (2 beats into the file, 1 beat after the entry).
     static const char kHeader[] = "MThd\0\0\0\6\0\0\0\1\0\x60";

@@ -5,7 +5,7 @@
 using namespace segue;
 using namespace segue::test;
 
-TEST_CASE("delay: the first echo is the input exactly, delay frames later; feedback repeats it",
+TEST_CASE("delay: the first echo is the input exactly, delay frames later, and feedback repeats it",
           "[plugins][builtin][delay]") {
     ActiveBuiltin b = activeBuiltin(
         "org.segue.delay", {{"time_ms", 10.0}, {"feedback", 0.5}, {"mix", 1.0}, {"damping_hz", 20000.0}});

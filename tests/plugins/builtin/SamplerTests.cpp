@@ -64,7 +64,7 @@ TEST_CASE("sampler: plays the zone at the key's pitch and loops between the loop
     CHECK(mismatches == 0);
 }
 
-TEST_CASE("sampler: key and velocity zones select the file; the release falls 80 dB in release_s",
+TEST_CASE("sampler: key and velocity zones select the file, and the release falls 80 dB in release_s",
           "[plugins][builtin][sampler]") {
     const std::string dir = makeTempDir("sampler-zones");
     for (auto [name, value] : {std::pair{"low", 0.1f}, std::pair{"high", 0.2f}, std::pair{"hard", 0.3f}})

@@ -170,7 +170,7 @@ std::pair<long, long> soundingRange(const std::vector<float>& y, size_t from, si
 
 } // namespace
 
-TEST_CASE("lv2 worker: offline, the work is done in the process() call that scheduled it; the render is the "
+TEST_CASE("lv2 worker: offline, the work is done in the process() call that scheduled it, and the render is the "
           "same on every run and at every block size",
           "[plugins][lv2]") {
     // Load sample 64 (peak 0.5) at frame 0 and play it at 700; load sample 32 (peak 0.25) at 2500, which
