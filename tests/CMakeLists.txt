@@ -1,4 +1,6 @@
 include(Catch)
+# Every discovered test runs with `--warn NoTests`: an entry whose name matches no test case (a name that
+# CMake's list syntax mangles: ';', or an unbalanced '[') fails instead of passing with "No tests ran".
 # One test binary per module; test files mirror the source tree (tests/core/...).
 file(GLOB_RECURSE SEGUE_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(segue_core_tests ${SEGUE_CORE_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
@@ -7,7 +9,7 @@ target_include_directories(segue_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(segue_core_tests PRIVATE segue::core Catch2::Catch2WithMain PkgConfig::EBUR128)
 target_compile_definitions(segue_core_tests PRIVATE
   SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-catch_discover_tests(segue_core_tests PROPERTIES LABELS "unit")
+catch_discover_tests(segue_core_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS "unit")
 
 # The other modules' tests, each in a binary of its own (tests/<module>/...).
 foreach(module music plugins)
@@ -24,7 +26,7 @@ foreach(module music plugins)
     target_link_libraries(segue_${module}_tests PRIVATE segue::${module} Catch2::Catch2WithMain)
     target_compile_definitions(segue_${module}_tests PRIVATE
       SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    catch_discover_tests(segue_${module}_tests PROPERTIES LABELS "unit;${module}")
+    catch_discover_tests(segue_${module}_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS "unit;${module}")
   endif()
 endforeach()
 # The LV2 tests' own plug-in that uses the worker (tests/plugins/lv2/worker-probe.lv2): a bundle in the build
@@ -60,7 +62,7 @@ target_compile_definitions(segue_rt_tests PRIVATE SEGUE_LONG_TESTS=$<BOOL:${SEGU
 set(SEGUE_ALSA_HOME ${CMAKE_CURRENT_BINARY_DIR}/alsa-home)
 file(MAKE_DIRECTORY ${SEGUE_ALSA_HOME})
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/rt/asoundrc.in ${SEGUE_ALSA_HOME}/.asoundrc @ONLY)
-catch_discover_tests(segue_rt_tests PROPERTIES LABELS "rt" ENVIRONMENT "HOME=${SEGUE_ALSA_HOME}")
+catch_discover_tests(segue_rt_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS "rt" ENVIRONMENT "HOME=${SEGUE_ALSA_HOME}")
 
 # Golden-audio tests: the bundled scenes against committed renders (tests/golden/expected/).
 include(SegueGolden)
@@ -107,7 +109,7 @@ target_include_directories(segue_stress_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(segue_stress_tests PRIVATE segue::core Catch2::Catch2WithMain)
 target_compile_definitions(segue_stress_tests PRIVATE SEGUE_LONG_TESTS=$<BOOL:${SEGUE_LONG_TESTS}>
   SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-catch_discover_tests(segue_stress_tests PROPERTIES LABELS "stress")
+catch_discover_tests(segue_stress_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS "stress")
 
 # Fuzz targets (tests/fuzz/Fuzz<Name>.cpp). In the normal build each replays its committed corpus
 # (tests/fuzz/corpus/<target>/, ctest fuzz.replay.*) and runs a short seeded mutation session
@@ -193,7 +195,7 @@ if(TARGET segue_capi)
   target_link_libraries(segue_capi_tests PRIVATE segue::segue Catch2::Catch2WithMain)
   target_compile_definitions(segue_capi_tests PRIVATE SEGUE_LONG_TESTS=$<BOOL:${SEGUE_LONG_TESTS}>
     SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  catch_discover_tests(segue_capi_tests PROPERTIES LABELS "unit;capi")
+  catch_discover_tests(segue_capi_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS "unit;capi")
 endif()
 # The CLI's pictures (tools/segue/commands/DiffPicture.cpp, TimelinePicture.cpp), read back through libpng
 # (label "cli").
@@ -205,7 +207,7 @@ if(TARGET segue_cli_pictures)
   target_link_libraries(segue_tools_tests PRIVATE segue_cli_pictures Catch2::Catch2WithMain)
   target_compile_definitions(segue_tools_tests PRIVATE
     SEGUE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEGUE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  catch_discover_tests(segue_tools_tests PROPERTIES LABELS "unit;cli")
+  catch_discover_tests(segue_tools_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS "unit;cli")
 endif()
 # `segue compare --diff-wav/--diff-png` on a failing comparison: a valid PNG and a WAV of the right length.
 add_test(NAME cli.compare-diff COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/compare_diff_test.py

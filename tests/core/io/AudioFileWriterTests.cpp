@@ -204,7 +204,7 @@ TEST_CASE("the same dither seed writes identical bytes, another seed does not", 
     CHECK(readAllBytes(dir + "/f1.wav") == readAllBytes(dir + "/f2.wav"));
 }
 
-TEST_CASE("integer output clips to full scale and decodes into [-1, 1)", "[io][writer]") {
+TEST_CASE("integer output clips to full scale and decodes to -1 up to (not including) 1", "[io][writer]") {
     const std::string dir = test::makeTempDir("io-writer-clip");
     const std::vector<float> samples = {1.5f, -1.5f, 4.0f, -4.0f};
     writeFile(dir + "/clip16.wav", {.sampleFormat = SampleFormat::Int16, .channels = 1}, samples);

@@ -29,7 +29,7 @@ std::string errorOf(const std::string& text) {
 
 } // namespace
 
-TEST_CASE("scene curves: [x, y] and object points with shapes and bases", "[scene][curve]") {
+TEST_CASE("scene curves: pairs (x, y) and object points with shapes and bases", "[scene][curve]") {
     const mix::Curve c = parse(R"([[0, -60], {"x": 0.5, "y": -12, "shape": "exponential", "base": 10},
                                    {"x": 0.75, "y": -6, "shape": "s_curve"}, [1, 0]])");
     REQUIRE(c.points().size() == 4);
