@@ -71,7 +71,7 @@ configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/sdk/cmake/SeguePluginS
   ${CMAKE_CURRENT_BINARY_DIR}/SeguePluginSdkConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/SeguePluginSdk PATH_VARS CMAKE_INSTALL_INCLUDEDIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/SeguePluginSdkConfigVersion.cmake
-  VERSION 1.0.0 COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+  VERSION 1.1.0 COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT) # the plug-in ABI version (version.h)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/SeguePluginSdkConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/SeguePluginSdkConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/SeguePluginSdk COMPONENT sdk)
