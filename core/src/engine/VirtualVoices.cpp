@@ -161,6 +161,8 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
                                     mixer.sendAudibility(pb.index, block.plan->busIds[send.target],
                                                          send.gainLinear, frame) *
                                     virtuals.busAudibilityCache[send.target]);
+        // Its post-fader signal is read (a sidechain, a level ducking rule): it is heard there too.
+        if (pb.listened) out = std::max(out, own);
         virtuals.busAudibilityCache[pb.index] = out;
     }
     // A full decision also weighs the frozen voices, in place: only those that come back are thawed

@@ -43,6 +43,8 @@ struct SceneInsert {
     std::string type;                     // a built-in node type ("filter", "delay", ...) or a registered one
     std::map<std::string, double> params; // parameter name -> plain value
     std::string json;                     // the insert object as written (for node types of modules)
+    std::string sidechain;                // "sidechain": the bus whose post-fader signal it reads, or ""
+    std::string sidechainPointer;         // its JSON pointer, for messages
 };
 
 struct SceneBus {
@@ -129,10 +131,10 @@ struct SceneParameterTarget {
     int insert = 0;                        // InsertParameter
     std::string param;                     // InsertParameter: the parameter's name
     uint32_t parameterId = 0;              // InsertParameter: resolved at parse time
-    std::string sound;        // VoiceGain/VoicePitch/VoicePan: the scene sound whose voices it drives
-    std::string module;       // Extension: the key that names it ("music", "bank")
-    std::string name;         // Extension: that key's value ("intensity", a bank id)
-    std::string property;     // Extension: its "property" ("" when it has none)
+    std::string sound;    // VoiceGain/VoicePitch/VoicePan: the scene sound whose voices it drives
+    std::string module;   // Extension: the key that names it ("music", "bank")
+    std::string name;     // Extension: that key's value ("intensity", a bank id)
+    std::string property; // Extension: its "property" ("" when it has none)
     mix::Curve curve;
     std::string pointer; // JSON pointer, for messages
 };
@@ -185,6 +187,17 @@ struct SceneSnapshot {
     std::string pointer;
 };
 
+// A ducking rule of the "ducking" section (docs/parameters.md#ducking-and-sidechain): `target` ducks by
+// depthDb while `source` is active (its voices, or its level against thresholdDb). Times in frames at the
+// scene's rate (from the *_ms keys, rounded to the nearest frame).
+struct SceneDuckRule {
+    std::string target, source;
+    DuckTrigger trigger = DuckTrigger::Voices;
+    double depthDb = -12.0, thresholdDb = -40.0;
+    int64_t attackFrames = 0, holdFrames = 0, releaseFrames = 0;
+    std::string pointer;
+};
+
 struct SceneDesc {
     std::string path; // the scene file
     int version = kSceneFormatVersion;
@@ -199,6 +212,7 @@ struct SceneDesc {
     std::vector<SceneEvent> events; // sorted by frame, stable
     std::vector<SceneParameter> parameters;
     std::vector<SceneSnapshot> snapshots;
+    std::vector<SceneDuckRule> ducking;
     // Top-level sections claimed by modules (registerSceneSection), as JSON text; the module parses them.
     std::map<std::string, std::string> sections;
 };
