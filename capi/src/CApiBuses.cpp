@@ -209,6 +209,23 @@ segue_result segue_bus_set_send(segue_engine* engine, segue_bus from, segue_bus 
     });
 }
 
+segue_result segue_bus_set_send_gain(segue_engine* engine, segue_bus from, segue_bus to, double gain_db,
+                                     int64_t at_frame, int64_t ramp_frames) {
+    static const char* const kFunction = "segue_bus_set_send_gain";
+    return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
+        if (const segue_result r = checkGainChange(kFunction, gain_db, at_frame, ramp_frames); r != SEGUE_OK)
+            return r;
+        if (const segue_result r = checkBus(e, from, kFunction, "from"); r != SEGUE_OK) return r;
+        if (const segue_result r = checkBus(e, to, kFunction, "to"); r != SEGUE_OK) return r;
+        if (!e.engine->hasSend(BusHandle{from.id}, BusHandle{to.id}))
+            return fail(SEGUE_ERROR_NOT_FOUND, std::string(kFunction) + ": bus " + std::to_string(from.id) +
+                                                   " has no send to bus " + std::to_string(to.id));
+        if (!e.engine->setSendGain(BusHandle{from.id}, BusHandle{to.id}, gain_db, at_frame, ramp_frames))
+            return commandDropped(kFunction);
+        return succeed();
+    });
+}
+
 segue_result segue_bus_remove_send(segue_engine* engine, segue_bus from, segue_bus to) {
     static const char* const kFunction = "segue_bus_remove_send";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {

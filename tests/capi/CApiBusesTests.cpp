@@ -316,3 +316,83 @@ TEST_CASE("C API buses: a scene's buses are its own", "[capi]") {
     CHECK(segue_bus_set_inserts(o.engine, music, R"({"inserts": [{"type": "gain"}]})") == SEGUE_OK);
     CHECK(segue_bus_set_mute(o.engine, music, 1, -1) == SEGUE_OK);
 }
+
+TEST_CASE("C API send levels: a frame-exact ramp, and a send that does not exist", "[capi]") {
+    Offline o;
+    segue_bus fx = o.create("fx");
+    segue_bus dry = o.create("dry", {0}, -300.0); // only the pre-fader send is heard
+    REQUIRE(segue_bus_set_send(o.engine, dry, fx, 0.0, SEGUE_SEND_PRE_FADER) == SEGUE_OK);
+    o.play(dry);
+    const std::vector<float> before = o.render(2048);
+    const double full = before[2047];
+    REQUIRE(full > 0.1);
+    // To -20 dB over 1,000 frames from frame 3,000: linear in amplitude per sample.
+    REQUIRE(segue_bus_set_send_gain(o.engine, dry, fx, -20.0, 3000, 1000) == SEGUE_OK);
+    const std::vector<float> out = o.render(4096); // frames 2,048 .. 6,144
+    const auto at = [&](int64_t frame) { return double(out[size_t(frame - 2048)]) / full; };
+    CHECK(at(3000) == Approx(1.0).margin(1e-6));
+    CHECK(at(3500) == Approx(1.0 + (0.1 - 1.0) * 0.5).margin(1e-6));
+    CHECK(at(4000) == Approx(0.1).margin(1e-6));
+    CHECK(at(6000) == Approx(0.1).margin(1e-6));
+
+    segue_bus other = o.create("other");
+    CHECK(segue_bus_set_send_gain(o.engine, dry, other, -6.0, -1, -1) == SEGUE_ERROR_NOT_FOUND);
+    CHECK(std::string(segue_last_error()) == "segue_bus_set_send_gain: bus " + std::to_string(dry.id) +
+                                                 " has no send to bus " + std::to_string(other.id));
+    CHECK(segue_bus_set_send_gain(o.engine, dry, fx, 30.0, -1, -1) == SEGUE_ERROR_INVALID_ARGUMENT);
+    CHECK(segue_bus_set_send_gain(o.engine, dry, fx, -6.0, -2, -1) == SEGUE_ERROR_INVALID_ARGUMENT);
+    CHECK(segue_bus_set_send_gain(o.engine, dry, segue_bus{0}, -6.0, -1, -1) == SEGUE_ERROR_INVALID_HANDLE);
+}
+
+TEST_CASE("C API ducking rules: a voice on the dialogue bus ducks the music on its frame, and every refusal",
+          "[capi]") {
+    Offline o;
+    segue_bus music = o.create("music");
+    segue_bus dialogue = o.create("dialogue", {0}, -300.0); // its own signal is not heard
+    o.play(music);
+    segue_duck_rule rule = segue_duck_rule_default();
+    CHECK(rule.depth_db == -12.0);
+    CHECK(rule.trigger == SEGUE_DUCK_ON_VOICES);
+    rule.target = music;
+    rule.source = dialogue;
+    rule.attack_frames = 0; // at once: the duck is -12 dB from the voice's first frame
+    rule.release_frames = 0;
+    segue_duck_rule_handle handle{};
+    REQUIRE(segue_duck_rule_add(o.engine, &rule, &handle) == SEGUE_OK);
+    CHECK(handle.id != 0);
+    const std::vector<float> before = o.render(2048);
+    const double full = before[2047];
+    REQUIRE(full > 0.1);
+    segue_play_params p = segue_play_params_default();
+    p.bus = dialogue;
+    p.start_frame = 3000;
+    segue_voice line{};
+    REQUIRE(segue_voice_play(o.engine, o.tone, &p, &line) == SEGUE_OK);
+    const std::vector<float> out = o.render(2048); // frames 2,048 .. 4,096
+    CHECK(double(out[2999 - 2048]) / full == Approx(1.0).margin(1e-6));
+    CHECK(double(out[3000 - 2048]) / full == Approx(std::pow(10.0, -12.0 / 20.0)).margin(1e-6));
+
+    segue_duck_rule bad = rule;
+    bad.struct_size = 0;
+    CHECK(segue_duck_rule_add(o.engine, &bad, &handle) == SEGUE_ERROR_INVALID_ARGUMENT);
+    bad = rule;
+    bad.trigger = 7;
+    CHECK(segue_duck_rule_add(o.engine, &bad, &handle) == SEGUE_ERROR_INVALID_ARGUMENT);
+    CHECK(std::string(segue_last_error()) ==
+          "segue_duck_rule_add: rule.trigger: expected SEGUE_DUCK_ON_VOICES (0) or "
+          "SEGUE_DUCK_ON_LEVEL (1), found 7");
+    bad = rule;
+    bad.depth_db = -200.0;
+    CHECK(segue_duck_rule_add(o.engine, &bad, &handle) == SEGUE_ERROR_INVALID_ARGUMENT);
+    bad = rule;
+    bad.source = music;
+    CHECK(segue_duck_rule_add(o.engine, &bad, &handle) == SEGUE_ERROR_INVALID_ARGUMENT);
+    bad = rule;
+    bad.attack_frames = -1;
+    CHECK(segue_duck_rule_add(o.engine, &bad, &handle) == SEGUE_ERROR_INVALID_ARGUMENT);
+    CHECK(segue_duck_rule_add(o.engine, nullptr, &handle) == SEGUE_ERROR_NULL_POINTER);
+    REQUIRE(segue_duck_rule_remove(o.engine, handle) == SEGUE_OK);
+    CHECK(segue_duck_rule_remove(o.engine, handle) == SEGUE_ERROR_NOT_FOUND);
+    REQUIRE(segue_bus_destroy(o.engine, dialogue) == SEGUE_OK);
+    CHECK(segue_duck_rule_add(o.engine, &rule, &handle) == SEGUE_ERROR_STALE_HANDLE);
+}

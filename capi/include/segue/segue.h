@@ -311,6 +311,11 @@ enum {
  * SEGUE_ERROR_ROUTING_CYCLE for a send to itself or one that would close a loop. */
 SEGUE_API segue_result segue_bus_set_send(segue_engine* engine, segue_bus from, segue_bus to, double gain_db,
                                           segue_send_tap tap);
+/* [control] The level of the send from `from` to `to`: gain_db (-300 .. +24) from `at_frame` (-1 = the next
+ * block), reached over ramp_frames (a per-sample ramp; -1 = the engine's gain smoothing, 0 = a step), as
+ * segue_bus_set_gain. SEGUE_ERROR_NOT_FOUND when there is no such send. */
+SEGUE_API segue_result segue_bus_set_send_gain(segue_engine* engine, segue_bus from, segue_bus to,
+                                               double gain_db, int64_t at_frame, int64_t ramp_frames);
 /* [control] Removes the send from `from` to `to`; SEGUE_ERROR_NOT_FOUND when there is none. */
 SEGUE_API segue_result segue_bus_remove_send(segue_engine* engine, segue_bus from, segue_bus to);
 /* [control] Mutes (1) or unmutes (0) a bus at `at_frame` (-1 = the next block), with the engine's smoothing.
@@ -464,6 +469,38 @@ SEGUE_API segue_result segue_engine_read_events(segue_engine* engine, segue_even
                                                 int32_t* out_count);
 /* [any] A stable lower-case name of an event type ("voice-ended", "beat", ...); "unknown" otherwise. */
 SEGUE_API const char* segue_event_type_name(segue_event_type type);
+
+/* ---- ducking (docs/parameters.md#ducking-and-sidechain) ------------------------------------------ */
+
+typedef struct segue_duck_rule_handle {
+    uint32_t id;
+} segue_duck_rule_handle;
+typedef int32_t segue_duck_trigger;
+enum {
+    SEGUE_DUCK_ON_VOICES = 0, /* while a voice plays on the source bus or a bus below it */
+    SEGUE_DUCK_ON_LEVEL = 1   /* while the source's post-fader peak is at or above threshold_db */
+};
+/* A ducking rule: `target` is turned down by up to depth_db while `source` is active. */
+typedef struct segue_duck_rule {
+    uint32_t struct_size; /* set by segue_duck_rule_default(); 0 is rejected */
+    segue_bus target, source;
+    segue_duck_trigger trigger; /* default SEGUE_DUCK_ON_VOICES */
+    double depth_db;            /* -96 .. 0; default -12 */
+    double threshold_db;        /* SEGUE_DUCK_ON_LEVEL only: -120 .. 0; default -40 */
+    int64_t attack_frames;      /* 0 dB to depth_db, linear in dB; default 480 */
+    int64_t hold_frames;        /* engaged this long after the trigger ends; default 0 */
+    int64_t release_frames;     /* depth_db back to 0 dB; default 12000 */
+} segue_duck_rule;
+/* [any] A rule with every default filled in (target and source {0}: set both). */
+SEGUE_API segue_duck_rule segue_duck_rule_default(void);
+/* [control] Adds a ducking rule, computed per sample on the audio thread from the next block; the source
+ * is mixed before the target. SEGUE_ERROR_INVALID_ARGUMENT for a value out of range, a bus ducking itself
+ * or a rule that would close a cycle (the message says which), SEGUE_ERROR_CAPACITY_EXCEEDED past 64 rules,
+ * SEGUE_ERROR_STALE_HANDLE for a bus that no longer exists. A rule ends with its target or source bus. */
+SEGUE_API segue_result segue_duck_rule_add(segue_engine* engine, const segue_duck_rule* rule,
+                                           segue_duck_rule_handle* out_rule);
+/* [control] Removes a rule; SEGUE_ERROR_NOT_FOUND for a removed or ended one. */
+SEGUE_API segue_result segue_duck_rule_remove(segue_engine* engine, segue_duck_rule_handle rule);
 
 /* ---- game parameters (the scene's "parameters" section, docs/parameters.md) ------------------------ */
 

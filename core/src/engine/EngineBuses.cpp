@@ -270,6 +270,14 @@ bool Engine::setSendGain(BusHandle from, BusHandle to, double gainDb, int64_t at
     return true;
 }
 
+bool Engine::hasSend(BusHandle from, BusHandle to) const {
+    const Impl& m = *m_impl;
+    const int f = m.busSlot(from), t = m.busSlot(to);
+    if (f < 0 || t < 0) return false;
+    const auto& sends = m.graph.buses[size_t(f)].sends;
+    return std::any_of(sends.begin(), sends.end(), [&](const auto& s) { return s.target == uint32_t(t); });
+}
+
 bool Engine::setBusMute(BusHandle bus, bool muted, int64_t atFrame) {
     Impl& m = *m_impl;
     const int b = m.busSlot(bus);

@@ -280,6 +280,8 @@ public:
     // when there is no such send.
     bool setSendGain(BusHandle from, BusHandle to, double gainDb, int64_t atFrame = -1,
                      int64_t rampFrames = -1);
+    // [control] Whether `from` sends into `to`.
+    bool hasSend(BusHandle from, BusHandle to) const;
     bool setBusMute(BusHandle bus, bool muted, int64_t atFrame = -1);
     bool setBusSolo(BusHandle bus, bool soloed, int64_t atFrame = -1);
     // Sets a parameter of insert `insertIndex` of `bus`, at a frame or at the next block.
