@@ -1,5 +1,5 @@
-// The C API's game parameters and snapshots (capi/src/CApiParameters.cpp): sets at engine frames, the value kept, and
-// every refusal with its code and message.
+// The C API's game parameters and snapshots (capi/src/CApiParameters.cpp): sets at engine frames, the value
+// kept, and every refusal with its code and message.
 #include "segue/segue.h"
 
 #include "TestSupport.h"
@@ -64,8 +64,7 @@ TEST_CASE("C API game parameters: a set moves a bus gain along its curve", "[cap
     segue_engine_destroy(engine);
 }
 
-TEST_CASE("C API snapshots: start and stop at engine frames, the state kept, and every refusal",
-          "[capi]") {
+TEST_CASE("C API snapshots: start and stop at engine frames, the state kept, and every refusal", "[capi]") {
     const std::string dir = makeTempDir("capi-snapshots");
     writeWav(dir + "/dc.wav", std::vector<float>(4800, 0.25f), 1, 48000);
     writeBytes(dir + "/level.json", R"({"segue_scene": 1, "sample_rate": 48000, "channels": 2,

@@ -22,12 +22,19 @@ constexpr int kCycles = 1000;
 constexpr int kCycles = 60;
 #endif
 
-size_t heapInUse() { return mallinfo2().uordblks; }
+size_t heapInUse() {
+    return mallinfo2().uordblks;
+}
 
 void cycle(const SceneDesc& desc) {
-    auto engine = Engine::create({.sampleRate = desc.sampleRate, .blockFrames = 512, .outputChannels = desc.outputChannels,
-                                  .voiceCapacity = 64, .streamCapacity = 2, .streamRingFrames = 8192,
-                                  .commandQueueCapacity = 1024, .eventQueueCapacity = 1024});
+    auto engine = Engine::create({.sampleRate = desc.sampleRate,
+                                  .blockFrames = 512,
+                                  .outputChannels = desc.outputChannels,
+                                  .voiceCapacity = 64,
+                                  .streamCapacity = 2,
+                                  .streamRingFrames = 8192,
+                                  .commandQueueCapacity = 1024,
+                                  .eventQueueCapacity = 1024});
     REQUIRE(engine.ok());
     auto instance = applyScene(**engine, desc);
     REQUIRE(instance.ok());
@@ -39,7 +46,8 @@ void cycle(const SceneDesc& desc) {
         (*engine)->render(block.data(), 512);
         (*engine)->update();
     }
-    for (const auto& [id, sound] : instance->sounds) (*engine)->unloadSound(sound);
+    for (const auto& [id, sound] : instance->sounds)
+        (*engine)->unloadSound(sound);
 }
 
 } // namespace
@@ -47,9 +55,11 @@ void cycle(const SceneDesc& desc) {
 TEST_CASE("Scene load and unload cycles do not grow the heap", "[stress][soak]") {
     auto desc = loadSceneFile(sourcePath("content/demo.json"));
     REQUIRE(desc.ok());
-    for (int i = 0; i < 5; ++i) cycle(*desc); // warm-up: first-use allocations (tables, stdio buffers)
+    for (int i = 0; i < 5; ++i)
+        cycle(*desc); // warm-up: first-use allocations (tables, stdio buffers)
     const size_t before = heapInUse();
-    for (int i = 0; i < kCycles; ++i) cycle(*desc);
+    for (int i = 0; i < kCycles; ++i)
+        cycle(*desc);
     const size_t after = heapInUse();
     INFO("heap in use " << before << " -> " << after << " bytes after " << kCycles << " cycles");
     // Run with glibc's tcache off (ctest sets GLIBC_TUNABLES): then the figure is exact and a clean cycle

@@ -18,7 +18,7 @@ namespace segue::detail {
 
 constexpr int kMaxInsertsPerBus = 16;     // Engine::setInserts refuses longer chains
 constexpr int kBlockEventCapacity = 4096; // bus and insert events one block holds
-constexpr int kMaxSendsPerBus = 16;      // Engine::setSend refuses more
+constexpr int kMaxSendsPerBus = 16;       // Engine::setSend refuses more
 
 // One send's level at run time (it survives plan swaps while the send exists).
 struct SendRuntime {

@@ -38,8 +38,8 @@ struct BusRecord {
     std::vector<Send> sends;
     std::vector<std::shared_ptr<Node>> inserts;
     std::vector<uint32_t> sidechains; // per insert: the BusHandle id of its sidechain source, 0 = none
-    bool live = false;       // false: a free slot
-    uint32_t generation = 0; // bumped when the slot is freed
+    bool live = false;                // false: a free slot
+    uint32_t generation = 0;          // bumped when the slot is freed
     uint32_t handleId(uint32_t slot) const noexcept { return busHandleId(slot, generation); }
 };
 

@@ -294,7 +294,8 @@ TEST_CASE("Snapshots and parameters drive a send's level per sample, frame-exact
     }
 }
 
-TEST_CASE("Engine::setSendGain ramps per sample from its frame, and setSend refuses a 17th send", "[engine]") {
+TEST_CASE("Engine::setSendGain ramps per sample from its frame, and setSend refuses a 17th send",
+          "[engine]") {
     auto engine = Engine::create(
         EngineConfig{.sampleRate = 48000, .blockFrames = 256, .renderMode = RenderMode::Offline});
     REQUIRE(engine.ok());

@@ -84,8 +84,9 @@ const char* kRpmScene = R"({"segue_scene": 1,
 
 } // namespace
 
-TEST_CASE("Voice parameters: each voice has its own value, and its gain follows the curve at every grid point",
-          "[scene][parameters][voice]") {
+TEST_CASE(
+    "Voice parameters: each voice has its own value, and its gain follows the curve at every grid point",
+    "[scene][parameters][voice]") {
     Fixture f;
     auto desc = f.load(kRpmScene);
     if (!desc.ok()) FAIL(desc.error().message);

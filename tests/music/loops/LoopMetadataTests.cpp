@@ -29,7 +29,8 @@ std::string writeFile(const std::string& dir, const std::string& name, const std
 TEST_CASE("acid chunk fields are read and the tempo is derived from beats and length", "[loops]") {
     const std::string dir = segue::test::makeTempDir("loops-acid");
     // 4 beats of 4/4 in 44100 frames at 22050 Hz = 120 bpm; the chunk claims 97 bpm.
-    const std::string path = writeFile(dir, "a.wav", wavBytes(22050, 44100, "acid", acidBody(0x02 | 0x04 | 0x08, 0x39, 4, 4, 4, 97.0f)));
+    const std::string path = writeFile(
+        dir, "a.wav", wavBytes(22050, 44100, "acid", acidBody(0x02 | 0x04 | 0x08, 0x39, 4, 4, 4, 97.0f)));
     auto m = readLoopMetadata(path);
     REQUIRE(m.ok());
     CHECK(m->chunk == LoopChunk::Acid);
@@ -50,14 +51,16 @@ TEST_CASE("acid chunk fields are read and the tempo is derived from beats and le
 TEST_CASE("acid high-octave flag, meter in eighths and one-shots", "[loops]") {
     const std::string dir = segue::test::makeTempDir("loops-acid2");
     // 7/8, 7 eighth-note beats in 22050 frames at 22050 Hz: 3.5 quarter notes per second = 210 bpm.
-    auto m = readLoopMetadata(writeFile(dir, "b.wav", wavBytes(22050, 22050, "acid", acidBody(0x02 | 0x10, 0x32, 7, 8, 7, 210.0f))));
+    auto m = readLoopMetadata(writeFile(
+        dir, "b.wav", wavBytes(22050, 22050, "acid", acidBody(0x02 | 0x10, 0x32, 7, 8, 7, 210.0f))));
     REQUIRE(m.ok());
     CHECK(m->bpm == Approx(210.0).epsilon(1e-12));
     REQUIRE(m->rootNote);
     CHECK(*m->rootNote == 62); // D4: 0x32 + 12
     CHECK(m->flags.highOctave);
 
-    auto shot = readLoopMetadata(writeFile(dir, "c.wav", wavBytes(22050, 22050, "acid", acidBody(0x01, 0x3C, 0, 4, 4, 120.0f))));
+    auto shot = readLoopMetadata(
+        writeFile(dir, "c.wav", wavBytes(22050, 22050, "acid", acidBody(0x01, 0x3C, 0, 4, 4, 120.0f))));
     REQUIRE(shot.ok());
     CHECK(shot->kind == LoopKind::OneShot); // zero beats are fine for a one-shot
     CHECK_FALSE(shot->rootNote);
@@ -72,10 +75,15 @@ TEST_CASE("malformed acid chunks are rejected with the file and the field", "[lo
     };
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const Case cases[] = {
-        {"zero-beats.wav", acidBody(0x00, 0x3C, 0, 4, 4, 120.0f), "acid chunk: beats: expected 1..65535 beats for a loop, found 0"},
-        {"nan-tempo.wav", acidBody(0x00, 0x3C, 4, 4, 4, nan), "acid chunk: tempo: expected a tempo in (0, 1000] bpm, found nan"},
-        {"absurd-tempo.wav", acidBody(0x00, 0x3C, 4, 4, 4, 5000.0f), "acid chunk: tempo: expected a tempo in (0, 1000] bpm, found 5000"},
-        {"too-many-beats.wav", acidBody(0x00, 0x3C, 64, 4, 4, 120.0f), "acid chunk: beats: expected beats that fit the length (20..400 bpm), found 64 beats in 44100 frames at 22050 Hz = 1920 bpm"},
+        {"zero-beats.wav", acidBody(0x00, 0x3C, 0, 4, 4, 120.0f),
+         "acid chunk: beats: expected 1..65535 beats for a loop, found 0"},
+        {"nan-tempo.wav", acidBody(0x00, 0x3C, 4, 4, 4, nan),
+         "acid chunk: tempo: expected a tempo in (0, 1000] bpm, found nan"},
+        {"absurd-tempo.wav", acidBody(0x00, 0x3C, 4, 4, 4, 5000.0f),
+         "acid chunk: tempo: expected a tempo in (0, 1000] bpm, found 5000"},
+        {"too-many-beats.wav", acidBody(0x00, 0x3C, 64, 4, 4, 120.0f),
+         "acid chunk: beats: expected beats that fit the length (20..400 bpm), found 64 beats in 44100 "
+         "frames at 22050 Hz = 1920 bpm"},
         {"bad-meter.wav", acidBody(0x00, 0x3C, 4, 3, 4, 120.0f), "acid chunk: meter"},
         {"short.wav", std::string(10, '\0'), "acid chunk: expected 24 bytes, found 10 bytes"},
     };
@@ -91,7 +99,8 @@ TEST_CASE("malformed acid chunks are rejected with the file and the field", "[lo
 
 TEST_CASE("overrides win over the chunk and are named in messages", "[loops]") {
     const std::string dir = segue::test::makeTempDir("loops-over");
-    const std::string path = writeFile(dir, "a.wav", wavBytes(22050, 44100, "acid", acidBody(0x02, 0x3C, 4, 4, 4, 120.0f)));
+    const std::string path =
+        writeFile(dir, "a.wav", wavBytes(22050, 44100, "acid", acidBody(0x02, 0x3C, 4, 4, 4, 120.0f)));
     auto m = readLoopMetadata(path, LoopOverrides{.beats = 8, .clearRootNote = true});
     REQUIRE(m.ok());
     CHECK(m->bpm == 240.0);

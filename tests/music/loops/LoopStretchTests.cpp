@@ -3,8 +3,8 @@
 #include "LoopTestUtil.h"
 #include "TestSupport.h"
 
-#include "loops/RubberBandOffline.h" // music/src (private)
 #include "dsp/SignalAnalysis.h"
+#include "loops/RubberBandOffline.h" // music/src (private)
 
 #include "segue/core/Engine.h"
 #include "segue/music/loops/LoopStretch.h"
@@ -36,7 +36,8 @@ TEST_CASE("repetition lengths never drift: their sum is round(N x L)", "[loops]"
     }
 }
 
-TEST_CASE("Rubber Band output length is round(frames x ratio) for 1000 random (beats, tempo) pairs", "[loops]") {
+TEST_CASE("Rubber Band output length is round(frames x ratio) for 1000 random (beats, tempo) pairs",
+          "[loops]") {
     // Short inputs at 8 kHz: a loop of 1..4 beats at a random source tempo, stretched to a random target
     // tempo. The seamless render cuts at exactly these lengths, so every frame must be produced.
     std::mt19937_64 rng(1000);
@@ -47,7 +48,7 @@ TEST_CASE("Rubber Band output length is round(frames x ratio) for 1000 random (b
     for (int i = 0; i < 1000; ++i) {
         const int b = beats(rng);
         const double sourceBpm = bpm(rng), targetBpm = bpm(rng);
-        const int64_t inputFrames = std::llround(exactLoopFrames(b, sourceBpm, rate) ); // 1..4 beats
+        const int64_t inputFrames = std::llround(exactLoopFrames(b, sourceBpm, rate)); // 1..4 beats
         const int64_t outputFrames = std::llround(exactLoopFrames(b, targetBpm, rate));
         std::vector<float> x(static_cast<size_t>(inputFrames));
         for (int64_t n = 0; n < inputFrames; ++n)
@@ -132,7 +133,8 @@ TEST_CASE("a loop at its native tempo and key passes through bit-exact, unproces
         REQUIRE(loop.ok());
         CHECK((*loop)->passthrough);
         REQUIRE((*loop)->audio->size() == source.audio->size());
-        CHECK(std::memcmp((*loop)->audio->data(), source.audio->data(), source.audio->size() * sizeof(float)) == 0);
+        CHECK(std::memcmp((*loop)->audio->data(), source.audio->data(),
+                          source.audio->size() * sizeof(float)) == 0);
     }
     CHECK(loopStretchCount() == before);
     CHECK(cache.stats().misses == 0);
@@ -211,8 +213,9 @@ TEST_CASE("the seam of a stretched tonal loop clicks no more than the original's
             REQUIRE(loop.ok());
             const double score = seamClickScore(*(*loop)->audio);
             // The naive render (one pass over the loop alone) for comparison: the test can fail.
-            const auto naive = detail::renderSeamlessLoop(source.audio->data(), frames, 1, rate, (*loop)->frames,
-                                                          std::exp2(2.0 / 12.0), quality, detail::SeamMode::Naive);
+            const auto naive =
+                detail::renderSeamlessLoop(source.audio->data(), frames, 1, rate, (*loop)->frames,
+                                           std::exp2(2.0 / 12.0), quality, detail::SeamMode::Naive);
             const double naiveScore = seamClickScore(naive);
             WARN(toString(quality) << " @" << target << ": seam " << score << " original " << originalScore
                                    << " naive " << naiveScore);
@@ -237,7 +240,9 @@ TEST_CASE("Rubber Band 3.1.2 bugs are pinned: R3 empty final call, oversize bloc
         CHECK(lost.size() < 35280 - 500); // R3 drops its tail when the final call carries no audio
     }
     // R2 is independent of the block size within setMaxProcessSize, and corrupted beyond it.
-    detail::OfflineStretchSettings s{.timeRatio = 1.0 / 0.9, .quality = StretchQuality::Fast, .blockFrames = 512,
+    detail::OfflineStretchSettings s{.timeRatio = 1.0 / 0.9,
+                                     .quality = StretchQuality::Fast,
+                                     .blockFrames = 512,
                                      .maxProcessFrames = 1024};
     const auto small = detail::stretchOffline(x.data(), 44100, 1, rate, s);
     s.blockFrames = 16384; // clamped to 1024
