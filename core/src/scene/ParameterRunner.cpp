@@ -157,14 +157,7 @@ Result<int> ParameterRunner::findSnapshot(const std::string& id) const {
 }
 
 double ParameterRunner::valueAt(const Track& track, int64_t frame, bool before) const noexcept {
-    const Motion* m = nullptr;
-    for (const Motion& motion : track.motions) {
-        if (motion.start > frame || (before && motion.start == frame)) break;
-        m = &motion;
-    }
-    if (!m) return track.initial;
-    if (frame >= m->end) return m->to;
-    return m->from + (m->to - m->from) * double(frame - m->start) / double(m->end - m->start);
+    return motion::valueAt(track.motions, track.initial, frame, before);
 }
 
 double ParameterRunner::weightAt(const Snapshot& snapshot, int64_t frame, bool before) const noexcept {
@@ -203,16 +196,9 @@ void ParameterRunner::move(int index, double value, double perSecond, int64_t at
     Track& track = m_tracks[size_t(index)];
     // On the grid: a set never falls inside a segment already sent, so what is sent does not depend on
     // how the frames were split into blocks.
-    const int64_t earliest = std::max(atFrame, m_dispatched);
-    const int64_t frame = (earliest + kParameterGridFrames - 1) / kParameterGridFrames * kParameterGridFrames;
-    const double from = valueAt(track, frame);
-    std::erase_if(track.motions, [&](const Motion& m) { return m.start >= frame; });
-    int64_t frames = 0;
-    // The motion's length in whole frames, rounded up (a length within 1e-7 frames of a whole number is
-    // that number: 0.63466... / 4 per second at 48 kHz is 7,616 frames, not 7,617).
-    if (perSecond > 0.0)
-        frames = int64_t(std::ceil(std::fabs(value - from) / perSecond * double(m_sampleRate) - 1e-7));
-    track.motions.push_back(Motion{frame, frame + frames, from, value});
+    const int64_t frame = motion::startFrame(atFrame, m_dispatched);
+    const int64_t frames =
+        motion::retarget(track.motions, track.initial, frame, value, perSecond, m_sampleRate);
     track.target = value;
     for (const int k : m_propertiesOf[size_t(index)]) {
         Property& p = m_properties[size_t(k)];
@@ -356,8 +342,7 @@ void ParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
     m_dispatched = std::max(m_dispatched, untilFrame);
     // Motions wholly in the past are no longer needed, except the last of each parameter.
     for (Track& track : m_tracks)
-        while (track.motions.size() > 1 && track.motions[1].start <= m_dispatched)
-            track.motions.erase(track.motions.begin());
+        motion::forget(track.motions, m_dispatched);
 }
 
 } // namespace segue

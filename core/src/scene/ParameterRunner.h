@@ -11,6 +11,7 @@
 // while one of them moves: a bus gain as per-sample ramps from one grid point's value to the next, an
 // insert parameter as its value at each grid point, a mute when it changes. Every command carries an
 // explicit frame, so a script of sets renders bit-identically at any block size.
+#include "scene/ParameterMotion.h"
 #include "segue/core/Scene.h"
 
 #include <string>
@@ -39,10 +40,7 @@ public:
     bool idle() const noexcept;
 
 private:
-    struct Motion {
-        int64_t start = 0, end = 0;
-        double from = 0.0, to = 0.0;
-    };
+    using Motion = motion::Motion;
     // A parameter's value or a snapshot's envelope over scene frames.
     struct Track {
         std::vector<Motion> motions; // by start

@@ -97,23 +97,18 @@ void VoiceParameterRunner::track(VoiceHandle voice, const std::string& sound, co
     m_voices[voice.id] = std::move(v);
 }
 
-double VoiceParameterRunner::valueAt(const SceneParameter& desc, const ParamState& param,
-                                     int64_t frame) const noexcept {
-    const Motion* m = nullptr;
-    for (const Motion& motion : param.motions) {
-        if (motion.start > frame) break;
-        m = &motion;
-    }
-    if (!m) return desc.defaultValue;
-    if (frame >= m->end) return m->to;
-    return m->from + (m->to - m->from) * double(frame - m->start) / double(m->end - m->start);
+double VoiceParameterRunner::valueAt(const SceneParameter& desc, const ParamState& param, int64_t frame,
+                                     bool before) const noexcept {
+    return motion::valueAt(param.motions, desc.defaultValue, frame, before);
 }
 
-double VoiceParameterRunner::propertyAt(const Voice& voice, int property, int64_t frame) const noexcept {
+double VoiceParameterRunner::propertyAt(const Voice& voice, int property, int64_t frame,
+                                        bool before) const noexcept {
     const SoundParameters& s = m_sounds[size_t(voice.sound)];
     double sum = voice.base[size_t(property)];
     for (const Driver& d : s.drivers[size_t(property)])
-        sum += d.curve->evaluate(valueAt(*s.params[size_t(d.param)], voice.params[size_t(d.param)], frame));
+        sum += d.curve->evaluate(
+            valueAt(*s.params[size_t(d.param)], voice.params[size_t(d.param)], frame, before));
     return std::clamp(sum, kLow[property], kHigh[property]);
 }
 
@@ -151,15 +146,10 @@ Result<void> VoiceParameterRunner::set(VoiceHandle voice, const std::string& id,
                                                          nodes::formatNumber(desc.maxValue) + ", found " +
                                                          nodes::formatNumber(value));
     // On the grid, never inside a segment already sent and never before the voice starts.
-    const int64_t earliest = std::max({atFrame, m_dispatched, v.startFrame});
-    const int64_t frame = (earliest + kParameterGridFrames - 1) / kParameterGridFrames * kParameterGridFrames;
+    const int64_t frame = motion::startFrame(atFrame, std::max(m_dispatched, v.startFrame));
     ParamState& param = v.params[size_t(index)];
-    const double from = valueAt(desc, param, frame);
-    std::erase_if(param.motions, [&](const Motion& m) { return m.start >= frame; });
-    int64_t frames = 0;
-    if (desc.seekPerSecond > 0.0)
-        frames = int64_t(std::ceil(std::fabs(value - from) / desc.seekPerSecond * double(m_sampleRate)));
-    param.motions.push_back(Motion{frame, frame + frames, from, value});
+    const int64_t frames =
+        motion::retarget(param.motions, desc.defaultValue, frame, value, desc.seekPerSecond, m_sampleRate);
     param.target = value;
     for (int k = 0; k < kProperties; ++k) {
         const auto& drivers = s.drivers[size_t(k)];
@@ -228,7 +218,9 @@ void VoiceParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
                 if (g0 == p.until) {
                     if (p.fresh) send(engine, v.handle, k, propertyAt(v, k, g0), g0, -1); // a step, smoothed
                 } else {
-                    send(engine, v.handle, k, propertyAt(v, k, g1), g0, g1 - g0); // per-sample ramp
+                    // A per-sample ramp to the value just before the next point (a jump set there starts
+                    // there, whichever block the set came in).
+                    send(engine, v.handle, k, propertyAt(v, k, g1, true), g0, g1 - g0);
                 }
                 p.fresh = false;
                 p.next = g1;
@@ -236,8 +228,7 @@ void VoiceParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
         }
         // Motions wholly in the past are no longer needed, except the last of each parameter.
         for (ParamState& param : v.params)
-            while (param.motions.size() > 1 && param.motions[1].start <= untilFrame)
-                param.motions.erase(param.motions.begin());
+            motion::forget(param.motions, untilFrame);
     }
     m_dispatched = std::max(m_dispatched, untilFrame);
 }

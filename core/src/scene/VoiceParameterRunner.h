@@ -9,6 +9,7 @@
 // set (and after the voice's start), each driven property is sent as per-sample ramps from one grid
 // point's value to the next, every command at an explicit frame, so the same sets render bit-identically
 // at any block size. A voice's bookkeeping is freed at the first dispatch after the engine says it ended.
+#include "scene/ParameterMotion.h"
 #include "segue/core/Scene.h"
 
 #include <array>
@@ -36,10 +37,7 @@ public:
 
 private:
     static constexpr int kProperties = 3; // gain (dB), pitch (semitones), pan
-    struct Motion {
-        int64_t start = 0, end = 0;
-        double from = 0.0, to = 0.0;
-    };
+    using Motion = motion::Motion;
     struct Driver {
         int param = 0; // index into SoundParameters::params
         const mix::Curve* curve = nullptr;
@@ -68,8 +66,10 @@ private:
     };
 
     const SoundParameters* findSound(const std::string& sound) const;
-    double valueAt(const SceneParameter& desc, const ParamState& param, int64_t frame) const noexcept;
-    double propertyAt(const Voice& voice, int property, int64_t frame) const noexcept;
+    // At `frame`, or just `before` it (motion::valueAt).
+    double valueAt(const SceneParameter& desc, const ParamState& param, int64_t frame,
+                   bool before = false) const noexcept;
+    double propertyAt(const Voice& voice, int property, int64_t frame, bool before = false) const noexcept;
     static void send(Engine& engine, VoiceHandle voice, int property, double value, int64_t frame,
                      int64_t rampFrames);
 
