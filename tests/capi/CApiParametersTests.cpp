@@ -14,6 +14,22 @@ using segue::test::makeTempDir;
 using segue::test::writeBytes;
 using segue::test::writeWav;
 
+namespace {
+
+// An offline engine (48 kHz, 512-frame blocks) with the scene at `path` loaded into `scene`.
+segue_engine* offlineEngineWith(const std::string& path, segue_scene& scene) {
+    segue_engine_config config = segue_engine_config_default();
+    config.output = SEGUE_OUTPUT_OFFLINE;
+    config.sample_rate = 48000;
+    config.block_frames = 512;
+    segue_engine* engine = nullptr;
+    REQUIRE(segue_engine_create(&config, &engine) == SEGUE_OK);
+    REQUIRE(segue_scene_load(engine, path.c_str(), &scene) == SEGUE_OK);
+    return engine;
+}
+
+} // namespace
+
 TEST_CASE("C API game parameters: a set moves a bus gain along its curve", "[capi]") {
     const std::string dir = makeTempDir("capi-parameters");
     writeWav(dir + "/dc.wav", std::vector<float>(4800, 0.25f), 1, 48000);
@@ -22,14 +38,8 @@ TEST_CASE("C API game parameters: a set moves a bus gain along its curve", "[cap
   "parameters": [{"id": "danger", "min": 0, "max": 1, "seek_per_s": 2,
                   "targets": [{"bus": "music", "property": "gain_db", "curve": [[0, -20], [1, 0]]}]}],
   "events": [{"frame": 0, "play": "dc", "bus": "music", "loop": true}]})");
-    segue_engine_config config = segue_engine_config_default();
-    config.output = SEGUE_OUTPUT_OFFLINE;
-    config.sample_rate = 48000;
-    config.block_frames = 512;
-    segue_engine* engine = nullptr;
-    REQUIRE(segue_engine_create(&config, &engine) == SEGUE_OK);
     segue_scene scene{};
-    REQUIRE(segue_scene_load(engine, (dir + "/level.json").c_str(), &scene) == SEGUE_OK);
+    segue_engine* engine = offlineEngineWith(dir + "/level.json", scene);
     std::vector<float> out(size_t(48000) * 2);
     REQUIRE(segue_engine_render(engine, out.data(), 4800) == SEGUE_OK);
     const float quiet = out[4799 * 2]; // the default 0: -20 dB
@@ -72,14 +82,8 @@ TEST_CASE("C API snapshots: start and stop at engine frames, the state kept, and
   "snapshots": [{"id": "pause", "fade_in_s": 0.5, "fade_out_s": 0.25,
                  "targets": [{"bus": "music", "property": "gain_db", "value": -20}]}],
   "events": [{"frame": 0, "play": "dc", "bus": "music", "loop": true}]})");
-    segue_engine_config config = segue_engine_config_default();
-    config.output = SEGUE_OUTPUT_OFFLINE;
-    config.sample_rate = 48000;
-    config.block_frames = 512;
-    segue_engine* engine = nullptr;
-    REQUIRE(segue_engine_create(&config, &engine) == SEGUE_OK);
     segue_scene scene{};
-    REQUIRE(segue_scene_load(engine, (dir + "/level.json").c_str(), &scene) == SEGUE_OK);
+    segue_engine* engine = offlineEngineWith(dir + "/level.json", scene);
     std::vector<float> out(size_t(48000) * 2);
     REQUIRE(segue_engine_render(engine, out.data(), 4800) == SEGUE_OK);
     const float full = out[4799 * 2]; // no snapshot: 0 dB

@@ -1,5 +1,6 @@
 // Game parameters (docs/parameters.md): the scene section's checks, the targets' values at the grid
 // points against the curve and the seek motion, and bit-identical renders at any block size.
+#include "DcSceneFixture.h"
 #include "TestSupport.h"
 #include "segue/core/Scene.h"
 
@@ -14,14 +15,8 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-struct Fixture {
-    std::string dir = test::makeTempDir("scene-parameters");
-    std::string scenePath = dir + "/scene.json";
-    Fixture() { test::writeWav(dir + "/dc.wav", std::vector<float>(4800, 0.25f), 1, 48000); }
-    Result<SceneDesc> load(const std::string& text) {
-        std::ofstream(scenePath) << text;
-        return loadSceneFile(scenePath);
-    }
+struct Fixture : test::DcSceneFixture {
+    Fixture() : DcSceneFixture("scene-parameters") {}
 };
 
 // The left channel of `frames` frames of `desc`, rendered in blocks of `block` frames (the engine's own

@@ -1,6 +1,7 @@
 // Snapshots (docs/parameters.md#snapshots): fade envelopes, the blending rule of overlapping snapshots
 // against an independent computation, an intensity driven by a parameter, bit-identical renders at any
 // block size, and the section's checks.
+#include "DcSceneFixture.h"
 #include "TestSupport.h"
 #include "segue/core/Scene.h"
 
@@ -15,14 +16,8 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-struct Fixture {
-    std::string dir = test::makeTempDir("scene-snapshots");
-    std::string scenePath = dir + "/scene.json";
-    Fixture() { test::writeWav(dir + "/dc.wav", std::vector<float>(4800, 0.25f), 1, 48000); }
-    Result<SceneDesc> load(const std::string& text) {
-        std::ofstream(scenePath) << text;
-        return loadSceneFile(scenePath);
-    }
+struct Fixture : test::DcSceneFixture {
+    Fixture() : DcSceneFixture("scene-snapshots") {}
 };
 
 struct Rendered {
