@@ -47,6 +47,11 @@ const char* toString(VoiceEndReason reason) noexcept {
     return "?";
 }
 
+spatial::Layout outputLayoutOf(const EngineConfig& config) noexcept {
+    if (config.outputLayout) return *config.outputLayout;
+    return config.outputChannels == 1 ? spatial::Layout::Mono : spatial::Layout::Stereo;
+}
+
 Result<void> validate(const EngineConfig& c) {
     auto bad = [](const std::string& field, const std::string& expected, double found) {
         return makeError(ErrorCode::InvalidArgument, "EngineConfig." + field + ": expected " + expected +
@@ -56,6 +61,11 @@ Result<void> validate(const EngineConfig& c) {
     if (c.blockFrames < 1 || c.blockFrames > 8192) return bad("blockFrames", "1..8192", c.blockFrames);
     if (c.outputChannels < 1 || c.outputChannels > 2)
         return bad("outputChannels", "1 or 2", c.outputChannels);
+    if (c.outputLayout && spatial::speakerLayout(*c.outputLayout).channels != c.outputChannels)
+        return bad("outputChannels",
+                   std::to_string(spatial::speakerLayout(*c.outputLayout).channels) + " (the channels of " +
+                       "outputLayout " + spatial::toString(*c.outputLayout) + ")",
+                   c.outputChannels);
     if (c.voiceCapacity < 1 || c.voiceCapacity > 65536)
         return bad("voiceCapacity", "1..65536", c.voiceCapacity);
     if (c.busCapacity < 1 || c.busCapacity > 4096) return bad("busCapacity", "1..4096", c.busCapacity);

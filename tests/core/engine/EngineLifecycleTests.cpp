@@ -219,3 +219,21 @@ TEST_CASE("An insert reporting more latency than the engine allows is refused, a
     REQUIRE(engine->setInserts(engine->masterBus(), {fine}).ok());
     CHECK(engine->outputLatencyFrames() == 480);
 }
+
+TEST_CASE("The output layout follows the channel count unless it is set, and must agree with it",
+          "[engine][config]") {
+    EngineConfig config;
+    config.outputChannels = 1;
+    CHECK(outputLayoutOf(config) == spatial::Layout::Mono);
+    config.outputChannels = 2;
+    CHECK(outputLayoutOf(config) == spatial::Layout::Stereo);
+    CHECK(validate(config));
+    config.outputLayout = spatial::Layout::Mono;
+    const Result<void> mismatch = validate(config);
+    REQUIRE_FALSE(mismatch);
+    CHECK(mismatch.error().message ==
+          "EngineConfig.outputChannels: expected 1 (the channels of outputLayout mono), found 2.000000");
+    config.outputChannels = 1;
+    CHECK(validate(config));
+    CHECK(outputLayoutOf(config) == spatial::Layout::Mono);
+}

@@ -3,8 +3,10 @@
 #include "segue/core/AudioFile.h"
 #include "segue/core/Interpolation.h"
 #include "segue/core/Types.h"
+#include "segue/core/spatial/SpeakerLayout.h"
 
 #include <cstdint>
+#include <optional>
 
 namespace segue {
 
@@ -12,6 +14,9 @@ struct EngineConfig {
     int sampleRate = 48000;       // 8000 .. 192000
     int blockFrames = 512;        // largest block render() processes at once: 1 .. 8192, any value
     int outputChannels = 2;       // 1 or 2 (buses carry N channels; more is a matter of panners)
+    // The speaker layout of the output and of every bus (docs/spatial.md). Empty: mono for 1 output
+    // channel, stereo for 2. When set, outputChannels must be its channel count.
+    std::optional<spatial::Layout> outputLayout;
     int voiceCapacity = 256;      // voice slots, preallocated
     int busCapacity = 64;         // including master
     int streamCapacity = 16;      // concurrent disk streams, each with its own ring buffer
@@ -38,5 +43,8 @@ struct EngineConfig {
 
 // [any] Checks ranges; the message names the field.
 Result<void> validate(const EngineConfig& config);
+
+// [any] The layout in effect: outputLayout, or mono / stereo by outputChannels.
+spatial::Layout outputLayoutOf(const EngineConfig& config) noexcept;
 
 } // namespace segue
