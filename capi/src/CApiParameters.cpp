@@ -58,6 +58,42 @@ segue_result segue_parameter_set(segue_engine* engine, segue_scene scene, const 
     });
 }
 
+segue_result segue_parameter_find(segue_engine* engine, segue_scene scene, const char* parameter,
+                                  segue_parameter_id* out_id) {
+    static const char* const kFunction = "segue_parameter_find";
+    return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
+        if (parameter == nullptr || out_id == nullptr)
+            return fail(SEGUE_ERROR_NULL_POINTER,
+                        std::string(kFunction) + ": parameter and out_id must not be NULL");
+        LoadedScene* loaded = nullptr;
+        if (const segue_result found = findScene(e, scene, kFunction, loaded); found != SEGUE_OK)
+            return found;
+        Result<GameParameterHandle> handle = loaded->timeline->findParameter(parameter);
+        if (!handle)
+            return fail(toResult(handle.error().code),
+                        std::string(kFunction) + ": " + loaded->desc.path + ": " + handle.error().message);
+        out_id->index = handle->index;
+        return succeed();
+    });
+}
+
+segue_result segue_parameter_set_by_id(segue_engine* engine, segue_scene scene, segue_parameter_id id,
+                                       double value, int64_t at_frame) {
+    static const char* const kFunction = "segue_parameter_set_by_id";
+    return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
+        if (const segue_result r = checkFrame(kFunction, "at_frame", at_frame, -1); r != SEGUE_OK) return r;
+        LoadedScene* loaded = nullptr;
+        if (const segue_result found = findScene(e, scene, kFunction, loaded); found != SEGUE_OK)
+            return found;
+        if (Result<void> done = loaded->timeline->setParameter(GameParameterHandle{id.index}, value,
+                                                               sceneFrame(*loaded, at_frame));
+            !done)
+            return fail(toResult(done.error().code),
+                        std::string(kFunction) + ": " + loaded->desc.path + ": " + done.error().message);
+        return succeed();
+    });
+}
+
 segue_result segue_parameter_get(segue_engine* engine, segue_scene scene, const char* parameter,
                                  double* out_value) {
     static const char* const kFunction = "segue_parameter_get";

@@ -511,6 +511,18 @@ SEGUE_API segue_result segue_duck_rule_remove(segue_engine* engine, segue_duck_r
  * them), SEGUE_ERROR_INVALID_ARGUMENT for a value out of range. */
 SEGUE_API segue_result segue_parameter_set(segue_engine* engine, segue_scene scene, const char* parameter,
                                            double value, int64_t at_frame);
+/* A global game parameter of one scene, found once by name: a game that sets many parameters every frame
+ * sets them by id and skips the lookup by name. Valid while the scene is loaded. */
+typedef struct segue_parameter_id {
+    int32_t index;
+} segue_parameter_id;
+/* [control] The id of global game parameter `parameter` of `scene`: SEGUE_ERROR_NOT_FOUND for a parameter
+ * the scene does not have, SEGUE_ERROR_INVALID_ARGUMENT for a voice parameter (set those on a voice). */
+SEGUE_API segue_result segue_parameter_find(segue_engine* engine, segue_scene scene, const char* parameter,
+                                            segue_parameter_id* out_id);
+/* [control] segue_parameter_set by id; SEGUE_ERROR_NOT_FOUND for an id `scene` did not give. */
+SEGUE_API segue_result segue_parameter_set_by_id(segue_engine* engine, segue_scene scene, segue_parameter_id id,
+                                                 double value, int64_t at_frame);
 /* [control] The value a game parameter was last set to (its default before any set). */
 SEGUE_API segue_result segue_parameter_get(segue_engine* engine, segue_scene scene, const char* parameter,
                                            double* out_value);

@@ -51,6 +51,13 @@ inline int64_t retarget(std::vector<Motion>& motions, double initial, int64_t fr
     return frames;
 }
 
+// Whether a track rests at `value` from `frame` on: no motion in progress or to come, and there already.
+inline bool restsAt(const std::vector<Motion>& motions, double initial, int64_t frame, double value) noexcept {
+    if (motions.empty()) return initial == value;
+    const Motion& last = motions.back();
+    return last.start <= frame && last.end <= frame && last.to == value;
+}
+
 // Forgets the motions wholly before `dispatched`, except the last one that started.
 inline void forget(std::vector<Motion>& motions, int64_t dispatched) {
     size_t drop = 0;

@@ -94,6 +94,31 @@ ParameterRunner::ParameterRunner(const SceneDesc& scene, const SceneInstance& in
     for (size_t i = 0; i < m_params.size(); ++i)
         m_paramIndex.emplace(m_params[i]->id, int(i));
     m_propertiesOf.resize(m_tracks.size());
+    // Drivers of one track through equal curves share one evaluation per grid point.
+    m_drivenOf.assign(m_tracks.size(), {});
+    const auto sameCurve = [](const mix::Curve& a, const mix::Curve& b) {
+        return std::equal(a.points().begin(), a.points().end(), b.points().begin(), b.points().end(),
+                          [](const mix::CurvePoint& x, const mix::CurvePoint& y) {
+                              return x.x == y.x && x.y == y.y && x.shape == y.shape && x.base == y.base;
+                          });
+    };
+    for (Property& p : m_properties)
+        for (Driver& d : p.drivers) {
+            std::vector<int>& shared = m_drivenOf[size_t(d.param)];
+            const auto it = std::find_if(shared.begin(), shared.end(),
+                                         [&](int k) { return sameCurve(*m_driven[size_t(k)].curve, *d.curve); });
+            if (it != shared.end()) {
+                d.driven = *it;
+            } else {
+                d.driven = int(m_driven.size());
+                shared.push_back(d.driven);
+                m_driven.push_back(Driven{d.param, d.curve});
+            }
+        }
+    m_cacheKey.assign(m_driven.size(), INT64_MIN);
+    m_cacheValidFrom.assign(m_driven.size(), INT64_MAX);
+    m_cacheValue.assign(m_driven.size(), 0.0);
+    m_listed.assign(m_properties.size(), 0);
     for (size_t k = 0; k < m_properties.size(); ++k) {
         Property& p = m_properties[k];
         std::sort(p.tracks.begin(), p.tracks.end());
@@ -168,10 +193,25 @@ double ParameterRunner::weightAt(const Snapshot& snapshot, int64_t frame, bool b
     return envelope * std::clamp(intensity, 0.0, 1.0);
 }
 
+inline double ParameterRunner::drivenAt(const Driver& d, int64_t frame, bool before) const noexcept {
+    if (d.driven < 0) return d.curve->evaluate(valueAt(m_tracks[size_t(d.param)], frame, before));
+    const size_t k = size_t(d.driven);
+    const int64_t key = 2 * frame + (before ? 1 : 0);
+    if (key == m_cacheKey[k] || key >= m_cacheValidFrom[k]) [[likely]]
+        return m_cacheValue[k];
+    const Track& track = m_tracks[size_t(d.param)];
+    const double value = d.curve->evaluate(valueAt(track, frame, before));
+    m_cacheKey[k] = key;
+    m_cacheValue[k] = value;
+    // Past the last motion's end (strictly: a jump at the end has another value just before it) the
+    // track, and so this value, holds until the next move.
+    const int64_t end = track.motions.empty() ? INT64_MIN / 4 : track.motions.back().end;
+    m_cacheValidFrom[k] = frame > end ? 2 * end + 2 : INT64_MAX;
+    return value;
+}
+
 double ParameterRunner::propertyAt(const Property& property, int64_t frame, bool before) const noexcept {
-    const auto driven = [&](const Driver& d) {
-        return d.curve->evaluate(valueAt(m_tracks[size_t(d.param)], frame, before));
-    };
+    const auto driven = [&](const Driver& d) { return drivenAt(d, frame, before); };
     if (property.kind == ParameterTargetKind::BusMute) return driven(property.drivers.front());
     double v = property.baseValue;
     if (property.kind == ParameterTargetKind::BusGain || property.kind == ParameterTargetKind::SendGain) {
@@ -197,11 +237,25 @@ void ParameterRunner::move(int index, double value, double perSecond, int64_t at
     // On the grid: a set never falls inside a segment already sent, so what is sent does not depend on
     // how the frames were split into blocks.
     const int64_t frame = motion::startFrame(atFrame, m_dispatched);
+    // A set to the value the track already rests at (a game that sets every parameter every frame) moves
+    // nothing and schedules nothing.
+    if (motion::restsAt(track.motions, track.initial, frame, value)) {
+        track.target = value;
+        return;
+    }
     const int64_t frames =
         motion::retarget(track.motions, track.initial, frame, value, perSecond, m_sampleRate);
     track.target = value;
+    for (const int k : m_drivenOf[size_t(index)]) { // its cached values no longer hold
+        m_cacheKey[size_t(k)] = INT64_MIN;
+        m_cacheValidFrom[size_t(k)] = INT64_MAX;
+    }
     for (const int k : m_propertiesOf[size_t(index)]) {
         Property& p = m_properties[size_t(k)];
+        if (!m_listed[size_t(k)]) {
+            m_listed[size_t(k)] = 1;
+            m_active.push_back(k);
+        }
         if (p.next > p.until) { // idle: start at the set's frame
             p.next = frame;
             p.until = frame + frames;
@@ -216,13 +270,20 @@ void ParameterRunner::move(int index, double value, double perSecond, int64_t at
 Result<void> ParameterRunner::set(const std::string& id, double value, int64_t atFrame) {
     Result<int> index = find(id);
     if (!index) return std::move(index).error();
-    const SceneParameter& desc = *m_params[size_t(*index)];
+    return set(*index, value, atFrame);
+}
+
+Result<void> ParameterRunner::set(int index, double value, int64_t atFrame) {
+    if (index < 0 || size_t(index) >= m_params.size())
+        return makeError(ErrorCode::NotFound, "no game parameter with index " + std::to_string(index) +
+                                                  " (the scene has " + std::to_string(m_params.size()) + ")");
+    const SceneParameter& desc = *m_params[size_t(index)];
     if (!(value >= desc.minValue && value <= desc.maxValue))
-        return makeError(ErrorCode::InvalidArgument, "game parameter '" + id + "': expected " +
+        return makeError(ErrorCode::InvalidArgument, "game parameter '" + desc.id + "': expected " +
                                                          nodes::formatNumber(desc.minValue) + " to " +
                                                          nodes::formatNumber(desc.maxValue) + ", found " +
                                                          nodes::formatNumber(value));
-    move(*index, value, desc.seekPerSecond, atFrame);
+    move(index, value, desc.seekPerSecond, atFrame);
     return {};
 }
 
@@ -295,54 +356,74 @@ void ParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
             }
         }
     }
-    for (Property& p : m_properties) {
-        while (p.next <= p.until && p.next < untilFrame) {
-            const int64_t g0 = p.next;
-            const int64_t g1 = g0 == p.until ? p.until + 1 : std::min(nextGridPoint(g0), p.until);
-            switch (p.kind) {
-            case ParameterTargetKind::BusGain:
-                if (g0 == p.until) {
-                    if (p.fresh) engine.setBusGain(p.bus, propertyAt(p, g0), g0, -1); // a step, smoothed
-                } else {
-                    // A per-sample ramp to the value just before the next point: a jump set at that
-                    // point (which may come after this segment was sent) starts there.
-                    engine.setBusGain(p.bus, propertyAt(p, g1, true), g0, g1 - g0);
-                }
-                break;
-            case ParameterTargetKind::SendGain: // as a bus gain
-                if (g0 == p.until) {
-                    if (p.fresh) engine.setSendGain(p.bus, p.sendTarget, propertyAt(p, g0), g0, -1);
-                } else {
-                    engine.setSendGain(p.bus, p.sendTarget, propertyAt(p, g1, true), g0, g1 - g0);
-                }
-                break;
-            case ParameterTargetKind::BusMute: {
-                const bool muted = propertyAt(p, g0) >= 0.5;
-                if (muted != p.muted) engine.setBusMute(p.bus, muted, g0);
-                p.muted = muted;
-                break;
-            }
-            case ParameterTargetKind::InsertParameter:
-                engine.setInsertParameter(p.bus, p.insert, p.parameterId, propertyAt(p, g0), g0);
-                break;
-            case ParameterTargetKind::Extension: // as a bus gain: ramps to each grid point's value
-                if (g0 != p.until)
-                    p.extension->driveParameterTarget(p.extensionTarget, propertyAt(p, g1, true), g0,
-                                                      g1 - g0);
-                else if (p.fresh)
-                    p.extension->driveParameterTarget(p.extensionTarget, propertyAt(p, g0), g0, 0);
-                break;
-            default:
-                break;
-            }
-            p.fresh = false;
-            p.next = g1;
+    // Grid cell by grid cell across the properties, so a driver shared by several of them is evaluated
+    // once per grid point; each property's commands keep their order.
+    if (!m_active.empty()) {
+        int64_t first = untilFrame;
+        for (const int k : m_active)
+            first = std::min(first, m_properties[size_t(k)].next);
+        for (int64_t cell = first / kParameterGridFrames * kParameterGridFrames; cell < untilFrame;
+             cell += kParameterGridFrames) {
+            const int64_t cellEnd = std::min(cell + kParameterGridFrames, untilFrame);
+            for (const int k : m_active)
+                dispatchProperty(engine, m_properties[size_t(k)], cellEnd);
         }
+        std::erase_if(m_active, [&](int k) {
+            const Property& p = m_properties[size_t(k)];
+            if (p.next <= p.until) return false;
+            m_listed[size_t(k)] = 0;
+            return true;
+        });
     }
     m_dispatched = std::max(m_dispatched, untilFrame);
     // Motions wholly in the past are no longer needed, except the last of each parameter.
     for (Track& track : m_tracks)
         motion::forget(track.motions, m_dispatched);
+}
+
+void ParameterRunner::dispatchProperty(Engine& engine, Property& p, int64_t untilFrame) {
+    while (p.next <= p.until && p.next < untilFrame) {
+        const int64_t g0 = p.next;
+        const int64_t g1 = g0 == p.until ? p.until + 1 : std::min(nextGridPoint(g0), p.until);
+        switch (p.kind) {
+        case ParameterTargetKind::BusGain:
+            if (g0 == p.until) {
+                if (p.fresh) engine.setBusGain(p.bus, propertyAt(p, g0), g0, -1); // a step, smoothed
+            } else {
+                // A per-sample ramp to the value just before the next point: a jump set at that
+                // point (which may come after this segment was sent) starts there.
+                engine.setBusGain(p.bus, propertyAt(p, g1, true), g0, g1 - g0);
+            }
+            break;
+        case ParameterTargetKind::SendGain: // as a bus gain
+            if (g0 == p.until) {
+                if (p.fresh) engine.setSendGain(p.bus, p.sendTarget, propertyAt(p, g0), g0, -1);
+            } else {
+                engine.setSendGain(p.bus, p.sendTarget, propertyAt(p, g1, true), g0, g1 - g0);
+            }
+            break;
+        case ParameterTargetKind::BusMute: {
+            const bool muted = propertyAt(p, g0) >= 0.5;
+            if (muted != p.muted) engine.setBusMute(p.bus, muted, g0);
+            p.muted = muted;
+            break;
+        }
+        case ParameterTargetKind::InsertParameter:
+            engine.setInsertParameter(p.bus, p.insert, p.parameterId, propertyAt(p, g0), g0);
+            break;
+        case ParameterTargetKind::Extension: // as a bus gain: ramps to each grid point's value
+            if (g0 != p.until)
+                p.extension->driveParameterTarget(p.extensionTarget, propertyAt(p, g1, true), g0,
+                                                  g1 - g0);
+            else if (p.fresh)
+                p.extension->driveParameterTarget(p.extensionTarget, propertyAt(p, g0), g0, 0);
+            break;
+        default:
+            break;
+        }
+        p.fresh = false;
+        p.next = g1;
+    }
 }
 
 } // namespace segue

@@ -25,6 +25,13 @@ public:
     ParameterRunner(const SceneDesc& scene, const SceneInstance& instance);
 
     Result<void> set(const std::string& id, double value, int64_t atFrame);
+    // The index of parameter `id` (into the scene's parameters), and a set by index: no lookup by name.
+    Result<int> index(const std::string& id) const { return find(id); }
+    Result<void> set(int index, double value, int64_t atFrame);
+    // Whether `index` is one of the scene's global parameters.
+    bool global(int index) const noexcept {
+        return index >= 0 && size_t(index) < m_params.size() && m_params[size_t(index)]->scope == ParameterScope::Global;
+    }
     Result<double> target(const std::string& id) const;
     // Starts (fades in) or stops (fades out) snapshot `id` from scene frame atFrame (on the grid).
     Result<void> setSnapshot(const std::string& id, bool active, int64_t atFrame);
@@ -47,9 +54,18 @@ private:
         double initial = 0.0;        // before the first motion
         double target = 0.0;         // where the last set sends it
     };
+    // A track seen through a curve ("a driven value"). Drivers with the same track and equal curves share
+    // one, so that dispatch evaluates each once per grid point however many properties it drives; its
+    // last value is cached (m_cache*), valid for its key, or for every key from m_cacheValidFrom on once
+    // the track rests.
+    struct Driven {
+        int param = 0; // track index
+        const mix::Curve* curve = nullptr;
+    };
     struct Driver {
         int param = 0; // track index
         const mix::Curve* curve = nullptr;
+        int driven = -1; // index into m_driven (-1: evaluated directly)
     };
     struct Snapshot {
         const SceneSnapshot* desc = nullptr;
@@ -85,6 +101,9 @@ private:
     double weightAt(const Snapshot& snapshot, int64_t frame, bool before = false) const noexcept;
     double propertyAt(const Property& property, int64_t frame, bool before = false) const noexcept;
     Property& property(const Property& key);
+    double drivenAt(const Driver& driver, int64_t frame, bool before) const noexcept;
+    // Sends property `p`'s grid points before `untilFrame`.
+    void dispatchProperty(Engine& engine, Property& p, int64_t untilFrame);
     // Moves track `index` to `value` from the grid point at or after atFrame, at `perSecond` (0: a jump),
     // and schedules every property that depends on it.
     void move(int index, double value, double perSecond, int64_t atFrame);
@@ -100,6 +119,15 @@ private:
     std::vector<Property> m_properties;
     std::unordered_map<std::string, int> m_paramIndex; // id -> index into m_params
     std::vector<std::vector<int>> m_propertiesOf;      // per track: the properties that depend on it
+    std::vector<Driven> m_driven;                      // the distinct (track, curve) pairs of the drivers
+    std::vector<std::vector<int>> m_drivenOf;          // per track: its Driven values
+    // The caches of the Driven values, by index, kept apart so a sum over hundreds of drivers stays in
+    // cache: the key of the value (2 frame + before), the key from which it holds for good (INT64_MAX:
+    // the track still moves), the value.
+    mutable std::vector<int64_t> m_cacheKey, m_cacheValidFrom;
+    mutable std::vector<double> m_cacheValue;
+    std::vector<int> m_active;                         // properties with grid points still to send
+    std::vector<char> m_listed;                        // per property: in m_active
     int64_t m_dispatched = 0;                          // every frame below this has been sent
     bool m_started = false;                            // the initial values have been sent
 };

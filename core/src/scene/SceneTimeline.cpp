@@ -35,6 +35,26 @@ Result<void> SceneTimeline::setParameter(const std::string& id, double value, in
     return m_parameters->set(id, value, atFrame);
 }
 
+Result<GameParameterHandle> SceneTimeline::findParameter(const std::string& id) const {
+    if (!m_parameters)
+        return makeError(ErrorCode::NotFound, "no game parameter '" + id + "' (the scene has none)");
+    if (m_voiceParameters && m_voiceParameters->declares(id))
+        return makeError(ErrorCode::InvalidArgument,
+                         "game parameter '" + id +
+                             "' has \"scope\": \"voice\": set it on a voice (segue_voice_set_parameter, "
+                             "SceneTimeline::setVoiceParameter)");
+    Result<int> index = m_parameters->index(id);
+    if (!index) return std::move(index).error();
+    return GameParameterHandle{int32_t(*index)};
+}
+
+Result<void> SceneTimeline::setParameter(GameParameterHandle parameter, double value, int64_t atFrame) {
+    if (!m_parameters || !m_parameters->global(parameter.index))
+        return makeError(ErrorCode::NotFound, "no global game parameter with handle " +
+                                                  std::to_string(parameter.index) + " in this scene");
+    return m_parameters->set(parameter.index, value, atFrame);
+}
+
 Result<double> SceneTimeline::parameter(const std::string& id) const {
     if (!m_parameters)
         return makeError(ErrorCode::NotFound, "no game parameter '" + id + "' (the scene has none)");

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 using namespace segue;
 using Catch::Matchers::Contains;
@@ -198,4 +199,101 @@ TEST_CASE("Game parameters: the section's checks name the place", "[scene][param
     CHECK_THAT(message(R"("parameters": [{"id": "a", "seek": 3}])"),
                Contains("/parameters/0/seek: unknown key 'seek'; expected one of id, min, max, default, "
                         "seek_per_s, targets"));
+}
+
+TEST_CASE("Game parameters: shared curves, jumps, sets by handle and sets that change nothing",
+          "[scene][parameters]") {
+    // "speed" drives two buses through equal curves (one cached evaluation per grid point) and "boost"
+    // jumps (seek 0) on one of them: every grid point must still match the curve of each.
+    Fixture f;
+    auto desc = f.load(R"({"segue_scene": 1,
+  "sounds": [{"id": "dc", "file": "dc.wav"}],
+  "buses": [{"id": "a"}, {"id": "b", "gain_db": -6}],
+  "parameters": [
+    {"id": "speed", "min": 0, "max": 1, "seek_per_s": 4,
+     "targets": [{"bus": "a", "property": "gain_db", "curve": [[0, -20], {"x": 0.5, "y": -8, "shape": "s_curve"}, [1, 0]]},
+                 {"bus": "b", "property": "gain_db", "curve": [[0, -20], {"x": 0.5, "y": -8, "shape": "s_curve"}, [1, 0]]}]},
+    {"id": "boost", "min": 0, "max": 1,
+     "targets": [{"bus": "b", "property": "gain_db", "curve": [[0, 0], [1, 6]]}]}],
+  "events": [{"frame": 0, "play": "dc", "bus": "a", "loop": true, "pan": -1},
+             {"frame": 0, "play": "dc", "bus": "b", "loop": true, "pan": 1}]})");
+    if (!desc.ok()) FAIL(desc.error().message);
+    const auto sCurve = [](double x) {
+        // A point's shape is that of the segment after it: linear to 0.5, then the S-curve.
+        if (x <= 0.5) return -20.0 + 12.0 * x / 0.5;
+        return -8.0 + 8.0 * (1.0 - std::cos(std::numbers::pi * (x - 0.5) / 0.5)) / 2.0;
+    };
+    // Both channels: the left holds bus a only (pan -1), the right bus b only (pan 1).
+    const auto renderBoth = [&](int block, bool byHandle, bool chatty) {
+        auto engine = Engine::create(
+            EngineConfig{.sampleRate = 48000, .blockFrames = block, .renderMode = RenderMode::Offline});
+        REQUIRE(engine.ok());
+        auto instance = applyScene(**engine, *desc);
+        REQUIRE(instance.ok());
+        SceneTimeline timeline(*desc, *instance);
+        const auto speed = timeline.findParameter("speed");
+        const auto boost = timeline.findParameter("boost");
+        REQUIRE(speed.ok());
+        REQUIRE(boost.ok());
+        std::vector<float> out(size_t(30000) * 2);
+        for (int64_t frame = 0; frame < 30000; frame += block) {
+            const int n = int(std::min<int64_t>(block, 30000 - frame));
+            const auto set = [&](GameParameterHandle h, const char* id, double value, int64_t at) {
+                if (frame <= at && frame + n > at)
+                    REQUIRE((byHandle ? timeline.setParameter(h, value, at) : timeline.setParameter(id, value, at))
+                                .ok());
+            };
+            set(*speed, "speed", 1.0, 1000);  // 12,000 frames of motion
+            set(*boost, "boost", 1.0, 6400);  // a jump on the grid, mid-motion
+            set(*boost, "boost", 0.5, 20000); // and another after it
+            if (chatty) { // the game sets each parameter every block to where it rests
+                const auto rest = [&](GameParameterHandle h, double value, int64_t from, int64_t until) {
+                    if (frame >= from && frame + n <= until) REQUIRE(timeline.setParameter(h, value, frame).ok());
+                };
+                rest(*speed, 0.0, 0, 1000);
+                rest(*speed, 1.0, 13100, INT64_MAX);
+                rest(*boost, 0.0, 0, 6400);
+                rest(*boost, 1.0, 6464, 20000);
+                rest(*boost, 0.5, 20100, INT64_MAX);
+            }
+            timeline.dispatch(**engine, frame + n);
+            (*engine)->update();
+            (*engine)->render(out.data() + frame * 2, n);
+        }
+        return out;
+    };
+    const std::vector<float> reference = renderBoth(4096, false, false);
+    const double left0 = 0.25;                                    // dc 0.25, panned hard left
+    const double right0 = 0.25 * std::pow(10.0, -6.0 / 20.0);     // bus b's own -6 dB, pan 1
+    for (int64_t g = 1024; g <= 13248; g += 64 * 9) {
+        const double x = std::min(1.0, double(g - 1024) / 12000.0);
+        const double boostDb = g >= 20032 ? 3.0 : g >= 6400 ? 6.0 : 0.0;
+        INFO("frame " << g);
+        CHECK(std::fabs(reference[size_t(g) * 2] / left0 - std::pow(10.0, sCurve(x) / 20.0)) < 2e-6);
+        CHECK(std::fabs(reference[size_t(g) * 2 + 1] / right0 - std::pow(10.0, (sCurve(x) + boostDb) / 20.0)) <
+              2e-6);
+    }
+    CHECK(std::fabs(reference[size_t(25000) * 2 + 1] / right0 - std::pow(10.0, 3.0 / 20.0)) < 2e-6);
+    // By handle, by name, and with a set of every parameter every block: the same bits at any block size.
+    for (const int block : {1, 64, 479, 4096})
+        for (const bool chatty : {false, true}) {
+            INFO("block " << block << (chatty ? ", sets every block" : ""));
+            CHECK(renderBoth(block, true, chatty) == reference);
+        }
+    // Handles: a voice parameter or an unknown id has none; a handle from elsewhere is refused.
+    auto engine = Engine::create(EngineConfig{.sampleRate = 48000, .renderMode = RenderMode::Offline});
+    REQUIRE(engine.ok());
+    auto instance = applyScene(**engine, *desc);
+    REQUIRE(instance.ok());
+    SceneTimeline timeline(*desc, *instance);
+    const auto unknown = timeline.findParameter("sped");
+    REQUIRE(!unknown.ok());
+    CHECK(unknown.error().message == "no game parameter 'sped' (the scene has: speed, boost)");
+    const auto stale = timeline.setParameter(GameParameterHandle{7}, 0.5);
+    REQUIRE(!stale.ok());
+    CHECK(stale.error().code == ErrorCode::NotFound);
+    CHECK(stale.error().message == "no global game parameter with handle 7 in this scene");
+    const auto range = timeline.setParameter(*timeline.findParameter("boost"), 2.0);
+    REQUIRE(!range.ok());
+    CHECK(range.error().message == "game parameter 'boost': expected 0 to 1, found 2");
 }

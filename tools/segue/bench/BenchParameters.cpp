@@ -6,9 +6,12 @@
 //   60 Hz       1,000 global parameters (seek 2 per second), each driving the gains of 4 of the 16 buses
 //               (4,000 targets, 250 drivers a bus), every one set to a new value every game frame (800
 //               frames);
-//   per block   the same, every one set before every block.
-// Each row gives the control thread's cost (the sets and SceneTimeline::dispatch: the curves, the motions,
-// the commands) and the audio thread's (Engine::render: the per-sample gain ramps), in ns per block and in
+//   50 moving   the same sets every game frame, but only 50 parameters change: the other 950 are set to
+//               the value they rest at (a game that sets every parameter every frame), which costs a
+//               lookup and nothing else;
+//   per block   the same as 60 Hz, every one set before every block.
+// Each row gives the control thread's cost (the sets, by GameParameterHandle as a game loop makes them, and
+// SceneTimeline::dispatch: the curves, the motions, the commands) and the audio thread's (Engine::render: the per-sample gain ramps), in ns per block and in
 // % of the mix's own block time (the render of `none`), fastest of the runs.
 // Checks (BenchCheck.h): the mix is audible; every set was accepted; the targets really moved (the output
 // differs from `none` while the parameters sweep); and once every parameter has been set to 1 and its
@@ -53,7 +56,9 @@ constexpr int kParameters = 1000;
 constexpr int kTargetsEach = 4;
 constexpr double kFullOffsetDb = -6.0; // a bus's offset with every parameter at 1
 
-enum class Updates { None, GameFrame, Block };
+constexpr int kMovingFew = 50; // the "few moving" row: the parameters that change; the rest are set unchanged
+
+enum class Updates { None, GameFrame, GameFrameFew, Block };
 
 std::string writeTone(const std::string& dir) {
     const std::string path = dir + "/tone.wav";
@@ -151,6 +156,10 @@ Measured run(const std::string& dir, Updates updates, int blocks, int repeats) {
             std::exit(2);
         }
         SceneTimeline timeline(desc, *instance);
+        // The game finds its parameters once and sets them by handle every frame.
+        std::vector<GameParameterHandle> handles;
+        for (const std::string& id : ids)
+            if (auto found = timeline.findParameter(id)) handles.push_back(*found);
         std::vector<float> out(size_t(kBlock) * 2);
         Measured m;
         m.sweep.reserve(size_t(blocks) * kBlock * 2);
@@ -158,16 +167,19 @@ Measured run(const std::string& dir, Updates updates, int blocks, int repeats) {
         double controlSeconds = 0.0, audioSeconds = 0.0;
         const auto block = [&](bool timed, bool sweep, bool keep) {
             const double c0 = threadCpuSeconds();
-            const bool setNow =
-                updates == Updates::Block || (updates == Updates::GameFrame && frame >= nextGameFrame);
+            const bool gameFrames = updates == Updates::GameFrame || updates == Updates::GameFrameFew;
+            const bool setNow = updates == Updates::Block || (gameFrames && frame >= nextGameFrame);
             if (setNow && !ids.empty()) {
-                for (size_t p = 0; p < ids.size(); ++p) {
+                m.setsRefused += int64_t(ids.size() - handles.size()); // not found
+                for (size_t p = 0; p < handles.size(); ++p) {
+                    const bool still = updates == Updates::GameFrameFew && int(p) >= kMovingFew;
                     const double value =
-                        sweep ? 0.5 + 0.45 * std::sin(2.0 * std::numbers::pi * double(frame) / 24000.0 +
-                                                      double(p))
-                              : 1.0;
+                        !sweep ? 1.0
+                        : still
+                            ? desc.parameters[p].defaultValue // set every frame, never changed
+                            : 0.5 + 0.45 * std::sin(2.0 * std::numbers::pi * double(frame) / 24000.0 + double(p));
                     ++m.sets;
-                    if (!timeline.setParameter(ids[p], value, frame)) ++m.setsRefused;
+                    if (!timeline.setParameter(handles[p], value, frame)) ++m.setsRefused;
                 }
                 while (nextGameFrame <= frame)
                     nextGameFrame += kGameFrame;
@@ -230,6 +242,7 @@ int runBenchParameters(const ParametersArgs& args) {
         kBlock, kVoices, kBuses, blocks, repeats);
     const Measured none = run(dir, Updates::None, blocks, repeats);
     const Measured game = run(dir, Updates::GameFrame, blocks, repeats);
+    const Measured few = run(dir, Updates::GameFrameFew, blocks, repeats);
     const Measured perBlock = run(dir, Updates::Block, blocks, repeats);
     const double mixNs = none.audioNsPerBlock;
     nlohmann::json report = {{"sample_rate", kRate},      {"block_frames", kBlock},
@@ -253,6 +266,7 @@ int runBenchParameters(const ParametersArgs& args) {
     };
     row("none (the 64-voice mix)", "none", none);
     row("1,000 x 4 targets, 60 Hz", "game_frame", game);
+    row("1,000 x 4 targets, 60 Hz, 50 moving", "game_frame_few_moving", few);
     row("1,000 x 4 targets, per block", "per_block", perBlock);
     std::printf("\n");
 
@@ -260,13 +274,17 @@ int runBenchParameters(const ParametersArgs& args) {
     checks.expect(level > 1e-3, "the mix is audible: RMS " +
                                     std::to_string(20.0 * std::log10(std::max(level, 1e-15))) +
                                     " dBFS (expected > -60)");
-    for (const auto& [name, m] : {std::pair{"60 Hz", &game}, std::pair{"per block", &perBlock}}) {
+    for (const auto& [name, m] :
+         {std::pair{"60 Hz", &game}, std::pair{"60 Hz, 50 moving", &few}, std::pair{"per block", &perBlock}}) {
         checks.expect(m->sets > 0 && m->setsRefused == 0, std::string(name) + ": " + std::to_string(m->sets) +
                                                               " sets, " + std::to_string(m->setsRefused) +
                                                               " refused (expected none)");
-        checks.expect(rms(m->sweep) < 0.97 * level,
+        // Every bus carries moving drivers; with 50 of 1,000 moving, a bus moves by about 5% as much.
+        const double moved = m == &few ? 0.995 : 0.97;
+        checks.expect(rms(m->sweep) < moved * level,
                       std::string(name) + ": the targets moved: RMS " + std::to_string(rms(m->sweep)) +
-                          " while sweeping, against " + std::to_string(level) + " without parameters");
+                          " while sweeping, against " + std::to_string(level) + " without parameters (expected < " +
+                          std::to_string(moved * level) + ")");
         // Settled: every bus at its own -3 dB plus 250 x curve(1) = -6 dB, so the output is none's x
         // 10^(-6/20).
         const double expected = std::pow(10.0, kFullOffsetDb / 20.0);

@@ -378,6 +378,13 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const S
 class ParameterRunner;      // core/src/scene/ParameterRunner.h
 class VoiceParameterRunner; // core/src/scene/VoiceParameterRunner.h
 
+// A global game parameter of one scene, found once by name (SceneTimeline::findParameter), for a game that
+// sets many of them every frame: a set by handle does no lookup by name.
+struct GameParameterHandle {
+    int32_t index = -1; // into the scene's parameters
+    bool valid() const noexcept { return index >= 0; }
+};
+
 class SceneTimeline {
 public:
     SceneTimeline(const SceneDesc& scene, const SceneInstance& instance);
@@ -391,6 +398,10 @@ public:
     // seek speed; its targets follow on a grid of kParameterGridFrames. NotFound for an unknown id (the
     // message lists the ids), InvalidArgument for a value outside the parameter's range.
     Result<void> setParameter(const std::string& id, double value, int64_t atFrame = -1);
+    // [control] The handle of global game parameter `id` (NotFound as setParameter; InvalidArgument for a
+    // voice parameter), and the same set by handle (NotFound for a handle this scene did not give).
+    Result<GameParameterHandle> findParameter(const std::string& id) const;
+    Result<void> setParameter(GameParameterHandle parameter, double value, int64_t atFrame = -1);
     // [control] The target value last set (the default before any set); NotFound for an unknown id.
     Result<double> parameter(const std::string& id) const;
     // [control] Starts (active) or stops snapshot `id` from scene frame `atFrame` (-1: the first frame not
