@@ -98,6 +98,10 @@ set_tests_properties(cli.conventions PROPERTIES LABELS "cli")
 add_test(NAME cli.render-log COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_log_test.py
   $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-render-log-scratch ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.render-log PROPERTIES LABELS "cli")
+# `segue render` of a 5.1 scene: the channel mask, --downmix stereo and mono against ITU-R BS.775, refusals.
+add_test(NAME cli.render-layout COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_layout_test.py
+  $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-render-layout-scratch ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.render-layout PROPERTIES LABELS "cli")
 # `segue render --timeline` and `segue music report --timeline`: the pictures against the event log.
 add_test(NAME cli.render-timeline COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_timeline_test.py
   $<TARGET_FILE:segue> ${CMAKE_CURRENT_BINARY_DIR}/cli-render-timeline-scratch ${PROJECT_SOURCE_DIR})

@@ -5,8 +5,8 @@
 
 namespace segue {
 
-BackgroundLoudness::BackgroundLoudness(int channels, int sampleRate)
-    : m_channels(std::max(channels, 1)), m_batches(kBatches), m_meter(channels, sampleRate) {
+BackgroundLoudness::BackgroundLoudness(int channels, int sampleRate, std::optional<spatial::Layout> layout)
+    : m_channels(std::max(channels, 1)), m_batches(kBatches), m_meter(channels, sampleRate, layout) {
     for (Batch& batch : m_batches)
         batch.samples.resize(size_t(kBatchFrames) * size_t(m_channels));
     m_thread = std::thread([this] { measureLoop(); });

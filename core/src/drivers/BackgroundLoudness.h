@@ -27,7 +27,7 @@ public:
     static constexpr uint32_t kBatches =
         16; // 2 MB of stereo float: absorbs the meter thread being descheduled
 
-    BackgroundLoudness(int channels, int sampleRate);
+    BackgroundLoudness(int channels, int sampleRate, std::optional<spatial::Layout> layout = std::nullopt);
     ~BackgroundLoudness(); // finishes if finish() was not called
     BackgroundLoudness(const BackgroundLoudness&) = delete;
     BackgroundLoudness& operator=(const BackgroundLoudness&) = delete;

@@ -52,7 +52,16 @@ float blockPeak(const float* x, int64_t count) {
 Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline,
                                     const OfflineRenderOptions& options) {
     const EngineConfig& config = engine.config();
-    const int channels = config.outputChannels;
+    const int engineChannels = config.outputChannels;
+    std::optional<spatial::DownmixMatrix> downmix;
+    if (options.downmixTo) {
+        auto matrix = spatial::downmixMatrix(outputLayoutOf(config), *options.downmixTo, options.downmix);
+        if (!matrix) return std::move(matrix).error();
+        downmix = *matrix;
+    }
+    // What is measured and written: the engine's channels, or the downmix's.
+    const int channels = downmix ? downmix->outputChannels : engineChannels;
+    const std::optional<spatial::Layout> layout = downmix ? options.downmixTo : config.outputLayout;
     const int block = config.blockFrames;
     const int64_t fixedFrames =
         options.seconds > 0.0 ? int64_t(std::llround(options.seconds * config.sampleRate)) : -1;
@@ -67,14 +76,18 @@ Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline,
         AudioWriterConfig wc = options.writer;
         wc.sampleRate = config.sampleRate;
         wc.channels = channels;
+        wc.layout = layout;
         auto created = AudioFileWriter::create(options.outputPath, wc);
         if (!created) return std::move(created).error();
         writer = std::move(*created);
     }
 
     std::optional<BackgroundLoudness> loudness;
-    if (options.loudness == LoudnessMeasurement::Background) loudness.emplace(channels, config.sampleRate);
-    std::vector<float> buffer(size_t(block) * size_t(channels));
+    if (options.loudness == LoudnessMeasurement::Background)
+        loudness.emplace(channels, config.sampleRate, downmix ? *options.downmixTo : outputLayoutOf(config));
+    std::vector<float> rendered(size_t(block) * size_t(engineChannels));
+    std::vector<float> folded(downmix ? size_t(block) * size_t(channels) : 0);
+    std::vector<float>& buffer = downmix ? folded : rendered;
     RenderSummary summary;
     summary.sampleRate = config.sampleRate;
     summary.channels = channels;
@@ -102,11 +115,12 @@ Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline,
         const auto renderStarted = Clock::now();
         {
             ScopedAudioThread audio;
-            engine.render(buffer.data(), int(n));
+            engine.render(rendered.data(), int(n));
         }
-        const auto rendered = Clock::now();
+        if (downmix) spatial::applyDownmix(*downmix, rendered.data(), n, folded.data());
+        const auto renderEnded = Clock::now();
         streamWaitSeconds += secondsBetween(waitStarted, renderStarted);
-        renderSeconds += secondsBetween(renderStarted, rendered);
+        renderSeconds += secondsBetween(renderStarted, renderEnded);
         // Trailing silence is measured so "until silence" can stop; the file keeps it.
         const float peak = blockPeak(buffer.data(), n * channels);
         summary.peak = std::max(summary.peak, peak);
@@ -114,7 +128,7 @@ Result<RenderSummary> renderOffline(Engine& engine, SceneTimeline* timeline,
         if (loudness) {
             loudness->add(buffer.data(), n);
             const auto handedOff = Clock::now();
-            handOffSeconds += secondsBetween(rendered, handedOff); // the peak scan above included
+            handOffSeconds += secondsBetween(renderEnded, handedOff); // the peak scan above included
         }
         if (writer) {
             const auto writeStarted = Clock::now();

@@ -82,6 +82,12 @@ Result<std::unique_ptr<PortAudioOutput>> PortAudioOutput::start(Engine& engine, 
     if (device == paNoDevice) return makeError(ErrorCode::DeviceError, "no default output device");
     const PaDeviceInfo* info = Pa_GetDeviceInfo(device);
     const EngineConfig& config = engine.config();
+    if (info->maxOutputChannels < config.outputChannels)
+        return makeError(ErrorCode::DeviceError, std::string("output device '") + info->name + "' has " +
+                                                     std::to_string(info->maxOutputChannels) +
+                                                     " output channels; the engine's layout " +
+                                                     spatial::toString(outputLayoutOf(config)) + " needs " +
+                                                     std::to_string(config.outputChannels));
     PaStreamParameters out{};
     out.device = device;
     out.channelCount = config.outputChannels;

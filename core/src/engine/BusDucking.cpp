@@ -115,7 +115,7 @@ const float* const* Engine::Impl::sidechainFor(const PlanBus& pb, int insert, in
     const size_t stride = size_t(config.blockFrames);
     const bool written = plan.tapWritten[sc->tap] != 0;
     const float* tap = plan.taps[sc->tap].data();
-    for (int c = 0; c < 2; ++c)
+    for (int c = 0; c < channels; ++c)
         mixer.sidechainInputs[c] = mixer.silence.data();
     if (!sc->delay) {
         if (written)
@@ -125,7 +125,8 @@ const float* const* Engine::Impl::sidechainFor(const PlanBus& pb, int insert, in
         return mixer.sidechainInputs;
     }
     if (!written && !sc->delay->holdsSignal()) return mixer.sidechainInputs; // zeros in, zeros out
-    float* scratch[2] = {mixer.sidechainScratch.data(), mixer.sidechainScratch.data() + stride};
+    float* scratch[kMaxBusChannels];
+    planarChannels(mixer.sidechainScratch.data(), stride, channels, scratch);
     for (int c = 0; c < channels; ++c) {
         if (written)
             std::memcpy(scratch[c], tap + size_t(c) * stride, sizeof(float) * size_t(frames));

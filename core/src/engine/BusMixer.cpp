@@ -129,7 +129,8 @@ void Engine::Impl::addToBus(uint32_t target, const float* const* src, int frames
         }
         return;
     }
-    float* scratch[2] = {mixer.edgeScratch.data(), mixer.edgeScratch.data() + stride};
+    float* scratch[kMaxBusChannels];
+    planarChannels(mixer.edgeScratch.data(), stride, channels, scratch);
     for (int c = 0; c < channels; ++c) {
         if (src == nullptr)
             std::memset(scratch[c], 0, sizeof(float) * size_t(frames));
@@ -189,7 +190,8 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
     for (const PlanBus& pb : block.plan->order) {
         if (!pb.voiceDelay || (!mixer.busState[pb.index].touched && !pb.voiceDelay->holdsSignal())) continue;
         float* buffer = touchBus(pb.index, frames);
-        float* chans[2] = {buffer, buffer + stride};
+        float* chans[kMaxBusChannels];
+        planarChannels(buffer, stride, channels, chans);
         pb.voiceDelay->process(chans, frames);
     }
     for (const PlanBus& pb : block.plan->order) {
@@ -242,7 +244,8 @@ void Engine::Impl::processBuses(float* out, int frames, int64_t blockStart) noex
             continue;
         }
         float* buffer = touchBus(pb.index, frames);
-        float* chans[2] = {buffer, buffer + stride};
+        float* chans[kMaxBusChannels];
+        planarChannels(buffer, stride, channels, chans);
 
         // Insert chain. `silent`: the chain's signal at this point is exactly zero (no input reached the
         // bus and every insert so far slept), so an instrument or a tail upstream wakes what follows it.

@@ -10,6 +10,7 @@
 
 #include "segue/core/EngineConfig.h"
 #include "segue/core/Node.h"
+#include "segue/core/spatial/SpeakerLayout.h"
 
 #include <cstdint>
 #include <vector>
@@ -19,6 +20,13 @@ namespace segue::detail {
 constexpr int kMaxInsertsPerBus = 16;     // Engine::setInserts refuses longer chains
 constexpr int kBlockEventCapacity = 4096; // bus and insert events one block holds
 constexpr int kMaxSendsPerBus = 16;       // Engine::setSend refuses more
+constexpr int kMaxBusChannels = spatial::kMaxSpeakers; // EngineConfig::outputChannels at most (7.1)
+
+// [any] Points out[0, channels) at the channels of a planar buffer (`channels` runs of `stride` floats).
+inline void planarChannels(float* base, size_t stride, int channels, float** out) noexcept {
+    for (int c = 0; c < channels; ++c)
+        out[c] = base + size_t(c) * stride;
+}
 
 // One send's level at run time (it survives plan swaps while the send exists).
 struct SendRuntime {
@@ -120,8 +128,8 @@ struct BusMixerState {
     std::vector<float> duckGain;           // blockFrames: the target's combined duck gain
     std::vector<float> sidechainScratch;   // channels * blockFrames: a sidechain on its way through its line
     std::vector<float> silence;            // blockFrames of zeros
-    const float* sidechainInputs[2] = {nullptr,
-                                       nullptr}; // what an insert's ProcessContext::sidechain points to
+    // What an insert's ProcessContext::sidechain points to (channels of them).
+    const float* sidechainInputs[kMaxBusChannels] = {};
 
     // Solo paths of `plan`'s buses from their soloed flags.
     void recomputeSolo(const RenderPlan* plan) noexcept;

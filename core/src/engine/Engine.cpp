@@ -59,8 +59,12 @@ Result<void> validate(const EngineConfig& c) {
     };
     if (c.sampleRate < 8000 || c.sampleRate > 192000) return bad("sampleRate", "8000..192000", c.sampleRate);
     if (c.blockFrames < 1 || c.blockFrames > 8192) return bad("blockFrames", "1..8192", c.blockFrames);
-    if (c.outputChannels < 1 || c.outputChannels > 2)
-        return bad("outputChannels", "1 or 2", c.outputChannels);
+    if (c.outputChannels < 1 || c.outputChannels > spatial::kMaxSpeakers)
+        return bad("outputChannels", "1.." + std::to_string(spatial::kMaxSpeakers), c.outputChannels);
+    if (!c.outputLayout && c.outputChannels > 2)
+        return bad("outputChannels",
+                   "1 or 2 without an outputLayout (more channels need one: quad 4, 5.1 6, 7.1 8)",
+                   c.outputChannels);
     if (c.outputLayout && spatial::speakerLayout(*c.outputLayout).channels != c.outputChannels)
         return bad("outputChannels",
                    std::to_string(spatial::speakerLayout(*c.outputLayout).channels) + " (the channels of " +

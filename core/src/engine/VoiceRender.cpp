@@ -38,6 +38,7 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
     // Voices whose bus was destroyed ended when the plan without it arrived (swapPlan).
     assert(block.plan->busIds[v.busIndex] == v.busId && "a voice plays only on its own bus");
     float* bus = touchBus(v.busIndex, block.currentBlockFrames);
+    // A 2D voice plays on channel 0 (L, or mono's C) and channel 1 (R): the front pair of every layout.
     float* busRight = channels > 1 ? bus + stride + offset : nullptr;
 
     int done = 0;

@@ -24,6 +24,8 @@
 #include <cassert>
 #include <cctype>
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace segue {
 
@@ -188,7 +190,49 @@ std::string lowerCase(std::string text) {
 
 int sfFormat(const AudioWriterConfig& config) {
     const FormatEntry& e = entry(config.format);
-    return e.sfMajor | (e.sfLossySub != 0 ? e.sfLossySub : sfSubFormat(config.sampleFormat));
+    // A WAV with speaker positions is WAVE_FORMAT_EXTENSIBLE: the only WAV header with a channel mask.
+    const int major = config.format == FileFormat::Wav && config.layout ? SF_FORMAT_WAVEX : e.sfMajor;
+    return major | (e.sfLossySub != 0 ? e.sfLossySub : sfSubFormat(config.sampleFormat));
+}
+
+// libsndfile's position of each speaker of `layout`, in channel order, as `format` stores them; empty
+// when it stores none. WAV and RF64: the WAVE_FORMAT_EXTENSIBLE channel mask, whose bits follow from the
+// positions (LEFT 0x1, RIGHT 0x2, CENTER 0x4, LFE 0x8, REAR_LEFT 0x10, REAR_RIGHT 0x20, SIDE_LEFT 0x200,
+// SIDE_RIGHT 0x400), so each layout's mask is the one SpeakerLayout.h states. AIFF and CAF: a channel
+// layout tag, which libsndfile has for mono, stereo, quad and 5.1 (MPEG 5.1 A, whose surrounds it calls
+// REAR_*), not for 7.1.
+std::vector<int> sndfileChannelMap(spatial::Layout layout, FileFormat format) {
+    const bool wavLike = format == FileFormat::Wav || format == FileFormat::Rf64;
+    const bool tagged = format == FileFormat::Aiff || format == FileFormat::Caf;
+    if (!wavLike && !(tagged && layout != spatial::Layout::Surround71)) return {};
+    const spatial::SpeakerLayout& speakers = spatial::speakerLayout(layout);
+    struct Position {
+        const char* name;
+        int sfPosition;
+    };
+    const int side = wavLike ? SF_CHANNEL_MAP_SIDE_LEFT : SF_CHANNEL_MAP_REAR_LEFT;
+    const Position positions[] = {
+        {"L", SF_CHANNEL_MAP_LEFT},
+        {"FL", SF_CHANNEL_MAP_LEFT},
+        {"R", SF_CHANNEL_MAP_RIGHT},
+        {"FR", SF_CHANNEL_MAP_RIGHT},
+        {"C", SF_CHANNEL_MAP_CENTER},
+        {"LFE", SF_CHANNEL_MAP_LFE},
+        {"BL", SF_CHANNEL_MAP_REAR_LEFT},
+        {"Lb", SF_CHANNEL_MAP_REAR_LEFT},
+        {"BR", SF_CHANNEL_MAP_REAR_RIGHT},
+        {"Rb", SF_CHANNEL_MAP_REAR_RIGHT},
+        {"Ls", side},
+        {"Rs", side + 1},
+    };
+    static_assert(SF_CHANNEL_MAP_SIDE_RIGHT == SF_CHANNEL_MAP_SIDE_LEFT + 1 &&
+                  SF_CHANNEL_MAP_REAR_RIGHT == SF_CHANNEL_MAP_REAR_LEFT + 1);
+    std::vector<int> map(size_t(speakers.channels), SF_CHANNEL_MAP_INVALID);
+    for (int c = 0; c < speakers.channels; ++c)
+        for (const Position& p : positions)
+            if (std::string(p.name) == speakers.names[size_t(c)]) map[size_t(c)] = p.sfPosition;
+    if (layout == spatial::Layout::Mono) map[0] = wavLike ? SF_CHANNEL_MAP_CENTER : SF_CHANNEL_MAP_MONO;
+    return map;
 }
 
 } // namespace
@@ -222,6 +266,20 @@ Result<void> checkWriterConfig(const AudioWriterConfig& config) {
     if (config.format == FileFormat::Mp3 && config.channels > 2)
         return makeError(ErrorCode::InvalidArgument,
                          "MP3 stores 1 or 2 channels, got " + std::to_string(config.channels));
+    if (config.layout) {
+        const spatial::SpeakerLayout& speakers = spatial::speakerLayout(*config.layout);
+        if (speakers.channels != config.channels)
+            return makeError(ErrorCode::InvalidArgument,
+                             std::string("layout ") + spatial::toString(*config.layout) + " has " +
+                                 std::to_string(speakers.channels) + " channels, got " +
+                                 std::to_string(config.channels));
+        if ((config.format == FileFormat::OggVorbis || config.format == FileFormat::OggOpus) &&
+            speakers.lfeChannel >= 0)
+            return makeError(ErrorCode::InvalidArgument,
+                             std::string(e.label) + " cannot store " + spatial::toString(*config.layout) +
+                                 ": its channel order puts the centre second and the LFE last, not "
+                                 "SMPTE's L R C LFE (write WAV, FLAC, RF64, AIFF or CAF)");
+    }
     SF_INFO sfInfo{};
     sfInfo.samplerate = config.sampleRate;
     sfInfo.channels = config.channels;
@@ -248,6 +306,15 @@ Result<std::unique_ptr<AudioFileWriter>> AudioFileWriter::create(const std::stri
     // The PEAK chunk of float WAV/AIFF carries a time stamp: without it, the same samples give the same
     // bytes.
     sf_command(handle.get(), SFC_SET_ADD_PEAK_CHUNK, nullptr, SF_FALSE);
+    if (std::vector<int> map =
+            config.layout ? sndfileChannelMap(*config.layout, config.format) : std::vector<int>{};
+        !map.empty()) {
+        if (sf_command(handle.get(), SFC_SET_CHANNEL_MAP_INFO, map.data(), int(sizeof(int) * map.size())) !=
+            SF_TRUE)
+            return makeError(ErrorCode::WriteFailed,
+                             path + ": libsndfile did not take the speaker positions of " +
+                                 spatial::toString(*config.layout) + " for " + entry(config.format).label);
+    }
 
     return std::unique_ptr<AudioFileWriter>(std::make_unique<SndfileWriter>(path, config, std::move(handle)));
 }

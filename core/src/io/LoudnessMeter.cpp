@@ -30,6 +30,19 @@ double linearToDb(double linear) {
     return linear > 0.0 ? 20.0 * std::log10(linear) : silenceDb;
 }
 
+// The libebur128 channel of a speaker, by the BS.1770-4 weights: 1 within 60 degrees of the front
+// (L, R, C, quad's front pair), 1.41 (+1.5 dB) from 60 to 120 degrees (Ls and Rs of 5.1 and 7.1), 1 behind
+// (the back pairs of quad and 7.1); the LFE is left out.
+int bs1770Channel(const spatial::SpeakerLayout& layout, int channel) {
+    if (channel == layout.lfeChannel) return EBUR128_UNUSED;
+    const double azimuth = layout.azimuthsDeg[size_t(channel)];
+    const bool left = azimuth > 0.0;
+    if (azimuth == 0.0) return EBUR128_CENTER;
+    if (std::fabs(azimuth) < 60.0) return left ? EBUR128_LEFT : EBUR128_RIGHT;
+    if (std::fabs(azimuth) <= 120.0) return left ? EBUR128_LEFT_SURROUND : EBUR128_RIGHT_SURROUND;
+    return left ? EBUR128_Mp135 : EBUR128_Mm135;
+}
+
 } // namespace
 
 struct LoudnessMeter::Impl {
@@ -43,10 +56,16 @@ struct LoudnessMeter::Impl {
     }
 };
 
-LoudnessMeter::LoudnessMeter(int channels, int sampleRate) : m_impl(std::make_unique<Impl>()) {
+LoudnessMeter::LoudnessMeter(int channels, int sampleRate, std::optional<spatial::Layout> layout)
+    : m_impl(std::make_unique<Impl>()) {
     if (channels < 1 || sampleRate < 1) return; // an unusable meter measures nothing: -300
     m_impl->channels = channels;
     m_impl->state = ebur128_init(unsigned(channels), static_cast<unsigned long>(sampleRate), EBUR128_MODE_I);
+    if (m_impl->state != nullptr && layout && spatial::speakerLayout(*layout).channels == channels &&
+        channels > 2)
+        for (int c = 0; c < channels; ++c)
+            ebur128_set_channel(m_impl->state, unsigned(c),
+                                bs1770Channel(spatial::speakerLayout(*layout), c));
     m_impl->truePeak = std::make_unique<io::TruePeakMeter>(channels, sampleRate);
 }
 

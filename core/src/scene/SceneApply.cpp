@@ -43,6 +43,12 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const A
             scene.path + ": /sample_rate: expected the engine's rate " + std::to_string(config.sampleRate) +
                 " Hz (event times are converted at the scene's rate), found " +
                 std::to_string(scene.sampleRate) + " Hz; parse the scene with that sample rate override");
+    if (scene.outputLayout && *scene.outputLayout != outputLayoutOf(config))
+        return makeError(ErrorCode::InvalidArgument, scene.path +
+                                                         ": /layout: expected the engine's layout \"" +
+                                                         spatial::toString(outputLayoutOf(config)) +
+                                                         "\" (EngineConfig::outputLayout), found \"" +
+                                                         spatial::toString(*scene.outputLayout) + "\"");
 
     // ---- 1. checks ------------------------------------------------------------------------------------
     size_t newBuses = 0;

@@ -48,6 +48,32 @@ constexpr int64_t kMaxFrame = int64_t{1} << 53; // beyond this a frame count sto
 constexpr int kMaxInsertsPerBus = 16;           // the Engine's limit (Engine::setInserts)
 
 const std::vector<std::string> kInterpolationNames{"linear", "cubic", "sinc"};
+const std::vector<std::string> kLayoutNames{"mono", "stereo", "quad", "5.1", "7.1"}; // spatial::Layout order
+
+// "channels" and "layout" (docs/scene-format.md): the layout sets the channel count; "channels" alone is 1
+// or 2 (mono or stereo), and with a layout it must agree with it.
+void parseOutputLayout(const SceneContext& context, const ObjectView& top, SceneDesc& desc) {
+    const bool hasChannels = top.has("channels");
+    const int64_t channels = top.integer("channels", 2, 1, spatial::kMaxSpeakers);
+    if (!top.has("layout")) {
+        if (channels > 2)
+            context.expected("/channels",
+                             "1 or 2 without a \"layout\" (" + std::to_string(channels) +
+                                 " channels need one: \"quad\" 4, \"5.1\" 6, \"7.1\" 8)",
+                             "integer " + std::to_string(channels));
+        desc.outputChannels = int(channels);
+        return;
+    }
+    const auto layout = spatial::Layout(top.choice("layout", 1, kLayoutNames));
+    const int layoutChannels = spatial::speakerLayout(layout).channels;
+    if (hasChannels && channels != layoutChannels)
+        context.expected("/channels",
+                         std::to_string(layoutChannels) + " (the channels of /layout \"" +
+                             spatial::toString(layout) + "\"), or no \"channels\"",
+                         "integer " + std::to_string(channels));
+    desc.outputChannels = layoutChannels;
+    desc.outputLayout = layout;
+}
 const std::vector<std::string> kStreamNames{"auto", "memory", "stream"};
 const std::vector<std::string> kCurveNames{"linear", "equal_power", "s_curve", "exponential"};
 const std::vector<std::string> kTapNames{"post", "pre"};
@@ -742,9 +768,9 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         context.expected("/segue_scene", "scene format version 1 (the only one this Segue reads)",
                          "version " + version->dump());
 
-    std::vector<std::string> topKeys{"segue_scene",   "sample_rate", "channels", "duration_s", "seed",
-                                     "interpolation", "sounds",      "buses",    "master",     "snapshots",
-                                     "parameters",    "events",      "ducking"};
+    std::vector<std::string> topKeys{"segue_scene", "sample_rate",   "channels", "layout", "duration_s",
+                                     "seed",        "interpolation", "sounds",   "buses",  "master",
+                                     "snapshots",   "parameters",    "events",   "ducking"};
     const std::vector<std::string> sectionKeys = registry.sections();
     topKeys.insert(topKeys.end(), sectionKeys.begin(), sectionKeys.end());
     const ObjectView top(context, root, "", topKeys, "a scene");
@@ -756,7 +782,7 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
     desc.sampleRate = int(top.integer("sample_rate", 48000, kMinSampleRate, kMaxSampleRate));
     if (sampleRateOverride > 0) desc.sampleRate = sampleRateOverride;
     const int rate = desc.sampleRate;
-    desc.outputChannels = int(top.integer("channels", 2, 1, 2));
+    parseOutputLayout(context, top, desc);
     if (const Json* duration = top.find("duration_s")) {
         if (!duration->is_number() || !(duration->get<double>() > 0.0) ||
             !std::isfinite(duration->get<double>()))

@@ -101,11 +101,30 @@ ParameterInfo PluginNode::parameterInfo(int index) const {
     return ParameterInfo{p.id, p.name, p.unit, p.minValue, p.maxValue, p.defaultValue};
 }
 
+Result<void> PluginNode::checkChannels(int busChannels) const {
+    // Mono and stereo buses take any plug-in (the channel rules in process()); a bigger bus carries a
+    // speaker layout whose channels must not be mixed up, so the plug-in must take exactly its channels.
+    if (busChannels <= 2) return {};
+    const PluginInfo& info = m_instance->info();
+    const bool instrument = info.kind == PluginKind::Instrument;
+    const int inputs = m_instance->inputChannels(), outputs = m_instance->outputChannels();
+    if (outputs == busChannels && (instrument || inputs == busChannels)) return {};
+    const std::string takes =
+        instrument ? std::to_string(outputs) + " output channels"
+                   : std::to_string(inputs) + " input and " + std::to_string(outputs) + " output channels";
+    return makeError(ErrorCode::InvalidArgument,
+                     "plug-in '" + info.id + "' (" + toString(info.kind) + ") takes " + takes +
+                         ", the bus carries " + std::to_string(busChannels) +
+                         " (on a bus of more than 2 channels a plug-in must take " +
+                         "exactly the bus's channels, declared through segue.audio-ports/1)");
+}
+
 Result<void> PluginNode::prepare(const NodePrepare& prepare) {
     SEGUE_ASSERT_THREAD(ThreadRole::Control);
     if (prepare.sampleRate <= 0 || prepare.maxBlockFrames <= 0 || prepare.channels <= 0)
         return makeError(ErrorCode::InvalidArgument,
                          "plugin: prepare needs a positive rate, block size and channel count");
+    if (Result<void> fits = checkChannels(prepare.channels); !fits) return fits;
     m_instance->setParams(m_pendingParams);
     m_pendingParams.clear();
     if (Result<void> r =

@@ -1,11 +1,13 @@
 // Writer round trips: float bit-exact, 16-bit TPDF dither statistics, 24-bit rounding, FLAC and AIFF,
-// exact frame counts for any block size, clipping, and byte-identical output for the same dither seed.
+// exact frame counts for any block size, clipping, and byte-identical output for the same dither seed;
+// speaker layouts: the WAVE_FORMAT_EXTENSIBLE channel mask at its byte offset, RF64, AIFF and CAF maps.
 
 #include "TestSupport.h"
 
 #include "segue/core/AudioFile.h"
 
 #include <catch2/catch.hpp>
+#include <sndfile.h>
 
 #include <cmath>
 #include <cstring>
@@ -41,7 +43,7 @@ int64_t writeFile(const std::string& path, const AudioWriterConfig& config, cons
 }
 
 DecodedAudio decode(const std::string& path) {
-    auto decoded = decodeAudioFile(path);
+    auto decoded = decodeAudioFile(path, AudioLimits{.maxChannels = 8});
     if (!decoded) FAIL(decoded.error().describe());
     return std::move(decoded).value();
 }
@@ -317,4 +319,187 @@ TEST_CASE("format names parse and print", "[io][writer]") {
     }
     for (const SampleFormat format : {SampleFormat::Int16, SampleFormat::Int24, SampleFormat::Float32})
         CHECK(*parseSampleFormat(toString(format)) == format);
+}
+
+namespace {
+
+uint32_t littleEndian(const std::string& bytes, size_t at, int size) {
+    uint32_t value = 0;
+    for (int i = size - 1; i >= 0; --i)
+        value = value << 8 | uint8_t(bytes[at + size_t(i)]);
+    return value;
+}
+
+// The byte offset of chunk `id` of a RIFF (or RF64) file: its 4-byte id, then its size, then its data.
+size_t findChunk(const std::string& bytes, const char* id) {
+    for (size_t at = 12; at + 8 <= bytes.size();) {
+        if (bytes.compare(at, 4, id) == 0) return at;
+        at += 8 + littleEndian(bytes, at + 4, 4);
+        at += at & 1;
+    }
+    return std::string::npos;
+}
+
+struct LayoutCase {
+    spatial::Layout layout;
+    uint32_t mask;
+};
+constexpr LayoutCase kLayoutCases[] = {{spatial::Layout::Mono, 0x4},
+                                       {spatial::Layout::Stereo, 0x3},
+                                       {spatial::Layout::Quad, 0x33},
+                                       {spatial::Layout::Surround51, 0x60F},
+                                       {spatial::Layout::Surround71, 0x63F}};
+
+// Frames whose channel c is c + 1 tenths, to see that the order survives a round trip.
+std::vector<float> channelRamp(int channels, int64_t frames) {
+    std::vector<float> samples(size_t(frames) * size_t(channels));
+    for (size_t i = 0; i < samples.size(); ++i)
+        samples[i] = 0.1f * float(i % size_t(channels) + 1) * (i / size_t(channels) % 2 ? -1.0f : 1.0f);
+    return samples;
+}
+
+} // namespace
+
+TEST_CASE("a WAV with a layout is WAVE_FORMAT_EXTENSIBLE with the layout's channel mask at byte 40",
+          "[io][writer][layout]") {
+    const std::string dir = test::makeTempDir("io-writer-mask");
+    for (const LayoutCase& c : kLayoutCases) {
+        const int channels = spatial::speakerLayout(c.layout).channels;
+        for (const SampleFormat format : {SampleFormat::Int16, SampleFormat::Int24, SampleFormat::Float32}) {
+            const std::string path =
+                dir + "/" + spatial::toString(c.layout) + "-" + toString(format) + ".wav";
+            INFO(path);
+            const std::vector<float> samples = channelRamp(channels, 100);
+            writeFile(path, {.sampleFormat = format, .channels = channels, .layout = c.layout}, samples);
+            const std::string bytes = readAllBytes(path);
+            REQUIRE(bytes.compare(0, 4, "RIFF") == 0);
+            REQUIRE(bytes.compare(8, 4, "WAVE") == 0);
+            const size_t fmt = findChunk(bytes, "fmt ");
+            REQUIRE(fmt == 12);                           // the first chunk: its data starts at byte 20
+            CHECK(littleEndian(bytes, fmt + 4, 4) == 40); // WAVEFORMATEXTENSIBLE's size
+            CHECK(littleEndian(bytes, 20, 2) == 0xFFFE);  // wFormatTag: WAVE_FORMAT_EXTENSIBLE
+            CHECK(littleEndian(bytes, 22, 2) == uint32_t(channels)); // nChannels
+            CHECK(littleEndian(bytes, 36, 2) == 22);                 // cbSize
+            CHECK(littleEndian(bytes, 40, 4) == c.mask);             // dwChannelMask
+            CHECK(littleEndian(bytes, 40, 4) == spatial::speakerLayout(c.layout).wavChannelMask);
+            CHECK(littleEndian(bytes, 44, 2) == (format == SampleFormat::Float32 ? 3u : 1u)); // SubFormat
+            const DecodedAudio decoded = decode(path);
+            CHECK(decoded.info.channels == channels);
+            if (format == SampleFormat::Float32) CHECK(decoded.samples == samples);
+        }
+    }
+    // Without a layout nothing changes: WAVE_FORMAT_PCM, a 16-byte fmt chunk, no mask.
+    const std::string plain = dir + "/plain.wav";
+    writeFile(plain, {.channels = 2}, channelRamp(2, 100));
+    const std::string bytes = readAllBytes(plain);
+    CHECK(littleEndian(bytes, findChunk(bytes, "fmt ") + 4, 4) == 16);
+    CHECK(littleEndian(bytes, 20, 2) == 1);
+}
+
+TEST_CASE("RF64, AIFF and CAF carry the layout's speakers (AIFF and CAF not 7.1); FLAC decodes the same",
+          "[io][writer][layout]") {
+    const std::string dir = test::makeTempDir("io-writer-layout");
+    for (const LayoutCase& c : kLayoutCases) {
+        const int channels = spatial::speakerLayout(c.layout).channels;
+        const std::vector<float> samples = channelRamp(channels, 200);
+        std::vector<float> wavSamples;
+        for (const FileFormat format :
+             {FileFormat::Wav, FileFormat::Rf64, FileFormat::Aiff, FileFormat::Caf, FileFormat::Flac}) {
+            const std::string path = dir + "/" + spatial::toString(c.layout) + "." + toString(format);
+            INFO(path);
+            writeFile(path,
+                      {.format = format,
+                       .sampleFormat = SampleFormat::Int24,
+                       .channels = channels,
+                       .layout = c.layout},
+                      samples);
+            const DecodedAudio decoded = decode(path);
+            CHECK(decoded.info.channels == channels);
+            if (format == FileFormat::Wav)
+                wavSamples = decoded.samples;
+            else
+                CHECK(decoded.samples == wavSamples);
+            if (format == FileFormat::Rf64) {
+                const std::string bytes = readAllBytes(path);
+                const size_t fmt = findChunk(bytes, "fmt ");
+                REQUIRE(fmt != std::string::npos);
+                CHECK(littleEndian(bytes, fmt + 8, 2) == 0xFFFE);
+                CHECK(littleEndian(bytes, fmt + 8 + 20, 4) == c.mask);
+            }
+            if (format == FileFormat::Flac) continue; // FLAC's own order for 1..8 channels is SMPTE's
+            // What libsndfile reads back as the speakers, channel by channel. WAV and RF64 hold the mask;
+            // AIFF and CAF a layout tag, which libsndfile has for every layout but 7.1 (and it calls 5.1's
+            // surrounds REAR_*, mono MONO).
+            const bool wavLike = format == FileFormat::Wav || format == FileFormat::Rf64;
+            SF_INFO info{};
+            SNDFILE* file = sf_open(path.c_str(), SFM_READ, &info);
+            REQUIRE(file != nullptr);
+            std::vector<int> map(size_t(channels), -1);
+            const int got =
+                sf_command(file, SFC_GET_CHANNEL_MAP_INFO, map.data(), int(sizeof(int) * map.size()));
+            sf_close(file);
+            if (!wavLike && c.layout == spatial::Layout::Surround71) {
+                CHECK(got == SF_FALSE);
+                continue;
+            }
+            CHECK(got == SF_TRUE);
+            const int sideLeft = wavLike ? SF_CHANNEL_MAP_SIDE_LEFT : SF_CHANNEL_MAP_REAR_LEFT;
+            const int sideRight = wavLike ? SF_CHANNEL_MAP_SIDE_RIGHT : SF_CHANNEL_MAP_REAR_RIGHT;
+            const std::vector<int> expected = [&]() -> std::vector<int> {
+                switch (c.layout) {
+                case spatial::Layout::Mono:
+                    return {wavLike ? SF_CHANNEL_MAP_CENTER : SF_CHANNEL_MAP_MONO};
+                case spatial::Layout::Stereo:
+                    return {SF_CHANNEL_MAP_LEFT, SF_CHANNEL_MAP_RIGHT};
+                case spatial::Layout::Quad:
+                    return {SF_CHANNEL_MAP_LEFT, SF_CHANNEL_MAP_RIGHT, SF_CHANNEL_MAP_REAR_LEFT,
+                            SF_CHANNEL_MAP_REAR_RIGHT};
+                case spatial::Layout::Surround51:
+                    return {SF_CHANNEL_MAP_LEFT,
+                            SF_CHANNEL_MAP_RIGHT,
+                            SF_CHANNEL_MAP_CENTER,
+                            SF_CHANNEL_MAP_LFE,
+                            sideLeft,
+                            sideRight};
+                case spatial::Layout::Surround71:
+                    return {SF_CHANNEL_MAP_LEFT,      SF_CHANNEL_MAP_RIGHT,     SF_CHANNEL_MAP_CENTER,
+                            SF_CHANNEL_MAP_LFE,       SF_CHANNEL_MAP_REAR_LEFT, SF_CHANNEL_MAP_REAR_RIGHT,
+                            SF_CHANNEL_MAP_SIDE_LEFT, SF_CHANNEL_MAP_SIDE_RIGHT};
+                }
+                return {};
+            }();
+            CHECK(map == expected);
+        }
+    }
+}
+
+TEST_CASE("a layout the format cannot store, or one that disagrees with the channels, is refused",
+          "[io][writer][layout]") {
+    const auto mismatch = checkWriterConfig({.channels = 2, .layout = spatial::Layout::Surround51});
+    REQUIRE_FALSE(mismatch.ok());
+    CHECK(mismatch.error().message == "layout 5.1 has 6 channels, got 2");
+    const auto vorbis = checkWriterConfig({.format = FileFormat::OggVorbis,
+                                           .sampleFormat = SampleFormat::Float32,
+                                           .channels = 6,
+                                           .layout = spatial::Layout::Surround51});
+    REQUIRE_FALSE(vorbis.ok());
+    CHECK(vorbis.error().message == "Ogg Vorbis cannot store 5.1: its channel order puts the centre second "
+                                    "and the LFE last, not SMPTE's L R "
+                                    "C LFE (write WAV, FLAC, RF64, AIFF or CAF)");
+    const auto opus = checkWriterConfig({.format = FileFormat::OggOpus,
+                                         .sampleFormat = SampleFormat::Float32,
+                                         .channels = 8,
+                                         .layout = spatial::Layout::Surround71});
+    REQUIRE_FALSE(opus.ok());
+    CHECK_THAT(opus.error().message, Catch::StartsWith("Ogg Opus cannot store 7.1"));
+    // Quad has the same order in Vorbis (FL FR BL BR): allowed.
+    CHECK(checkWriterConfig({.format = FileFormat::OggVorbis,
+                             .sampleFormat = SampleFormat::Float32,
+                             .channels = 4,
+                             .layout = spatial::Layout::Quad})
+              .ok());
+    auto created = AudioFileWriter::create(test::makeTempDir("io-writer-layout-refused") + "/x.wav",
+                                           {.channels = 8, .layout = spatial::Layout::Surround51});
+    REQUIRE_FALSE(created.ok());
+    CHECK_THAT(created.error().message, Catch::EndsWith("x.wav: layout 5.1 has 6 channels, got 8"));
 }

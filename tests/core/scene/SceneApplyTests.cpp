@@ -114,6 +114,36 @@ TEST_CASE("applyScene: the engine must run at the scene's rate, bus names must b
     CHECK_THAT(twice.error().message, StartsWith(fixture.scenePath + ": /buses/0/id: "));
 }
 
+TEST_CASE("applyScene: a scene's layout must be the engine's", "[scene][layout]") {
+    SceneFixture fixture;
+    const SceneDesc desc = fixture.parse(R"({"segue_scene": 1, "layout": "5.1",
+      "sounds": [{"id": "dc", "file": "sounds/dc.wav"}],
+      "buses": [{"id": "fx", "inserts": [{"type": "delay", "params": {"mix": 0}}, {"type": "gain"}]}],
+      "events": [{"frame": 0, "play": "dc", "bus": "fx"}]})");
+    auto stereo = makeEngine();
+    auto refused = applyScene(*stereo, desc);
+    REQUIRE_FALSE(refused.ok());
+    CHECK(refused.error().message == fixture.scenePath + ": /layout: expected the engine's layout \"stereo\" "
+                                                         "(EngineConfig::outputLayout), found \"5.1\"");
+    CHECK_FALSE(stereo->findBus("fx").ok());
+    auto surround = Engine::create(EngineConfig{.sampleRate = 48000,
+                                                .blockFrames = 256,
+                                                .outputChannels = desc.outputChannels,
+                                                .outputLayout = desc.outputLayout,
+                                                .renderMode = RenderMode::Offline});
+    REQUIRE(surround.ok());
+    auto instance = applyScene(**surround, desc);
+    REQUIRE(instance.ok());
+    SceneTimeline timeline(desc, *instance);
+    std::vector<float> out(size_t(256) * 6);
+    timeline.dispatch(**surround, 256);
+    (*surround)->update();
+    (*surround)->waitForStreams(256);
+    (*surround)->render(out.data(), 256);
+    CHECK(out[6 * 100 + 0] == Approx(0.5 * std::cos(3.14159265358979323846 / 4.0)).margin(1e-6)); // L
+    CHECK(out[6 * 100 + 2] == 0.0f);                                                              // C
+}
+
 TEST_CASE("SceneTimeline: dispatches events before the block end, carrying their frames", "[scene]") {
     SceneFixture fixture;
     const SceneDesc desc = fixture.parse(kScene);

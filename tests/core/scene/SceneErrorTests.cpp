@@ -73,7 +73,21 @@ TEST_CASE("scene errors: wrong types and ranges name the pointer, the expectatio
           kFile + ": /events/0/gain_db: expected number from -144 to 24 (dB), found string \"loud\"");
     CHECK(expectError(R"({"segue_scene": 1, "sample_rate": 4000})", ErrorCode::SceneSchema, "/sample_rate") ==
           kFile + ": /sample_rate: expected integer from 8000 to 192000, found integer 4000");
-    expectError(R"({"segue_scene": 1, "channels": 3})", ErrorCode::SceneSchema, "/channels");
+    CHECK(
+        expectError(R"({"segue_scene": 1, "channels": 3})", ErrorCode::SceneSchema, "/channels") ==
+        kFile +
+            ": /channels: expected 1 or 2 without a \"layout\" (3 channels need one: \"quad\" 4, \"5.1\" 6, "
+            "\"7.1\" 8), found integer 3");
+    CHECK(expectError(R"({"segue_scene": 1, "channels": 9})", ErrorCode::SceneSchema, "/channels") ==
+          kFile + ": /channels: expected integer from 1 to 8, found integer 9");
+    CHECK(
+        expectError(R"({"segue_scene": 1, "channels": 2, "layout": "5.1"})", ErrorCode::SceneSchema,
+                    "/channels") ==
+        kFile +
+            ": /channels: expected 6 (the channels of /layout \"5.1\"), or no \"channels\", found integer 2");
+    CHECK(expectError(R"({"segue_scene": 1, "layout": "5.2"})", ErrorCode::SceneSchema, "/layout") ==
+          kFile + ": /layout: expected one of mono|stereo|quad|5.1|7.1, found string \"5.2\"");
+    expectError(R"({"segue_scene": 1, "layout": 6})", ErrorCode::SceneSchema, "/layout");
     expectError(R"({"segue_scene": 1, "duration_s": 0})", ErrorCode::SceneSchema, "/duration_s");
     CHECK(expectError(R"({"segue_scene": 1, "seed": -1})", ErrorCode::SceneSchema, "/seed") ==
           kFile + ": /seed: expected unsigned integer, found integer -1");

@@ -220,3 +220,27 @@ TEST_CASE("scene: a scene without a folder resolves paths against the working di
     REQUIRE(parsed.ok());
     CHECK(parsed->sounds[0].path == "a.wav");
 }
+
+TEST_CASE("scene: \"layout\" sets the output layout and its channel count", "[scene][layout]") {
+    const std::pair<const char*, int> layouts[] = {
+        {"mono", 1}, {"stereo", 2}, {"quad", 4}, {"5.1", 6}, {"7.1", 8}};
+    for (const auto& [name, channels] : layouts) {
+        INFO(name);
+        auto parsed = parseScene(std::string(R"({"segue_scene": 1, "layout": ")") + name + "\"}", "x.json");
+        if (!parsed) FAIL(parsed.error().message);
+        REQUIRE(parsed->outputLayout.has_value());
+        CHECK(std::string(spatial::toString(*parsed->outputLayout)) == name);
+        CHECK(parsed->outputChannels == channels);
+        // "channels" may say the same.
+        auto both = parseScene(std::string(R"({"segue_scene": 1, "channels": )") + std::to_string(channels) +
+                                   R"(, "layout": ")" + name + "\"}",
+                               "x.json");
+        REQUIRE(both.ok());
+        CHECK(both->outputChannels == channels);
+    }
+    // Without "layout": none, whatever "channels" says.
+    auto plain = parseScene(R"({"segue_scene": 1, "channels": 1})", "x.json");
+    REQUIRE(plain.ok());
+    CHECK_FALSE(plain->outputLayout.has_value());
+    CHECK(plain->outputChannels == 1);
+}

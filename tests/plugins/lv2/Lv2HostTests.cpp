@@ -298,3 +298,29 @@ TEST_CASE("lv2: a plug-in whose binary does not load with RTLD_NOW fails the loa
     Result<std::shared_ptr<PluginNode>> node = PluginNode::create(kMbeq);
     CHECK_FALSE(node);
 }
+
+TEST_CASE("lv2: a plug-in whose audio ports do not match a 5.1 bus is refused, named with the counts",
+          "[plugins][lv2][layout]") {
+    if (!installed(kAmp, "swh-lv2")) return;
+    Result<std::shared_ptr<PluginNode>> amp = PluginNode::create(kAmp);
+    REQUIRE(amp);
+    const Result<void> refused =
+        (*amp)->prepare(NodePrepare{.sampleRate = 48000, .maxBlockFrames = 256, .channels = 6});
+    REQUIRE_FALSE(refused);
+    CHECK(refused.error().message ==
+          std::string("plug-in '") + kAmp +
+              "' (effect) takes 1 input and 1 output channels, the bus carries 6 (on a bus of more than 2 "
+              "channels a "
+              "plug-in must take exactly the bus's channels, declared through segue.audio-ports/1)");
+    // The same node prepares for a stereo bus (a mono plug-in feeds both channels there).
+    CHECK((*amp)->prepare(NodePrepare{.sampleRate = 48000, .maxBlockFrames = 256, .channels = 2}));
+    if (!installed(kJx10, "mda-lv2")) return;
+    Result<std::shared_ptr<PluginNode>> jx10 = PluginNode::create(kJx10);
+    REQUIRE(jx10);
+    const Result<void> synth =
+        (*jx10)->prepare(NodePrepare{.sampleRate = 48000, .maxBlockFrames = 256, .channels = 8});
+    REQUIRE_FALSE(synth);
+    CHECK_THAT(synth.error().message,
+               Catch::StartsWith(std::string("plug-in '") + kJx10 +
+                                 "' (instrument) takes 2 output channels, the bus carries 8"));
+}

@@ -48,11 +48,12 @@ std::optional<OutputFormat> chooseOutputFormat(const char* command, const std::s
 }
 
 bool checkOutputFormat(const char* command, const std::string& output, const OutputFormat& chosen,
-                       int sampleRate, int channels) {
+                       int sampleRate, int channels, std::optional<spatial::Layout> layout) {
     const Result<void> ok = checkWriterConfig({.format = chosen.format,
                                                .sampleFormat = chosen.sampleFormat,
                                                .sampleRate = sampleRate,
-                                               .channels = channels});
+                                               .channels = channels,
+                                               .layout = layout});
     if (ok) return true;
     fail(kExitUsage, command, "-o %s: %s", output.c_str(), ok.error().message.c_str());
     return false;

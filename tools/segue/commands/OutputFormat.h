@@ -25,6 +25,6 @@ std::optional<OutputFormat> chooseOutputFormat(const char* command, const std::s
 // [control] The chosen format against the rate and channels of what is written (Opus and MP3 store a
 // few rates, FLAC at most 8 channels...); prints the reason and returns false when it cannot be written.
 bool checkOutputFormat(const char* command, const std::string& output, const OutputFormat& chosen,
-                       int sampleRate, int channels);
+                       int sampleRate, int channels, std::optional<spatial::Layout> layout = std::nullopt);
 
 } // namespace segue::cli

@@ -7,6 +7,7 @@
 #include "TimelineRecorder.h"
 
 #include "segue/core/Drivers.h"
+#include "segue/core/spatial/Downmix.h"
 #include "segue/music/MusicScene.h"
 #include "segue/music/banks/BankScene.h"
 
@@ -14,7 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <unistd.h>
 
 namespace segue::cli {
@@ -39,7 +42,18 @@ struct RenderArgs {
     std::string events;
     std::string log;      // --log FILE.jsonl
     std::string timeline; // --timeline FILE.png|.svg
+    std::string downmix;  // --downmix mono|stereo
+    double downmixLfeDb = -std::numeric_limits<double>::infinity(); // --downmix-lfe-db: -inf drops the LFE
 };
+
+// "5.1 (L R C LFE Ls Rs)".
+std::string describeLayout(spatial::Layout layout) {
+    const spatial::SpeakerLayout& speakers = spatial::speakerLayout(layout);
+    std::string text = std::string(spatial::toString(layout)) + " (";
+    for (int c = 0; c < speakers.channels; ++c)
+        text += std::string(c > 0 ? " " : "") + speakers.names[size_t(c)];
+    return text + ")";
+}
 
 int runRender(const RenderArgs& args) {
     const auto commandStarted = std::chrono::steady_clock::now();
@@ -62,8 +76,23 @@ int runRender(const RenderArgs& args) {
                              .command = "render"};
     auto scene = loadScene(args.scene, overrides);
     if (!scene) return kExitRuntime;
-    if (!checkOutputFormat("render", args.output, *chosen, scene->desc.sampleRate,
-                           scene->desc.outputChannels))
+    const spatial::Layout sceneLayout = outputLayoutOf(scene->engine->config());
+    std::optional<spatial::Layout> downmixTo;
+    spatial::DownmixOptions downmix;
+    if (!args.downmix.empty()) {
+        spatial::Layout target = spatial::Layout::Stereo;
+        (void)spatial::parseLayout(args.downmix, target); // CLI11 took only mono or stereo
+        downmix.lfeGainLinear = std::isfinite(args.downmixLfeDb) ? dbToLinear(args.downmixLfeDb) : 0.0;
+        if (auto matrix = spatial::downmixMatrix(sceneLayout, target, downmix); !matrix)
+            return fail(kExitUsage, "render", "--downmix %s: %s (the scene's layout is %s)",
+                        args.downmix.c_str(), matrix.error().message.c_str(), spatial::toString(sceneLayout));
+        downmixTo = target;
+    }
+    const std::optional<spatial::Layout> writtenLayout = downmixTo ? downmixTo : scene->desc.outputLayout;
+    const int writtenChannels =
+        downmixTo ? spatial::speakerLayout(*downmixTo).channels : scene->desc.outputChannels;
+    if (!checkOutputFormat("render", args.output, *chosen, scene->desc.sampleRate, writtenChannels,
+                           writtenLayout))
         return kExitUsage;
     JsonOutput json("render", args.summaryJson);
 
@@ -74,6 +103,8 @@ int runRender(const RenderArgs& args) {
     options.writer.ditherSeed = args.seedGiven ? args.seed : scene->desc.seed + 1;
     options.seconds = args.seconds > 0.0 ? args.seconds : scene->desc.durationSeconds;
     options.loudness = args.noSummary ? LoudnessMeasurement::Off : LoudnessMeasurement::Background;
+    options.downmixTo = downmixTo;
+    options.downmix = downmix;
     const bool terminal = !args.quiet && ::isatty(STDERR_FILENO);
     int lastPercent = -1;
     const int rate = scene->desc.sampleRate;
@@ -129,6 +160,12 @@ int runRender(const RenderArgs& args) {
     std::printf("scene      %s\n", args.scene.c_str());
     std::printf("format     %s %s, %d Hz, %d ch\n", toString(*format), toString(*sampleFormat), s.sampleRate,
                 s.channels);
+    if (downmixTo)
+        std::printf("layout     %s, downmixed to %s (ITU-R BS.775; LFE %s)\n",
+                    describeLayout(sceneLayout).c_str(), describeLayout(*downmixTo).c_str(),
+                    downmix.lfeGainLinear > 0.0 ? "added at --downmix-lfe-db" : "dropped");
+    else if (scene->desc.outputLayout)
+        std::printf("layout     %s\n", describeLayout(sceneLayout).c_str());
     std::printf("duration   %.3f s (%lld frames)\n", s.durationSeconds, (long long)s.frames);
     if (s.loudnessMeasured) {
         std::printf("peak       %.2f dBFS (true peak %.2f dBTP)\n", s.peakDbfs, s.truePeakDbtp);
@@ -189,34 +226,37 @@ int runRender(const RenderArgs& args) {
         std::printf("faults     %lld plug-in inserts bypassed (NaN, Inf, runaway output or an exception)\n",
                     (long long)s.faultyNodes);
     if (!args.summaryJson.empty()) {
-        nlohmann::json j = {{"output", args.output},
-                            {"scene", args.scene},
-                            {"sample_rate", s.sampleRate},
-                            {"channels", s.channels},
-                            {"frames", s.frames},
-                            {"duration_s", s.durationSeconds},
-                            {"peak_dbfs", s.peakDbfs},
-                            {"loudness_measured", s.loudnessMeasured},
-                            {"true_peak_dbtp", s.truePeakDbtp},
-                            {"integrated_lufs", s.integratedLufs},
-                            {"voices_started", s.voicesStarted},
-                            {"peak_voices", s.peakVoices},
-                            {"voices_stolen", s.voicesStolen},
-                            {"stream_starved_frames", s.streamStarvedFrames},
-                            {"faulty_nodes", s.faultyNodes},
-                            {"output_latency_frames", latencyFrames},
-                            {"real_time_factor", s.realTimeFactor},
-                            {"wall_s", s.wallSeconds},
-                            {"end_to_end_s", endToEndSeconds},
-                            {"engine_render_s", s.renderSeconds},
-                            {"stream_wait_s", s.streamWaitSeconds},
-                            {"write_s", s.writeSeconds},
-                            {"loudness_hand_off_s", s.loudnessHandOffSeconds},
-                            {"loudness_wait_s", s.loudnessWaitSeconds},
-                            {"peak_resident_bytes", s.peakResidentBytes},
-                            {"engine_bytes", memory.total()},
-                            {"sound_bytes", memory.soundBytes},
-                            {"bytes_per_voice_slot", memory.bytesPerVoiceSlot}};
+        nlohmann::json j = {
+            {"output", args.output},
+            {"scene", args.scene},
+            {"sample_rate", s.sampleRate},
+            {"channels", s.channels},
+            {"layout", writtenLayout ? nlohmann::json(spatial::toString(*writtenLayout)) : nlohmann::json()},
+            {"scene_layout", spatial::toString(sceneLayout)},
+            {"frames", s.frames},
+            {"duration_s", s.durationSeconds},
+            {"peak_dbfs", s.peakDbfs},
+            {"loudness_measured", s.loudnessMeasured},
+            {"true_peak_dbtp", s.truePeakDbtp},
+            {"integrated_lufs", s.integratedLufs},
+            {"voices_started", s.voicesStarted},
+            {"peak_voices", s.peakVoices},
+            {"voices_stolen", s.voicesStolen},
+            {"stream_starved_frames", s.streamStarvedFrames},
+            {"faulty_nodes", s.faultyNodes},
+            {"output_latency_frames", latencyFrames},
+            {"real_time_factor", s.realTimeFactor},
+            {"wall_s", s.wallSeconds},
+            {"end_to_end_s", endToEndSeconds},
+            {"engine_render_s", s.renderSeconds},
+            {"stream_wait_s", s.streamWaitSeconds},
+            {"write_s", s.writeSeconds},
+            {"loudness_hand_off_s", s.loudnessHandOffSeconds},
+            {"loudness_wait_s", s.loudnessWaitSeconds},
+            {"peak_resident_bytes", s.peakResidentBytes},
+            {"engine_bytes", memory.total()},
+            {"sound_bytes", memory.soundBytes},
+            {"bytes_per_voice_slot", memory.bytesPerVoiceSlot}};
         if (!modules.empty()) j["modules"] = modules;
         if (!json.write(j)) return kExitRuntime;
     }
@@ -250,6 +290,13 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--timeline", args->timeline,
                     "Draw the cues, requests, stingers, intensity, voices and loudness over the waveform "
                     "to FILE (.png or .svg)");
+    cmd->add_option("--downmix", args->downmix,
+                    "Fold a quad, 5.1 or 7.1 render into stereo or mono (ITU-R BS.775; the LFE is dropped)")
+        ->check(CLI::IsMember(std::vector<std::string>{"stereo", "mono"}));
+    cmd->add_option(
+           "--downmix-lfe-db", args->downmixLfeDb,
+           "With --downmix: add the LFE to every output channel at this gain (dB) instead of dropping it")
+        ->check(CLI::Range(-144.0, 24.0));
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
     cmd->add_flag("--no-stream", args->noStreaming, "Decode every sound into memory (no disk streaming)");
     cmd->add_flag("--no-summary", args->noSummary,
@@ -257,6 +304,10 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     auto* seed = cmd->add_option("--seed", args->seed, "Seed (dither); default: the scene's seed");
     cmd->callback([args, seed, &exitCode] {
         args->seedGiven = seed->count() > 0;
+        if (std::isfinite(args->downmixLfeDb) && args->downmix.empty()) {
+            exitCode = fail(kExitUsage, "render", "--downmix-lfe-db: only with --downmix mono or stereo");
+            return;
+        }
         exitCode = runRender(*args);
     });
 }

@@ -39,6 +39,7 @@ std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverr
     EngineConfig config;
     config.sampleRate = scene->desc.sampleRate;
     config.outputChannels = scene->desc.outputChannels;
+    config.outputLayout = scene->desc.outputLayout;
     config.blockFrames = overrides.blockFrames;
     config.interpolation = scene->desc.interpolation;
     config.renderMode = overrides.mode;

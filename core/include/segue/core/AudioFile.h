@@ -9,9 +9,11 @@
 // Threads: every function here is [control] or [loader]; none may be called on the audio thread.
 
 #include "segue/core/Error.h"
+#include "segue/core/spatial/SpeakerLayout.h"
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -85,6 +87,12 @@ struct AudioWriterConfig {
     SampleFormat sampleFormat = SampleFormat::Int16;
     int sampleRate = 48000;
     int channels = 2;
+    // The speakers of the channels (SMPTE / WAV order, docs/spatial.md); its channel count must be
+    // `channels`. WAV is then written as WAVE_FORMAT_EXTENSIBLE with the layout's channel mask, RF64 with
+    // the same mask, AIFF and CAF with a channel layout tag (libsndfile has none for 7.1 there); FLAC
+    // stores none (its own channel order for 1..8 channels is this one). Ogg Vorbis and Opus refuse 5.1
+    // and 7.1 (their channel order differs). Empty: no speaker positions are written (plain WAV).
+    std::optional<spatial::Layout> layout;
     // TPDF dither (two uniform variables, +-1 LSB peak each) is applied when writing 16-bit; seeded so
     // that renders stay bit-identical. 24-bit and float are written without dither.
     uint64_t ditherSeed = 1;
@@ -124,7 +132,9 @@ SignalStats measureSignal(const float* interleaved, int64_t frames, int channels
 // SIMD vectors), accumulated block by block (offline renders measure as they go, on a thread of their own).
 class LoudnessMeter {
 public:
-    LoudnessMeter(int channels, int sampleRate);
+    // `layout`: the BS.1770 weight of each channel (the LFE left out, surrounds at +1.5 dB); empty:
+    // libebur128's default assignment (L, R, C, Ls, Rs), right for mono and stereo.
+    LoudnessMeter(int channels, int sampleRate, std::optional<spatial::Layout> layout = std::nullopt);
     ~LoudnessMeter();
     LoudnessMeter(const LoudnessMeter&) = delete;
     LoudnessMeter& operator=(const LoudnessMeter&) = delete;

@@ -12,10 +12,12 @@
 #include "segue/core/AudioFile.h"
 #include "segue/core/Engine.h"
 #include "segue/core/Error.h"
+#include "segue/core/spatial/Downmix.h"
 
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,7 +31,14 @@ enum class LoudnessMeasurement { Background, Off };
 
 struct OfflineRenderOptions {
     std::string outputPath; // empty: render and measure only
+    // Format, sample format and dither seed; its rate, channels and layout are the render's: the engine's
+    // (its EngineConfig::outputLayout when set, so a WAV carries the channel mask), or downmixTo's.
     AudioWriterConfig writer{};
+    // Fold the engine's layout into mono or stereo before measuring and writing (spatial/Downmix.h:
+    // ITU-R BS.775, the LFE dropped unless downmix.lfeGainLinear > 0). Empty: the engine's channels as
+    // rendered.
+    std::optional<spatial::Layout> downmixTo;
+    spatial::DownmixOptions downmix{};
     double seconds = 0.0;         // > 0: exactly round(seconds * rate) frames; 0: until silence
     double maxSeconds = 3600.0;   // cap for "until silence"
     double silenceSeconds = 0.25; // "until silence" ends after this much output below -120 dBFS...
@@ -41,7 +50,7 @@ struct OfflineRenderOptions {
 struct RenderSummary {
     int64_t frames = 0;
     int sampleRate = 0;
-    int channels = 0;
+    int channels = 0; // of the file (and the figures): the engine's, or the downmix's
     double durationSeconds = 0.0;
     float peak = 0.0f;
     double peakDbfs = -300.0;

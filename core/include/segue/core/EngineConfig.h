@@ -13,9 +13,11 @@ namespace segue {
 struct EngineConfig {
     int sampleRate = 48000;       // 8000 .. 192000
     int blockFrames = 512;        // largest block render() processes at once: 1 .. 8192, any value
-    int outputChannels = 2;       // 1 or 2 (buses carry N channels; more is a matter of panners)
-    // The speaker layout of the output and of every bus (docs/spatial.md). Empty: mono for 1 output
-    // channel, stereo for 2. When set, outputChannels must be its channel count.
+    int outputChannels = 2;       // 1 .. 8: every bus carries this many channels
+    // The speaker layout of the output and of every bus (docs/spatial.md), channels in SMPTE / WAV order.
+    // Empty: mono for 1 output channel, stereo for 2. When set, outputChannels must be its channel count;
+    // above 2 channels it is required. A 2D voice plays on channels 0 and 1 (L and R, the front pair of
+    // every layout) with the stereo pan law, or on channel 0 of mono.
     std::optional<spatial::Layout> outputLayout;
     int voiceCapacity = 256;      // voice slots, preallocated
     int busCapacity = 64;         // including master

@@ -19,6 +19,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -202,7 +203,9 @@ struct SceneDesc {
     std::string path; // the scene file
     int version = kSceneFormatVersion;
     int sampleRate = 48000;
-    int outputChannels = 2;
+    int outputChannels = 2; // "channels", or the layout's channel count
+    std::optional<spatial::Layout>
+        outputLayout;             // "layout": for EngineConfig::outputLayout; empty: none given
     double durationSeconds = 0.0; // 0 = until silence
     uint64_t seed = 0;
     InterpolationTier interpolation = InterpolationTier::Cubic;

@@ -14,6 +14,12 @@
 //     on: an effect passes its input through untouched, an instrument is silent. The block's status is
 //     ProcessStatus::Faulted (the engine reports it once), so the rest of the mix is bit-identical to a mix
 //     without the plug-in.
+//   - Channels: prepare() gets the bus's channel count. On a mono or stereo bus any plug-in plays (channel c
+//     of the plug-in feeds channel c of the bus, a mono plug-in feeds both, a mono bus takes the mean of a
+//     stereo plug-in's first two). On a bus of more channels (quad, 5.1, 7.1) the plug-in must declare
+//     exactly the bus's channels (segue.audio-ports/1: an effect as input and output, an instrument as
+//     output); prepare() refuses any other with an error that names the plug-in and both counts, so
+//     Engine::setInserts and the scene refuse the chain. LV2 plug-ins are hosted through the same node.
 //   - Render mode: prepare() keeps NodePrepare::renderMode; in an offline render every process() call
 //     carries SEGUE_PROCESS_OFFLINE, so a plug-in may do its waiting work inside the call (the LV2 bridge
 //     runs the worker there) and the render is the same on every run. prepare() activates the plug-in,
@@ -83,6 +89,9 @@ public:
     ParameterInfo parameterInfo(int index) const override;
 
 private:
+    // [control] Whether the plug-in's channel counts fit a bus of `busChannels` (prepare() refuses it if
+    // not).
+    Result<void> checkChannels(int busChannels) const;
     ProcessStatus fault(const ProcessContext& context, FaultReason reason) noexcept;
     // A bypassed effect with latency still delays by its latency: the engine compensated every other path
     // for it, so the rest of the mix stays sample-aligned (and bit-identical) after a fault.
