@@ -120,8 +120,8 @@ bad = os.path.join(scratch, "bad.json")
 with open(bad, "w") as f:
     f.write('{"segue_scene": 1, "channels": 2, "layout": "5.1"}')
 rc, out, err = run("render", bad, "-o", os.path.join(scratch, "x.wav"))
-check("channels against layout: exit 1 naming /channels",
-      rc == 1 and 'bad.json: /channels: expected 6 (the channels of /layout "5.1")' in err, err)
+check("channels against layout: exit 3 naming /channels",
+      rc == 3 and 'bad.json: /channels: expected 6 (the channels of /layout "5.1")' in err, err)
 
 for failure in failures:
     print(failure)

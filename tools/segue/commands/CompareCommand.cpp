@@ -70,9 +70,9 @@ nlohmann::json finiteOrNull(double value) {
 }
 
 int runCompare(const CompareArgs& args) {
-    auto a = decodeAudioFile(args.pathA);
+    auto a = decodeAudioFile(args.pathA, AudioLimits{.maxChannels = spatial::kMaxSpeakers});
     if (!a) return fail(kExitRuntime, "compare", "%s", a.error().describe().c_str());
-    auto b = decodeAudioFile(args.pathB);
+    auto b = decodeAudioFile(args.pathB, AudioLimits{.maxChannels = spatial::kMaxSpeakers});
     if (!b) return fail(kExitRuntime, "compare", "%s", b.error().describe().c_str());
     JsonOutput json("compare", args.json);
     const CompareResult result = compareAudio(*a, *b);

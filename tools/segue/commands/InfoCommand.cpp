@@ -100,7 +100,7 @@ void printLoop(const Result<music::LoopMetadata>& loop) {
 }
 
 int runInfo(const InfoArgs& args) {
-    auto decoded = decodeAudioFile(args.path);
+    auto decoded = decodeAudioFile(args.path, AudioLimits{.maxChannels = spatial::kMaxSpeakers});
     if (!decoded) return fail(kExitRuntime, "info", "%s", decoded.error().describe().c_str());
     JsonOutput json("info", args.json);
     const AudioFileInfo& info = decoded->info;

@@ -145,7 +145,7 @@ int runRender(const RenderArgs& args) {
         std::printf("log        %s (%lld events)\n", args.log.c_str(), (long long)log->linesWritten());
     if (timeline) {
         // The waveform and the loudness per second come from the file as written.
-        auto written = decodeAudioFile(args.output, AudioLimits{.maxChannels = 8});
+        auto written = decodeAudioFile(args.output, AudioLimits{.maxChannels = spatial::kMaxSpeakers});
         if (!written)
             return fail(kExitRuntime, "render", "--timeline: %s", written.error().describe().c_str());
         if (auto ok = writeTimeline(args.timeline, timeline->finish(*written)); !ok)
