@@ -96,3 +96,34 @@ TEST_CASE("measureSignal: peak, RMS, loudness and non-finite count", "[io][loudn
     CHECK(stats.rmsDbfs == -300.0);
     CHECK(stats.integratedLufs == -300.0);
 }
+
+TEST_CASE("a layout weighs its channels as BS.1770-4: the LFE out, side surrounds +1.5 dB, back pairs 0 dB",
+          "[io][loudness][layout]") {
+    // The same 1 kHz sine, alone on one channel of a layout, against it alone on L.
+    const std::vector<float> tone = test::sine(1000.0, 48000, 48000 * 4, 1, amplitudeFromDb(-20.0));
+    const auto alone = [&](spatial::Layout layout, int channel) {
+        const int channels = spatial::speakerLayout(layout).channels;
+        std::vector<float> samples(tone.size() * size_t(channels), 0.0f);
+        for (size_t i = 0; i < tone.size(); ++i)
+            samples[i * size_t(channels) + size_t(channel)] = tone[i];
+        LoudnessMeter meter(channels, 48000, layout);
+        meter.add(samples.data(), int64_t(tone.size()));
+        return meter.integratedLufs();
+    };
+    const double front = alone(spatial::Layout::Surround51, 0);
+    CHECK(front == Approx(-23.01).margin(0.1)); // one channel of -20 dBFS peak: 3 LU below a stereo pair
+    CHECK(alone(spatial::Layout::Surround51, 1) == Approx(front).margin(1e-9));
+    CHECK(alone(spatial::Layout::Surround51, 2) == Approx(front).margin(1e-9)); // C
+    CHECK(alone(spatial::Layout::Surround51, 3) == -300.0);                     // LFE: out
+    CHECK(alone(spatial::Layout::Surround51, 4) - front ==
+          Approx(10.0 * std::log10(1.41)).margin(1e-6)); // Ls
+    CHECK(alone(spatial::Layout::Surround51, 5) - front ==
+          Approx(10.0 * std::log10(1.41)).margin(1e-6));                        // Rs
+    CHECK(alone(spatial::Layout::Surround71, 3) == -300.0);                     // LFE
+    CHECK(alone(spatial::Layout::Surround71, 4) == Approx(front).margin(1e-9)); // Lb, 150 degrees
+    CHECK(alone(spatial::Layout::Surround71, 7) - front ==
+          Approx(10.0 * std::log10(1.41)).margin(1e-6)); // Rs
+    // Quad: every channel counts at 0 dB (libebur128's default map would drop the fourth as an LFE).
+    for (int c = 0; c < 4; ++c)
+        CHECK(alone(spatial::Layout::Quad, c) == Approx(front).margin(1e-9));
+}
