@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -37,9 +38,13 @@ TEST_CASE("The interposer sees allocations made inside a render", "[rt]") {
 }
 
 TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thread", "[rt]") {
+    // In stereo, and in 7.1 (every bus, send and latency line of eight channels).
+    const bool surround = GENERATE(false, true);
+    INFO((surround ? "7.1" : "stereo"));
     EngineConfig config{.sampleRate = 48000,
                         .blockFrames = 256,
-                        .outputChannels = 2,
+                        .outputChannels = surround ? 8 : 2,
+                        .outputLayout = surround ? std::optional(spatial::Layout::Surround71) : std::nullopt,
                         .voiceCapacity = 64,
                         .streamCapacity = 4,
                         .stealPolicy = StealPolicy::Quietest,
@@ -78,7 +83,7 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
     const auto before = RenderCallCounts::now();
     std::thread audio([&] {
         ScopedAudioThread role;
-        std::vector<float> out(256 * 2);
+        std::vector<float> out(256 * size_t(config.outputChannels));
         while (running.load(std::memory_order_acquire)) {
             engine.render(out.data(), 256);
             blocks.fetch_add(1, std::memory_order_relaxed);
@@ -185,7 +190,7 @@ TEST_CASE("No game-thread call waits on the loader while a 60 s file loads and s
     std::atomic<bool> running{true};
     std::thread audio([&] {
         ScopedAudioThread role;
-        std::vector<float> out(256 * 2);
+        std::vector<float> out(256 * size_t(config.outputChannels));
         while (running.load(std::memory_order_acquire)) {
             engine.render(out.data(), 256);
             std::this_thread::sleep_for(std::chrono::microseconds(200));
