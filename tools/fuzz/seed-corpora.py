@@ -388,7 +388,7 @@ def seed_capi():
 
 # The sources whose string literals are a target's keys and enum values.
 DICT_SOURCES = {
-    "scene": ["core/src/scene/*.cpp", "core/src/nodes/*.cpp"],
+    "scene": ["core/src/scene/*.cpp", "core/src/nodes/*.cpp", "core/src/spatial/SpeakerLayout.cpp"],
     "scene-banks": ["music/src/banks/BankScene.cpp"],
     "scene-music": ["music/src/ScoreParser.cpp", "music/src/midi/MidiSceneClip.cpp"],
     "script": ["music/src/EventScript.cpp", "music/src/ScoreParser.cpp"],

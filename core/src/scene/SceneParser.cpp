@@ -48,7 +48,19 @@ constexpr int64_t kMaxFrame = int64_t{1} << 53; // beyond this a frame count sto
 constexpr int kMaxInsertsPerBus = 16;           // the Engine's limit (Engine::setInserts)
 
 const std::vector<std::string> kInterpolationNames{"linear", "cubic", "sinc"};
-const std::vector<std::string> kLayoutNames{"mono", "stereo", "quad", "5.1", "7.1"}; // spatial::Layout order
+// spatial::Layout's names, in its order (SpeakerLayout.h owns them).
+const std::vector<std::string> kLayoutNames = [] {
+    std::vector<std::string> names;
+    for (const auto layout : {spatial::Layout::Mono, spatial::Layout::Stereo, spatial::Layout::Quad,
+                              spatial::Layout::Surround51, spatial::Layout::Surround71})
+        names.push_back(spatial::toString(layout));
+    return names;
+}();
+const std::vector<std::string> kStreamNames{"auto", "memory", "stream"};
+const std::vector<std::string> kCurveNames{"linear", "equal_power", "s_curve", "exponential"};
+const std::vector<std::string> kTapNames{"post", "pre"};
+const std::vector<std::string> kSetNames{"gain_db",  "pan",   "pitch_semitones", "bus_gain_db",
+                                         "bus_mute", "param", "parameter"};
 
 // "channels" and "layout" (docs/scene-format.md): the layout sets the channel count; "channels" alone is 1
 // or 2 (mono or stereo), and with a layout it must agree with it.
@@ -74,11 +86,6 @@ void parseOutputLayout(const SceneContext& context, const ObjectView& top, Scene
     desc.outputChannels = layoutChannels;
     desc.outputLayout = layout;
 }
-const std::vector<std::string> kStreamNames{"auto", "memory", "stream"};
-const std::vector<std::string> kCurveNames{"linear", "equal_power", "s_curve", "exponential"};
-const std::vector<std::string> kTapNames{"post", "pre"};
-const std::vector<std::string> kSetNames{"gain_db",  "pan",   "pitch_semitones", "bus_gain_db",
-                                         "bus_mute", "param", "parameter"};
 
 std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
     a.insert(a.end(), b.begin(), b.end());
