@@ -396,7 +396,7 @@ TEST_CASE("a WAV with a layout is WAVE_FORMAT_EXTENSIBLE with the layout's chann
     CHECK(littleEndian(bytes, 20, 2) == 1);
 }
 
-TEST_CASE("RF64, AIFF and CAF carry the layout's speakers (AIFF and CAF not 7.1); FLAC decodes the same",
+TEST_CASE("RF64, AIFF and CAF carry the layout's speakers (AIFF and CAF not 7.1), FLAC decodes the same",
           "[io][writer][layout]") {
     const std::string dir = test::makeTempDir("io-writer-layout");
     for (const LayoutCase& c : kLayoutCases) {
