@@ -6,8 +6,9 @@
 //   quad (2/2) to stereo:  L' = FL + k BL                   R' = FR + k BR
 //   quad (2/2) to mono:    M  = k FL + k FR + 0.5 BL + 0.5 BR
 //   stereo to mono:        M  = k L + k R
-//   7.1 (3/4): BS.775 stops at three surround channels; the back and the side pair are both surrounds, so
-//   each gets the surround coefficient (L' = L + k C + k Ls + k Lb; M = k L + k R + C + 0.5 of each).
+//   7.1 (3/4): BS.775 stops at 3/2 (two surround channels); the back and the side pair are both
+//   surrounds, so each gets the surround coefficient (L' = L + k C + k Ls + k Lb; M = k L + k R + C + 0.5
+//   of each).
 //   A layout to itself is the identity.
 // The LFE is dropped (BS.775 leaves it out of the downmix) unless DownmixOptions::lfeGainLinear is above 0,
 // which adds it to every output channel at that gain. Nothing is normalised: a downmix can exceed full scale
