@@ -76,7 +76,8 @@ endif()
 install(DIRECTORY ${header_dirs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev FILES_MATCHING PATTERN "*.h")
 
 # The pkg-config modules the static libraries link privately; SegueConfig.cmake finds them again.
-set(SEGUE_PACKAGE_PKG_MODULES SNDFILE:sndfile PORTAUDIO:portaudio-2.0 EBUR128:libebur128)
+set(SEGUE_PACKAGE_PKG_MODULES SNDFILE:sndfile PORTAUDIO:portaudio-2.0 EBUR128:libebur128
+  MYSOFA:libmysofa)
 if(SEGUE_HAVE_RUBBERBAND)
   list(APPEND SEGUE_PACKAGE_PKG_MODULES RUBBERBAND:rubberband)
 endif()
@@ -85,7 +86,7 @@ if(TARGET PkgConfig::LILV)
 endif()
 
 # The Debian packages behind those modules, named in SegueConfig.cmake for the static libraries.
-set(SEGUE_PACKAGE_DEV_PACKAGES "libsndfile1-dev, portaudio19-dev, libebur128-dev")
+set(SEGUE_PACKAGE_DEV_PACKAGES "libsndfile1-dev, portaudio19-dev, libebur128-dev, libmysofa-dev")
 if(SEGUE_HAVE_RUBBERBAND)
   string(APPEND SEGUE_PACKAGE_DEV_PACKAGES ", librubberband-dev")
 endif()

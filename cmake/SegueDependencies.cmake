@@ -13,6 +13,10 @@ if(SEGUE_WITH_RUBBERBAND)
 endif()
 message(STATUS "Segue: loops stretched by Rubber Band: ${SEGUE_HAVE_RUBBERBAND} (OFF: varispeed)")
 pkg_check_modules(EBUR128 REQUIRED IMPORTED_TARGET libebur128)
+# SOFA (AES69) HRTF data sets for binaural rendering (core/src/spatial/Hrtf.cpp): libmysofa (Debian
+# libmysofa-dev, pkg-config libmysofa) reads and checks them; its runtime package libmysofa1 installs the
+# MIT KEMAR set, /usr/share/libmysofa/MIT_KEMAR_normal_pinna.sofa.
+pkg_check_modules(MYSOFA REQUIRED IMPORTED_TARGET libmysofa)
 # LV2 hosting (plugins/lv2): lilv (Debian liblilv-dev) and the LV2 headers (lv2-dev).
 pkg_check_modules(LILV REQUIRED IMPORTED_TARGET lilv-0)
 

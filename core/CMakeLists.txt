@@ -8,4 +8,5 @@ target_include_directories(segue_core
 target_compile_features(segue_core PUBLIC cxx_std_20)
 target_link_libraries(segue_core
   PUBLIC Threads::Threads
-  PRIVATE PkgConfig::SNDFILE PkgConfig::PORTAUDIO PkgConfig::EBUR128 nlohmann_json::nlohmann_json)
+  PRIVATE PkgConfig::SNDFILE PkgConfig::PORTAUDIO PkgConfig::EBUR128 PkgConfig::MYSOFA
+  nlohmann_json::nlohmann_json)

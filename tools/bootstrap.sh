@@ -19,6 +19,7 @@ packages=(
   libasound2-dev libjack-jackd2-dev  # the CLI quiets ALSA's and JACK's messages (segue devices/play)
   libpng-dev libfreetype-dev fonts-dejavu-core libkissfft-dev  # segue compare --diff-png: PNG, labels, FFT
   libmp3lame-dev                 # pkg-config --static segue: libsndfile's sndfile.pc lists -lmp3lame
+  libmysofa-dev                  # SOFA HRTF data sets for binaural output (libmysofa1: MIT KEMAR set)
   libopenal-dev   # optional: OpenAL Soft as the reference point of `segue bench mixer`
   clang libclang-rt-14-dev  # tools/ci/fuzz.sh: libFuzzer (-fsanitize=fuzzer) with ASan and UBSan
   libcpp-httplib-dev             # segue monitor: its page over HTTP on 127.0.0.1 (optional)
