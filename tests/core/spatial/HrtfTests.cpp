@@ -153,7 +153,7 @@ TEST_CASE("Interpolation is continuous and keeps the energy of the measured neig
     CHECK(worstEnergy < 1e-5);
 
     // Continuity: azimuth sweeps in 0.05 degree steps at four elevations (one below the measured range)
-    // change no tap by more than 2 % of the filter's peak and no delay by more than 0.05 frame per step.
+    // change no tap by more than 1 % of the filter's peak and no delay by more than 0.03 frame per step.
     double worstTapStep = 0.0, worstDelayStep = 0.0;
     for (const double elevation : {0.0, 25.0, -35.0, -65.0}) {
         Hrtf::Pair previous = h.interpolate(Hrtf::directionFromAngles(-180.0 * kDeg, elevation * kDeg),
@@ -175,8 +175,8 @@ TEST_CASE("Interpolation is continuous and keeps the energy of the measured neig
         }
     }
     INFO("worst tap step " << worstTapStep << " of the peak, worst delay step " << worstDelayStep << " frames");
-    CHECK(worstTapStep < 0.02);
-    CHECK(worstDelayStep < 0.05);
+    CHECK(worstTapStep < 0.01); // measured 0.0043
+    CHECK(worstDelayStep < 0.03); // measured 0.015
 }
 
 TEST_CASE("Resampled to 44.1 and 96 kHz, the ITD in seconds is the 48 kHz one", "[spatial][hrtf]") {
