@@ -49,6 +49,7 @@ endif()
 # Real-time safety: this binary interposes malloc, free, pthread locks and read/write, so it is kept apart.
 add_executable(segue_rt_tests ${CMAKE_CURRENT_SOURCE_DIR}/rt/RealtimeSafetyTests.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/rt/Interpose.cpp ${CMAKE_CURRENT_SOURCE_DIR}/rt/PortAudioTests.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/rt/BinauralRealtimeTests.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/support/TestSupport.cpp)
 target_include_directories(segue_rt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(segue_rt_tests PRIVATE segue::core Catch2::Catch2WithMain ${CMAKE_DL_LIBS})
