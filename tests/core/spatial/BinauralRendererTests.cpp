@@ -1,7 +1,8 @@
 // BinauralRenderer: impulse responses against the SOFA file as libmysofa reads it (ITD within one frame,
 // the measured HRIR within the filter's window), ears and levels, energy, near field, a direction sweep
-// without clicks, and renders that do not depend on the block size or the instruction set.
-#include "SofaTestData.h"
+// without clicks, and renders that do not depend on the block size or the instruction set. The reference
+// (spatial/SofaReference.h) reads the file with libmysofa directly, not through Hrtf.
+#include "spatial/SofaReference.h"
 
 #include "dsp/SimdPath.h"
 #include "segue/core/spatial/BinauralRenderer.h"
@@ -14,7 +15,7 @@
 
 using namespace segue;
 using namespace segue::spatial;
-using segue::test::kKemarSofa;
+const std::string kKemarSofa = "/usr/share/libmysofa/MIT_KEMAR_normal_pinna.sofa";
 
 namespace {
 
@@ -44,6 +45,10 @@ Stereo impulseResponse(const Vec3& direction, double distance = 1.4, int frames 
     Stereo out{std::vector<float>(in.size(), 0.0f), std::vector<float>(in.size(), 0.0f)};
     r.render(in.data(), out.left.data(), out.right.data(), frames);
     return out;
+}
+
+std::vector<double> toDouble(const std::vector<float>& x) {
+    return std::vector<double>(x.begin(), x.end());
 }
 
 double energyOf(const std::vector<float>& x) {
@@ -97,17 +102,17 @@ double maxSecondDifference(const std::vector<float>& y, int from) {
 TEST_CASE("Binaural ITD is within one frame of the SOFA data's at measured directions", "[spatial][binaural]") {
     // Both ITDs by the same estimator: the interaural cross-correlation's peak (+-1 ms), the data's at
     // 44.1 kHz scaled to 48 kHz frames, the renderer's on its impulse response.
-    const test::RawSofa raw = test::readRawSofa(kKemarSofa);
+    const reference::RawSofa raw = reference::readRawSofa(kKemarSofa);
     const double scale = kRate / raw.sampleRate;
     int compared = 0;
     double worst = 0.0;
-    for (const test::RawMeasurement& m : raw.measurements) {
+    for (const reference::RawMeasurement& m : raw.measurements) {
         const bool onGrid = std::fmod(m.azimuthDeg, 30.0) == 0.0 || std::fmod(m.azimuthDeg, 45.0) == 0.0;
         if (!onGrid || std::fabs(m.elevationDeg) > 40.0) continue;
-        const double dataItd = test::crossCorrelationItd(m.ear[0], m.ear[1], 45) * scale;
+        const double dataItd = reference::crossCorrelationItd(m.ear[0], m.ear[1], 45) * scale;
         const Stereo ir = impulseResponse(Hrtf::directionFromAngles(m.azimuthDeg * kDeg, m.elevationDeg * kDeg));
         const double renderedItd =
-            test::crossCorrelationItd(test::toDouble(ir.left), test::toDouble(ir.right), 48);
+            reference::crossCorrelationItd(toDouble(ir.left), toDouble(ir.right), 48);
         INFO("azimuth " << m.azimuthDeg << " elevation " << m.elevationDeg << ": data " << dataItd
                         << " frames, rendered " << renderedItd);
         CHECK(std::fabs(renderedItd - dataItd) <= 1.0);
@@ -143,11 +148,11 @@ TEST_CASE("At a measured direction the renderer's response is the measured HRIR 
     // resampled by the tests' own sinc, at the same times (the renderer's common delay removed, its delay
     // quantised to 1/16 frame as it plays it: unquantised, the error is -30 dB, a 1/32-frame shift at
     // 16 kHz).
-    const test::RawSofa raw = test::readRawSofa(kKemarSofa);
+    const reference::RawSofa raw = reference::readRawSofa(kKemarSofa);
     const std::shared_ptr<const Hrtf> h = kemar();
     double worstDb = -300.0, worstOutside = 0.0;
     for (int m = 0; m < h->measuredCount(); m += 11) {
-        const test::RawMeasurement& r = raw.measurements[size_t(h->sofaIndex(m))];
+        const reference::RawMeasurement& r = raw.measurements[size_t(h->sofaIndex(m))];
         const Stereo ir = impulseResponse(h->direction(m));
         for (int ear = 0; ear < 2; ++ear) {
             const std::vector<float>& y = ear == 0 ? ir.left : ir.right;
@@ -162,7 +167,7 @@ TEST_CASE("At a measured direction the renderer's response is the measured HRIR 
                 const double delay = h->delayFrames(m, Ear(ear));
                 const double played = std::round(delay * Hrtf::kDelayPhases) / Hrtf::kDelayPhases;
                 const double t = (n + h->removedDelayFrames() + delay - played) * raw.sampleRate / kRate;
-                const double expected = test::sincAt(r.ear[ear], t, 0.5);
+                const double expected = reference::sincAt(r.ear[ear], t, 0.5);
                 error += (y[size_t(n)] - expected) * (y[size_t(n)] - expected);
                 signal += expected * expected;
             }

@@ -1,7 +1,7 @@
 // Hrtf: the MIT KEMAR set loaded and prepared at 48 kHz, checked against the file as libmysofa reads it
-// (SofaTestData.h): the coordinate mapping, which ear is which, the interpolation at and between measured
-// directions, energy preservation, resampling to other rates, and the errors of bad files.
-#include "SofaTestData.h"
+// (spatial/SofaReference.h): the coordinate mapping, which ear is which, the interpolation at and between
+// measured directions, energy preservation, resampling to other rates, and the errors of bad files.
+#include "spatial/SofaReference.h"
 #include "TestSupport.h"
 
 #include "segue/core/spatial/Hrtf.h"
@@ -15,7 +15,7 @@
 
 using namespace segue;
 using namespace segue::spatial;
-using segue::test::kKemarSofa;
+const std::string kKemarSofa = "/usr/share/libmysofa/MIT_KEMAR_normal_pinna.sofa";
 
 namespace {
 
@@ -64,12 +64,12 @@ TEST_CASE("Hrtf prepares MIT KEMAR: 710 directions at 1.4 m, one virtual one bel
 TEST_CASE("SOFA azimuth and elevation map to Segue's coordinates: left is -X, up is +Y, ahead is -Z",
           "[spatial][hrtf]") {
     const Hrtf& h = kemar();
-    const test::RawSofa raw = test::readRawSofa(kKemarSofa);
+    const reference::RawSofa raw = reference::readRawSofa(kKemarSofa);
     REQUIRE(raw.measurements.size() == 710);
     // Each prepared measurement's direction is its SOFA (azimuth, elevation) through directionFromAngles.
     double worst = 0.0;
     for (int m = 0; m < h.measuredCount(); ++m) {
-        const test::RawMeasurement& r = raw.measurements[size_t(h.sofaIndex(m))];
+        const reference::RawMeasurement& r = raw.measurements[size_t(h.sofaIndex(m))];
         const Vec3 expected = Hrtf::directionFromAngles(r.azimuthDeg * kDeg, r.elevationDeg * kDeg);
         worst = std::max(worst, length(h.direction(m) - expected));
     }
@@ -203,21 +203,21 @@ TEST_CASE("Aligned filters are the data's HRIRs from their start, at every phase
           "[spatial][hrtf]") {
     // Filter phase p, tap n = h(n - p / 16 + d + removed delay): the raw HRIR read at that time by the
     // tests' own double-precision sinc (64 zero crossings), compared over the 64 taps.
-    const test::RawSofa raw = test::readRawSofa(kKemarSofa);
+    const reference::RawSofa raw = reference::readRawSofa(kKemarSofa);
     for (const int rate : {44100, 48000}) {
         auto loaded = Hrtf::load(kKemarSofa, {.sampleRate = rate, .filterFrames = 64});
         REQUIRE(loaded);
         const Hrtf& h = **loaded;
         double worstDb = -300.0;
         for (int m = 0; m < h.measuredCount(); m += 7) {
-            const test::RawMeasurement& r = raw.measurements[size_t(h.sofaIndex(m))];
+            const reference::RawMeasurement& r = raw.measurements[size_t(h.sofaIndex(m))];
             for (int ear = 0; ear < 2; ++ear)
                 for (const int phase : {0, 5, 15}) {
                     const float* taps = h.alignedFilter(m, Ear(ear), phase);
                     double error = 0.0, signal = 0.0;
                     for (int n = 0; n < 64; ++n) {
                         const double t = n - phase / 16.0 + h.delayFrames(m, Ear(ear)) + h.removedDelayFrames();
-                        const double expected = test::sincAt(r.ear[ear], t * 44100.0 / rate);
+                        const double expected = reference::sincAt(r.ear[ear], t * 44100.0 / rate);
                         error += (taps[n] - expected) * (taps[n] - expected);
                         signal += expected * expected;
                     }
