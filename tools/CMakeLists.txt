@@ -15,7 +15,8 @@ add_executable(segue ${SEGUE_CLI_SOURCES})
 # core/src: the benchmarks reuse the signal analysis of the accuracy tests (core/src/dsp/SignalAnalysis.h).
 target_include_directories(segue PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/segue ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(segue PRIVATE segue::core segue_cli_pictures CLI11::CLI11 nlohmann_json::nlohmann_json
-  PkgConfig::ALSA PkgConfig::JACK)
+  PkgConfig::ALSA PkgConfig::JACK
+  PkgConfig::KISSFFT) # segue bench binaural: the partitioned-FFT form it times against direct convolution
 foreach(module music plugins)
   if(TARGET segue_${module})
     target_link_libraries(segue PRIVATE segue::${module})
