@@ -49,7 +49,7 @@ if(SEGUE_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)
 endif()
 
-# Optional: OpenAL Soft, only as a reference point in `segue bench mixer`.
+# Optional: OpenAL Soft, only as a reference point in `segue bench mixer` and `segue bench binaural`.
 set(SEGUE_HAVE_OPENAL OFF)
 if(SEGUE_WITH_OPENAL)
   pkg_check_modules(OPENAL QUIET IMPORTED_TARGET openal)
@@ -57,4 +57,4 @@ if(SEGUE_WITH_OPENAL)
     set(SEGUE_HAVE_OPENAL ON)
   endif()
 endif()
-message(STATUS "Segue: OpenAL Soft comparison in bench mixer: ${SEGUE_HAVE_OPENAL}")
+message(STATUS "Segue: OpenAL Soft comparison in bench mixer and binaural: ${SEGUE_HAVE_OPENAL}")

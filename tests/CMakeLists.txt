@@ -244,6 +244,8 @@ segue_add_bench_test(parameters 7 0 "all [0-9]+ checks passed" parameters --quic
 segue_add_bench_test(banks 7 0 "all checks passed" banks --quick)
 segue_add_bench_test(music 4 0 "all checks passed" music --quick)
 segue_add_bench_test(lv2 5 0 "all [0-9]+ checks passed" lv2 --blocks 100)
+# 22 checks of Segue's own work (more with OpenAL Soft beside it: its sources playing, its HRTF on).
+segue_add_bench_test(binaural 22 0 "all [0-9]+ checks passed" binaural --quick)
 
 # Every test name is one ctest entry (no '[', ']' or ';', which CMake lists would misread).
 set(segue_test_binaries $<TARGET_FILE:segue_core_tests> $<TARGET_FILE:segue_rt_tests>)

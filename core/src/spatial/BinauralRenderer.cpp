@@ -1,10 +1,12 @@
 // BinauralRenderer: direct convolution with crossfaded, onset-aligned HRIRs (BinauralRenderer.h).
 //
-// Inner loop: per output frame and ear, one dot product of filterFrames taps with the history window
-// that ends `wholeDelay` frames back (two per ear during a crossfade). Taps are stored reversed so both
-// operands run forward. One summation order for every instruction set: lane j (0..7) accumulates the
-// products of taps 8g + j, and the frame is ((l0 + l4) + (l2 + l6)) + ((l1 + l5) + (l3 + l7)), so the
-// scalar, SSE2 and AVX paths are bit-identical (as the resampler's, dsp/Interpolation.cpp).
+// Inner loop: per ear and filter set, a run of consecutive output frames convolved at once,
+//   y[i] = sum over j of reversed[j] * x[i + j]   (x: the history window of output frame 0),
+// 8 output frames to a vector: each tap is broadcast and multiplied with 8 consecutive history samples,
+// four vectors (32 frames) in flight so the additions do not wait on each other. Taps are stored reversed
+// so the history runs forward. Every path sums each output frame in the same order, tap 0 first, one
+// tap at a time, so the scalar, SSE2 and AVX paths are bit-identical (as the resampler's are,
+// dsp/Interpolation.cpp), and a run cut anywhere gives the same frames.
 #include "segue/core/spatial/BinauralRenderer.h"
 
 #include "dsp/SimdPath.h"
@@ -27,101 +29,101 @@ namespace {
 
 constexpr int kChunkFrames = 64; // frames written to the history before they are convolved
 
-[[maybe_unused]] inline float dotScalar(const float* a, const float* b, int taps) noexcept {
-    float l[8] = {};
-    for (int g = 0; g < taps; g += 8)
-        for (int j = 0; j < 8; ++j)
-            l[j] = l[j] + a[g + j] * b[g + j];
-    return ((l[0] + l[4]) + (l[2] + l[6])) + ((l[1] + l[5]) + (l[3] + l[7]));
+// y[i] = sum_j taps[j] * x[i + j] for i in [0, count), tap 0 first.
+void runScalar(const float* taps, int n, const float* x, float* y, int count) noexcept {
+    for (int i = 0; i < count; ++i) {
+        float acc = 0.0f;
+        for (int j = 0; j < n; ++j)
+            acc = acc + taps[j] * x[i + j];
+        y[i] = acc;
+    }
 }
 
 #ifdef __SSE2__
-inline float dotSse(const float* a, const float* b, int taps) noexcept {
-    __m128 acc0 = _mm_setzero_ps(), acc1 = _mm_setzero_ps();
-    for (int g = 0; g < taps; g += 8) {
-        acc0 = _mm_add_ps(acc0, _mm_mul_ps(_mm_loadu_ps(a + g), _mm_loadu_ps(b + g)));
-        acc1 = _mm_add_ps(acc1, _mm_mul_ps(_mm_loadu_ps(a + g + 4), _mm_loadu_ps(b + g + 4)));
+void runSse(const float* taps, int n, const float* x, float* y, int count) noexcept {
+    int i = 0;
+    for (; i + 16 <= count; i += 16) {
+        __m128 a0 = _mm_setzero_ps(), a1 = _mm_setzero_ps(), a2 = _mm_setzero_ps(), a3 = _mm_setzero_ps();
+        const float* p = x + i;
+        for (int j = 0; j < n; ++j) {
+            const __m128 t = _mm_set1_ps(taps[j]);
+            a0 = _mm_add_ps(a0, _mm_mul_ps(t, _mm_loadu_ps(p + j)));
+            a1 = _mm_add_ps(a1, _mm_mul_ps(t, _mm_loadu_ps(p + j + 4)));
+            a2 = _mm_add_ps(a2, _mm_mul_ps(t, _mm_loadu_ps(p + j + 8)));
+            a3 = _mm_add_ps(a3, _mm_mul_ps(t, _mm_loadu_ps(p + j + 12)));
+        }
+        _mm_storeu_ps(y + i, a0);
+        _mm_storeu_ps(y + i + 4, a1);
+        _mm_storeu_ps(y + i + 8, a2);
+        _mm_storeu_ps(y + i + 12, a3);
     }
-    __m128 v = _mm_add_ps(acc0, acc1);             // l_j + l_(j+4)
-    v = _mm_add_ps(v, _mm_movehl_ps(v, v));        // (l0 + l4) + (l2 + l6), (l1 + l5) + (l3 + l7)
-    v = _mm_add_ss(v, _mm_shuffle_ps(v, v, 0x55)); // their sum
-    return _mm_cvtss_f32(v);
+    for (; i + 4 <= count; i += 4) {
+        __m128 a = _mm_setzero_ps();
+        for (int j = 0; j < n; ++j)
+            a = _mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(taps[j]), _mm_loadu_ps(x + i + j)));
+        _mm_storeu_ps(y + i, a);
+    }
+    runScalar(taps, n, x + i, y + i, count - i);
 }
 #endif
 
 #ifdef SEGUE_HAVE_AVX_HRIR
-__attribute__((target("avx"))) inline float dotAvx(const float* a, const float* b, int taps) noexcept {
-    __m256 acc = _mm256_setzero_ps();
-    for (int g = 0; g < taps; g += 8)
-        acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(a + g), _mm256_loadu_ps(b + g)));
-    __m128 v = _mm_add_ps(_mm256_castps256_ps128(acc), _mm256_extractf128_ps(acc, 1));
-    v = _mm_add_ps(v, _mm_movehl_ps(v, v));
-    v = _mm_add_ss(v, _mm_shuffle_ps(v, v, 0x55));
-    return _mm_cvtss_f32(v);
+__attribute__((target("avx"))) void runAvx(const float* taps, int n, const float* x, float* y,
+                                           int count) noexcept {
+    int i = 0;
+    for (; i + 32 <= count; i += 32) {
+        __m256 a0 = _mm256_setzero_ps(), a1 = _mm256_setzero_ps(), a2 = _mm256_setzero_ps(),
+               a3 = _mm256_setzero_ps();
+        const float* p = x + i;
+        for (int j = 0; j < n; ++j) {
+            const __m256 t = _mm256_broadcast_ss(taps + j);
+            a0 = _mm256_add_ps(a0, _mm256_mul_ps(t, _mm256_loadu_ps(p + j)));
+            a1 = _mm256_add_ps(a1, _mm256_mul_ps(t, _mm256_loadu_ps(p + j + 8)));
+            a2 = _mm256_add_ps(a2, _mm256_mul_ps(t, _mm256_loadu_ps(p + j + 16)));
+            a3 = _mm256_add_ps(a3, _mm256_mul_ps(t, _mm256_loadu_ps(p + j + 24)));
+        }
+        _mm256_storeu_ps(y + i, a0);
+        _mm256_storeu_ps(y + i + 8, a1);
+        _mm256_storeu_ps(y + i + 16, a2);
+        _mm256_storeu_ps(y + i + 24, a3);
+    }
+    for (; i + 8 <= count; i += 8) {
+        __m256 a = _mm256_setzero_ps();
+        for (int j = 0; j < n; ++j)
+            a = _mm256_add_ps(a, _mm256_mul_ps(_mm256_broadcast_ss(taps + j), _mm256_loadu_ps(x + i + j)));
+        _mm256_storeu_ps(y + i, a);
+    }
+    for (; i + 4 <= count; i += 4) { // the SSE form inside the AVX function: the same order
+        __m128 a = _mm_setzero_ps();
+        for (int j = 0; j < n; ++j)
+            a = _mm_add_ps(a, _mm_mul_ps(_mm_broadcast_ss(taps + j), _mm_loadu_ps(x + i + j)));
+        _mm_storeu_ps(y + i, a);
+    }
+    for (; i < count; ++i) {
+        float acc = 0.0f;
+        for (int j = 0; j < n; ++j)
+            acc = acc + taps[j] * x[i + j];
+        y[i] = acc;
+    }
 }
 #endif
 
-struct ChunkArgs {
-    const float* ring;  // mirrored history; frame i of the chunk is at ring index first + i (mod capacity)
-    int first, mask, capacity, taps;
-    const float* filters[2][2]; // [set: current, next][ear], reversed taps
-    int delays[2][2];
-    bool fading;
-    int64_t fadePosition, fadeFrames;
-};
+using RunKernel = void (*)(const float*, int, const float*, float*, int) noexcept;
 
-enum class Dot { Scalar, Sse, Avx };
-
-template <Dot D> inline float dotOf(const float* a, const float* b, int taps) noexcept {
+RunKernel runKernel() noexcept {
+    switch (dsp::activeSimdPath()) {
 #ifdef SEGUE_HAVE_AVX_HRIR
-    if constexpr (D == Dot::Avx) return dotAvx(a, b, taps);
+    case dsp::SimdPath::Avx:
+        return runAvx;
 #endif
 #ifdef __SSE2__
-    if constexpr (D == Dot::Sse) return dotSse(a, b, taps);
+    case dsp::SimdPath::Sse2:
+        return runSse;
 #endif
-    return dotScalar(a, b, taps);
-}
-
-template <Dot D> void chunk(const ChunkArgs& c, float* left, float* right, int frames) noexcept {
-    float* out[2] = {left, right};
-    for (int i = 0; i < frames; ++i) {
-        // The window of taps frames that ends at this frame, in the mirrored half of the ring.
-        const float* end = c.ring + ((c.first + i) & c.mask) + c.capacity - (c.taps - 1);
-        if (!c.fading) {
-            for (int ear = 0; ear < 2; ++ear)
-                out[ear][i] += dotOf<D>(c.filters[0][ear], end - c.delays[0][ear], c.taps);
-        } else {
-            const float g = float(double(c.fadePosition + i + 1) / double(c.fadeFrames));
-            for (int ear = 0; ear < 2; ++ear) {
-                const float a = dotOf<D>(c.filters[0][ear], end - c.delays[0][ear], c.taps);
-                const float b = dotOf<D>(c.filters[1][ear], end - c.delays[1][ear], c.taps);
-                out[ear][i] += a + g * (b - a);
-            }
-        }
+    default:
+        return runScalar;
     }
 }
-
-#ifdef SEGUE_HAVE_AVX_HRIR
-template <>
-__attribute__((target("avx"))) void chunk<Dot::Avx>(const ChunkArgs& c, float* left, float* right,
-                                                   int frames) noexcept {
-    float* out[2] = {left, right};
-    for (int i = 0; i < frames; ++i) {
-        const float* end = c.ring + ((c.first + i) & c.mask) + c.capacity - (c.taps - 1);
-        if (!c.fading) {
-            for (int ear = 0; ear < 2; ++ear)
-                out[ear][i] += dotAvx(c.filters[0][ear], end - c.delays[0][ear], c.taps);
-        } else {
-            const float g = float(double(c.fadePosition + i + 1) / double(c.fadeFrames));
-            for (int ear = 0; ear < 2; ++ear) {
-                const float a = dotAvx(c.filters[0][ear], end - c.delays[0][ear], c.taps);
-                const float b = dotAvx(c.filters[1][ear], end - c.delays[1][ear], c.taps);
-                out[ear][i] += a + g * (b - a);
-            }
-        }
-    }
-}
-#endif
 
 } // namespace
 
@@ -221,35 +223,36 @@ void BinauralRenderer::setTarget(const Vec3& direction, double distanceMetres, i
 }
 
 void BinauralRenderer::renderChunk(int frames, float* left, float* right) noexcept {
-    ChunkArgs c{};
-    c.ring = m_ring.data();
-    c.first = m_write;
-    c.mask = m_capacity - 1;
-    c.capacity = m_capacity;
-    c.taps = m_taps;
-    const FilterSet* sets[2] = {&m_sets[m_current], &m_sets[1 - m_current]};
-    for (int s = 0; s < 2; ++s)
+    const RunKernel run = runKernel();
+    // Output frame i's window ends at ring index (m_write + i) & mask in the mirrored half: consecutive
+    // frames are consecutive in memory until the index wraps, so a chunk is at most two runs.
+    const int mask = m_capacity - 1;
+    const int first = std::min(frames, m_capacity - m_write);
+    float y[2][2][kChunkFrames]; // [set][ear]
+    const int sets = m_fading ? 2 : 1;
+    for (int s = 0; s < sets; ++s) {
+        const FilterSet& set = m_sets[s == 0 ? m_current : 1 - m_current];
         for (int ear = 0; ear < 2; ++ear) {
-            c.filters[s][ear] = sets[s]->reversed[ear].data();
-            c.delays[s][ear] = sets[s]->wholeDelay[ear];
+            const float* taps = set.reversed[ear].data();
+            const int back = m_capacity - (m_taps - 1) - set.wholeDelay[ear];
+            run(taps, m_taps, m_ring.data() + m_write + back, y[s][ear], first);
+            if (first < frames)
+                run(taps, m_taps, m_ring.data() + ((m_write + first) & mask) + back, y[s][ear] + first,
+                    frames - first);
         }
-    c.fading = m_fading;
-    c.fadePosition = m_fadePosition;
-    c.fadeFrames = m_fadeFrames;
-    switch (dsp::activeSimdPath()) {
-#ifdef SEGUE_HAVE_AVX_HRIR
-    case dsp::SimdPath::Avx:
-        chunk<Dot::Avx>(c, left, right, frames);
-        break;
-#endif
-#ifdef __SSE2__
-    case dsp::SimdPath::Sse2:
-        chunk<Dot::Sse>(c, left, right, frames);
-        break;
-#endif
-    default:
-        chunk<Dot::Scalar>(c, left, right, frames);
-        break;
+    }
+    float* out[2] = {left, right};
+    for (int ear = 0; ear < 2; ++ear) {
+        if (!m_fading) {
+            for (int i = 0; i < frames; ++i)
+                out[ear][i] += y[0][ear][i];
+            continue;
+        }
+        for (int i = 0; i < frames; ++i) {
+            const float g = float(double(m_fadePosition + i + 1) / double(m_fadeFrames));
+            const float a = y[0][ear][i], b = y[1][ear][i];
+            out[ear][i] += a + g * (b - a);
+        }
     }
 }
 

@@ -23,23 +23,40 @@ constexpr int kStartCellsAzimuth = 36, kStartCellsElevation = 18;
 
 const char* mysofaErrorName(int err) {
     switch (err) {
-    case MYSOFA_INTERNAL_ERROR: return "an internal error of libmysofa";
-    case MYSOFA_INVALID_FORMAT: return "not a SOFA file (no HDF5 container with SOFA attributes)";
-    case MYSOFA_UNSUPPORTED_FORMAT: return "an HDF5 feature libmysofa does not read";
-    case MYSOFA_NO_MEMORY: return "out of memory";
-    case MYSOFA_READ_ERROR: return "a read error (truncated or damaged file)";
-    case MYSOFA_INVALID_ATTRIBUTES: return "attributes that are not SOFA SimpleFreeFieldHRIR's";
-    case MYSOFA_INVALID_DIMENSIONS: return "dimensions that do not match the SOFA convention";
-    case MYSOFA_INVALID_DIMENSION_LIST: return "a variable whose dimension list is not SOFA's";
-    case MYSOFA_INVALID_COORDINATE_TYPE: return "a coordinate type other than cartesian or spherical";
-    case MYSOFA_ONLY_EMITTER_WITH_ECI_SUPPORTED: return "emitter positions other than one per set";
-    case MYSOFA_ONLY_DELAYS_WITH_IR_OR_MR_SUPPORTED: return "Data.Delay with unsupported dimensions";
-    case MYSOFA_ONLY_THE_SAME_SAMPLING_RATE_SUPPORTED: return "more than one sampling rate";
-    case MYSOFA_RECEIVERS_WITH_RCI_SUPPORTED: return "ReceiverPosition with dimensions other than R,C,I";
-    case MYSOFA_RECEIVERS_WITH_CARTESIAN_SUPPORTED: return "ReceiverPosition not in cartesian coordinates";
-    case MYSOFA_INVALID_RECEIVER_POSITIONS: return "receivers that are not a left and a right ear";
-    case MYSOFA_ONLY_SOURCES_WITH_MC_SUPPORTED: return "SourcePosition with dimensions other than M,C";
-    default: return "an unknown libmysofa error";
+    case MYSOFA_INTERNAL_ERROR:
+        return "an internal error of libmysofa";
+    case MYSOFA_INVALID_FORMAT:
+        return "not a SOFA file, or a truncated one (no readable HDF5 container with SOFA attributes)";
+    case MYSOFA_UNSUPPORTED_FORMAT:
+        return "an HDF5 feature libmysofa does not read";
+    case MYSOFA_NO_MEMORY:
+        return "out of memory";
+    case MYSOFA_READ_ERROR:
+        return "a read error (truncated or damaged file)";
+    case MYSOFA_INVALID_ATTRIBUTES:
+        return "attributes that are not SOFA SimpleFreeFieldHRIR's";
+    case MYSOFA_INVALID_DIMENSIONS:
+        return "dimensions that do not match the SOFA convention";
+    case MYSOFA_INVALID_DIMENSION_LIST:
+        return "a variable whose dimension list is not SOFA's";
+    case MYSOFA_INVALID_COORDINATE_TYPE:
+        return "a coordinate type other than cartesian or spherical";
+    case MYSOFA_ONLY_EMITTER_WITH_ECI_SUPPORTED:
+        return "emitter positions other than one per set";
+    case MYSOFA_ONLY_DELAYS_WITH_IR_OR_MR_SUPPORTED:
+        return "Data.Delay with unsupported dimensions";
+    case MYSOFA_ONLY_THE_SAME_SAMPLING_RATE_SUPPORTED:
+        return "more than one sampling rate";
+    case MYSOFA_RECEIVERS_WITH_RCI_SUPPORTED:
+        return "ReceiverPosition with dimensions other than R,C,I";
+    case MYSOFA_RECEIVERS_WITH_CARTESIAN_SUPPORTED:
+        return "ReceiverPosition not in cartesian coordinates";
+    case MYSOFA_INVALID_RECEIVER_POSITIONS:
+        return "receivers that are not a left and a right ear";
+    case MYSOFA_ONLY_SOURCES_WITH_MC_SUPPORTED:
+        return "SourcePosition with dimensions other than M,C";
+    default:
+        return "an unknown libmysofa error";
     }
 }
 
@@ -63,14 +80,12 @@ struct HrtfBuilder {
     MYSOFA_HRTF& sofa;
     Hrtf& out;
 
-    Error fail(ErrorCode code, const std::string& what) const {
-        return makeError(code, path + ": " + what);
-    }
+    Error fail(ErrorCode code, const std::string& what) const { return makeError(code, path + ": " + what); }
 
     struct Raw {
         int sofaIndex;
         Vec3 direction;
-        const float* ir[2]; // left, right
+        const float* ir[2];  // left, right
         double sofaDelay[2]; // Data.Delay, data-rate samples
     };
 
@@ -82,9 +97,9 @@ struct HrtfBuilder {
                         "SOFA dimension R: expected 2 receivers (the ears), found " + std::to_string(R));
         if (N < 8) return fail(ErrorCode::CorruptFile, "Data.IR: " + std::to_string(N) + " samples per HRIR");
         if (sofa.DataIR.elements != M * R * N)
-            return fail(ErrorCode::CorruptFile, "Data.IR: " + std::to_string(sofa.DataIR.elements) +
-                                                    " values, expected M x R x N = " +
-                                                    std::to_string(M * R * N));
+            return fail(ErrorCode::CorruptFile,
+                        "Data.IR: " + std::to_string(sofa.DataIR.elements) +
+                            " values, expected M x R x N = " + std::to_string(M * R * N));
         // The listener's frame: view (forward), up, left = up x forward (SOFA: x forward, y left, z up).
         const Vec3 view = triple(sofa.ListenerView, 0, M), up = triple(sofa.ListenerUp, 0, M);
         const Vec3 forward = length(view) > 0.0 ? normalized(view) : Vec3{1.0, 0.0, 0.0};
@@ -119,9 +134,9 @@ struct HrtfBuilder {
                 const size_t at = d.elements >= M * R ? size_t(m) * R + receiver : receiver;
                 r.sofaDelay[ear] = at < d.elements ? double(d.values[at]) : 0.0;
                 if (!std::isfinite(r.sofaDelay[ear]) || r.sofaDelay[ear] < 0.0)
-                    return fail(ErrorCode::CorruptFile,
-                                "Data.Delay: measurement " + std::to_string(m) + " has a delay of " +
-                                    std::to_string(r.sofaDelay[ear]) + " samples");
+                    return fail(ErrorCode::CorruptFile, "Data.Delay: measurement " + std::to_string(m) +
+                                                            " has a delay of " +
+                                                            std::to_string(r.sofaDelay[ear]) + " samples");
                 double energy = 0.0;
                 for (unsigned n = 0; n < N; ++n) {
                     const double v = r.ir[ear][n];
@@ -179,7 +194,8 @@ struct HrtfBuilder {
         const double step = out.m_dataRate / double(out.m_sampleRate);
         const double position = startFrames * step + double(s.pad);
         const double whole = std::floor(position);
-        SourcePosition pos{int64_t(whole), uint32_t(std::min(4294967295.0, (position - whole) * 4294967296.0))};
+        SourcePosition pos{int64_t(whole),
+                           uint32_t(std::min(4294967295.0, (position - whole) * 4294967296.0))};
         resample(InterpolationTier::Sinc, s.padded.data(), 1, pos, stepFromRatio(step), dst, nullptr, frames);
     }
 
@@ -404,9 +420,9 @@ Result<std::shared_ptr<const Hrtf>> Hrtf::load(const std::string& path, const Hr
                              ")");
     err = mysofa_check(sofa.get());
     if (err != MYSOFA_OK)
-        return makeError(ErrorCode::UnsupportedFormat, path + ": not a SOFA SimpleFreeFieldHRIR data set: " +
-                                                           mysofaErrorName(err) + " (libmysofa error " +
-                                                           std::to_string(err) + ")");
+        return makeError(ErrorCode::UnsupportedFormat,
+                         path + ": not a SOFA SimpleFreeFieldHRIR data set: " + mysofaErrorName(err) +
+                             " (libmysofa error " + std::to_string(err) + ")");
     mysofa_tocartesian(sofa.get());
     std::shared_ptr<Hrtf> hrtf(new Hrtf());
     hrtf->m_path = path;
@@ -428,8 +444,8 @@ int Hrtf::findTriangle(const Vec3& q) const noexcept {
         const double el = std::atan2(q.y, std::sqrt(q.x * q.x + q.z * q.z));
         const int a = std::clamp(int((az + std::numbers::pi) / (2.0 * std::numbers::pi) * kStartCellsAzimuth),
                                  0, kStartCellsAzimuth - 1);
-        const int e = std::clamp(int((el + std::numbers::pi / 2) / std::numbers::pi * kStartCellsElevation), 0,
-                                 kStartCellsElevation - 1);
+        const int e = std::clamp(int((el + std::numbers::pi / 2) / std::numbers::pi * kStartCellsElevation),
+                                 0, kStartCellsElevation - 1);
         t = m_startTriangle[size_t(e * kStartCellsAzimuth + a)];
     }
     // Visibility walk: cross the first edge the direction is outside of.
@@ -501,8 +517,8 @@ void Hrtf::blend(const HrtfWeights& w, Ear ear, int phase, double gain, float* t
         taps[n] = float(acc[n] * scale);
 }
 
-double Hrtf::earFilter(const HrtfWeights& w, Ear ear, double gain, float* taps, int& wholeDelayFrames) const
-    noexcept {
+double Hrtf::earFilter(const HrtfWeights& w, Ear ear, double gain, float* taps,
+                       int& wholeDelayFrames) const noexcept {
     const double delay = interpolatedDelay(w, ear);
     double whole = std::floor(delay);
     int phase = int(std::lround((delay - whole) * kDelayPhases));

@@ -47,7 +47,8 @@ bool triangulateSphere(const std::vector<Vec3>& points, std::vector<HullFace>& f
     const Vec3 p1 = points[size_t(i1)];
     const auto [i2, lineDistance] = farthest([&](const Vec3& q) { return length(cross(p1 - p0, q - p0)); });
     const Vec3 planeNormal = normalized(cross(p1 - p0, points[size_t(i2)] - p0));
-    const auto [i3, planeDistance] = farthest([&](const Vec3& q) { return std::fabs(dot(planeNormal, q - p0)); });
+    const auto [i3, planeDistance] =
+        farthest([&](const Vec3& q) { return std::fabs(dot(planeNormal, q - p0)); });
     if (lineDistance < 1e-9 || planeDistance < 1e-9) {
         why = "the measured directions lie in one plane (a horizontal-only set): they span no solid angle";
         return false;

@@ -19,9 +19,9 @@
 namespace segue::spatial::detail {
 
 struct HullFace {
-    std::array<int, 3> v;  // counter-clockwise seen from outside
-    Vec3 normal;           // outward unit normal
-    double offset = 0.0;   // normal . v[0]: the plane's distance from the origin
+    std::array<int, 3> v; // counter-clockwise seen from outside
+    Vec3 normal;          // outward unit normal
+    double offset = 0.0;  // normal . v[0]: the plane's distance from the origin
 };
 
 // Builds the hull of `points` (unit vectors, no duplicates). Returns false with `why` set when the points

@@ -24,7 +24,7 @@ constexpr int kRate = 48000;
 
 std::shared_ptr<const Hrtf> kemar() {
     static const std::shared_ptr<const Hrtf> hrtf = [] {
-        auto loaded = Hrtf::load(kKemarSofa, {.sampleRate = kRate, .filterFrames = 64});
+        auto loaded = Hrtf::load(kKemarSofa, {.sampleRate = kRate}); // the default 128 taps
         REQUIRE(loaded);
         return *loaded;
     }();
@@ -99,7 +99,8 @@ double maxSecondDifference(const std::vector<float>& y, int from) {
 
 } // namespace
 
-TEST_CASE("Binaural ITD is within one frame of the SOFA data's at measured directions", "[spatial][binaural]") {
+TEST_CASE("Binaural ITD is within one frame of the SOFA data's at measured directions",
+          "[spatial][binaural]") {
     // Both ITDs by the same estimator: the interaural cross-correlation's peak (+-1 ms), the data's at
     // 44.1 kHz scaled to 48 kHz frames, the renderer's on its impulse response.
     const reference::RawSofa raw = reference::readRawSofa(kKemarSofa);
@@ -110,9 +111,9 @@ TEST_CASE("Binaural ITD is within one frame of the SOFA data's at measured direc
         const bool onGrid = std::fmod(m.azimuthDeg, 30.0) == 0.0 || std::fmod(m.azimuthDeg, 45.0) == 0.0;
         if (!onGrid || std::fabs(m.elevationDeg) > 40.0) continue;
         const double dataItd = reference::crossCorrelationItd(m.ear[0], m.ear[1], 45) * scale;
-        const Stereo ir = impulseResponse(Hrtf::directionFromAngles(m.azimuthDeg * kDeg, m.elevationDeg * kDeg));
-        const double renderedItd =
-            reference::crossCorrelationItd(toDouble(ir.left), toDouble(ir.right), 48);
+        const Stereo ir =
+            impulseResponse(Hrtf::directionFromAngles(m.azimuthDeg * kDeg, m.elevationDeg * kDeg));
+        const double renderedItd = reference::crossCorrelationItd(toDouble(ir.left), toDouble(ir.right), 48);
         INFO("azimuth " << m.azimuthDeg << " elevation " << m.elevationDeg << ": data " << dataItd
                         << " frames, rendered " << renderedItd);
         CHECK(std::fabs(renderedItd - dataItd) <= 1.0);
@@ -132,8 +133,8 @@ TEST_CASE("A source on the left is earlier and louder in the left ear, and on th
         const std::vector<float>& far = side < 0.0 ? ir.right : ir.left;
         const double ildDb = 10.0 * std::log10(energyOf(near) / energyOf(far));
         const int lead = firstAbove(far, 0.1) - firstAbove(near, 0.1);
-        INFO((side < 0.0 ? "left" : "right") << ": near ear louder by " << ildDb << " dB and earlier by " << lead
-                                              << " frames");
+        INFO((side < 0.0 ? "left" : "right")
+             << ": near ear louder by " << ildDb << " dB and earlier by " << lead << " frames");
         CHECK(ildDb > 8.0); // KEMAR at 90 degrees: 11.9 dB
         CHECK(lead >= 20);  // about 0.6 ms
     }
@@ -144,7 +145,7 @@ TEST_CASE("A source on the left is earlier and louder in the left ear, and on th
 
 TEST_CASE("At a measured direction the renderer's response is the measured HRIR within its window",
           "[spatial][binaural]") {
-    // The response of each ear over its filter window [whole delay, whole delay + 64) against the raw HRIR
+    // The response of each ear over its filter window [whole delay, whole delay + taps) against the raw HRIR
     // resampled by the tests' own sinc, at the same times (the renderer's common delay removed, its delay
     // quantised to 1/16 frame as it plays it: unquantised, the error is -30 dB, a 1/32-frame shift at
     // 16 kHz).
@@ -159,7 +160,7 @@ TEST_CASE("At a measured direction the renderer's response is the measured HRIR 
             const int whole = int(std::floor(h->delayFrames(m, Ear(ear)) + 1.0 / 32.0));
             double error = 0.0, signal = 0.0, outside = 0.0;
             for (int n = 0; n < int(y.size()); ++n) {
-                if (n < whole || n >= whole + 64) {
+                if (n < whole || n >= whole + h->filterFrames()) {
                     outside = std::max(outside, double(std::fabs(y[size_t(n)])));
                     continue;
                 }
@@ -176,7 +177,7 @@ TEST_CASE("At a measured direction the renderer's response is the measured HRIR 
         }
     }
     INFO("worst error in the window " << worstDb << " dB; largest sample outside it " << worstOutside);
-    CHECK(worstDb < -40.0); // measured -47 dB: Segue's 32-tap resampler against the tests' 128-tap sinc
+    CHECK(worstDb < -40.0);     // measured -47 dB: Segue's 32-tap resampler against the tests' 128-tap sinc
     CHECK(worstOutside == 0.0); // a truncated FIR: nothing before its delay or after its taps
 }
 
@@ -238,7 +239,8 @@ TEST_CASE("A direction sweep crossfaded over the grid has no discontinuity", "[s
     }
     const Stereo faded = sweep(256, 256, 512);
     const Stereo switched = sweep(256, 1, 512); // the same targets switched in one frame
-    const double fadedWorst = std::max(maxSecondDifference(faded.left, 200), maxSecondDifference(faded.right, 200));
+    const double fadedWorst =
+        std::max(maxSecondDifference(faded.left, 200), maxSecondDifference(faded.right, 200));
     const double switchedWorst =
         std::max(maxSecondDifference(switched.left, 200), maxSecondDifference(switched.right, 200));
     INFO("largest second difference: static " << staticWorst << ", crossfaded sweep " << fadedWorst

@@ -1,8 +1,8 @@
 // Hrtf: the MIT KEMAR set loaded and prepared at 48 kHz, checked against the file as libmysofa reads it
 // (spatial/SofaReference.h): the coordinate mapping, which ear is which, the interpolation at and between
 // measured directions, energy preservation, resampling to other rates, and the errors of bad files.
-#include "spatial/SofaReference.h"
 #include "TestSupport.h"
+#include "spatial/SofaReference.h"
 
 #include "segue/core/spatial/Hrtf.h"
 
@@ -23,7 +23,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 const Hrtf& kemar() {
     static const std::shared_ptr<const Hrtf> hrtf = [] {
-        auto loaded = Hrtf::load(kKemarSofa, {.sampleRate = 48000, .filterFrames = 64});
+        auto loaded = Hrtf::load(kKemarSofa, {.sampleRate = 48000}); // the default 128 taps
         REQUIRE(loaded);
         return *loaded;
     }();
@@ -82,11 +82,12 @@ TEST_CASE("SOFA azimuth and elevation map to Segue's coordinates: left is -X, up
     CHECK(std::fabs(ahead.z + 1.0) < 1e-12);
 
     // A source on the left (Segue -X) is earlier and louder in the left ear; on the right, the reverse.
-    std::vector<float> l(64), r(64);
+    const int L = h.filterFrames();
+    std::vector<float> l(static_cast<size_t>(L)), r(static_cast<size_t>(L));
     const Hrtf::Pair onLeft = h.interpolate({-1.0, 0.0, 0.0}, l.data(), r.data());
-    const double ildLeft = 10.0 * std::log10(energyOf(l.data(), 64) / energyOf(r.data(), 64));
+    const double ildLeft = 10.0 * std::log10(energyOf(l.data(), L) / energyOf(r.data(), L));
     const Hrtf::Pair onRight = h.interpolate({1.0, 0.0, 0.0}, l.data(), r.data());
-    const double ildRight = 10.0 * std::log10(energyOf(l.data(), 64) / energyOf(r.data(), 64));
+    const double ildRight = 10.0 * std::log10(energyOf(l.data(), L) / energyOf(r.data(), L));
     INFO("ITD left " << onLeft.itdFrames() << " right " << onRight.itdFrames() << " ILD left " << ildLeft
                      << " dB, right " << ildRight << " dB");
     CHECK(onLeft.itdFrames() > 25.0); // about 0.62 ms
@@ -99,7 +100,8 @@ TEST_CASE("SOFA azimuth and elevation map to Segue's coordinates: left is -X, up
     CHECK(std::fabs(ildLeft + ildRight) < 1e-6);
 }
 
-TEST_CASE("At a measured direction the interpolated filter and delays are the measured ones", "[spatial][hrtf]") {
+TEST_CASE("At a measured direction the interpolated filter and delays are the measured ones",
+          "[spatial][hrtf]") {
     const Hrtf& h = kemar();
     const int L = h.filterFrames();
     std::vector<float> l(static_cast<size_t>(L)), r(static_cast<size_t>(L));
@@ -126,7 +128,8 @@ TEST_CASE("At a measured direction the interpolated filter and delays are the me
 TEST_CASE("Interpolation is continuous and keeps the energy of the measured neighbours", "[spatial][hrtf]") {
     const Hrtf& h = kemar();
     const int L = h.filterFrames();
-    std::vector<float> l(static_cast<size_t>(L)), r(static_cast<size_t>(L)), pl(static_cast<size_t>(L)), pr(static_cast<size_t>(L));
+    std::vector<float> l(static_cast<size_t>(L)), r(static_cast<size_t>(L)), pl(static_cast<size_t>(L)),
+        pr(static_cast<size_t>(L));
     // Energy: each ear's filter has the barycentric mean of its three measurements' energies.
     std::mt19937 random(7);
     std::uniform_real_distribution<double> az(-180.0, 180.0), z(-1.0, 1.0);
@@ -156,36 +159,39 @@ TEST_CASE("Interpolation is continuous and keeps the energy of the measured neig
     // change no tap by more than 1 % of the filter's peak and no delay by more than 0.03 frame per step.
     double worstTapStep = 0.0, worstDelayStep = 0.0;
     for (const double elevation : {0.0, 25.0, -35.0, -65.0}) {
-        Hrtf::Pair previous = h.interpolate(Hrtf::directionFromAngles(-180.0 * kDeg, elevation * kDeg),
-                                            pl.data(), pr.data());
+        Hrtf::Pair previous =
+            h.interpolate(Hrtf::directionFromAngles(-180.0 * kDeg, elevation * kDeg), pl.data(), pr.data());
         for (int step = 1; step <= 7200; ++step) {
             const double a = -180.0 + 0.05 * step;
-            const Hrtf::Pair p = h.interpolate(Hrtf::directionFromAngles(a * kDeg, elevation * kDeg), l.data(), r.data());
+            const Hrtf::Pair p =
+                h.interpolate(Hrtf::directionFromAngles(a * kDeg, elevation * kDeg), l.data(), r.data());
             float peak = 0.0f;
             for (int n = 0; n < L; ++n)
                 peak = std::max({peak, std::fabs(l[size_t(n)]), std::fabs(r[size_t(n)])});
             for (int n = 0; n < L; ++n)
                 worstTapStep = std::max({worstTapStep, std::fabs(double(l[size_t(n)] - pl[size_t(n)])) / peak,
                                          std::fabs(double(r[size_t(n)] - pr[size_t(n)])) / peak});
-            worstDelayStep = std::max({worstDelayStep, std::fabs(p.delayLeftFrames - previous.delayLeftFrames),
-                                       std::fabs(p.delayRightFrames - previous.delayRightFrames)});
+            worstDelayStep =
+                std::max({worstDelayStep, std::fabs(p.delayLeftFrames - previous.delayLeftFrames),
+                          std::fabs(p.delayRightFrames - previous.delayRightFrames)});
             previous = p;
             std::swap(l, pl);
             std::swap(r, pr);
         }
     }
-    INFO("worst tap step " << worstTapStep << " of the peak, worst delay step " << worstDelayStep << " frames");
-    CHECK(worstTapStep < 0.01); // measured 0.0043
+    INFO("worst tap step " << worstTapStep << " of the peak, worst delay step " << worstDelayStep
+                           << " frames");
+    CHECK(worstTapStep < 0.01);   // measured 0.0043
     CHECK(worstDelayStep < 0.03); // measured 0.015
 }
 
 TEST_CASE("Resampled to 44.1 and 96 kHz, the ITD in seconds is the 48 kHz one", "[spatial][hrtf]") {
     const Hrtf& h48 = kemar();
-    auto h44 = Hrtf::load(kKemarSofa, {.sampleRate = 44100, .filterFrames = 64});
-    auto h96 = Hrtf::load(kKemarSofa, {.sampleRate = 96000, .filterFrames = 128});
+    auto h44 = Hrtf::load(kKemarSofa, {.sampleRate = 44100, .filterFrames = 88});
+    auto h96 = Hrtf::load(kKemarSofa, {.sampleRate = 96000, .filterFrames = 192});
     REQUIRE(h44);
     REQUIRE(h96);
-    std::vector<float> l(128), r(128);
+    std::vector<float> l(192), r(192);
     for (const double azimuth : {30.0, 90.0, 135.0, -60.0}) {
         const Vec3 d = Hrtf::directionFromAngles(azimuth * kDeg, 0.0);
         const double itd48 = h48.interpolate(d, l.data(), r.data()).itdFrames() / 48000.0;
@@ -216,7 +222,8 @@ TEST_CASE("Aligned filters are the data's HRIRs from their start, at every phase
                     const float* taps = h.alignedFilter(m, Ear(ear), phase);
                     double error = 0.0, signal = 0.0;
                     for (int n = 0; n < 64; ++n) {
-                        const double t = n - phase / 16.0 + h.delayFrames(m, Ear(ear)) + h.removedDelayFrames();
+                        const double t =
+                            n - phase / 16.0 + h.delayFrames(m, Ear(ear)) + h.removedDelayFrames();
                         const double expected = reference::sincAt(r.ear[ear], t * 44100.0 / rate);
                         error += (taps[n] - expected) * (taps[n] - expected);
                         signal += expected * expected;
@@ -260,6 +267,8 @@ TEST_CASE("Bad SOFA files and settings are refused with the file named", "[spati
         CHECK(loaded.error().message.find(dir + "/cut.sofa") != std::string::npos);
         CHECK(loaded.error().message.find("libmysofa error") != std::string::npos);
     }
-    refused(kKemarSofa, ErrorCode::InvalidArgument, "filterFrames 60", {.sampleRate = 48000, .filterFrames = 60});
-    refused(kKemarSofa, ErrorCode::InvalidArgument, "sampleRate 4000", {.sampleRate = 4000, .filterFrames = 64});
+    refused(kKemarSofa, ErrorCode::InvalidArgument, "filterFrames 60",
+            {.sampleRate = 48000, .filterFrames = 60});
+    refused(kKemarSofa, ErrorCode::InvalidArgument, "sampleRate 4000",
+            {.sampleRate = 4000, .filterFrames = 64});
 }

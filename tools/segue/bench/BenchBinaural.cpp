@@ -1,7 +1,7 @@
 // segue bench binaural [--json FILE] [--quick] [--no-openal]: what a binaural voice costs and how close it
 // is to the data, next to OpenAL Soft's HRTF mode doing the same work (BenchBinaural.h).
 //
-// Workload (48 kHz, MIT KEMAR, 64-tap filters): N voices (1, 64, 1024) of white noise (one looped second,
+// Workload (48 kHz, MIT KEMAR, 128-tap filters): N voices (1, 64, 1024) of white noise (one looped second,
 // each voice at its own offset, gain 1 / sqrt(N)), mixed to one stereo buffer, every voice circling the
 // head (0.25 .. 0.75 turns a second, elevation swinging +-29 degrees). Every 128 frames each voice gets a
 // new direction and crossfades to it over the next 128 (moving), or keeps its first (static). Segue:
@@ -17,9 +17,10 @@
 // within -100 dB of its double-precision model; the FFT form of the same convolution within -80 dB of it.
 //
 // Direct against FFT: the same moving voices through a partitioned (overlap-save) convolution with
-// kissfft: 256-point real FFTs, hop 128 (one per target), the whole delay folded into a 128-tap filter,
-// one forward FFT of the input and four inverse FFTs (two ears, old and new filter) per hop plus two
-// forward FFTs of the new filters: the cost per voice-frame beside the direct form's.
+// kissfft: real FFTs of the smallest power of two that holds a hop of 128 frames (one per target) and the
+// filter with its whole delay folded in (512 points for 128 taps), one forward FFT of the input and four
+// inverse FFTs (two ears, old and new filter) per hop plus two forward FFTs of the new filters: the cost per
+// voice-frame beside the direct form's.
 #include "BenchBinaural.h"
 
 #include "BenchBinauralAccuracy.h"
@@ -135,7 +136,8 @@ Timing benchSegue(const std::shared_ptr<const Hrtf>& hrtf, int voices, Motion mo
                 for (int g = 0; g < kBlock / kGrid; ++g) {
                     const int position = int((offsetOf(v) + (u + g) * kGrid) % kSignalFrames);
                     r.setTarget(directions[size_t(v) * (kBlock / kGrid) + size_t(g)], 1.4, kGrid);
-                    r.render(signal.data() + position, left.data() + g * kGrid, right.data() + g * kGrid, kGrid);
+                    r.render(signal.data() + position, left.data() + g * kGrid, right.data() + g * kGrid,
+                             kGrid);
                 }
             }
             seconds += threadCpuSeconds() - t0;
@@ -180,9 +182,9 @@ Timing benchOpenAl(BinauralOpenAl& al, int voices, Motion motion, bool quick) {
     Timing best;
     best.nsPerVoiceFrame = 1e30;
     for (int run = 0; run < (quick ? 1 : 3); ++run) {
-        const auto r = al.run(signal, voices, gain, offsets,
-                              [motion](int v, int u) { return voiceDirection(v, u, motion); }, kGrid,
-                              int(updates), 4096);
+        const auto r = al.run(
+            signal, voices, gain, offsets, [motion](int v, int u) { return voiceDirection(v, u, motion); },
+            kGrid, int(updates), 4096);
         const double voiceFrames = double(voices) * double(updates) * kGrid;
         if (r.renderSeconds * 1e9 / voiceFrames < best.nsPerVoiceFrame) {
             best.nsPerVoiceFrame = r.renderSeconds * 1e9 / voiceFrames;
@@ -203,14 +205,22 @@ Timing benchOpenAl(BinauralOpenAl& al, int voices, Motion motion, bool quick) {
 
 class FftBinaural {
 public:
-    static constexpr int kSize = 256, kHop = 128, kBins = kSize / 2 + 1;
+    static constexpr int kHop = 128;
+    // The FFT size: room for a hop and the longest filter with its whole delay folded in.
+    static int sizeFor(const Hrtf& h) {
+        int size = 2;
+        while (size < kHop + h.filterFrames() + int(std::ceil(h.maxDelayFrames())) - 1)
+            size *= 2;
+        return size;
+    }
 
     FftBinaural(const Hrtf& h, kiss_fftr_cfg forward, kiss_fftr_cfg inverse)
-        : m_h(h), m_forward(forward), m_inverse(inverse), m_input(kSize, 0.0f), m_taps(size_t(h.filterFrames())),
-          m_filter(kSize), m_x(kBins), m_y(kBins), m_out(kSize) {
+        : m_size(sizeFor(h)), m_bins(m_size / 2 + 1), m_h(h), m_forward(forward), m_inverse(inverse),
+          m_input(size_t(m_size), 0.0f), m_taps(size_t(h.filterFrames())), m_filter(size_t(m_size)),
+          m_x(size_t(m_bins)), m_y(size_t(m_bins)), m_out(size_t(m_size)) {
         for (auto& set : m_spectra)
             for (auto& ear : set)
-                ear.assign(kBins, kiss_fft_cpx{0.0f, 0.0f});
+                ear.assign(m_bins, kiss_fft_cpx{0.0f, 0.0f});
     }
 
     void setTarget(const Vec3& direction) {
@@ -220,8 +230,8 @@ public:
             int whole = 0;
             m_h.earFilter(w, Ear(ear), 1.0, m_taps.data(), whole);
             std::fill(m_filter.begin(), m_filter.end(), 0.0f);
-            for (size_t n = 0; n < m_taps.size() && whole + n < size_t(kHop); ++n)
-                m_filter[size_t(whole) + n] = m_taps[n] / float(kSize);
+            for (size_t n = 0; n < m_taps.size() && whole + n < size_t(m_size - kHop + 1); ++n)
+                m_filter[size_t(whole) + n] = m_taps[n] / float(m_size);
             kiss_fftr(m_forward, m_filter.data(), set[ear].data());
         }
         m_fading = !m_first;
@@ -231,21 +241,22 @@ public:
     // One hop of kHop frames, added into left and right.
     void hop(const float* in, float* left, float* right) {
         std::copy(m_input.begin() + kHop, m_input.end(), m_input.begin());
-        std::copy(in, in + kHop, m_input.begin() + kHop);
+        std::copy(in, in + kHop, m_input.end() - kHop);
         kiss_fftr(m_forward, m_input.data(), m_x.data());
         float* out[2] = {left, right};
         for (int ear = 0; ear < 2; ++ear) {
             convolve(m_spectra[m_current][ear]);
             if (!m_fading) {
                 for (int n = 0; n < kHop; ++n)
-                    out[ear][n] += m_out[size_t(kHop + n)];
+                    out[ear][n] += m_out[size_t(m_size - kHop + n)];
                 continue;
             }
-            std::vector<float> a(m_out.begin() + kHop, m_out.end());
+            std::copy(m_out.end() - kHop, m_out.end(), m_faded.begin());
             convolve(m_spectra[1 - m_current][ear]);
             for (int n = 0; n < kHop; ++n) {
                 const float g = float(double(n + 1) / double(kHop));
-                out[ear][n] += a[size_t(n)] + g * (m_out[size_t(kHop + n)] - a[size_t(n)]);
+                const float a = m_faded[size_t(n)];
+                out[ear][n] += a + g * (m_out[size_t(m_size - kHop + n)] - a);
             }
         }
         if (m_fading) m_current = 1 - m_current, m_fading = false;
@@ -253,16 +264,17 @@ public:
 
 private:
     void convolve(const std::vector<kiss_fft_cpx>& h) {
-        for (int k = 0; k < kBins; ++k) {
+        for (int k = 0; k < m_bins; ++k) {
             const kiss_fft_cpx x = m_x[size_t(k)], f = h[size_t(k)];
             m_y[size_t(k)] = {x.r * f.r - x.i * f.i, x.r * f.i + x.i * f.r};
         }
         kiss_fftri(m_inverse, m_y.data(), m_out.data());
     }
 
+    const int m_size, m_bins; // FFT points, and the bins of a real FFT
     const Hrtf& m_h;
     kiss_fftr_cfg m_forward, m_inverse;
-    std::vector<float> m_input, m_taps, m_filter;
+    std::vector<float> m_input, m_taps, m_filter, m_faded = std::vector<float>(kHop);
     std::vector<kiss_fft_cpx> m_spectra[2][2];
     std::vector<kiss_fft_cpx> m_x, m_y;
     std::vector<float> m_out;
@@ -273,12 +285,15 @@ private:
 struct FftResult {
     double nsPerVoiceFrame = 0.0;
     double errorDb = 0.0; // against BinauralRenderer on the same input and targets
+    int size = 0;         // FFT points
 };
 
 FftResult benchFft(const std::shared_ptr<const Hrtf>& hrtf, int voices, bool quick) {
     FftResult result;
-    kiss_fftr_cfg forward = kiss_fftr_alloc(FftBinaural::kSize, 0, nullptr, nullptr);
-    kiss_fftr_cfg inverse = kiss_fftr_alloc(FftBinaural::kSize, 1, nullptr, nullptr);
+    const int size = FftBinaural::sizeFor(*hrtf);
+    result.size = size;
+    kiss_fftr_cfg forward = kiss_fftr_alloc(size, 0, nullptr, nullptr);
+    kiss_fftr_cfg inverse = kiss_fftr_alloc(size, 1, nullptr, nullptr);
     const std::vector<float> signal = noiseSignal();
     std::vector<FftBinaural> fft;
     for (int v = 0; v < voices; ++v)
@@ -329,10 +344,14 @@ FftResult benchFft(const std::shared_ptr<const Hrtf>& hrtf, int voices, bool qui
 }
 
 nlohmann::json accuracyJson(const SofaAccuracy& a) {
-    return {{"directions", a.directions},          {"itd_error_mean_frames", a.itdMeanFrames},
-            {"itd_error_max_frames", a.itdMaxFrames}, {"ild_error_mean_db", a.ildMeanDb},
-            {"ild_error_max_db", a.ildMaxDb},          {"spectral_error_rms_db", a.spectralRmsDb},
-            {"spectral_error_worst_direction_db", a.spectralMaxDb}, {"itd_at_90_frames", a.itdAt90Frames}};
+    return {{"directions", a.directions},
+            {"itd_error_mean_frames", a.itdMeanFrames},
+            {"itd_error_max_frames", a.itdMaxFrames},
+            {"ild_error_mean_db", a.ildMeanDb},
+            {"ild_error_max_db", a.ildMaxDb},
+            {"spectral_error_rms_db", a.spectralRmsDb},
+            {"spectral_error_worst_direction_db", a.spectralMaxDb},
+            {"itd_at_90_frames", a.itdAt90Frames}};
 }
 
 std::string fixed(double v, int decimals) {
@@ -345,8 +364,8 @@ std::string fixed(double v, int decimals) {
 
 nlohmann::json runBinauralBench(const BinauralBenchOptions& options, BenchChecks& checks) {
     auto loaded = Hrtf::load(options.sofa, {.sampleRate = kRate, .filterFrames = options.filterFrames});
-    if (!checks.expect(bool(loaded), "the SOFA file loads: " +
-                                         (loaded ? options.sofa : loaded.error().describe())))
+    if (!checks.expect(bool(loaded),
+                       "the SOFA file loads: " + (loaded ? options.sofa : loaded.error().describe())))
         return nullptr;
     const std::shared_ptr<const Hrtf> hrtf = *loaded;
     std::printf("segue bench binaural: 48 kHz, %s (%d directions, %d taps = %.2f ms), %d-frame blocks, a new "
@@ -363,9 +382,9 @@ nlohmann::json runBinauralBench(const BinauralBenchOptions& options, BenchChecks
     if (options.openal && !haveAl) std::printf("OpenAL Soft skipped: %s\n\n", alError.c_str());
     if (haveAl) std::printf("OpenAL Soft HRTF: %s\n\n", al.hrtfName().c_str());
 
-    nlohmann::json report = {{"sample_rate", kRate},     {"sofa", options.sofa},
-                             {"filter_frames", hrtf->filterFrames()}, {"grid_frames", kGrid},
-                             {"block_frames", kBlock},   {"openal_hrtf", haveAl ? al.hrtfName() : ""}};
+    nlohmann::json report = {
+        {"sample_rate", kRate}, {"sofa", options.sofa},   {"filter_frames", hrtf->filterFrames()},
+        {"grid_frames", kGrid}, {"block_frames", kBlock}, {"openal_hrtf", haveAl ? al.hrtfName() : ""}};
     std::printf("%-8s %-7s %16s %16s %14s %10s\n", "voices", "motion", "Segue ns/vframe", "OpenAL ns/vframe",
                 "OpenAL set ns", "Segue/OpenAL");
     nlohmann::json rows = nlohmann::json::array();
@@ -395,14 +414,16 @@ nlohmann::json runBinauralBench(const BinauralBenchOptions& options, BenchChecks
                 const double gotDb = 10.0 * std::log10(s.energy[ear] / s.expected[ear]);
                 checks.expect(std::fabs(gotDb) < 0.5,
                               "Segue, " + what + ": " + (ear == 0 ? "left" : "right") + " ear energy " +
-                                  fixed(gotDb, 3) + " dB from the voices' filtered input (expected within 0.5)");
+                                  fixed(gotDb, 3) +
+                                  " dB from the voices' filtered input (expected within 0.5)");
             }
             checks.expect(s.rmsDb[0] > -60.0 && s.rmsDb[1] > -60.0,
                           "Segue, " + what + ": both ears non-silent: " + fixed(s.rmsDb[0], 1) + " / " +
                               fixed(s.rmsDb[1], 1) + " dBFS (expected > -60)");
             if (haveAl) {
                 checks.expect(o.sources == voices, "OpenAL, " + what + ": " + std::to_string(o.sources) +
-                                                       " sources playing (expected " + std::to_string(voices) + ")");
+                                                       " sources playing (expected " +
+                                                       std::to_string(voices) + ")");
                 checks.expect(o.rmsDb[0] > -60.0 && o.rmsDb[1] > -60.0,
                               "OpenAL, " + what + ": both ears non-silent: " + fixed(o.rmsDb[0], 1) + " / " +
                                   fixed(o.rmsDb[1], 1) + " dBFS (expected > -60)");
@@ -415,11 +436,12 @@ nlohmann::json runBinauralBench(const BinauralBenchOptions& options, BenchChecks
     const FftResult fft = benchFft(hrtf, 64, options.quick);
     const Timing direct = benchSegue(hrtf, 64, Motion::Moving, options.quick);
     std::printf("\n64 moving voices, %d taps: direct convolution %.2f ns/vframe, partitioned FFT (kissfft, "
-                "256-point, hop 128) %.2f ns/vframe (its output %.1f dB from the direct form's)\n",
-                hrtf->filterFrames(), direct.nsPerVoiceFrame, fft.nsPerVoiceFrame, fft.errorDb);
+                "%d-point, hop 128) %.2f ns/vframe (its output %.1f dB from the direct form's)\n",
+                hrtf->filterFrames(), direct.nsPerVoiceFrame, fft.size, fft.nsPerVoiceFrame, fft.errorDb);
     report["direct_vs_fft"] = {{"voices", 64},
                                {"direct_ns_per_voice_frame", direct.nsPerVoiceFrame},
                                {"fft_ns_per_voice_frame", fft.nsPerVoiceFrame},
+                               {"fft_points", fft.size},
                                {"fft_error_db", fft.errorDb}};
     checks.expect(fft.errorDb < -80.0, "the FFT form renders the same: " + fixed(fft.errorDb, 1) +
                                            " dB from the direct form (expected < -80)");
@@ -462,7 +484,8 @@ nlohmann::json runBinauralBench(const BinauralBenchOptions& options, BenchChecks
     std::printf("OpenAL against its own model in double precision: not computed: its model (minimum-phase "
                 "32-tap set, whole-frame delays, its own interpolation) is compared with the measured data, "
                 "as Segue's is\n\n");
-    report["accuracy"] = {{"segue_vs_double_model_db", modelDb}, {"segue_vs_sofa", accuracyJson(segueAccuracy)}};
+    report["accuracy"] = {{"segue_vs_double_model_db", modelDb},
+                          {"segue_vs_sofa", accuracyJson(segueAccuracy)}};
     if (alAccuracy.ran) report["accuracy"]["openal_vs_sofa"] = accuracyJson(alAccuracy);
 
     checks.expect(modelDb < -100.0, "Segue renders its model: " + fixed(modelDb, 1) +
@@ -484,7 +507,7 @@ struct BinauralArgs {
     bool quick = false;
     bool noOpenAl = false;
     std::vector<int> voices{1, 64, 1024};
-    int filterFrames = 64;
+    int filterFrames = 128;
 };
 
 void addBenchBinauralCommand(CLI::App& bench, int& exitCode) {
@@ -495,7 +518,7 @@ void addBenchBinauralCommand(CLI::App& bench, int& exitCode) {
     cmd->add_flag("--quick", args->quick, "Fewer frames, one run, fewer directions");
     cmd->add_flag("--no-openal", args->noOpenAl, "Do not run OpenAL Soft beside it");
     cmd->add_option("--voices", args->voices, "Voice counts (default 1 64 1024)")->check(CLI::Range(1, 4096));
-    cmd->add_option("--filter-frames", args->filterFrames, "Taps of the HRIR filters (default 64)")
+    cmd->add_option("--filter-frames", args->filterFrames, "Taps of the HRIR filters (default 128)")
         ->check(CLI::Range(8, 512));
     cmd->callback([args, &exitCode] {
         BenchChecks checks("binaural");

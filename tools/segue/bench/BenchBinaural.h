@@ -16,10 +16,10 @@
 namespace segue::cli {
 
 struct BinauralBenchOptions {
-    bool quick = false;  // fewer frames, one run, fewer directions: the ctest form
-    bool openal = true;  // run OpenAL Soft's HRTF mode beside it (when built with OpenAL)
+    bool quick = false; // fewer frames, one run, fewer directions: the ctest form
+    bool openal = true; // run OpenAL Soft's HRTF mode beside it (when built with OpenAL)
     std::vector<int> voices{1, 64, 1024};
-    int filterFrames = 64;
+    int filterFrames = 128;
     std::string sofa = "/usr/share/libmysofa/MIT_KEMAR_normal_pinna.sofa";
 };
 

@@ -135,7 +135,8 @@ double modelErrorDb(const std::shared_ptr<const Hrtf>& hrtf, int frames) {
         for (int i = at; i < at + n; ++i) {
             double l = 0.0, r = 0.0;
             model.frame(x, i, l, r);
-            error += (left[size_t(i)] - l) * (left[size_t(i)] - l) + (right[size_t(i)] - r) * (right[size_t(i)] - r);
+            error += (left[size_t(i)] - l) * (left[size_t(i)] - l) +
+                     (right[size_t(i)] - r) * (right[size_t(i)] - r);
             signal += l * l + r * r;
         }
     }

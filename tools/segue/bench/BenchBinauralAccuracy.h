@@ -40,6 +40,7 @@ struct SofaAccuracy {
     double spectralRmsDb = 0.0, spectralMaxDb = 0.0; // max: the worst direction's RMS
     double itdAt90Frames = 0.0;                      // the renderer's ITD of a source at the left
 };
-SofaAccuracy accuracyAgainstSofa(const spatial::reference::RawSofa& raw, int stride, const ImpulseResponse& ir);
+SofaAccuracy accuracyAgainstSofa(const spatial::reference::RawSofa& raw, int stride,
+                                 const ImpulseResponse& ir);
 
 } // namespace segue::cli

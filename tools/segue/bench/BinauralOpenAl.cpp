@@ -40,8 +40,8 @@ struct BinauralOpenAl::Impl {
 
     void makeBuffer(Sources& s, const std::vector<float>& samples) const {
         alGenBuffers(1, &s.buffer);
-        alBufferData(s.buffer, AL_FORMAT_MONO_FLOAT32, samples.data(), ALsizei(samples.size() * sizeof(float)),
-                     sampleRate);
+        alBufferData(s.buffer, AL_FORMAT_MONO_FLOAT32, samples.data(),
+                     ALsizei(samples.size() * sizeof(float)), sampleRate);
     }
     bool addSource(Sources& s, bool loop, float gain, int offsetFrames) const {
         ALuint source = 0;
@@ -63,8 +63,8 @@ BinauralOpenAl::BinauralOpenAl() = default;
 BinauralOpenAl::~BinauralOpenAl() = default;
 
 bool BinauralOpenAl::open(int sampleRate, int sources, std::string& error) {
-    auto loopbackOpen =
-        reinterpret_cast<LPALCLOOPBACKOPENDEVICESOFT>(alcGetProcAddress(nullptr, "alcLoopbackOpenDeviceSOFT"));
+    auto loopbackOpen = reinterpret_cast<LPALCLOOPBACKOPENDEVICESOFT>(
+        alcGetProcAddress(nullptr, "alcLoopbackOpenDeviceSOFT"));
     auto renderSamples =
         reinterpret_cast<LPALCRENDERSAMPLESSOFT>(alcGetProcAddress(nullptr, "alcRenderSamplesSOFT"));
     if (!loopbackOpen || !renderSamples) return error = "no ALC_SOFT_loopback", false;
@@ -74,11 +74,22 @@ bool BinauralOpenAl::open(int sampleRate, int sources, std::string& error) {
     m_impl->device = loopbackOpen(nullptr);
     if (!m_impl->device) return error = "alcLoopbackOpenDeviceSOFT failed", false;
     if (!alcIsExtensionPresent(m_impl->device, "ALC_SOFT_HRTF")) return error = "no ALC_SOFT_HRTF", false;
-    const ALCint attrs[] = {ALC_FORMAT_CHANNELS_SOFT, ALC_STEREO_SOFT, ALC_FORMAT_TYPE_SOFT, ALC_FLOAT_SOFT,
-                            ALC_FREQUENCY, sampleRate, ALC_HRTF_SOFT, ALC_TRUE, ALC_MONO_SOURCES, sources,
-                            ALC_STEREO_SOURCES, 0, 0};
+    const ALCint attrs[] = {ALC_FORMAT_CHANNELS_SOFT,
+                            ALC_STEREO_SOFT,
+                            ALC_FORMAT_TYPE_SOFT,
+                            ALC_FLOAT_SOFT,
+                            ALC_FREQUENCY,
+                            sampleRate,
+                            ALC_HRTF_SOFT,
+                            ALC_TRUE,
+                            ALC_MONO_SOURCES,
+                            sources,
+                            ALC_STEREO_SOURCES,
+                            0,
+                            0};
     m_impl->context = alcCreateContext(m_impl->device, attrs);
-    if (!m_impl->context || !alcMakeContextCurrent(m_impl->context)) return error = "alcCreateContext failed", false;
+    if (!m_impl->context || !alcMakeContextCurrent(m_impl->context))
+        return error = "alcCreateContext failed", false;
     ALCint status = 0, enabled = 0;
     alcGetIntegerv(m_impl->device, ALC_HRTF_STATUS_SOFT, 1, &status);
     alcGetIntegerv(m_impl->device, ALC_HRTF_SOFT, 1, &enabled);
@@ -92,8 +103,8 @@ bool BinauralOpenAl::open(int sampleRate, int sources, std::string& error) {
 
 BinauralOpenAl::Run BinauralOpenAl::runImpl(const std::vector<float>& signal, int voices, float gain,
                                             const std::vector<int>& offsets, const void* context,
-                                            spatial::Vec3 (*direction)(const void*, int, int), int updateFrames,
-                                            int updates, int keepFrames) {
+                                            spatial::Vec3 (*direction)(const void*, int, int),
+                                            int updateFrames, int updates, int keepFrames) {
     Run out;
     Impl::Sources s;
     m_impl->makeBuffer(s, signal);
@@ -119,7 +130,8 @@ BinauralOpenAl::Run BinauralOpenAl::runImpl(const std::vector<float>& signal, in
         const double t2 = threadCpuSeconds();
         out.updateSeconds += t1 - t0;
         out.renderSeconds += t2 - t1;
-        if ((updates - u + 1) * updateFrames <= keepFrames) out.kept.insert(out.kept.end(), buffer.begin(), buffer.end());
+        if ((updates - u + 1) * updateFrames <= keepFrames)
+            out.kept.insert(out.kept.end(), buffer.begin(), buffer.end());
     }
     return out;
 }

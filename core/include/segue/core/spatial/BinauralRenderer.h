@@ -36,8 +36,8 @@
 namespace segue::spatial {
 
 struct BinauralConfig {
-    double headRadiusMetres = 0.0875;  // the ears' distance from the head's centre (near field)
-    double nearFieldMinMetres = 0.15;  // closer sources are rendered at this distance
+    double headRadiusMetres = 0.0875; // the ears' distance from the head's centre (near field)
+    double nearFieldMinMetres = 0.15; // closer sources are rendered at this distance
 };
 
 // [any] The near-field gains of each ear for a source in `direction` (listener frame) at `distanceMetres`,
@@ -72,7 +72,9 @@ public:
 
     // [any] The target being rendered (the new one during a crossfade): its delays and ITD in frames
     // (Hrtf::Pair::itdFrames: positive when the left ear hears the source first).
-    double delayFrames(Ear ear) const noexcept { return m_sets[m_fading ? 1 - m_current : m_current].delay[int(ear)]; }
+    double delayFrames(Ear ear) const noexcept {
+        return m_sets[m_fading ? 1 - m_current : m_current].delay[int(ear)];
+    }
     double itdFrames() const noexcept { return delayFrames(Ear::Right) - delayFrames(Ear::Left); }
     bool fading() const noexcept { return m_fading; }
 

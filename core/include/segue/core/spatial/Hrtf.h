@@ -64,8 +64,8 @@ enum class Ear : uint8_t { Left, Right };
 
 struct HrtfConfig {
     int sampleRate = 48000; // the engine's rate: 8000 .. 192000
-    // Taps of each aligned filter: a multiple of 8 in 8 .. 512 (64 at 48 kHz = 1.33 ms).
-    int filterFrames = 64;
+    // Taps of each aligned filter: a multiple of 8 in 8 .. 512 (128 at 48 kHz = 2.67 ms).
+    int filterFrames = 128;
 };
 
 // The barycentric weights of a direction: three measurements (indices into the prepared set, which
@@ -89,8 +89,8 @@ public:
 
     // ---- the data set [any] ----
     const std::string& path() const noexcept { return m_path; }
-    int sampleRate() const noexcept { return m_sampleRate; }         // the engine rate it was prepared for
-    double dataSampleRate() const noexcept { return m_dataRate; }    // the SOFA file's rate
+    int sampleRate() const noexcept { return m_sampleRate; }            // the engine rate it was prepared for
+    double dataSampleRate() const noexcept { return m_dataRate; }       // the SOFA file's rate
     double distanceMetres() const noexcept { return m_distanceMetres; } // of the measurements used
     int filterFrames() const noexcept { return m_filterFrames; }
     int leadFrames() const noexcept { return m_leadFrames; }
@@ -130,8 +130,8 @@ public:
     // delay applied: playing the signal delayed by `wholeDelayFrames` through taps[0, filterFrames)
     // renders the interpolated HRIR, to the phase quantisation of 1/32 frame. Returns the exact
     // (unquantised) interpolated delay in frames; `gain` scales the taps (near field, BinauralRenderer).
-    double earFilter(const HrtfWeights& w, Ear ear, double gain, float* taps, int& wholeDelayFrames) const
-        noexcept;
+    double earFilter(const HrtfWeights& w, Ear ear, double gain, float* taps,
+                     int& wholeDelayFrames) const noexcept;
 
     // Both ears' onset-aligned filters (phase 0, not shifted) and fractional delays for a direction.
     struct Pair {
@@ -175,7 +175,7 @@ private:
     std::vector<float> m_filters;   // [measurement][ear][phase][tap]
     std::vector<double> m_energies; // [measurement][ear][phase]
     std::vector<std::array<int, 3>> m_triangles;
-    std::vector<std::array<int, 3>> m_neighbours; // across edge (v[i], v[i+1])
+    std::vector<std::array<int, 3>> m_neighbours;   // across edge (v[i], v[i+1])
     std::vector<std::array<Vec3, 3>> m_edgeNormals; // v[i] x v[i+1]: inside when q . n >= 0
     std::vector<int> m_startTriangle;               // coarse table: azimuth x elevation cells
 };
