@@ -26,6 +26,7 @@
 //   - each aligned filter is stored at kDelayPhases (16) fractional shifts (0, 1/16 .. 15/16 frame), so a
 //     renderer applies a fractional delay exactly by choosing the phase and a whole-frame delay line:
 //     the ITD is rendered to 1/32 frame (0.65 us at 48 kHz), with no interpolator on the signal path.
+//     Memory: measurements x 2 ears x 16 phases x filterFrames floats (11.6 MB for MIT KEMAR, 128 taps).
 //
 // Interpolation: barycentric over the triangle of measured directions that contains the direction. The
 // triangles are the convex hull of the measured unit directions (a spherical Delaunay triangulation:
