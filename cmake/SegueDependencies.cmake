@@ -13,6 +13,10 @@ if(SEGUE_WITH_RUBBERBAND)
 endif()
 message(STATUS "Segue: loops stretched by Rubber Band: ${SEGUE_HAVE_RUBBERBAND} (OFF: varispeed)")
 pkg_check_modules(EBUR128 REQUIRED IMPORTED_TARGET libebur128)
+# SOFA (AES69) HRTF data sets for binaural rendering (core/src/spatial/Hrtf.cpp): libmysofa (Debian
+# libmysofa-dev, pkg-config libmysofa) reads and checks them; its runtime package libmysofa1 installs the
+# MIT KEMAR set, /usr/share/libmysofa/MIT_KEMAR_normal_pinna.sofa.
+pkg_check_modules(MYSOFA REQUIRED IMPORTED_TARGET libmysofa)
 # LV2 hosting (plugins/lv2): lilv (Debian liblilv-dev) and the LV2 headers (lv2-dev).
 pkg_check_modules(LILV REQUIRED IMPORTED_TARGET lilv-0)
 
@@ -45,7 +49,7 @@ if(SEGUE_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)
 endif()
 
-# Optional: OpenAL Soft, only as a reference point in `segue bench mixer`.
+# Optional: OpenAL Soft, only as a reference point in `segue bench mixer` and `segue bench binaural`.
 set(SEGUE_HAVE_OPENAL OFF)
 if(SEGUE_WITH_OPENAL)
   pkg_check_modules(OPENAL QUIET IMPORTED_TARGET openal)
@@ -53,4 +57,4 @@ if(SEGUE_WITH_OPENAL)
     set(SEGUE_HAVE_OPENAL ON)
   endif()
 endif()
-message(STATUS "Segue: OpenAL Soft comparison in bench mixer: ${SEGUE_HAVE_OPENAL}")
+message(STATUS "Segue: OpenAL Soft comparison in bench mixer and binaural: ${SEGUE_HAVE_OPENAL}")
