@@ -6,9 +6,14 @@
 #include "segue/core/Interpolation.h"
 #include "segue/core/Node.h"
 #include "segue/core/Types.h"
+#include "segue/core/spatial/Vec3.h"
 
 #include <cstdint>
 #include <variant>
+
+namespace segue {
+struct Voice3D;
+}
 
 namespace segue::detail {
 
@@ -33,6 +38,9 @@ struct StartVoice {
     InterpolationTier tier;
     int32_t priority;
     VirtualMode whenVirtual;
+    // A 3D voice's description, or null for a 2D voice. It lives in the voice's VoiceRecord on the control
+    // side until the voice's end record arrives; the audio thread reads it once, when the start applies.
+    const Voice3D* spatial;
 };
 
 struct StopVoice {
@@ -71,6 +79,35 @@ struct VoicePitch {
     int64_t rampFrames;
 };
 
+// A 3D voice's emitter moves (Engine::setVoiceEmitter). Vectors checked on the control side.
+struct VoiceEmitter {
+    uint32_t voiceId;
+    spatial::Vec3 position;  // metres
+    spatial::Vec3 velocity;  // metres per second
+    spatial::Vec3 direction; // unit or zero
+};
+
+struct VoiceOcclusion {
+    uint32_t voiceId;
+    double occlusion;   // 0 .. 1
+    double obstruction; // 0 .. 1
+    int64_t rampFrames; // -1 = the engine's smoothing time
+};
+
+// A listener moves and turns (Engine::setListener).
+struct ListenerMotion {
+    int32_t index; // 0 .. kMaxListeners - 1
+    spatial::Vec3 position;
+    spatial::Vec3 velocity;
+    spatial::Vec3 forward; // unit
+    spatial::Vec3 right;   // unit, forward x up
+};
+
+struct ListenerEnable {
+    int32_t index;
+    bool enabled;
+};
+
 struct BusGain {
     uint32_t bus; // BusHandle id: ignored when the slot now holds another bus
     double gainLinear;
@@ -102,7 +139,8 @@ struct InsertEvent {
 };
 
 using CommandBody = std::variant<StartVoice, StopVoice, StopAll, StopGroup, VoiceGain, VoicePan, VoicePitch,
-                                 BusGain, SendGain, BusMute, BusSolo, InsertEvent>;
+                                 VoiceEmitter, VoiceOcclusion, ListenerMotion, ListenerEnable, BusGain,
+                                 SendGain, BusMute, BusSolo, InsertEvent>;
 
 struct Command {
     int64_t frame = -1;    // target engine frame; -1 = at the start of the next block

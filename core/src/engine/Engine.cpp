@@ -102,7 +102,7 @@ Engine::Impl::Impl(const EngineConfig& cfg)
       endings(size_t(maxLiveVoiceIds)), retired(256), streamSlots(size_t(cfg.streamCapacity)),
       meters(new BusMeterAtomics[size_t(cfg.busCapacity)]), streams(cfg.streamCapacity), pool(physicalVoices),
       mixer(cfg, channels, cfg.voiceCapacity + kStealReserve + 2 * cfg.commandQueueCapacity),
-      virtuals(cfg, physicalVoices) {
+      virtuals(cfg, physicalVoices), spatial(cfg, physicalVoices) {
     for (auto& slot : streamSlots) {
         slot.capacityFrames = cfg.streamRingFrames;
         slot.ring.reset(new float[size_t(cfg.streamRingFrames) * 2]());
@@ -322,10 +322,10 @@ MemoryFootprint Engine::memoryFootprint() const {
     const Impl& m = *m_impl;
     MemoryFootprint f;
     f.voiceSlots = m.physicalVoices;
-    // slot state + its share of the id map (two buckets of key and value) + free list + active list (twice,
-    // for holes) + index + frozen list and index + the two bulk-thaw scratch lists
-    f.bytesPerVoiceSlot =
-        int64_t(sizeof(VoiceSlot)) + 2 * int64_t(sizeof(uint32_t) + sizeof(int)) + 9 * int64_t(sizeof(int));
+    // slot state + its 3D state + its share of the id map (two buckets of key and value) + free list +
+    // active list (twice, for holes) + index + frozen list and index + the two bulk-thaw scratch lists
+    f.bytesPerVoiceSlot = int64_t(sizeof(VoiceSlot)) + int64_t(sizeof(SpatialVoice)) +
+                          2 * int64_t(sizeof(uint32_t) + sizeof(int)) + 9 * int64_t(sizeof(int));
     f.voiceBytes = f.bytesPerVoiceSlot * f.voiceSlots;
     for (const BusRuntime& bus : m.mixer.busState)
         f.busBytes +=

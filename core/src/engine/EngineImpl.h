@@ -9,7 +9,8 @@
 //   audio side     BlockLoop (EngineRender.cpp: the plan in use, the block loop, the commands),
 //                  VoicePool (VoiceLifecycle.cpp: slots, ids, the one lifecycle of a voice),
 //                  VirtualVoiceState (VirtualVoices.cpp), BusMixerState (BusMixer.cpp: automation,
-//                  inserts, sends, meters); VoiceRender.cpp is one voice's inner loop
+//                  inserts, sends, meters), SpatialState (SpatialVoices.cpp: listeners and 3D voices);
+//                  VoiceRender.cpp is one voice's inner loop
 
 #include "BlockLoop.h"
 #include "BusMixer.h"
@@ -20,6 +21,7 @@
 #include "RenderPlan.h"
 #include "SoundData.h"
 #include "SoundTable.h"
+#include "SpatialState.h"
 #include "SpscQueue.h"
 #include "StreamSlot.h"
 #include "VirtualVoices.h"
@@ -144,6 +146,7 @@ struct Engine::Impl {
     detail::VoicePool pool;             // voice slots, ids and lists (VoiceLifecycle.cpp)
     detail::BusMixerState mixer;        // bus runtime state and mix scratch (BusMixer.cpp)
     detail::VirtualVoiceState virtuals; // virtual-voice decisions (VirtualVoices.cpp)
+    detail::SpatialState spatial;       // listeners and 3D voices (SpatialVoices.cpp)
 
     std::unique_ptr<detail::Loader> loader; // last: its thread starts when everything else exists
 
@@ -235,6 +238,27 @@ struct Engine::Impl {
     bool advanceFrozen(int slot, int64_t frame) noexcept;
     void wakeFrozenVoices(int64_t frame) noexcept;
     float* touchBus(uint32_t index, int frames) noexcept;
+    // 3D voices (SpatialVoices.cpp, SpatialMix.cpp), [audio]. A start with a description makes the slot's
+    // SpatialVoice live; the render asks prepareSpatial at every chunk (it evaluates at grid points and
+    // after commands, may set the step and move the read position by the lag) and how many frames are
+    // silence before the sound arrives; mixSpatial pans one chunk into the bus.
+    void startSpatial(detail::VoiceSlot& voice, int slot, const Voice3D& desc, int64_t frame) noexcept;
+    int64_t prepareSpatial(detail::VoiceSlot& voice, int slot, int64_t now) noexcept; // frames to the grid
+    void evaluateSpatial(detail::VoiceSlot& voice, int slot, int64_t now) noexcept;
+    int64_t spatialSilence(const detail::VoiceSlot& voice, int slot, uint64_t step) const noexcept;
+    void advanceSpatial(int slot, uint64_t step, int64_t frames) noexcept; // after a chunk: the lag
+    // Adds one chunk of the voice (scratch, enveloped by env or g) to the bus's channels at `offset`.
+    void mixSpatial(detail::VoiceSlot& voice, int slot, int64_t now, float* bus, int offset, int64_t frames,
+                    const float* env, float g, bool stereoSource) noexcept;
+    void spatialTurnedVirtual(detail::VoiceSlot& voice, int slot) noexcept;
+    void spatialBackFromVirtual(int slot, bool restarted) noexcept;
+    void applySpatialCommand(const detail::VoiceEmitter& c, int64_t now) noexcept;
+    void applySpatialCommand(const detail::VoiceOcclusion& c, int64_t now) noexcept;
+    void applySpatialCommand(const detail::ListenerMotion& c, int64_t now) noexcept;
+    void applySpatialCommand(const detail::ListenerEnable& c, int64_t now) noexcept;
+    void reevaluateSpatialVoices() noexcept; // a listener changed: every 3D voice re-plans at this frame
+    // The 3D voice's attenuation at `frame` for audibility (1 for a 2D voice).
+    double spatialAudibility(const detail::VoiceSlot& voice, int slot, int64_t frame) const noexcept;
     // Ducking and sidechains (BusDucking.cpp): a voice started (+1) or ended (-1) on a bus at `frame`.
     void noteVoiceChange(uint32_t busSlot, int64_t frame, int32_t delta) noexcept;
     // Runs the envelopes of the rules whose source is `pb` over the block (`post`: its post-fader

@@ -303,8 +303,13 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
                 if (VoiceSlot* v = voiceSlot(s.voiceId)) {
                     v->pitchSemitones.retarget(s.semitones, ramp(s.rampFrames));
                     v->stepStale = true;
+                    if (v->spatial) spatial.voices[size_t(v - pool.voices.data())].evaluate = true;
                 }
             },
+            [&](const VoiceEmitter& s) { applySpatialCommand(s, now); },
+            [&](const VoiceOcclusion& s) { applySpatialCommand(s, now); },
+            [&](const ListenerMotion& s) { applySpatialCommand(s, now); },
+            [&](const ListenerEnable& s) { applySpatialCommand(s, now); },
             [&](const BusGain& s) {
                 const int slot = planBusSlot(s.bus);
                 if (slot < 0) return; // destroyed: the handle is stale

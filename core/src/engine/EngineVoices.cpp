@@ -83,6 +83,12 @@ VoiceEndReason Engine::Impl::startPlay(uint32_t voiceId, uint32_t group, const S
     a.tier = params.interpolation.value_or(config.interpolation);
     a.priority = params.priority;
     a.whenVirtual = params.whenVirtual;
+    a.spatial = nullptr;
+    if (params.spatial) { // kept in the voice's record until its end: the command points there
+        VoiceRecord& voice = registry.liveVoices[voiceId];
+        voice.spatial = params.spatial;
+        a.spatial = &*voice.spatial;
+    }
 
     if (data.streamed) {
         recycleStreamSlots();
@@ -126,6 +132,7 @@ VoiceHandle Engine::play(SoundHandle sound, const PlayParams& params) {
         return {};
     };
     if (it == m.library.sounds.end() || it->second.unloadRequested) return refuse();
+    if (params.spatial && !validate(*params.spatial)) return refuse(); // see validate(const Voice3D&)
     SoundRecord& record = it->second;
     if (record.loading) m.pollLoads(); // takes finished loads into their records, never waits
     if (!record.loading && !record.data) return refuse();

@@ -38,6 +38,10 @@ double audibilityOf(const VoiceSlot& v, const Ramp& gain, int64_t fadeIn, int64_
 } // namespace
 
 double Engine::Impl::voiceAudibility(const VoiceSlot& v, int64_t frame) const noexcept {
+    if (v.spatial) // 3D voices never freeze; their distance, cone and occlusion count too
+        return audibilityOf(v, v.gainLinear, v.fadeInPosition, v.fadeOutPosition,
+                            virtuals.busAudibilityCache[v.busIndex]) *
+               spatialAudibility(v, int(&v - pool.voices.data()), frame);
     if (!v.frozen)
         return audibilityOf(v, v.gainLinear, v.fadeInPosition, v.fadeOutPosition,
                             virtuals.busAudibilityCache[v.busIndex]);
@@ -218,10 +222,12 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
         VoiceSlot& v = pool.voices[size_t(slot)];
         if (v.wantReal == 1) {
             if (v.isVirtual || v.goingVirtual) {
-                if (v.isVirtual && v.whenVirtual == VirtualMode::Restart) {
+                const bool restart = v.isVirtual && v.whenVirtual == VirtualMode::Restart;
+                if (restart) {
                     v.position = SourcePosition{v.startOffsetFrames, 0};
                     v.wrapped = false;
                 }
+                if (v.isVirtual && v.spatial) spatialBackFromVirtual(slot, restart);
                 // Back from the budget: fade in. Back from inaudible: the gain or mute ramp that made it
                 // audible again starts at this frame and is the fade.
                 if (v.virtualByBudget || v.goingVirtual)
@@ -238,6 +244,7 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
                 v.goingVirtual = false;
                 v.virtualByBudget = false;
                 v.virtualGain = Ramp::settled(0.0);
+                if (v.spatial) spatialTurnedVirtual(v, slot);
             } else if (!v.goingVirtual) { // audible but over budget: fade out first
                 v.goingVirtual = true;
                 v.virtualByBudget = true;
@@ -248,8 +255,9 @@ void Engine::Impl::updateVirtualVoices(int64_t frame, bool all) noexcept {
                 continue;
             }
         }
-        // A virtual voice whose step is steady and that reads no stream leaves the block loop.
-        if (v.isVirtual && !v.goingVirtual && v.streamSlot < 0 && !v.stepStale &&
+        // A virtual voice whose step is steady and that reads no stream leaves the block loop. A 3D voice
+        // stays: its distance is weighed at every grid point.
+        if (v.isVirtual && !v.goingVirtual && v.streamSlot < 0 && !v.stepStale && !v.spatial &&
             !v.pitchSemitones.moving() && !v.virtualGain.moving() && v.whenVirtual != VirtualMode::Restart)
             freezeVoice(slot, frame); // leaves a hole at activeList[i]
     }

@@ -141,6 +141,7 @@ void Engine::Impl::startVoice(const StartVoice& a, uint32_t group, int64_t frame
         v.position = SourcePosition{a.offsetFrames, 0};
         if (v.loop == LoopMode::Loop && v.position.frame >= v.loopEnd) v.position.frame = v.loopStart;
     }
+    if (a.spatial != nullptr) startSpatial(v, slot, *a.spatial, frame);
     pool.voiceIds.insert(v.id, slot);
     noteVoiceChange(v.busIndex, frame, +1);
     pool.activeIndex[size_t(slot)] = int(pool.activeList.size());

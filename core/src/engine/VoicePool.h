@@ -55,6 +55,7 @@ struct VoiceSlot {
     bool virtualByBudget = false; // virtual because of the budget (returns with a fade), not inaudible
     Ramp virtualGain = Ramp::settled(1.0);
     VirtualMode whenVirtual = VirtualMode::KeepTime;
+    bool spatial = false; // a 3D voice: its state is SpatialState::voices[slot] (SpatialVoices.cpp)
     int64_t startOffsetFrames = 0;
     uint8_t wantReal = 1;    // scratch of updateVirtualVoices
     uint64_t startOrder = 0; // order of starting: the order voices are mixed in

@@ -6,6 +6,7 @@
 #include "segue/core/Engine.h"
 
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -17,6 +18,9 @@ struct VoiceRecord {
     int32_t streamSlot = -1;
     uint32_t group = 0;
     bool waiting = false; // its sound is still loading: the play waits in deferredPlays
+    // A 3D voice's description. Its start command points here (the map's nodes do not move), so it stays
+    // until the end record arrives.
+    std::optional<Voice3D> spatial;
 };
 
 struct VoiceRegistry {

@@ -1,7 +1,8 @@
 // Engine: one voice's inner loop, [audio]. A segment of output frames is cut into chunks at the points
 // where something changes (the end of the sound, a loop wrap, the end of a fade, a pitch-ramp grid
-// point), each chunk is resampled (straight from the sound's memory when the kernel stays inside it,
-// else from a gathered window), then enveloped, panned and added to the voice's bus.
+// point, a 3D voice's grid point), each chunk is resampled (straight from the sound's memory when the
+// kernel stays inside it, else from a gathered window), then enveloped, panned and added to the voice's
+// bus. A 3D voice is panned by mixSpatial (SpatialMix.cpp) instead of the 2D pan law.
 #include "EngineImpl.h"
 
 #include <algorithm>
@@ -44,7 +45,11 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
     while (done < frames) {
         const int64_t now = segmentStart + done;
         int64_t n = frames - done;
-        if (v.stepStale) {
+        // A 3D voice that plays is evaluated on its grid (SpatialVoices.cpp); with doppler that sets the
+        // step.
+        const bool spatialLive = v.spatial && !v.isVirtual;
+        if (spatialLive) n = std::min(n, prepareSpatial(v, slot, now));
+        if (v.stepStale && !(v.spatial && spatial.voices[size_t(slot)].dopplerActive)) {
             // The step follows a pitch ramp on a grid of absolute frames, so where blocks begin and end
             // never changes it. It stays stale until the first grid frame after the ramp has settled.
             if (now % kPitchGridFrames == 0) {
@@ -83,13 +88,21 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
             int64_t((Wide)(mixer.windowFrames - extent.before - extent.after - 4) * kFixedOne / step);
         n = std::max<int64_t>(1, std::min(n, maxChunk));
         if (v.virtualGain.moving()) n = std::min(n, v.virtualGain.remaining());
-        if (v.isVirtual) {
+        bool silent = v.isVirtual;
+        if (spatialLive) {
+            // A 3D voice whose first sound has not arrived yet (propagation delay) is silent until then.
+            if (const int64_t before = spatialSilence(v, slot, step); before > 0) {
+                n = std::min(n, before);
+                silent = true;
+            }
+        }
+        if (silent) {
             // Virtual: the position advances exactly as if it played; nothing is read or mixed.
             v.position = advanced(v.position, step, n);
             if (stream)
                 ring->readFrame.store(std::max<int64_t>(0, v.position.frame - kStreamHistoryFrames),
                                       std::memory_order_release);
-            virtuals.virtualFramesThisBlock += n;
+            if (v.isVirtual) virtuals.virtualFramesThisBlock += n;
         } else {
             const SourcePosition last = advanced(v.position, step, n - 1);
             const int64_t first = v.position.frame - extent.before;
@@ -173,13 +186,16 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
             if (!virtuals.virtualEnabled) v.audibility = g;
             const bool stereoSource = srcChannels > 1;
             float panLeft = 1.0f, panRight = 1.0f;
-            if (!v.pan.moving()) panGains(v.pan.value(), stereoSource, panLeft, panRight);
+            if (!v.spatial && !v.pan.moving()) panGains(v.pan.value(), stereoSource, panLeft, panRight);
 
             float* dl = bus + offset + done;
             float* dr = busRight ? busRight + done : nullptr;
             const float* sl = mixer.scratchLeft.data();
             const float* sr = stereoSource ? mixer.scratchRight.data() : mixer.scratchLeft.data();
-            if (channels == 1) {
+            if (v.spatial) {
+                mixSpatial(v, slot, now, bus, offset + done, n, constantGain ? nullptr : env, g,
+                           stereoSource);
+            } else if (channels == 1) {
                 const float scale = stereoSource ? 0.5f : 1.0f;
                 for (int64_t i = 0; i < n; ++i) {
                     const float x = stereoSource ? (sl[i] + sr[i]) * scale : sl[i];
@@ -200,6 +216,7 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
                 }
             }
         }
+        if (v.spatial) advanceSpatial(slot, step, n);
         v.gainLinear.advance(n);
         v.pan.advance(n);
         if (v.virtualGain.moving()) {
@@ -207,6 +224,7 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
             if (v.goingVirtual && !v.virtualGain.moving()) { // faded out for the budget: now virtual
                 v.goingVirtual = false;
                 v.isVirtual = true;
+                if (v.spatial) spatialTurnedVirtual(v, slot);
                 if (v.whenVirtual == VirtualMode::Stop) {
                     endVoice(slot, VoiceEndReason::Virtual, segmentStart + done + n);
                     return false;

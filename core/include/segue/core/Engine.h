@@ -30,6 +30,7 @@
 #include "segue/core/EngineConfig.h"
 #include "segue/core/Error.h"
 #include "segue/core/Node.h"
+#include "segue/core/Spatial3D.h"
 #include "segue/core/Types.h"
 
 #include <memory>
@@ -107,6 +108,10 @@ struct PlayParams {
     VirtualMode whenVirtual = VirtualMode::KeepTime;
     std::optional<InterpolationTier> interpolation; // default: EngineConfig::interpolation
     LatePlay whenLate = LatePlay::Start;            // the sound is still loading and arrives after startFrame
+    // Set: a 3D voice (Spatial3D.h, docs/spatial.md). The source is mixed down to mono and panned over the
+    // output's speakers from its position as the nearest enabled listener hears it; `pan` is not used.
+    // Empty: a 2D voice, rendered exactly as without 3D sound.
+    std::optional<Voice3D> spatial;
 };
 
 enum class EngineEventType : uint8_t {
@@ -308,6 +313,35 @@ public:
     bool stopAll(const Fade& fadeOut = {}, int64_t atFrame = -1);
     // True from play() until the control thread learns that the voice ended (in update()).
     bool voiceLive(VoiceHandle voice) const;
+
+    // ---- 3D voices and listeners [control] (Spatial3D.h, docs/spatial.md) --------------------------
+    // Every call below checks its arguments: InvalidArgument names the one that is wrong (NaN, a zero or
+    // parallel forward/up, a listener index outside 0 .. kMaxListeners - 1, a 2D voice); NotFound is a
+    // voice that is not live; CapacityExceeded a command dropped (see Backpressure above). A voice that
+    // ended after the control thread last heard from it takes the command as a harmless no-op.
+    //
+    // Motion: an update at frame F says "at F the emitter is at `position`, moving at `velocity`". From F
+    // it moves in a straight line from where it was at F to where the update's motion puts it one update
+    // interval later (the frames since its previous update, at most 0.25 s), and on at `velocity` from
+    // there: a game that passes its velocities gets exactly the motion it describes, one that passes only
+    // positions gets straight lines between them, one update late, and never a jump. `direction` (its
+    // cone) changes at F.
+    Result<void> setVoiceEmitter(VoiceHandle voice, const spatial::Vec3& position,
+                                 const spatial::Vec3& velocity, const spatial::Vec3& direction,
+                                 int64_t atFrame = -1);
+    // Occlusion and obstruction (0 .. 1) move linearly from atFrame over smoothingFrames (-1: the engine's
+    // gainSmoothingSeconds).
+    Result<void> setVoiceOcclusion(VoiceHandle voice, double occlusion, double obstruction,
+                                   int64_t atFrame = -1, int64_t smoothingFrames = -1);
+    // Listener `index` (0 .. kMaxListeners - 1): its position and velocity move as an emitter's do;
+    // `forward` and `up` (any length, not parallel) orient it from atFrame. Each 3D voice is heard by the
+    // nearest enabled listener (distance now, between the emitter and each listener); it changes
+    // listener only when another is more than 1% nearer, and does so with a dip of one grid interval out
+    // and one in, never a click. With no listener enabled 3D voices are silent (and turn virtual).
+    Result<void> setListener(int index, const spatial::Vec3& position, const spatial::Vec3& velocity,
+                             const spatial::Vec3& forward, const spatial::Vec3& up, int64_t atFrame = -1);
+    Result<void> enableListener(int index, int64_t atFrame = -1);
+    Result<void> disableListener(int index, int64_t atFrame = -1);
 
     // ---- voice groups [control] -------------------------------------------------------------------
     VoiceGroup createVoiceGroup();
