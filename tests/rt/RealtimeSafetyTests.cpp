@@ -148,6 +148,114 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
     REQUIRE(after.io - before.io == 0);
 }
 
+TEST_CASE("Moving 3D voices render with no allocation, lock or I/O on the audio thread", "[rt][spatial]") {
+    // Emitters flying, circling and hopping (velocities and positions only), doppler, cones, occlusion,
+    // two listeners switched on and off, a streamed 3D voice, voices far enough to turn virtual, plays
+    // and stops: every 3D command the game sends while the audio thread renders.
+    EngineConfig config{.sampleRate = 48000,
+                        .blockFrames = 256,
+                        .outputChannels = 2,
+                        .voiceCapacity = 48,
+                        .streamCapacity = 2,
+                        .interpolation = InterpolationTier::Sinc,
+                        .renderMode = RenderMode::RealTime};
+    auto created = Engine::create(config);
+    REQUIRE(created.ok());
+    Engine& engine = **created;
+    const std::string dir = makeTempDir("rt-spatial");
+    writeWav(dir + "/tone.wav", sine(440.0, 44100, 44100, 2, 0.2), 2, 44100);
+    writeWav(dir + "/engine.wav", sine(110.0, 48000, 48000 * 6, 1, 0.2), 1, 48000);
+    auto tone = engine.loadSound(dir + "/tone.wav");
+    auto hum = engine.loadSound(dir + "/engine.wav", {.stream = StreamMode::Stream});
+    REQUIRE((tone.ok() && hum.ok()));
+    REQUIRE(engine.setListener(1, {50.0, 0.0, 0.0}, {}, {0.0, 0.0, -1.0}, {0.0, 1.0, 0.0}).ok());
+
+    std::atomic<bool> running{true};
+    std::atomic<long> blocks{0};
+    std::atomic<double> energy{0.0};
+    const auto before = RenderCallCounts::now();
+    std::thread audio([&] {
+        ScopedAudioThread role;
+        std::vector<float> out(256 * 2);
+        double sum = 0.0;
+        while (running.load(std::memory_order_acquire)) {
+            engine.render(out.data(), 256);
+            for (const float x : out)
+                sum += double(x) * x;
+            blocks.fetch_add(1, std::memory_order_relaxed);
+        }
+        energy.store(sum);
+    });
+    uint32_t seed = 3;
+    auto random = [&] { return (seed = seed * 1664525u + 1013904223u) >> 8; };
+    auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * double(random() % 10000) / 10000.0; };
+    std::vector<VoiceHandle> voices;
+    int spatialCalls = 0;
+    for (int round = 0; round < 300; ++round) {
+        const int64_t now = engine.renderedFrames();
+        Voice3D desc;
+        desc.position = {uniform(-80.0, 80.0), uniform(-2.0, 2.0), uniform(-80.0, 10.0)};
+        desc.velocity = {uniform(-40.0, 40.0), 0.0, uniform(-20.0, 20.0)};
+        desc.direction = (round % 3 == 0) ? spatial::Vec3{1.0, 0.0, 0.0} : spatial::Vec3{};
+        desc.cone = {.innerAngleDeg = 90.0, .outerAngleDeg = 270.0, .outerGain = 0.2};
+        desc.coneOuterLowpassHz = 1200.0;
+        desc.dopplerFactor = double(round % 3);
+        desc.spread = uniform(0.0, 0.5);
+        desc.distanceModel =
+            (round % 4 == 0) ? spatial::DistanceModel::LinearClamped : spatial::DistanceModel::InverseClamped;
+        desc.distance = {1.0, 60.0, 1.0};
+        if (round % 2 == 0)
+            voices.push_back(engine.play(*tone, {.gainDb = -18.0,
+                                                 .loop = LoopMode::Loop,
+                                                 .startFrame = now + int64_t(random() % 1000),
+                                                 .spatial = desc}));
+        if (round % 75 == 0) voices.push_back(engine.play(*hum, {.gainDb = -18.0, .spatial = desc}));
+        for (size_t k = 0; k < voices.size(); ++k) {
+            // Moved every round (a game frame): with velocities for some, positions only for the others.
+            const spatial::Vec3 p{uniform(-60.0, 60.0), 0.0, uniform(-60.0, 5.0)};
+            const spatial::Vec3 v = k % 2 ? spatial::Vec3{uniform(-30.0, 30.0), 0.0, 0.0} : spatial::Vec3{};
+            if (engine.setVoiceEmitter(voices[k], p, v, {0.0, 0.0, 1.0}, now + int64_t(random() % 700)).ok())
+                ++spatialCalls;
+        }
+        if (!voices.empty() && engine
+                                   .setVoiceOcclusion(voices[random() % voices.size()], uniform(0.0, 1.0),
+                                                      uniform(0.0, 1.0), now + 100, 960)
+                                   .ok())
+            ++spatialCalls;
+        REQUIRE(engine
+                    .setListener(0, {uniform(-5.0, 5.0), 0.0, 0.0}, {uniform(-3.0, 3.0), 0.0, 0.0},
+                                 {std::sin(0.05 * round), 0.0, -std::cos(0.05 * round)}, {0.0, 1.0, 0.0},
+                                 now + 64)
+                    .ok());
+        if (round % 50 == 10) REQUIRE(engine.enableListener(1, now + 10).ok());
+        if (round % 50 == 35) REQUIRE(engine.disableListener(1, now + 10).ok());
+        if (voices.size() > 16) {
+            engine.stop(voices.front(), {int64_t(random() % 400), FadeCurve::EqualPower}, now + 200);
+            voices.erase(voices.begin());
+        }
+        engine.update();
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    while (blocks.load() < 2000)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    running.store(false);
+    audio.join();
+    const auto after = RenderCallCounts::now();
+    engine.update();
+    const EngineStats stats = engine.stats();
+    INFO("blocks " << blocks.load() << ", voices started " << stats.voicesStarted << ", 3D calls "
+                   << spatialCalls << ", virtual voice-frames " << stats.virtualVoiceFrames << ", energy "
+                   << energy.load());
+    REQUIRE(stats.voicesStarted >= 150);
+    REQUIRE(spatialCalls >= 2000);
+    REQUIRE(stats.virtualVoiceFrames > 0); // some were far enough to turn virtual
+    REQUIRE(energy.load() > 1.0);          // and the others were heard
+    REQUIRE(after.allocations - before.allocations == 0);
+    REQUIRE(after.frees - before.frees == 0);
+    REQUIRE(after.locks - before.locks == 0);
+    REQUIRE(after.io - before.io == 0);
+}
+
 TEST_CASE("The interposer sees a lock taken inside a watched scope", "[rt]") {
     // Proves the test below can fail: a mutex locked on a watched thread is counted.
     std::mutex mutex;

@@ -187,6 +187,47 @@ TEST_CASE("Stereo channel gains are the layout's panGainsDouble, height projecte
     }
 }
 
+TEST_CASE("A stereo source is mixed down to mono before it is panned", "[engine][spatial]") {
+    auto engine = makeEngine(spatialConfig(2));
+    std::vector<float> wide(2 * 4096);
+    for (size_t i = 0; i < wide.size(); i += 2) {
+        wide[i] = 0.6f;
+        wide[i + 1] = 0.2f;
+    }
+    const SoundHandle sound = loadSamples(*engine, wide, 2, kRate);
+    REQUIRE(engine->play(sound, {.startFrame = 0, .spatial = still(around(-12.0, 3.0))}).valid());
+    const auto out = renderFrames(*engine, 512);
+    double pan[2];
+    spatial::panGainsDouble(spatial::speakerLayout(spatial::Layout::Stereo), -12.0 * std::numbers::pi / 180.0,
+                            0.0, pan);
+    REQUIRE(maxAbsDifference(out, 2, 0, 0, 512, 0.4 * pan[0]) <= 1e-6);
+    REQUIRE(maxAbsDifference(out, 2, 1, 0, 512, 0.4 * pan[1]) <= 1e-6);
+}
+
+TEST_CASE("A streamed 3D voice with doppler renders exactly as the same sound in memory",
+          "[engine][spatial]") {
+    const std::string dir = makeTempDir("spatial-stream");
+    writeWav(dir + "/hum.wav", sine(220.0, kRate, kRate * 3, 1, 0.4), 1, kRate);
+    const auto render = [&](StreamMode mode) {
+        EngineConfig config = spatialConfig(2);
+        config.renderMode = RenderMode::Offline;
+        auto engine = makeEngine(config);
+        auto sound = engine->loadSound(dir + "/hum.wav", {.stream = mode});
+        REQUIRE(sound.ok());
+        Voice3D desc;
+        desc.position = {-30.0, 0.0, -4.0};
+        desc.velocity = {30.0, 0.0, 0.0};
+        REQUIRE(engine->play(*sound, {.startFrame = 100, .spatial = desc}).valid());
+        return renderFrames(*engine, kRate * 2, 777);
+    };
+    const auto memory = render(StreamMode::Memory), streamed = render(StreamMode::Stream);
+    double energy = 0.0;
+    for (const float x : memory)
+        energy += double(x) * x;
+    REQUIRE(energy > 10.0);
+    REQUIRE(std::memcmp(memory.data(), streamed.data(), memory.size() * sizeof(float)) == 0);
+}
+
 TEST_CASE("A fly-by's pitch is within 0.1 cent of the propagation-delay curve every 10 ms",
           "[engine][spatial][doppler]") {
     // A 1 kHz emitter passing 5 m in front of the listener at 40 m/s, from 100 m left to 100 m right.
