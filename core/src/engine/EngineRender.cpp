@@ -303,7 +303,10 @@ void Engine::Impl::applyCommand(const Command& c, int64_t blockStart) noexcept {
                 if (VoiceSlot* v = voiceSlot(s.voiceId)) {
                     v->pitchSemitones.retarget(s.semitones, ramp(s.rampFrames));
                     v->stepStale = true;
-                    if (v->spatial) spatial.voices[size_t(v - pool.voices.data())].evaluate = true;
+                    if (v->spatial) {
+                        SpatialVoice& sv = spatial.voices[size_t(v - pool.voices.data())];
+                        sv.evaluate = sv.pitchStale = true;
+                    }
                 }
             },
             [&](const VoiceEmitter& s) { applySpatialCommand(s, now); },

@@ -14,8 +14,8 @@ namespace segue::detail {
 using spatial::Vec3;
 
 SpatialState::SpatialState(const EngineConfig& config, int physicalVoices)
-    : layout(&spatial::speakerLayout(outputLayoutOf(config))), sampleRate(double(config.sampleRate)),
-      voices(size_t(physicalVoices)) {
+    : layout(&spatial::speakerLayout(outputLayoutOf(config))), panner(*layout),
+      sampleRate(double(config.sampleRate)), voices(size_t(physicalVoices)) {
     for (int i = 0; i < kMaxListeners; ++i) {
         listeners[size_t(i)].enabled = i == 0;
         listeners[size_t(i)].track.reset(0, {}, {}, {});
@@ -35,7 +35,13 @@ double lowpassAt(double x, double full) noexcept {
 }
 
 double occlusionGain(const SpatialVoice& v, double occlusion, double obstruction) noexcept {
-    return dbToLinear(occlusion * v.occludedGainDb) * dbToLinear(obstruction * v.obstructedGainDb);
+    return (occlusion == 0.0 ? 1.0 : dbToLinear(occlusion * v.occludedGainDb)) *
+           (obstruction == 0.0 ? 1.0 : dbToLinear(obstruction * v.obstructedGainDb));
+}
+
+// An emitter without a direction, or with a cone of 360 degrees, radiates the same way everywhere.
+bool omnidirectional(const SpatialVoice& v, const Vec3& direction) noexcept {
+    return direction == Vec3{} || v.cone.innerAngleDeg >= 360.0;
 }
 
 } // namespace
@@ -52,25 +58,31 @@ SpatialPoint evaluatePoint(const SpatialState& state, const SpatialVoice& v, con
     }
     SpatialPoint point;
     const Vec3 toSource = e.position - at;
-    const double outside = spatial::coneOutside(v.cone, e.direction, at - e.position);
+    const double outside =
+        omnidirectional(v, e.direction) ? 0.0 : spatial::coneOutside(v.cone, e.direction, at - e.position);
     const double occlusion = v.occlusion.at(frame), obstruction = v.obstruction.at(frame);
     point.attenuation = spatial::distanceGain(v.distanceModel, length(toSource), v.distance) *
                         (1.0 + outside * (v.cone.outerGain - 1.0)) * occlusionGain(v, occlusion, obstruction);
     point.lowpass = std::min({lowpassAt(outside, v.coneLowpass), lowpassAt(occlusion, v.occludedLowpass),
                               lowpassAt(obstruction, v.obstructedLowpass)});
     point.delayFrames = e.delaySeconds * state.sampleRate;
-    // Elevation is projected away: the azimuth is that of the source in the listener's horizontal plane
-    // (spanned by its forward and right), positive to the left; straight ahead when it has no extent there.
-    const double x = dot(toSource, listener.right), z = dot(toSource, listener.forward);
-    const double azimuth = (x == 0.0 && z == 0.0) ? 0.0 : std::atan2(-x, z);
+    // Elevation is projected away: the source's direction in the listener's horizontal plane (spanned by
+    // its forward and right) is panned; straight ahead when it has no extent there.
     double pan[spatial::kMaxSpeakers];
-    spatial::panGainsDouble(*state.layout, azimuth, v.spread, pan);
+    state.panner.gains(dot(toSource, listener.forward), -dot(toSource, listener.right), v.spread, pan);
     for (int c = 0; c < state.layout->channels; ++c)
         point.gains[c] = point.attenuation * pan[c];
     return point;
 }
 
 int chooseListener(const SpatialState& state, const SpatialVoice& v, int64_t frame, int current) noexcept {
+    int enabled = 0, only = -1;
+    for (int i = 0; i < kMaxListeners; ++i)
+        if (state.listeners[size_t(i)].enabled) {
+            ++enabled;
+            only = i;
+        }
+    if (enabled <= 1) return only; // the usual case: no distances to compare
     const Vec3 source = v.emitter.positionAt(frame, state.sampleRate);
     int best = -1;
     double bestSquared = 0.0, currentSquared = 0.0;
@@ -98,7 +110,9 @@ double audibleAttenuation(const SpatialState& state, const SpatialVoice& v, int6
     const SpatialListener& l = state.listeners[size_t(index)];
     const Vec3 at = l.track.positionAt(frame, state.sampleRate);
     const Vec3 source = v.emitter.positionAt(frame, state.sampleRate);
-    const double cone = spatial::coneGain(v.cone, v.emitter.pieceAt(frame).direction, at - source);
+    const Vec3& direction = v.emitter.pieceAt(frame).direction;
+    const double cone =
+        omnidirectional(v, direction) ? 1.0 : spatial::coneGain(v.cone, direction, at - source);
     const FrameRamp& o = v.occlusion;
     const FrameRamp& b = v.obstruction;
     const double occlusion = frame - o.startFrame < o.length ? std::min(o.at(frame), o.to) : o.to;

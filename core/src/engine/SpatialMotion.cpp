@@ -108,7 +108,9 @@ Emission MotionTrack::emission(int64_t frame, const Vec3& listener, double speed
         // w: from where this piece's line is at `frame` to the listener.
         const Vec3 w = listener - (p.position + p.velocity * sinceStart);
         double u = -1.0;
-        if (speed * low - length(w + p.velocity * low) >= 0.0)
+        const bool arrived =
+            low == 0.0 ? dot(w, w) == 0.0 : speed * low - length(w + p.velocity * low) >= 0.0;
+        if (arrived)
             u = low; // the path turned at `low`: the sound from just after the turn has already arrived
         else
             u = firstArrival(w, p.velocity, speed, low, high);

@@ -10,6 +10,7 @@
 // reaches the emission time of the next grid point exactly (the lag below), so nothing drifts.
 
 #include "SpatialMotion.h"
+#include "SpatialPanner.h"
 
 #include "segue/core/EngineConfig.h"
 #include "segue/core/Interpolation.h"
@@ -92,12 +93,14 @@ struct SpatialVoice {
     // the target at each evaluation is delayFrames x pitchStep.
     int64_t lagUnits = 0;
     uint64_t pitchStep = kFixedOne; // the step without doppler, for this interval
+    bool pitchStale = true;         // pitchStep must be computed again (a start, a pitch command, a ramp)
 };
 
 struct SpatialState {
     SpatialState(const EngineConfig& config, int physicalVoices);
 
     const spatial::SpeakerLayout* layout; // the output's (every bus has it)
+    SpatialPanner panner;                 // its speaker pairs, prepared once
     double sampleRate = 48000.0;
     double speedOfSound = spatial::kSpeedOfSoundMetresPerSecond;
     std::array<SpatialListener, kMaxListeners> listeners;

@@ -118,7 +118,11 @@ void Engine::Impl::evaluateSpatial(VoiceSlot& v, int slot, int64_t now) noexcept
         target = evaluatePoint(spatial, s, spatial.listeners[size_t(s.listener)], next);
     const int64_t frames = next - now;
     if (s.dopplerFactor > 0.0) {
-        const uint64_t pitch = voiceStep(v);
+        if (s.pitchStale || s.reinit || v.pitchSemitones.moving()) {
+            s.pitchStep = voiceStep(v);
+            s.pitchStale = v.pitchSemitones.moving(); // once more after the ramp has settled
+        }
+        const uint64_t pitch = s.pitchStep;
         if (jump && s.listener >= 0) {
             const SpatialPoint here = evaluatePoint(spatial, s, spatial.listeners[size_t(s.listener)], now);
             const int64_t lag = std::llround(here.delayFrames * double(pitch));
@@ -131,7 +135,6 @@ void Engine::Impl::evaluateSpatial(VoiceSlot& v, int slot, int64_t now) noexcept
         const int64_t advance = int64_t(pitch) * frames - (lagTarget - s.lagUnits);
         const uint64_t maxStep = v.streamSlot >= 0 ? kMaxStreamStep : kMaxStep;
         v.step = std::clamp<uint64_t>(advance > 0 ? uint64_t(advance / frames) : 1, 1, maxStep);
-        s.pitchStep = pitch;
         s.dopplerActive = true;
     }
     s.fromFrame = now;

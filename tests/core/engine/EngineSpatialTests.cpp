@@ -375,15 +375,15 @@ TEST_CASE("Each emitter is heard by its nearest enabled listener", "[engine][spa
     const auto out = renderFrames(*engine, 9600);
     REQUIRE(maxAbsDifference(out, 2, 0, 0, 4800, one.first + zero.first) <= 1e-6);
     REQUIRE(maxAbsDifference(out, 2, 1, 0, 4800, one.second + zero.second) <= 1e-6);
-    REQUIRE(out[4832 * 2] == 0.0f); // the dip: silent at the grid point where the listener changes
-    REQUIRE(out[4832 * 2 + 1] == 0.0f);
+    REQUIRE(out[4864 * 2] == 0.0f); // the dip: silent at the grid point where the listener changes
+    REQUIRE(out[4864 * 2 + 1] == 0.0f);
     const auto fromZero = expect({97.0, 0.0, -10.0});
-    REQUIRE(maxAbsDifference(out, 2, 0, 4864, 9600, fromZero.first) <= 1e-6);
-    REQUIRE(maxAbsDifference(out, 2, 1, 4864, 9600, fromZero.second) <= 1e-6);
+    REQUIRE(maxAbsDifference(out, 2, 0, 4928, 9600, fromZero.first) <= 1e-6);
+    REQUIRE(maxAbsDifference(out, 2, 1, 4928, 9600, fromZero.second) <= 1e-6);
     // No listener enabled: silent, and virtual at the next virtual-voice grid point.
     REQUIRE(engine->disableListener(0, 9600).ok());
     const auto quiet = renderFrames(*engine, 4800);
-    REQUIRE(maxAbsDifference(quiet, 2, 0, 32, 4800, 0.0) == 0.0);
+    REQUIRE(maxAbsDifference(quiet, 2, 0, 64, 4800, 0.0) == 0.0);
     REQUIRE(engine->stats().virtualVoices == 1);
     // Enabled again: heard again, from listener 0.
     REQUIRE(engine->enableListener(0, 14400).ok());
@@ -399,14 +399,14 @@ TEST_CASE("Occlusion and obstruction ramp the gain in dB and close the low-pass"
     desc.occlusionResponse.occludedLowpassHz = 0.0; // gain only, first
     desc.occlusionResponse.obstructedLowpassHz = 0.0;
     const VoiceHandle voice = engine->play(dc, {.startFrame = 0, .spatial = desc});
-    REQUIRE(engine->setVoiceOcclusion(voice, 1.0, 0.0, 3200, 4800).ok());
+    REQUIRE(engine->setVoiceOcclusion(voice, 1.0, 0.0, 3200, 5120).ok());
     REQUIRE(engine->setVoiceOcclusion(voice, 1.0, 1.0, 12800, 0).ok());
     const auto out = renderFrames(*engine, 16000);
     REQUIRE(maxAbsDifference(out, 1, 0, 0, 3200, 0.5) <= 1e-7);
     // Linear in dB: half-way at the grid point half-way through the ramp, -18 dB after it.
-    REQUIRE(out[3200 + 2400] == Approx(0.5 * dbToLinear(-9.0)).epsilon(1e-6));
-    REQUIRE(maxAbsDifference(out, 1, 0, 8000, 12800, 0.5 * dbToLinear(-18.0)) <= 1e-6);
-    REQUIRE(maxAbsDifference(out, 1, 0, 12832, 16000, 0.5 * dbToLinear(-27.0)) <= 1e-6);
+    REQUIRE(out[3200 + 2560] == Approx(0.5 * dbToLinear(-9.0)).epsilon(1e-6));
+    REQUIRE(maxAbsDifference(out, 1, 0, 8320, 12800, 0.5 * dbToLinear(-18.0)) <= 1e-6);
+    REQUIRE(maxAbsDifference(out, 1, 0, 12864, 16000, 0.5 * dbToLinear(-27.0)) <= 1e-6);
 
     // The low-pass: a 4 kHz tone fully occluded (1 kHz), and one behind a cone's outer low-pass (500 Hz).
     const auto level = [&](double toneHz, const Voice3D& d) {

@@ -32,7 +32,7 @@ constexpr int kMaxListeners = 4;
 // Distances, directions, gains and the doppler read position of every 3D voice are evaluated every
 // kSpatialGridFrames absolute engine frames (and at the frame of every command that moves something);
 // between grid points each channel gain and the low-pass coefficient move linearly per sample.
-constexpr int64_t kSpatialGridFrames = 32;
+constexpr int64_t kSpatialGridFrames = 64;
 
 // How occlusion and obstruction (each 0..1, set by the game) turn into a gain and a low-pass on the
 // voice. At value x the gain is x * gainDb (linear in dB) and the one-pole low-pass coefficient moves
