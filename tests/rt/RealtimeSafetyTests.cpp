@@ -21,6 +21,51 @@
 using namespace segue;
 using namespace segue::test;
 
+namespace {
+
+// Renders `engine` in blocks of 256 frames on a thread registered as the audio thread until stopAfter();
+// counts the blocks and sums the output's energy (outside render(), where nothing is counted).
+class AudioThread {
+public:
+    explicit AudioThread(Engine& engine)
+        : m_thread([this, &engine] {
+              ScopedAudioThread role;
+              std::vector<float> out(256 * size_t(engine.config().outputChannels));
+              double sum = 0.0;
+              while (m_running.load(std::memory_order_acquire)) {
+                  engine.render(out.data(), 256);
+                  for (const float x : out)
+                      sum += double(x) * x;
+                  m_blocks.fetch_add(1, std::memory_order_relaxed);
+              }
+              m_energy.store(sum);
+          }) {}
+    // Waits until at least `blocks` blocks have rendered, then stops the thread.
+    void stopAfter(long blocks) {
+        while (m_blocks.load() < blocks)
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        m_running.store(false, std::memory_order_release);
+        m_thread.join();
+    }
+    long blocks() const { return m_blocks.load(); }
+    double energy() const { return m_energy.load(); }
+
+private:
+    std::atomic<bool> m_running{true};
+    std::atomic<long> m_blocks{0};
+    std::atomic<double> m_energy{0.0};
+    std::thread m_thread; // last: it starts once the members it uses exist
+};
+
+void requireNoRealtimeCalls(const RenderCallCounts& before, const RenderCallCounts& after) {
+    REQUIRE(after.allocations - before.allocations == 0);
+    REQUIRE(after.frees - before.frees == 0);
+    REQUIRE(after.locks - before.locks == 0);
+    REQUIRE(after.io - before.io == 0);
+}
+
+} // namespace
+
 TEST_CASE("The interposer sees allocations made inside a render", "[rt]") {
     // Proves the test below can fail: the same counters move when a render allocates.
     const auto before = RenderCallCounts::now();
@@ -73,17 +118,8 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
     const VoiceGroup groups[2] = {engine.createVoiceGroup(), engine.createVoiceGroup()};
     BusHandle tempBus{};
 
-    std::atomic<bool> running{true};
-    std::atomic<long> blocks{0};
     const auto before = RenderCallCounts::now();
-    std::thread audio([&] {
-        ScopedAudioThread role;
-        std::vector<float> out(256 * 2);
-        while (running.load(std::memory_order_acquire)) {
-            engine.render(out.data(), 256);
-            blocks.fetch_add(1, std::memory_order_relaxed);
-        }
-    });
+    AudioThread audio(engine);
     // The control thread plays, stops, automates and edits the graph while the audio thread renders.
     uint32_t seed = 1;
     auto random = [&] { return (seed = seed * 1664525u + 1013904223u) >> 8; };
@@ -130,22 +166,16 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
         engine.update();
         std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
-    while (blocks.load() < 2000)
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    running.store(false);
-    audio.join();
+    audio.stopAfter(2000);
     const auto after = RenderCallCounts::now();
     engine.update();
     const EngineStats stats = engine.stats();
-    INFO("blocks rendered " << blocks.load() << ", voices started " << stats.voicesStarted << ", stolen "
+    INFO("blocks rendered " << audio.blocks() << ", voices started " << stats.voicesStarted << ", stolen "
                             << stats.voicesStolen << ", plan swaps " << stats.planSwaps);
     REQUIRE(stats.voicesStarted >= 100);
     REQUIRE(stats.voicesStolen > 0);
     REQUIRE(stats.planSwaps >= 4);
-    REQUIRE(after.allocations - before.allocations == 0);
-    REQUIRE(after.frees - before.frees == 0);
-    REQUIRE(after.locks - before.locks == 0);
-    REQUIRE(after.io - before.io == 0);
+    requireNoRealtimeCalls(before, after);
 }
 
 TEST_CASE("Moving 3D voices render with no allocation, lock or I/O on the audio thread", "[rt][spatial]") {
@@ -170,22 +200,8 @@ TEST_CASE("Moving 3D voices render with no allocation, lock or I/O on the audio 
     REQUIRE((tone.ok() && hum.ok()));
     REQUIRE(engine.setListener(1, {50.0, 0.0, 0.0}, {}, {0.0, 0.0, -1.0}, {0.0, 1.0, 0.0}).ok());
 
-    std::atomic<bool> running{true};
-    std::atomic<long> blocks{0};
-    std::atomic<double> energy{0.0};
     const auto before = RenderCallCounts::now();
-    std::thread audio([&] {
-        ScopedAudioThread role;
-        std::vector<float> out(256 * 2);
-        double sum = 0.0;
-        while (running.load(std::memory_order_acquire)) {
-            engine.render(out.data(), 256);
-            for (const float x : out)
-                sum += double(x) * x;
-            blocks.fetch_add(1, std::memory_order_relaxed);
-        }
-        energy.store(sum);
-    });
+    AudioThread audio(engine);
     uint32_t seed = 3;
     auto random = [&] { return (seed = seed * 1664525u + 1013904223u) >> 8; };
     auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * double(random() % 10000) / 10000.0; };
@@ -236,24 +252,18 @@ TEST_CASE("Moving 3D voices render with no allocation, lock or I/O on the audio 
         engine.update();
         std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
-    while (blocks.load() < 2000)
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    running.store(false);
-    audio.join();
+    audio.stopAfter(2000);
     const auto after = RenderCallCounts::now();
     engine.update();
     const EngineStats stats = engine.stats();
-    INFO("blocks " << blocks.load() << ", voices started " << stats.voicesStarted << ", 3D calls "
+    INFO("blocks " << audio.blocks() << ", voices started " << stats.voicesStarted << ", 3D calls "
                    << spatialCalls << ", virtual voice-frames " << stats.virtualVoiceFrames << ", energy "
-                   << energy.load());
+                   << audio.energy());
     REQUIRE(stats.voicesStarted >= 150);
     REQUIRE(spatialCalls >= 2000);
     REQUIRE(stats.virtualVoiceFrames > 0); // some were far enough to turn virtual
-    REQUIRE(energy.load() > 1.0);          // and the others were heard
-    REQUIRE(after.allocations - before.allocations == 0);
-    REQUIRE(after.frees - before.frees == 0);
-    REQUIRE(after.locks - before.locks == 0);
-    REQUIRE(after.io - before.io == 0);
+    REQUIRE(audio.energy() > 1.0);         // and the others were heard
+    requireNoRealtimeCalls(before, after);
 }
 
 TEST_CASE("The interposer sees a lock taken inside a watched scope", "[rt]") {
