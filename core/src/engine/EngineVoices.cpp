@@ -140,7 +140,7 @@ VoiceHandle Engine::play(SoundHandle sound, const PlayParams& params) {
 
     const uint32_t group = params.group.valid() ? params.group.id : m.registry.defaultGroup;
     const uint32_t id = m.issueVoiceId();
-    m.trackVoice(id, VoiceRecord{sound.id, -1, group, record.loading});
+    m.trackVoice(id, VoiceRecord{sound.id, -1, group, record.loading, params.spatial});
     if (record.loading) {
         PlayParams absolute = params; // waits with an absolute start frame (update() sends it at origin 0)
         if (absolute.startFrame >= 0) absolute.startFrame += m.registry.frameOrigin;

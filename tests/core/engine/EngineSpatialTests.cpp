@@ -504,6 +504,28 @@ TEST_CASE("A voice attenuated below the virtual threshold by distance turns virt
     REQUIRE(worst < 1e-5);
 }
 
+TEST_CASE("A 3D play waiting for its sound takes its emitter and occlusion updates", "[engine][spatial]") {
+    auto engine = makeEngine(spatialConfig(1));
+    const std::string dir = makeTempDir("spatial-async");
+    writeWav(dir + "/dc.wav", constant(9600), 1, kRate);
+    detail::Loader& loader = *engine->implForTesting().loader;
+    loader.holdDecodesForTesting(true);
+    const SoundHandle sound = engine->loadSoundAsync(dir + "/dc.wav");
+    Voice3D desc = still({0.0, 0.0, -1.0}, DistanceModel::Inverse);
+    const VoiceHandle voice = engine->play(sound, {.startFrame = 4800, .spatial = desc});
+    REQUIRE(voice.valid());
+    REQUIRE(engine->usage().deferredPlays == 1);
+    REQUIRE(engine->setVoiceEmitter(voice, {0.0, 0.0, -4.0}, {}, {}).ok()); // 1/4
+    REQUIRE(engine->setVoiceOcclusion(voice, 0.5, 0.0).ok());               // -9 dB
+    loader.holdDecodesForTesting(false);
+    REQUIRE(engine->waitForSound(sound).ok());
+    engine->update();
+    const auto out = renderFrames(*engine, 9600);
+    REQUIRE(maxAbsDifference(out, 1, 0, 0, 4800, 0.0) == 0.0);
+    // (after the low-pass of half occlusion has settled on the step)
+    REQUIRE(maxAbsDifference(out, 1, 0, 4900, 9600, 0.5 * 0.25 * dbToLinear(-9.0)) <= 1e-6);
+}
+
 namespace {
 
 // A scene of moving 3D voices driven by framed commands: a fly-by, a circling emitter updated with its

@@ -51,10 +51,8 @@ TEST_CASE("The emission time on one straight piece is the closed form of Doppler
     REQUIRE(worst < 1e-9);
 }
 
-TEST_CASE(
-    "An update with the velocity that leads to it adds one piece; positions alone are joined by a straight "
-    "move one interval long",
-    "[engine][spatial]") {
+TEST_CASE("An update with the velocity that leads to it adds one piece, positions alone a straight move",
+          "[engine][spatial]") {
     MotionTrack track;
     track.reset(0, {0.0, 0.0, 0.0}, {2.0, 0.0, 0.0}, {});
     // At 4800 frames (0.1 s) the path is at x = 0.2; an update that agrees adds one piece, no blend.
