@@ -11,6 +11,7 @@
 #include "scene/SceneDucking.h"
 #include "scene/SceneParameterTargets.h"
 #include "scene/SceneParameters.h"
+#include "scene/SceneSpatial.h"
 #include "scene/SceneText.h"
 #include "segue/core/MessageText.h"
 #include "segue/core/Scene.h"
@@ -62,7 +63,7 @@ std::vector<std::string> concat(std::vector<std::string> a, const std::vector<st
 const std::vector<std::string> kTimeKeys{"time_s", "frame"};
 const std::vector<std::string> kPlayKeys =
     concat(kTimeKeys, {"play", "bus", "voice", "gain_db", "pan", "pitch_semitones", "pitch_ratio", "loop",
-                       "loop_start", "loop_end", "offset", "fade_in", "priority", "interpolation"});
+                       "loop_start", "loop_end", "offset", "fade_in", "priority", "interpolation", "spatial"});
 const std::vector<std::string> kStopKeys = concat(kTimeKeys, {"stop", "fade_out"});
 const std::vector<std::string> kSetVoiceKeys =
     concat(kTimeKeys, {"set", "voice", "value", "ramp_s", "ramp_frames"});
@@ -82,7 +83,8 @@ const std::vector<std::string> kParamCurveNames{"linear", "exponential", "s_curv
 std::vector<std::string> allEventKeys() {
     std::vector<std::string> all;
     for (const auto* list : {&kPlayKeys, &kStopKeys, &kSetVoiceKeys, &kSetBusGainKeys, &kSetParamKeys,
-                             &kSetParameterKeys, &kSnapshotEventKeys, &kMidiKeys, &kNoteKeys})
+                             &kSetParameterKeys, &kSnapshotEventKeys, &kMidiKeys, &kNoteKeys,
+                             &scene::kMoveEventKeys, &scene::kListenerEventKeys, &scene::kOccludeEventKeys})
         for (const std::string& k : *list)
             if (std::find(all.begin(), all.end(), k) == all.end()) all.push_back(k);
     return all;
@@ -362,19 +364,18 @@ public:
 
     SceneEvent parse(const Json& value, const std::string& pointer, std::string& voicePointer) {
         if (!value.is_object()) m_context.expected(pointer, "an event (object)", describeJson(value));
-        const char* kinds[] = {"play", "stop", "set", "snapshot", "midi", "note"};
+        const char* kinds[] = {"play", "stop", "set", "snapshot", "midi", "note", "move", "listener", "occlude"};
+        const std::string kindList =
+            "'play', 'stop', 'set', 'snapshot', 'midi', 'note', 'move', 'listener', 'occlude'";
         std::vector<std::string> present;
         for (const char* k : kinds)
             if (value.contains(k)) present.push_back(k);
         if (present.empty()) {
             const ObjectView any(m_context, value, pointer, allEventKeys(), "an event");
-            m_context.expected(
-                pointer, "an event with one of the keys 'play', 'stop', 'set', 'snapshot', 'midi', 'note'",
-                "none of them");
+            m_context.expected(pointer, "an event with one of the keys " + kindList, "none of them");
         }
         if (present.size() > 1)
-            m_context.expected(pointer,
-                               "exactly one of the keys 'play', 'stop', 'set', 'snapshot', 'midi', 'note'",
+            m_context.expected(pointer, "exactly one of the keys " + kindList,
                                "both '" + present[0] + "' and '" + present[1] + "'");
         SceneEvent event;
         event.pointer = pointer;
@@ -390,6 +391,15 @@ public:
             voicePointer = view.child("stop");
             if (const Json* fade = view.find("fade_out"))
                 event.fade = parseFade(m_context, *fade, view.child("fade_out"), m_rate);
+        } else if (present[0] == "move" || present[0] == "listener" || present[0] == "occlude") {
+            const std::vector<std::string>& keys = present[0] == "move"       ? scene::kMoveEventKeys
+                                                   : present[0] == "listener" ? scene::kListenerEventKeys
+                                                                              : scene::kOccludeEventKeys;
+            const ObjectView view(m_context, value, pointer, keys, "a " + present[0] + " event");
+            event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
+            if (present[0] == "move") scene::parseMoveEvent(view, event, voicePointer);
+            else if (present[0] == "listener") scene::parseListenerEvent(view, event);
+            else scene::parseOccludeEvent(view, event, voicePointer, m_rate);
         } else if (present[0] == "snapshot") {
             const ObjectView view(m_context, value, pointer, kSnapshotEventKeys, "a snapshot event");
             event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
@@ -521,6 +531,10 @@ private:
         if (view.has("interpolation"))
             p.interpolation = InterpolationTier(view.choice("interpolation", 0, kInterpolationNames));
         p.startFrame = event.frame;
+        if (const Json* spatial = view.find("spatial")) {
+            p.spatial = scene::parsePlaySpatial(m_context, *spatial, view.child("spatial"), m_desc);
+            event.spatial.velocityGiven = spatial->contains("velocity");
+        }
     }
 
     const Json& requiredValue(const ObjectView& view, const std::string& what) const {
@@ -744,7 +758,7 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
 
     std::vector<std::string> topKeys{"segue_scene",   "sample_rate", "channels", "duration_s", "seed",
                                      "interpolation", "sounds",      "buses",    "master",     "snapshots",
-                                     "parameters",    "events",      "ducking"};
+                                     "parameters",    "events",      "ducking",  "listeners",  "attenuations"};
     const std::vector<std::string> sectionKeys = registry.sections();
     topKeys.insert(topKeys.end(), sectionKeys.begin(), sectionKeys.end());
     const ObjectView top(context, root, "", topKeys, "a scene");
@@ -806,8 +820,13 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
     scene::parseDucking(context, top.find("ducking"), desc, rate); // and the inserts' sidechains
     if (const Json* parameters = top.array("parameters", "a list of game parameters"))
         scene::parseParameters(context, *parameters, desc, registry);
+    if (const Json* listeners = top.array("listeners", "a list of listeners"))
+        scene::parseListeners(context, *listeners, desc);
+    if (const Json* attenuations = top.array("attenuations", "a list of attenuation presets"))
+        scene::parseAttenuations(context, *attenuations, desc);
     if (const Json* events = top.array("events", "a list of events"))
         parseEvents(context, *events, desc, rate, registry);
+    scene::completeSpatialEvents(context, desc, rate);
     return desc;
 }
 

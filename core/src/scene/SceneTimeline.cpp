@@ -15,7 +15,7 @@
 namespace segue {
 
 SceneTimeline::SceneTimeline(const SceneDesc& scene, const SceneInstance& instance)
-    : m_events(&scene.events), m_instance(&instance),
+    : m_events(&scene.events), m_listeners(&scene.listeners), m_instance(&instance),
       m_parameters(scene.parameters.empty() && scene.snapshots.empty()
                        ? nullptr
                        : std::make_shared<ParameterRunner>(scene, instance)) {
@@ -197,6 +197,15 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
             engine.setFrameOrigin(m_instance->originFrame)};
     untilFrame -= m_instance->originFrame;
     int sent = 0;
+    if (!m_listenersSent && untilFrame > 0) {
+        // The scene's listeners, where its "listeners" section puts them, from its first frame.
+        m_listenersSent = true;
+        for (size_t i = 0; i < m_listeners->size(); ++i) {
+            const SceneListener& l = (*m_listeners)[i];
+            (void)engine.setListener(int(i), l.position, l.velocity, l.forward, l.up, 0); // checked by the parser
+            (void)(l.enabled ? engine.enableListener(int(i), 0) : engine.disableListener(int(i), 0));
+        }
+    }
     // Game parameters first: the sets (and snapshot starts and stops) of the events due now, then their
     // targets up to untilFrame, so that
     // the targets of the modules (the music intensity, bank ranges) are known before the modules run.
@@ -279,6 +288,21 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
         case SceneAction::SetParameter: // global ones were set before the extensions ran (above)
             if (!event.voice.empty() && m_voiceParameters)
                 (void)m_voiceParameters->set(voice(event.voice), event.param, event.value, event.frame);
+            break;
+        case SceneAction::MoveEmitter: // the parser checked the values; a voice that ended is a no-op
+            (void)engine.setVoiceEmitter(voice(event.voice), event.spatial.position, event.spatial.velocity,
+                                         event.spatial.direction, event.frame);
+            break;
+        case SceneAction::SetListener: {
+            const SceneSpatialEvent& l = event.spatial;
+            (void)engine.setListener(l.listener, l.position, l.velocity, l.forward, l.up, event.frame);
+            (void)(l.enabled ? engine.enableListener(l.listener, event.frame)
+                             : engine.disableListener(l.listener, event.frame));
+            break;
+        }
+        case SceneAction::SetOcclusion:
+            (void)engine.setVoiceOcclusion(voice(event.voice), event.spatial.occlusion, event.spatial.obstruction,
+                                           event.frame, event.rampFrames);
             break;
         case SceneAction::StartSnapshot: // started or stopped before the extensions ran (above)
         case SceneAction::StopSnapshot:

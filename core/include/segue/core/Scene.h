@@ -70,6 +70,19 @@ enum class SceneAction : uint8_t {
     SetParameter,  // a game parameter (SceneParameter): its target value, reached at its seek speed
     StartSnapshot, // a snapshot (SceneSnapshot) fades in; `param` is its id
     StopSnapshot,  // a snapshot fades out
+    MoveEmitter,   // a 3D voice's position, velocity and direction (SceneEvent::spatial)
+    SetListener,   // a listener's position, velocity, orientation and whether it is enabled
+    SetOcclusion,  // a 3D voice's occlusion and obstruction, smoothed over rampFrames (-1: the engine's)
+};
+
+// The 3D part of a scene event (docs/spatial.md#scene-files).
+struct SceneSpatialEvent {
+    spatial::Vec3 position{}, velocity{}, direction{}; // MoveEmitter, SetListener (position, velocity)
+    spatial::Vec3 forward{0.0, 0.0, -1.0}, up{0.0, 1.0, 0.0}; // SetListener
+    bool velocityGiven = false; // MoveEmitter: false = derived from the voice's next move (or zero)
+    int listener = 0;           // SetListener
+    bool enabled = true;        // SetListener
+    double occlusion = 0.0, obstruction = 0.0; // SetOcclusion
 };
 
 // How a `set param` event with a ramp moves from the value in effect to its value.
@@ -103,6 +116,22 @@ struct SceneEvent {
     ParamCurve curve = ParamCurve::Linear; // SetParam with a ramp
     double rampFromValue = 0.0;  // SetParam with a ramp: the value in effect at `frame` (set by the parser)
     uint8_t midi[3] = {0, 0, 0}; // Midi: status, data1, data2 (a "note" event gives a note-on and a note-off)
+    SceneSpatialEvent spatial;   // MoveEmitter, SetListener, SetOcclusion
+};
+
+// A listener of the scene's "listeners" section: its state at the scene's first frame.
+struct SceneListener {
+    spatial::Vec3 position{}, velocity{};
+    spatial::Vec3 forward{0.0, 0.0, -1.0}, up{0.0, 1.0, 0.0};
+    bool enabled = true;
+};
+
+// An entry of the "attenuations" section: a reusable 3D description (everything of a Voice3D but where
+// the voice is) that play events name with "spatial": {"attenuation": id, ...}.
+struct SceneAttenuation {
+    std::string id;
+    Voice3D voice;
+    std::string pointer;
 };
 
 // A game parameter (docs/parameters.md): a named value the game sets at engine frames, which drives
@@ -213,6 +242,8 @@ struct SceneDesc {
     std::vector<SceneParameter> parameters;
     std::vector<SceneSnapshot> snapshots;
     std::vector<SceneDuckRule> ducking;
+    std::vector<SceneListener> listeners; // by index; empty: the engine's default (listener 0 at the origin)
+    std::vector<SceneAttenuation> attenuations;
     // Top-level sections claimed by modules (registerSceneSection), as JSON text; the module parses them.
     std::map<std::string, std::string> sections;
 };
@@ -438,6 +469,8 @@ public:
 
 private:
     const std::vector<SceneEvent>* m_events;
+    const std::vector<SceneListener>* m_listeners; // sent at the first dispatch
+    bool m_listenersSent = false;
     const SceneInstance* m_instance;
     size_t m_next = 0;
     std::map<std::string, VoiceHandle> m_voices;
