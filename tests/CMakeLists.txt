@@ -194,6 +194,7 @@ if(TARGET segue_capi)
   set_tests_properties(capi.c99 capi.exports capi.api-doc PROPERTIES LABELS "capi")
   add_executable(segue_capi_tests ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiBusesTests.cpp ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiVoicesTests.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiSpatialTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiParametersTests.cpp ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiVoiceParametersTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiSessionTests.cpp ${CMAKE_CURRENT_SOURCE_DIR}/capi/GameSessionSoakTests.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/capi/CApiProfileTests.cpp

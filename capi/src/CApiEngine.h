@@ -159,4 +159,8 @@ template <class F> segue_result controlCall(segue_engine* engine, const char* fu
     });
 }
 
+// A voice that was started and has not ended: INVALID_HANDLE for an id never issued, STALE_HANDLE for
+// one that ended (CApiVoices.cpp).
+segue_result checkLiveVoice(const segue_engine& e, segue_voice voice, const char* function);
+
 } // namespace segue::capi

@@ -2,6 +2,7 @@
 //
 // Threads: [control] (the thread that created the engine).
 #include "CApiEngine.h"
+#include "CApiSpatial.h"
 #include "CApiVoiceParameters.h"
 
 #include <algorithm>
@@ -10,16 +11,10 @@
 using namespace segue;
 using namespace segue::capi;
 
-namespace {
+namespace segue::capi {
 
-bool validVoiceHandle(const segue_engine& e, segue_voice voice) {
-    return voice.id != 0 && voice.id <= e.highestVoiceId;
-}
-
-// A voice that was started and has not ended: INVALID_HANDLE for an id never issued, STALE_HANDLE for
-// one that ended.
 segue_result checkLiveVoice(const segue_engine& e, segue_voice voice, const char* function) {
-    if (!validVoiceHandle(e, voice))
+    if (voice.id == 0 || voice.id > e.highestVoiceId)
         return fail(SEGUE_ERROR_INVALID_HANDLE,
                     std::string(function) + ": voice " + std::to_string(voice.id) + " was never started");
     if (!e.engine->voiceLive(VoiceHandle{voice.id}))
@@ -27,6 +22,10 @@ segue_result checkLiveVoice(const segue_engine& e, segue_voice voice, const char
                     std::string(function) + ": voice " + std::to_string(voice.id) + " has ended already");
     return SEGUE_OK;
 }
+
+} // namespace segue::capi
+
+namespace {
 
 // The body of segue_voice_set_pitch and segue_voice_set_pan: a value in range, then a ramp command.
 template <class Send>
@@ -43,23 +42,15 @@ segue_result voiceRamp(segue_engine* engine, const char* function, segue_voice v
         return succeed();
     });
 }
-} // namespace
 
-extern "C" {
-
-segue_play_params segue_play_params_default(void) {
-    segue_play_params params{};
-    params.struct_size = sizeof(segue_play_params);
-    params.start_frame = -1;
-    return params;
-}
-
-segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const segue_play_params* params,
-                              segue_voice* out_voice) {
-    static const char* const kFunction = "segue_voice_play";
+// segue_voice_play and segue_voice_play_3d (`spatial` not NULL: a 3D voice).
+segue_result playVoice(segue_engine* engine, segue_sound sound, const segue_play_params* params,
+                       const segue_voice_3d* spatial, bool is3d, segue_voice* out_voice, const char* kFunction) {
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
         if (out_voice == nullptr)
             return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": out_voice is NULL");
+        if (is3d && spatial == nullptr)
+            return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": spatial is NULL");
         const segue_play_params p = params ? *params : segue_play_params_default();
         if (p.struct_size != sizeof(segue_play_params))
             return fail(SEGUE_ERROR_INVALID_ARGUMENT,
@@ -105,6 +96,11 @@ segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const seg
         play.startFrame = p.start_frame;
         play.fadeIn = Fade{.frames = p.fade_in_frames, .curve = FadeCurve::Linear};
         play.whenLate = p.reject_if_late ? LatePlay::Reject : LatePlay::Start;
+        if (is3d) {
+            Result<Voice3D> voice3d = toVoice3D(*spatial, kFunction);
+            if (!voice3d) return fail(SEGUE_ERROR_INVALID_ARGUMENT, voice3d.error().message);
+            play.spatial = *voice3d;
+        }
         if (play.bus.valid() && !e.engine->busExists(play.bus))
             return fail(SEGUE_ERROR_STALE_HANDLE, std::string(kFunction) + ": params.bus " +
                                                       std::to_string(p.bus.id) +
@@ -125,6 +121,28 @@ segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const seg
         out_voice->id = voice.id;
         return succeed();
     });
+}
+
+
+} // namespace
+
+extern "C" {
+
+segue_play_params segue_play_params_default(void) {
+    segue_play_params params{};
+    params.struct_size = sizeof(segue_play_params);
+    params.start_frame = -1;
+    return params;
+}
+
+segue_result segue_voice_play(segue_engine* engine, segue_sound sound, const segue_play_params* params,
+                              segue_voice* out_voice) {
+    return playVoice(engine, sound, params, nullptr, false, out_voice, "segue_voice_play");
+}
+
+segue_result segue_voice_play_3d(segue_engine* engine, segue_sound sound, const segue_play_params* params,
+                                 const segue_voice_3d* spatial, segue_voice* out_voice) {
+    return playVoice(engine, sound, params, spatial, true, out_voice, "segue_voice_play_3d");
 }
 
 segue_result segue_voice_stop(segue_engine* engine, segue_voice voice, int64_t at_frame,
@@ -174,7 +192,7 @@ segue_result segue_voice_playing(segue_engine* engine, segue_voice voice, int32_
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
         if (out_playing == nullptr)
             return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": out_playing is NULL");
-        if (!validVoiceHandle(e, voice))
+        if (voice.id == 0 || voice.id > e.highestVoiceId)
             return fail(SEGUE_ERROR_INVALID_HANDLE, std::string(kFunction) + ": voice " +
                                                         std::to_string(voice.id) + " was never started");
         *out_playing = e.engine->voiceLive(VoiceHandle{voice.id}) ? 1 : 0;

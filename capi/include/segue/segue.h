@@ -399,6 +399,76 @@ SEGUE_API segue_result segue_voice_set_pan(segue_engine* engine, segue_voice voi
  * (0), as far as segue_engine_update() has learnt. */
 SEGUE_API segue_result segue_voice_playing(segue_engine* engine, segue_voice voice, int32_t* out_playing);
 
+/* ---- 3D voices and listeners (docs/spatial.md) ------------------------------------------------- */
+
+/* Metres (or metres per second, or a direction of any length) in Segue's space: right-handed, +x right,
+ * +y up, -z forward. */
+typedef struct segue_vec3 {
+    double x, y, z;
+} segue_vec3;
+
+typedef int32_t segue_distance_model;
+enum {
+    SEGUE_DISTANCE_NONE = 0,
+    SEGUE_DISTANCE_INVERSE = 1,
+    SEGUE_DISTANCE_INVERSE_CLAMPED = 2, /* the default */
+    SEGUE_DISTANCE_LINEAR = 3,
+    SEGUE_DISTANCE_LINEAR_CLAMPED = 4,
+    SEGUE_DISTANCE_EXPONENT = 5,
+    SEGUE_DISTANCE_EXPONENT_CLAMPED = 6
+};
+
+/* What makes a voice a 3D voice (segue_voice_play_3d). */
+typedef struct segue_voice_3d {
+    uint32_t struct_size;                 /* set by segue_voice_3d_default(); 0 is rejected */
+    segue_vec3 position;                  /* metres, at the voice's start */
+    segue_vec3 velocity;                  /* metres per second */
+    segue_vec3 direction;                 /* where its cone points; {0, 0, 0} = omnidirectional */
+    segue_distance_model distance_model;  /* default SEGUE_DISTANCE_INVERSE_CLAMPED */
+    double reference_distance_m;          /* > 0, default 1 */
+    double max_distance_m;                /* >= reference_distance_m, default 100 */
+    double rolloff;                       /* >= 0, default 1 */
+    double cone_inner_deg;                /* full angle 0 .. 360, default 360 */
+    double cone_outer_deg;                /* cone_inner_deg .. 360, default 360 */
+    double cone_outer_gain_db;            /* outside the outer cone, -120 .. 0, default -120 */
+    double cone_outer_lowpass_hz;         /* outside the outer cone; 0 = none (default) */
+    double doppler_factor;                /* 0 .. 10: 1 physical (default), 0 none */
+    double spread;                        /* 0 (a point, default) .. 1 (every speaker) */
+    double occlusion;                     /* 0 .. 1, default 0 */
+    double obstruction;                   /* 0 .. 1, default 0 */
+    double occluded_gain_db;              /* at occlusion 1: -120 .. 0, default -18 */
+    double occluded_lowpass_hz;           /* at occlusion 1: default 1000; 0 = none */
+    double obstructed_gain_db;            /* at obstruction 1: default -9 */
+    double obstructed_lowpass_hz;         /* at obstruction 1: default 3000 */
+} segue_voice_3d;
+
+/* [any] A 3D description with every default filled in. */
+SEGUE_API segue_voice_3d segue_voice_3d_default(void);
+/* [control] segue_voice_play for a 3D voice: heard by the nearest enabled listener, attenuated, panned
+ * over the output's speakers and delayed by its distance (doppler). SEGUE_ERROR_INVALID_ARGUMENT names the
+ * field of `spatial` that is wrong (NaN, a range, struct_size), SEGUE_ERROR_NULL_POINTER for NULL. */
+SEGUE_API segue_result segue_voice_play_3d(segue_engine* engine, segue_sound sound, const segue_play_params* params,
+                                           const segue_voice_3d* spatial, segue_voice* out_voice);
+/* [control] Moves a 3D voice: at `at_frame` (-1 = the next block) it is at `position`, moving at
+ * `velocity`, its cone along `direction`; the engine moves it in a straight line per sample from there
+ * (docs/spatial.md). SEGUE_ERROR_INVALID_ARGUMENT for NaN or a 2D voice, SEGUE_ERROR_STALE_HANDLE for a
+ * voice that ended. */
+SEGUE_API segue_result segue_voice_set_3d(segue_engine* engine, segue_voice voice, segue_vec3 position,
+                                          segue_vec3 velocity, segue_vec3 direction, int64_t at_frame);
+/* [control] A 3D voice's occlusion and obstruction (0 .. 1) from `at_frame`, moving there over
+ * `ramp_frames` (-1 = the engine's smoothing). */
+SEGUE_API segue_result segue_voice_set_occlusion(segue_engine* engine, segue_voice voice, double occlusion,
+                                                 double obstruction, int64_t at_frame, int64_t ramp_frames);
+/* [control] Listener `index` (0 .. 3): position and velocity move as a voice's do; `forward` and `up` (not
+ * zero, not parallel) orient it. Listener 0 starts enabled at the origin looking down -z. */
+SEGUE_API segue_result segue_listener_set(segue_engine* engine, int32_t index, segue_vec3 position,
+                                          segue_vec3 velocity, segue_vec3 forward, segue_vec3 up,
+                                          int64_t at_frame);
+/* [control] Enables (1) or disables (0) listener `index` from `at_frame`; each 3D voice is heard by the
+ * nearest enabled listener, and none at all when every listener is disabled. */
+SEGUE_API segue_result segue_listener_enable(segue_engine* engine, int32_t index, int32_t enabled,
+                                             int64_t at_frame);
+
 /* ---- events ------------------------------------------------------------------------------------- */
 
 typedef int32_t segue_event_type;
