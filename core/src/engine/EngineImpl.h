@@ -47,10 +47,12 @@ __extension__ using Wide = unsigned __int128;
 // Pitch ramps update the step on this grid of absolute engine frames, so the result does not depend
 // on how frames are split into blocks.
 constexpr int64_t kPitchGridFrames = 16;
-// Output frames, starting at `pos`, whose position is below `end` (at least 0).
+// Output frames, starting at `pos`, whose position is below `end` (at least 0). `pos` may be negative (a
+// 3D voice before its sound arrives) while `end` is INT64_MAX (a stream's unknown end): the difference is
+// taken in unsigned arithmetic, where it cannot overflow.
 inline int64_t framesBefore(SourcePosition pos, uint64_t step, int64_t end) noexcept {
     if (pos.frame >= end) return 0;
-    const Wide distance = (static_cast<Wide>(uint64_t(end - pos.frame)) << kFixedShift) - pos.frac;
+    const Wide distance = (static_cast<Wide>(uint64_t(end) - uint64_t(pos.frame)) << kFixedShift) - pos.frac;
     const Wide n = (distance + step - 1) / step;
     return n > (Wide)INT32_MAX ? INT32_MAX : int64_t(n);
 }
