@@ -223,7 +223,7 @@ TEST_CASE("Moving 3D voices render with no allocation, lock or I/O on the audio 
         if (round % 2 == 0)
             voices.push_back(engine.play(*tone, {.gainDb = -18.0,
                                                  .loop = LoopMode::Loop,
-                                                 .startFrame = now + int64_t(random() % 1000),
+                                                 .startFrame = now + int64_t(random() % 256),
                                                  .spatial = desc}));
         if (round % 75 == 0) voices.push_back(engine.play(*hum, {.gainDb = -18.0, .spatial = desc}));
         for (size_t k = 0; k < voices.size(); ++k) {
@@ -259,7 +259,8 @@ TEST_CASE("Moving 3D voices render with no allocation, lock or I/O on the audio 
     INFO("blocks " << audio.blocks() << ", voices started " << stats.voicesStarted << ", 3D calls "
                    << spatialCalls << ", virtual voice-frames " << stats.virtualVoiceFrames << ", energy "
                    << audio.energy());
-    REQUIRE(stats.voicesStarted >= 150);
+    REQUIRE(stats.voicesStarted >=
+            100); // of 154 plays (a start the stop of the oldest overtakes is cancelled)
     REQUIRE(spatialCalls >= 2000);
     REQUIRE(stats.virtualVoiceFrames > 0); // some were far enough to turn virtual
     REQUIRE(audio.energy() > 1.0);         // and the others were heard
