@@ -97,7 +97,7 @@ TEST_CASE("Scene 3D: presets, overrides and the velocities the moves imply", "[s
     CHECK(radio->play.spatial->occlusionResponse.obstructedGainDb == -9.0); // the default kept
 }
 
-TEST_CASE("Scene 3D: the car's level follows the distance model at the keyframes; the radio's occlusion",
+TEST_CASE("Scene 3D: the car's level follows the distance model at the keyframes, the radio's its occlusion",
           "[scene][spatial]") {
     Fixture f;
     const auto desc = f.load(kPassScene);
