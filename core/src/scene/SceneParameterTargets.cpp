@@ -11,7 +11,7 @@ namespace segue::scene {
 namespace {
 
 const std::vector<std::string> kVoiceTargetKeys{"sound", "property", "curve"};
-const std::vector<std::string> kVoiceProperties{"gain_db", "pitch_semitones", "pan"};
+const std::vector<std::string> kVoiceProperties{"gain_db", "pitch_semitones", "pan", "occlusion", "obstruction"};
 
 struct VoiceRange {
     double low, high;
@@ -22,6 +22,8 @@ constexpr VoiceRange kVoiceRanges[] = {
     {-192.0, 168.0, "gain offsets in dB (-192 to 168)"},
     {-96.0, 96.0, "pitch offsets in semitones (-96 to 96)"},
     {-2.0, 2.0, "pan offsets (-2 to 2)"},
+    {-1.0, 1.0, "occlusion offsets (-1 to 1)"},
+    {-1.0, 1.0, "obstruction offsets (-1 to 1)"},
 };
 
 const mix::Curve& requiredCurve(const SceneContext& context, const ObjectView& view, mix::Curve& out) {
@@ -41,16 +43,17 @@ void parseVoiceTarget(const SceneContext& context, const Json& value, const std:
     if (std::find(soundIds.begin(), soundIds.end(), t.sound) == soundIds.end())
         failUnknownName(context, view.child("sound"), "the id of a sound in /sounds", t.sound, soundIds);
     const std::string property =
-        view.requiredString("property", "a voice property (\"gain_db\", \"pitch_semitones\" or \"pan\")");
+        view.requiredString("property", "a voice property (\"gain_db\", \"pitch_semitones\", \"pan\", \"occlusion\" or \"obstruction\")");
     const auto found = std::find(kVoiceProperties.begin(), kVoiceProperties.end(), property);
     if (found == kVoiceProperties.end())
         failUnknownName(context, view.child("property"),
-                        "a voice property (\"gain_db\", \"pitch_semitones\" or \"pan\")", property,
+                        "a voice property (\"gain_db\", \"pitch_semitones\", \"pan\", \"occlusion\" or \"obstruction\")", property,
                         kVoiceProperties);
     const size_t index = size_t(found - kVoiceProperties.begin());
-    t.kind = index == 0   ? ParameterTargetKind::VoiceGain
-             : index == 1 ? ParameterTargetKind::VoicePitch
-                          : ParameterTargetKind::VoicePan;
+    constexpr ParameterTargetKind kinds[] = {ParameterTargetKind::VoiceGain, ParameterTargetKind::VoicePitch,
+                                             ParameterTargetKind::VoicePan, ParameterTargetKind::VoiceOcclusion,
+                                             ParameterTargetKind::VoiceObstruction};
+    t.kind = kinds[index];
     requiredCurve(context, view, t.curve);
     const auto& points = t.curve.points();
     for (size_t i = 0; i < points.size(); ++i)

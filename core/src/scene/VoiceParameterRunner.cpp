@@ -9,11 +9,29 @@ namespace segue {
 
 namespace {
 // What each property's sum (the voice's own value plus every driver's offset) is clamped to.
-constexpr double kLow[] = {-144.0, -48.0, -1.0};
-constexpr double kHigh[] = {24.0, 48.0, 1.0};
+constexpr double kLow[] = {-144.0, -48.0, -1.0, 0.0, 0.0};
+constexpr double kHigh[] = {24.0, 48.0, 1.0, 1.0, 1.0};
+constexpr int kOcclusion = 3, kObstruction = 4;
 
 int propertyIndex(ParameterTargetKind kind) {
-    return kind == ParameterTargetKind::VoiceGain ? 0 : kind == ParameterTargetKind::VoicePitch ? 1 : 2;
+    switch (kind) {
+    case ParameterTargetKind::VoiceGain:
+        return 0;
+    case ParameterTargetKind::VoicePitch:
+        return 1;
+    case ParameterTargetKind::VoicePan:
+        return 2;
+    case ParameterTargetKind::VoiceOcclusion:
+        return kOcclusion;
+    default:
+        return kObstruction;
+    }
+}
+
+// The play's own value of each property (a 2D voice: no occlusion).
+std::array<double, 5> playValues(const PlayParams& play) {
+    return {play.gainDb, play.pitchSemitones, play.pan, play.spatial ? play.spatial->occlusion : 0.0,
+            play.spatial ? play.spatial->obstruction : 0.0};
 }
 
 int64_t nextGridPoint(int64_t frame) {
@@ -67,7 +85,7 @@ bool VoiceParameterRunner::hasParameters(const std::string& sound) const {
 PlayParams VoiceParameterRunner::startParams(const std::string& sound, const PlayParams& play) const {
     const SoundParameters* s = findSound(sound);
     if (!s) return play;
-    const double base[] = {play.gainDb, play.pitchSemitones, play.pan};
+    const std::array<double, kProperties> base = playValues(play);
     double value[kProperties];
     for (int k = 0; k < kProperties; ++k) {
         double sum = base[k];
@@ -79,6 +97,10 @@ PlayParams VoiceParameterRunner::startParams(const std::string& sound, const Pla
     adjusted.gainDb = value[0];
     adjusted.pitchSemitones = value[1];
     adjusted.pan = value[2];
+    if (adjusted.spatial) {
+        adjusted.spatial->occlusion = value[kOcclusion];
+        adjusted.spatial->obstruction = value[kObstruction];
+    }
     return adjusted;
 }
 
@@ -90,7 +112,7 @@ void VoiceParameterRunner::track(VoiceHandle voice, const std::string& sound, co
     v.handle = voice;
     v.sound = int(s - m_sounds.data());
     v.startFrame = std::max<int64_t>(0, startFrame);
-    v.base = {play.gainDb, play.pitchSemitones, play.pan};
+    v.base = playValues(play);
     v.params.resize(s->params.size());
     for (size_t i = 0; i < s->params.size(); ++i)
         v.params[i].target = s->params[i]->defaultValue;
@@ -192,17 +214,22 @@ bool VoiceParameterRunner::idle() const noexcept {
     return true;
 }
 
-void VoiceParameterRunner::send(Engine& engine, VoiceHandle voice, int property, double value, int64_t frame,
-                                int64_t rampFrames) {
+void VoiceParameterRunner::send(Engine& engine, const Voice& voice, int property, int64_t frame,
+                                int64_t valueFrame, bool before, int64_t rampFrames) const {
+    const double value = propertyAt(voice, property, valueFrame, before);
     switch (property) {
     case 0:
-        engine.setVoiceGain(voice, value, frame, rampFrames);
+        engine.setVoiceGain(voice.handle, value, frame, rampFrames);
         break;
     case 1:
-        engine.setVoicePitch(voice, value, frame, rampFrames);
+        engine.setVoicePitch(voice.handle, value, frame, rampFrames);
         break;
-    default:
-        engine.setVoicePan(voice, value, frame, rampFrames);
+    case 2:
+        engine.setVoicePan(voice.handle, value, frame, rampFrames);
+        break;
+    default: // occlusion and obstruction move together (a 2D voice refuses them: nothing to occlude)
+        (void)engine.setVoiceOcclusion(voice.handle, propertyAt(voice, kOcclusion, valueFrame, before),
+                                       propertyAt(voice, kObstruction, valueFrame, before), frame, rampFrames);
         break;
     }
 }
@@ -216,11 +243,11 @@ void VoiceParameterRunner::dispatch(Engine& engine, int64_t untilFrame) {
                 const int64_t g0 = p.next;
                 const int64_t g1 = g0 == p.until ? p.until + 1 : std::min(nextGridPoint(g0), p.until);
                 if (g0 == p.until) {
-                    if (p.fresh) send(engine, v.handle, k, propertyAt(v, k, g0), g0, -1); // a step, smoothed
+                    if (p.fresh) send(engine, v, k, g0, g0, false, -1); // a step, smoothed
                 } else {
                     // A per-sample ramp to the value just before the next point (a jump set there starts
                     // there, whichever block the set came in).
-                    send(engine, v.handle, k, propertyAt(v, k, g1, true), g0, g1 - g0);
+                    send(engine, v, k, g0, g1, true, g1 - g0);
                 }
                 p.fresh = false;
                 p.next = g1;

@@ -36,7 +36,7 @@ public:
     size_t voices() const noexcept { return m_voices.size(); }
 
 private:
-    static constexpr int kProperties = 3; // gain (dB), pitch (semitones), pan
+    static constexpr int kProperties = 5; // gain (dB), pitch (semitones), pan, occlusion, obstruction
     using Motion = motion::Motion;
     struct Driver {
         int param = 0; // index into SoundParameters::params
@@ -60,7 +60,7 @@ private:
         VoiceHandle handle{};
         int sound = 0; // index into m_sounds
         int64_t startFrame = 0;
-        std::array<double, kProperties> base{}; // the play's own gain, pitch and pan
+        std::array<double, kProperties> base{}; // the play's own gain, pitch, pan, occlusion, obstruction
         std::vector<ParamState> params;
         std::array<PropertyState, kProperties> properties{};
     };
@@ -70,8 +70,10 @@ private:
     double valueAt(const SceneParameter& desc, const ParamState& param, int64_t frame,
                    bool before = false) const noexcept;
     double propertyAt(const Voice& voice, int property, int64_t frame, bool before = false) const noexcept;
-    static void send(Engine& engine, VoiceHandle voice, int property, double value, int64_t frame,
-                     int64_t rampFrames);
+    // Sends property `property` of `voice` from `frame`: its value at `valueFrame` (`before` it: a ramp's
+    // end), reached over rampFrames.
+    void send(Engine& engine, const Voice& voice, int property, int64_t frame, int64_t valueFrame, bool before,
+              int64_t rampFrames) const;
 
     int m_sampleRate;
     std::vector<std::string> m_ids; // the voice parameters, in file order

@@ -283,3 +283,43 @@ TEST_CASE("Voice parameters: 10,000 voices started and ended leave no bookkeepin
     CHECK(run.engine->stats().voicesStarted == 10000);
     CHECK(run.timeline->trackedVoices() == before);
 }
+
+TEST_CASE("Voice parameters: occlusion of a 3D voice follows its curve, frame-exact at any block size",
+          "[scene][parameters][voice][spatial]") {
+    // "wall" (per voice) drives occlusion 0 -> 1 of the radio's 3D voices: at occlusion x the gain is x
+    // times the response's -12 dB (no low-pass, so DC shows the gain alone).
+    Fixture f;
+    auto desc = f.load(R"({"segue_scene": 1,
+  "sounds": [{"id": "dc", "file": "dc.wav"}],
+  "parameters": [{"id": "wall", "scope": "voice", "min": 0, "max": 1, "default": 0, "seek_per_s": 2,
+                  "targets": [{"sound": "dc", "property": "occlusion", "curve": [[0, 0], [1, 1]]},
+                              {"sound": "dc", "property": "obstruction", "curve": [[0, 0], [1, 0.5]]}]}],
+  "events": [{"frame": 0, "play": "dc", "voice": "radio", "loop": true,
+              "spatial": {"position": [0, 0, -1], "doppler": 0,
+                          "occlusion_response": {"occluded_gain_db": -12, "occluded_lowpass_hz": 0,
+                                                 "obstructed_gain_db": -6, "obstructed_lowpass_hz": 0}}},
+             {"frame": 4800, "set": "parameter", "parameter": "wall", "voice": "radio", "value": 1}]})");
+    if (!desc.ok()) FAIL(desc.error().message);
+    Run run(*desc, 256);
+    const std::vector<float> out = render(run, 256, 40000, [](Run&, int64_t) {});
+    const double open = 0.25 * std::sqrt(0.5); // 1 m ahead: gain 1, the centre of the stereo pair
+    CHECK(std::fabs(out[size_t(4000) * 2] - open) < 1e-6);
+    // 0 -> 1 at 2 per second: 24,000 frames from 4,800; occlusion x and obstruction x / 2.
+    for (int64_t g = 4800; g <= 28800; g += 64 * 30) {
+        const double x = double(g - 4800) / 24000.0;
+        const double db = -12.0 * x + -6.0 * (x / 2.0);
+        INFO("frame " << g << " wall " << x);
+        CHECK(std::fabs(out[size_t(g) * 2] / open - std::pow(10.0, db / 20.0)) < 2e-4);
+    }
+    CHECK(std::fabs(out[size_t(35000) * 2] / open - std::pow(10.0, -15.0 / 20.0)) < 1e-5);
+    for (const int block : {1, 64, 479, 4096}) {
+        INFO("block " << block);
+        Run again(*desc, block);
+        CHECK(render(again, block, 40000, [](Run&, int64_t) {}) == out);
+    }
+    // Offsets beyond the range are refused where they are written.
+    CHECK_THAT(f.error(R"({"segue_scene": 1, "sounds": [{"id": "dc", "file": "dc.wav"}],
+  "parameters": [{"id": "wall", "scope": "voice", "min": 0, "max": 1,
+                  "targets": [{"sound": "dc", "property": "occlusion", "curve": [[0, 0], [1, 2]]}]}]})"),
+               Contains("/parameters/0/targets/0/curve/1: expected occlusion offsets (-1 to 1), found y "));
+}

@@ -149,6 +149,8 @@ enum class ParameterTargetKind : uint8_t {
     VoiceGain,  // dB
     VoicePitch, // semitones
     VoicePan,   // -1 .. +1 (the sum is clamped)
+    VoiceOcclusion,  // 0 .. 1 (3D voices: Engine::setVoiceOcclusion; the sum is clamped)
+    VoiceObstruction, // 0 .. 1 (3D voices)
     Extension,  // a module's target (registerParameterTarget): the music intensity, a bank's range
 };
 struct SceneParameterTarget {
