@@ -87,7 +87,7 @@ std::string fixed(double value, int decimals) {
 std::vector<float> noiseSignal() {
     std::mt19937 random(7);
     std::uniform_real_distribution<float> noise(-0.5f, 0.5f);
-    std::vector<float> s(size_t(kSignalFrames));
+    std::vector<float> s(static_cast<size_t>(kSignalFrames));
     for (float& x : s)
         x = noise(random);
     return s;
