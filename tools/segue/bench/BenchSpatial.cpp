@@ -124,6 +124,11 @@ Circle circleOf(int v) {
             v % 2 == 0 ? turns : -turns};
 }
 
+// Resampled rows: voice v's pitch, 0.5 .. 2 (the same for every renderer); 1 in the unit-pitch rows.
+double pitchOf(int v, bool pitched) {
+    return pitched ? 0.5 * std::pow(4.0, std::fmod(v * 0.38196601 + 0.1, 1.0)) : 1.0;
+}
+
 double voiceGain(int voices) {
     return 1.0 / std::sqrt(double(voices));
 }
@@ -209,7 +214,8 @@ Result<std::unique_ptr<Engine>> makeEngine(Layout layout, int voices) {
                                        .virtualThresholdDb = -INFINITY});
 }
 
-Result<Row> runSegue(Layout layout, int voices, bool spatial3d, const std::vector<float>& signal, bool quick) {
+Result<Row> runSegue(Layout layout, int voices, bool spatial3d, bool pitched, const std::vector<float>& signal,
+                     bool quick) {
     auto created = makeEngine(layout, voices);
     if (!created) return created.error();
     Engine& engine = **created;
@@ -219,7 +225,10 @@ Result<Row> runSegue(Layout layout, int voices, bool spatial3d, const std::vecto
     std::vector<VoiceHandle> handles;
     for (int v = 0; v < voices; ++v) {
         const Circle c = circleOf(v);
-        PlayParams params{.loop = LoopMode::Loop, .offsetFrames = offsetOf(v), .startFrame = 0};
+        PlayParams params{.pitchRatio = pitchOf(v, pitched),
+                          .loop = LoopMode::Loop,
+                          .offsetFrames = offsetOf(v),
+                          .startFrame = 0};
         if (spatial3d) {
             params.gainDb = 20.0 * std::log10(gain);
             params.spatial = emitterAt(c.position(0.0), c.velocity(0.0));
@@ -318,6 +327,7 @@ struct Probe {
     double errorEnergy = 0.0, referenceEnergy = 0.0;
     int lag = 0;
     std::vector<double> gains, modelGains; // effective (least squares) and the model's, per channel
+    std::vector<double> outputRms;         // per channel
     double surroundShare = 0.0;            // of the output's energy
     double errorDb() const { return 10.0 * std::log10(std::max(errorEnergy, 1e-300) / referenceEnergy); }
 };
@@ -344,6 +354,7 @@ Probe compareProbe(Layout layout, double azimuthDeg, const std::vector<float>& s
     }
     // Effective gains: <y_c, s> / <s, s> at the best lag; the surround share of the output's energy.
     best.gains.assign(size_t(channels), 0.0);
+    best.outputRms.assign(size_t(channels), 0.0);
     double ss = 0.0, total = 0.0, surround = 0.0;
     for (int n = 0; n < kProbeFrames; ++n) {
         const double s = signal[size_t((sourceFirst - best.lag + n + kSignalFrames) % kSignalFrames)];
@@ -352,11 +363,14 @@ Probe compareProbe(Layout layout, double azimuthDeg, const std::vector<float>& s
             const double y = out[size_t(outFirst + n) * channels + size_t(ch)];
             best.gains[size_t(ch)] += y * s;
             total += y * y;
+            best.outputRms[size_t(ch)] += y * y / kProbeFrames;
             if (ch >= 4) surround += y * y;
         }
     }
     for (double& g : best.gains)
         g /= ss;
+    for (double& r : best.outputRms)
+        r = std::sqrt(r);
     best.surroundShare = channels == 8 ? surround / total : 0.0;
     return best;
 }
@@ -450,7 +464,7 @@ public:
     }
 
     // Adds a looped source at `position`; false when OpenAL refuses one.
-    bool addSource(float gain, int offsetFrames, const Vec3& position, const Vec3& velocity) {
+    bool addSource(float gain, float pitch, int offsetFrames, const Vec3& position, const Vec3& velocity) {
         ALuint source = 0;
         alGetError();
         alGenSources(1, &source);
@@ -459,6 +473,7 @@ public:
         alSourcei(source, AL_BUFFER, ALint(m_buffer));
         alSourcei(source, AL_LOOPING, AL_TRUE);
         alSourcef(source, AL_GAIN, gain);
+        alSourcef(source, AL_PITCH, pitch);
         alSourcef(source, AL_REFERENCE_DISTANCE, float(kDistance.referenceDistance));
         alSourcef(source, AL_MAX_DISTANCE, float(kDistance.maxDistance));
         alSourcef(source, AL_ROLLOFF_FACTOR, float(kDistance.rolloff));
@@ -499,11 +514,11 @@ private:
     std::vector<ALuint> m_sources;
 };
 
-Row runOpenAl(PanningOpenAl& al, int voices, const std::vector<float>& signal, bool quick) {
+Row runOpenAl(PanningOpenAl& al, int voices, bool pitched, const std::vector<float>& signal, bool quick) {
     al.setSignal(signal);
     const float gain = float(voiceGain(voices));
     for (int v = 0; v < voices; ++v)
-        if (!al.addSource(gain, offsetOf(v), circleOf(v).position(0.0), circleOf(v).velocity(0.0))) break;
+        if (!al.addSource(gain, float(pitchOf(v, pitched)), offsetOf(v), circleOf(v).position(0.0), circleOf(v).velocity(0.0))) break;
     al.play();
     const int channels = al.channels();
     std::vector<float> out(size_t(kBlock) * size_t(channels));
@@ -559,7 +574,7 @@ std::vector<Probe> probeOpenAl(PanningOpenAl& al, Layout layout, const std::vect
     const int channels = al.channels();
     for (const double azimuth : kProbeAzimuthsDeg) {
         al.setSignal(signal);
-        if (!al.addSource(1.0f, 0, probePosition(azimuth), {})) break;
+        if (!al.addSource(1.0f, 1.0f, 0, probePosition(azimuth), {})) break;
         al.play();
         const int total = kProbeSettle + kProbeFrames + kBlock;
         std::vector<float> out(size_t(total) * channels);
@@ -597,6 +612,7 @@ nlohmann::json probesJson(const std::vector<Probe>& probes) {
                         {"lag_frames", p.lag},
                         {"effective_gains", p.gains},
                         {"model_gains", p.modelGains},
+                        {"output_rms", p.outputRms},
                         {"surround_share", p.surroundShare}});
     return list;
 }
@@ -625,7 +641,7 @@ int runBenchSpatial(const SpatialArgs& args) {
     nlohmann::json report = {{"sample_rate", kRate}, {"block_frames", kBlock}, {"quick", args.quick}};
     nlohmann::json rows = nlohmann::json::array();
     nlohmann::json accuracy = nlohmann::json::object();
-    std::printf("%-7s %6s | %10s %10s %8s %10s | %10s %10s %8s | %s\n", "layout", "voices", "2D ns/vf",
+    std::printf("%-7s %-7s %6s | %10s %10s %8s %10s | %10s %10s %8s | %s\n", "layout", "pitch", "voices", "2D ns/vf",
                 "3D ns/vf", "3D/2D", "3D set ns", "OpenAL ns", "AL set ns", "3D/AL", "aim 3D <= 1.2 x 2D");
     int status = 0;
     for (const Layout layout : {Layout::Stereo, Layout::Surround71}) {
@@ -638,9 +654,10 @@ int runBenchSpatial(const SpatialArgs& args) {
 #else
         const bool haveAl = false;
 #endif
+        for (const bool pitched : {false, true})
         for (const int voices : args.voices) {
-            auto flat = runSegue(layout, voices, false, signal, args.quick);
-            auto moving = runSegue(layout, voices, true, signal, args.quick);
+            auto flat = runSegue(layout, voices, false, pitched, signal, args.quick);
+            auto moving = runSegue(layout, voices, true, pitched, signal, args.quick);
             if (!flat || !moving) {
                 std::fprintf(stderr, "segue bench spatial: %s\n",
                              (!flat ? flat.error() : moving.error()).describe().c_str());
@@ -649,16 +666,18 @@ int runBenchSpatial(const SpatialArgs& args) {
             }
             Row openal;
 #ifdef SEGUE_HAVE_OPENAL
-            if (haveAl) openal = runOpenAl(al, voices, signal, args.quick);
+            if (haveAl) openal = runOpenAl(al, voices, pitched, signal, args.quick);
 #endif
             const double ratio = moving->renderNs / flat->renderNs;
-            std::printf("%-7s %6d | %10.2f %10.2f %8.2f %10.2f | %10s %10s %8s | %s\n", lname.c_str(), voices,
+            std::printf("%-7s %-7s %6d | %10.2f %10.2f %8.2f %10.2f | %10s %10s %8s | %s\n", lname.c_str(),
+                        pitched ? "0.5..2" : "1", voices,
                         flat->renderNs, moving->renderNs, ratio, moving->controlNs,
                         haveAl ? fixed(openal.renderNs, 2).c_str() : "-",
                         haveAl ? fixed(openal.controlNs, 2).c_str() : "-",
                         haveAl ? fixed(moving->renderNs / openal.renderNs, 2).c_str() : "-",
                         ratio <= 1.2 ? "met" : "not met");
             nlohmann::json row = {{"layout", lname},
+                                  {"pitch", pitched ? "0.5..2" : "1"},
                                   {"voices", voices},
                                   {"segue_2d_ns_per_voice_frame", flat->renderNs},
                                   {"segue_3d_ns_per_voice_frame", moving->renderNs},
@@ -675,7 +694,8 @@ int runBenchSpatial(const SpatialArgs& args) {
 
             // Checks of the workload.
             const double expected = expectedPower(voices, signalPower);
-            const std::string what = lname + ", " + std::to_string(voices) + " voices";
+            const std::string what =
+                lname + ", " + std::to_string(voices) + " voices" + (pitched ? ", pitch 0.5..2" : "");
             for (const auto& [name, r] : {std::pair{"2D", &*flat}, std::pair{"3D", &*moving}}) {
                 checks.expect(r->started == voices && r->played == voices && r->virtualVoices == 0 &&
                                   r->virtualVoiceFrames == 0,
@@ -683,9 +703,17 @@ int runBenchSpatial(const SpatialArgs& args) {
                                   " started, " + std::to_string(r->played) + " playing, " +
                                   std::to_string(r->virtualVoices) + " virtual (expected " +
                                   std::to_string(voices) + ", " + std::to_string(voices) + ", 0)");
-                checks.expectNear(std::sqrt(r->power), std::sqrt(expected), 0.06,
-                                  "Segue " + std::string(name) + ", " + what +
-                                      ": output RMS against the voices' expected (0.5 dB)");
+                // At pitch 1 the resampler passes the noise unchanged; resampled, its interpolation takes some
+                // of the noise's high end, the same for 2D and 3D: the 3D row is held to the 2D row's level.
+                if (!pitched || r == &*flat)
+                    checks.expectNear(std::sqrt(r->power), std::sqrt(expected), pitched ? 0.2 : 0.06,
+                                      "Segue " + std::string(name) + ", " + what +
+                                          (pitched ? ": output RMS against the voices' expected (2 dB, "
+                                                     "interpolated noise)"
+                                                   : ": output RMS against the voices' expected (0.5 dB)"));
+                else
+                    checks.expectNear(std::sqrt(r->power), std::sqrt(flat->power), 0.06,
+                                      "Segue 3D, " + what + ": output RMS against the 2D voices' (0.5 dB)");
             }
             if (layout == Layout::Surround71) {
                 const double model = surroundShare(modelChannelShare(layout, voices, moving->checkFirst));
@@ -699,7 +727,7 @@ int runBenchSpatial(const SpatialArgs& args) {
                                                            " sources playing (expected " +
                                                            std::to_string(voices) + ")");
                 const double db = 10.0 * std::log10(std::max(openal.power, 1e-30) / expected);
-                checks.expect(std::fabs(db) <= 3.0, "OpenAL, " + what + ": output power " + fixed(db, 2) +
+                checks.expect(std::fabs(db) <= (pitched ? 4.0 : 3.0), "OpenAL, " + what + ": output power " + fixed(db, 2) +
                                                         " dB from the voices' expected (within 3: its own law)");
             }
             std::fflush(stdout);
