@@ -795,6 +795,23 @@ int runBenchSpatial(const SpatialArgs& args) {
     options.voices = args.voices;
     report["binaural"] = runBinauralBench(options, checks);
     report["binaural"]["level"] = "library (BinauralRenderer), not through Engine";
+    // The aim (binaural at most 2x OpenAL's HRTF cost at equal or better accuracy), from its figures.
+    const nlohmann::json& bin = report["binaural"];
+    if (bin.contains("rows")) {
+        std::printf("\nbinaural against the aim (Segue at most 2x OpenAL Soft's HRTF cost):\n");
+        for (const nlohmann::json& row : bin["rows"]) {
+            if (!row.contains("openal")) continue;
+            const double ratio = row["openal"]["segue_over_openal"].get<double>();
+            std::printf("  %5d %-7s Segue / OpenAL %.2f: %s\n", row["voices"].get<int>(),
+                        row["motion"].get<std::string>().c_str(), ratio, ratio <= 2.0 ? "met" : "not met");
+        }
+        if (bin.contains("accuracy") && bin["accuracy"].contains("openal_vs_sofa")) {
+            const double segue = bin["accuracy"]["segue_vs_sofa"]["spectral_error_rms_db"].get<double>();
+            const double openal = bin["accuracy"]["openal_vs_sofa"]["spectral_error_rms_db"].get<double>();
+            std::printf("  spectral error against the SOFA data: Segue %.3f dB, OpenAL %.3f dB RMS: %s\n", segue,
+                        openal, segue <= openal ? "equal or better" : "worse");
+        }
+    }
     report["checks"] = checks.json();
     if (!args.json.empty()) {
         std::ofstream out(args.json);
