@@ -252,8 +252,8 @@ segue_add_bench_test(lv2 5 0 "all [0-9]+ checks passed" lv2 --blocks 100)
 # 22 checks of Segue's own work (more with OpenAL Soft beside it: its sources playing, its HRTF on).
 segue_add_bench_test(binaural 22 0 "all [0-9]+ checks passed" binaural --quick)
 # 3D panning (stereo, 7.1) against 2D voices, OpenAL Soft's panning, the double-precision model; then the
-# binaural bench's checks. 37 checks of Segue's own work (more with OpenAL Soft beside it).
-segue_add_bench_test(spatial 37 0 "all [0-9]+ checks passed" spatial --quick)
+# binaural bench's checks. 82 checks of Segue's own work (more with OpenAL Soft beside it).
+segue_add_bench_test(spatial 82 0 "all [0-9]+ checks passed" spatial --quick)
 
 # Every test name is one ctest entry (no '[', ']' or ';', which CMake lists would misread).
 set(segue_test_binaries $<TARGET_FILE:segue_core_tests> $<TARGET_FILE:segue_rt_tests>)

@@ -26,8 +26,9 @@
 // between its panning law and Segue's VBAP; its effective channel gains (least squares) are printed beside.
 //
 // Checks (BenchCheck.h) before anything is reported: every voice started and mixed (engine stats: none
-// virtual), every OpenAL source playing; the output of every row within 0.5 dB (Segue) or 3 dB (OpenAL: a
-// different law) of the voices' expected power; in 7.1 the energy of the four surround channels as a share
+// virtual), every OpenAL source playing; the output of every row within 0.5 dB (Segue at pitch 1; resampled,
+// 2D within 2 dB, interpolation taking some of the noise's top, and 3D within 0.5 dB of 2D) or 6 dB (OpenAL:
+// its law is not constant-power) of the voices' expected power; in 7.1 the energy of the four surround channels as a share
 // of the total within 0.03 of the model's for the moving voices, and the emitters behind (120, 150, 180
 // degrees) really heard from the surround speakers, by both renderers.
 //
@@ -727,8 +728,10 @@ int runBenchSpatial(const SpatialArgs& args) {
                                                            " sources playing (expected " +
                                                            std::to_string(voices) + ")");
                 const double db = 10.0 * std::log10(std::max(openal.power, 1e-30) / expected);
-                checks.expect(std::fabs(db) <= (pitched ? 4.0 : 3.0), "OpenAL, " + what + ": output power " + fixed(db, 2) +
-                                                        " dB from the voices' expected (within 3: its own law)");
+                // Its law is not constant-power: a still source at 180 degrees in stereo comes out 4.8 dB
+                // below the model's power (the probes below), so a single voice may sit that far off.
+                checks.expect(std::fabs(db) <= 6.0, "OpenAL, " + what + ": output power " + fixed(db, 2) +
+                                                        " dB from the voices' expected (within 6: its own law)");
             }
             std::fflush(stdout);
         }
