@@ -629,6 +629,7 @@ struct SpatialArgs {
     std::string json;
     bool quick = false;
     bool noOpenAl = false;
+    bool noBinaural = false;
     std::vector<int> voices{1, 64, 1024};
 };
 
@@ -790,6 +791,12 @@ int runBenchSpatial(const SpatialArgs& args) {
     report["panning_accuracy"] = accuracy;
 
     // Binaural: the library-level bench (the engine has no binaural output layout yet).
+    if (args.noBinaural) {
+        report["checks"] = checks.json();
+        if (!args.json.empty()) std::ofstream(args.json) << report.dump(2) << "\n";
+        const int checked = checks.finish();
+        return status != 0 ? status : checked;
+    }
     std::printf("binaural (library level: BinauralRenderer per voice, as `segue bench binaural`; the engine has "
                 "no binaural output yet)\n");
     BinauralBenchOptions options;
@@ -836,6 +843,7 @@ void addBenchSpatialCommand(CLI::App& bench, int& exitCode) {
     cmd->add_option("--json", args->json, "Write every number to this JSON file");
     cmd->add_flag("--quick", args->quick, "Fewer frames, one run");
     cmd->add_flag("--no-openal", args->noOpenAl, "Do not run OpenAL Soft beside it");
+    cmd->add_flag("--no-binaural", args->noBinaural, "Panning rows only (skip the binaural bench)");
     cmd->add_option("--voices", args->voices, "Voice counts (default 1 64 1024)")->check(CLI::Range(1, 1024));
     cmd->callback([args, &exitCode] { exitCode = runBenchSpatial(*args); });
 }
