@@ -11,7 +11,7 @@ option(SEGUE_BUILD_TESTS "Build the test suite" ON)
 option(SEGUE_BUILD_TOOLS "Build the segue command line" ON)
 option(SEGUE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SEGUE_TSAN "Build with ThreadSanitizer (the tsan preset: threaded tests, tools/ci/tsan.sh)" OFF)
-option(SEGUE_WITH_OPENAL "Compare against OpenAL Soft in segue bench mixer and binaural when installed" ON)
+option(SEGUE_WITH_OPENAL "Compare against OpenAL Soft in segue bench mixer, binaural and spatial when installed" ON)
 # Rubber Band (GPL-2.0-or-later) stretches acid loops; without it loops are resampled (varispeed: the pitch
 # follows the tempo) and the whole of Segue stays under its own licence (README.md, docs/music.md).
 option(SEGUE_WITH_RUBBERBAND "Stretch loops with Rubber Band (GPL-2.0-or-later); OFF: varispeed" ON)
