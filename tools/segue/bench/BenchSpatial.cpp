@@ -28,9 +28,9 @@
 // Checks (BenchCheck.h) before anything is reported: every voice started and mixed (engine stats: none
 // virtual), every OpenAL source playing; the output of every row within 0.5 dB (Segue at pitch 1; resampled,
 // 2D within 2 dB, interpolation taking some of the noise's top, and 3D within 0.5 dB of 2D) or 6 dB (OpenAL:
-// its law is not constant-power) of the voices' expected power; in 7.1 the energy of the four surround channels as a share
-// of the total within 0.03 of the model's for the moving voices, and the emitters behind (120, 150, 180
-// degrees) really heard from the surround speakers, by both renderers.
+// its law is not constant-power) of the voices' expected power; in 7.1 the energy of the four surround
+// channels as a share of the total within 0.03 of the model's for the moving voices, and the emitters behind
+// (120, 150, 180 degrees) really heard from the surround speakers, by both renderers.
 //
 // Threads: [control], the CLI's thread, which renders inside a ScopedAudioThread.
 #include "BenchBinaural.h"
@@ -71,9 +71,9 @@ constexpr int kRate = 48000;
 constexpr int kBlock = 512;
 constexpr int kSignalFrames = kRate;
 constexpr int kCheckBlocks = 8;
-constexpr int kProbeFrames = 4096;  // frames compared per probe direction
-constexpr int kProbeSettle = 1024;  // frames skipped after a probe starts (OpenAL's start fade)
-constexpr int kMaxLagFrames = 64;   // OpenAL's output may lag its input (its filters): searched
+constexpr int kProbeFrames = 4096; // frames compared per probe direction
+constexpr int kProbeSettle = 1024; // frames skipped after a probe starts (OpenAL's start fade)
+constexpr int kMaxLagFrames = 64;  // OpenAL's output may lag its input (its filters): searched
 constexpr double kProbeDistance = 3.0;
 constexpr double kProbeAzimuthsDeg[] = {0.0, 20.0, 45.0, 90.0, 120.0, 150.0, 180.0, -30.0, -100.0, -150.0};
 constexpr spatial::DistanceModel kModel = spatial::DistanceModel::InverseClamped;
@@ -178,13 +178,13 @@ double expectedPower(int voices, double signalPower) {
 }
 
 struct Row {
-    double renderNs = 1e30;  // per voice-frame
-    double controlNs = 0.0;  // per voice-frame, the position updates
-    int played = 0;          // voices (sources) playing after the timed blocks
+    double renderNs = 1e30; // per voice-frame
+    double controlNs = 0.0; // per voice-frame, the position updates
+    int played = 0;         // voices (sources) playing after the timed blocks
     int virtualVoices = 0;
     int64_t virtualVoiceFrames = 0, started = 0;
-    double power = 0.0;                 // over the check blocks, summed over channels, per frame
-    std::vector<double> channelShare;   // of that power
+    double power = 0.0;               // over the check blocks, summed over channels, per frame
+    std::vector<double> channelShare; // of that power
     int64_t checkFirst = 0;
 };
 
@@ -215,8 +215,8 @@ Result<std::unique_ptr<Engine>> makeEngine(Layout layout, int voices) {
                                        .virtualThresholdDb = -INFINITY});
 }
 
-Result<Row> runSegue(Layout layout, int voices, bool spatial3d, bool pitched, const std::vector<float>& signal,
-                     bool quick) {
+Result<Row> runSegue(Layout layout, int voices, bool spatial3d, bool pitched,
+                     const std::vector<float>& signal, bool quick) {
     auto created = makeEngine(layout, voices);
     if (!created) return created.error();
     Engine& engine = **created;
@@ -335,8 +335,8 @@ struct Probe {
 
 // Compares `out` (interleaved, `channels`) from frame `outFirst` with the reference from source frame
 // `sourceFirst`, at the lag in 0 .. maxLag that fits best.
-Probe compareProbe(Layout layout, double azimuthDeg, const std::vector<float>& signal, const std::vector<float>& out,
-                   int outFirst, int sourceFirst, int maxLag) {
+Probe compareProbe(Layout layout, double azimuthDeg, const std::vector<float>& signal,
+                   const std::vector<float>& out, int outFirst, int sourceFirst, int maxLag) {
     const int channels = spatial::speakerLayout(layout).channels;
     Probe best;
     best.errorEnergy = 1e300;
@@ -427,7 +427,8 @@ public:
     bool open(Layout layout, int sources, std::string& error) {
         auto loopbackOpen = reinterpret_cast<LPALCLOOPBACKOPENDEVICESOFT>(
             alcGetProcAddress(nullptr, "alcLoopbackOpenDeviceSOFT"));
-        m_render = reinterpret_cast<LPALCRENDERSAMPLESSOFT>(alcGetProcAddress(nullptr, "alcRenderSamplesSOFT"));
+        m_render =
+            reinterpret_cast<LPALCRENDERSAMPLESSOFT>(alcGetProcAddress(nullptr, "alcRenderSamplesSOFT"));
         if (!loopbackOpen || !m_render) return error = "no ALC_SOFT_loopback", false;
         m_device = loopbackOpen(nullptr);
         if (!m_device) return error = "alcLoopbackOpenDeviceSOFT failed", false;
@@ -519,7 +520,9 @@ Row runOpenAl(PanningOpenAl& al, int voices, bool pitched, const std::vector<flo
     al.setSignal(signal);
     const float gain = float(voiceGain(voices));
     for (int v = 0; v < voices; ++v)
-        if (!al.addSource(gain, float(pitchOf(v, pitched)), offsetOf(v), circleOf(v).position(0.0), circleOf(v).velocity(0.0))) break;
+        if (!al.addSource(gain, float(pitchOf(v, pitched)), offsetOf(v), circleOf(v).position(0.0),
+                          circleOf(v).velocity(0.0)))
+            break;
     al.play();
     const int channels = al.channels();
     std::vector<float> out(size_t(kBlock) * size_t(channels));
@@ -582,7 +585,8 @@ std::vector<Probe> probeOpenAl(PanningOpenAl& al, Layout layout, const std::vect
         for (int done = 0; done < total; done += kBlock)
             al.render(out.data() + size_t(done) * channels, std::min(kBlock, total - done));
         al.clear();
-        probes.push_back(compareProbe(layout, azimuth, signal, out, kProbeSettle, kProbeSettle, kMaxLagFrames));
+        probes.push_back(
+            compareProbe(layout, azimuth, signal, out, kProbeSettle, kProbeSettle, kMaxLagFrames));
     }
     return probes;
 }
@@ -637,14 +641,16 @@ int runBenchSpatial(const SpatialArgs& args) {
     BenchChecks checks("spatial");
     const std::vector<float> signal = noiseSignal();
     const double signalPower = meanSquare(signal);
-    std::printf("segue bench spatial: 48 kHz, %d-frame blocks, looped mono noise, voices circling at 2 .. 8 m, "
-                "inverse-clamped distance (1 m, 100 m, rolloff 1), doppler 0, %s (thread CPU time)\n\n",
-                kBlock, args.quick ? "quick: one run" : "fastest of 3 runs");
+    std::printf(
+        "segue bench spatial: 48 kHz, %d-frame blocks, looped mono noise, voices circling at 2 .. 8 m, "
+        "inverse-clamped distance (1 m, 100 m, rolloff 1), doppler 0, %s (thread CPU time)\n\n",
+        kBlock, args.quick ? "quick: one run" : "fastest of 3 runs");
     nlohmann::json report = {{"sample_rate", kRate}, {"block_frames", kBlock}, {"quick", args.quick}};
     nlohmann::json rows = nlohmann::json::array();
     nlohmann::json accuracy = nlohmann::json::object();
-    std::printf("%-7s %-7s %6s | %10s %10s %8s %10s | %10s %10s %8s | %s\n", "layout", "pitch", "voices", "2D ns/vf",
-                "3D ns/vf", "3D/2D", "3D set ns", "OpenAL ns", "AL set ns", "3D/AL", "aim 3D <= 1.2 x 2D");
+    std::printf("%-7s %-7s %6s | %10s %10s %8s %10s | %10s %10s %8s | %s\n", "layout", "pitch", "voices",
+                "2D ns/vf", "3D ns/vf", "3D/2D", "3D set ns", "OpenAL ns", "AL set ns", "3D/AL",
+                "aim 3D <= 1.2 x 2D");
     int status = 0;
     for (const Layout layout : {Layout::Stereo, Layout::Surround71}) {
         const std::string lname = layoutName(layout);
@@ -652,90 +658,96 @@ int runBenchSpatial(const SpatialArgs& args) {
         PanningOpenAl al;
         std::string alError;
         const bool haveAl = !args.noOpenAl && al.open(layout, 1100, alError);
-        if (!args.noOpenAl && !haveAl) std::printf("OpenAL Soft skipped (%s): %s\n", lname.c_str(), alError.c_str());
+        if (!args.noOpenAl && !haveAl)
+            std::printf("OpenAL Soft skipped (%s): %s\n", lname.c_str(), alError.c_str());
 #else
         const bool haveAl = false;
 #endif
         for (const bool pitched : {false, true})
-        for (const int voices : args.voices) {
-            auto flat = runSegue(layout, voices, false, pitched, signal, args.quick);
-            auto moving = runSegue(layout, voices, true, pitched, signal, args.quick);
-            if (!flat || !moving) {
-                std::fprintf(stderr, "segue bench spatial: %s\n",
-                             (!flat ? flat.error() : moving.error()).describe().c_str());
-                status = 2;
-                break;
-            }
-            Row openal;
+            for (const int voices : args.voices) {
+                auto flat = runSegue(layout, voices, false, pitched, signal, args.quick);
+                auto moving = runSegue(layout, voices, true, pitched, signal, args.quick);
+                if (!flat || !moving) {
+                    std::fprintf(stderr, "segue bench spatial: %s\n",
+                                 (!flat ? flat.error() : moving.error()).describe().c_str());
+                    status = 2;
+                    break;
+                }
+                Row openal;
 #ifdef SEGUE_HAVE_OPENAL
-            if (haveAl) openal = runOpenAl(al, voices, pitched, signal, args.quick);
+                if (haveAl) openal = runOpenAl(al, voices, pitched, signal, args.quick);
 #endif
-            const double ratio = moving->renderNs / flat->renderNs;
-            std::printf("%-7s %-7s %6d | %10.2f %10.2f %8.2f %10.2f | %10s %10s %8s | %s\n", lname.c_str(),
-                        pitched ? "0.5..2" : "1", voices,
-                        flat->renderNs, moving->renderNs, ratio, moving->controlNs,
-                        haveAl ? fixed(openal.renderNs, 2).c_str() : "-",
-                        haveAl ? fixed(openal.controlNs, 2).c_str() : "-",
-                        haveAl ? fixed(moving->renderNs / openal.renderNs, 2).c_str() : "-",
-                        ratio <= 1.2 ? "met" : "not met");
-            nlohmann::json row = {{"layout", lname},
-                                  {"pitch", pitched ? "0.5..2" : "1"},
-                                  {"voices", voices},
-                                  {"segue_2d_ns_per_voice_frame", flat->renderNs},
-                                  {"segue_3d_ns_per_voice_frame", moving->renderNs},
-                                  {"segue_3d_over_2d", ratio},
-                                  {"segue_3d_set_emitter_ns_per_voice_frame", moving->controlNs},
-                                  {"segue_3d_channel_share", moving->channelShare}};
-            if (haveAl)
-                row["openal"] = {{"ns_per_voice_frame", openal.renderNs},
-                                 {"set_position_ns_per_voice_frame", openal.controlNs},
-                                 {"sources", openal.played},
-                                 {"channel_share", openal.channelShare},
-                                 {"segue_3d_over_openal", moving->renderNs / openal.renderNs}};
-            rows.push_back(row);
+                const double ratio = moving->renderNs / flat->renderNs;
+                std::printf("%-7s %-7s %6d | %10.2f %10.2f %8.2f %10.2f | %10s %10s %8s | %s\n",
+                            lname.c_str(), pitched ? "0.5..2" : "1", voices, flat->renderNs, moving->renderNs,
+                            ratio, moving->controlNs, haveAl ? fixed(openal.renderNs, 2).c_str() : "-",
+                            haveAl ? fixed(openal.controlNs, 2).c_str() : "-",
+                            haveAl ? fixed(moving->renderNs / openal.renderNs, 2).c_str() : "-",
+                            ratio <= 1.2 ? "met" : "not met");
+                nlohmann::json row = {{"layout", lname},
+                                      {"pitch", pitched ? "0.5..2" : "1"},
+                                      {"voices", voices},
+                                      {"segue_2d_ns_per_voice_frame", flat->renderNs},
+                                      {"segue_3d_ns_per_voice_frame", moving->renderNs},
+                                      {"segue_3d_over_2d", ratio},
+                                      {"segue_3d_set_emitter_ns_per_voice_frame", moving->controlNs},
+                                      {"segue_3d_channel_share", moving->channelShare}};
+                if (haveAl)
+                    row["openal"] = {{"ns_per_voice_frame", openal.renderNs},
+                                     {"set_position_ns_per_voice_frame", openal.controlNs},
+                                     {"sources", openal.played},
+                                     {"channel_share", openal.channelShare},
+                                     {"segue_3d_over_openal", moving->renderNs / openal.renderNs}};
+                rows.push_back(row);
 
-            // Checks of the workload.
-            const double expected = expectedPower(voices, signalPower);
-            const std::string what =
-                lname + ", " + std::to_string(voices) + " voices" + (pitched ? ", pitch 0.5..2" : "");
-            for (const auto& [name, r] : {std::pair{"2D", &*flat}, std::pair{"3D", &*moving}}) {
-                checks.expect(r->started == voices && r->played == voices && r->virtualVoices == 0 &&
-                                  r->virtualVoiceFrames == 0,
-                              "Segue " + std::string(name) + ", " + what + ": " + std::to_string(r->started) +
-                                  " started, " + std::to_string(r->played) + " playing, " +
-                                  std::to_string(r->virtualVoices) + " virtual (expected " +
-                                  std::to_string(voices) + ", " + std::to_string(voices) + ", 0)");
-                // At pitch 1 the resampler passes the noise unchanged; resampled, its interpolation takes some
-                // of the noise's high end, the same for 2D and 3D: the 3D row is held to the 2D row's level.
-                if (!pitched || r == &*flat)
-                    checks.expectNear(std::sqrt(r->power), std::sqrt(expected), pitched ? 0.2 : 0.06,
-                                      "Segue " + std::string(name) + ", " + what +
-                                          (pitched ? ": output RMS against the voices' expected (2 dB, "
+                // Checks of the workload.
+                const double expected = expectedPower(voices, signalPower);
+                const std::string what =
+                    lname + ", " + std::to_string(voices) + " voices" + (pitched ? ", pitch 0.5..2" : "");
+                for (const auto& [name, r] : {std::pair{"2D", &*flat}, std::pair{"3D", &*moving}}) {
+                    checks.expect(r->started == voices && r->played == voices && r->virtualVoices == 0 &&
+                                      r->virtualVoiceFrames == 0,
+                                  "Segue " + std::string(name) + ", " + what + ": " +
+                                      std::to_string(r->started) + " started, " + std::to_string(r->played) +
+                                      " playing, " + std::to_string(r->virtualVoices) +
+                                      " virtual (expected " + std::to_string(voices) + ", " +
+                                      std::to_string(voices) + ", 0)");
+                    // At pitch 1 the resampler passes the noise unchanged; resampled, its interpolation takes
+                    // some of the noise's high end, the same for 2D and 3D: the 3D row is held to the 2D
+                    // row's level.
+                    if (!pitched || r == &*flat)
+                        checks.expectNear(std::sqrt(r->power), std::sqrt(expected), pitched ? 0.2 : 0.06,
+                                          "Segue " + std::string(name) + ", " + what +
+                                              (pitched
+                                                   ? ": output RMS against the voices' expected (2 dB, "
                                                      "interpolated noise)"
                                                    : ": output RMS against the voices' expected (0.5 dB)"));
-                else
-                    checks.expectNear(std::sqrt(r->power), std::sqrt(flat->power), 0.06,
-                                      "Segue 3D, " + what + ": output RMS against the 2D voices' (0.5 dB)");
+                    else
+                        checks.expectNear(std::sqrt(r->power), std::sqrt(flat->power), 0.06,
+                                          "Segue 3D, " + what +
+                                              ": output RMS against the 2D voices' (0.5 dB)");
+                }
+                if (layout == Layout::Surround71) {
+                    const double model = surroundShare(modelChannelShare(layout, voices, moving->checkFirst));
+                    const double found = surroundShare(moving->channelShare);
+                    checks.expect(std::fabs(found - model) <= 0.03,
+                                  "Segue 3D, " + what + ": surround channels carry " + fixed(found, 3) +
+                                      " of the energy, the model " + fixed(model, 3) +
+                                      " (expected within 0.03)");
+                }
+                if (haveAl) {
+                    checks.expect(openal.played == voices,
+                                  "OpenAL, " + what + ": " + std::to_string(openal.played) +
+                                      " sources playing (expected " + std::to_string(voices) + ")");
+                    const double db = 10.0 * std::log10(std::max(openal.power, 1e-30) / expected);
+                    // Its law is not constant-power: a still source at 180 degrees in stereo comes out 4.8 dB
+                    // below the model's power (the probes below), so a single voice may sit that far off.
+                    checks.expect(std::fabs(db) <= 6.0,
+                                  "OpenAL, " + what + ": output power " + fixed(db, 2) +
+                                      " dB from the voices' expected (within 6: its own law)");
+                }
+                std::fflush(stdout);
             }
-            if (layout == Layout::Surround71) {
-                const double model = surroundShare(modelChannelShare(layout, voices, moving->checkFirst));
-                const double found = surroundShare(moving->channelShare);
-                checks.expect(std::fabs(found - model) <= 0.03,
-                              "Segue 3D, " + what + ": surround channels carry " + fixed(found, 3) +
-                                  " of the energy, the model " + fixed(model, 3) + " (expected within 0.03)");
-            }
-            if (haveAl) {
-                checks.expect(openal.played == voices, "OpenAL, " + what + ": " + std::to_string(openal.played) +
-                                                           " sources playing (expected " +
-                                                           std::to_string(voices) + ")");
-                const double db = 10.0 * std::log10(std::max(openal.power, 1e-30) / expected);
-                // Its law is not constant-power: a still source at 180 degrees in stereo comes out 4.8 dB
-                // below the model's power (the probes below), so a single voice may sit that far off.
-                checks.expect(std::fabs(db) <= 6.0, "OpenAL, " + what + ": output power " + fixed(db, 2) +
-                                                        " dB from the voices' expected (within 6: its own law)");
-            }
-            std::fflush(stdout);
-        }
         if (status != 0) break;
 
         // Error against the double-precision model, one still emitter at 3 m.
@@ -764,8 +776,9 @@ int runBenchSpatial(const SpatialArgs& args) {
             }
             modelShare /= modelTotal;
             checks.expect(std::fabs(p.surroundShare - modelShare) < 1e-4 && p.surroundShare > 0.5,
-                          "Segue, 7.1, emitter behind at " + fixed(p.azimuthDeg, 0) + " degrees: surround share " +
-                              fixed(p.surroundShare, 4) + ", the model's " + fixed(modelShare, 4));
+                          "Segue, 7.1, emitter behind at " + fixed(p.azimuthDeg, 0) +
+                              " degrees: surround share " + fixed(p.surroundShare, 4) + ", the model's " +
+                              fixed(modelShare, 4));
             if (i < alProbes.size())
                 checks.expect(alProbes[i].surroundShare > 0.5,
                               "OpenAL, 7.1, emitter behind at " + fixed(p.azimuthDeg, 0) +
@@ -782,7 +795,8 @@ int runBenchSpatial(const SpatialArgs& args) {
             std::printf("  %8.0f %10.1f %10s %4s  %-48s %s\n", p.azimuthDeg, p.errorDb(),
                         i < alProbes.size() ? fixed(alProbes[i].errorDb(), 1).c_str() : "-",
                         i < alProbes.size() ? std::to_string(alProbes[i].lag).c_str() : "-",
-                        gainsText(p.modelGains).c_str(), i < alProbes.size() ? gainsText(alProbes[i].gains).c_str() : "-");
+                        gainsText(p.modelGains).c_str(),
+                        i < alProbes.size() ? gainsText(alProbes[i].gains).c_str() : "-");
         }
         std::printf("\n");
         std::fflush(stdout);
@@ -797,8 +811,9 @@ int runBenchSpatial(const SpatialArgs& args) {
         const int checked = checks.finish();
         return status != 0 ? status : checked;
     }
-    std::printf("binaural (library level: BinauralRenderer per voice, as `segue bench binaural`; the engine has "
-                "no binaural output yet)\n");
+    std::printf(
+        "binaural (library level: BinauralRenderer per voice, as `segue bench binaural`; the engine has "
+        "no binaural output yet)\n");
     BinauralBenchOptions options;
     options.quick = args.quick;
     options.openal = !args.noOpenAl;
@@ -818,8 +833,8 @@ int runBenchSpatial(const SpatialArgs& args) {
         if (bin.contains("accuracy") && bin["accuracy"].contains("openal_vs_sofa")) {
             const double segue = bin["accuracy"]["segue_vs_sofa"]["spectral_error_rms_db"].get<double>();
             const double openal = bin["accuracy"]["openal_vs_sofa"]["spectral_error_rms_db"].get<double>();
-            std::printf("  spectral error against the SOFA data: Segue %.3f dB, OpenAL %.3f dB RMS: %s\n", segue,
-                        openal, segue <= openal ? "equal or better" : "worse");
+            std::printf("  spectral error against the SOFA data: Segue %.3f dB, OpenAL %.3f dB RMS: %s\n",
+                        segue, openal, segue <= openal ? "equal or better" : "worse");
         }
     }
     report["checks"] = checks.json();
@@ -838,8 +853,9 @@ int runBenchSpatial(const SpatialArgs& args) {
 void addBenchSpatialCommand(CLI::App& bench, int& exitCode) {
     auto args = std::make_shared<SpatialArgs>();
     CLI::App* cmd = bench.add_subcommand(
-        "spatial", "3D voices (stereo and 7.1 panning, binaural): cost against 2D voices and OpenAL Soft, and "
-                   "error against a double-precision model");
+        "spatial",
+        "3D voices (stereo and 7.1 panning, binaural): cost against 2D voices and OpenAL Soft, and "
+        "error against a double-precision model");
     cmd->add_option("--json", args->json, "Write every number to this JSON file");
     cmd->add_flag("--quick", args->quick, "Fewer frames, one run");
     cmd->add_flag("--no-openal", args->noOpenAl, "Do not run OpenAL Soft beside it");
