@@ -2,8 +2,7 @@
 // The binaural micro-benchmark, callable from any `segue bench` command (`segue bench binaural`, and
 // `segue bench spatial`, which reports it as its binaural rows): cost per voice-frame of BinauralRenderer
 // at 1, 64 and 1024 moving voices next to OpenAL Soft's HRTF mode doing the same work, and the accuracy of
-// each
-// (BenchBinaural.cpp says exactly what is measured and against what).
+// each (BenchBinaural.cpp says exactly what is measured and against what).
 //
 // Threads: [control], the CLI's thread.
 
