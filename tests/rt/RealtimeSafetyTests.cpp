@@ -6,6 +6,7 @@
 #include "TestSupport.h"
 
 #include "segue/core/Engine.h"
+#include "segue/core/spatial/Hrtf.h"
 #include "segue/core/Scene.h"
 #include "segue/core/Threading.h"
 
@@ -183,13 +184,16 @@ TEST_CASE("A busy scene renders with no allocation, lock or I/O on the audio thr
     requireNoRealtimeCalls(before, after);
 }
 
-TEST_CASE("Moving 3D voices render with no allocation, lock or I/O on the audio thread", "[rt][spatial]") {
-    // Emitters flying, circling and hopping (velocities and positions only), doppler, cones, occlusion,
-    // two listeners switched on and off, a streamed 3D voice, voices far enough to turn virtual, plays
-    // and stops: every 3D command the game sends while the audio thread renders.
+namespace {
+
+// Emitters flying, circling and hopping (velocities and positions only), doppler, cones, occlusion,
+// two listeners switched on and off, a streamed 3D voice, voices far enough to turn virtual, plays
+// and stops: every 3D command the game sends while the audio thread renders. With `hrtf`, binaural.
+void renderMovingSpatialVoices(std::shared_ptr<const spatial::Hrtf> hrtf) {
     EngineConfig config{.sampleRate = 48000,
                         .blockFrames = 256,
                         .outputChannels = 2,
+                        .hrtf = std::move(hrtf),
                         .voiceCapacity = 48,
                         .streamCapacity = 2,
                         .interpolation = InterpolationTier::Sinc,
@@ -269,6 +273,22 @@ TEST_CASE("Moving 3D voices render with no allocation, lock or I/O on the audio 
     REQUIRE(stats.virtualVoiceFrames > 0); // some were far enough to turn virtual
     REQUIRE(audio.energy() > 1.0);         // and the others were heard
     requireNoRealtimeCalls(before, after);
+}
+
+} // namespace
+
+TEST_CASE("Moving 3D voices render with no allocation, lock or I/O on the audio thread", "[rt][spatial]") {
+    renderMovingSpatialVoices(nullptr);
+}
+
+TEST_CASE("Moving binaural 3D voices render with no allocation, lock or I/O on the audio thread",
+          "[rt][spatial][binaural]") {
+    // The same game, every 3D voice through its BinauralRenderer (setTarget at the grid, resets at starts
+    // and returns from virtual, silence before doppler's first sound).
+    auto hrtf = spatial::Hrtf::load("/usr/share/libmysofa/MIT_KEMAR_normal_pinna.sofa",
+                                    spatial::HrtfConfig{.sampleRate = 48000});
+    REQUIRE(hrtf.ok());
+    renderMovingSpatialVoices(*hrtf);
 }
 
 TEST_CASE("The interposer sees a lock taken inside a watched scope", "[rt]") {

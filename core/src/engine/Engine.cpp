@@ -1,6 +1,8 @@
 // Engine: construction, the command channel with its backpressure, and housekeeping ([control]).
 #include "EngineImpl.h"
 
+#include "segue/core/spatial/Hrtf.h"
+
 #include "segue/core/Threading.h"
 
 #include <algorithm>
@@ -70,6 +72,19 @@ Result<void> validate(const EngineConfig& c) {
                    std::to_string(spatial::speakerLayout(*c.outputLayout).channels) + " (the channels of " +
                        "outputLayout " + spatial::toString(*c.outputLayout) + ")",
                    c.outputChannels);
+    if (c.hrtf) {
+        const spatial::Layout layout = outputLayoutOf(c);
+        if (layout != spatial::Layout::Stereo)
+            return makeError(ErrorCode::InvalidArgument,
+                             std::string("EngineConfig.hrtf: binaural output needs a stereo output layout, "
+                                         "found ") +
+                                 spatial::toString(layout) + " (outputLayout / outputChannels)");
+        if (c.hrtf->sampleRate() != c.sampleRate)
+            return makeError(ErrorCode::InvalidArgument,
+                             "EngineConfig.hrtf: expected an Hrtf prepared for sampleRate " +
+                                 std::to_string(c.sampleRate) + ", found one for " +
+                                 std::to_string(c.hrtf->sampleRate()) + " (" + c.hrtf->path() + ")");
+    }
     if (c.voiceCapacity < 1 || c.voiceCapacity > 65536)
         return bad("voiceCapacity", "1..65536", c.voiceCapacity);
     if (c.busCapacity < 1 || c.busCapacity > 4096) return bad("busCapacity", "1..4096", c.busCapacity);
@@ -130,6 +145,10 @@ Result<std::unique_ptr<Engine>> Engine::create(const EngineConfig& config) {
     if (auto valid = validate(config); !valid) return std::move(valid).error();
     (void)sincTable(); // build the interpolation tables here, never on the audio thread
     auto impl = std::make_unique<Impl>(config);
+    if (config.hrtf) { // binaural: every voice slot's renderer, allocated here, never on the audio thread
+        for (spatial::BinauralRenderer& renderer : impl->spatial.renderers)
+            if (auto prepared = renderer.prepare(config.hrtf); !prepared) return std::move(prepared).error();
+    }
     BusRecord master;
     master.name = "master";
     master.live = true;

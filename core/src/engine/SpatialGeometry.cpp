@@ -15,7 +15,8 @@ using spatial::Vec3;
 
 SpatialState::SpatialState(const EngineConfig& config, int physicalVoices)
     : layout(&spatial::speakerLayout(outputLayoutOf(config))), panner(*layout),
-      sampleRate(double(config.sampleRate)), voices(size_t(physicalVoices)) {
+      sampleRate(double(config.sampleRate)), voices(size_t(physicalVoices)), binaural(config.hrtf != nullptr),
+      renderers(binaural ? size_t(physicalVoices) : 0) {
     for (int i = 0; i < kMaxListeners; ++i) {
         listeners[size_t(i)].enabled = i == 0;
         listeners[size_t(i)].track.reset(0, {}, {}, {});
@@ -66,6 +67,16 @@ SpatialPoint evaluatePoint(const SpatialState& state, const SpatialVoice& v, con
     point.lowpass = std::min({lowpassAt(outside, v.coneLowpass), lowpassAt(occlusion, v.occludedLowpass),
                               lowpassAt(obstruction, v.obstructedLowpass)});
     point.delayFrames = e.delaySeconds * state.sampleRate;
+    point.distanceMetres = length(toSource);
+    if (state.binaural) {
+        // The direction in the listener's frame (x right, y up, -z forward); the renderer turns it into
+        // both ears' filters and delays, so the gains are the attenuation alone.
+        const Vec3 up = cross(listener.right, listener.forward);
+        point.direction = {dot(toSource, listener.right), dot(toSource, up), -dot(toSource, listener.forward)};
+        for (int c = 0; c < state.layout->channels; ++c)
+            point.gains[c] = point.attenuation;
+        return point;
+    }
     // Elevation is projected away: the source's direction in the listener's horizontal plane (spanned by
     // its forward and right) is panned; straight ahead when it has no extent there.
     double pan[spatial::kMaxSpeakers];

@@ -1,7 +1,8 @@
 // Engine: one chunk of a 3D voice into its bus ([audio], noexcept): the source mixed down to mono, the
 // voice's envelope, the direct-path one-pole low-pass, and one gain per output channel, each coefficient
 // and gain ramped per sample between the grid points of SpatialVoices.cpp (closed form in the frame, so
-// the output does not depend on how the chunk was cut).
+// the output does not depend on how the chunk was cut). Binaural output: one gain, then the voice's
+// BinauralRenderer instead of a gain per channel.
 #include "EngineImpl.h"
 
 #include <cmath>
@@ -44,6 +45,15 @@ void Engine::Impl::mixSpatial(VoiceSlot& v, int slot, int64_t now, float* bus, i
         s.lowpassState = x[frames - 1];
     }
     if (!virtuals.virtualEnabled) v.audibility = g * float(s.attenuationTo);
+    if (spatial.binaural) {
+        // One gain (the attenuation, the same on both channels), then the voice's renderer adds both ears.
+        const float from = s.gainFrom[0], slope = s.gainSlope[0];
+        for (int64_t i = 0; i < frames; ++i)
+            x[i] *= from + slope * (k0 + float(i));
+        spatial.renderers[size_t(slot)].render(x, bus + size_t(offset), bus + stride + size_t(offset),
+                                               int(frames));
+        return;
+    }
     for (int c = 0; c < spatial.layout->channels; ++c) {
         const float from = s.gainFrom[c], slope = s.gainSlope[c];
         if (from == 0.0f && slope == 0.0f) continue; // the LFE, a speaker the source is not near

@@ -16,6 +16,7 @@
 #include "segue/core/Interpolation.h"
 #include "segue/core/Spatial3D.h"
 #include "segue/core/spatial/Attenuation.h"
+#include "segue/core/spatial/BinauralRenderer.h"
 #include "segue/core/spatial/Cone.h"
 #include "segue/core/spatial/Doppler.h"
 #include "segue/core/spatial/SpeakerLayout.h"
@@ -57,6 +58,9 @@ struct SpatialPoint {
     double attenuation = 0.0;                 // distance x cone x occlusion x obstruction
     double lowpass = 1.0;                     // one-pole coefficient of the direct path: 1 = open
     double delayFrames = 0.0;                 // propagation delay (0 without doppler)
+    // Binaural: where the sound arrives from, in the listener's frame (Vec3.h axes), and how far it came.
+    spatial::Vec3 direction{};
+    double distanceMetres = 0.0;
 };
 
 // One 3D voice's state (by voice slot).
@@ -105,6 +109,11 @@ struct SpatialState {
     double speedOfSound = spatial::kSpeedOfSoundMetresPerSecond;
     std::array<SpatialListener, kMaxListeners> listeners;
     std::vector<SpatialVoice> voices; // by voice slot
+    // Binaural output (EngineConfig::hrtf): one renderer per voice slot, prepared on [control] at create,
+    // reset when the slot starts a 3D voice (or one comes back from virtual); empty otherwise. Gains are
+    // then the attenuation alone on both channels, the renderer adds the direction.
+    bool binaural = false;
+    std::vector<spatial::BinauralRenderer> renderers; // by voice slot
 };
 
 // [any] The values of `voice` at `frame` as `listener` hears it (SpatialGeometry.cpp).

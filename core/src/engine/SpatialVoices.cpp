@@ -79,6 +79,12 @@ void Engine::Impl::evaluateSpatial(VoiceSlot& v, int slot, int64_t now) noexcept
         s.listener = chooseListener(spatial, s, now, -1);
         SpatialPoint p;
         if (s.listener >= 0) p = evaluatePoint(spatial, s, spatial.listeners[size_t(s.listener)], now);
+        if (spatial.binaural) {
+            // A new start (or back from virtual): no history, and the direction of now at once.
+            spatial::BinauralRenderer& renderer = spatial.renderers[size_t(slot)];
+            renderer.reset();
+            if (s.listener >= 0) renderer.setTarget(p.direction, p.distanceMetres, 1);
+        }
         for (int c = 0; c < channelCount; ++c)
             gains[c] = s.fromSilence ? 0.0f : float(p.gains[c]);
         lowpass = float(p.lowpass);
@@ -117,6 +123,11 @@ void Engine::Impl::evaluateSpatial(VoiceSlot& v, int slot, int64_t now) noexcept
     if (!dip && s.listener >= 0)
         target = evaluatePoint(spatial, s, spatial.listeners[size_t(s.listener)], next);
     const int64_t frames = next - now;
+    // Binaural: at each grid point (and at a start) the filters crossfade to those of the next one over
+    // the segment, as the gains do. An evaluation between grid points (a command) leaves the crossfade
+    // running: the renderer counts frames, so its targets are given at absolute grid frames only.
+    if (spatial.binaural && !dip && s.listener >= 0 && (s.reinit || now % kSpatialGridFrames == 0))
+        spatial.renderers[size_t(slot)].setTarget(target.direction, target.distanceMetres, frames);
     if (s.dopplerFactor > 0.0) {
         if (s.pitchStale || s.reinit || v.pitchSemitones.moving()) {
             s.pitchStep = voiceStep(v);

@@ -95,6 +95,11 @@ bool Engine::Impl::renderVoice(VoiceSlot& v, int slot, int64_t segmentStart, int
             if (const int64_t before = spatialSilence(v, slot, step); before > 0) {
                 n = std::min(n, before);
                 silent = true;
+                if (spatial.binaural) { // the renderer's crossfade counts these frames too: feed it silence
+                    std::fill_n(mixer.scratchLeft.data(), n, 0.0f);
+                    spatial.renderers[size_t(slot)].render(mixer.scratchLeft.data(), bus + offset + done,
+                                                           bus + stride + offset + done, int(n));
+                }
             }
         }
         if (silent) {

@@ -49,6 +49,10 @@ Result<SceneInstance> applyScene(Engine& engine, const SceneDesc& scene, const A
                                                          spatial::toString(outputLayoutOf(config)) +
                                                          "\" (EngineConfig::outputLayout), found \"" +
                                                          spatial::toString(*scene.outputLayout) + "\"");
+    if (scene.binaural && !engine.config().hrtf)
+        return makeError(ErrorCode::InvalidArgument,
+                         scene.path + ": /layout: \"binaural\" needs an engine with EngineConfig::hrtf set " +
+                             "(loadSceneHrtf), found one without");
 
     // ---- 1. checks ------------------------------------------------------------------------------------
     size_t newBuses = 0;

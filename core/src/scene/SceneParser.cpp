@@ -77,15 +77,40 @@ void parseOutputLayout(const SceneContext& context, const ObjectView& top, Scene
         desc.outputChannels = int(channels);
         return;
     }
-    const auto layout = spatial::Layout(top.choice("layout", 1, kLayoutNames));
+    // "binaural": a stereo output whose 3D voices are rendered for headphones (EngineConfig::hrtf).
+    std::vector<std::string> layoutNames = kLayoutNames;
+    layoutNames.push_back("binaural");
+    const int chosen = top.choice("layout", 1, layoutNames);
+    desc.binaural = chosen == int(kLayoutNames.size());
+    const auto layout = desc.binaural ? spatial::Layout::Stereo : spatial::Layout(chosen);
     const int layoutChannels = spatial::speakerLayout(layout).channels;
     if (hasChannels && channels != layoutChannels)
         context.expected("/channels",
                          std::to_string(layoutChannels) + " (the channels of /layout \"" +
-                             spatial::toString(layout) + "\"), or no \"channels\"",
+                             (desc.binaural ? std::string("binaural") : spatial::toString(layout)) +
+                             "\"), or no \"channels\"",
                          "integer " + std::to_string(channels));
     desc.outputChannels = layoutChannels;
     desc.outputLayout = layout;
+}
+
+// "hrtf": the SOFA file of a binaural render, relative to the scene's folder; the default is Debian's MIT
+// KEMAR. Kept for any scene (segue render --layout binaural renders a scene binaurally); loadSceneHrtf
+// reads it.
+void parseHrtfPath(const SceneContext& context, const ObjectView& top, const std::string& scenePath,
+                   SceneDesc& desc) {
+    namespace fs = std::filesystem;
+    if (!top.has("hrtf")) {
+        desc.hrtfPath = kDefaultHrtfPath;
+        return;
+    }
+    const std::string what = "a path to a SOFA file (AES69 HRIRs), relative to the scene's folder";
+    const std::string file = top.requiredString("hrtf", what);
+    if (file.empty() || file.find('\0') != std::string::npos || file.back() == '/')
+        context.expected("/hrtf", what, describeJson(Json(file)));
+    const fs::path relative(file);
+    const fs::path base = fs::path(scenePath).parent_path();
+    desc.hrtfPath = (relative.is_absolute() || base.empty() ? relative : base / relative).lexically_normal().string();
 }
 
 std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -792,7 +817,7 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
     std::vector<std::string> topKeys{"segue_scene", "sample_rate",   "channels",  "layout",      "duration_s",
                                      "seed",        "interpolation", "sounds",    "buses",       "master",
                                      "snapshots",   "parameters",    "events",    "ducking",     "listeners",
-                                     "attenuations"};
+                                     "attenuations", "hrtf"};
     const std::vector<std::string> sectionKeys = registry.sections();
     topKeys.insert(topKeys.end(), sectionKeys.begin(), sectionKeys.end());
     const ObjectView top(context, root, "", topKeys, "a scene");
@@ -805,6 +830,7 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
     if (sampleRateOverride > 0) desc.sampleRate = sampleRateOverride;
     const int rate = desc.sampleRate;
     parseOutputLayout(context, top, desc);
+    parseHrtfPath(context, top, path, desc);
     if (const Json* duration = top.find("duration_s")) {
         if (!duration->is_number() || !(duration->get<double>() > 0.0) ||
             !std::isfinite(duration->get<double>()))

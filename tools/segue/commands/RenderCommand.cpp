@@ -43,6 +43,7 @@ struct RenderArgs {
     std::string log;      // --log FILE.jsonl
     std::string timeline; // --timeline FILE.png|.svg
     std::string downmix;  // --downmix mono|stereo
+    std::string layout;   // --layout mono|stereo|quad|5.1|7.1|binaural: overrides the scene's
     double downmixLfeDb = -std::numeric_limits<double>::infinity(); // --downmix-lfe-db: -inf drops the LFE
 };
 
@@ -73,6 +74,7 @@ int runRender(const RenderArgs& args) {
                              .mode = RenderMode::Offline,
                              .noStreaming = args.noStreaming,
                              .eventsPath = args.events,
+                             .layout = args.layout,
                              .command = "render"};
     auto scene = loadScene(args.scene, overrides);
     if (!scene) return kExitRuntime;
@@ -164,6 +166,8 @@ int runRender(const RenderArgs& args) {
         std::printf("layout     %s, downmixed to %s (ITU-R BS.775; LFE %s)\n",
                     describeLayout(sceneLayout).c_str(), describeLayout(*downmixTo).c_str(),
                     downmix.lfeGainLinear > 0.0 ? "added at --downmix-lfe-db" : "dropped");
+    else if (scene->desc.binaural)
+        std::printf("layout     binaural (L R: %s)\n", scene->desc.hrtfPath.c_str());
     else if (scene->desc.outputLayout)
         std::printf("layout     %s\n", describeLayout(sceneLayout).c_str());
     std::printf("duration   %.3f s (%lld frames)\n", s.durationSeconds, (long long)s.frames);
@@ -290,6 +294,10 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--timeline", args->timeline,
                     "Draw the cues, requests, stingers, intensity, voices and loudness over the waveform "
                     "to FILE (.png or .svg)");
+    cmd->add_option("--layout", args->layout,
+                    "Override the scene's output layout: mono | stereo | quad | 5.1 | 7.1 | binaural (stereo "
+                    "for headphones, the scene's \"hrtf\" or MIT KEMAR)")
+        ->check(CLI::IsMember(std::vector<std::string>{"mono", "stereo", "quad", "5.1", "7.1", "binaural"}));
     cmd->add_option("--downmix", args->downmix,
                     "Fold a quad, 5.1 or 7.1 render into stereo or mono (ITU-R BS.775; the LFE is dropped)")
         ->check(CLI::IsMember(std::vector<std::string>{"stereo", "mono"}));

@@ -36,6 +36,14 @@ std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverr
     if (overrides.noStreaming)
         for (SceneSound& sound : scene->desc.sounds)
             sound.stream = StreamMode::Memory;
+    if (!overrides.layout.empty()) {
+        SceneDesc& desc = scene->desc;
+        desc.binaural = overrides.layout == "binaural";
+        spatial::Layout layout = spatial::Layout::Stereo;
+        if (!desc.binaural) (void)spatial::parseLayout(overrides.layout, layout);
+        desc.outputLayout = layout;
+        desc.outputChannels = spatial::speakerLayout(layout).channels;
+    }
     EngineConfig config;
     config.sampleRate = scene->desc.sampleRate;
     config.outputChannels = scene->desc.outputChannels;
@@ -45,6 +53,12 @@ std::unique_ptr<LoadedScene> loadScene(const std::string& path, const SceneOverr
     config.renderMode = overrides.mode;
     config.voiceCapacity = 256;
     if (overrides.noStreaming) config.streamThresholdFrames = INT64_MAX;
+    auto hrtf = loadSceneHrtf(scene->desc, config.sampleRate); // binaural scenes: EngineConfig::hrtf
+    if (!hrtf) {
+        fail(kExitRuntime, overrides.command.c_str(), "%s", hrtf.error().describe().c_str());
+        return nullptr;
+    }
+    config.hrtf = std::move(*hrtf);
     if (!overrides.interpolation.empty() &&
         !parseInterpolationTier(overrides.interpolation.c_str(), config.interpolation)) {
         fail(kExitUsage, overrides.command.c_str(),

@@ -29,6 +29,9 @@ struct SceneOverrides {
     RenderMode mode = RenderMode::Offline;
     bool noStreaming = false; // decode every sound into memory, even those the scene streams
     std::string eventsPath;   // a music event script (--events) replacing the scene's own; empty: none
+    // An output layout replacing the scene's (--layout): a spatial::Layout name or "binaural" (stereo
+    // rendered binaurally with the scene's "hrtf"); empty: the scene's. The caller checked the word.
+    std::string layout;
     std::string command;      // "render", "play": the prefix of error messages ("segue render: ...")
 };
 

@@ -6,9 +6,14 @@
 #include "segue/core/spatial/SpeakerLayout.h"
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 
 namespace segue {
+
+namespace spatial {
+class Hrtf; // spatial/Hrtf.h
+}
 
 struct EngineConfig {
     int sampleRate = 48000;       // 8000 .. 192000
@@ -19,6 +24,13 @@ struct EngineConfig {
     // above 2 channels it is required. A 2D voice plays on channels 0 and 1 (L and R, the front pair of
     // every layout) with the stereo pan law, or on channel 0 of mono.
     std::optional<spatial::Layout> outputLayout;
+    // Binaural output (docs/spatial.md, "Binaural in the engine"): when set, the output layout must be
+    // stereo (left ear, right ear) and the Hrtf prepared for sampleRate (spatial::Hrtf::load with
+    // HrtfConfig{.sampleRate = sampleRate}); every 3D voice is then rendered through its own
+    // spatial::BinauralRenderer (one per voice slot, prepared by Engine::create) instead of VBAP. Distance
+    // attenuation, the cone, occlusion and doppler are the same; spread is ignored. 2D voices are unchanged.
+    // The engine shares the Hrtf (immutable) and keeps it alive while it exists.
+    std::shared_ptr<const spatial::Hrtf> hrtf;
     int voiceCapacity = 256;      // voice slots, preallocated
     int busCapacity = 64;         // including master
     int streamCapacity = 16;      // concurrent disk streams, each with its own ring buffer

@@ -235,6 +235,10 @@ struct SceneDesc {
     int outputChannels = 2; // "channels", or the layout's channel count
     std::optional<spatial::Layout>
         outputLayout;             // "layout": for EngineConfig::outputLayout; empty: none given
+    // "layout": "binaural": stereo output rendered binaurally (outputLayout is then Stereo). hrtfPath is
+    // "hrtf" resolved against the scene's directory, or kDefaultHrtfPath; loadSceneHrtf loads it.
+    bool binaural = false;
+    std::string hrtfPath;
     double durationSeconds = 0.0; // 0 = until silence
     uint64_t seed = 0;
     InterpolationTier interpolation = InterpolationTier::Cubic;
@@ -280,6 +284,13 @@ std::vector<std::string> registeredNodeTypes();
 const NodeFactory* findNodeFactory(const std::string& type);
 
 class SceneRegistry;
+
+// The HRTF data set a scene uses without "hrtf" (Debian's libmysofa-data: MIT KEMAR, normal pinna).
+inline constexpr const char* kDefaultHrtfPath = "/usr/share/libmysofa/MIT_KEMAR_normal_pinna.sofa";
+// [control] For a binaural scene (SceneDesc::binaural): loads scene.hrtfPath prepared for `sampleRate`
+// (EngineConfig::hrtf). The error names the scene file, /hrtf (or /layout for the default) and the SOFA
+// file. A scene that is not binaural gives nullptr.
+Result<std::shared_ptr<const spatial::Hrtf>> loadSceneHrtf(const SceneDesc& scene, int sampleRate);
 
 // [control] Reads and validates a scene file. `sampleRate` > 0 overrides the scene's rate (times in
 // seconds are converted with the rate actually used). Sections and node types are those of `registry`
