@@ -6,9 +6,9 @@
 #include "TestSupport.h"
 
 #include "segue/core/Engine.h"
-#include "segue/core/spatial/Hrtf.h"
 #include "segue/core/Scene.h"
 #include "segue/core/Threading.h"
+#include "segue/core/spatial/Hrtf.h"
 
 #include <catch2/catch.hpp>
 

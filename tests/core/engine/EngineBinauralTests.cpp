@@ -14,6 +14,7 @@
 using namespace segue;
 using namespace segue::test;
 using spatial::DistanceModel;
+using spatial::Hrtf;
 using spatial::Vec3;
 
 namespace {
@@ -44,7 +45,7 @@ EngineConfig binauralConfig(int block = 512) {
 
 // White noise from a fixed LCG, in [-0.5, 0.5).
 std::vector<float> noise(int64_t frames, uint32_t seed = 7) {
-    std::vector<float> out(size_t(frames));
+    std::vector<float> out(static_cast<size_t>(frames));
     for (float& x : out) {
         seed = seed * 1664525u + 1013904223u;
         x = float(double(seed >> 8) / double(1u << 24)) - 0.5f;
@@ -62,7 +63,7 @@ Voice3D still(const Vec3& position, DistanceModel model = DistanceModel::None, d
     Voice3D d;
     d.position = position;
     d.distanceModel = model;
-    d.distance.reference = reference;
+    d.distance.referenceDistance = reference;
     d.dopplerFactor = 0.0;
     return d;
 }
@@ -104,18 +105,58 @@ double hrtfItdFrames(const Vec3& direction, double distance) {
 TEST_CASE("A binaural source on the left is louder and earlier in the left ear, by the Hrtf's ITD",
           "[engine][spatial][binaural]") {
     for (const double azimuth : {90.0, 45.0, -60.0}) {
+        const Vec3 position = around(azimuth, 2.0); // listener frame = world frame (default listener)
+        const double expected = hrtfItdFrames(position, 2.0);
+        // Noise: the level difference, the cross-correlation's lag, and the ears exactly as one
+        // BinauralRenderer renders the source (targets at every 64-frame grid point, as the engine gives).
         auto engine = makeEngine(binauralConfig());
-        const SoundHandle sound = loadSamples(*engine, noise(kRate / 2), 1, kRate);
-        const Vec3 position = around(azimuth, 2.0);
+        const std::vector<float> source = noise(kRate / 2);
+        const SoundHandle sound = loadSamples(*engine, source, 1, kRate);
         REQUIRE(engine->play(sound, {.startFrame = 0, .spatial = still(position)}).valid());
         const auto out = renderFrames(*engine, kRate / 2);
         const double left = energy(out, 0, 1000, 20000), right = energy(out, 1, 1000, 20000);
         const double ildDb = 10.0 * std::log10(left / right);
         const int lag = bestLag(out, 1000, 20000, 60);
-        // Listener frame = world frame for the default listener.
-        const double expected = hrtfItdFrames(position, 2.0);
-        INFO("azimuth " << azimuth << ": ILD " << ildDb << " dB, measured ITD " << lag
-                        << " frames, Hrtf ITD " << expected << " frames");
+
+        spatial::BinauralRenderer alone;
+        REQUIRE(alone.prepare(kemar()).ok());
+        std::vector<float> ears[2] = {std::vector<float>(20000), std::vector<float>(20000)};
+        alone.setTarget(position, 2.0, 1);
+        for (int frame = 0; frame < 20000; frame += 64) {
+            alone.setTarget(position, 2.0, 64);
+            alone.render(source.data() + frame, ears[0].data() + frame, ears[1].data() + frame, 64);
+        }
+        double worst = 0.0;
+        for (size_t i = 0; i < 20000; ++i)
+            for (int ear = 0; ear < 2; ++ear)
+                worst = std::max(worst, std::fabs(double(out[i * 2 + size_t(ear)]) - ears[ear][i]));
+
+        // An impulse: each ear's onset (the first crossing of 10% of its peak, as Hrtf.h defines it).
+        auto impulseEngine = makeEngine(binauralConfig());
+        std::vector<float> click(4000, 0.0f);
+        click[100] = 1.0f;
+        const SoundHandle clickSound = loadSamples(*impulseEngine, click, 1, kRate);
+        REQUIRE(impulseEngine->play(clickSound, {.startFrame = 0, .spatial = still(position)}).valid());
+        const auto response = renderFrames(*impulseEngine, 4000);
+        double onset[2] = {0.0, 0.0};
+        for (int ear = 0; ear < 2; ++ear) {
+            double peak = 0.0;
+            for (size_t i = 0; i < 4000; ++i)
+                peak = std::max(peak, std::fabs(double(response[i * 2 + size_t(ear)])));
+            const double threshold = Hrtf::kOnsetFraction * peak;
+            for (size_t i = 1; i < 4000; ++i) {
+                const double a = std::fabs(double(response[(i - 1) * 2 + size_t(ear)]));
+                const double b = std::fabs(double(response[i * 2 + size_t(ear)]));
+                if (b >= threshold) {
+                    onset[ear] = double(i - 1) + (threshold - a) / (b - a);
+                    break;
+                }
+            }
+        }
+        const double onsetItd = onset[1] - onset[0];
+        INFO("azimuth " << azimuth << ": ILD " << ildDb << " dB; Hrtf ITD " << expected
+                        << " frames, onset ITD " << onsetItd << " frames, cross-correlation lag " << lag
+                        << " frames; engine vs one renderer " << worst);
         if (azimuth > 0.0) {
             REQUIRE(ildDb > 3.0);
             REQUIRE(lag > 0);
@@ -123,7 +164,8 @@ TEST_CASE("A binaural source on the left is louder and earlier in the left ear, 
             REQUIRE(ildDb < -3.0);
             REQUIRE(lag < 0);
         }
-        REQUIRE(std::fabs(double(lag) - expected) <= 1.0);
+        REQUIRE(std::fabs(onsetItd - expected) <= 1.0);
+        REQUIRE(worst <= 1e-6);
     }
 }
 

@@ -86,7 +86,7 @@ TEST_CASE("scene errors: wrong types and ranges name the pointer, the expectatio
         kFile +
             ": /channels: expected 6 (the channels of /layout \"5.1\"), or no \"channels\", found integer 2");
     CHECK(expectError(R"({"segue_scene": 1, "layout": "5.2"})", ErrorCode::SceneSchema, "/layout") ==
-          kFile + ": /layout: expected one of mono|stereo|quad|5.1|7.1, found string \"5.2\"");
+          kFile + ": /layout: expected one of mono|stereo|quad|5.1|7.1|binaural, found string \"5.2\"");
     expectError(R"({"segue_scene": 1, "layout": 6})", ErrorCode::SceneSchema, "/layout");
     expectError(R"({"segue_scene": 1, "duration_s": 0})", ErrorCode::SceneSchema, "/duration_s");
     CHECK(expectError(R"({"segue_scene": 1, "seed": -1})", ErrorCode::SceneSchema, "/seed") ==
