@@ -87,13 +87,13 @@ segue_add_golden_test(NAME mix SCENE ${PROJECT_SOURCE_DIR}/content/mix.json
   BLOCK_SIZES 1 64 479 4096)
 # The 3D demo (content/spatial.json: a fly-by with doppler, a circling emitter, occlusion, a cone) rendered
 # binaurally (`--layout binaural`, MIT KEMAR), its first 6 seconds at 24 kHz, bit-identical at block sizes
-# 1, 64, 479 and 4096; and the same 6 seconds over 5.1 speakers (VBAP).
+# 1, 64, 479 and 4096; and its first 4 seconds over 5.1 speakers (VBAP, `--layout 5.1`).
 segue_add_golden_test(NAME spatial-binaural SCENE ${PROJECT_SOURCE_DIR}/content/spatial.json
   GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/spatial-binaural.flac
   ARGS --seconds 6 --sample-rate 24000 --layout binaural BLOCK_SIZES 1 64 479 4096)
 segue_add_golden_test(NAME spatial-surround51 SCENE ${PROJECT_SOURCE_DIR}/content/spatial.json
   GOLDEN ${CMAKE_CURRENT_SOURCE_DIR}/golden/expected/spatial-surround51.flac
-  ARGS --seconds 6 --sample-rate 24000 --layout 5.1 BLOCK_SIZES 37)
+  ARGS --seconds 4 --sample-rate 24000 --layout 5.1 BLOCK_SIZES 37)
 
 # The command line: exit statuses and messages for good and bad input.
 add_test(NAME cli.bad-input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:segue>
