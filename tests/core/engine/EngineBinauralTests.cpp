@@ -120,14 +120,15 @@ TEST_CASE("A binaural source on the left is louder and earlier in the left ear, 
 
         spatial::BinauralRenderer alone;
         REQUIRE(alone.prepare(kemar()).ok());
-        std::vector<float> ears[2] = {std::vector<float>(20000), std::vector<float>(20000)};
+        constexpr int kCompared = 64 * 312; // whole grid intervals
+        std::vector<float> ears[2] = {std::vector<float>(kCompared), std::vector<float>(kCompared)};
         alone.setTarget(position, 2.0, 1);
-        for (int frame = 0; frame < 20000; frame += 64) {
+        for (int frame = 0; frame < kCompared; frame += 64) {
             alone.setTarget(position, 2.0, 64);
             alone.render(source.data() + frame, ears[0].data() + frame, ears[1].data() + frame, 64);
         }
         double worst = 0.0;
-        for (size_t i = 0; i < 20000; ++i)
+        for (size_t i = 0; i < size_t(kCompared); ++i)
             for (int ear = 0; ear < 2; ++ear)
                 worst = std::max(worst, std::fabs(double(out[i * 2 + size_t(ear)]) - ears[ear][i]));
 
