@@ -25,14 +25,9 @@ SceneTimeline::SceneTimeline(const SceneDesc& scene, const SceneInstance& instan
 }
 
 Result<void> SceneTimeline::setParameter(const std::string& id, double value, int64_t atFrame) {
-    if (!m_parameters)
-        return makeError(ErrorCode::NotFound, "no game parameter '" + id + "' (the scene has none)");
-    if (m_voiceParameters && m_voiceParameters->declares(id))
-        return makeError(ErrorCode::InvalidArgument,
-                         "game parameter '" + id +
-                             "' has \"scope\": \"voice\": set it on a voice (segue_voice_set_parameter, "
-                             "SceneTimeline::setVoiceParameter)");
-    return m_parameters->set(id, value, atFrame);
+    Result<GameParameterHandle> handle = findParameter(id);
+    if (!handle) return std::move(handle).error();
+    return m_parameters->set(handle->index, value, atFrame);
 }
 
 Result<GameParameterHandle> SceneTimeline::findParameter(const std::string& id) const {
