@@ -7,6 +7,7 @@
 #include "CApiEngine.h"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 using namespace segue;
