@@ -36,8 +36,8 @@ namespace segue::capi {
 
 Result<Voice3D> toVoice3D(const segue_voice_3d& s, const char* function) {
     const auto bad = [&](const std::string& field, const std::string& expected, const std::string& found) {
-        return makeError(ErrorCode::InvalidArgument,
-                         std::string(function) + ": spatial." + field + ": expected " + expected + ", found " + found);
+        return makeError(ErrorCode::InvalidArgument, std::string(function) + ": spatial." + field +
+                                                         ": expected " + expected + ", found " + found);
     };
     if (s.struct_size != sizeof(segue_voice_3d))
         return bad("struct_size", std::to_string(sizeof(segue_voice_3d)) + " (use segue_voice_3d_default())",
@@ -66,7 +66,8 @@ Result<Voice3D> toVoice3D(const segue_voice_3d& s, const char* function) {
     v.spread = s.spread;
     v.occlusion = s.occlusion;
     v.obstruction = s.obstruction;
-    v.occlusionResponse = {s.occluded_gain_db, s.occluded_lowpass_hz, s.obstructed_gain_db, s.obstructed_lowpass_hz};
+    v.occlusionResponse = {s.occluded_gain_db, s.occluded_lowpass_hz, s.obstructed_gain_db,
+                           s.obstructed_lowpass_hz};
     // Every other field's check is the engine's own (Spatial3D.h), so the two never disagree.
     if (Result<void> checked = validate(v); !checked)
         return makeError(ErrorCode::InvalidArgument, std::string(function) + ": " + checked.error().message);
@@ -100,8 +101,8 @@ segue_voice_3d segue_voice_3d_default(void) {
     return s;
 }
 
-segue_result segue_voice_set_3d(segue_engine* engine, segue_voice voice, segue_vec3 position, segue_vec3 velocity,
-                                segue_vec3 direction, int64_t at_frame) {
+segue_result segue_voice_set_3d(segue_engine* engine, segue_voice voice, segue_vec3 position,
+                                segue_vec3 velocity, segue_vec3 direction, int64_t at_frame) {
     static const char* const kFunction = "segue_voice_set_3d";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
         if (const segue_result r = checkFrame(kFunction, "at_frame", at_frame, -1); r != SEGUE_OK) return r;
@@ -114,18 +115,20 @@ segue_result segue_voice_set_3d(segue_engine* engine, segue_voice voice, segue_v
     });
 }
 
-segue_result segue_voice_set_occlusion(segue_engine* engine, segue_voice voice, double occlusion, double obstruction,
-                                       int64_t at_frame, int64_t ramp_frames) {
+segue_result segue_voice_set_occlusion(segue_engine* engine, segue_voice voice, double occlusion,
+                                       double obstruction, int64_t at_frame, int64_t ramp_frames) {
     static const char* const kFunction = "segue_voice_set_occlusion";
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
-        if (const segue_result r = checkRange(kFunction, "occlusion", occlusion, 0.0, 1.0); r != SEGUE_OK) return r;
+        if (const segue_result r = checkRange(kFunction, "occlusion", occlusion, 0.0, 1.0); r != SEGUE_OK)
+            return r;
         if (const segue_result r = checkRange(kFunction, "obstruction", obstruction, 0.0, 1.0); r != SEGUE_OK)
             return r;
         if (const segue_result r = checkFrame(kFunction, "at_frame", at_frame, -1); r != SEGUE_OK) return r;
-        if (const segue_result r = checkFrame(kFunction, "ramp_frames", ramp_frames, -1); r != SEGUE_OK) return r;
+        if (const segue_result r = checkFrame(kFunction, "ramp_frames", ramp_frames, -1); r != SEGUE_OK)
+            return r;
         if (const segue_result r = checkLiveVoice(e, voice, kFunction); r != SEGUE_OK) return r;
-        if (Result<void> done =
-                e.engine->setVoiceOcclusion(VoiceHandle{voice.id}, occlusion, obstruction, at_frame, ramp_frames);
+        if (Result<void> done = e.engine->setVoiceOcclusion(VoiceHandle{voice.id}, occlusion, obstruction,
+                                                            at_frame, ramp_frames);
             !done)
             return engineRefusal(kFunction, done.error());
         return succeed();

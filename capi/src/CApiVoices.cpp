@@ -45,7 +45,8 @@ segue_result voiceRamp(segue_engine* engine, const char* function, segue_voice v
 
 // segue_voice_play and segue_voice_play_3d (`spatial` not NULL: a 3D voice).
 segue_result playVoice(segue_engine* engine, segue_sound sound, const segue_play_params* params,
-                       const segue_voice_3d* spatial, bool is3d, segue_voice* out_voice, const char* kFunction) {
+                       const segue_voice_3d* spatial, bool is3d, segue_voice* out_voice,
+                       const char* kFunction) {
     return controlCall(engine, kFunction, [&](segue_engine& e) -> segue_result {
         if (out_voice == nullptr)
             return fail(SEGUE_ERROR_NULL_POINTER, std::string(kFunction) + ": out_voice is NULL");
@@ -122,7 +123,6 @@ segue_result playVoice(segue_engine* engine, segue_sound sound, const segue_play
         return succeed();
     });
 }
-
 
 } // namespace
 

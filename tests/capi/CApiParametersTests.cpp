@@ -63,7 +63,8 @@ TEST_CASE("C API game parameters: a set moves a bus gain along its curve", "[cap
     segue_parameter_id id{-1};
     REQUIRE(segue_parameter_find(engine, scene, "danger", &id) == SEGUE_OK);
     CHECK(id.index == 0);
-    REQUIRE(segue_parameter_set_by_id(engine, scene, id, 1.0, -1) == SEGUE_OK); // where it rests: nothing moves
+    REQUIRE(segue_parameter_set_by_id(engine, scene, id, 1.0, -1) ==
+            SEGUE_OK); // where it rests: nothing moves
     REQUIRE(segue_engine_render(engine, out.data(), 512) == SEGUE_OK);
     CHECK(std::fabs(double(out[511 * 2]) / quiet - 10.0) < 1e-5);
     CHECK(segue_parameter_find(engine, scene, "dangr", &id) == SEGUE_ERROR_NOT_FOUND);
@@ -71,10 +72,13 @@ TEST_CASE("C API game parameters: a set moves a bus gain along its curve", "[cap
           "segue_parameter_find: " + dir + "/level.json: no game parameter 'dangr' (the scene has: danger)");
     CHECK(segue_parameter_find(engine, scene, "danger", nullptr) == SEGUE_ERROR_NULL_POINTER);
     CHECK(segue_parameter_set_by_id(engine, scene, segue_parameter_id{3}, 0.5, -1) == SEGUE_ERROR_NOT_FOUND);
-    CHECK(std::string(segue_last_error()) == "segue_parameter_set_by_id: " + dir +
-                                                 "/level.json: no global game parameter with handle 3 in this scene");
-    CHECK(segue_parameter_set_by_id(engine, scene, segue_parameter_id{0}, 1.5, -1) == SEGUE_ERROR_INVALID_ARGUMENT);
-    CHECK(segue_parameter_set_by_id(engine, scene, segue_parameter_id{0}, 0.5, -2) == SEGUE_ERROR_INVALID_ARGUMENT);
+    CHECK(std::string(segue_last_error()) ==
+          "segue_parameter_set_by_id: " + dir +
+              "/level.json: no global game parameter with handle 3 in this scene");
+    CHECK(segue_parameter_set_by_id(engine, scene, segue_parameter_id{0}, 1.5, -1) ==
+          SEGUE_ERROR_INVALID_ARGUMENT);
+    CHECK(segue_parameter_set_by_id(engine, scene, segue_parameter_id{0}, 0.5, -2) ==
+          SEGUE_ERROR_INVALID_ARGUMENT);
 
     CHECK(segue_parameter_set(engine, scene, "dangr", 1.0, -1) == SEGUE_ERROR_NOT_FOUND);
     CHECK(std::string(segue_last_error()) ==
@@ -88,7 +92,8 @@ TEST_CASE("C API game parameters: a set moves a bus gain along its curve", "[cap
     CHECK(segue_parameter_set(engine, segue_scene{99}, "danger", 0.5, -1) == SEGUE_ERROR_INVALID_HANDLE);
     REQUIRE(segue_scene_unload(engine, scene, 0) == SEGUE_OK);
     CHECK(segue_parameter_set(engine, scene, "danger", 0.5, -1) == SEGUE_ERROR_STALE_HANDLE);
-    CHECK(segue_parameter_set_by_id(engine, scene, segue_parameter_id{0}, 0.5, -1) == SEGUE_ERROR_STALE_HANDLE);
+    CHECK(segue_parameter_set_by_id(engine, scene, segue_parameter_id{0}, 0.5, -1) ==
+          SEGUE_ERROR_STALE_HANDLE);
     segue_engine_destroy(engine);
 }
 

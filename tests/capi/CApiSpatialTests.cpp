@@ -68,7 +68,7 @@ TEST_CASE("C API 3D: a voice 8 m ahead, moved, occluded, and its listener turned
     // Moved to 4 m at frame 4,800, standing still: it glides there over one update interval (the 4,800
     // frames since its play), then stays: 1 / 4 from frame 9,600.
     REQUIRE(segue_voice_set_3d(s.engine, voice, {0.0, 0.0, -4.0}, {0, 0, 0}, {0, 0, 0}, 4800) == SEGUE_OK);
-    out = s.render(7200); // to 12,000
+    out = s.render(7200);                                     // to 12,000
     const double glide = 8.0 + (4.0 - 8.0) * 2400.0 / 4800.0; // half-way at frame 7,200
     CHECK(std::fabs(out[2400 * 2] - 0.25 / glide * std::sqrt(0.5)) < 1e-5);
     CHECK(std::fabs(out[7000 * 2] - 0.25 / 4.0 * std::sqrt(0.5)) < 1e-6);
@@ -104,7 +104,8 @@ TEST_CASE("C API 3D: every refusal names what is wrong", "[capi]") {
     wrong = spatial;
     wrong.distance_model = 9;
     CHECK(segue_voice_play_3d(s.engine, s.dc, &p, &wrong, &voice) == SEGUE_ERROR_INVALID_ARGUMENT);
-    CHECK(lastError() == "segue_voice_play_3d: spatial.distance_model: expected 0 .. 6 (SEGUE_DISTANCE_*), found 9");
+    CHECK(lastError() ==
+          "segue_voice_play_3d: spatial.distance_model: expected 0 .. 6 (SEGUE_DISTANCE_*), found 9");
     wrong = spatial;
     wrong.position.y = std::nan("");
     CHECK(segue_voice_play_3d(s.engine, s.dc, &p, &wrong, &voice) == SEGUE_ERROR_INVALID_ARGUMENT);
@@ -121,12 +122,14 @@ TEST_CASE("C API 3D: every refusal names what is wrong", "[capi]") {
     segue_voice flat{};
     p.loop = 1;
     REQUIRE(segue_voice_play(s.engine, s.dc, &p, &flat) == SEGUE_OK);
-    CHECK(segue_voice_set_3d(s.engine, flat, {1, 0, 0}, {0, 0, 0}, {0, 0, 0}, -1) == SEGUE_ERROR_INVALID_ARGUMENT);
+    CHECK(segue_voice_set_3d(s.engine, flat, {1, 0, 0}, {0, 0, 0}, {0, 0, 0}, -1) ==
+          SEGUE_ERROR_INVALID_ARGUMENT);
     CHECK_THAT(lastError(), Contains("segue_voice_set_3d: "));
     REQUIRE(segue_voice_play_3d(s.engine, s.dc, &p, &spatial, &voice) == SEGUE_OK);
     CHECK(segue_voice_set_3d(s.engine, voice, {std::nan(""), 0, 0}, {0, 0, 0}, {0, 0, 0}, -1) ==
           SEGUE_ERROR_INVALID_ARGUMENT);
-    CHECK(segue_voice_set_3d(s.engine, voice, {1, 0, 0}, {0, 0, 0}, {0, 0, 0}, -2) == SEGUE_ERROR_INVALID_ARGUMENT);
+    CHECK(segue_voice_set_3d(s.engine, voice, {1, 0, 0}, {0, 0, 0}, {0, 0, 0}, -2) ==
+          SEGUE_ERROR_INVALID_ARGUMENT);
     CHECK(segue_voice_set_occlusion(s.engine, voice, 1.5, 0.0, -1, -1) == SEGUE_ERROR_INVALID_ARGUMENT);
     CHECK_THAT(lastError(), Contains("segue_voice_set_occlusion: occlusion"));
     CHECK(segue_voice_set_occlusion(s.engine, voice, 0.5, 0.0, -1, -2) == SEGUE_ERROR_INVALID_ARGUMENT);
@@ -135,7 +138,8 @@ TEST_CASE("C API 3D: every refusal names what is wrong", "[capi]") {
     REQUIRE(segue_voice_stop(s.engine, voice, -1, 0) == SEGUE_OK);
     s.render(1024);
     REQUIRE(segue_engine_update(s.engine) == SEGUE_OK);
-    CHECK(segue_voice_set_3d(s.engine, voice, {1, 0, 0}, {0, 0, 0}, {0, 0, 0}, -1) == SEGUE_ERROR_STALE_HANDLE);
+    CHECK(segue_voice_set_3d(s.engine, voice, {1, 0, 0}, {0, 0, 0}, {0, 0, 0}, -1) ==
+          SEGUE_ERROR_STALE_HANDLE);
     CHECK(segue_voice_set_occlusion(s.engine, voice, 0.5, 0.0, -1, -1) == SEGUE_ERROR_STALE_HANDLE);
 
     // Listeners: an index out of range, a zero or parallel orientation.

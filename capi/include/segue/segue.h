@@ -420,26 +420,26 @@ enum {
 
 /* What makes a voice a 3D voice (segue_voice_play_3d). */
 typedef struct segue_voice_3d {
-    uint32_t struct_size;                 /* set by segue_voice_3d_default(); 0 is rejected */
-    segue_vec3 position;                  /* metres, at the voice's start */
-    segue_vec3 velocity;                  /* metres per second */
-    segue_vec3 direction;                 /* where its cone points; {0, 0, 0} = omnidirectional */
-    segue_distance_model distance_model;  /* default SEGUE_DISTANCE_INVERSE_CLAMPED */
-    double reference_distance_m;          /* > 0, default 1 */
-    double max_distance_m;                /* >= reference_distance_m, default 100 */
-    double rolloff;                       /* >= 0, default 1 */
-    double cone_inner_deg;                /* full angle 0 .. 360, default 360 */
-    double cone_outer_deg;                /* cone_inner_deg .. 360, default 360 */
-    double cone_outer_gain_db;            /* outside the outer cone, -120 .. 0, default -120 */
-    double cone_outer_lowpass_hz;         /* outside the outer cone; 0 = none (default) */
-    double doppler_factor;                /* 0 .. 10: 1 physical (default), 0 none */
-    double spread;                        /* 0 (a point, default) .. 1 (every speaker) */
-    double occlusion;                     /* 0 .. 1, default 0 */
-    double obstruction;                   /* 0 .. 1, default 0 */
-    double occluded_gain_db;              /* at occlusion 1: -120 .. 0, default -18 */
-    double occluded_lowpass_hz;           /* at occlusion 1: default 1000; 0 = none */
-    double obstructed_gain_db;            /* at obstruction 1: default -9 */
-    double obstructed_lowpass_hz;         /* at obstruction 1: default 3000 */
+    uint32_t struct_size;                /* set by segue_voice_3d_default(); 0 is rejected */
+    segue_vec3 position;                 /* metres, at the voice's start */
+    segue_vec3 velocity;                 /* metres per second */
+    segue_vec3 direction;                /* where its cone points; {0, 0, 0} = omnidirectional */
+    segue_distance_model distance_model; /* default SEGUE_DISTANCE_INVERSE_CLAMPED */
+    double reference_distance_m;         /* > 0, default 1 */
+    double max_distance_m;               /* >= reference_distance_m, default 100 */
+    double rolloff;                      /* >= 0, default 1 */
+    double cone_inner_deg;               /* full angle 0 .. 360, default 360 */
+    double cone_outer_deg;               /* cone_inner_deg .. 360, default 360 */
+    double cone_outer_gain_db;           /* outside the outer cone, -120 .. 0, default -120 */
+    double cone_outer_lowpass_hz;        /* outside the outer cone; 0 = none (default) */
+    double doppler_factor;               /* 0 .. 10: 1 physical (default), 0 none */
+    double spread;                       /* 0 (a point, default) .. 1 (every speaker) */
+    double occlusion;                    /* 0 .. 1, default 0 */
+    double obstruction;                  /* 0 .. 1, default 0 */
+    double occluded_gain_db;             /* at occlusion 1: -120 .. 0, default -18 */
+    double occluded_lowpass_hz;          /* at occlusion 1: default 1000; 0 = none */
+    double obstructed_gain_db;           /* at obstruction 1: default -9 */
+    double obstructed_lowpass_hz;        /* at obstruction 1: default 3000 */
 } segue_voice_3d;
 
 /* [any] A 3D description with every default filled in. */
@@ -447,8 +447,9 @@ SEGUE_API segue_voice_3d segue_voice_3d_default(void);
 /* [control] segue_voice_play for a 3D voice: heard by the nearest enabled listener, attenuated, panned
  * over the output's speakers and delayed by its distance (doppler). SEGUE_ERROR_INVALID_ARGUMENT names the
  * field of `spatial` that is wrong (NaN, a range, struct_size), SEGUE_ERROR_NULL_POINTER for NULL. */
-SEGUE_API segue_result segue_voice_play_3d(segue_engine* engine, segue_sound sound, const segue_play_params* params,
-                                           const segue_voice_3d* spatial, segue_voice* out_voice);
+SEGUE_API segue_result segue_voice_play_3d(segue_engine* engine, segue_sound sound,
+                                           const segue_play_params* params, const segue_voice_3d* spatial,
+                                           segue_voice* out_voice);
 /* [control] Moves a 3D voice: at `at_frame` (-1 = the next block) it is at `position`, moving at
  * `velocity`, its cone along `direction`; the engine moves it in a straight line per sample from there
  * (docs/spatial.md). SEGUE_ERROR_INVALID_ARGUMENT for NaN or a 2D voice, SEGUE_ERROR_STALE_HANDLE for a
@@ -591,8 +592,8 @@ typedef struct segue_parameter_id {
 SEGUE_API segue_result segue_parameter_find(segue_engine* engine, segue_scene scene, const char* parameter,
                                             segue_parameter_id* out_id);
 /* [control] segue_parameter_set by id; SEGUE_ERROR_NOT_FOUND for an id `scene` did not give. */
-SEGUE_API segue_result segue_parameter_set_by_id(segue_engine* engine, segue_scene scene, segue_parameter_id id,
-                                                 double value, int64_t at_frame);
+SEGUE_API segue_result segue_parameter_set_by_id(segue_engine* engine, segue_scene scene,
+                                                 segue_parameter_id id, double value, int64_t at_frame);
 /* [control] The value a game parameter was last set to (its default before any set). */
 SEGUE_API segue_result segue_parameter_get(segue_engine* engine, segue_scene scene, const char* parameter,
                                            double* out_value);

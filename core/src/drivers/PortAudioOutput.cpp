@@ -62,7 +62,8 @@ PortAudioOutput::~PortAudioOutput() {
     }
 }
 
-Result<std::unique_ptr<PortAudioOutput>> PortAudioOutput::start(Engine& engine, const PortAudioOptions& options) {
+Result<std::unique_ptr<PortAudioOutput>> PortAudioOutput::start(Engine& engine,
+                                                                const PortAudioOptions& options) {
     auto impl = std::make_unique<Impl>(engine);
     if (impl->session.error != paNoError) return paError("PortAudio initialisation", impl->session.error);
     PaDeviceIndex device = Pa_GetDefaultOutputDevice();
@@ -70,14 +71,15 @@ Result<std::unique_ptr<PortAudioOutput>> PortAudioOutput::start(Engine& engine, 
         device = paNoDevice;
         for (PaDeviceIndex i = 0; i < Pa_GetDeviceCount(); ++i) {
             const PaDeviceInfo* info = Pa_GetDeviceInfo(i);
-            if (info && info->maxOutputChannels > 0 && std::string(info->name).find(options.deviceName) != std::string::npos) {
+            if (info && info->maxOutputChannels > 0 &&
+                std::string(info->name).find(options.deviceName) != std::string::npos) {
                 device = i;
                 break;
             }
         }
         if (device == paNoDevice)
-            return makeError(ErrorCode::NotFound, "no output device whose name contains '" + options.deviceName +
-                                                      "' (see `segue devices`)");
+            return makeError(ErrorCode::NotFound, "no output device whose name contains '" +
+                                                      options.deviceName + "' (see `segue devices`)");
     }
     if (device == paNoDevice) return makeError(ErrorCode::DeviceError, "no default output device");
     const PaDeviceInfo* info = Pa_GetDeviceInfo(device);
@@ -92,14 +94,16 @@ Result<std::unique_ptr<PortAudioOutput>> PortAudioOutput::start(Engine& engine, 
     out.device = device;
     out.channelCount = config.outputChannels;
     out.sampleFormat = paFloat32;
-    out.suggestedLatency = options.latencySeconds > 0.0 ? options.latencySeconds : info->defaultLowOutputLatency;
+    out.suggestedLatency =
+        options.latencySeconds > 0.0 ? options.latencySeconds : info->defaultLowOutputLatency;
     const unsigned long perBuffer =
         options.framesPerBuffer > 0 ? (unsigned long)options.framesPerBuffer : paFramesPerBufferUnspecified;
     PaError error = Pa_OpenStream(&impl->stream, nullptr, &out, config.sampleRate, perBuffer,
                                   paClipOff | paDitherOff, &Impl::callback, impl.get());
     if (error != paNoError) {
         impl->stream = nullptr;
-        return paError(std::string("opening '") + info->name + "' at " + std::to_string(config.sampleRate) + " Hz",
+        return paError(std::string("opening '") + info->name + "' at " + std::to_string(config.sampleRate) +
+                           " Hz",
                        error);
     }
     if (const PaStreamInfo* si = Pa_GetStreamInfo(impl->stream)) impl->latencySeconds = si->outputLatency;
@@ -113,10 +117,18 @@ Result<std::unique_ptr<PortAudioOutput>> PortAudioOutput::start(Engine& engine, 
     return std::unique_ptr<PortAudioOutput>(new PortAudioOutput(std::move(impl)));
 }
 
-const std::string& PortAudioOutput::deviceName() const { return m_impl->deviceName; }
-int64_t PortAudioOutput::underruns() const { return m_impl->underruns.load(std::memory_order_relaxed); }
-int64_t PortAudioOutput::callbacks() const { return m_impl->callbacks.load(std::memory_order_relaxed); }
-double PortAudioOutput::outputLatencySeconds() const { return m_impl->latencySeconds; }
+const std::string& PortAudioOutput::deviceName() const {
+    return m_impl->deviceName;
+}
+int64_t PortAudioOutput::underruns() const {
+    return m_impl->underruns.load(std::memory_order_relaxed);
+}
+int64_t PortAudioOutput::callbacks() const {
+    return m_impl->callbacks.load(std::memory_order_relaxed);
+}
+double PortAudioOutput::outputLatencySeconds() const {
+    return m_impl->latencySeconds;
+}
 
 Result<std::vector<OutputDevice>> listOutputDevices() {
     PortAudioSession session;
@@ -127,8 +139,8 @@ Result<std::vector<OutputDevice>> listOutputDevices() {
         const PaDeviceInfo* info = Pa_GetDeviceInfo(i);
         if (!info || info->maxOutputChannels <= 0) continue;
         const PaHostApiInfo* host = Pa_GetHostApiInfo(info->hostApi);
-        devices.push_back({i, info->name, host ? host->name : "?", info->maxOutputChannels, info->defaultSampleRate,
-                           info->defaultLowOutputLatency, i == defaultDevice});
+        devices.push_back({i, info->name, host ? host->name : "?", info->maxOutputChannels,
+                           info->defaultSampleRate, info->defaultLowOutputLatency, i == defaultDevice});
     }
     return devices;
 }

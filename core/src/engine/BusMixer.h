@@ -17,9 +17,9 @@
 
 namespace segue::detail {
 
-constexpr int kMaxInsertsPerBus = 16;     // Engine::setInserts refuses longer chains
-constexpr int kBlockEventCapacity = 4096; // bus and insert events one block holds
-constexpr int kMaxSendsPerBus = 16;       // Engine::setSend refuses more
+constexpr int kMaxInsertsPerBus = 16;                  // Engine::setInserts refuses longer chains
+constexpr int kBlockEventCapacity = 4096;              // bus and insert events one block holds
+constexpr int kMaxSendsPerBus = 16;                    // Engine::setSend refuses more
 constexpr int kMaxBusChannels = spatial::kMaxSpeakers; // EngineConfig::outputChannels at most (7.1)
 
 // [any] Points out[0, channels) at the channels of a planar buffer (`channels` runs of `stride` floats).

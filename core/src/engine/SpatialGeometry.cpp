@@ -72,7 +72,8 @@ SpatialPoint evaluatePoint(const SpatialState& state, const SpatialVoice& v, con
         // The direction in the listener's frame (x right, y up, -z forward); the renderer turns it into
         // both ears' filters and delays, so the gains are the attenuation alone.
         const Vec3 up = cross(listener.right, listener.forward);
-        point.direction = {dot(toSource, listener.right), dot(toSource, up), -dot(toSource, listener.forward)};
+        point.direction = {dot(toSource, listener.right), dot(toSource, up),
+                           -dot(toSource, listener.forward)};
         for (int c = 0; c < state.layout->channels; ++c)
             point.gains[c] = point.attenuation;
         return point;

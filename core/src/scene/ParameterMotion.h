@@ -52,7 +52,8 @@ inline int64_t retarget(std::vector<Motion>& motions, double initial, int64_t fr
 }
 
 // Whether a track rests at `value` from `frame` on: no motion in progress or to come, and there already.
-inline bool restsAt(const std::vector<Motion>& motions, double initial, int64_t frame, double value) noexcept {
+inline bool restsAt(const std::vector<Motion>& motions, double initial, int64_t frame,
+                    double value) noexcept {
     if (motions.empty()) return initial == value;
     const Motion& last = motions.back();
     return last.start <= frame && last.end <= frame && last.to == value;

@@ -105,8 +105,9 @@ ParameterRunner::ParameterRunner(const SceneDesc& scene, const SceneInstance& in
     for (Property& p : m_properties)
         for (Driver& d : p.drivers) {
             std::vector<int>& shared = m_drivenOf[size_t(d.param)];
-            const auto it = std::find_if(shared.begin(), shared.end(),
-                                         [&](int k) { return sameCurve(*m_driven[size_t(k)].curve, *d.curve); });
+            const auto it = std::find_if(shared.begin(), shared.end(), [&](int k) {
+                return sameCurve(*m_driven[size_t(k)].curve, *d.curve);
+            });
             if (it != shared.end()) {
                 d.driven = *it;
             } else {
@@ -413,8 +414,7 @@ void ParameterRunner::dispatchProperty(Engine& engine, Property& p, int64_t unti
             break;
         case ParameterTargetKind::Extension: // as a bus gain: ramps to each grid point's value
             if (g0 != p.until)
-                p.extension->driveParameterTarget(p.extensionTarget, propertyAt(p, g1, true), g0,
-                                                  g1 - g0);
+                p.extension->driveParameterTarget(p.extensionTarget, propertyAt(p, g1, true), g0, g1 - g0);
             else if (p.fresh)
                 p.extension->driveParameterTarget(p.extensionTarget, propertyAt(p, g0), g0, 0);
             break;

@@ -30,7 +30,8 @@ public:
     Result<void> set(int index, double value, int64_t atFrame);
     // Whether `index` is one of the scene's global parameters.
     bool global(int index) const noexcept {
-        return index >= 0 && size_t(index) < m_params.size() && m_params[size_t(index)]->scope == ParameterScope::Global;
+        return index >= 0 && size_t(index) < m_params.size() &&
+               m_params[size_t(index)]->scope == ParameterScope::Global;
     }
     Result<double> target(const std::string& id) const;
     // Starts (fades in) or stops (fades out) snapshot `id` from scene frame atFrame (on the grid).
@@ -126,10 +127,10 @@ private:
     // the track still moves), the value.
     mutable std::vector<int64_t> m_cacheKey, m_cacheValidFrom;
     mutable std::vector<double> m_cacheValue;
-    std::vector<int> m_active;                         // properties with grid points still to send
-    std::vector<char> m_listed;                        // per property: in m_active
-    int64_t m_dispatched = 0;                          // every frame below this has been sent
-    bool m_started = false;                            // the initial values have been sent
+    std::vector<int> m_active;  // properties with grid points still to send
+    std::vector<char> m_listed; // per property: in m_active
+    int64_t m_dispatched = 0;   // every frame below this has been sent
+    bool m_started = false;     // the initial values have been sent
 };
 
 } // namespace segue

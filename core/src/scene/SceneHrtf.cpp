@@ -11,8 +11,8 @@ Result<std::shared_ptr<const spatial::Hrtf>> loadSceneHrtf(const SceneDesc& scen
     if (hrtf) return std::move(*hrtf);
     // Hrtf's message names the SOFA file; this names the scene and the key that chose it.
     const bool fallback = scene.hrtfPath == kDefaultHrtfPath;
-    return makeError(hrtf.error().code, scene.path + ": " + (fallback ? "/layout" : "/hrtf") + ": expected a " +
-                                            "SOFA file (AES69 HRIRs)" +
+    return makeError(hrtf.error().code, scene.path + ": " + (fallback ? "/layout" : "/hrtf") +
+                                            ": expected a " + "SOFA file (AES69 HRIRs)" +
                                             (fallback ? " (the default, Debian's libmysofa-data)" : "") +
                                             ": " + hrtf.error().message);
 }

@@ -11,7 +11,8 @@ namespace segue::scene {
 namespace {
 
 const std::vector<std::string> kVoiceTargetKeys{"sound", "property", "curve"};
-const std::vector<std::string> kVoiceProperties{"gain_db", "pitch_semitones", "pan", "occlusion", "obstruction"};
+const std::vector<std::string> kVoiceProperties{"gain_db", "pitch_semitones", "pan", "occlusion",
+                                                "obstruction"};
 
 struct VoiceRange {
     double low, high;
@@ -42,17 +43,19 @@ void parseVoiceTarget(const SceneContext& context, const Json& value, const std:
         soundIds.push_back(s.id);
     if (std::find(soundIds.begin(), soundIds.end(), t.sound) == soundIds.end())
         failUnknownName(context, view.child("sound"), "the id of a sound in /sounds", t.sound, soundIds);
-    const std::string property =
-        view.requiredString("property", "a voice property (\"gain_db\", \"pitch_semitones\", \"pan\", \"occlusion\" or \"obstruction\")");
+    const std::string property = view.requiredString(
+        "property",
+        "a voice property (\"gain_db\", \"pitch_semitones\", \"pan\", \"occlusion\" or \"obstruction\")");
     const auto found = std::find(kVoiceProperties.begin(), kVoiceProperties.end(), property);
     if (found == kVoiceProperties.end())
-        failUnknownName(context, view.child("property"),
-                        "a voice property (\"gain_db\", \"pitch_semitones\", \"pan\", \"occlusion\" or \"obstruction\")", property,
-                        kVoiceProperties);
+        failUnknownName(
+            context, view.child("property"),
+            "a voice property (\"gain_db\", \"pitch_semitones\", \"pan\", \"occlusion\" or \"obstruction\")",
+            property, kVoiceProperties);
     const size_t index = size_t(found - kVoiceProperties.begin());
-    constexpr ParameterTargetKind kinds[] = {ParameterTargetKind::VoiceGain, ParameterTargetKind::VoicePitch,
-                                             ParameterTargetKind::VoicePan, ParameterTargetKind::VoiceOcclusion,
-                                             ParameterTargetKind::VoiceObstruction};
+    constexpr ParameterTargetKind kinds[] = {
+        ParameterTargetKind::VoiceGain, ParameterTargetKind::VoicePitch, ParameterTargetKind::VoicePan,
+        ParameterTargetKind::VoiceOcclusion, ParameterTargetKind::VoiceObstruction};
     t.kind = kinds[index];
     requiredCurve(context, view, t.curve);
     const auto& points = t.curve.points();

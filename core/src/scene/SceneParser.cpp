@@ -110,7 +110,8 @@ void parseHrtfPath(const SceneContext& context, const ObjectView& top, const std
         context.expected("/hrtf", what, describeJson(Json(file)));
     const fs::path relative(file);
     const fs::path base = fs::path(scenePath).parent_path();
-    desc.hrtfPath = (relative.is_absolute() || base.empty() ? relative : base / relative).lexically_normal().string();
+    desc.hrtfPath =
+        (relative.is_absolute() || base.empty() ? relative : base / relative).lexically_normal().string();
 }
 
 std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -119,9 +120,9 @@ std::vector<std::string> concat(std::vector<std::string> a, const std::vector<st
 }
 
 const std::vector<std::string> kTimeKeys{"time_s", "frame"};
-const std::vector<std::string> kPlayKeys =
-    concat(kTimeKeys, {"play", "bus", "voice", "gain_db", "pan", "pitch_semitones", "pitch_ratio", "loop",
-                       "loop_start", "loop_end", "offset", "fade_in", "priority", "interpolation", "spatial"});
+const std::vector<std::string> kPlayKeys = concat(
+    kTimeKeys, {"play", "bus", "voice", "gain_db", "pan", "pitch_semitones", "pitch_ratio", "loop",
+                "loop_start", "loop_end", "offset", "fade_in", "priority", "interpolation", "spatial"});
 const std::vector<std::string> kStopKeys = concat(kTimeKeys, {"stop", "fade_out"});
 const std::vector<std::string> kSetVoiceKeys =
     concat(kTimeKeys, {"set", "voice", "value", "ramp_s", "ramp_frames"});
@@ -422,7 +423,8 @@ public:
 
     SceneEvent parse(const Json& value, const std::string& pointer, std::string& voicePointer) {
         if (!value.is_object()) m_context.expected(pointer, "an event (object)", describeJson(value));
-        const char* kinds[] = {"play", "stop", "set", "snapshot", "midi", "note", "move", "listener", "occlude"};
+        const char* kinds[] = {"play", "stop", "set",      "snapshot", "midi",
+                               "note", "move", "listener", "occlude"};
         const std::string kindList =
             "'play', 'stop', 'set', 'snapshot', 'midi', 'note', 'move', 'listener', 'occlude'";
         std::vector<std::string> present;
@@ -455,9 +457,12 @@ public:
                                                                               : scene::kOccludeEventKeys;
             const ObjectView view(m_context, value, pointer, keys, "a " + present[0] + " event");
             event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
-            if (present[0] == "move") scene::parseMoveEvent(view, event, voicePointer);
-            else if (present[0] == "listener") scene::parseListenerEvent(view, event);
-            else scene::parseOccludeEvent(view, event, voicePointer, m_rate);
+            if (present[0] == "move")
+                scene::parseMoveEvent(view, event, voicePointer);
+            else if (present[0] == "listener")
+                scene::parseListenerEvent(view, event);
+            else
+                scene::parseOccludeEvent(view, event, voicePointer, m_rate);
         } else if (present[0] == "snapshot") {
             const ObjectView view(m_context, value, pointer, kSnapshotEventKeys, "a snapshot event");
             event.frame = framesOf(view, "time_s", "frame", m_rate, true, "the event's time");
@@ -814,9 +819,9 @@ SceneDesc parseSceneOrThrow(const std::string& text, const std::string& path, in
         context.expected("/segue_scene", "scene format version 1 (the only one this Segue reads)",
                          "version " + version->dump());
 
-    std::vector<std::string> topKeys{"segue_scene", "sample_rate",   "channels",  "layout",      "duration_s",
-                                     "seed",        "interpolation", "sounds",    "buses",       "master",
-                                     "snapshots",   "parameters",    "events",    "ducking",     "listeners",
+    std::vector<std::string> topKeys{"segue_scene",  "sample_rate",   "channels", "layout",  "duration_s",
+                                     "seed",         "interpolation", "sounds",   "buses",   "master",
+                                     "snapshots",    "parameters",    "events",   "ducking", "listeners",
                                      "attenuations", "hrtf"};
     const std::vector<std::string> sectionKeys = registry.sections();
     topKeys.insert(topKeys.end(), sectionKeys.begin(), sectionKeys.end());

@@ -23,8 +23,8 @@ namespace {
 constexpr double kMaxCoordinateMetres = 1e6;
 constexpr double kMaxSpeedMetresPerSecond = 300.0; // below the speed of sound (doppler needs |v| < c)
 const std::vector<std::string> kListenerKeys{"position", "velocity", "forward", "up", "enabled"};
-const std::vector<std::string> kDescriptionKeys{"model",    "reference_m", "max_m",       "rolloff",
-                                                "cone",     "doppler",     "spread",      "occlusion",
+const std::vector<std::string> kDescriptionKeys{"model",       "reference_m",       "max_m",  "rolloff",
+                                                "cone",        "doppler",           "spread", "occlusion",
                                                 "obstruction", "occlusion_response"};
 const std::vector<std::string> kConeKeys{"inner_deg", "outer_deg", "outer_gain_db", "outer_lowpass_hz"};
 const std::vector<std::string> kResponseKeys{"occluded_gain_db", "occluded_lowpass_hz", "obstructed_gain_db",
@@ -38,7 +38,7 @@ std::vector<std::string> with(std::vector<std::string> keys, const std::vector<s
 const std::vector<std::string> kAttenuationKeys = with({"id"}, kDescriptionKeys);
 const std::vector<std::string> kSpatialKeys =
     with({"attenuation", "position", "velocity", "direction"}, kDescriptionKeys);
-const std::vector<std::string> kModelNames{"none",   "inverse",        "inverse_clamped", "linear",
+const std::vector<std::string> kModelNames{"none",           "inverse",  "inverse_clamped", "linear",
                                            "linear_clamped", "exponent", "exponent_clamped"};
 
 // [x, y, z] in metres (or metres per second, or a direction of any length).
@@ -72,11 +72,12 @@ void parseDescription(const ObjectView& view, Voice3D& voice) {
     }
     voice.distance.referenceDistance =
         view.number("reference_m", voice.distance.referenceDistance, 1e-6, kMaxCoordinateMetres, "metres");
-    voice.distance.maxDistance = view.number("max_m", voice.distance.maxDistance, 1e-6, kMaxCoordinateMetres,
-                                             "metres");
+    voice.distance.maxDistance =
+        view.number("max_m", voice.distance.maxDistance, 1e-6, kMaxCoordinateMetres, "metres");
     if (voice.distance.maxDistance < voice.distance.referenceDistance)
         context.expected(view.has("max_m") ? view.child("max_m") : view.child("reference_m"),
-                         "max_m >= reference_m (" + nodes::formatNumber(voice.distance.referenceDistance) + ")",
+                         "max_m >= reference_m (" + nodes::formatNumber(voice.distance.referenceDistance) +
+                             ")",
                          nodes::formatNumber(voice.distance.maxDistance));
     voice.distance.rolloff = view.number("rolloff", voice.distance.rolloff, 0.0, 100.0, "");
     if (const Json* cone = view.find("cone")) {
@@ -121,17 +122,18 @@ void checkOrientation(const ObjectView& view, const spatial::Vec3& forward, cons
 } // namespace
 
 const std::vector<std::string> kMoveEventKeys{"time_s", "frame", "move", "position", "velocity", "direction"};
-const std::vector<std::string> kListenerEventKeys{"time_s",  "frame", "listener", "position",
+const std::vector<std::string> kListenerEventKeys{"time_s",   "frame",   "listener", "position",
                                                   "velocity", "forward", "up",       "enabled"};
-const std::vector<std::string> kOccludeEventKeys{"time_s",      "frame",  "occlude",
-                                                 "occlusion",   "obstruction", "ramp_s", "ramp_frames"};
+const std::vector<std::string> kOccludeEventKeys{"time_s",      "frame",  "occlude",    "occlusion",
+                                                 "obstruction", "ramp_s", "ramp_frames"};
 
 void parseListeners(const SceneContext& context, const Json& list, SceneDesc& desc) {
     if (list.size() > size_t(kMaxListeners))
         context.expected("/listeners", "at most " + std::to_string(kMaxListeners) + " listeners",
                          std::to_string(list.size()));
     for (size_t i = 0; i < list.size(); ++i) {
-        const ObjectView view(context, list[i], "/listeners/" + std::to_string(i), kListenerKeys, "a listener");
+        const ObjectView view(context, list[i], "/listeners/" + std::to_string(i), kListenerKeys,
+                              "a listener");
         SceneListener l;
         l.position = vec3Of(view, "position", {}, kMaxCoordinateMetres, "metres");
         l.velocity = vec3Of(view, "velocity", {}, kMaxSpeedMetresPerSecond, "metres per second");
@@ -171,7 +173,8 @@ Voice3D parsePlaySpatial(const SceneContext& context, const Json& value, const s
             if (a.id == id) preset = &a;
         }
         if (!preset)
-            context.expected(view.child("attenuation"), "the id of a preset in /attenuations", foundName(id, ids));
+            context.expected(view.child("attenuation"), "the id of a preset in /attenuations",
+                             foundName(id, ids));
         voice = preset->voice;
     }
     voice.position = vec3Of(view, "position", {}, kMaxCoordinateMetres, "metres");
@@ -200,7 +203,8 @@ void parseListenerEvent(const ObjectView& view, SceneEvent& event) {
         int(integerValue(view.context(), *index, view.child("listener"), 0, kMaxListeners - 1));
     event.spatial.position = vec3Of(view, "position", {}, kMaxCoordinateMetres, "metres");
     event.spatial.velocity = vec3Of(view, "velocity", {}, kMaxSpeedMetresPerSecond, "metres per second");
-    event.spatial.forward = vec3Of(view, "forward", event.spatial.forward, kMaxCoordinateMetres, "a direction");
+    event.spatial.forward =
+        vec3Of(view, "forward", event.spatial.forward, kMaxCoordinateMetres, "a direction");
     event.spatial.up = vec3Of(view, "up", event.spatial.up, kMaxCoordinateMetres, "a direction");
     checkOrientation(view, event.spatial.forward, event.spatial.up);
     event.spatial.enabled = view.boolean("enabled", true);
@@ -215,7 +219,8 @@ void parseOccludeEvent(const ObjectView& view, SceneEvent& event, std::string& v
     const Json* seconds = view.find("ramp_s");
     const Json* frames = view.find("ramp_frames");
     if (seconds && frames)
-        view.context().fail(view.child("ramp_frames"), "expected only one of 'ramp_s' and 'ramp_frames', found both");
+        view.context().fail(view.child("ramp_frames"),
+                            "expected only one of 'ramp_s' and 'ramp_frames', found both");
     if (seconds)
         event.rampFrames = int64_t(std::llround(
             numberValue(view.context(), *seconds, view.child("ramp_s"), 0.0, 3600.0, "seconds") * rate));
@@ -228,7 +233,8 @@ void completeSpatialEvents(const SceneContext& context, SceneDesc& desc, int rat
     // The 3D voices by name (a later play of the same name replaces the earlier one from its frame on).
     std::map<std::string, size_t> playOf;
     std::map<std::string, size_t> lastMoveOf; // the voice's latest move (or play) waiting for a velocity
-    const auto velocityTo = [&](const SceneEvent& from, const spatial::Vec3& fromPosition, const SceneEvent& to) {
+    const auto velocityTo = [&](const SceneEvent& from, const spatial::Vec3& fromPosition,
+                                const SceneEvent& to) {
         const double seconds = double(to.frame - from.frame) / double(rate);
         if (seconds <= 0.0) return spatial::Vec3{};
         const spatial::Vec3 v = (to.spatial.position - fromPosition) * (1.0 / seconds);

@@ -197,7 +197,8 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
         m_listenersSent = true;
         for (size_t i = 0; i < m_listeners->size(); ++i) {
             const SceneListener& l = (*m_listeners)[i];
-            (void)engine.setListener(int(i), l.position, l.velocity, l.forward, l.up, 0); // checked by the parser
+            (void)engine.setListener(int(i), l.position, l.velocity, l.forward, l.up,
+                                     0); // checked by the parser
             (void)(l.enabled ? engine.enableListener(int(i), 0) : engine.disableListener(int(i), 0));
         }
     }
@@ -296,8 +297,8 @@ int SceneTimeline::dispatch(Engine& engine, int64_t untilFrame) {
             break;
         }
         case SceneAction::SetOcclusion:
-            (void)engine.setVoiceOcclusion(voice(event.voice), event.spatial.occlusion, event.spatial.obstruction,
-                                           event.frame, event.rampFrames);
+            (void)engine.setVoiceOcclusion(voice(event.voice), event.spatial.occlusion,
+                                           event.spatial.obstruction, event.frame, event.rampFrames);
             break;
         case SceneAction::StartSnapshot: // started or stopped before the extensions ran (above)
         case SceneAction::StopSnapshot:

@@ -229,7 +229,8 @@ void VoiceParameterRunner::send(Engine& engine, const Voice& voice, int property
         break;
     default: // occlusion and obstruction move together (a 2D voice refuses them: nothing to occlude)
         (void)engine.setVoiceOcclusion(voice.handle, propertyAt(voice, kOcclusion, valueFrame, before),
-                                       propertyAt(voice, kObstruction, valueFrame, before), frame, rampFrames);
+                                       propertyAt(voice, kObstruction, valueFrame, before), frame,
+                                       rampFrames);
         break;
     }
 }

@@ -72,8 +72,8 @@ private:
     double propertyAt(const Voice& voice, int property, int64_t frame, bool before = false) const noexcept;
     // Sends property `property` of `voice` from `frame`: its value at `valueFrame` (`before` it: a ramp's
     // end), reached over rampFrames.
-    void send(Engine& engine, const Voice& voice, int property, int64_t frame, int64_t valueFrame, bool before,
-              int64_t rampFrames) const;
+    void send(Engine& engine, const Voice& voice, int property, int64_t frame, int64_t valueFrame,
+              bool before, int64_t rampFrames) const;
 
     int m_sampleRate;
     std::vector<std::string> m_ids; // the voice parameters, in file order

@@ -16,9 +16,9 @@ class Hrtf; // spatial/Hrtf.h
 }
 
 struct EngineConfig {
-    int sampleRate = 48000;       // 8000 .. 192000
-    int blockFrames = 512;        // largest block render() processes at once: 1 .. 8192, any value
-    int outputChannels = 2;       // 1 .. 8: every bus carries this many channels
+    int sampleRate = 48000; // 8000 .. 192000
+    int blockFrames = 512;  // largest block render() processes at once: 1 .. 8192, any value
+    int outputChannels = 2; // 1 .. 8: every bus carries this many channels
     // The speaker layout of the output and of every bus (docs/spatial.md), channels in SMPTE / WAV order.
     // Empty: mono for 1 output channel, stereo for 2. When set, outputChannels must be its channel count;
     // above 2 channels it is required. A 2D voice plays on channels 0 and 1 (L and R, the front pair of
@@ -31,10 +31,10 @@ struct EngineConfig {
     // attenuation, the cone, occlusion and doppler are the same; spread is ignored. 2D voices are unchanged.
     // The engine shares the Hrtf (immutable) and keeps it alive while it exists.
     std::shared_ptr<const spatial::Hrtf> hrtf;
-    int voiceCapacity = 256;      // voice slots, preallocated
-    int busCapacity = 64;         // including master
-    int streamCapacity = 16;      // concurrent disk streams, each with its own ring buffer
-    int streamRingFrames = 65536; // ring size per stream
+    int voiceCapacity = 256;                    // voice slots, preallocated
+    int busCapacity = 64;                       // including master
+    int streamCapacity = 16;                    // concurrent disk streams, each with its own ring buffer
+    int streamRingFrames = 65536;               // ring size per stream
     int64_t streamThresholdFrames = 48000 * 20; // StreamMode::Auto streams sounds longer than this
     int commandQueueCapacity = 8192;            // commands in flight to the audio thread
     int commandOverflowCapacity = 65536;        // commands waiting on the control side when the queue is full

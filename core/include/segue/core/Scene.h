@@ -78,7 +78,7 @@ enum class SceneAction : uint8_t {
 
 // The 3D part of a scene event (docs/spatial.md#scene-files).
 struct SceneSpatialEvent {
-    spatial::Vec3 position{}, velocity{}, direction{}; // MoveEmitter, SetListener (position, velocity)
+    spatial::Vec3 position{}, velocity{}, direction{};        // MoveEmitter, SetListener (position, velocity)
     spatial::Vec3 forward{0.0, 0.0, -1.0}, up{0.0, 1.0, 0.0}; // SetListener
     bool velocityGiven = false; // MoveEmitter: false = derived from the voice's next move (or zero)
     int listener = 0;           // SetListener
@@ -146,12 +146,12 @@ enum class ParameterTargetKind : uint8_t {
     SendGain,          // the curve gives an offset in dB, added to the send's gain_db (offsets add up)
     // Per-voice targets (ParameterScope::Voice): offsets added to each voice's own start value; the
     // offsets of every parameter that drives one property add up.
-    VoiceGain,  // dB
-    VoicePitch, // semitones
-    VoicePan,   // -1 .. +1 (the sum is clamped)
-    VoiceOcclusion,  // 0 .. 1 (3D voices: Engine::setVoiceOcclusion; the sum is clamped)
+    VoiceGain,        // dB
+    VoicePitch,       // semitones
+    VoicePan,         // -1 .. +1 (the sum is clamped)
+    VoiceOcclusion,   // 0 .. 1 (3D voices: Engine::setVoiceOcclusion; the sum is clamped)
     VoiceObstruction, // 0 .. 1 (3D voices)
-    Extension,  // a module's target (registerParameterTarget): the music intensity, a bank's range
+    Extension,        // a module's target (registerParameterTarget): the music intensity, a bank's range
 };
 struct SceneParameterTarget {
     ParameterTargetKind kind = ParameterTargetKind::BusGain;
@@ -236,7 +236,7 @@ struct SceneDesc {
     int sampleRate = 48000;
     int outputChannels = 2; // "channels", or the layout's channel count
     std::optional<spatial::Layout>
-        outputLayout;             // "layout": for EngineConfig::outputLayout; empty: none given
+        outputLayout; // "layout": for EngineConfig::outputLayout; empty: none given
     // "layout": "binaural": stereo output rendered binaurally (outputLayout is then Stereo). hrtfPath is
     // "hrtf" resolved against the scene's directory, or kDefaultHrtfPath; loadSceneHrtf loads it.
     bool binaural = false;
